@@ -1,0 +1,59 @@
+"""The ``lookahead`` command line: the only place that prints or exits.
+
+Each sub-command lives in its own module here with ``register(subparsers)``
+(adds its parser and sets ``func``) and returns an exit code: 0 success,
+1 errors in the spec or a blocked run, 2 bad usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+from ..diagnostics import DiagnosticError
+from . import _output
+
+# Sub-command modules, in the order ``--help`` lists them.
+COMMANDS = ("check", "fmt", "build", "synth", "run", "render", "firmware", "serve", "tct")
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="lookahead",
+        description="Supervisory control of discrete-event systems and the "
+        "online limited-lookahead supervisor for warehouse robots.",
+    )
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            continue
+        module.register(sub)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = parser()
+    args = p.parse_args(argv)
+    if not getattr(args, "func", None):
+        p.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except DiagnosticError as exc:
+        _output.print_diagnostics(exc.diagnostics)
+        return 1
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+def entry() -> None:
+    sys.exit(main())

@@ -1,0 +1,243 @@
+"""The checked model of a ``.des`` file: what every later stage consumes.
+
+Everything here is plain, frozen data with defaults, so later stages (the
+warehouse compiler, the online supervisor, the firmware generator, the host)
+never see syntax.  Positions (:class:`~lookahead_dsl.diagnostics.Span`) are
+kept where a later stage may still need to point at the source, and are left
+out of equality so that ``fmt`` round trips compare models by meaning.
+
+Cells are numbered 1..rows*cols row-major, as in the paper's Fig. 3.  Cell 0
+(``Warehouse.waiting``) is the waiting area, ``Warehouse.delivery`` (default
+rows*cols + 1, the paper's 71) the delivery.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..diagnostics import Span
+
+DIRECTIONS = ("north", "east", "south", "west")
+# Unit moves (drow, dcol) for each direction.
+MOVES = {"north": (-1, 0), "east": (0, 1), "south": (1, 0), "west": (0, -1)}
+OPPOSITE = {"north": "south", "south": "north", "east": "west", "west": "east"}
+
+
+def _pos() -> Span | None:
+    return field(default=None, compare=False, repr=False)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Rack:
+    """A storage cell; entered from ``entry`` (the side the robot comes from:
+    "north" = from above, the paper's rule) and left by the opposite side."""
+
+    cell: int
+    entry: str = "north"
+
+
+@dataclass(frozen=True)
+class Warehouse:
+    rows: int
+    cols: int
+    waiting: int = 0
+    delivery: int | None = None  # None: rows*cols + 1
+    racks: tuple[Rack, ...] = ()
+    blocked: frozenset[int] = frozenset()
+    span: Span | None = _pos()
+
+    @property
+    def delivery_cell(self) -> int:
+        return self.delivery if self.delivery is not None else self.rows * self.cols + 1
+
+    @property
+    def rack_cells(self) -> frozenset[int]:
+        return frozenset(r.cell for r in self.racks)
+
+    def rack(self, cell: int) -> Rack | None:
+        for r in self.racks:
+            if r.cell == cell:
+                return r
+        return None
+
+    def coords(self, cell: int) -> tuple[int, int]:
+        """0-based (row, col) of a grid cell 1..rows*cols."""
+        return (cell - 1) // self.cols, (cell - 1) % self.cols
+
+    def cell_at(self, row: int, col: int) -> int | None:
+        if 0 <= row < self.rows and 0 <= col < self.cols:
+            return row * self.cols + col + 1
+        return None
+
+    def neighbour(self, cell: int, direction: str) -> int | None:
+        r, c = self.coords(cell)
+        dr, dc = MOVES[direction]
+        return self.cell_at(r + dr, c + dc)
+
+
+@dataclass(frozen=True)
+class EventScheme:
+    """Robot k's event for a direction is ``multiplier * k + offsets[dir]``
+    (the paper's Table 1: 10k+1 north, +3 east, +5 south, +7 west)."""
+
+    offsets: tuple[tuple[str, int], ...] = (("north", 1), ("east", 3), ("south", 5), ("west", 7))
+    multiplier: int = 10
+    uncontrollable: frozenset[str] = frozenset()  # directions that are uncontrollable
+
+    def label(self, robot: int, direction: str) -> int:
+        return self.multiplier * robot + dict(self.offsets)[direction]
+
+    def direction(self, label: int) -> tuple[int, str] | None:
+        """(robot, direction) of a label, or None."""
+        robot, off = divmod(label, self.multiplier)
+        for d, o in self.offsets:
+            if o == off:
+                return robot, d
+        return None
+
+
+@dataclass(frozen=True)
+class Task:
+    start: int
+    item: int
+    goal: int
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Firmware calibration; millimetres, mm/s, deg/s, percent reflection."""
+
+    wheel_diameter: float = 56.0
+    axle_track: float = 114.0
+    drive_speed: float = 150.0
+    turn_rate: float = 90.0
+    kp: float = 1.2
+    line_threshold: float = 30.0  # reflection below this = on a line
+    line_color: str = "black"  # "black" (reflection) or "blue" (rgb)
+    left_motor: str = "B"
+    right_motor: str = "C"
+    left_sensor: str = "S1"
+    right_sensor: str = "S4"
+
+
+@dataclass(frozen=True)
+class Robot:
+    id: int
+    tasks: tuple[Task, ...]
+    calibration: Calibration = Calibration()
+    token: str | None = None
+    events: EventScheme | None = None  # per-robot override of the scheme
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class Mutex:
+    """No two robots of ``robots`` (None: all) in one cell of ``cells``
+    (None: every grid cell; waiting and delivery are always exempt unless
+    listed explicitly)."""
+
+    cells: frozenset[int] | None = None
+    robots: frozenset[int] | None = None
+    name: str | None = None
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class Lookahead:
+    n: int = 3
+    attitude: str = "optimistic"  # or "conservative"
+    reading: str = "window"  # or "horizon"
+    path: str = "shortest"  # or "slack"
+    slack: int = 0
+    choice: str = "smallest"  # "smallest", "largest", "random", "progress"
+    seed: int = 0
+    decompose: bool = False
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class Host:
+    address: str = "127.0.0.1"
+    port: int = 5050
+    transport: str = "tcp"  # or "bluetooth"
+    heartbeat: float = 1.0
+    on_silence: str = "wait"  # or "remove"
+
+
+@dataclass(frozen=True)
+class Layout:
+    cell_mm: float = 300.0
+
+
+@dataclass(frozen=True)
+class Change:
+    """A change during a run, at event count ``step``.
+
+    ``kind`` is "arrive" (``robot`` with its tasks joins, or an existing robot
+    gets more tasks), "fail" (``robot`` stops: ``mode`` "remove" or
+    "obstacle") or "block" (``cell`` becomes blocked)."""
+
+    step: int
+    kind: str
+    robot: Robot | None = None
+    robot_id: int | None = None
+    cell: int | None = None
+    mode: str = "obstacle"
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class EventDecl:
+    label: int
+    name: str | None
+    controllable: bool
+
+
+@dataclass(frozen=True)
+class AutomatonDecl:
+    """A generic automaton written out in the file."""
+
+    name: str
+    events: tuple[EventDecl, ...]
+    states: tuple[str, ...]
+    initial: str
+    marked: tuple[str, ...]
+    transitions: tuple[tuple[str, int, str], ...]
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class Composition:
+    """``kind NAME = op(args...)``, e.g. ``plant FACT = sync(MACH1, MACH2)``."""
+
+    kind: str  # "plant", "spec", "supervisor", "automaton"
+    name: str
+    op: str  # "sync", "meet", "supcon", "trim", "selfloop", ...
+    args: tuple[str | int | tuple[int, ...], ...]
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
+class Model:
+    file: str
+    warehouse: Warehouse | None = None
+    scheme: EventScheme = EventScheme()
+    robots: tuple[Robot, ...] = ()
+    mutex: tuple[Mutex, ...] = ()
+    lookahead: Lookahead = Lookahead()
+    host: Host = Host()
+    layout: Layout = Layout()
+    changes: tuple[Change, ...] = ()
+    automata: tuple[AutomatonDecl, ...] = ()
+    compositions: tuple[Composition, ...] = ()
+    constants: tuple[tuple[str, int], ...] = ()
+
+    def robot(self, rid: int) -> Robot | None:
+        for r in self.robots:
+            if r.id == rid:
+                return r
+        return None
+
+    def scheme_for(self, robot: Robot) -> EventScheme:
+        return robot.events if robot.events is not None else self.scheme
