@@ -1,6 +1,7 @@
 """The public Python API, for notebooks and scripts; the CLI uses it too.
 
-Each stage contributes its entry points here; everything else is internal.
+Each stage contributes its entry points in its own section below; everything
+not listed in ``__all__`` is internal.
 """
 
 from __future__ import annotations
@@ -9,3 +10,34 @@ from .automata.automaton import Automaton, Event
 from .diagnostics import Diagnostic, DiagnosticError
 
 __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
+
+# --- automata kernel (sync, supcon, truncate, ...) --------------------------
+
+
+
+# --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+
+
+
+# --- language: load, check, format ------------------------------------------
+
+
+
+# --- warehouse compiler: robot models, plant, spec, offline supervisor ------
+
+
+
+# --- online supervisor: step, run -------------------------------------------
+
+
+
+# --- pictures: render automata, the grid, replays ---------------------------
+
+
+
+# --- firmware ----------------------------------------------------------------
+
+
+
+# --- host --------------------------------------------------------------------
+
