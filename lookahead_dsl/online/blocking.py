@@ -1,0 +1,147 @@
+"""Blocking: why gamma(q) is empty, and a cheap test that a delivery is still possible.
+
+:func:`completion_order` is the banker's-style test of DESIGN.md section 3:
+is there an order in which the robots can finish one at a time, each along
+its own model to delivery while every other robot waits where it stands?
+Finishing a robot only frees cells, so a greedy search decides it in
+O(robots^2 x model size).  It is sufficient, not necessary, for a delivery
+to be reachable: a state that passes it can always be completed, and the
+first robot of the order can always take one step that keeps it passing.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+from ..automata.automaton import Automaton
+from .conflicts import MutexTable
+from .synthesis import GroupSupervisor
+
+
+@dataclass(frozen=True)
+class Completion:
+    """The outcome of the banker's test at one state."""
+
+    order: tuple[int, ...] | None  # robot ids in a finishing order, or None
+    first_move: tuple[int, int] | None  # (robot id, label) that starts the order
+    stuck: tuple[int, ...] = ()  # robots that cannot finish alone (when order is None)
+    needs: tuple[tuple[int, int, int], ...] = ()  # (robot, cell, held by robot or 0)
+
+    @property
+    def possible(self) -> bool:
+        return self.order is not None
+
+
+def _free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> list[int] | None:
+    """Labels of a path from ``start`` to a marker state avoiding ``forbidden(cell)``."""
+    if start in g.marked:
+        return []
+    parent: dict[int, tuple[int, int] | None] = {start: None}
+    todo = deque([start])
+    while todo:
+        s = todo.popleft()
+        for lab in sorted(g.delta[s]):
+            t = g.delta[s][lab]
+            if t in parent or forbidden(cells[t]):
+                continue
+            parent[t] = (s, lab)
+            if t in g.marked:
+                path = []
+                while parent[t] is not None:
+                    s2, l2 = parent[t]  # type: ignore[misc]
+                    path.append(l2)
+                    t = s2
+                return path[::-1]
+            todo.append(t)
+    return None
+
+
+def completion_order(
+    robots: Sequence[tuple[int, Automaton, Mapping[int, int], int]],
+    mutex: MutexTable,
+    obstacles: frozenset[int] = frozenset(),
+) -> Completion:
+    """Banker's test.  ``robots``: (id, automaton, state -> cell, current state)."""
+    pending = [r for r in robots if r[3] not in r[1].marked]
+    order: list[int] = []
+    first: tuple[int, int] | None = None
+    while pending:
+        for k, (rid, g, cells, s) in enumerate(pending):
+            held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
+            path = _free_path(g, cells, s, lambda c: c in obstacles or (
+                c in held and mutex.clash(rid, held[c], c)))
+            if path is not None:
+                order.append(rid)
+                if first is None and path:
+                    first = (rid, path[0])
+                del pending[k]
+                break
+        else:
+            return Completion(None, None, tuple(sorted(r[0] for r in pending)),
+                              _needs(pending, mutex, obstacles))
+    return Completion(tuple(order), first)
+
+
+def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int], ...]:
+    """For each stuck robot, the first cell on its model that another robot or an obstacle holds."""
+    out = []
+    for rid, g, cells, s in pending:
+        held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
+        seen = {s}
+        todo = deque([s])
+        found = None
+        while todo and found is None:
+            u = todo.popleft()
+            for lab in sorted(g.delta[u]):
+                t = g.delta[u][lab]
+                c = cells[t]
+                if c in obstacles:
+                    found = (rid, c, 0)
+                    break
+                if c in held and mutex.clash(rid, held[c], c):
+                    found = (rid, c, held[c])
+                    break
+                if t not in seen:
+                    seen.add(t)
+                    todo.append(t)
+        if found:
+            out.append(found)
+    return tuple(out)
+
+
+def describe_completion(c: Completion) -> str:
+    """A sentence saying why no robot can finish alone."""
+    parts = []
+    for rid, cell, holder in c.needs:
+        who = f"robot {holder}" if holder else "an obstacle"
+        parts.append(f"robot {rid} needs cell {cell} held by {who}")
+    return "no robot can finish while the others wait: " + "; ".join(parts)
+
+
+def _names(robots: Sequence[int]) -> str:
+    rs = [str(r) for r in sorted(robots)]
+    return "robot " + rs[0] if len(rs) == 1 else "robots " + ", ".join(rs[:-1]) + " and " + rs[-1]
+
+
+def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> tuple[tuple[int, ...], str]:
+    """(robots involved, why) for a group whose SUP(q) is empty."""
+    p = sup.product
+    if not any(p.marked):
+        if attitude == "conservative":
+            why = (f"{_names(p.robots)}: with the conservative attitude a supervisor needs a delivery "
+                   f"within {n - 1} steps, and there is none")
+            return p.robots, why
+    involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
+                      | {r for rs in p.obstacle_hits.values() for r in rs}) or list(p.robots)
+    cells = sorted(p.collisions)
+    where = "cell " + str(cells[0]) if len(cells) == 1 else "cells " + ", ".join(map(str, cells))
+    scope = (f"the ends of their {n}-step windows" if reading == "window"
+             else f"{n} events ahead")
+    bits = []
+    if cells:
+        bits.append(f"every way to reach {scope} puts two robots in one cell ({where})")
+    if p.obstacle_hits:
+        bits.append("blocked cells " + ", ".join(map(str, sorted(p.obstacle_hits))) + " are in the way")
+    return tuple(involved), f"{_names(involved)}: " + "; ".join(bits or ["no marked state is reachable"])

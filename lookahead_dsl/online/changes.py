@@ -1,0 +1,127 @@
+"""Changes during a run (the paper's Remark 2): robots arriving, failing, cells blocked.
+
+Each :class:`~lookahead_dsl.semantics.model.Change` takes effect when its
+event count is reached.  Only the robot models a change touches are rebuilt:
+
+- ``arrive``: the new robot's model is built and it joins at its waiting
+  state (an existing robot gets a new model for its new tasks, from waiting).
+- ``fail``: the robot leaves the supervisor; with ``mode="obstacle"`` its
+  cell becomes an obstacle that no robot may enter.
+- ``block``: the cell becomes an obstacle; every robot whose remaining model
+  uses it is rebuilt around it (``robot_model(..., blocked=...)``) when its
+  current cell is still on the new model, and otherwise keeps its model and
+  simply may not enter the cell.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any, Callable, Sequence
+
+from ..semantics.model import Change, Model
+from .supervisor import OnlineSupervisor
+
+Builder = Callable[..., Any]
+
+
+def _default_builder(model: Model, rid: int, blocked: frozenset[int] = frozenset()) -> Any:
+    from ..warehouse.robots import robot_model
+
+    return robot_model(model, rid, blocked=blocked)
+
+
+class ChangeApplier:
+    """Applies a model's changes to a supervisor and its current state."""
+
+    def __init__(self, sup: OnlineSupervisor, changes: Sequence[Change], builder: Builder | None = None):
+        self.sup = sup
+        self.model = sup.model
+        self.todo = sorted(changes, key=lambda c: c.step)
+        self.build = builder or _default_builder
+        self.blocked: set[int] = set(sup.obstacles)
+        self.failed_cells: set[int] = set()
+
+    @property
+    def pending(self) -> bool:
+        return bool(self.todo)
+
+    def apply(self, count: int, state: tuple[int, ...]) -> tuple[tuple[int, ...], tuple[str, ...]]:
+        """Apply every change due at ``count`` events; returns (state, descriptions)."""
+        done = []
+        while self.todo and self.todo[0].step <= count:
+            state, what = self._one(self.todo.pop(0), state)
+            done.append(what)
+        return state, tuple(done)
+
+    def skip_to_next(self, state: tuple[int, ...]) -> tuple[int, ...]:
+        """Everything is delivered before the next change is due: apply it now."""
+        if not self.todo:
+            return state
+        state, _ = self._one(self.todo.pop(0), state)
+        return state
+
+    def _one(self, c: Change, state: tuple[int, ...]) -> tuple[tuple[int, ...], str]:
+        if c.kind == "arrive" and c.robot is not None:
+            return self._arrive(c, state)
+        if c.kind == "fail":
+            return self._fail(c, state)
+        if c.kind == "block" and c.cell is not None:
+            return self._block(c.cell, state), f"cell {c.cell} blocked"
+        raise ValueError(f"unknown change {c.kind!r}")
+
+    def _positions(self, state):
+        return dict(zip(self.sup.robot_ids, state))
+
+    def _rebuild_from(self, pos: dict[int, int]) -> tuple[int, ...]:
+        return tuple(pos[r] for r in self.sup.robot_ids)
+
+    def _arrive(self, c: Change, state):
+        robot = c.robot
+        others = tuple(r for r in self.model.robots if r.id != robot.id)
+        self.model = replace(self.model, robots=others + (robot,))
+        rm = self.build(self.model, robot.id, blocked=frozenset(self.blocked))
+        pos = self._positions(state)
+        self.sup.model = self.model
+        self.sup.replace_robot(rm)
+        pos[robot.id] = rm.automaton.initial
+        return self._rebuild_from(pos), f"robot {robot.id} arrives"
+
+    def _fail(self, c: Change, state):
+        rid = c.robot_id if c.robot_id is not None else (c.robot.id if c.robot else None)
+        pos = self._positions(state)
+        if rid not in pos:
+            return state, f"robot {rid} fails (not running)"
+        cell = self.sup.robot_model(rid).cells[pos.pop(rid)]
+        self.sup.remove_robot(rid)
+        what = f"robot {rid} fails and is removed"
+        if c.mode == "obstacle" and cell not in self.sup.mutex.exempt:
+            self.blocked.add(cell)
+            self.sup.set_obstacles(self.blocked)
+            what = f"robot {rid} fails and stays at cell {cell} as an obstacle"
+        return self._rebuild_from(pos), what
+
+    def _block(self, cell: int, state):
+        self.blocked.add(cell)
+        pos = self._positions(state)
+        for rid in self.sup.robot_ids:
+            rm = self.sup.robot_model(rid)
+            if cell not in self.sup.guard.reach_cells(rid, pos[rid]):
+                continue
+            new = self.build(self.model, rid, blocked=frozenset(self.blocked))
+            here = _same_place(rm, pos[rid], new)
+            if here is not None:
+                self.sup.replace_robot(new)
+                pos[rid] = here
+        self.sup.set_obstacles(self.blocked)
+        return self._rebuild_from(pos)
+
+
+def _same_place(old: Any, s: int, new: Any) -> int | None:
+    """The state of ``new`` at the same cell and occurrence as ``s`` of ``old``, if any."""
+    cell = old.cells[s]
+    occ = old.occurrence.get(s) if hasattr(old, "occurrence") else None
+    try:
+        t = new.state_of(cell, occ)
+    except (KeyError, ValueError, IndexError):
+        return None
+    return t

@@ -1,0 +1,60 @@
+"""Choice policies: which event of gamma(q) fires.
+
+- ``smallest``: the smallest label (the default; the paper's run).
+- ``largest``: the largest label.
+- ``random``: uniformly at random from a seeded generator (reproducible).
+- ``progress``: the move of the robot with the most moves still to make
+  (ties: smallest label), which keeps the longest task moving and so
+  shortens the makespan.
+"""
+
+from __future__ import annotations
+
+import random
+from typing import Callable, Mapping, Sequence
+
+POLICIES = ("smallest", "largest", "random", "progress")
+
+
+class ChoicePolicy:
+    """A stateful chooser; ``remaining(label)`` gives the moves left of the label's robot."""
+
+    def __init__(self, name: str, seed: int | None = 0) -> None:
+        if name not in POLICIES:
+            raise ValueError(f"unknown choice policy {name!r} (choose from {', '.join(POLICIES)})")
+        self.name = name
+        self.rng = random.Random(seed if seed is not None else 0)
+
+    def choose(self, enabled: Sequence[int], remaining: Callable[[int], int] | None = None) -> int:
+        """One label of ``enabled`` (non-empty)."""
+        labels = sorted(enabled)
+        if self.name == "smallest":
+            return labels[0]
+        if self.name == "largest":
+            return labels[-1]
+        if self.name == "random":
+            return self.rng.choice(labels)
+        rem: Callable[[int], int] = remaining or (lambda _l: 0)
+        return min(labels, key=lambda lab: (-rem(lab), lab))
+
+
+def moves_to_marker(delta: Sequence[Mapping[int, int]], marked: frozenset[int]) -> list[int]:
+    """Fewest moves from each state to a marker state (large when none)."""
+    n = len(delta)
+    pred: list[list[int]] = [[] for _ in range(n)]
+    for s, d in enumerate(delta):
+        for t in d.values():
+            pred[t].append(s)
+    dist = [10**9] * n
+    todo = sorted(marked)
+    for m in todo:
+        dist[m] = 0
+    i = 0
+    while i < len(todo):
+        t = todo[i]
+        i += 1
+        for s in pred[t]:
+            if dist[s] > dist[t] + 1:
+                dist[s] = dist[t] + 1
+                todo.append(s)
+    return dist

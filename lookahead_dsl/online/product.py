@@ -1,0 +1,228 @@
+"""The lookahead plant G(q) of a group of robots, built on the fly with K(q) inside it.
+
+Product states are tuples of window-local states (one per robot of the
+group).  Exploration starts at q (all locals 0) and never expands a state
+where two robots clash or a robot stands on an obstacle: those are the states
+K(q) removes, so only the edges into them matter (an uncontrollable edge into
+one makes its source bad at once; a controllable one is simply disabled).
+
+Marking, by reading and attitude (DESIGN.md section 3):
+
+- ``window``: G(q) is the product of the windows.  A state is pending when
+  every robot is at an exact-N state, a dead end of its window or a marker
+  state.  Optimistic marks pending states; conservative removes the pending
+  states that are not true marker states, and marks the true ones.
+- ``horizon``: G(q) = f^N(product, q).  A state is pending when some string
+  of exactly N events reaches it.  Optimistic marks pending states and true
+  marker states; conservative removes the pending ones that are not true
+  markers (f^(N-1)).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from .conflicts import MutexTable
+from .window import Window
+
+READINGS = ("window", "horizon")
+ATTITUDES = ("optimistic", "conservative")
+
+
+@dataclass
+class Product:
+    """G(q) restricted to the states of K(q), plus what was cut away."""
+
+    robots: tuple[int, ...]
+    windows: tuple[Window, ...]
+    states: list[tuple[int, ...]]
+    succ: list[list[tuple[int, int]]]  # (label, target index), targets inside K(q)
+    marked: list[bool]
+    bad: set[int]  # an uncontrollable event leads to a state outside K(q)
+    collisions: dict[int, set[tuple[int, int]]] = field(default_factory=dict)
+    obstacle_hits: dict[int, set[int]] = field(default_factory=dict)
+    topological: bool = True  # every edge goes to a later index
+
+    @property
+    def size(self) -> int:
+        return len(self.states)
+
+
+class _Explorer:
+    """Shared state of one product exploration."""
+
+    def __init__(self, windows, mutex, uncontrollable, obstacles):
+        self.windows = tuple(windows)
+        self.robots = tuple(w.robot for w in windows)
+        self.mutex = mutex
+        self.unc = uncontrollable
+        self.obstacles = obstacles
+        self.index: dict[tuple[int, ...], int] = {}
+        self.states: list[tuple[int, ...]] = []
+        self.succ: list[list[tuple[int, int]]] = []
+        self.bad: set[int] = set()
+        self.collisions: dict[int, set[tuple[int, int]]] = {}
+        self.obstacle_hits: dict[int, set[int]] = {}
+
+    def add(self, t: tuple[int, ...]) -> int:
+        i = self.index.get(t)
+        if i is None:
+            i = self.index[t] = len(self.states)
+            self.states.append(t)
+            self.succ.append([])
+        return i
+
+    def blocked_move(self, t: tuple[int, ...], cells: list[int], k: int, cell: int) -> bool:
+        """Does robot k entering ``cell`` from state ``t`` leave K(q)?  Records why."""
+        if cell in self.obstacles:
+            self.obstacle_hits.setdefault(cell, set()).add(self.robots[k])
+            return True
+        mx = self.mutex
+        if mx.uniform:
+            if cell in mx.exempt or cell not in cells:
+                return False
+            others = [i for i, c in enumerate(cells) if c == cell and i != k]
+        else:
+            others = [i for i, c in enumerate(cells) if c == cell and i != k
+                      and mx.clash(self.robots[k], self.robots[i], cell)]
+        if not others:
+            return False
+        pairs = self.collisions.setdefault(cell, set())
+        for i in others:
+            a, b = sorted((self.robots[k], self.robots[i]))
+            pairs.add((a, b))
+        return True
+
+    def expand(self, i: int, allow) -> list[int]:
+        """Add the edges of state ``i``; ``allow(t)`` filters targets (None: drop)."""
+        t = self.states[i]
+        ws = self.windows
+        cells = [w.cells[x] for w, x in zip(ws, t)]
+        new = []
+        out = self.succ[i]
+        for k, w in enumerate(ws):
+            for label, j in w.succ[t[k]]:
+                if self.blocked_move(t, cells, k, w.cells[j]):
+                    if label in self.unc:
+                        self.bad.add(i)
+                    continue
+                u = t[:k] + (j,) + t[k + 1 :]
+                if not allow(u):
+                    continue
+                before = len(self.states)
+                v = self.add(u)
+                out.append((label, v))
+                if v == before:
+                    new.append(v)
+        return new
+
+    def product(self, marked: list[bool], topological: bool) -> Product:
+        return Product(self.robots, self.windows, self.states, self.succ, marked, self.bad,
+                       self.collisions, self.obstacle_hits, topological)
+
+
+def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
+    for f, x in zip(flags, t):
+        if not f[x]:
+            return False
+    return True
+
+
+def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
+                   uncontrollable: frozenset[int] = frozenset(),
+                   obstacles: frozenset[int] = frozenset()) -> Product:
+    """G(q) and K(q) for the ``window`` reading: the product of the windows."""
+    ex = _Explorer(windows, mutex, uncontrollable, obstacles)
+    terminal = [w.terminal for w in windows]
+    true_mark = [w.marked for w in windows]
+    if attitude == "optimistic":
+        allow = lambda u: True  # noqa: E731
+    else:
+        allow = lambda u: not _all(terminal, u) or _all(true_mark, u)  # noqa: E731
+    root = tuple(0 for _ in windows)
+    ex.add(root)
+    i = 0
+    while i < len(ex.states):
+        ex.expand(i, allow)
+        i += 1
+    pend = terminal if attitude == "optimistic" else true_mark
+    marked = [_all(pend, t) for t in ex.states]
+    graded = all(w.graded for w in windows)
+    return ex.product(marked, graded)
+
+
+def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: str, n: int,
+                    uncontrollable: frozenset[int] = frozenset(),
+                    obstacles: frozenset[int] = frozenset()) -> Product:
+    """G(q) and K(q) for the ``horizon`` reading: f^N of the product at q.
+
+    ``windows`` must have depth >= n.  With graded windows a state's depth is
+    the sum of its components' levels; otherwise strings are counted layer by
+    layer.
+    """
+    ex = _Explorer(windows, mutex, uncontrollable, obstacles)
+    true_mark = [w.marked for w in windows]
+    if all(w.graded for w in windows):
+        levels = [w.level for w in windows]
+        depth = lambda u: sum(lv[x] for lv, x in zip(levels, u))  # noqa: E731
+        keep = (lambda u: depth(u) <= n) if attitude == "optimistic" else (
+            lambda u: depth(u) < n or _all(true_mark, u))
+        ex.add(tuple(0 for _ in windows))
+        i = 0
+        while i < len(ex.states):
+            if depth(ex.states[i]) < n:
+                ex.expand(i, keep)
+            i += 1
+        exact = [depth(t) == n for t in ex.states]
+        return _horizon_marks(ex, exact, true_mark, attitude, True)
+    return _horizon_layered(ex, n, true_mark, attitude)
+
+
+def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: str) -> Product:
+    """Horizon exploration for windows whose paths differ in length."""
+    layer = {ex.add(tuple(0 for _ in ex.windows))}
+    expanded: set[int] = set()
+    for _ in range(n):
+        nxt: set[int] = set()
+        for i in sorted(layer):
+            if i not in expanded:
+                expanded.add(i)
+                ex.expand(i, lambda u: True)
+            nxt.update(v for _, v in ex.succ[i])
+        layer = nxt
+    exact_states = layer
+    for i in range(len(ex.states)):  # f^N keeps every edge between its states
+        if i not in expanded:
+            ex.expand(i, lambda u: u in ex.index)
+    exact = [i in exact_states for i in range(len(ex.states))]
+    if attitude == "conservative":
+        exact, ex = _drop_pending(ex, exact, true_mark)
+    return _horizon_marks(ex, exact, true_mark, attitude, False)
+
+
+def _drop_pending(ex: _Explorer, exact: list[bool], true_mark):
+    """Remove exact-N states that are not true markers (conservative horizon)."""
+    keep = [not e or _all(true_mark, t) for e, t in zip(exact, ex.states)]
+    remap = {}
+    for i, k in enumerate(keep):
+        if k:
+            remap[i] = len(remap)
+    new = _Explorer(ex.windows, ex.mutex, ex.unc, ex.obstacles)
+    new.collisions, new.obstacle_hits = ex.collisions, ex.obstacle_hits
+    for i, k in enumerate(keep):
+        if k:
+            new.add(ex.states[i])
+    for i, k in enumerate(keep):
+        if k:
+            new.succ[remap[i]] = [(lab, remap[v]) for lab, v in ex.succ[i] if v in remap]
+    new.bad = {remap[i] for i in ex.bad if i in remap}
+    return [False] * len(new.states), new
+
+
+def _horizon_marks(ex, exact, true_mark, attitude, topological) -> Product:
+    if attitude == "optimistic":
+        marked = [e or _all(true_mark, t) for e, t in zip(exact, ex.states)]
+    else:
+        marked = [_all(true_mark, t) for t in ex.states]
+    return ex.product(marked, topological)

@@ -1,0 +1,169 @@
+"""A closed-loop run of the online supervisor: decide, choose, fire, repeat.
+
+:func:`run_supervisor` drives an :class:`OnlineSupervisor` from a start
+state until every robot is delivered (outcome ``delivered``), gamma(q) is
+empty (``blocked``) or ``steps`` events have fired (``stopped``), applying
+the model's changes (robots arriving or failing, cells blocked) at their
+event counts.  The :class:`Run` it returns turns into the JSON of DESIGN.md
+section 5 with :meth:`Run.to_json`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from statistics import median
+from typing import Any, Callable
+
+from .changes import ChangeApplier
+from .policy import ChoicePolicy, moves_to_marker
+from .supervisor import Decision, OnlineSupervisor
+
+
+@dataclass(frozen=True)
+class Step:
+    """One decision of a run and the event it fired (None on the last, blocked step)."""
+
+    state: tuple[int, ...]  # cells in robot order
+    robots: tuple[int, ...]
+    window_states: tuple[int, ...]
+    supervisor_states: int
+    group_supervisor_states: tuple[int, ...]
+    enabled: tuple[int, ...]
+    fired: int | None
+    seconds: float
+    note: str | None = None
+    changes: tuple[str, ...] = ()
+
+    def to_json(self, timing: bool = True) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "state": list(self.state),
+            "robots": list(self.robots),
+            "window_states": list(self.window_states),
+            "supervisor_states": self.supervisor_states,
+            "group_supervisor_states": list(self.group_supervisor_states),
+            "enabled": list(self.enabled),
+            "fired": self.fired,
+        }
+        if self.note:
+            out["note"] = self.note
+        if self.changes:
+            out["changes"] = list(self.changes)
+        if timing:
+            out["seconds"] = round(self.seconds, 6)
+        return out
+
+
+@dataclass
+class Run:
+    """The record of a run."""
+
+    outcome: str  # "delivered", "blocked" or "stopped"
+    steps: list[Step]
+    final_state: tuple[int, ...]
+    robots: tuple[int, ...]
+    reason: str | None = None
+    robots_involved: tuple[int, ...] = ()
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def events_fired(self) -> int:
+        return sum(1 for s in self.steps if s.fired is not None)
+
+    @property
+    def max_supervisor_states(self) -> int:
+        return max((s.supervisor_states for s in self.steps), default=0)
+
+    @property
+    def fired(self) -> list[int]:
+        return [s.fired for s in self.steps if s.fired is not None]
+
+    def step_seconds(self) -> tuple[float, float]:
+        """(median, max) seconds per decision."""
+        ts = [s.seconds for s in self.steps]
+        return (median(ts), max(ts)) if ts else (0.0, 0.0)
+
+    def to_json(self, timing: bool = True) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "outcome": self.outcome,
+            "robots": list(self.robots),
+            "settings": self.settings,
+            "steps": [s.to_json(timing) for s in self.steps],
+            "final_state": list(self.final_state),
+            "max_supervisor_states": self.max_supervisor_states,
+            "events_fired": self.events_fired,
+        }
+        if self.reason:
+            out["reason"] = self.reason
+            out["robots_involved"] = list(self.robots_involved)
+        if timing:
+            med, mx = self.step_seconds()
+            out["seconds"] = {"median": round(med, 6), "max": round(mx, 6),
+                              "total": round(sum(s.seconds for s in self.steps), 6)}
+        return out
+
+
+def run_supervisor(
+    sup: OnlineSupervisor,
+    start: tuple[int, ...] | None = None,
+    steps: int | None = None,
+    on_step: Callable[[Step], None] | None = None,
+    changes: ChangeApplier | None = None,
+) -> Run:
+    """Run ``sup`` from ``start`` (default: every robot waiting) to an outcome."""
+    s = sup.settings
+    policy = ChoicePolicy(s.choice, s.seed)
+    state = tuple(start) if start is not None else sup.initial_state()
+    changes = changes if changes is not None else ChangeApplier(sup, ())
+    record: list[Step] = []
+    remaining = _remaining(sup)
+    while True:
+        state, applied = changes.apply(len([r for r in record if r.fired is not None]), state)
+        if applied:
+            remaining = _remaining(sup)
+        if sup.delivered(state) and not changes.pending:
+            return _end(sup, "delivered", record, state)
+        if steps is not None and len(record) >= steps:
+            return _end(sup, "stopped", record, state)
+        t0 = time.perf_counter()
+        d = sup.decide(state)
+        dt = time.perf_counter() - t0
+        fired = None
+        if d.enabled:
+            fired = policy.choose(d.enabled, lambda lab: remaining(state, lab))
+        step = _step(d, fired, dt, applied)
+        record.append(step)
+        if on_step:
+            on_step(step)
+        if fired is None:
+            if d.delivered:  # waiting for a change that arrives later
+                state = changes.skip_to_next(state)
+                continue
+            return _end(sup, "blocked", record, state, d)
+        state = sup.step(state, fired)
+
+
+def _remaining(sup: OnlineSupervisor) -> Callable[[tuple[int, ...], int], int]:
+    dist = {r: moves_to_marker(sup.robot_model(r).automaton.delta, sup.robot_model(r).automaton.marked)
+            for r in sup.robot_ids}
+    ids = sup.robot_ids
+
+    def remaining(state: tuple[int, ...], label: int) -> int:
+        r = sup.robot_of(label)
+        return dist[r][state[ids.index(r)]] if r is not None else 0
+
+    return remaining
+
+
+def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...]) -> Step:
+    return Step(d.cells, d.robot_ids, d.window_states, d.supervisor_states,
+                d.group_supervisor_states, d.enabled, fired, dt, d.note, applied)
+
+
+def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
+    s = sup.settings
+    settings = {"lookahead": s.lookahead, "attitude": s.attitude, "reading": s.reading,
+                "choice": s.choice, "seed": s.seed, "decompose": s.decompose, "grow": s.grow,
+                "guard": s.guard}
+    return Run(outcome, record, sup.cells(state), sup.robot_ids,
+               d.reason if d else None, d.robots_involved if d else (), settings)

@@ -1,0 +1,286 @@
+"""The online limited-lookahead supervisor: one decision per global state.
+
+:class:`OnlineSupervisor` holds the robot models and the settings and
+answers :meth:`~OnlineSupervisor.decide` for any global state (a tuple of
+robot-automaton states, one per robot in :attr:`~OnlineSupervisor.robot_ids`
+order).  A decision computes each robot's window, splits the robots into
+independent groups by the conflict graph over window cells, builds each
+group's G(q) with K(q) inside it, synthesizes SUP(q) and returns gamma(q).
+Group supervisors are cached by (robot, state) so that after one event only
+the groups the moving robot belongs to are recomputed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from math import prod
+from typing import Any, Iterable, Mapping, Sequence
+
+from ..semantics.model import Model
+from .blocking import Completion, describe_completion, explain_empty
+from .conflicts import MutexTable, conflict_groups
+from .guard import CompletionGuard
+from .product import horizon_product, window_product
+from .settings import Settings
+from .synthesis import GroupSupervisor, supervise
+from .window import Window, WindowCache
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The control action at one global state, with the numbers behind it."""
+
+    state: tuple[int, ...]  # robot-automaton states, in robot_ids order
+    cells: tuple[int, ...]
+    robot_ids: tuple[int, ...]
+    enabled: tuple[int, ...]
+    supervisor_states: int
+    group_supervisor_states: tuple[int, ...]
+    groups: tuple[tuple[int, ...], ...]
+    window_states: tuple[int, ...]
+    collisions: tuple[tuple[int, tuple[int, int]], ...]  # (cell, (robot, robot))
+    lookahead: int
+    reason: str | None = None  # why nothing is enabled
+    robots_involved: tuple[int, ...] = ()
+    note: str | None = None  # "rescue", "grown to N=4", ...
+    delivered: bool = False
+    supervisors: tuple[GroupSupervisor, ...] = field(default=(), compare=False, repr=False)
+
+
+class OnlineSupervisor:
+    """The paper's multi-agent online supervisor over a warehouse model.
+
+    ``robot_models`` maps robot id to a robot model (``automaton``, ``cells``,
+    ``state_of``); by default the warehouse compiler builds them.  Keyword
+    overrides are :class:`Settings` fields (``lookahead=4``, ``reading=...``).
+    """
+
+    def __init__(self, model: Model, robot_models: Mapping[int, Any] | Iterable[Any] | None = None,
+                 **overrides) -> None:
+        self.model = model
+        self.settings = Settings.of(model.lookahead, **overrides)
+        self.mutex = MutexTable.of_model(model)
+        self.obstacles: frozenset[int] = frozenset()
+        self._models: dict[int, Any] = {}
+        self._windows: dict[int, WindowCache] = {}
+        self._sups: dict[tuple, GroupSupervisor] = {}
+        self.guard = CompletionGuard(self.mutex)
+        for rm in _as_models(model, robot_models):
+            self._install(rm)
+
+    # -- robots ---------------------------------------------------------------
+
+    @property
+    def robot_ids(self) -> tuple[int, ...]:
+        return tuple(sorted(self._models))
+
+    def robot_model(self, rid: int) -> Any:
+        return self._models[rid]
+
+    def _install(self, rm: Any) -> None:
+        self._models[rm.robot] = rm
+        self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells)
+        self.guard.install(rm)
+        self._sups.clear()
+
+    def replace_robot(self, rm: Any) -> None:
+        """Add a robot model, or replace the one with the same robot id."""
+        self._install(rm)
+
+    def remove_robot(self, rid: int) -> None:
+        del self._models[rid]
+        del self._windows[rid]
+        self.guard.remove(rid)
+        self._sups.clear()
+
+    def set_obstacles(self, cells: Iterable[int]) -> None:
+        """Cells no robot may enter (failed robots left standing, blocked cells)."""
+        self.obstacles = frozenset(cells)
+        self.guard.obstacles = self.obstacles
+        self._sups.clear()
+
+    @property
+    def uncontrollable(self) -> frozenset[int]:
+        return frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
+
+    # -- states ---------------------------------------------------------------
+
+    def initial_state(self) -> tuple[int, ...]:
+        return tuple(self._models[r].automaton.initial for r in self.robot_ids)
+
+    def cells(self, state: Sequence[int]) -> tuple[int, ...]:
+        return tuple(self._models[r].cells[s] for r, s in zip(self.robot_ids, state))
+
+    def step(self, state: Sequence[int], label: int) -> tuple[int, ...]:
+        """The global state after ``label`` (``ValueError`` if no robot has it there)."""
+        out = list(state)
+        for k, r in enumerate(self.robot_ids):
+            t = self._models[r].automaton.delta[state[k]].get(label)
+            if t is not None:
+                out[k] = t
+                return tuple(out)
+        raise ValueError(f"event {label} is not possible at {self.cells(state)}")
+
+    def delivered(self, state: Sequence[int]) -> bool:
+        return all(s in self._models[r].automaton.marked for r, s in zip(self.robot_ids, state))
+
+    def robot_of(self, label: int) -> int | None:
+        for r in self.robot_ids:
+            if label in self._models[r].automaton.events:
+                return r
+        return None
+
+    # -- decisions ------------------------------------------------------------
+
+    def windows(self, state: Sequence[int], n: int | None = None) -> list[Window]:
+        n = n or self.settings.lookahead
+        return [self._windows[r].get(s, n) for r, s in zip(self.robot_ids, state)]
+
+    def decide(self, state: Sequence[int]) -> Decision:
+        """gamma(q) at ``state`` with the settings' reading, attitude, options."""
+        state = tuple(state)
+        s = self.settings
+        d = self._decide_at(state, s.lookahead)
+        if not d.enabled and not d.delivered and s.grow > s.lookahead:
+            for n in range(s.lookahead + 1, s.grow + 1):
+                d2 = self._decide_at(state, n)
+                if d2.enabled:
+                    d = _with(d2, note=f"lookahead grown to {n}")
+                    break
+        if s.guard != "off" and not d.delivered:
+            d = self._guarded(state, d)
+        return d
+
+    def _decide_at(self, state: tuple[int, ...], n: int) -> Decision:
+        s = self.settings
+        windows = self.windows(state, n)
+        ids = self.robot_ids
+        split = s.decompose or (s.reading == "window" and s.factor)
+        groups = conflict_groups(windows, self.mutex) if split else [ids]
+        pos = {r: k for k, r in enumerate(ids)}
+        sups = [self._group(tuple(windows[pos[r]] for r in g), n) for g in groups]
+        sizes = tuple(g.size for g in sups)
+        empty = [g for g in sups if g.size == 0]
+        if empty and not s.decompose:
+            enabled = tuple(sorted({lab for g in sups for lab in g.enabled if lab in self.uncontrollable}))
+        else:
+            enabled = tuple(sorted({lab for g in sups for lab in g.enabled}))
+        delivered = self.delivered(state)
+        reason, involved = None, ()
+        if not enabled and not delivered:
+            involved, reason = self._why(sups, n)
+        collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.product.collisions.items()
+                                  for pair in pairs))
+        return Decision(state, self.cells(state), ids, enabled, prod(sizes), sizes,
+                        tuple(groups), tuple(w.size for w in windows), collisions, n,
+                        reason, involved, None, delivered, tuple(sups))
+
+    def _group(self, windows: tuple[Window, ...], n: int) -> GroupSupervisor:
+        s = self.settings
+        key = (n, tuple((w.robot, w.states[0]) for w in windows))
+        sup = self._sups.get(key)
+        if sup is None:
+            if s.reading == "window":
+                _check_budget(windows, s.budget)
+                p = window_product(windows, self.mutex, s.attitude, self.uncontrollable, self.obstacles)
+            else:
+                p = horizon_product(windows, self.mutex, s.attitude, n, self.uncontrollable,
+                                    self.obstacles)
+            sup = supervise(p, self.uncontrollable)
+            if len(self._sups) > 20000:
+                self._sups.clear()
+            self._sups[key] = sup
+        return sup
+
+    def _why(self, sups: Sequence[GroupSupervisor], n: int) -> tuple[tuple[int, ...], str]:
+        s = self.settings
+        empty = [g for g in sups if g.size == 0]
+        if empty:
+            found = [explain_empty(g, n, s.reading, s.attitude) for g in empty]
+            return (tuple(sorted({r for inv, _ in found for r in inv})), "; ".join(w for _, w in found))
+        stuck = tuple(r for g in sups for r in g.robots)
+        return stuck, "no robot has a move inside its window (every robot is at a dead end)"
+
+    def _guarded(self, state: tuple[int, ...], d: Decision) -> Decision:
+        """Apply the blocking answer: keep events into completable states, or rescue."""
+        passing = tuple(lab for lab in d.enabled if self.completion(self.step(state, lab)).possible)
+        if passing:
+            return d if passing == d.enabled else _with(d, enabled=passing,
+                                                        note=_join(d.note, "guard dropped "
+                                                                   + _labels(set(d.enabled) - set(passing))))
+        here = self.completion(state)
+        if self.settings.guard == "rescue" and here.possible and here.first_move:
+            rid, lab = here.first_move
+            return _with(d, enabled=(lab,), reason=None, robots_involved=(),
+                         note=_join(d.note, f"rescue: robot {rid} moves on toward delivery "
+                                    f"(completion order {', '.join(map(str, here.order or ()))})"))
+        if d.enabled:
+            why = "every enabled event leads to a state from which no completion order exists"
+            return _with(d, enabled=(), reason=why, robots_involved=tuple(self.robot_of(l) or 0
+                                                                           for l in d.enabled))
+        if not here.possible:
+            return _with(d, reason=_join(d.reason, describe_completion(here)),
+                         robots_involved=tuple(sorted(set(d.robots_involved) | set(here.stuck))))
+        return d
+
+    def completion(self, state: Sequence[int]) -> Completion:
+        """The banker's test at ``state``: an order in which robots finish one at a time."""
+        return self.guard.check(self.robot_ids, tuple(state))
+
+    # -- questions the host asks ----------------------------------------------
+
+    def concurrent_safe(self, state: Sequence[int], a: int, b: int) -> bool:
+        """May events ``a`` and ``b`` (of two robots) be under way at once?
+
+        Both must be enabled at q, each must stay inside SUP(q) after the other
+        (both orders), and each must be enabled by the online decision at the
+        state the other one leads to.
+        """
+        state = tuple(state)
+        if self.robot_of(a) == self.robot_of(b):
+            return False
+        d = self.decide(state)
+        if a not in d.enabled or b not in d.enabled:
+            return False
+        for g in d.supervisors:
+            if any(lab in g.enabled for lab in (a, b)) and not (a in g.enabled and b in g.enabled):
+                continue
+            if a in g.enabled and b in g.enabled:
+                for x, y in ((a, b), (b, a)):
+                    mid = g.after(x)
+                    if mid is None or g.after(y, mid) is None:
+                        return False
+        return (b in self.decide(self.step(state, a)).enabled
+                and a in self.decide(self.step(state, b)).enabled)
+
+
+def _check_budget(windows: Sequence[Window], budget: int) -> None:
+    if prod(w.size for w in windows) > budget:
+        raise MemoryError(
+            f"the window product of robots {', '.join(str(w.robot) for w in windows)} may have "
+            f"{prod(w.size for w in windows):,} states, over the budget of {budget:,}: "
+            "use the horizon reading or decomposition")
+
+
+def _with(d: Decision, **changes) -> Decision:
+    from dataclasses import replace
+
+    return replace(d, **changes)
+
+
+def _join(a: str | None, b: str) -> str:
+    return b if not a else f"{a}; {b}"
+
+
+def _labels(labels: Iterable[int]) -> str:
+    return ", ".join(map(str, sorted(labels)))
+
+
+def _as_models(model: Model, robot_models) -> list[Any]:
+    if robot_models is None:
+        from ..warehouse.robots import robot_model
+
+        return [robot_model(model, r.id) for r in model.robots]
+    if isinstance(robot_models, Mapping):
+        return list(robot_models.values())
+    return list(robot_models)
