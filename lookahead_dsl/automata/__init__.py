@@ -1,0 +1,39 @@
+"""A plain DES library: automata, products, truncation, synthesis, checks.
+
+It knows nothing of the DSL and imports nothing from the rest of the
+package.  Operations carry TCT's names: ``sync``, ``meet``, ``trim``,
+``selfloop``, ``allevents``, ``supcon``, ``condat``, ``nonconflict``,
+``isomorph``; plus the paper's truncation ``truncate`` (f^N(G, q)).
+"""
+
+from .automaton import Automaton, Event
+from .product import BudgetExceeded, meet, sync, union_events
+from .structure import allevents, coreachable, predecessors, reachable, selfloop, subautomaton, trim
+from .synthesis import condat, is_controllable, supcon, uncontrollable_disablements
+from .truncation import Truncation, truncate
+from .verification import is_nonblocking, isomorph, nonconflict
+
+__all__ = [
+    "Automaton",
+    "Event",
+    "BudgetExceeded",
+    "Truncation",
+    "allevents",
+    "condat",
+    "coreachable",
+    "is_controllable",
+    "is_nonblocking",
+    "isomorph",
+    "meet",
+    "nonconflict",
+    "predecessors",
+    "reachable",
+    "selfloop",
+    "subautomaton",
+    "supcon",
+    "sync",
+    "trim",
+    "truncate",
+    "uncontrollable_disablements",
+    "union_events",
+]

@@ -1,0 +1,155 @@
+"""Products: TCT ``sync`` (shared events synchronise) and ``meet`` (all do).
+
+Product states are explored breadth-first from the initial state and coded
+as one mixed-radix integer, so a step is integer arithmetic and one dict
+look-up; each result state's label is the tuple of its components' labels.
+
+>>> from .automaton import Automaton, Event
+>>> a = Automaton.build("A", [Event(11, True), Event(10, False)], 2,
+...                     [(0, 11, 1), (1, 10, 0)], marked=[0])
+>>> b = Automaton.build("B", [Event(21, True), Event(20, False)], 2,
+...                     [(0, 21, 1), (1, 20, 0)], marked=[0])
+>>> p = sync(a, b)
+>>> p.num_states, p.num_transitions, p.state_labels[0]
+(4, 8, (0, 0))
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Mapping, Sequence
+
+from .automaton import Automaton, Event
+
+
+class BudgetExceeded(Exception):
+    """A product or supervisor would have more states than its budget."""
+
+    def __init__(self, budget: int, what: str = "product"):
+        self.budget = budget
+        self.what = what
+        super().__init__(f"{what} exceeds the budget of {budget:,} states")
+
+
+def union_events(automata: Iterable[Automaton]) -> dict[int, Event]:
+    """The union of the alphabets, sorted by label.
+
+    Raises ``ValueError`` when one label is controllable in one automaton and
+    uncontrollable in another.  A named event wins over an unnamed one.
+    """
+    merged: dict[int, Event] = {}
+    for g in automata:
+        for label, ev in g.events.items():
+            old = merged.get(label)
+            if old is None or (old.name is None and ev.name is not None):
+                if old is not None and old.controllable != ev.controllable:
+                    raise _clash(label, g)
+                merged[label] = ev
+            elif old.controllable != ev.controllable:
+                raise _clash(label, g)
+    return {label: merged[label] for label in sorted(merged)}
+
+
+def _clash(label: int, g: Automaton) -> ValueError:
+    return ValueError(f"event {label} is controllable in one automaton and not in {g.name or 'another'}")
+
+
+def sync(*automata: Automaton, name: str = "", budget: int | None = None) -> Automaton:
+    """Synchronous product (TCT ``sync``): shared events synchronise.
+
+    Only the part reachable from the initial state is built.  The alphabet
+    of the result is the union of the components' alphabets (``events``);
+    ``state_labels[i]`` is the tuple of the components' ``label_of`` states.
+    Raises :class:`BudgetExceeded` above ``budget`` states.
+    """
+    events = union_events(automata)
+    owners = {label: [c for c, g in enumerate(automata) if label in g.events] for label in events}
+    return _product(automata, owners, events, name, budget)
+
+
+def meet(*automata: Automaton, name: str = "", budget: int | None = None) -> Automaton:
+    """TCT ``meet``: every event must be enabled in every component.
+
+    The language is the intersection of the components' languages; the
+    alphabet of the result is the union of theirs.
+    """
+    events = union_events(automata)
+    everyone = list(range(len(automata)))
+    owners = {label: everyone for label in events}
+    return _product(automata, owners, events, name, budget)
+
+
+def _product(
+    automata: Sequence[Automaton],
+    owners: Mapping[int, list[int]],
+    events: dict[int, Event],
+    name: str,
+    budget: int | None,
+) -> Automaton:
+    if not automata:
+        raise ValueError("a product needs at least one automaton")
+    if any(g.is_empty() for g in automata):
+        return Automaton.empty(name, events)
+    strides = _strides(automata)
+    moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
+    start = tuple(g.initial for g in automata)
+    code0 = sum(s * k for s, k in zip(start, strides))
+    index = {code0: 0}
+    tuples = [start]
+    delta: list[dict[int, int]] = []
+    limit = budget if budget is not None else -1
+    for t in tuples:  # grows while we walk it: breadth-first
+        out: dict[int, int] = {}
+        code = sum(s * k for s, k in zip(t, strides))
+        for c, s in enumerate(t):
+            for label, step, partners in moves[c][s]:
+                nxt = code + step
+                for o, stride in partners:
+                    dst = automata[o].delta[t[o]].get(label)
+                    if dst is None:
+                        break
+                    nxt += (dst - t[o]) * stride
+                else:
+                    j = index.get(nxt)
+                    if j is None:
+                        j = index[nxt] = len(tuples)
+                        if j == limit:
+                            raise BudgetExceeded(limit)
+                        tuples.append(_decode(nxt, strides))
+                    out[label] = j
+        delta.append(out)
+    marked = [i for i, t in enumerate(tuples) if all(s in g.marked for s, g in zip(t, automata))]
+    labels = [tuple(g.label_of(s) for s, g in zip(t, automata)) for t in tuples]
+    return Automaton(name, events, delta, 0, marked, labels)
+
+
+def _strides(automata: Sequence[Automaton]) -> list[int]:
+    strides, k = [], 1
+    for g in reversed(automata):
+        strides.append(k)
+        k *= g.num_states
+    return strides[::-1]
+
+
+def _decode(code: int, strides: list[int]) -> tuple[int, ...]:
+    out = []
+    for k in strides:
+        q, code = divmod(code, k)
+        out.append(q)
+    return tuple(out)
+
+
+def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[int]):
+    """Per state of component ``c``: ``(label, code step, partners)`` for the
+    events that ``c`` leads (it is their first owner); ``partners`` are the
+    other owners with their strides, which must also enable the event."""
+    table = []
+    for s, d in enumerate(g.delta):
+        row = []
+        for label in sorted(d):
+            own = owners[label]
+            if own[0] != c:
+                continue
+            partners = tuple((o, strides[o]) for o in own[1:])
+            row.append((label, (d[label] - s) * strides[c], partners))
+        table.append(tuple(row))
+    return table

@@ -1,0 +1,108 @@
+"""Reachability, trimming and other structural operations.
+
+>>> from .automaton import Automaton, Event
+>>> g = Automaton.build("G", [Event(1, True)], 3, [(0, 1, 1), (2, 1, 0)], marked=[0])
+>>> sorted(reachable(g)), sorted(coreachable(g)), trim(g).num_states
+([0, 1], [0, 2], 1)
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+from .automaton import Automaton, Event
+
+
+def reachable(g: Automaton, start: Iterable[int] | None = None) -> set[int]:
+    """States reachable from the initial state (or from ``start``)."""
+    if start is None:
+        start = () if g.initial is None else (g.initial,)
+    seen = set(start)
+    stack = list(seen)
+    delta = g.delta
+    while stack:
+        for dst in delta[stack.pop()].values():
+            if dst not in seen:
+                seen.add(dst)
+                stack.append(dst)
+    return seen
+
+
+def predecessors(g: Automaton) -> list[list[int]]:
+    """For each state, the sources of its incoming transitions (with repeats)."""
+    preds: list[list[int]] = [[] for _ in range(g.num_states)]
+    for src, d in enumerate(g.delta):
+        for dst in d.values():
+            preds[dst].append(src)
+    return preds
+
+
+def coreachable(g: Automaton, targets: Iterable[int] | None = None) -> set[int]:
+    """States from which a marker state (or one of ``targets``) is reachable."""
+    seen = set(g.marked if targets is None else targets)
+    stack = list(seen)
+    preds = predecessors(g)
+    while stack:
+        for src in preds[stack.pop()]:
+            if src not in seen:
+                seen.add(src)
+                stack.append(src)
+    return seen
+
+
+def subautomaton(g: Automaton, keep_states: Iterable[int], name: str | None = None) -> Automaton:
+    """``g`` restricted to ``keep_states``, renumbered in increasing order.
+
+    The alphabet is unchanged; each new state's label is the old state's
+    ``label_of``.  Without the initial state the result is empty.
+    """
+    keep = sorted(set(keep_states))
+    name = g.name if name is None else name
+    if g.initial is None or g.initial not in set(keep):
+        return Automaton.empty(name, g.events)
+    new = {old: i for i, old in enumerate(keep)}
+    delta = []
+    for old in keep:
+        delta.append({e: new[d] for e, d in g.delta[old].items() if d in new})
+    marked = [new[m] for m in g.marked if m in new]
+    labels = [g.label_of(old) for old in keep]
+    return Automaton(name, g.events, delta, new[g.initial], marked, labels)
+
+
+def trim(g: Automaton, name: str | None = None) -> Automaton:
+    """TCT ``trim``: the states both reachable and coreachable."""
+    return subautomaton(g, reachable(g) & coreachable(g), name)
+
+
+def _event(label: int | Event, known: dict[int, Event]) -> Event:
+    if isinstance(label, Event):
+        return label
+    return known.get(label) or Event.tct(label)
+
+
+def selfloop(g: Automaton, events: Iterable[int | Event], name: str | None = None) -> Automaton:
+    """TCT ``selfloop``: add a self-loop on each event at every state.
+
+    Labels are taken from ``g``'s alphabet when known, else TCT's parity
+    rule decides controllability.  A state that already has a transition on
+    the event keeps it (the result stays deterministic).
+    """
+    added = [_event(e, g.events) for e in events]
+    alphabet = dict(g.events)
+    for ev in added:
+        alphabet.setdefault(ev.label, ev)
+    alphabet = {label: alphabet[label] for label in sorted(alphabet)}
+    delta = []
+    for s, d in enumerate(g.delta):
+        row = dict(d)
+        for ev in added:
+            row.setdefault(ev.label, s)
+        delta.append(row)
+    name = g.name if name is None else name
+    return Automaton(name, alphabet, delta, g.initial, g.marked, g.state_labels)
+
+
+def allevents(g: Automaton, name: str = "ALL") -> Automaton:
+    """TCT ``allevents``: one marked state with a self-loop on every event of ``g``."""
+    alphabet = {label: g.events[label] for label in sorted(g.events)}
+    return Automaton(name, alphabet, [{label: 0 for label in alphabet}], 0, [0])

@@ -1,0 +1,55 @@
+"""Bridges from our automata to the reference tools (libFAUDES, TCT via pitct).
+
+Test-only: the package itself never imports ``faudes`` or ``pitct``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from lookahead_dsl.automata import Automaton
+
+
+def faudes_event(label: int) -> str:
+    return f"e{label}"
+
+
+def to_faudes(faudes, g: Automaton):
+    """A ``faudes.System`` with the same alphabet, states and transitions."""
+    sys_ = faudes.System()
+    for label in sorted(g.events):
+        if g.events[label].controllable:
+            sys_.InsControllableEvent(faudes_event(label))
+        else:
+            sys_.InsUncontrollableEvent(faudes_event(label))
+    idx = [sys_.InsState() for _ in range(g.num_states)]
+    ev = {label: sys_.EventIndex(faudes_event(label)) for label in g.events}
+    if g.initial is not None:
+        sys_.SetInitState(idx[g.initial])
+    for m in sorted(g.marked):
+        sys_.SetMarkedState(idx[m])
+    for src, label, dst in g.transitions():
+        sys_.SetTransition(idx[src], ev[label], idx[dst])
+    return sys_
+
+
+def faudes_size(gen) -> tuple[int, int]:
+    return gen.Size(), gen.TransRelSize()
+
+
+class Tct:
+    """TCT through pitct, in its own working directory."""
+
+    def __init__(self, pitct, folder: Path):
+        self.pitct = pitct
+        pitct.init(str(folder), overwrite=True)
+
+    def create(self, name: str, g: Automaton) -> str:
+        """Create ``name`` in TCT from ``g`` (state 0 must be initial)."""
+        assert g.initial in (0, None)
+        trans = list(g.transitions())
+        self.pitct.create(name, g.num_states, trans, sorted(g.marked))
+        return name
+
+    def size(self, name: str) -> tuple[int, int]:
+        return self.pitct.statenum(name), self.pitct.transnum(name)
