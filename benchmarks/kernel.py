@@ -1,0 +1,187 @@
+"""Kernel benchmark: sync and supcon on the paper's 3-robot warehouse plant.
+
+Builds three robot automata on a 7 x 10 grid (shortest paths, as in the
+paper's eq. (1)-(3)), their synchronous product (about 21,000 states) and the
+mutual-exclusion specification (the plant minus states where two robots share
+a cell other than 0 and 71, all marked), then times, in the same run,
+
+- ours: ``sync`` of the robots and ``supcon(plant, spec)``;
+- libFAUDES: ``faudes.Parallel`` and ``faudes.SupCon`` on the same automata
+  (converted before timing);
+- TCT through ``pitct`` (``sync``, ``supcon``; file based), if installed.
+
+Prints the medians of several repetitions and our/peer ratios.  Run from the
+repository root: ``python benchmarks/kernel.py [--repeat N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from collections import deque
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from lookahead_dsl.automata import Automaton, Event, subautomaton, supcon, sync  # noqa: E402
+
+ROWS, COLS = 7, 10
+RACKS = {12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59}
+WAITING, DELIVERED = 0, 71
+MOVES = {1: (-1, 0), 3: (0, 1), 5: (1, 0), 7: (0, -1)}  # north east south west
+TASKS = {1: (7, 32, 70), 2: (4, 18, 64), 3: (1, 38, 67)}
+
+
+def neighbours(cell: int):
+    r, c = divmod(cell - 1, COLS)
+    for offset, (dr, dc) in MOVES.items():
+        rr, cc = r + dr, c + dc
+        if 0 <= rr < ROWS and 0 <= cc < COLS and rr * COLS + cc + 1 not in RACKS:
+            yield offset, rr * COLS + cc + 1
+
+
+def distances(src: int) -> dict[int, int]:
+    dist = {src: 0}
+    queue = deque([src])
+    while queue:
+        x = queue.popleft()
+        for _, y in neighbours(x):
+            if y not in dist:
+                dist[y] = dist[x] + 1
+                queue.append(y)
+    return dist
+
+
+def shortest_moves(a: int, b: int):
+    """Moves (x, offset, y) that lie on some shortest path from a to b."""
+    da, db = distances(a), distances(b)
+    n = da[b]
+    for x in da:
+        if da[x] + db.get(x, n + 1) != n:
+            continue
+        for offset, y in neighbours(x):
+            if da.get(y) == da[x] + 1 and da[y] + db.get(y, n + 1) == n:
+                yield x, offset, y
+
+
+def robot(k: int) -> Automaton:
+    """Robot k's automaton; states are (leg, cell) so that a cell on both
+    legs gives two states; labels are the cells."""
+    start, item, goal = TASKS[k]
+    above, below = item - COLS, item + COLS
+    south = 10 * k + 5
+    trans = [(("w", WAITING), south, ("a", start))]
+    trans += [(("a", x), 10 * k + o, ("a", y)) for x, o, y in shortest_moves(start, above)]
+    trans += [(("a", above), south, ("i", item)), (("i", item), south, ("b", below))]
+    trans += [(("b", x), 10 * k + o, ("b", y)) for x, o, y in shortest_moves(below, goal)]
+    trans += [(("b", goal), south, ("d", DELIVERED))]
+    events = [Event(10 * k + o, True) for o in MOVES]
+    g = Automaton.from_labelled(f"ROBOT{k}", events, ("w", WAITING), sorted(trans), [("d", DELIVERED)])
+    return Automaton(g.name, g.events, g.delta, g.initial, g.marked, [cell for _, cell in g.state_labels])
+
+
+def mutex_spec(plant: Automaton) -> Automaton:
+    def safe(cells) -> bool:
+        busy = [c for c in cells if c not in (WAITING, DELIVERED)]
+        return len(busy) == len(set(busy))
+
+    keep = [s for s in range(plant.num_states) if safe(plant.state_labels[s])]
+    spec = subautomaton(plant, keep, name="SPEC")
+    return Automaton("SPEC", spec.events, spec.delta, spec.initial, range(spec.num_states), spec.state_labels)
+
+
+def median_time(fn, repeat: int) -> tuple[float, object]:
+    times, result = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), result
+
+
+def to_faudes(faudes, g: Automaton):
+    gen = faudes.System()
+    for label, ev in sorted(g.events.items()):
+        (gen.InsControllableEvent if ev.controllable else gen.InsUncontrollableEvent)(f"e{label}")
+    ev_index = {label: gen.EventIndex(f"e{label}") for label in g.events}
+    idx = [gen.InsState() for _ in range(g.num_states)]
+    gen.SetInitState(idx[g.initial])
+    for m in g.marked:
+        gen.SetMarkedState(idx[m])
+    for src, label, dst in g.transitions():
+        gen.SetTransition(idx[src], ev_index[label], idx[dst])
+    return gen
+
+
+def bench_faudes(robots, spec, repeat):
+    try:
+        import faudes
+    except ImportError:
+        return None
+    fr = [to_faudes(faudes, g) for g in robots]
+    fspec = to_faudes(faudes, spec)
+
+    def parallel():
+        p = fr[0]
+        for g in fr[1:]:
+            nxt = faudes.System()
+            faudes.Parallel(p, g, nxt)
+            p = nxt
+        return p
+
+    t_sync, fplant = median_time(parallel, repeat)
+
+    def synth():
+        sup = faudes.Generator()
+        faudes.SupCon(fplant, fspec, sup)
+        return sup
+
+    t_sup, fsup = median_time(synth, repeat)
+    return t_sync, (fplant.Size(), fplant.TransRelSize()), t_sup, (fsup.Size(), fsup.TransRelSize())
+
+
+def bench_tct(robots, spec, repeat):
+    try:
+        import pitct
+    except ImportError:
+        return None
+    folder = tempfile.mkdtemp(prefix="tct-bench-")
+    pitct.init(folder, overwrite=True)
+    for g in list(robots) + [spec]:
+        pitct.create(g.name, g.num_states, list(g.transitions()), sorted(g.marked))
+    names = [g.name for g in robots]
+    t_sync, _ = median_time(lambda: pitct.sync("PLANT", *names), repeat)
+    t_sup, _ = median_time(lambda: pitct.supcon("SUPER", "PLANT", "SPEC"), repeat)
+    return t_sync, (pitct.statenum("PLANT"), pitct.transnum("PLANT")), t_sup, (
+        pitct.statenum("SUPER"), pitct.transnum("SUPER"))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    args = ap.parse_args(argv)
+    robots = [robot(k) for k in (1, 2, 3)]
+    print("robots:", ", ".join(f"{g.name} {g.num_states} states" for g in robots))
+    t_sync, plant = median_time(lambda: sync(*robots, name="PLANT"), args.repeat)
+    spec = mutex_spec(plant)
+    t_sup, sup = median_time(lambda: supcon(plant, spec, name="SUPER"), args.repeat)
+    print(f"plant {plant.num_states} states {plant.num_transitions} transitions; "
+          f"spec {spec.num_states} states; supervisor {sup.num_states} states {sup.num_transitions} transitions")
+    print(f"ours       sync {t_sync * 1000:8.1f} ms   supcon {t_sup * 1000:8.1f} ms")
+    for peer, result in (("libFAUDES", bench_faudes(robots, spec, args.repeat)),
+                         ("TCT/pitct", bench_tct(robots, spec, args.repeat))):
+        if result is None:
+            print(f"{peer}: not installed")
+            continue
+        p_sync, p_plant, p_sup, p_size = result
+        print(f"{peer:<10} sync {p_sync * 1000:8.1f} ms   supcon {p_sup * 1000:8.1f} ms   "
+              f"(plant {p_plant[0]}/{p_plant[1]}, supervisor {p_size[0]}/{p_size[1]})")
+        print(f"{'ratio':<10} sync {t_sync / p_sync:8.2f} x    supcon {t_sup / p_sup:8.2f} x   (ours / {peer})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
