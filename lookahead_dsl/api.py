@@ -25,6 +25,9 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
 
+from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+
+__all__ += ["RobotModel", "robot_model", "robot_models"]
 
 
 # --- online supervisor: step, run -------------------------------------------

@@ -1,0 +1,102 @@
+"""The grid graph of a warehouse: which moves a robot may make.
+
+Cells ``1 .. rows*cols`` are numbered row-major (the paper's Fig. 3).  A move
+goes north, east, south or west to an adjacent cell.  Racks (storage cells)
+and blocked cells are never part of the free graph; a robot passes only
+through its own item's rack, entered from the rack's entry side and left by
+the opposite side (see :func:`rack_passage`).
+
+>>> from lookahead_dsl.semantics.model import Warehouse, Rack
+>>> w = Warehouse(3, 3, racks=(Rack(5),))
+>>> g = grid_graph(w)
+>>> sorted(g.successors(2)), g.edges[2, 3]["direction"]
+([1, 3], 'east')
+>>> rack_passage(w, 5)
+(2, 'south', 8)
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import Iterable
+
+import networkx as nx
+
+from ..semantics.model import DIRECTIONS, OPPOSITE, Warehouse
+
+
+def free_cells(warehouse: Warehouse, blocked: Iterable[int] = ()) -> list[int]:
+    """Grid cells a robot may drive through: not a rack, not blocked."""
+    closed = warehouse.rack_cells | warehouse.blocked | frozenset(blocked)
+    return [c for c in range(1, warehouse.rows * warehouse.cols + 1) if c not in closed]
+
+
+def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
+    """The directed graph of free cells; each edge carries its ``direction``.
+
+    Both directions of every move are present (a robot may drive either way
+    along an aisle).  Racks and blocked cells (the warehouse's and ``blocked``)
+    are left out.
+    """
+    cells = free_cells(warehouse, blocked)
+    free = set(cells)
+    g = nx.DiGraph()
+    g.add_nodes_from(cells)
+    for cell in cells:
+        for direction in DIRECTIONS:
+            other = warehouse.neighbour(cell, direction)
+            if other in free:
+                g.add_edge(cell, other, direction=direction)
+    return g
+
+
+def rack_passage(warehouse: Warehouse, item: int) -> tuple[int | None, str, int | None]:
+    """``(entry_cell, direction, exit_cell)`` for passing through rack ``item``.
+
+    The robot drives from the entry cell (beside the rack on its entry side)
+    into the rack and on, in the same direction, to the exit cell on the
+    opposite side.  A cell is ``None`` when it falls outside the grid.
+    """
+    rack = warehouse.rack(item)
+    entry = rack.entry if rack is not None else "north"
+    return (
+        warehouse.neighbour(item, entry),
+        OPPOSITE[entry],
+        warehouse.neighbour(item, OPPOSITE[entry]),
+    )
+
+
+def distances_to(graph: nx.DiGraph, target: int) -> dict[int, int]:
+    """Moves from every cell that can reach ``target`` (BFS on reversed edges)."""
+    dist = {target: 0}
+    queue = deque([target])
+    while queue:
+        cell = queue.popleft()
+        d = dist[cell] + 1
+        for prev in graph.predecessors(cell):
+            if prev not in dist:
+                dist[prev] = d
+                queue.append(prev)
+    return dist
+
+
+def shortest_path_dag(graph: nx.DiGraph, source: int, target: int) -> nx.DiGraph | None:
+    """The union of all shortest paths ``source -> target`` as a DAG, or None.
+
+    An edge ``a -> b`` lies on a shortest path exactly when
+    ``d(source, a) + 1 + d(b, target) == d(source, target)``; two BFS runs
+    find them all without enumerating paths.
+    """
+    if source not in graph or target not in graph:
+        return None
+    to_target = distances_to(graph, target)
+    if source not in to_target:
+        return None
+    from_source = nx.single_source_shortest_path_length(graph, source)
+    length = to_target[source]
+    dag = nx.DiGraph()
+    dag.add_node(source)
+    for a, b, direction in graph.edges(data="direction"):
+        if a in from_source and b in to_target and from_source[a] + 1 + to_target[b] == length:
+            dag.add_edge(a, b, direction=direction)
+    return dag

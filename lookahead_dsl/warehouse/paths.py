@@ -1,0 +1,167 @@
+"""Path legs of a robot's task: the cells and moves between two cells.
+
+A leg is a small DAG from a source cell to a target cell whose nodes carry a
+``cell`` attribute and whose edges carry a ``direction``:
+
+- ``shortest`` policy: the union of all shortest paths (nodes are cells);
+- ``slack K`` policy: every simple path at most ``K`` moves longer than the
+  shortest that never reverses (no move straight back to the cell it came
+  from), encoded acyclically (a node is a cell with the moves left, merged by
+  acyclic-DFA minimisation, so equivalent nodes become one) so no robot can
+  circle for ever.  With ``K = 0`` this gives the shortest-path DAG again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Hashable
+
+import networkx as nx
+
+from ..semantics.model import OPPOSITE
+from .grid import distances_to, shortest_path_dag
+
+# Past this many nodes a slack exploration gives up (it grows fast with K).
+SLACK_NODE_LIMIT = 200_000
+
+
+class NoPath(Exception):
+    """No path from ``source`` to ``target`` (or the slack search is too big)."""
+
+    def __init__(self, source: int, target: int, reason: str = "") -> None:
+        super().__init__(source, target, reason)
+        self.source, self.target, self.reason = source, target, reason
+
+
+@dataclass(frozen=True)
+class Leg:
+    """A DAG of moves from node ``source`` to node ``target``."""
+
+    graph: nx.DiGraph
+    source: Hashable
+    target: Hashable
+
+    def cell(self, node: Hashable) -> int:
+        return self.graph.nodes[node]["cell"]
+
+    def ordered_nodes(self) -> list[Hashable]:
+        """Nodes by depth from the source, then cell, then first-seen order."""
+        depth = nx.single_source_shortest_path_length(self.graph, self.source)
+        rank = {n: i for i, n in enumerate(self.graph.nodes)}
+        return sorted(self.graph.nodes, key=lambda n: (depth[n], self.cell(n), rank[n]))
+
+
+def shortest_leg(graph: nx.DiGraph, source: int, target: int) -> Leg:
+    """All shortest paths ``source -> target`` (nodes are the cells)."""
+    dag = shortest_path_dag(graph, source, target)
+    if dag is None:
+        raise NoPath(source, target)
+    nx.set_node_attributes(dag, {n: n for n in dag.nodes}, "cell")
+    return Leg(dag, source, target)
+
+
+def slack_leg(
+    graph: nx.DiGraph, source: int, target: int, slack: int, heading: str | None = None
+) -> Leg:
+    """Simple, never-reversing paths at most ``slack`` moves over the shortest.
+
+    ``heading`` is the direction the robot faces on arrival at ``source``
+    (None: any), so the first move cannot reverse either.
+    """
+    dist = distances_to(graph, target)
+    if source not in graph or source not in dist:
+        raise NoPath(source, target)
+    tree = _explore(graph, dist, source, target, dist[source] + slack, heading, slack >= 4)
+    return _minimise(tree, target)
+
+
+def _explore(graph, dist, source, target, budget, heading, track_visited):
+    """Forward search over (cell, moves left, heading[, visited]) nodes.
+
+    Returns ``(edges, cells)``: ``edges[node] = [(direction, node'), ...]`` and
+    the cell of every node; the target is the single node ``"T"``.  Visited
+    cells need tracking only from slack 4 on: a shorter detour cannot close a
+    cycle in a grid without reversing.
+    """
+    start = (source, budget, heading, frozenset([source]) if track_visited else None)
+    edges: dict = {}
+    cells = {start: source, "T": target}
+    stack = [start]
+    while stack:
+        node = stack.pop()
+        if node in edges:
+            continue
+        cell, left, facing, visited = node
+        out = edges[node] = []
+        for _, nxt, direction in sorted(graph.out_edges(cell, data="direction"), key=_by_dir):
+            if facing is not None and direction == OPPOSITE[facing]:
+                continue
+            if dist.get(nxt, budget + 1) > left - 1 or (visited is not None and nxt in visited):
+                continue
+            if nxt == target:
+                out.append((direction, "T"))
+                continue
+            seen = visited | {nxt} if visited is not None else None
+            child = (nxt, left - 1, direction, seen)
+            cells[child] = nxt
+            out.append((direction, child))
+            stack.append(child)
+        if len(edges) > SLACK_NODE_LIMIT:
+            raise NoPath(source, target, f"more than {SLACK_NODE_LIMIT} path states")
+    edges["T"] = []
+    return start, edges, cells
+
+
+def _by_dir(edge) -> int:
+    return ("north", "east", "south", "west").index(edge[2])
+
+
+def _minimise(tree, target) -> Leg:
+    """Merge nodes with the same cell and the same continuations (bottom up).
+
+    Nodes that cannot reach the target are dropped.
+    """
+    start, edges, cells = tree
+    signature: dict = {}  # node -> class id, or None when it cannot reach T
+    classes: dict = {}  # (cell, moves) -> class id
+    order = _postorder(start, edges)
+    for node in order:
+        if node == "T":
+            key: tuple = (cells[node], "T")
+        else:
+            moves = tuple(
+                (d, signature[child]) for d, child in edges[node] if signature[child] is not None
+            )
+            if not moves:
+                signature[node] = None
+                continue
+            key = (cells[node], moves)
+        signature[node] = classes.setdefault(key, len(classes))
+    if signature.get(start) is None:
+        raise NoPath(cells[start], target)
+    dag = nx.DiGraph()
+    for (cell, moves), cid in sorted(classes.items(), key=lambda kv: kv[1]):
+        dag.add_node(cid, cell=cell)
+    for (cell, moves), cid in classes.items():
+        if moves != "T":
+            for direction, child in moves:
+                dag.add_edge(cid, child, direction=direction)
+    return Leg(dag, signature[start], signature["T"])
+
+
+def _postorder(start, edges) -> list:
+    """Nodes of the acyclic ``edges`` graph, every node after its children."""
+    order, done, stack = [], set(), [(start, False)]
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            order.append(node)
+            continue
+        if node in done:
+            continue
+        done.add(node)
+        stack.append((node, True))
+        for _, child in edges[node]:
+            if child not in done:
+                stack.append((child, False))
+    return order

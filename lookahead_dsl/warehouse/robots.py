@@ -1,0 +1,276 @@
+"""Robot automata, the paper's eq. (1)-(3).
+
+For robot ``k`` with task (start, item, goal) the states are the waiting area
+0, every cell on every path leg, the item and the delivery 71 (the only
+marker state); the transitions are the path moves plus
+``0 -k5-> start``, ``above -k5-> item``, ``item -k5-> below`` and
+``goal -k5-> 71`` (DESIGN.md reads eq. (2)'s ``[below, k5, goal]`` as
+``[item, k5, below]``).  For a rack with another entry side, "above" and
+"below" are the cells on its entry and exit sides and the rack moves go in
+that direction.
+
+Several tasks run in sequence: after reaching goal ``i`` (the item is handed
+over beside the delivery) the robot drives along all shortest paths from
+goal ``i`` to start ``i+1``; only the last goal moves on to 71.  So 0 and 71
+occur once, while a grid cell may occur on several legs: each occurrence is
+its own state (keyed by cell and leg), which keeps the automaton
+deterministic; ``RobotModel.occurrence`` numbers them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Hashable, Iterable
+
+from ..automata.automaton import Automaton, Event
+from ..diagnostics import Diagnostic, DiagnosticError
+from ..semantics.model import DIRECTIONS, Lookahead, Model, Robot, Task
+from .grid import grid_graph, rack_passage
+from .paths import Leg, NoPath, shortest_leg, slack_leg
+
+
+@dataclass(frozen=True, eq=False)
+class RobotModel:
+    """A robot's automaton with the cell of every state.
+
+    - ``robot``: the robot id; ``automaton``: initial state 0 = waiting, the
+      marker state = the delivery;
+    - ``cells[s]``: the cell of state ``s`` (waiting 0, delivery 71);
+    - ``occurrence[s]``: ``n`` when ``s`` is the ``n``-th occurrence (1-based)
+      of its cell along the robot's tasks (for ``--at cell:n``);
+    - ``segment[s]``: which part of the tasks ``s`` lies on (0 waiting, then
+      one number per leg, item and the delivery, in task order);
+    - ``direction[label]``: "north", "east", "south" or "west";
+    - ``labels[direction]``: the reverse map.
+    """
+
+    robot: int
+    automaton: Automaton
+    cells: tuple[int, ...]
+    occurrence: tuple[int, ...]
+    direction: dict[int, str]
+    segment: tuple[int, ...] = ()
+    tasks: tuple[Task, ...] = ()
+    labels: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def delivery(self) -> int:
+        """The marker state (the delivery)."""
+        return len(self.cells) - 1
+
+    def states_of(self, cell: int) -> list[int]:
+        """Every state of ``cell``, in state order."""
+        return [s for s, c in enumerate(self.cells) if c == cell]
+
+    def state_of(self, cell: int, occurrence: int | None = None) -> int:
+        """The state for ``cell`` (``occurrence``: its n-th occurrence).
+
+        Raises ``ValueError`` when the cell is not in the model, the
+        occurrence does not exist, or a bare cell occurs more than once.
+        Within one occurrence (slack paths give a cell several states) the
+        state closest to the start of that leg is chosen.
+        """
+        states = self.states_of(cell)
+        if not states:
+            raise ValueError(f"cell {cell} is not on robot {self.robot}'s paths")
+        count = max(self.occurrence[s] for s in states)
+        if occurrence is None:
+            if count > 1:
+                raise ValueError(
+                    f"cell {cell} occurs {count} times along robot {self.robot}'s tasks; "
+                    f"say which with {cell}:1 .. {cell}:{count}"
+                )
+            occurrence = 1
+        matching = [s for s in states if self.occurrence[s] == occurrence]
+        if not matching:
+            raise ValueError(
+                f"cell {cell} occurs {count} time(s) along robot {self.robot}'s tasks, "
+                f"not {occurrence}"
+            )
+        return matching[0]
+
+
+def robot_events(model: Model, robot: Robot) -> tuple[list[Event], dict[int, str]]:
+    """The robot's four move events (Table 1) and ``label -> direction``."""
+    scheme = model.scheme_for(robot)
+    events, direction = [], {}
+    for d in DIRECTIONS:
+        label = scheme.label(robot.id, d)
+        events.append(Event(label, d not in scheme.uncontrollable, f"{d}{robot.id}"))
+        direction[label] = d
+    return events, direction
+
+
+def robot_model(
+    model: Model,
+    robot: Robot,
+    *,
+    blocked: Iterable[int] = frozenset(),
+    lookahead: Lookahead | None = None,
+) -> RobotModel:
+    """Robot ``robot``'s automaton per eq. (1)-(3) (see the module docstring).
+
+    ``blocked``: extra cells no path may use; ``lookahead``: the path policy
+    (default: the model's).  Raises :class:`DiagnosticError` when a task
+    cannot be done.
+    """
+    warehouse = model.warehouse
+    if warehouse is None:
+        raise DiagnosticError(Diagnostic("E401", "the spec has no warehouse", None))
+    policy = lookahead or model.lookahead
+    graph = grid_graph(warehouse, blocked)
+    events, direction = robot_events(model, robot)
+    labels = {d: l for l, d in direction.items()}
+    builder = _Builder(warehouse.waiting, labels)
+    prev = builder.initial
+    for index, task in enumerate(robot.tasks):
+        prev = _add_task(builder, graph, warehouse, robot, task, index, prev, labels, policy)
+    goal = builder.add_point(warehouse.delivery_cell)
+    builder.move(prev, labels["south"], goal)
+    return builder.finish(f"ROBOT{robot.id}", robot, events, direction, labels)
+
+
+def _add_task(builder, graph, warehouse, robot, task, index, prev, labels, policy):
+    """Add one task's legs after state ``prev``; returns the goal's state."""
+    entry, through, exit_ = rack_passage(warehouse, task.item)
+    free = set(graph.nodes)
+    for cell, what in ((entry, "entry"), (exit_, "exit")):
+        if cell is None or cell not in free:
+            side = "in front of" if what == "entry" else "behind"
+            raise _task_error(robot, task, f"the cell {side} item {task.item} is not free")
+    if index == 0:
+        start = builder.add_point(task.start)
+        builder.move(prev, labels["south"], start)
+        heading: str | None = "south"
+    else:
+        leg = _leg(graph, robot, task, builder.goal_cell(prev), task.start, policy, None)
+        start = builder.add_leg(leg, prev)
+        heading = None
+    leg = _leg(graph, robot, task, task.start, entry, policy, heading)
+    above = builder.add_leg(leg, start)
+    item = builder.add_point(task.item)
+    builder.move(above, labels[through], item)
+    leg = _leg(graph, robot, task, exit_, task.goal, policy, through)
+    below = builder.add_point(exit_)
+    builder.move(item, labels[through], below)
+    return builder.add_leg(leg, below)
+
+
+def _leg(graph, robot, task, source, target, policy, heading) -> Leg:
+    try:
+        if policy.path == "slack":
+            return slack_leg(graph, source, target, policy.slack, heading)
+        return shortest_leg(graph, source, target)
+    except NoPath as exc:
+        why = f" ({exc.reason})" if exc.reason else ""
+        raise _task_error(robot, task, f"no path from cell {source} to cell {target}{why}")
+
+
+def _task_error(robot: Robot, task: Task, message: str) -> DiagnosticError:
+    return DiagnosticError(
+        Diagnostic(
+            "E402",
+            f"robot {robot.id}: {message}",
+            task.span or robot.span,
+            "move the start, item or goal, or unblock the cells between them",
+        )
+    )
+
+
+class _Builder:
+    """Collects labelled states and transitions, then numbers them."""
+
+    def __init__(self, waiting: int, labels: dict[str, int]) -> None:
+        self.labels = labels
+        self.cells: list[int] = []
+        self.segments: list[int] = []
+        self.transitions: list[tuple[int, int, int]] = []
+        self.segment = 0
+        self.initial = self._new(waiting)
+
+    def _new(self, cell: int) -> int:
+        self.cells.append(cell)
+        self.segments.append(self.segment)
+        return len(self.cells) - 1
+
+    def goal_cell(self, state: int) -> int:
+        return self.cells[state]
+
+    def add_point(self, cell: int) -> int:
+        """A one-state segment (the start, an item, an exit cell, 71)."""
+        self.segment += 1
+        return self._new(cell)
+
+    def move(self, src: int, label: int, dst: int) -> None:
+        self.transitions.append((src, label, dst))
+
+    def add_leg(self, leg: Leg, source_state: int) -> int:
+        """Add a leg whose source node is ``source_state``; returns its target."""
+        self.segment += 1
+        state: dict[Hashable, int] = {leg.source: source_state}
+        for node in leg.ordered_nodes():
+            if node not in state:
+                state[node] = self._new(leg.cell(node))
+        edges = sorted(leg.graph.edges(data="direction"), key=lambda e: (state[e[0]], e[2]))
+        for a, b, direction in edges:
+            self.transitions.append((state[a], self.labels[direction], state[b]))
+        return state[leg.target]
+
+    def finish(self, name, robot, events, direction, labels) -> RobotModel:
+        occurrence = _occurrences(self.cells, self.segments)
+        automaton = Automaton.build(
+            name,
+            events,
+            len(self.cells),
+            sorted(self.transitions),
+            initial=0,
+            marked=[len(self.cells) - 1],
+            state_labels=_state_labels(self.cells, occurrence),
+        )
+        return RobotModel(
+            robot.id,
+            automaton,
+            tuple(self.cells),
+            occurrence,
+            dict(direction),
+            tuple(self.segments),
+            robot.tasks,
+            labels,
+        )
+
+
+def _occurrences(cells: list[int], segments: list[int]) -> tuple[int, ...]:
+    """For each state, the rank of its segment among its cell's segments."""
+    seen: dict[int, list[int]] = {}
+    for cell, seg in zip(cells, segments):
+        ranks = seen.setdefault(cell, [])
+        if seg not in ranks:
+            ranks.append(seg)
+    return tuple(seen[c].index(s) + 1 for c, s in zip(cells, segments))
+
+
+def _state_labels(cells: list[int], occurrence: tuple[int, ...]) -> list[Hashable]:
+    """The cell when it has one state, else ``"cell:n"`` (``"cell:n.j"`` if
+    one occurrence has several states, as slack paths give)."""
+    per_cell: dict[int, int] = {}
+    for c in cells:
+        per_cell[c] = per_cell.get(c, 0) + 1
+    labels: list[Hashable] = []
+    counter: dict[tuple[int, int], int] = {}
+    for c, n in zip(cells, occurrence):
+        if per_cell[c] == 1:
+            labels.append(c)
+            continue
+        j = counter[(c, n)] = counter.get((c, n), 0) + 1
+        labels.append(f"{c}:{n}" if j == 1 else f"{c}:{n}.{j}")
+    return labels
+
+
+def robot_models(
+    model: Model, *, blocked: Iterable[int] = frozenset(), lookahead: Lookahead | None = None
+) -> list[RobotModel]:
+    """Every robot's model, in robot order."""
+    return [
+        robot_model(model, r, blocked=blocked, lookahead=lookahead)
+        for r in sorted(model.robots, key=lambda r: r.id)
+    ]

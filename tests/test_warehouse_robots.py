@@ -1,0 +1,185 @@
+"""Robot models (eq. (1)-(3)): the paper's sizes and paths, slack, task sequences."""
+
+from __future__ import annotations
+
+import networkx as nx
+import pytest
+
+from lookahead_dsl.diagnostics import DiagnosticError
+from lookahead_dsl.semantics.model import Model, Rack, Robot, Task, Warehouse
+from lookahead_dsl.warehouse import grid_graph, robot_model, robot_models
+from tests.case_study import case_study
+
+
+def _cell_edges(rm, states):
+    """(cell, direction, cell) of every move between the given states."""
+    return {
+        (rm.cells[a], rm.direction[l], rm.cells[b])
+        for a, l, b in rm.automaton.transitions()
+        if a in states and b in states
+    }
+
+
+def _paths(rm, src, dst):
+    """All state paths src -> dst in the (acyclic) automaton, as cell tuples."""
+    out, stack = [], [(src, (rm.cells[src],))]
+    while stack:
+        s, path = stack.pop()
+        if s == dst:
+            out.append(path)
+            continue
+        for t in rm.automaton.delta[s].values():
+            stack.append((t, path + (rm.cells[t],)))
+    return sorted(out)
+
+
+def test_case_study_sizes():
+    models = robot_models(case_study())
+    assert [m.automaton.num_states for m in models] == [34, 25, 25]
+    for m in models:
+        g = m.automaton
+        assert m.cells[g.initial] == 0 and g.marked == {m.delivery} and m.cells[m.delivery] == 71
+        assert all(e.controllable for e in g.events.values())
+        assert sorted(g.events) == [10 * m.robot + o for o in (1, 3, 5, 7)]
+
+
+@pytest.mark.parametrize("src,dst", [(7, 22), (42, 70)])
+def test_robot1_holds_all_shortest_paths(src, dst):
+    """Fig. 4/5: every shortest path 7 -> 22 and 42 -> 70, and nothing else."""
+    model = case_study()
+    rm = robot_model(model, model.robots[0])
+    grid = grid_graph(model.warehouse)
+    expected = sorted(tuple(p) for p in nx.all_shortest_paths(grid, src, dst))
+    assert _paths(rm, rm.state_of(src), rm.state_of(dst)) == expected
+    on_paths = {c for p in expected for c in p}
+    leg_states = {s for s, c in enumerate(rm.cells) if c in on_paths}
+    want = {(a, grid.edges[a, b]["direction"], b) for p in expected for a, b in zip(p, p[1:])}
+    assert _cell_edges(rm, leg_states) == want
+
+
+def test_robot1_states_are_the_paths_plus_three():
+    model = case_study()
+    rm = robot_model(model, model.robots[0])
+    grid = grid_graph(model.warehouse)
+    cells = {c for a, b in ((7, 22), (42, 70)) for p in nx.all_shortest_paths(grid, a, b) for c in p}
+    assert sorted(rm.cells) == sorted(cells | {0, 32, 71})
+    # eq. (2): the four k5 moves outside the paths
+    moves = {(rm.cells[a], l, rm.cells[b]) for a, l, b in rm.automaton.transitions()}
+    assert {(0, 15, 7), (22, 15, 32), (32, 15, 42), (70, 15, 71)} <= moves
+
+
+def test_paths_avoid_every_rack():
+    model = case_study()
+    racks = model.warehouse.rack_cells
+    for rm in robot_models(model):
+        item = rm.tasks[0].item
+        assert {c for c in rm.cells if c in racks} == {item}
+
+
+def _simple_no_reverse(grid, src, dst, limit):
+    """Independent enumeration: simple paths of at most ``limit`` moves that
+    never reverse a move."""
+    out, stack = [], [(src,)]
+    while stack:
+        p = stack.pop()
+        if p[-1] == dst:
+            out.append(p)
+            continue
+        if len(p) - 1 >= limit:
+            continue
+        for q in grid.successors(p[-1]):
+            if q not in p:
+                stack.append(p + (q,))
+    return sorted(out)
+
+
+@pytest.mark.parametrize("slack", [0, 2, 4])
+def test_slack_paths_match_enumeration(slack):
+    model = case_study(path="slack", slack=slack)
+    rm = robot_model(model, model.robots[0])
+    grid = grid_graph(model.warehouse)
+    for src, dst in ((42, 70),):
+        d = nx.shortest_path_length(grid, src, dst)
+        expected = _simple_no_reverse(grid, src, dst, d + slack)
+        assert _paths(rm, rm.state_of(src), rm.state_of(dst)) == expected
+
+
+def test_slack_zero_is_shortest():
+    a = robot_models(case_study())
+    b = robot_models(case_study(path="slack", slack=0))
+    for x, y in zip(a, b):
+        assert x.cells == y.cells
+        assert list(x.automaton.transitions()) == list(y.automaton.transitions())
+
+
+def test_slack_models_are_acyclic_and_grow():
+    sizes = []
+    for slack in (0, 2, 4):
+        rm = robot_models(case_study(path="slack", slack=slack))[0]
+        g = nx.DiGraph((a, b) for a, _, b in rm.automaton.transitions())
+        assert nx.is_directed_acyclic_graph(g)
+        sizes.append(rm.automaton.num_states)
+    assert sizes[0] < sizes[1] < sizes[2]
+
+
+def _two_task_model():
+    base = case_study()
+    return Model("two.des", warehouse=base.warehouse,
+                 robots=(Robot(1, (Task(7, 32, 70), Task(4, 18, 64))),))
+
+
+def test_tasks_in_sequence():
+    rm = robot_models(_two_task_model())[0]
+    g = rm.automaton
+    assert rm.cells.count(0) == 1 and rm.cells.count(71) == 1
+    # goal 70 of task 1 leads on to start 4 of task 2, not to 71
+    at70 = rm.state_of(70)
+    assert {rm.cells[t] for t in g.delta[at70].values()} == {60, 69}
+    assert rm.cells[g.delta[rm.state_of(64, 3)][15]] == 71
+    # cell 44 lies on task 1, the way back up and task 2
+    assert rm.occurrence[rm.state_of(44, 1)] == 1 and rm.occurrence[rm.state_of(44, 2)] == 2
+    with pytest.raises(ValueError, match="44:1 .. 44:3"):
+        rm.state_of(44)
+    with pytest.raises(ValueError, match="not 4"):
+        rm.state_of(44, 4)
+
+
+def test_tasks_in_sequence_reach_the_delivery_in_every_order():
+    rm = robot_models(_two_task_model())[0]
+    g = rm.automaton
+    # every state reaches 71, every path passes both items in order
+    paths = _paths(rm, g.initial, rm.delivery)
+    assert paths and all(p.index(32) < p.index(18) for p in paths)
+    assert all(len(p) == len(paths[0]) for p in paths)
+
+
+def test_rack_entered_from_its_entry_side():
+    w = Warehouse(3, 3, racks=(Rack(5, "east"),))
+    model = Model("x", warehouse=w, robots=(Robot(1, (Task(1, 5, 7),)),))
+    rm = robot_models(model)[0]
+    moves = {(rm.cells[a], rm.direction[l], rm.cells[b]) for a, l, b in rm.automaton.transitions()}
+    assert (6, "west", 5) in moves and (5, "west", 4) in moves
+
+
+def test_unreachable_goal_is_a_diagnostic():
+    w = Warehouse(3, 3, racks=(Rack(2),), blocked=frozenset({4, 6}))
+    model = Model("x", warehouse=w, robots=(Robot(1, (Task(1, 2, 8),)),))
+    with pytest.raises(DiagnosticError) as exc:
+        robot_models(model)
+    assert exc.value.diagnostics[0].code == "E402"
+
+
+def test_blocked_cells_reroute():
+    model = case_study()
+    rm = robot_model(model, model.robots[0], blocked={17})
+    assert 17 not in rm.cells and 14 in rm.cells
+
+
+def test_uncontrollable_directions_from_the_scheme():
+    from lookahead_dsl.semantics.model import EventScheme
+
+    model = case_study()
+    scheme = EventScheme(uncontrollable=frozenset({"south"}))
+    model = Model(model.file, warehouse=model.warehouse, robots=model.robots, scheme=scheme)
+    g = robot_models(model)[0].automaton
+    assert {l for l, e in g.events.items() if not e.controllable} == {15}
