@@ -9,13 +9,16 @@ here lazily, so ``import lookahead_dsl`` stays cheap::
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 __all__ = ["api"]
 
 
 def __getattr__(name: str) -> Any:
-    from . import api
+    # importlib, not ``from . import api``: that form looks the attribute up
+    # first, which would call this function again before api is imported.
+    api = importlib.import_module(f"{__name__}.api")
 
     if name == "api":
         return api

@@ -17,6 +17,10 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
 
+# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
+from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
+
+__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
 
 
 # --- language: load, check, format ------------------------------------------
@@ -25,9 +29,27 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
 
+from .warehouse.plant import (  # noqa: E402
+    DEFAULT_BUDGET,
+    Compiled,
+    compile_warehouse,
+    mutex_spec,
+    plant_of,
+    state_cells,
+)
 from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
 
-__all__ += ["RobotModel", "robot_model", "robot_models"]
+__all__ += [
+    "DEFAULT_BUDGET",
+    "Compiled",
+    "RobotModel",
+    "compile_warehouse",
+    "mutex_spec",
+    "plant_of",
+    "robot_model",
+    "robot_models",
+    "state_cells",
+]
 
 
 # --- online supervisor: step, run -------------------------------------------
@@ -36,6 +58,10 @@ __all__ += ["RobotModel", "robot_model", "robot_models"]
 
 # --- pictures: render automata, the grid, replays ---------------------------
 
+from .export.grid import grid_dot  # noqa: E402
+from .export.render import RenderError, automaton_dot, render_automaton, render_grid  # noqa: E402
+
+__all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "render_grid"]
 
 
 # --- firmware ----------------------------------------------------------------

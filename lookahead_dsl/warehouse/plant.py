@@ -196,3 +196,24 @@ def _over_budget(bound: int, budget: int, out: Compiled) -> Diagnostic:
         "raise it with --budget N, or use the online supervisor (lookahead run)",
         severity="warning",
     )
+
+
+def state_cells(compiled: Compiled) -> dict[str, list]:
+    """For each built automaton (by file name), the cells of every state:
+    a cell for a robot, a tuple of cells (robot order) for the others."""
+    out: dict[str, list] = {rm.automaton.name: list(rm.cells) for rm in compiled.robots}
+    if compiled.plant is None:
+        return out
+    cells = plant_cells(compiled.plant, compiled.robots)
+    out["PLANT"] = cells
+    by_label = dict(zip(compiled.plant.state_labels or (), cells))
+    if compiled.spec is not None:
+        out["SPEC"] = [by_label[x] for x in compiled.spec.state_labels or ()]
+    if compiled.supervisor is not None:
+        out["SUPER"] = [by_label[_plant_label(x)] for x in compiled.supervisor.state_labels or ()]
+    return out
+
+
+def _plant_label(label):
+    """A supervisor state's plant label: supcon labels are (plant, spec) pairs."""
+    return label[0]

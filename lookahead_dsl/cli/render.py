@@ -1,0 +1,115 @@
+"""``lookahead render FILE [NAME | --grid | --replay TRACE] -o OUT``.
+
+- ``NAME``: draw one automaton through Graphviz: ``ROBOT1`` .. ``ROBOTn``
+  (cells as state labels, moves as N/E/S/W), ``PLANT``, ``SPEC``, ``SUPER``,
+  or any named automaton of a generic spec.
+- ``--grid``: the warehouse with each robot's start, item, goal and path
+  region in its own colour (the paper's Figs. 3, 4 and 6).
+- ``--replay TRACE``: a run drawn on the grid (the online supervisor's part;
+  see :func:`_replay`).
+
+The picture format comes from OUT's suffix: .svg, .png or .pdf.
+"""
+
+from __future__ import annotations
+
+import sys
+from difflib import get_close_matches
+from pathlib import Path
+
+from .. import api
+from ..semantics.model import Model
+
+# Drawing more states than this takes Graphviz minutes and shows nothing.
+MAX_STATES = 2000
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "render",
+        help="draw an automaton or the warehouse grid (svg, png, pdf)",
+        description="Draw one automaton of the spec, the warehouse grid, or a replay.",
+    )
+    p.add_argument("file", metavar="FILE", help="a .des spec")
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("name", nargs="?", metavar="NAME", help="ROBOT1, PLANT, SPEC, SUPER or an automaton's name")
+    what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
+    what.add_argument("--replay", metavar="TRACE", help="draw a run (a trace from lookahead run --trace)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
+    p.add_argument("--max-states", type=int, default=MAX_STATES, metavar="N",
+                   help=f"refuse to draw more than N states (default {MAX_STATES})")
+    p.set_defaults(func=run)
+
+
+def _usage(message: str) -> int:
+    print(f"lookahead render: error: {message}", file=sys.stderr)
+    return 2
+
+
+def run(args) -> int:
+    out = Path(args.output)
+    fmt = out.suffix.lstrip(".").lower()
+    if fmt not in ("svg", "png", "pdf"):
+        return _usage(f"cannot tell the picture format from {args.output!r} (use .svg, .png or .pdf)")
+    model = api.load(args.file)
+    if args.replay:
+        return _replay(model, args, fmt)
+    if args.grid:
+        if model.warehouse is None:
+            return _usage(f"{args.file} has no warehouse to draw")
+        picture = api.render_grid(model, api.robot_models(model), fmt)
+    else:
+        target = _find(model, args.name)
+        if isinstance(target, str):
+            return _usage(target)
+        states = target.automaton.num_states if isinstance(target, api.RobotModel) else target.num_states
+        if states > args.max_states:
+            print(f"lookahead render: {args.name} has {states:,} states, more than "
+                  f"--max-states {args.max_states:,}: not drawn", file=sys.stderr)
+            return 1
+        picture = api.render_automaton(target, fmt)
+    try:
+        out.write_bytes(picture)
+    except OSError as exc:
+        return _usage(f"cannot write {out}: {exc.strerror}")
+    return 0
+
+
+def _find(model: Model, name: str):
+    """The robot model or automaton called ``name``, or an error message."""
+    known: dict[str, object] = {}
+    robots = api.robot_models(model) if model.warehouse is not None else []
+    for rm in robots:
+        known[rm.automaton.name] = rm
+    key = name.upper()
+    if key in known:
+        return known[key]
+    if robots and key in ("PLANT", "SPEC", "SUPER"):
+        compiled = api.compile_warehouse(model, robots=robots)
+        g = compiled.automata().get(key)
+        return g if g is not None else f"{key} is over the state budget"
+    if model.automata or model.compositions:
+        from .synth import evaluate_named
+
+        named = evaluate_named(model)
+        if name in named:
+            return named[name]
+        known.update(named)
+    choices = sorted(known) + (["PLANT", "SPEC", "SUPER"] if robots else [])
+    close = get_close_matches(name, choices, n=1)
+    hint = f"; did you mean {close[0]}?" if close else ""
+    return f"no automaton named {name!r} (known: {', '.join(choices) or 'none'}){hint}"
+
+
+def _replay(model: Model, args, fmt: str) -> int:
+    """Draw a run's trace on the grid: the online supervisor engineer's place.
+
+    Expected: a function ``render_replay(model, robots, trace, fmt) -> bytes``
+    in :mod:`lookahead_dsl.export` reached through the api.
+    """
+    render_replay = getattr(api, "render_replay", None)
+    if render_replay is None:
+        return _usage("--replay is not available yet")
+    trace = Path(args.replay).read_text(encoding="utf-8")
+    Path(args.output).write_bytes(render_replay(model, api.robot_models(model), trace, fmt))
+    return 0
