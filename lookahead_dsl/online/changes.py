@@ -27,7 +27,10 @@ Builder = Callable[..., Any]
 def _default_builder(model: Model, rid: int, blocked: frozenset[int] = frozenset()) -> Any:
     from ..warehouse.robots import robot_model
 
-    return robot_model(model, rid, blocked=blocked)
+    robot = model.robot(rid)
+    if robot is None:
+        raise ValueError(f"no robot {rid}")
+    return robot_model(model, robot, blocked=blocked)
 
 
 class ChangeApplier:

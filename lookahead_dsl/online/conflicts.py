@@ -33,11 +33,12 @@ class MutexTable:
 
     @classmethod
     def of_model(cls, model: Model) -> "MutexTable":
-        """The table of ``model.mutex`` (exempt: the waiting area and the delivery)."""
+        """The table of ``model.mutex`` (none: one rule over every robot and grid
+        cell, as the warehouse compiler reads it); waiting and delivery are exempt."""
         w = model.warehouse
         exempt = {w.waiting, w.delivery_cell} if w is not None else {0}
         grid = range(1, w.rows * w.cols + 1) if w is not None else ()
-        return cls(model.mutex, exempt, grid)
+        return cls(model.mutex or (Mutex(),), exempt, grid)
 
     def clash(self, a: int, b: int, cell: int) -> bool:
         """True when robots ``a`` and ``b`` (ids) may not share ``cell``."""

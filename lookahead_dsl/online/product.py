@@ -65,6 +65,18 @@ class _Explorer:
         self.collisions: dict[int, set[tuple[int, int]]] = {}
         self.obstacle_hits: dict[int, set[int]] = {}
 
+    def root(self) -> bool:
+        """Add q; False (and q marked bad) when q itself is outside K(q)."""
+        t = tuple(0 for _ in self.windows)
+        self.add(t)
+        cells = [w.cells[0] for w in self.windows]
+        for k, c in enumerate(cells):
+            rest = cells[:k] + [-1] + cells[k + 1 :]
+            if self.blocked_move(t, rest, k, c):
+                self.bad.add(0)
+                return False
+        return True
+
     def add(self, t: tuple[int, ...]) -> int:
         i = self.index.get(t)
         if i is None:
@@ -140,9 +152,7 @@ def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
         allow = lambda u: True  # noqa: E731
     else:
         allow = lambda u: not _all(terminal, u) or _all(true_mark, u)  # noqa: E731
-    root = tuple(0 for _ in windows)
-    ex.add(root)
-    i = 0
+    i = 0 if ex.root() else 1
     while i < len(ex.states):
         ex.expand(i, allow)
         i += 1
@@ -168,8 +178,7 @@ def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
         depth = lambda u: sum(lv[x] for lv, x in zip(levels, u))  # noqa: E731
         keep = (lambda u: depth(u) <= n) if attitude == "optimistic" else (
             lambda u: depth(u) < n or _all(true_mark, u))
-        ex.add(tuple(0 for _ in windows))
-        i = 0
+        i = 0 if ex.root() else 1
         while i < len(ex.states):
             if depth(ex.states[i]) < n:
                 ex.expand(i, keep)
@@ -181,7 +190,7 @@ def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
 
 def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: str) -> Product:
     """Horizon exploration for windows whose paths differ in length."""
-    layer = {ex.add(tuple(0 for _ in ex.windows))}
+    layer = {0} if ex.root() else set()
     expanded: set[int] = set()
     for _ in range(n):
         nxt: set[int] = set()

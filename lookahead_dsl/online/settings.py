@@ -54,9 +54,9 @@ class Settings:
                 raise ValueError(f"unknown {name} {value!r} (choose from {', '.join(allowed)})")
 
     @classmethod
-    def of(cls, lookahead: Lookahead | None = None, **overrides) -> "Settings":
+    def of(cls, spec: Lookahead | None = None, **overrides) -> "Settings":
         """Settings from a spec's lookahead line; ``None`` overrides are ignored."""
-        la = lookahead or Lookahead()
+        la = spec or Lookahead()
         base = cls(lookahead=la.n, attitude=la.attitude, reading=la.reading,
                    choice=la.choice, seed=la.seed, decompose=la.decompose)
         names = {f.name for f in fields(cls)}

@@ -278,9 +278,9 @@ def _labels(labels: Iterable[int]) -> str:
 
 def _as_models(model: Model, robot_models) -> list[Any]:
     if robot_models is None:
-        from ..warehouse.robots import robot_model
+        from ..warehouse.robots import robot_models
 
-        return [robot_model(model, r.id) for r in model.robots]
+        return robot_models(model)
     if isinstance(robot_models, Mapping):
         return list(robot_models.values())
     return list(robot_models)

@@ -1,0 +1,54 @@
+"""Random small warehouses for the online supervisor's tests and benchmarks."""
+
+from __future__ import annotations
+
+import random
+
+from lookahead_dsl.diagnostics import DiagnosticError
+from lookahead_dsl.semantics.model import EventScheme, Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse
+from lookahead_dsl.warehouse.robots import robot_models
+
+
+def random_model(rng: random.Random, robots: int, rows: int, cols: int, *, racks: int | None = None,
+                 uncontrollable: frozenset[str] = frozenset(), lookahead: Lookahead | None = None):
+    """A warehouse with ``robots`` random tasks, or None when a task is impossible.
+
+    Racks sit in rows 2 .. rows-1 so that every rack has cells above and below.
+    """
+    n_racks = racks if racks is not None else max(1, (rows * cols) // 6)
+    inner = [r * cols + c + 1 for r in range(1, rows - 1) for c in range(cols)]
+    rack_cells = sorted(rng.sample(inner, min(n_racks, len(inner))))
+    free = [c for c in range(1, rows * cols + 1) if c not in rack_cells]
+    usable = [c for c in rack_cells if c - cols in free and c + cols in free]
+    if len(usable) < robots:
+        return None
+    items = rng.sample(usable, robots)
+    top = [c for c in free if c <= cols]
+    bottom = [c for c in free if c > (rows - 1) * cols]
+    if len(top) < robots or len(bottom) < robots:
+        return None
+    starts = rng.sample(top, robots)
+    goals = rng.sample(bottom, robots)
+    model = Model(
+        "random.des",
+        warehouse=Warehouse(rows, cols, racks=tuple(Rack(c) for c in rack_cells)),
+        scheme=EventScheme(uncontrollable=uncontrollable),
+        robots=tuple(Robot(k + 1, (Task(starts[k], items[k], goals[k]),)) for k in range(robots)),
+        mutex=(Mutex(),),
+        lookahead=lookahead or Lookahead(),
+    )
+    try:
+        models = robot_models(model)
+    except DiagnosticError:
+        return None
+    return model, models
+
+
+def some_model(seed: int, robots: int, rows: int, cols: int, **kw):
+    """The first possible random model from ``seed`` on."""
+    rng = random.Random(seed)
+    for _ in range(1000):
+        got = random_model(rng, robots, rows, cols, **kw)
+        if got is not None:
+            return got
+    raise ValueError(f"no possible {robots}-robot task set on a {rows} x {cols} grid")
