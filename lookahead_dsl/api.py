@@ -21,6 +21,12 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- language: load, check, format ------------------------------------------
 
+from .semantics import check, load, load_text  # noqa: E402
+from .semantics.evaluate import evaluate  # noqa: E402
+from .semantics.model import Model  # noqa: E402
+from .syntax import format_text  # noqa: E402
+
+__all__ += ["Model", "check", "load", "load_text", "format_text", "evaluate"]
 
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------

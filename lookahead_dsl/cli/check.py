@@ -1,0 +1,55 @@
+"""``lookahead check FILE...``: parse and check specs, report every problem."""
+
+from __future__ import annotations
+
+import sys
+
+from ..api import check
+from ..diagnostics import Diagnostic, summary
+from . import _output
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("check", help="check .des files and report every problem")
+    p.add_argument("files", nargs="+", metavar="FILE", help=".des files to check")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    status = 0
+    for path in args.files:
+        model, diagnostics = check(path)
+        _print(diagnostics)
+        if model is None:
+            print(f"{path}: {summary(diagnostics)}", file=sys.stderr)
+            status = 1
+            continue
+        warnings = f", {summary(diagnostics)}" if diagnostics else ""
+        print(f"{path}: ok ({describe(model)}){warnings}")
+    return status
+
+
+def _print(diagnostics: list[Diagnostic]) -> None:
+    for d in diagnostics:
+        source = _output.source_of(d.span.file) if d.span else None
+        print(d.render(source), file=sys.stderr)
+
+
+def describe(model) -> str:
+    """What a file holds, in a few words: ``3 robots, 7x10 grid``."""
+    parts = []
+    if model.robots:
+        parts.append(_count(len(model.robots), "robot"))
+    if model.warehouse is not None:
+        parts.append(f"{model.warehouse.rows}x{model.warehouse.cols} grid")
+    if model.changes:
+        parts.append(_count(len(model.changes), "change"))
+    if model.automata:
+        parts.append(_count(len(model.automata), "automaton", "automata"))
+    if model.compositions:
+        parts.append(_count(len(model.compositions), "composition"))
+    return ", ".join(parts) or "empty"
+
+
+def _count(n: int, word: str, plural: str | None = None) -> str:
+    return f"{n} {word if n == 1 else plural or word + 's'}"

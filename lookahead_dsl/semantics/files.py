@@ -1,0 +1,74 @@
+"""Reading files and following ``include "other.des"``.
+
+An include is relative to the including file.  Each file is read once (a
+second include of the same file adds nothing); an include that leads back to
+a file being read is a cycle (E103).  The statements of an included file
+take the place of the include, and keep their own file in their positions.
+"""
+
+from __future__ import annotations
+
+import os
+
+from ..diagnostics import Diagnostic, DiagnosticError, Span
+from ..syntax import parse
+from ..syntax.tree import Statement
+from .report import Report
+
+
+def read_source(path: str, at: Span | None = None) -> str:
+    """The text of ``path``; :class:`DiagnosticError` (E101/E102) if unreadable."""
+    try:
+        data = open(path, "rb").read()
+    except FileNotFoundError:
+        code = "E102" if at is not None else "E101"
+        raise DiagnosticError(Diagnostic(code, f"cannot find `{path}`", at)) from None
+    except OSError as exc:
+        raise DiagnosticError(Diagnostic("E101", f"cannot read `{path}`: {exc.strerror}", at)) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[: exc.start].decode("utf-8", errors="replace")
+        line = before.count("\n") + 1
+        col = len(before) - (before.rfind("\n") + 1) + 1
+        span = Span(path, line, col, line, col + 1)
+        raise DiagnosticError(
+            Diagnostic("E101", f"`{path}` is not UTF-8 text (byte 0x{data[exc.start]:02x})", span,
+                       "save the file as UTF-8")
+        ) from None
+
+
+def gather(path: str, text: str, report: Report) -> list[Statement]:
+    """All statements of ``path`` with its includes expanded, in order."""
+    seen: set[str] = {os.path.normpath(path)}
+    return _expand(path, text, report, [os.path.normpath(path)], seen)
+
+
+def _expand(path: str, text: str, report: Report, stack: list[str], seen: set[str]) -> list[Statement]:
+    out: list[Statement] = []
+    for statement in parse(text, path).statements:
+        if statement.kind != "include":
+            out.append(statement)
+            continue
+        out.extend(_include(path, statement, report, stack, seen))
+    return out
+
+
+def _include(path: str, statement: Statement, report: Report, stack: list[str], seen: set[str]):
+    at: Span = statement.fields["path_span"]
+    base = os.path.dirname(path) if not path.startswith("<") else ""
+    target = os.path.normpath(os.path.join(base, statement.fields["path"]))
+    if target in stack:
+        chain = " -> ".join(stack[stack.index(target):] + [target])
+        report.error("E103", f"include cycle: {chain}", at, "remove one of these includes")
+        return []
+    if target in seen:
+        return []
+    seen.add(target)
+    try:
+        text = read_source(target, at)
+    except DiagnosticError as exc:
+        for d in exc.diagnostics:
+            report.error(d.code, d.message, d.span, d.hint)
+        return []
+    return _expand(target, text, report, stack + [target], seen)

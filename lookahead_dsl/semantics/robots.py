@@ -1,0 +1,139 @@
+"""Robots and their tasks, mutual-exclusion rules and changes during a run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..diagnostics import Span
+from ..syntax.tree import Block, Item, Num, Statement
+from . import grid, settings
+from .model import Calibration, Change, EventScheme, Mutex, Robot, Task, Warehouse
+from .report import Report
+from .values import Values
+
+
+@dataclass
+class Fleet:
+    """What the robot checks need to know about the rest of the file."""
+
+    warehouse: Warehouse | None
+    scheme: EventScheme
+    calibration: Calibration
+    values: Values
+    report: Report
+    known: dict[int, Span] = field(default_factory=dict)  # robot id -> declared at
+    arrivals: dict[int, int] = field(default_factory=dict)  # robot id -> first arrival step
+
+
+def robot(statement: Statement, fleet: Fleet) -> Robot | None:
+    """A ``robot N { ... }`` statement."""
+    rid: Num = statement.fields["id"]
+    report = fleet.report
+    if rid.value < 1:
+        report.error("E203", f"robot {rid.value}: robot numbers start at 1", rid.span)
+        return None
+    if rid.value in fleet.known:
+        report.error("E202", f"robot {rid.value} is declared twice", rid.span,
+                     "give each robot its own number, or put several tasks in one robot block",
+                     notes=((fleet.known[rid.value], "first declared here"),))
+        return None
+    fleet.known[rid.value] = rid.span
+    return _robot_body(rid.value, statement.fields["block"], statement.span, fleet)
+
+
+def _robot_body(rid: int, block: Block, span: Span, fleet: Fleet) -> Robot:
+    tasks = _tasks(rid, block, fleet)
+    scheme, calibration, token = None, fleet.calibration, None
+    for item in block.items:
+        if isinstance(item, Block) and item.kind == "events":
+            scheme = settings.scheme(item, fleet.values, fleet.report, fleet.scheme)
+        elif isinstance(item, Block) and item.kind == "calibration":
+            values = settings.read_settings(item, fleet.report)
+            settings.calibration_pairs({**_calibration_dict(fleet.calibration), **values}, item.span, fleet.report)
+            calibration = settings.calibration(values, fleet.calibration)
+        elif isinstance(item, Item) and item.key == "token":
+            token = item.args[0]
+    return Robot(rid, tasks, calibration, token, scheme, span)
+
+
+def _calibration_dict(c: Calibration) -> dict:
+    return {"left_motor": c.left_motor, "right_motor": c.right_motor,
+            "left_sensor": c.left_sensor, "right_sensor": c.right_sensor}
+
+
+def _tasks(rid: int, block: Block, fleet: Fleet) -> tuple[Task, ...]:
+    loose = [i for i in block.items if isinstance(i, Item) and i.key in ("start", "item", "goal")]
+    blocks = [i for i in block.items if isinstance(i, Block) and i.kind == "task"]
+    report = fleet.report
+    if loose and blocks:
+        report.error("E206", f"robot {rid} has both `start/item/goal` and `task` blocks", loose[0].span,
+                     "put every task in its own `task { start .. item .. goal .. }`")
+        return ()
+    if not loose and not blocks:
+        report.error("E205", f"robot {rid} has no task", block.span,
+                     "add `start CELL item CELL goal CELL`")
+        return ()
+    groups = [(loose, block.span)] if loose else [(b.items, b.span) for b in blocks]
+    tasks = [_task(rid, items, span, fleet) for items, span in groups]
+    return tuple(t for t in tasks if t is not None)
+
+
+def _task(rid: int, items: list[Item], span: Span, fleet: Fleet) -> Task | None:
+    found: dict[str, tuple[int | None, Span]] = {}
+    for item in items:
+        if item.key in found:
+            fleet.report.error("E110", f"`{item.key}` is given twice", item.span,
+                               notes=((found[item.key][1], "first given here"),))
+            continue
+        found[item.key] = (fleet.values.number(item.args[0]), item.args[0].span)
+    missing = [k for k in ("start", "item", "goal") if k not in found]
+    if missing:
+        fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
+                           "a task is `start CELL item CELL goal CELL`")
+        return None
+    if any(v is None for v, _ in found.values()):
+        return None
+    task = Task(found["start"][0], found["item"][0], found["goal"][0], span)
+    if fleet.warehouse is not None:
+        check_task(rid, task, {k: s for k, (_, s) in found.items()}, fleet.warehouse, fleet.report)
+    return task
+
+
+def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
+    """Cells in the grid, the item a rack, start and goal free, everything reachable."""
+    size = w.rows * w.cols
+    ok = all(grid.in_grid(getattr(task, k), size, at[k], report, k) for k in ("start", "item", "goal"))
+    if not ok:
+        return
+    for key in ("start", "goal"):
+        cell = getattr(task, key)
+        if not grid.free(w, cell):
+            kind = "a storage rack" if cell in w.rack_cells else "blocked"
+            report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key],
+                         "robots start and end on free cells")
+            ok = False
+    if task.item not in w.rack_cells:
+        racks = sorted(w.rack_cells)
+        near = min(racks, key=lambda r: (abs(r - task.item), r)) if racks else None
+        report.error("E302", f"robot {rid}'s item {task.item} is not a storage cell", at["item"],
+                     f"the nearest storage cell is {near}" if near is not None else "add `storage CELLS` to the warehouse")
+        return
+    if ok:
+        _paths(rid, task, at, w, report)
+
+
+def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
+    entry, leave = grid.rack_ends(w, task.item)
+    side = w.rack(task.item).entry
+    for cell, what in ((entry, f"entered from the {side}"), (leave, "left on the other side")):
+        if cell is None or not grid.free(w, cell):
+            reason = "the grid ends there" if cell is None else f"cell {cell} is not free"
+            report.error("E307", f"rack {task.item} cannot be {what}: {reason}", at["item"],
+                         "change the rack's side with `storage CELL from SIDE`")
+            return
+    if entry not in grid.reachable(w, task.start):
+        report.error("E303", f"robot {rid} cannot get from its start {task.start} to cell {entry}, "
+                     f"where it enters rack {task.item}", at["item"], "racks and blocked cells wall it in")
+    elif task.goal not in grid.reachable(w, leave):
+        report.error("E303", f"robot {rid} cannot get from rack {task.item} (leaving at {leave}) to its "
+                     f"goal {task.goal}", at["goal"], "racks and blocked cells wall it in")

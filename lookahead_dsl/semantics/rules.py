@@ -1,0 +1,146 @@
+"""Mutual exclusion, changes during a run, and the checks across robots."""
+
+from __future__ import annotations
+
+from ..diagnostics import Span
+from ..syntax.tree import Block, Item, Num, Statement
+from . import grid, robots
+from .model import DIRECTIONS, Change, Mutex, Robot, Task
+from .robots import Fleet
+
+
+def unknown_robot(rid: Num, fleet: Fleet) -> None:
+    known = ", ".join(str(r) for r in sorted(set(fleet.known) | set(fleet.arrivals))) or "none"
+    fleet.report.error("E201", f"unknown robot {rid.value} (robots are {known})", rid.span,
+                       f"declare it: `robot {rid.value} {{ start CELL item CELL goal CELL }}`")
+
+
+def mutex(statement: Statement, fleet: Fleet, names: dict[str, Span]) -> Mutex | None:
+    """``mutex [NAME] cells [except] CELLS [robots IDS]``."""
+    f = statement.fields
+    w, report = fleet.warehouse, fleet.report
+    name = f["name"].text if f["name"] is not None else None
+    if name is not None:
+        if name in names:
+            report.error("E105", f"mutex rule `{name}` is defined twice", f["name"].span,
+                         notes=((names[name], "first defined here"),))
+        names.setdefault(name, f["name"].span)
+    rids = None
+    if f["robots"] is not None:
+        for rid in f["robots"]:
+            if rid.value not in fleet.known and rid.value not in fleet.arrivals:
+                unknown_robot(rid, fleet)
+        rids = frozenset(r.value for r in f["robots"])
+    if w is None:
+        return None
+    size = w.rows * w.cols
+    areas = {"waiting": w.waiting, "delivery": w.delivery_cell}
+    listed = set()
+    for cell, span in fleet.values.cells(f["cells"], areas):
+        if cell in areas.values() or grid.in_grid(cell, size, span, report):
+            listed.add(cell)
+    if f["exclude"]:
+        rest = listed - set(areas.values())
+        cells = frozenset(range(1, size + 1)) - rest if rest else None
+    else:
+        cells = frozenset(listed) if listed else None
+    return Mutex(cells, rids, name, statement.span)
+
+
+def change(statement: Statement, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
+    """``at step K robot N {...}`` / ``fail robot N [remove|obstacle]`` / ``block CELLS``."""
+    step = fleet.values.number(statement.fields["step"])
+    what: Item = statement.fields["what"]
+    if step is None:
+        return []
+    if what.key == "arrive":
+        return _arrive(step, what, statement.span, fleet)
+    if what.key == "fail":
+        return _fail(step, what, statement.span, fleet, failed)
+    return _block(step, what, statement.span, fleet)
+
+
+def _arrive(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
+    rid: Num = what.args[0]
+    block: Block = what.args[1]
+    if rid.value < 1:
+        fleet.report.error("E203", f"robot {rid.value}: robot numbers start at 1", rid.span)
+        return []
+    exists = rid.value in fleet.known or rid.value in fleet.arrivals
+    if exists:
+        for item in block.items:
+            if not (isinstance(item, Block) and item.kind == "task") and not (
+                isinstance(item, Item) and item.key in ("start", "item", "goal")
+            ):
+                word = item.kind if isinstance(item, Block) else item.key
+                fleet.report.error("E501", f"robot {rid.value} already exists: its `{word}` belongs "
+                                   "where it is first declared", item.span,
+                                   "an arrival for an existing robot only adds tasks")
+    else:
+        fleet.arrivals[rid.value] = step
+    robot = robots._robot_body(rid.value, block, span, fleet)
+    return [Change(step, "arrive", robot=robot, robot_id=rid.value, span=span)]
+
+
+def _fail(step: int, what: Item, span: Span, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
+    rid: Num = what.args[0]
+    mode = what.args[1].text if what.args[1] is not None else "obstacle"
+    if rid.value not in fleet.known and rid.value not in fleet.arrivals:
+        unknown_robot(rid, fleet)
+        return []
+    arrives = fleet.arrivals.get(rid.value)
+    if rid.value not in fleet.known and arrives is not None and arrives > step:
+        fleet.report.error("E502", f"robot {rid.value} cannot fail at step {step}: it arrives at step {arrives}",
+                           rid.span)
+        return []
+    if rid.value in failed:
+        fleet.report.error("E502", f"robot {rid.value} has already failed at step {failed[rid.value]}", rid.span)
+        return []
+    failed[rid.value] = step
+    return [Change(step, "fail", robot_id=rid.value, mode=mode, span=span)]
+
+
+def _block(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
+    w = fleet.warehouse
+    if w is None:
+        return []
+    out = []
+    for cell, at in fleet.values.cells(what.args[0]):
+        if not grid.in_grid(cell, w.rows * w.cols, at, fleet.report):
+            continue
+        if cell in w.rack_cells or cell in w.blocked:
+            kind = "a storage rack" if cell in w.rack_cells else "blocked from the start"
+            fleet.report.error("E503", f"cell {cell} is {kind}; only a free cell can become blocked", at)
+            continue
+        out.append(Change(step, "block", cell=cell, span=span))
+    return out
+
+
+def event_clashes(all_robots: list[Robot], fleet: Fleet) -> None:
+    """No two moves of different robots may share an event number."""
+    owner: dict[int, tuple[int, str]] = {}
+    for r in sorted(all_robots, key=lambda r: r.id):
+        s = r.events if r.events is not None else fleet.scheme
+        for d in DIRECTIONS:
+            label = s.label(r.id, d)
+            other = owner.get(label)
+            if other is not None and other[0] != r.id:
+                fleet.report.error("E208", f"event {label} is robot {r.id}'s {d} move and also robot "
+                                   f"{other[0]}'s {other[1]} move", r.span,
+                                   "change one robot's `events { ... }` so every move has its own number")
+            owner.setdefault(label, (r.id, d))
+
+
+def shared_places(all_robots: list[Robot], fleet: Fleet) -> None:
+    """Warn when two robots share a start or a goal: their parking spots coincide."""
+    for key, code in (("start", "W001"), ("goal", "W002")):
+        first: dict[int, tuple[int, Task]] = {}
+        for r in all_robots:
+            for t in r.tasks:
+                cell = getattr(t, key)
+                if cell in first and first[cell][0] != r.id:
+                    other, task = first[cell]
+                    spot = "parking spots" if key == "start" else "delivery spots"
+                    fleet.report.warning(code, f"robots {other} and {r.id} both have {key} {cell}: their "
+                                         f"{spot} coincide", t.span, notes=((task.span, f"robot {other}'s task"),))
+                first.setdefault(cell, (r.id, t))

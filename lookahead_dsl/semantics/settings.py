@@ -1,0 +1,224 @@
+"""Settings blocks (calibration, host, layout), the event scheme and lookahead."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from ..diagnostics import Span, did_you_mean
+from ..syntax.tree import Block, Item, Setting, Statement, Word
+from .model import DIRECTIONS, Calibration, EventScheme, Host, Layout, Lookahead
+from .report import Report
+from .values import Values
+
+
+@dataclass(frozen=True)
+class Field:
+    """What a setting accepts: ``number`` (int or float), ``int`` or ``word``."""
+
+    kind: str
+    choices: tuple[str, ...] = ()
+    low: float | None = None  # inclusive
+    high: float | None = None  # inclusive
+    positive: bool = False
+
+
+MOTOR_PORTS = ("A", "B", "C", "D")
+SENSOR_PORTS = ("S1", "S2", "S3", "S4")
+CALIBRATION = {
+    "wheel_diameter": Field("number", positive=True),
+    "axle_track": Field("number", positive=True),
+    "drive_speed": Field("number", positive=True),
+    "turn_rate": Field("number", positive=True),
+    "kp": Field("number", low=0),
+    "line_threshold": Field("number", low=0, high=100),
+    "line_color": Field("word", ("black", "blue")),
+    "left_motor": Field("word", MOTOR_PORTS),
+    "right_motor": Field("word", MOTOR_PORTS),
+    "left_sensor": Field("word", SENSOR_PORTS),
+    "right_sensor": Field("word", SENSOR_PORTS),
+}
+HOST = {
+    "address": Field("word"),
+    "port": Field("int", low=1, high=65535),
+    "transport": Field("word", ("tcp", "bluetooth")),
+    "heartbeat": Field("number", positive=True),
+    "on_silence": Field("word", ("wait", "remove")),
+}
+LAYOUT = {
+    "cell_mm": Field("number", positive=True),
+    "parking_side": Field("word", DIRECTIONS),
+    "delivery_side": Field("word", DIRECTIONS),
+}
+SCHEMAS = {"calibration": CALIBRATION, "host": HOST, "layout": LAYOUT}
+CHOICES = ("smallest", "largest", "random", "progress")
+
+
+def read_settings(block: Block, report: Report) -> dict[str, int | float | str]:
+    """Check a settings block against its schema; the values that pass."""
+    schema = SCHEMAS[block.kind]
+    seen: dict[str, Span] = {}
+    out: dict[str, int | float | str] = {}
+    for s in block.items:
+        key = s.key.text
+        if key not in schema:
+            hint = did_you_mean(key, schema) or "settings here: " + ", ".join(schema)
+            report.error("E111", f"unknown {block.kind} setting `{key}`", s.key.span, hint)
+            continue
+        if key in seen:
+            report.error("E110", f"`{key}` is set twice", s.key.span, notes=((seen[key], "first set here"),))
+            continue
+        seen[key] = s.key.span
+        value = _value(s, schema[key], block.kind, report)
+        if value is not None:
+            out[key] = value
+    return out
+
+
+def _value(s: Setting, f: Field, kind: str, report: Report) -> int | float | str | None:
+    key, value = s.key.text, s.value
+    span = s.value_span
+    if f.kind == "word":
+        if s.value_kind in ("int", "float") and not f.choices:
+            value = str(value)
+        elif s.value_kind in ("int", "float"):
+            report.error("E112", f"`{key}` takes one of {', '.join(f.choices)}, not a number", span)
+            return None
+        if f.choices and value not in f.choices:
+            hint = did_you_mean(str(value), f.choices) or "one of: " + ", ".join(f.choices)
+            report.error("E112", f"`{value}` is not a {kind} {key.replace('_', ' ')}", span, hint)
+            return None
+        return value
+    if s.value_kind not in ("int", "float") or (f.kind == "int" and s.value_kind != "int"):
+        want = "a whole number" if f.kind == "int" else "a number"
+        report.error("E112", f"`{key}` takes {want}, not `{value}`", span)
+        return None
+    if (f.positive and value <= 0) or (f.low is not None and value < f.low) or (
+        f.high is not None and value > f.high
+    ):
+        report.error("E113", f"`{key}` {value} is out of range ({_bounds(f)})", span)
+        return None
+    return float(value) if f.kind == "number" else value
+
+
+def _bounds(f: Field) -> str:
+    if f.positive:
+        return "it must be above 0"
+    if f.high is None:
+        return f"at least {f.low:g}"
+    return f"{f.low:g} to {f.high:g}"
+
+
+def calibration(values: dict, base: Calibration = Calibration()) -> Calibration:
+    return replace(base, **values)
+
+
+def host(values: dict) -> Host:
+    return replace(Host(), **values)
+
+
+def layout(values: dict) -> Layout:
+    return replace(Layout(), **values)
+
+
+def calibration_pairs(values: dict, span: Span, report: Report) -> None:
+    """Two motors (or sensors) on one port cannot both be right."""
+    for a, b in (("left_motor", "right_motor"), ("left_sensor", "right_sensor")):
+        if a in values and values.get(a) == values.get(b):
+            report.error("E112", f"`{a}` and `{b}` are both on port {values[a]}", span,
+                         "each motor and each sensor needs its own port")
+
+
+def scheme(block: Block, values: Values, report: Report, base: EventScheme | None = None) -> EventScheme:
+    """``events { north 1 east 3 south 5 west 7 }``, optionally ``multiplier 10``."""
+    base = base or EventScheme()
+    offsets = dict(base.offsets)
+    uncontrollable = set(base.uncontrollable)
+    multiplier = base.multiplier
+    seen: dict[str, Span] = {}
+    for item in block.items:
+        word = item.args[0] if item.key == "offset" else Word("multiplier", item.span)
+        if word.text in seen:
+            report.error("E110", f"`{word.text}` is set twice", word.span, notes=((seen[word.text], "first set here"),))
+            continue
+        seen[word.text] = word.span
+        value = values.number(item.args[1] if item.key == "offset" else item.args[0])
+        if value is None:
+            continue
+        if item.key == "multiplier":
+            multiplier = value
+            continue
+        offsets[word.text] = value
+        control = item.args[2]
+        if control is not None:
+            (uncontrollable.add if control.text == "uncontrollable" else uncontrollable.discard)(word.text)
+    result = EventScheme(tuple((d, offsets[d]) for d in DIRECTIONS), multiplier, frozenset(uncontrollable))
+    _check_scheme(result, block.span, report)
+    return result
+
+
+def _check_scheme(s: EventScheme, span: Span, report: Report) -> None:
+    if s.multiplier < 1:
+        report.error("E209", "the event multiplier must be at least 1", span)
+        return
+    by_offset: dict[int, str] = {}
+    for d, o in s.offsets:
+        if o >= s.multiplier:
+            report.error("E209", f"offset {o} for {d} is not below the multiplier {s.multiplier}", span,
+                         "robot k's event is multiplier*k + offset, so offsets must be 0..multiplier-1")
+        elif o in by_offset:
+            report.error("E209", f"{by_offset[o]} and {d} have the same offset {o}", span,
+                         "each direction needs its own event")
+        by_offset.setdefault(o, d)
+
+
+def lookahead(statement: Statement, values: Values, report: Report) -> Lookahead:
+    """``lookahead 3 optimistic window [shortest|slack K] [choice X] [seed S] [decompose]``."""
+    n = values.number(statement.fields["n"])
+    fields: dict = {}
+    if n is not None and n < 1:
+        report.error("E401", f"lookahead {n} is below 1", statement.fields["n"].span,
+                     "the supervisor must look at least one step ahead: `lookahead 1`")
+    elif n is not None:
+        fields["n"] = n
+    groups: dict[str, Span] = {}
+    for opt in statement.fields["options"]:
+        _option(opt, fields, groups, values, report)
+    if "seed" in fields and fields.get("choice", "smallest") != "random":
+        report.warning("W006", "a seed only matters with `choice random`", groups["seed"])
+    return replace(Lookahead(), **fields, span=statement.span)
+
+
+_GROUP = {"optimistic": "attitude", "conservative": "attitude", "window": "reading",
+          "horizon": "reading", "shortest": "path", "slack": "path", "choice": "choice",
+          "seed": "seed", "decompose": "decompose"}
+
+
+def _option(opt: Word | Item, fields: dict, groups: dict[str, Span], values: Values, report: Report) -> None:
+    key = opt.text if isinstance(opt, Word) else opt.key
+    group = _GROUP[key]
+    if group in groups:
+        report.error("E402", f"`{key}` conflicts with an earlier {group} setting", opt.span,
+                     notes=((groups[group], "set here"),))
+        return
+    groups[group] = opt.span
+    if group in ("attitude", "reading"):
+        fields[group] = key
+    elif key == "decompose":
+        fields["decompose"] = True
+    elif key == "shortest":
+        fields["path"] = "shortest"
+    elif key == "slack":
+        k = values.number(opt.args[0])
+        if k is not None:
+            fields.update(path="slack", slack=k)
+    elif key == "choice":
+        name = opt.args[0]
+        if name.text not in CHOICES:
+            hint = did_you_mean(name.text, CHOICES) or "choices: " + ", ".join(CHOICES)
+            report.error("E403", f"unknown choice policy `{name.text}`", name.span, hint)
+        else:
+            fields["choice"] = name.text
+    elif key == "seed":
+        seed = values.number(opt.args[0])
+        if seed is not None:
+            fields["seed"] = seed

@@ -1,0 +1,152 @@
+"""``lookahead fmt``: the canonical layout of a ``.des`` file.
+
+The formatter works on the parser's own tokens, comments included, so it can
+never change what a file means: it only rewrites the space between tokens.
+
+- one space between words; none inside ``(...)``, ``[...]``, around ``..``
+  and before ``,``; ``{ a b }`` with inner spaces; two spaces before a
+  trailing comment, and trailing comments on consecutive lines aligned;
+- two spaces of indentation per open ``{``;
+- the author's line breaks are kept; a line that continues an item lines up
+  with the item's first argument (``storage 12 13`` / ``        32 33``);
+- runs of blank lines become one, none just inside braces or at the ends;
+- ``7x10`` becomes ``7 x 10`` and ``a-11->b`` becomes ``a -11-> b``.
+
+>>> format_text("robot 1 {start 7   item 32 goal 70}  # r1")
+'robot 1 { start 7 item 32 goal 70 }  # r1\\n'
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any, Iterable
+
+from lark import Token
+
+from .parser import parse, tokens
+from .tree import Block, EventNode, Item, Setting, Statement, Transition
+
+_NO_SPACE_AFTER = {"(", "[", ".."}
+_NO_SPACE_BEFORE = {")", "]", ",", ".."}
+_TRANSITION = re.compile(r"(\w+)[ \t]*-[ \t]*(\w+)[ \t]*->[ \t]*(\w+)")
+_DIMENSIONS = re.compile(r"([0-9]+)[ \t]*x[ \t]*([0-9]+)")
+
+
+def format_text(text: str, file: str = "<string>") -> str:
+    """The canonical text of a file; :class:`DiagnosticError` on a syntax error."""
+    starts = _item_starts(parse(text, file).statements)
+    toks = tokens(text, file)
+    if not toks:
+        return ""
+    lines = _by_line(toks)
+    out: list[tuple[str, str | None]] = []  # (code, trailing comment)
+    depth = 0
+    anchor: tuple[int, int] | None = None  # (indent, column of the 2nd token) of the last item line
+    previous_line = 0
+    for number, line in lines:
+        first = line[0]
+        closing = str(first) == "}"
+        indent = 2 * max(depth - (1 if closing else 0), 0)
+        body = _split(line)
+        if first.type == "COMMENT" or closing or (first.line, first.column) in starts:
+            anchor = (indent, indent + _second_column(line)) if first.type != "COMMENT" else anchor
+        else:
+            indent = anchor[1] if anchor is not None and anchor[1] > anchor[0] else indent + 4
+        if out and number > previous_line + 1 and not out[-1][0].endswith("{") and not closing:
+            out.append(("", None))
+        out.append((" " * indent + body[0], body[1]))
+        depth += sum(str(t) == "{" for t in line) - sum(str(t) == "}" for t in line)
+        previous_line = number
+    return "\n".join(_align_comments(out)) + "\n"
+
+
+def _split(line: list[Token]) -> tuple[str, str | None]:
+    """(the code of a line, its trailing comment or None)."""
+    if len(line) > 1 and line[-1].type == "COMMENT":
+        return _join(line[:-1]), _text(line[-1])
+    return _join(line), None
+
+
+def _align_comments(lines: list[tuple[str, str | None]]) -> list[str]:
+    """Trailing comments on consecutive lines start in one column."""
+    out: list[str] = []
+    run: list[tuple[str, str]] = []
+    for code, comment in lines + [("", None)]:
+        if comment is not None:
+            run.append((code, comment))
+            continue
+        width = max((len(c) for c, _ in run), default=0)
+        out += [c.ljust(width) + "  " + m for c, m in run]
+        run = []
+        out.append(code)
+    return out[:-1]
+
+
+def _by_line(toks: list[Token]) -> list[tuple[int, list[Token]]]:
+    lines: dict[int, list[Token]] = {}
+    for t in toks:
+        lines.setdefault(t.line, []).append(t)
+    return sorted(lines.items())
+
+
+def _text(t: Token) -> str:
+    s = str(t)
+    if t.type == "TRANSITION":
+        return _TRANSITION.sub(r"\1 -\2-> \3", s)
+    if t.type == "DIMENSIONS":
+        return _DIMENSIONS.sub(r"\1 x \2", s)
+    if t.type == "COMMENT":
+        return s.rstrip()
+    return s
+
+
+def _join(line: list[Token]) -> str:
+    out = ""
+    prev: Token | None = None
+    for t in line:
+        out += _gap(prev, t) + _text(t)
+        prev = t
+    return out
+
+
+def _gap(prev: Token | None, t: Token) -> str:
+    if prev is None:
+        return ""
+    a, b = str(prev), str(t)
+    if t.type == "COMMENT":
+        return "  "
+    if a in _NO_SPACE_AFTER or b in _NO_SPACE_BEFORE:
+        return ""
+    if b == "(" and prev.type == "NAME":
+        return ""
+    return " "
+
+
+def _second_column(line: list[Token]) -> int:
+    """Column (0-based, in the formatted line) where the line's 2nd token starts."""
+    code = [t for t in line if t.type != "COMMENT"]
+    if len(code) < 2:
+        return 0
+    return len(_join(code[:1])) + len(_gap(code[0], code[1]))
+
+
+def _item_starts(statements: Iterable[Statement]) -> set[tuple[int, int]]:
+    """Where each statement and block item begins: lines that start one are not continuations."""
+    found: set[tuple[int, int]] = set()
+
+    def visit(node: Any) -> None:
+        if isinstance(node, (Statement, Item, Block, Setting, EventNode, Transition)):
+            found.add((node.span.line, node.span.col))
+        if isinstance(node, Statement):
+            for value in node.fields.values():
+                visit(value)
+        elif isinstance(node, (Item, Block)):
+            for child in node.args if isinstance(node, Item) else node.items:
+                visit(child)
+        elif isinstance(node, list):
+            for child in node:
+                visit(child)
+
+    for s in statements:
+        visit(s)
+    return found

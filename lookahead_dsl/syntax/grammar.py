@@ -1,0 +1,63 @@
+"""Finding and building the grammar (``grammar/des.lark``).
+
+Installed, the grammar is package data of ``lookahead_dsl.grammar``; in a
+source tree without install it is read from the repository's ``grammar/``.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+from functools import lru_cache
+from pathlib import Path
+
+from lark import Lark, Token
+
+GRAMMAR_FILE = "des.lark"
+
+
+def grammar_text() -> str:
+    """The text of ``des.lark``, from the installed package or the source tree."""
+    try:
+        return importlib.resources.files("lookahead_dsl.grammar").joinpath(GRAMMAR_FILE).read_text(
+            encoding="utf-8"
+        )
+    except (ModuleNotFoundError, FileNotFoundError):
+        source = Path(__file__).resolve().parents[2] / "grammar" / GRAMMAR_FILE
+        return source.read_text(encoding="utf-8")
+
+
+class CommentSink:
+    """Collects the comments the lexer skips, for the formatter."""
+
+    def __init__(self) -> None:
+        self.comments: list[Token] = []
+
+    def __call__(self, token: Token) -> Token:
+        self.comments.append(token)
+        return token
+
+
+COMMENTS = CommentSink()
+
+
+@lru_cache(maxsize=1)
+def lark_parser() -> Lark:
+    """The LALR parser, built once per process."""
+    return Lark(
+        grammar_text(),
+        parser="lalr",
+        lexer="contextual",
+        propagate_positions=True,
+        maybe_placeholders=True,
+        lexer_callbacks={"COMMENT": COMMENTS},
+    )
+
+
+@lru_cache(maxsize=1)
+def keywords() -> frozenset[str]:
+    """Every word the grammar reserves somewhere (``robot``, ``north``, ...)."""
+    return frozenset(
+        t.pattern.value
+        for t in lark_parser().terminals
+        if t.pattern.type == "str" and t.pattern.value.isidentifier()
+    )

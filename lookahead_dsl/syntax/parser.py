@@ -1,0 +1,209 @@
+"""Text -> syntax tree, stopping at the first syntax error.
+
+Syntax errors are told in a user's words: lark's terminal names are mapped to
+what a person would call them (``a number``, `` `}` ``, ``a new statement``),
+a misspelled keyword gets a did-you-mean, and a few common mistakes are
+recognised by example (``UnexpectedInput.match_examples``).
+"""
+
+from __future__ import annotations
+
+from lark import Token
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
+
+from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
+from .grammar import COMMENTS, lark_parser
+from .tree import ToNodes, Tree
+
+# What a person calls each named terminal.
+FRIENDLY = {
+    "INT": "a number",
+    "FLOAT": "a decimal number",
+    "NAME": "a name",
+    "STRING": 'a "quoted string"',
+    "TRANSITION": "a transition like `idle -11-> busy`",
+    "DIMENSIONS": "rows x columns like `7 x 10`",
+    "$END": "the end of the file",
+}
+# Keywords that begin a top-level statement: listed together as one choice.
+STATEMENT_KEYWORDS = (
+    "include", "const", "warehouse", "events", "robot", "mutex", "lookahead", "host",
+    "layout", "calibration", "at", "automaton", "plant", "spec", "supervisor",
+)
+
+# Common mistakes, recognised by the parser state they leave (match_examples).
+MISTAKES = {
+    ("grid needs rows `x` columns", "write it as `grid 7 x 10`"): [
+        "warehouse { grid 7 10 }", "warehouse { grid 7 }",
+    ],
+    ("a robot needs its number", "write `robot 1 { start 7 item 32 goal 70 }`"): [
+        "robot { start 1 }",
+    ],
+    ("an event needs its TCT number first", "write `events { 11 start 10 finish }`"): [
+        "automaton A { events { start } }", "automaton A { events { start 11 } }",
+    ],
+    ("a transition is written `source -event-> target`", "for example `idle -11-> working`"): [
+        "automaton A { states a b  a 11 b }", "automaton A { states a b  a -> b }",
+        "automaton A { a - 11 > b }", "automaton A { states a b a -11 b }",
+    ],
+    ("`at step K` is followed by `robot N { ... }`, `fail robot N` or `block CELLS`", None): [
+        "at step 3 robot 4 fail", "at step 3 foo", "at step 3 { }",
+    ],
+    ("a composition is written `NAME = op(ARGS)`", "for example `plant FACT = sync(MACH1, MACH2)`"): [
+        "plant FACT sync(A, B)", "plant = sync(A)", "plant P = sync A",
+    ],
+}
+
+
+def parse(text: str, file: str = "<string>") -> Tree:
+    """Parse ``text``; raise :class:`DiagnosticError` at the first syntax error."""
+    raw, _, comments = _run(text, file)
+    try:
+        statements = ToNodes(file).transform(raw)
+    except VisitError as exc:  # a bug in ToNodes, never the user's input
+        raise exc.orig_exc from None
+    return Tree(file, statements, comments)
+
+
+def tokens(text: str, file: str = "<string>") -> list[Token]:
+    """Every token of ``text`` in order, comments included (for ``fmt``).
+
+    The contextual lexer decides what each word is, so this follows the
+    parser rather than re-lexing; raises :class:`DiagnosticError` like
+    :func:`parse`.
+    """
+    _, found, comments = _run(text, file)
+    return sorted(found + comments, key=lambda t: t.start_pos)
+
+
+def _run(text: str, file: str):
+    """Parse step by step: (lark tree, tokens, comments)."""
+    COMMENTS.comments = []
+    interactive = lark_parser().parse_interactive(text)
+    found: list[Token] = []
+    try:
+        for token in interactive.iter_parse():
+            if _glued(token, text):
+                raise DiagnosticError(_glued_word(token, text, file, interactive))
+            found.append(token)
+        raw = interactive.feed_eof(found[-1] if found else None)
+    except UnexpectedInput as exc:
+        raise DiagnosticError(syntax_diagnostic(exc, text, file)) from None
+    return raw, found, list(COMMENTS.comments)
+
+
+def _glued(token: Token, text: str) -> bool:
+    """A keyword that is only the front of a longer word (``robott``)."""
+    word = str(token)
+    if not (word[:1].isalpha() and token.type not in ("NAME", "TRANSITION", "DIMENSIONS", "STRING")):
+        return False
+    end = token.end_pos
+    return end < len(text) and (text[end].isalnum() or text[end] == "_")
+
+
+def _glued_word(token: Token, text: str, file: str, interactive) -> Diagnostic:
+    end = token.end_pos
+    while end < len(text) and (text[end].isalnum() or text[end] == "_"):
+        end += 1
+    word = text[token.start_pos:end]
+    span = Span(file, token.line, token.column, token.line, token.column + len(word))
+    expected = interactive.accepts()
+    hint = did_you_mean(word, _keywords(expected)) or f"did you mean `{token}`?"
+    return Diagnostic("E005", f"unknown word `{word}`: expected {_expected(expected)}", span, hint)
+
+
+def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
+    """The user-facing diagnostic for a lark syntax error."""
+    if isinstance(exc, UnexpectedCharacters):
+        return _bad_character(exc, text, file)
+    assert isinstance(exc, UnexpectedToken)
+    token = exc.token
+    expected = _expected(exc.accepts or exc.expected)
+    mistake = _mistake(exc)
+    if token.type == "$END":
+        span = _end_span(text, file)
+        return Diagnostic("E003", f"the file ends too early: expected {expected}", span,
+                          mistake[1] if mistake else None)
+    span = Span(file, token.line, token.column, token.end_line, token.end_column)
+    if mistake:
+        return Diagnostic("E001", f"{mistake[0]} (found {_describe(token)})", span, mistake[1])
+    hint = None
+    if token.type == "NAME":
+        hint = did_you_mean(str(token), _keywords(exc.accepts or exc.expected))
+    return Diagnostic("E001", f"unexpected {_describe(token)}: expected {expected}", span, hint)
+
+
+def _bad_character(exc: UnexpectedCharacters, text: str, file: str) -> Diagnostic:
+    char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+    span = Span(file, exc.line, exc.column, exc.line, exc.column + 1)
+    if char == '"':
+        return Diagnostic("E004", "this string is not closed before the end of the line", span,
+                          'add the closing `"`')
+    shown = repr(char)[1:-1] if not char.isprintable() or char == "`" else char
+    expected = _expected(exc.allowed or set())
+    return Diagnostic("E002", f"unexpected character `{shown}`: expected {expected}", span,
+                      "numbers are whole numbers; a range is written `32..35`" if char in ".-" else None)
+
+
+def _end_span(text: str, file: str) -> Span:
+    lines = text.splitlines() or [""]
+    line = len(lines)
+    col = len(lines[-1].expandtabs(1)) + 1
+    return Span(file, line, col, line, col)
+
+
+def _describe(token: Token) -> str:
+    if token.type == "INT":
+        return f"number {token}"
+    if token.type in ("NAME", "FLOAT", "STRING", "TRANSITION", "DIMENSIONS"):
+        return f"`{token}`"
+    return f"`{token}`" if str(token) else FRIENDLY.get(token.type, token.type)
+
+
+def _keyword(name: str) -> str | None:
+    term = _terminals().get(name)
+    if term is not None and term.pattern.type == "str":
+        return term.pattern.value
+    return None
+
+
+def _keywords(names) -> list[str]:
+    return [k for k in (_keyword(n) for n in names) if k and k.isalpha()]
+
+
+def _terminals() -> dict:
+    return {t.name: t for t in lark_parser().terminals}
+
+
+def _expected(names) -> str:
+    words = set()
+    starters = set()
+    for name in names:
+        keyword = _keyword(name)
+        if keyword in STATEMENT_KEYWORDS:
+            starters.add(keyword)
+        elif keyword is not None:
+            words.add(f"`{keyword}`")
+        elif name in FRIENDLY:
+            words.add(FRIENDLY[name])
+    # All statement keywords acceptable means "a statement may begin here".
+    if len(starters) >= len(STATEMENT_KEYWORDS) - 1:
+        words.add("a new statement")
+        words.discard(FRIENDLY["$END"])
+    else:
+        words.update(f"`{k}`" for k in starters)
+    ordered = sorted(words, key=lambda w: (w.startswith("`"), w))
+    if not ordered:
+        return "something else"
+    if len(ordered) > 8:
+        ordered = ordered[:8] + ["..."]
+    return ordered[0] if len(ordered) == 1 else ", ".join(ordered[:-1]) + " or " + ordered[-1]
+
+
+def _mistake(exc: UnexpectedToken) -> tuple[str, str | None] | None:
+    if exc.state is None:
+        return None
+    try:
+        return exc.match_examples(lark_parser().parse, MISTAKES, use_accepts=True)
+    except Exception:  # noqa: BLE001 - a failed guess must not hide the error
+        return None
