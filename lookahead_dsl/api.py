@@ -12,11 +12,65 @@ from .diagnostics import Diagnostic, DiagnosticError
 __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- automata kernel (sync, supcon, truncate, ...) --------------------------
+# TCT's procedures on Automaton objects; see docs/kernel.md.
 
+from .automata import (  # noqa: E402
+    BudgetExceeded,
+    Truncation,
+    allevents,
+    condat,
+    is_controllable,
+    is_nonblocking,
+    isomorph,
+    meet,
+    nonconflict,
+    parity_renumbering,
+    selfloop,
+    supcon,
+    sync,
+    trim,
+    truncate,
+)
+
+__all__ += [
+    "BudgetExceeded",
+    "Truncation",
+    "allevents",
+    "condat",
+    "is_controllable",
+    "is_nonblocking",
+    "isomorph",
+    "meet",
+    "nonconflict",
+    "parity_renumbering",
+    "selfloop",
+    "supcon",
+    "sync",
+    "trim",
+    "truncate",
+]
 
 
 # --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+# read_ads(path) -> Automaton (tolerant; DiagnosticError E901-E907 on bad input);
+# write_ads(g, path) -> AdsExport (path, state map, event map, warnings), writes
+# NAME.json beside; write_dot(g, path); write_gen(g, path) for libFAUDES.
 
+from .export.ads import AdsExport, ads_text, parse_ads, read_ads, write_ads  # noqa: E402
+from .export.dot import dot_text, write_dot  # noqa: E402
+from .export.gen import gen_text, write_gen  # noqa: E402
+
+__all__ += [
+    "AdsExport",
+    "ads_text",
+    "parse_ads",
+    "read_ads",
+    "write_ads",
+    "dot_text",
+    "write_dot",
+    "gen_text",
+    "write_gen",
+]
 
 
 # --- language: load, check, format ------------------------------------------

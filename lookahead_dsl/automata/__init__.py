@@ -8,7 +8,18 @@ package.  Operations carry TCT's names: ``sync``, ``meet``, ``trim``,
 
 from .automaton import Automaton, Event
 from .product import BudgetExceeded, meet, sync, union_events
-from .structure import allevents, coreachable, predecessors, reachable, selfloop, subautomaton, trim
+from .structure import (
+    MAX_TCT_LABEL,
+    allevents,
+    coreachable,
+    parity_renumbering,
+    predecessors,
+    reachable,
+    relabel,
+    selfloop,
+    subautomaton,
+    trim,
+)
 from .synthesis import condat, is_controllable, supcon, uncontrollable_disablements
 from .truncation import Truncation, truncate
 from .verification import is_nonblocking, isomorph, nonconflict
@@ -25,9 +36,12 @@ __all__ = [
     "is_nonblocking",
     "isomorph",
     "meet",
+    "parity_renumbering",
+    "MAX_TCT_LABEL",
     "nonconflict",
     "predecessors",
     "reachable",
+    "relabel",
     "selfloop",
     "subautomaton",
     "supcon",

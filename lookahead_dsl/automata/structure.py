@@ -106,3 +106,47 @@ def allevents(g: Automaton, name: str = "ALL") -> Automaton:
     """TCT ``allevents``: one marked state with a self-loop on every event of ``g``."""
     alphabet = {label: g.events[label] for label in sorted(g.events)}
     return Automaton(name, alphabet, [{label: 0 for label in alphabet}], 0, [0])
+
+
+def relabel(g: Automaton, mapping: dict[int, Event | int], name: str | None = None) -> Automaton:
+    """Rename events: ``mapping`` sends old labels to new labels (or Events;
+    a bare label keeps the old event's controllability and name).  Labels not
+    in ``mapping`` stay.  Raises ``ValueError`` if two events would merge."""
+    new_events: dict[int, Event] = {}
+    new_label: dict[int, int] = {}
+    for label, ev in g.events.items():
+        target = mapping.get(label, label)
+        if not isinstance(target, Event):
+            target = Event(target, ev.controllable, ev.name)
+        if target.label in new_events:
+            raise ValueError(f"relabelling merges events into {target.label}")
+        new_events[target.label] = target
+        new_label[label] = target.label
+    delta = [{new_label[e]: d for e, d in row.items()} for row in g.delta]
+    events = {label: new_events[label] for label in sorted(new_events)}
+    return Automaton(g.name if name is None else name, events, delta, g.initial, g.marked, g.state_labels)
+
+
+MAX_TCT_LABEL = 9999
+
+
+def parity_renumbering(g: Automaton) -> dict[int, int]:
+    """Fresh labels for the events whose controllability breaks TCT's parity
+    rule (odd = controllable): ``{old label: new label}``, empty when all
+    agree.  New labels have the right parity, are unused by ``g`` and are
+    taken in increasing order above its largest label (sorted old labels
+    first), so the map is deterministic.  Apply it with :func:`relabel`.
+    """
+    wrong = [label for label, ev in sorted(g.events.items()) if (label % 2 == 1) != ev.controllable]
+    used = set(g.events)
+    mapping: dict[int, int] = {}
+    candidate = max(used, default=0) + 1
+    for label in wrong:
+        want_odd = g.events[label].controllable
+        while candidate in used or (candidate % 2 == 1) != want_odd:
+            candidate += 1
+        if candidate > MAX_TCT_LABEL:
+            raise ValueError(f"no free TCT label of the right parity for event {label}")
+        mapping[label] = candidate
+        used.add(candidate)
+    return mapping

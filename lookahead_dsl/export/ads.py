@@ -1,0 +1,306 @@
+"""TCT ADS files: write them exactly as CTCT does, read them tolerantly.
+
+An ADS file holds a name, a state count (states ``0 .. size-1``, 0 initial),
+marker states, vocal states and ``source label target`` triples.  It has no
+alphabet: the events are the labels used, controllable when odd.  Writing
+renumbers states so that the initial one is 0 and returns the number -> label
+map (:func:`write_state_map` puts it in ``NAME.json`` beside ``NAME.ADS``);
+events whose controllability breaks TCT's parity get fresh labels first, with
+a warning, and the event map goes in the same JSON file.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Hashable, NamedTuple
+
+from ..automata import Automaton, Event, parity_renumbering, relabel
+from ..automata.structure import MAX_TCT_LABEL
+from ..diagnostics import Diagnostic, DiagnosticError, Span
+
+HEADER = "# CTCT ADS auto-generated"
+SIZE_BLOCK = (
+    "State size (State set will be (0,1....,size-1)):",
+    "# <-- Enter state size, in range 0 to 2000000, on line below.",
+)
+MARKER_BLOCK = (
+    "Marker states:",
+    "# <-- Enter marker states, one per line.",
+    "# To mark all states, enter *.",
+    "# If no marker states, leave line blank.",
+    "# End marker list with blank line.",
+)
+VOCAL_BLOCK = (
+    "Vocal states:",
+    "# <-- Enter vocal output states, one per line.",
+    "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
+    "# Example: 0 10",
+    "# If no vocal states, leave line blank.",
+    "# End vocal list with blank line.",
+)
+TRANSITION_BLOCK = (
+    "Transitions:",
+    "# <-- Enter transition triple, one per line.",
+    "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
+    "# Transition_Label in range 0 to 9999.",
+    "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
+)
+
+
+class AdsExport(NamedTuple):
+    """What :func:`write_ads` wrote: the file, the state map ``{number:
+    label}``, the event map ``{written label: original label}`` (identity
+    unless the parity rule forced new labels) and any warnings."""
+
+    path: Path
+    states: dict[int, Hashable]
+    events: dict[int, int]
+    warnings: tuple[Diagnostic, ...]
+
+
+# --- writing ------------------------------------------------------------------
+
+
+def tct_order(g: Automaton) -> list[int]:
+    """Old state numbers in ADS order: the initial state first, then the
+    others in increasing order."""
+    if g.initial is None:
+        return []
+    return [g.initial] + [s for s in range(g.num_states) if s != g.initial]
+
+
+def ads_text(g: Automaton, name: str | None = None) -> str:
+    """The ADS text of ``g`` (states renumbered by :func:`tct_order`)."""
+    order = tct_order(g)
+    new = {old: i for i, old in enumerate(order)}
+    lines = [HEADER, "", name or g.name or "UNNAMED", ""]
+    lines += [*SIZE_BLOCK, str(len(order)), ""]
+    lines += [*MARKER_BLOCK, *(str(m) for m in sorted(new[s] for s in g.marked if s in new)), ""]
+    lines += [*VOCAL_BLOCK, ""]
+    lines += list(TRANSITION_BLOCK)
+    triples = sorted((new[src], label, new[dst]) for src, label, dst in g.transitions())
+    lines += [f"{src:<5} {label:<3} {dst}" for src, label, dst in triples]
+    return "\n".join(lines) + "\n"
+
+
+def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map: bool = True) -> AdsExport:
+    """Write ``g`` as TCT ADS to ``path`` (and ``NAME.json`` beside it unless
+    ``state_map`` is false and no event was renumbered).
+
+    The name in the file is ``name``, else ``g.name``, else the file's stem.
+    """
+    path = Path(path)
+    name = name or g.name or path.stem
+    mapping = parity_renumbering(g)
+    warnings: tuple[Diagnostic, ...] = ()
+    if mapping:
+        g = relabel(g, mapping)
+        moved = ", ".join(f"{old} -> {new}" for old, new in sorted(mapping.items()))
+        warnings = (
+            Diagnostic(
+                "W901",
+                f"{name}: events renumbered to keep TCT's parity (odd = controllable): {moved}",
+                Span(str(path), 1, 1),
+                f"the event map is in {path.with_suffix('.json').name}",
+                severity="warning",
+            ),
+        )
+    path.write_text(ads_text(g, name), encoding="utf-8")
+    states = {i: g.label_of(old) for i, old in enumerate(tct_order(g))}
+    back = {new: old for old, new in mapping.items()}
+    events = {label: back.get(label, label) for label in sorted(g.events)}
+    if state_map or mapping:
+        write_state_map(path.with_suffix(".json"), name, states, g, events)
+    return AdsExport(path, states, events, warnings)
+
+
+def _jsonable(label: Hashable):
+    if isinstance(label, (tuple, list)):
+        return [_jsonable(x) for x in label]
+    if label is None or isinstance(label, (int, float, str, bool)):
+        return label
+    return str(label)
+
+
+def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g: Automaton,
+                    events: dict[int, int]) -> Path:
+    """Write ``{"name", "states": {number: label}, "events": {label: {"original",
+    "controllable", "name"}}}`` as JSON (keys in numeric order)."""
+    data = {
+        "name": name,
+        "states": {str(i): _jsonable(states[i]) for i in sorted(states)},
+        "events": {
+            str(label): {
+                "original": events[label],
+                "controllable": g.events[label].controllable,
+                "name": g.events[label].name,
+            }
+            for label in sorted(events)
+        },
+    }
+    path = Path(path)
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    return path
+
+
+# --- reading ------------------------------------------------------------------
+
+_SECTIONS = (("state size", "size"), ("marker", "marker"), ("vocal", "vocal"), ("transition", "trans"))
+_NUMBER = re.compile(r"[^\s,\[\]()]+")
+
+
+def _section(text: str) -> str | None:
+    """The section a header line opens (``Marker states:``, ``MARKER STATES``,
+    ``Transitions:`` ...), or None; a one-word line without a colon is data
+    (a DES may well be called ``MARKER1``)."""
+    low = text.lower()
+    if ":" not in low and " " not in low:
+        return None
+    for prefix, key in _SECTIONS:
+        if low.startswith(prefix):
+            return key
+    return None
+
+
+def _tokens(text: str) -> list[tuple[str, int]]:
+    """Tokens with their 1-based columns; commas and brackets separate."""
+    return [(m.group(), m.start() + 1) for m in _NUMBER.finditer(text)]
+
+
+class _Reader:
+    def __init__(self, text: str, filename: str):
+        self.file = filename
+        self.errors: list[Diagnostic] = []
+        self.name: str | None = None
+        self.size: int | None = None
+        self.size_line = 0
+        self.marks: list[tuple[int, int, int]] = []  # (state, line, col)
+        self.all_marked = False
+        self.triples: list[tuple[int, int, int, int, int]] = []  # src, label, dst, line, col
+        self.section: str | None = None
+        for number, raw in enumerate(text.splitlines(), 1):
+            self.line(number, raw.split("#", 1)[0].rstrip(), len(raw) - len(raw.lstrip()) + 1)
+
+    def error(self, code: str, message: str, line: int, col: int, width: int, hint: str) -> None:
+        self.errors.append(Diagnostic(code, message, Span(self.file, line, col, line, col + width), hint))
+
+    def line(self, number: int, text: str, indent: int) -> None:
+        body = text.strip()
+        if not body:
+            return
+        key = _section(body)
+        if key is not None:
+            self.section = key
+            return
+        if self.section is None:
+            if self.name is None:
+                self.name = body
+            else:
+                self.error("E907", f"unexpected text `{body}` before the first section", number, indent,
+                           len(body), "an ADS file starts with its name, then `State size`, `Marker states`, "
+                           "`Vocal states` and `Transitions`")
+            return
+        getattr(self, "read_" + self.section)(number, _tokens(text))
+
+    def ints(self, number: int, tokens, count: int, what: str, example: str) -> list[int] | None:
+        values = []
+        for tok, col in tokens:
+            try:
+                values.append(int(tok))
+            except ValueError:
+                self.error("E904", f"expected {what}, found `{tok}`", number, col, len(tok), f"write e.g. `{example}`")
+                return None
+        if len(values) != count:
+            col = tokens[0][1]
+            self.error("E904", f"expected {what} ({count} number{'s' * (count > 1)}), found {len(values)}",
+                       number, col, 1, f"write e.g. `{example}`")
+            return None
+        return values
+
+    def read_size(self, number: int, tokens) -> None:
+        if self.size is not None:
+            tok, col = tokens[0]
+            self.error("E902", f"a second state size `{tok}`", number, col, len(tok), "give the state size once")
+            return
+        values = self.ints(number, tokens, 1, "the state size", "3")
+        if values is not None:
+            if values[0] < 0:
+                self.error("E902", f"negative state size {values[0]}", number, tokens[0][1], len(tokens[0][0]),
+                           "the state size is a count, 0 or more")
+                return
+            self.size, self.size_line = values[0], number
+
+    def read_marker(self, number: int, tokens) -> None:
+        for tok, col in tokens:
+            if tok == "*":
+                self.all_marked = True
+                continue
+            try:
+                self.marks.append((int(tok), number, col))
+            except ValueError:
+                self.error("E904", f"expected a marker state, found `{tok}`", number, col, len(tok),
+                           "list marker states one per line, or `*` to mark all states")
+
+    def read_vocal(self, number: int, tokens) -> None:
+        self.ints(number, tokens, 2, "a vocal state and its output", "0 10")
+
+    def read_trans(self, number: int, tokens) -> None:
+        values = self.ints(number, tokens, 3, "a transition `source label target`", "0 11 1")
+        if values is not None:
+            self.triples.append((*values, number, tokens[0][1]))
+
+
+def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
+    """An automaton from ADS text; raises :class:`DiagnosticError` (codes
+    E902-E907) with every problem found."""
+    r = _Reader(text, filename)
+    if r.size is None and not r.errors:
+        r.error("E902", "no state size", max(1, len(text.splitlines())), 1, 1,
+                "add `State size (State set will be (0,1....,size-1)):` and the number on the next line")
+    size = r.size or 0
+    if r.errors:
+        raise DiagnosticError(r.errors)
+    for state, line, col in r.marks:
+        _check_state(r, state, size, line, col)
+    delta: list[dict[int, int]] = [{} for _ in range(size)]
+    for src, label, dst, line, col in r.triples:
+        if not 0 <= label <= MAX_TCT_LABEL:
+            r.error("E906", f"event label {label} out of range", line, col, 1,
+                    f"TCT labels are 0 to {MAX_TCT_LABEL}")
+        if _check_state(r, src, size, line, col) and _check_state(r, dst, size, line, col):
+            old = delta[src].setdefault(label, dst)
+            if old != dst:
+                r.error("E905", f"state {src} has event {label} to both {old} and {dst}", line, col, 1,
+                        "ADS automata are deterministic: keep one of the two transitions")
+    if r.errors:
+        raise DiagnosticError(r.errors)
+    name = r.name or Path(filename).stem
+    if size == 0:
+        return Automaton.empty(name, {})
+    labels = sorted({label for row in delta for label in row})
+    marked = range(size) if r.all_marked else [m for m, _, _ in r.marks]
+    return Automaton(name, {label: Event.tct(label) for label in labels}, delta, 0, marked)
+
+
+def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool:
+    if 0 <= state < size:
+        return True
+    r.error("E903", f"state {state} out of range (states are 0 to {size - 1})" if size else
+            f"state {state} in an automaton of size 0", line, col, 1,
+            f"raise the state size (line {r.size_line}) or fix the state number")
+    return False
+
+
+def read_ads(path: str | Path) -> Automaton:
+    """Read a TCT ADS file; a missing or unreadable file is error E901."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise DiagnosticError(
+            Diagnostic("E901", f"cannot read {path}: {exc.strerror or exc}", None,
+                       "check the file name (TCT files end in .ADS)")
+        ) from None
+    return parse_ads(text, str(path))
