@@ -144,7 +144,7 @@ def _areas(model: Model, robots: Sequence[RobotModel]) -> list[str]:
     ):
         out.append(
             f'  {name} [pos={_pos(model, row, mid)}, width="{width:.2f}", height="0.6", '
-            f'fillcolor="#eeeeee", label="{cell}  {text}", fontsize="16"];'
+            f'fillcolor="#eeeeee", label="{cell} – {text}", fontsize="16"];'
         )
     for k, rm in enumerate(robots):
         colour = robot_colour(k)
