@@ -119,6 +119,7 @@ class Calibration:
     right_motor: str = "C"
     left_sensor: str = "S1"
     right_sensor: str = "S4"
+    sensor_offset: float = 60.0  # from the wheel axle forward to the sensors
 
 
 @dataclass(frozen=True)
