@@ -36,6 +36,7 @@ CALIBRATION = {
     "right_motor": Field("word", MOTOR_PORTS),
     "left_sensor": Field("word", SENSOR_PORTS),
     "right_sensor": Field("word", SENSOR_PORTS),
+    "sensor_offset": Field("number", low=0),
 }
 HOST = {
     "address": Field("word"),

@@ -3,7 +3,8 @@
 The formatter works on the parser's own tokens, comments included, so it can
 never change what a file means: it only rewrites the space between tokens.
 
-- one space between words; none inside ``(...)``, ``[...]``, around ``..``
+- one space between words, two between items that share a line
+  (``idle -11-> busy  busy -10-> idle``); none inside ``(...)``, ``[...]``, around ``..``
   and before ``,``; ``{ a b }`` with inner spaces; two spaces before a
   trailing comment, and trailing comments on consecutive lines aligned;
 - two spaces of indentation per open ``{``;
@@ -13,7 +14,7 @@ never change what a file means: it only rewrites the space between tokens.
 - ``7x10`` becomes ``7 x 10`` and ``a-11->b`` becomes ``a -11-> b``.
 
 >>> format_text("robot 1 {start 7   item 32 goal 70}  # r1")
-'robot 1 { start 7 item 32 goal 70 }  # r1\\n'
+'robot 1 { start 7  item 32  goal 70 }  # r1\\n'
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from typing import Any, Iterable
 from lark import Token
 
 from .parser import parse, tokens
-from .tree import Block, EventNode, Item, Setting, Statement, Transition
+from .tree import Block, Item, Statement
 
 _NO_SPACE_AFTER = {"(", "[", ".."}
 _NO_SPACE_BEFORE = {")", "]", ",", ".."}
@@ -47,9 +48,9 @@ def format_text(text: str, file: str = "<string>") -> str:
         first = line[0]
         closing = str(first) == "}"
         indent = 2 * max(depth - (1 if closing else 0), 0)
-        body = _split(line)
+        body = _split(line, starts)
         if first.type == "COMMENT" or closing or (first.line, first.column) in starts:
-            anchor = (indent, indent + _second_column(line)) if first.type != "COMMENT" else anchor
+            anchor = (indent, indent + _second_column(line, starts)) if first.type != "COMMENT" else anchor
         else:
             indent = anchor[1] if anchor is not None and anchor[1] > anchor[0] else indent + 4
         if out and number > previous_line + 1 and not out[-1][0].endswith("{") and not closing:
@@ -60,11 +61,11 @@ def format_text(text: str, file: str = "<string>") -> str:
     return "\n".join(_align_comments(out)) + "\n"
 
 
-def _split(line: list[Token]) -> tuple[str, str | None]:
+def _split(line: list[Token], starts: set[tuple[int, int]]) -> tuple[str, str | None]:
     """(the code of a line, its trailing comment or None)."""
     if len(line) > 1 and line[-1].type == "COMMENT":
-        return _join(line[:-1]), _text(line[-1])
-    return _join(line), None
+        return _join(line[:-1], starts), _text(line[-1])
+    return _join(line, starts), None
 
 
 def _align_comments(lines: list[tuple[str, str | None]]) -> list[str]:
@@ -100,11 +101,14 @@ def _text(t: Token) -> str:
     return s
 
 
-def _join(line: list[Token]) -> str:
+def _join(line: list[Token], starts: set[tuple[int, int]] = frozenset()) -> str:
     out = ""
     prev: Token | None = None
     for t in line:
-        out += _gap(prev, t) + _text(t)
+        gap = _gap(prev, t)
+        if gap == " " and (t.line, t.column) in starts and str(prev) != "{":
+            gap = "  "
+        out += gap + _text(t)
         prev = t
     return out
 
@@ -122,31 +126,34 @@ def _gap(prev: Token | None, t: Token) -> str:
     return " "
 
 
-def _second_column(line: list[Token]) -> int:
+def _second_column(line: list[Token], starts: set[tuple[int, int]]) -> int:
     """Column (0-based, in the formatted line) where the line's 2nd token starts."""
     code = [t for t in line if t.type != "COMMENT"]
     if len(code) < 2:
         return 0
-    return len(_join(code[:1])) + len(_gap(code[0], code[1]))
+    return len(_join(code[:2], starts)) - len(_text(code[1]))
 
 
 def _item_starts(statements: Iterable[Statement]) -> set[tuple[int, int]]:
-    """Where each statement and block item begins: lines that start one are not continuations."""
+    """Where each statement and each block item begins (not a continuation)."""
     found: set[tuple[int, int]] = set()
 
-    def visit(node: Any) -> None:
-        if isinstance(node, (Statement, Item, Block, Setting, EventNode, Transition)):
+    def visit(node: Any, in_block: bool) -> None:
+        if in_block or isinstance(node, Statement):
             found.add((node.span.line, node.span.col))
         if isinstance(node, Statement):
             for value in node.fields.values():
-                visit(value)
-        elif isinstance(node, (Item, Block)):
-            for child in node.args if isinstance(node, Item) else node.items:
-                visit(child)
+                visit(value, False)
+        elif isinstance(node, Block):
+            for child in node.items:
+                visit(child, True)
+        elif isinstance(node, Item):
+            for child in node.args:
+                visit(child, False)
         elif isinstance(node, list):
             for child in node:
-                visit(child)
+                visit(child, False)
 
     for s in statements:
-        visit(s)
+        visit(s, False)
     return found
