@@ -53,8 +53,8 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     all_robots = robot_list + [c.robot for c in changes if c.robot is not None and c.robot.id not in fleet.known]
     rules.event_clashes(all_robots, fleet)
     rules.shared_places(robot_list, fleet)
-    if robot_list and not mutexes and warehouse is not None:
-        report.warning("W004", "no `mutex` rule: robots may share cells", robot_list[0].span,
+    if len(all_robots) > 1 and not mutexes and warehouse is not None:
+        report.warning("W004", "no `mutex` rule: robots may share cells", all_robots[1].span,
                        "add `mutex cells except waiting delivery` (the paper's rule)")
     decls, comps = _automata(statements, report)
     return Model(
@@ -133,6 +133,11 @@ def _changes(statements: list[Statement], fleet: robots.Fleet) -> list:
     out = []
     ordered = sorted((s for s in statements if s.kind == "change"),
                      key=lambda s: fleet.values.number(s.fields["step"]) or 0)
+    for s in ordered:
+        what = s.fields["what"]
+        rid = what.args[0].value if what.key == "arrive" else None
+        if rid is not None and rid not in fleet.known and rid not in fleet.arrivals:
+            fleet.arrivals[rid] = fleet.values.number(s.fields["step"]) or 0
     for s in ordered:
         out += rules.change(s, fleet, failed)
     return out

@@ -22,7 +22,8 @@ class Fleet:
     values: Values
     report: Report
     known: dict[int, Span] = field(default_factory=dict)  # robot id -> declared at
-    arrivals: dict[int, int] = field(default_factory=dict)  # robot id -> first arrival step
+    arrivals: dict[int, int] = field(default_factory=dict)  # new robot id -> first arrival step
+    arrived: set[int] = field(default_factory=set)  # arrivals checked so far
 
 
 def robot(statement: Statement, fleet: Fleet) -> Robot | None:

@@ -66,7 +66,8 @@ def _arrive(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
     if rid.value < 1:
         fleet.report.error("E203", f"robot {rid.value}: robot numbers start at 1", rid.span)
         return []
-    exists = rid.value in fleet.known or rid.value in fleet.arrivals
+    exists = rid.value in fleet.known or rid.value in fleet.arrived
+    fleet.arrived.add(rid.value)
     if exists:
         for item in block.items:
             if not (isinstance(item, Block) and item.kind == "task") and not (
@@ -76,8 +77,6 @@ def _arrive(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
                 fleet.report.error("E501", f"robot {rid.value} already exists: its `{word}` belongs "
                                    "where it is first declared", item.span,
                                    "an arrival for an existing robot only adds tasks")
-    else:
-        fleet.arrivals[rid.value] = step
     robot = robots._robot_body(rid.value, block, span, fleet)
     return [Change(step, "arrive", robot=robot, robot_id=rid.value, span=span)]
 
@@ -118,17 +117,19 @@ def _block(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
 
 def event_clashes(all_robots: list[Robot], fleet: Fleet) -> None:
     """No two moves of different robots may share an event number."""
-    owner: dict[int, tuple[int, str]] = {}
+    owner: dict[int, int] = {}
     for r in sorted(all_robots, key=lambda r: r.id):
         s = r.events if r.events is not None else fleet.scheme
+        shared: dict[int, list[int]] = {}
         for d in DIRECTIONS:
             label = s.label(r.id, d)
-            other = owner.get(label)
-            if other is not None and other[0] != r.id:
-                fleet.report.error("E208", f"event {label} is robot {r.id}'s {d} move and also robot "
-                                   f"{other[0]}'s {other[1]} move", r.span,
-                                   "change one robot's `events { ... }` so every move has its own number")
-            owner.setdefault(label, (r.id, d))
+            if owner.get(label, r.id) != r.id:
+                shared.setdefault(owner[label], []).append(label)
+            owner.setdefault(label, r.id)
+        for other, labels in sorted(shared.items()):
+            shown = ", ".join(map(str, labels))
+            fleet.report.error("E208", f"robot {r.id}'s events {shown} are also robot {other}'s", r.span,
+                               "change one robot's `events { ... }` so every move has its own number")
 
 
 def shared_places(all_robots: list[Robot], fleet: Fleet) -> None:

@@ -153,16 +153,17 @@ def scheme(block: Block, values: Values, report: Report, base: EventScheme | Non
         if control is not None:
             (uncontrollable.add if control.text == "uncontrollable" else uncontrollable.discard)(word.text)
     result = EventScheme(tuple((d, offsets[d]) for d in DIRECTIONS), multiplier, frozenset(uncontrollable))
-    _check_scheme(result, block.span, report)
+    _check_scheme(result, {k: v for k, v in seen.items()}, block.span, report)
     return result
 
 
-def _check_scheme(s: EventScheme, span: Span, report: Report) -> None:
+def _check_scheme(s: EventScheme, where: dict[str, Span], block: Span, report: Report) -> None:
     if s.multiplier < 1:
-        report.error("E209", "the event multiplier must be at least 1", span)
+        report.error("E209", "the event multiplier must be at least 1", where.get("multiplier", block))
         return
     by_offset: dict[int, str] = {}
     for d, o in s.offsets:
+        span = where.get(d, block)
         if o >= s.multiplier:
             report.error("E209", f"offset {o} for {d} is not below the multiplier {s.multiplier}", span,
                          "robot k's event is multiplier*k + offset, so offsets must be 0..multiplier-1")

@@ -195,8 +195,8 @@ def _expected(names) -> str:
     ordered = sorted(words, key=lambda w: (w.startswith("`"), w))
     if not ordered:
         return "something else"
-    if len(ordered) > 8:
-        ordered = ordered[:8] + ["..."]
+    if len(ordered) > 12:
+        ordered = ordered[:12] + ["..."]
     return ordered[0] if len(ordered) == 1 else ", ".join(ordered[:-1]) + " or " + ordered[-1]
 
 
@@ -204,6 +204,6 @@ def _mistake(exc: UnexpectedToken) -> tuple[str, str | None] | None:
     if exc.state is None:
         return None
     try:
-        return exc.match_examples(lark_parser().parse, MISTAKES, use_accepts=True)
+        return exc.match_examples(lark_parser().parse, MISTAKES, use_accepts=False)
     except Exception:  # noqa: BLE001 - a failed guess must not hide the error
         return None
