@@ -1,0 +1,26 @@
+"""Every ```des example in docs/language.md checks clean and is formatted."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from conftest import ROOT
+from lookahead_dsl.api import format_text
+from lookahead_dsl.semantics import check_text
+
+DOC = ROOT / "docs" / "language.md"
+BLOCKS = re.findall(r"^```des\n(.*?)^```$", DOC.read_text(encoding="utf-8"), re.S | re.M)
+
+
+def test_the_reference_has_examples():
+    assert len(BLOCKS) >= 10
+
+
+@pytest.mark.parametrize("block", BLOCKS, ids=[f"example{i + 1}" for i in range(len(BLOCKS))])
+def test_example_checks_clean(block):
+    model, diagnostics = check_text(block, str(DOC))
+    errors = [d.render(block) for d in diagnostics if d.severity == "error"]
+    assert model is not None and not errors, "\n".join(errors)
+    assert format_text(block, str(DOC)) == block
