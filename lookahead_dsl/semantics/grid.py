@@ -106,13 +106,14 @@ def free(w: Warehouse, cell: int) -> bool:
 
 def reachable(w: Warehouse, source: int) -> set[int]:
     """The free cells a robot can reach from ``source`` (itself included)."""
+    walls = w.rack_cells | w.blocked
     seen = {source}
     todo = deque([source])
     while todo:
         cell = todo.popleft()
         for d in ("north", "east", "south", "west"):
             n = w.neighbour(cell, d)
-            if n is not None and n not in seen and free(w, n):
+            if n is not None and n not in seen and n not in walls:
                 seen.add(n)
                 todo.append(n)
     return seen
