@@ -133,3 +133,15 @@ def test_changes_spec_holds_every_kind_of_change():
 def test_large_warehouse_has_a_dozen_robots():
     m = load(str(ROOT / "specs" / "warehouse_15x20.des"))
     assert len(m.robots) >= 12 and (m.warehouse.rows, m.warehouse.cols) == (15, 20)
+
+
+def test_case_study_file_gives_the_hand_built_model():
+    from dataclasses import replace
+
+    from case_study import case_study
+
+    m = load(str(ROOT / "specs" / "paper_case_study.des"))
+    hand = case_study(n=3, attitude="optimistic", reading="window")
+    assert m.warehouse.delivery_cell == hand.warehouse.delivery_cell
+    same = replace(m, file=hand.file, mutex=(), warehouse=replace(m.warehouse, delivery=None))
+    assert same == hand
