@@ -118,7 +118,8 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
         return _bad_character(exc, text, file)
     assert isinstance(exc, UnexpectedToken)
     token = exc.token
-    expected = _expected(exc.accepts or exc.expected)
+    names = _acceptable(text, token.start_pos if token.type != "$END" else None) or exc.expected
+    expected = _expected(names)
     mistake = _mistake(exc)
     if token.type == "$END":
         span = _end_span(text, file)
@@ -129,7 +130,7 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
         return Diagnostic("E001", f"{mistake[0]} (found {_describe(token)})", span, mistake[1])
     hint = None
     if token.type == "NAME":
-        hint = did_you_mean(str(token), _keywords(exc.accepts or exc.expected))
+        hint = did_you_mean(str(token), _keywords(names))
     return Diagnostic("E001", f"unexpected {_describe(token)}: expected {expected}", span, hint)
 
 
@@ -140,9 +141,28 @@ def _bad_character(exc: UnexpectedCharacters, text: str, file: str) -> Diagnosti
         return Diagnostic("E004", "this string is not closed before the end of the line", span,
                           'add the closing `"`')
     shown = repr(char)[1:-1] if not char.isprintable() or char == "`" else char
-    expected = _expected(exc.allowed or set())
+    expected = _expected(_acceptable(text, exc.pos_in_stream) or exc.allowed or set())
     return Diagnostic("E002", f"unexpected character `{shown}`: expected {expected}", span,
                       "numbers are whole numbers; a range is written `32..35`" if char in ".-" else None)
+
+
+def _acceptable(text: str, pos: int | None) -> set[str]:
+    """The terminals the parser accepts just before ``pos`` (None: the end).
+
+    LALR's merged states expect more than is really possible; replaying the
+    parse up to the error and asking the parser gives the exact set.
+    """
+    interactive = lark_parser().parse_interactive(text)
+    try:
+        for token in interactive.iter_parse():
+            if pos is not None and token.start_pos >= pos:
+                break
+    except UnexpectedInput:
+        pass
+    try:
+        return set(interactive.accepts())
+    except UnexpectedInput:  # pragma: no cover - a state that accepts nothing
+        return set()
 
 
 def _end_span(text: str, file: str) -> Span:
