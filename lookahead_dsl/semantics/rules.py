@@ -32,6 +32,7 @@ def mutex(statement: Statement, fleet: Fleet, names: dict[str, Span]) -> Mutex |
                 unknown_robot(rid, fleet)
         rids = frozenset(r.value for r in f["robots"])
     if w is None:
+        fleet.values.cells(f["cells"], {"waiting": 0, "delivery": 0})  # still report unknown constants
         return None
     size = w.rows * w.cols
     areas = {"waiting": w.waiting, "delivery": w.delivery_cell}

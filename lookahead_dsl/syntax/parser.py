@@ -31,6 +31,14 @@ STATEMENT_KEYWORDS = (
     "layout", "calibration", "at", "automaton", "plant", "spec", "supervisor",
 )
 
+# Punctuation the language does without, and what to write instead.
+NOT_NEEDED = {
+    ",": "separate items with spaces, not commas (commas only go between call arguments)",
+    ";": "no `;` is needed: a statement ends where the next begins",
+    ":": "no `:` is needed: write `name value`, e.g. `north 1`",
+    "=": "settings are written `name value`, without `=`",
+}
+
 # Common mistakes, recognised by the parser state they leave (match_examples).
 MISTAKES = {
     ("grid needs rows `x` columns", "write it as `grid 7 x 10`"): [
@@ -128,7 +136,7 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
     span = Span(file, token.line, token.column, token.end_line, token.end_column)
     if mistake:
         return Diagnostic("E001", f"{mistake[0]} (found {_describe(token)})", span, mistake[1])
-    hint = None
+    hint = NOT_NEEDED.get(str(token))
     if token.type == "NAME":
         hint = did_you_mean(str(token), _keywords(names))
     return Diagnostic("E001", f"unexpected {_describe(token)}: expected {expected}", span, hint)
@@ -142,8 +150,8 @@ def _bad_character(exc: UnexpectedCharacters, text: str, file: str) -> Diagnosti
                           'add the closing `"`')
     shown = repr(char)[1:-1] if not char.isprintable() or char == "`" else char
     expected = _expected(_acceptable(text, exc.pos_in_stream) or exc.allowed or set())
-    return Diagnostic("E002", f"unexpected character `{shown}`: expected {expected}", span,
-                      "numbers are whole numbers; a range is written `32..35`" if char in ".-" else None)
+    hint = "numbers are whole numbers; a range is written `32..35`" if char in ".-" else NOT_NEEDED.get(char)
+    return Diagnostic("E002", f"unexpected character `{shown}`: expected {expected}", span, hint)
 
 
 def _acceptable(text: str, pos: int | None) -> set[str]:
