@@ -79,6 +79,10 @@ __all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
 
 
 # --- language: load, check, format ------------------------------------------
+# load(path) -> Model (DiagnosticError with every error); load_text(text, file);
+# check(path) -> (Model | None, diagnostics incl. warnings); format_text(text,
+# file) -> canonical text; evaluate(model) -> {name: Automaton} for the file's
+# automata and compositions. See docs/language.md.
 
 from .semantics import check, load, load_text  # noqa: E402
 from .semantics.evaluate import evaluate  # noqa: E402

@@ -71,3 +71,14 @@ def test_no_stale_golden_files():
 
 def test_enough_cases():
     assert len(CASE_FILES) >= 40
+
+
+def test_every_code_in_the_language_source_is_in_the_catalogue():
+    used = set()
+    for folder in ("syntax", "semantics"):
+        for path in sorted((ROOT / "lookahead_dsl" / folder).glob("*.py")):
+            if path.name != "codes.py":
+                used.update(re.findall(r'"([EW]\d{3})"', path.read_text(encoding="utf-8")))
+    assert used, "no codes found: the pattern is wrong"
+    assert used <= set(CODES), sorted(used - set(CODES))
+    assert set(CODES) <= used, f"catalogued but never used: {sorted(set(CODES) - used)}"
