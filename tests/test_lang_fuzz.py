@@ -2,7 +2,8 @@
 
 Tokens are deleted, inserted and swapped, and files truncated; whatever comes
 out, checking it gives a model or our diagnostics (never another exception),
-and every diagnostic points inside the file it names.
+every diagnostic points inside the file it names, and whatever still parses
+formats idempotently to a file with the same model and diagnostics.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from hypothesis import strategies as st
 from conftest import ROOT
 from lookahead_dsl.diagnostics import DiagnosticError, Span
 from lookahead_dsl.semantics import check_text, load_text
+from lookahead_dsl.syntax import format_text
 
 SPECS = sorted((ROOT / "specs").glob("*.des"))
 TOTAL_INPUTS = 2100  # across all specs, at least 2,000 as the issue asks
@@ -65,6 +67,17 @@ def _inside(span: Span, texts: dict[str, str]) -> bool:
     return ok(span.line, span.col) and end_ok
 
 
+def _formats_stably(source: str, name: str, model, diagnostics) -> None:
+    """Whatever parses formats idempotently, to a text with the same meaning."""
+    if any(d.code < "E100" for d in diagnostics):
+        return
+    once = format_text(source, name)
+    assert format_text(once, name) == once, (source, once)
+    model2, diagnostics2 = check_text(once, name)
+    assert model2 == model
+    assert [(d.code, d.message) for d in diagnostics2] == [(d.code, d.message) for d in diagnostics]
+
+
 @pytest.mark.parametrize("spec", SPECS, ids=[s.stem for s in SPECS])
 def test_broken_specs_give_only_our_diagnostics(spec):
     name = str(spec)  # absolute, so includes resolve wherever pytest runs
@@ -83,5 +96,6 @@ def test_broken_specs_give_only_our_diagnostics(spec):
             load_text(source, name)
         except DiagnosticError:
             pass
+        _formats_stably(source, name, model, diagnostics)
 
     run()
