@@ -9,14 +9,15 @@ here lazily, so ``import lookahead_dsl`` stays cheap::
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 __all__ = ["api"]
 
 
 def __getattr__(name: str) -> Any:
-    from . import api
-
+    # not ``from . import api``: that asks this very hook for ``api`` again
+    api = importlib.import_module(f"{__name__}.api")
     if name == "api":
         return api
     try:

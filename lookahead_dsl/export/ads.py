@@ -178,7 +178,7 @@ class _Reader:
         self.size_line = 0
         self.marks: list[tuple[int, int, int]] = []  # (state, line, col)
         self.all_marked = False
-        self.triples: list[tuple[int, int, int, int, int]] = []  # src, label, dst, line, col
+        self.triples: list[tuple[int, int, int, int, tuple[int, ...]]] = []  # src, label, dst, line, columns
         self.section: str | None = None
         for number, raw in enumerate(text.splitlines(), 1):
             self.line(number, raw.split("#", 1)[0].rstrip(), len(raw) - len(raw.lstrip()) + 1)
@@ -249,7 +249,7 @@ class _Reader:
     def read_trans(self, number: int, tokens) -> None:
         values = self.ints(number, tokens, 3, "a transition `source label target`", "0 11 1")
         if values is not None:
-            self.triples.append((*values, number, tokens[0][1]))
+            self.triples.append((*values, number, tuple(col for _, col in tokens)))
 
 
 def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
@@ -265,15 +265,16 @@ def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
     for state, line, col in r.marks:
         _check_state(r, state, size, line, col)
     delta: list[dict[int, int]] = [{} for _ in range(size)]
-    for src, label, dst, line, col in r.triples:
+    for src, label, dst, line, cols in r.triples:
         if not 0 <= label <= MAX_TCT_LABEL:
-            r.error("E906", f"event label {label} out of range", line, col, 1,
+            r.error("E906", f"event label {label} out of range", line, cols[1], len(str(label)),
                     f"TCT labels are 0 to {MAX_TCT_LABEL}")
-        if _check_state(r, src, size, line, col) and _check_state(r, dst, size, line, col):
+        ok_src = _check_state(r, src, size, line, cols[0])
+        if _check_state(r, dst, size, line, cols[2]) and ok_src:
             old = delta[src].setdefault(label, dst)
             if old != dst:
-                r.error("E905", f"state {src} has event {label} to both {old} and {dst}", line, col, 1,
-                        "ADS automata are deterministic: keep one of the two transitions")
+                r.error("E905", f"state {src} has event {label} to both {old} and {dst}", line, cols[0],
+                        len(str(src)), "ADS automata are deterministic: keep one of the two transitions")
     if r.errors:
         raise DiagnosticError(r.errors)
     name = r.name or Path(filename).stem
@@ -288,7 +289,7 @@ def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool
     if 0 <= state < size:
         return True
     r.error("E903", f"state {state} out of range (states are 0 to {size - 1})" if size else
-            f"state {state} in an automaton of size 0", line, col, 1,
+            f"state {state} in an automaton of size 0", line, col, len(str(state)),
             f"raise the state size (line {r.size_line}) or fix the state number")
     return False
 
