@@ -1,0 +1,90 @@
+"""``lookahead tct ...`` on the Small Factory, as a user runs it."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from conftest import run_cli
+from lookahead_dsl.automata import condat, isomorph
+from lookahead_dsl.export.ads import read_ads, write_ads
+from small_factory import small_factory
+
+
+@pytest.fixture(scope="module")
+def factory(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("sf")
+    for name, g in small_factory().items():
+        if name not in ("FACT", "SPEC", "SUPER"):
+            write_ads(g, folder / f"{name}.ADS", state_map=False)
+    return folder
+
+
+def ok(*args, cwd):
+    r = run_cli("tct", *args, cwd=cwd)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    return r.stdout
+
+
+def test_small_factory_session(factory):
+    sf = small_factory()
+    assert ok("sync", "FACT.ADS", "MACH1.ADS", "MACH2.ADS", cwd=factory) == "FACT (9,24)\n"
+    assert ok("meet", "SPEC.ADS", "BUFSPEC.ADS", "BRSPEC.ADS", cwd=factory) == "SPEC (4,22)\n"
+    assert ok("supcon", "SUPER.ADS", "FACT.ADS", "SPEC.ADS", cwd=factory) == "SUPER (12,24)\n"
+    sup = read_ads(factory / "SUPER.ADS")
+    assert isomorph(sup, sf["SUPER"])
+    assert json.loads((factory / "SUPER.json").read_text())["states"]["0"] == [0, 0]  # (FACT state, SPEC state)
+    ok("condat", "SUPDAT.TXT", "FACT.ADS", "SUPER.ADS", cwd=factory)
+    text = (factory / "SUPDAT.TXT").read_text()
+    assert "SUPER is CONTROLLABLE" in text
+    data = {int(l.split(":")[0]): [int(x) for x in l.split(":")[1].split()]
+            for l in text.splitlines() if l[:1].isdigit()}
+    assert data == condat(read_ads(factory / "FACT.ADS"), sup)
+    assert ok("trim", "T.ADS", "SUPER.ADS", cwd=factory) == "T (12,24)\n"
+
+
+def test_info_json(factory):
+    info = json.loads(ok("info", "MACH1.ADS", "--json", cwd=factory))
+    assert {k: info[k] for k in ("name", "states", "transitions", "marked", "events")} == {
+        "name": "MACH1", "states": 3, "transitions": 4, "marked": 1, "events": [10, 11, 12, 13]}
+    assert "MACH1: 3 states, 4 transitions, 1 marked" in ok("info", "MACH1.ADS", cwd=factory)
+
+
+def test_yes_no_answers_use_the_exit_code(factory):
+    assert ok("isomorph", "MACH1.ADS", "MACH1.ADS", cwd=factory).startswith("MACH1 and MACH1 are isomorphic")
+    r = run_cli("tct", "isomorph", "MACH1.ADS", "MACH2.ADS", cwd=factory)
+    assert r.returncode == 1 and "not isomorphic" in r.stdout
+    assert "nonconflicting" in ok("nonconflict", "MACH1.ADS", "MACH2.ADS", cwd=factory)
+    write_ads(small_factory()["MACH1"].renamed("M"), factory / "M.ADS", state_map=False)
+    r = run_cli("tct", "nonconflict", "BUFSPEC.ADS", "BRSPEC.ADS", "--json", cwd=factory)
+    assert json.loads(r.stdout) == {"nonconflicting": True} and r.returncode == 0
+
+
+def test_dot(factory):
+    ok("dot", "MACH1.dot", "MACH1.ADS", cwd=factory)
+    text = (factory / "MACH1.dot").read_text()
+    assert text.startswith('digraph "MACH1" {') and "style=dashed" in text
+
+
+def test_bad_input_is_a_diagnostic_not_a_traceback(factory):
+    (factory / "BAD.ADS").write_text("BAD\nState size:\n2\nTransitions:\n0 11 4\n")
+    r = run_cli("tct", "supcon", "OUT.ADS", "BAD.ADS", "MACH1.ADS", cwd=factory)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert "BAD.ADS:5:6: error[E903]: state 4 out of range (states are 0 to 1)" in r.stderr
+    assert "help:" in r.stderr and not (factory / "OUT.ADS").exists()
+    r = run_cli("tct", "trim", "OUT.ADS", "MISSING.ADS", cwd=factory)
+    assert r.returncode == 1 and "error[E901]" in r.stderr and "Traceback" not in r.stderr
+    r = run_cli("tct", "sync", "no/such/dir/OUT.ADS", "MACH1.ADS", cwd=factory)
+    assert r.returncode == 1 and "error[E901]: cannot write" in r.stderr
+
+
+def test_bad_usage_exits_2(factory):
+    assert run_cli("tct", cwd=factory).returncode == 2
+    assert run_cli("tct", "supcon", "OUT.ADS", "FACT.ADS", cwd=factory).returncode == 2
+
+
+def test_budget(factory):
+    r = run_cli("tct", "sync", "BIG.ADS", "MACH1.ADS", "MACH2.ADS", "--budget", "5", cwd=factory)
+    assert r.returncode == 1 and "error[E910]" in r.stderr and "5 states" in r.stderr
