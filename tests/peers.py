@@ -42,6 +42,7 @@ class Tct:
 
     def __init__(self, pitct, folder: Path):
         self.pitct = pitct
+        self.folder = Path(folder)
         pitct.init(str(folder), overwrite=True)
 
     def create(self, name: str, g: Automaton) -> str:
@@ -53,3 +54,31 @@ class Tct:
 
     def size(self, name: str) -> tuple[int, int]:
         return self.pitct.statenum(name), self.pitct.transnum(name)
+
+    def automaton(self, name: str) -> Automaton:
+        """A TCT DES read back through pitct (events by TCT's parity)."""
+        from lookahead_dsl.automata import Event
+
+        size = self.pitct.statenum(name)
+        trans = [t[:3] for t in self.pitct.trans(name, convert=False)]
+        labels = sorted({e for _, e, _ in trans})
+        marked = self.pitct.marker(name, convert=False)
+        return Automaton.build(name, [Event.tct(e) for e in labels], size, trans, marked=marked)
+
+    def condat(self, plant: str, sup: str) -> dict[int, list[int]]:
+        """TCT's control data, parsed from ``printdat``'s text (several
+        ``state: events`` entries may share a line)."""
+        self.pitct.condat(sup + "DAT", plant, sup)
+        self.pitct.printdat(sup + "DAT_TXT", sup + "DAT", convert=False)
+        text = (self.folder / (sup + "DAT_TXT.TXT")).read_text().split("control data:", 1)[1]
+        if text.split() == ["empty."]:
+            return {}
+        data: dict[int, list[int]] = {}
+        state = None
+        for token in text.split():
+            if token.endswith(":"):
+                state = int(token[:-1])
+                data[state] = []
+            else:
+                data[state].append(int(token))
+        return {s: sorted(e) for s, e in sorted(data.items())}

@@ -18,6 +18,7 @@ from conftest import require_module
 from lookahead_dsl.automata import (
     Automaton,
     Event,
+    condat,
     is_controllable,
     is_nonblocking,
     isomorph,
@@ -126,3 +127,5 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     if not sup.is_empty():
         tct.create("OURS", sup)
         assert pitct.isomorph("OURS", "SUP")
+        # condat on TCT's own plant and supervisor gives TCT's control data
+        assert condat(tct.automaton("PLANT"), tct.automaton("SUP")) == tct.condat("PLANT", "SUP")

@@ -24,7 +24,7 @@ reachable from the initial state.
 from __future__ import annotations
 
 from .automaton import Automaton
-from .product import BudgetExceeded, union_events
+from .product import BudgetExceeded
 
 
 def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None = None) -> Automaton:
@@ -34,7 +34,8 @@ def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None
     Controllability is the plant's.  ``state_labels`` are
     ``(plant label, spec label)`` pairs; the alphabet is the union of both.
     """
-    events = union_events((plant, spec))
+    merged = {**spec.events, **plant.events}  # the plant decides controllability
+    events = {label: merged[label] for label in sorted(merged)}
     if plant.is_empty() or spec.is_empty():
         return Automaton.empty(name, events)
     codes, succ, bad, upred, pred = _meet_graph(plant, spec, budget)
