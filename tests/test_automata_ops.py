@@ -145,7 +145,7 @@ def test_nonconflict_and_isomorph():
 
 
 def test_supcon_uses_the_plants_controllability():
-    plant = Automaton.build("P", [Event(2, True)], 2, [(0, 2, 1)], marked=[1])
+    plant = Automaton.build("P", [Event(2, True)], 2, [(0, 2, 1)], marked=[0, 1])
     spec = Automaton.build("E", [Event(2, False)], 1, [], marked=[0])
     sup = supcon(plant, spec)  # 2 is controllable in the plant: just disable it
     assert sup.num_states == 1 and sup.events[2].controllable
