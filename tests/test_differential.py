@@ -127,5 +127,8 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     if not sup.is_empty():
         tct.create("OURS", sup)
         assert pitct.isomorph("OURS", "SUP")
-        # condat on TCT's own plant and supervisor gives TCT's control data
-        assert condat(tct.automaton("PLANT"), tct.automaton("SUP")) == tct.condat("PLANT", "SUP")
+        # on TCT's own plant, supcon numbers states as TCT does, and condat
+        # gives TCT's control data
+        tplant, tsup = tct.automaton("PLANT"), tct.automaton("SUP")
+        assert sorted(supcon(tplant, spec).transitions()) == sorted(tsup.transitions())
+        assert condat(tplant, tsup) == tct.condat("PLANT", "SUP")
