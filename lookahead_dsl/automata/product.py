@@ -91,35 +91,64 @@ def _product(
         return Automaton.empty(name, events)
     strides = _strides(automata)
     moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
+    tuples, delta = _explore(automata, moves, strides, -1 if budget is None else budget)
+    marks = [g.marked for g in automata]
+    marked = [i for i, t in enumerate(tuples) if all(s in m for s, m in zip(t, marks))]
+    if all(g.state_labels is None for g in automata):
+        labels = tuples
+    else:
+        tables = [[g.label_of(s) for s in range(g.num_states)] for g in automata]
+        labels = [tuple([tab[s] for s, tab in zip(t, tables)]) for t in tuples]
+    return Automaton(name, events, delta, 0, marked, labels)
+
+
+def _explore(automata, moves, strides, limit):
+    """Breadth-first exploration; returns the state tuples and the delta."""
+    deltas = [g.delta for g in automata]
     start = tuple(g.initial for g in automata)
     code0 = sum(s * k for s, k in zip(start, strides))
     index = {code0: 0}
     tuples = [start]
+    codes = [code0]
     delta: list[dict[int, int]] = []
-    limit = budget if budget is not None else -1
-    for t in tuples:  # grows while we walk it: breadth-first
+    for i, t in enumerate(tuples):  # grows while we walk it
         out: dict[int, int] = {}
-        code = sum(s * k for s, k in zip(t, strides))
+        code = codes[i]
         for c, s in enumerate(t):
-            for label, step, partners in moves[c][s]:
+            for label, step, dst, partners in moves[c][s]:
                 nxt = code + step
-                for o, stride in partners:
-                    dst = automata[o].delta[t[o]].get(label)
-                    if dst is None:
-                        break
-                    nxt += (dst - t[o]) * stride
-                else:
-                    j = index.get(nxt)
-                    if j is None:
-                        j = index[nxt] = len(tuples)
-                        if j == limit:
-                            raise BudgetExceeded(limit)
-                        tuples.append(_decode(nxt, strides))
-                    out[label] = j
+                if partners:
+                    moved = _partners(deltas, t, label, partners)
+                    if moved is None:
+                        continue
+                    for o, d, stride in moved:
+                        nxt += (d - t[o]) * stride
+                j = index.get(nxt)
+                if j is None:
+                    j = index[nxt] = len(tuples)
+                    if j == limit:
+                        raise BudgetExceeded(limit)
+                    nt = list(t)
+                    nt[c] = dst
+                    if partners:
+                        for o, d, _ in moved:
+                            nt[o] = d
+                    tuples.append(tuple(nt))
+                    codes.append(nxt)
+                out[label] = j
         delta.append(out)
-    marked = [i for i, t in enumerate(tuples) if all(s in g.marked for s, g in zip(t, automata))]
-    labels = [tuple(g.label_of(s) for s, g in zip(t, automata)) for t in tuples]
-    return Automaton(name, events, delta, 0, marked, labels)
+    return tuples, delta
+
+
+def _partners(deltas, t, label, partners):
+    """The partners' targets on a shared event, or None if one blocks it."""
+    moved = []
+    for o, stride in partners:
+        d = deltas[o][t[o]].get(label)
+        if d is None:
+            return None
+        moved.append((o, d, stride))
+    return moved
 
 
 def _strides(automata: Sequence[Automaton]) -> list[int]:
@@ -130,16 +159,8 @@ def _strides(automata: Sequence[Automaton]) -> list[int]:
     return strides[::-1]
 
 
-def _decode(code: int, strides: list[int]) -> tuple[int, ...]:
-    out = []
-    for k in strides:
-        q, code = divmod(code, k)
-        out.append(q)
-    return tuple(out)
-
-
 def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[int]):
-    """Per state of component ``c``: ``(label, code step, partners)`` for the
+    """Per state of component ``c``: ``(label, code step, target, partners)`` for the
     events that ``c`` leads (it is their first owner); ``partners`` are the
     other owners with their strides, which must also enable the event."""
     table = []
@@ -150,6 +171,6 @@ def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[
             if own[0] != c:
                 continue
             partners = tuple((o, strides[o]) for o in own[1:])
-            row.append((label, (d[label] - s) * strides[c], partners))
+            row.append((label, (d[label] - s) * strides[c], d[label], partners))
         table.append(tuple(row))
     return table

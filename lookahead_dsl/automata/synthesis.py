@@ -51,7 +51,7 @@ def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
     over uncontrollable transitions only, ``pred`` over all)."""
     ny = spec.num_states
     unc = plant.uncontrollable
-    prows = [sorted(d.items()) for d in plant.delta]
+    prows = [sorted(d.items()) if len(d) > 1 else d.items() for d in plant.delta]
     sdelta = spec.delta
     code0 = plant.initial * ny + spec.initial
     index = {code0: 0}
@@ -136,7 +136,9 @@ def _extract(plant, spec, codes, succ, bad, events, name) -> Automaton:
         delta.append({e: new[j] for e, j in row.items() if not bad[j]})
     ny = spec.num_states
     marked = [k for k, i in enumerate(order) if codes[i] // ny in plant.marked and codes[i] % ny in spec.marked]
-    labels = [(plant.label_of(codes[i] // ny), spec.label_of(codes[i] % ny)) for i in order]
+    plabels = plant.state_labels or range(plant.num_states)
+    slabels = spec.state_labels or range(spec.num_states)
+    labels = [(plabels[codes[i] // ny], slabels[codes[i] % ny]) for i in order]
     return Automaton(name, events, delta, 0, marked, labels)
 
 
