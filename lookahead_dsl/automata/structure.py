@@ -8,7 +8,7 @@
 
 from __future__ import annotations
 
-from typing import Iterable
+from typing import Iterable, Mapping
 
 from .automaton import Automaton, Event
 
@@ -108,7 +108,7 @@ def allevents(g: Automaton, name: str = "ALL") -> Automaton:
     return Automaton(name, alphabet, [{label: 0 for label in alphabet}], 0, [0])
 
 
-def relabel(g: Automaton, mapping: dict[int, Event | int], name: str | None = None) -> Automaton:
+def relabel(g: Automaton, mapping: Mapping[int, Event | int], name: str | None = None) -> Automaton:
     """Rename events: ``mapping`` sends old labels to new labels (or Events;
     a bare label keeps the old event's controllability and name).  Labels not
     in ``mapping`` stay.  Raises ``ValueError`` if two events would merge."""

@@ -49,6 +49,7 @@ def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
     """Reachable meet of plant and spec as flat lists: ``codes[i]`` = x*ny+y,
     ``succ[i]`` = {label: j}, ``bad`` flags, predecessor lists (``upred``
     over uncontrollable transitions only, ``pred`` over all)."""
+    assert plant.initial is not None and spec.initial is not None
     ny = spec.num_states
     unc = plant.uncontrollable
     prows = [sorted(d.items()) if len(d) > 1 else d.items() for d in plant.delta]
@@ -144,7 +145,7 @@ def _extract(plant, spec, codes, succ, bad, events, name) -> Automaton:
 
 def _pairs(plant: Automaton, sup: Automaton):
     """Reachable state pairs of meet(plant, sup), breadth-first."""
-    if plant.is_empty() or sup.is_empty():
+    if plant.initial is None or sup.initial is None:
         return []
     start = (plant.initial, sup.initial)
     seen = {start}

@@ -35,6 +35,7 @@ def isomorph(a: Automaton, b: Automaton) -> bool:
         return a.is_empty() and b.is_empty()
     if (a.num_states, a.num_transitions, len(a.marked)) != (b.num_states, b.num_transitions, len(b.marked)):
         return False
+    assert a.initial is not None and b.initial is not None
     mapping = _match_from(a, b, {a.initial: b.initial})
     if mapping is None:
         return False

@@ -125,9 +125,12 @@ def _jsonable(label: Hashable):
 
 
 def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g: Automaton,
-                    events: dict[int, int]) -> Path:
+                    events: dict[int, int] | None = None) -> Path:
     """Write ``{"name", "states": {number: label}, "events": {label: {"original",
-    "controllable", "name"}}}`` as JSON (keys in numeric order)."""
+    "controllable", "name"}}}`` as JSON (keys in numeric order); ``events``
+    maps written labels to original ones (identity by default)."""
+    if events is None:
+        events = {label: label for label in g.events}
     data = {
         "name": name,
         "states": {str(i): _jsonable(states[i]) for i in sorted(states)},
@@ -249,7 +252,8 @@ class _Reader:
     def read_trans(self, number: int, tokens) -> None:
         values = self.ints(number, tokens, 3, "a transition `source label target`", "0 11 1")
         if values is not None:
-            self.triples.append((*values, number, tuple(col for _, col in tokens)))
+            src, label, dst = values
+            self.triples.append((src, label, dst, number, tuple(col for _, col in tokens)))
 
 
 def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
