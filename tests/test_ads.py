@@ -66,6 +66,7 @@ def test_small_factory_round_trip_and_tct_agree(tmp_path):
     assert pitct.isomorph("TCTSUPER", "SUPER")
 
 
+@pytest.mark.filterwarnings("ignore:Too many number of state")
 @settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(plant=automata("P", [1, 2, 3, 4, 5], 5), spec=automata("E", [1, 2, 3, 4, 6], 4))
 def test_written_files_read_back_and_agree_with_tct(plant, spec, tmp_path_factory):

@@ -58,7 +58,7 @@ def cases(draw):
     plant_labels = sorted({e for g in comps for e in g.events})
     extra = draw(st.sampled_from([[], [9], [10]]))  # spec events the plant lacks
     spec = draw(automata("E", plant_labels + extra or [1], 5))
-    if draw(st.booleans()):  # often, as in TCT practice, leave uncontrollable events free
+    if draw(st.integers(0, 3)) != 3:  # mostly, as in TCT practice, leave uncontrollable events free
         spec = selfloop(spec, [e for e in plant_labels if e % 2 == 0])
     return comps, spec
 
