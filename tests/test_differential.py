@@ -120,6 +120,8 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     plant = sync(*comps)
     pitct.sync("PLANT", *names)
     assert (plant.num_states, plant.num_transitions) == tct.size("PLANT")
+    tplant = tct.automaton("PLANT")  # same numbering as TCT's
+    assert sorted(plant.transitions()) == sorted(tplant.transitions()) and plant.marked == tplant.marked
     sup = supcon(plant, spec)
     _classify(comps, spec, plant, sup)
     pitct.supcon("SUP", "PLANT", "E")
@@ -129,6 +131,6 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
         assert pitct.isomorph("OURS", "SUP")
         # on TCT's own plant, supcon numbers states as TCT does, and condat
         # gives TCT's control data
-        tplant, tsup = tct.automaton("PLANT"), tct.automaton("SUP")
+        tsup = tct.automaton("SUP")
         assert sorted(supcon(tplant, spec).transitions()) == sorted(tsup.transitions())
         assert condat(tplant, tsup) == tct.condat("PLANT", "SUP")

@@ -103,8 +103,10 @@ def _product(
 
 
 def _explore(automata, moves, strides, limit):
-    """Breadth-first exploration; returns the state tuples and the delta."""
+    """Breadth-first exploration, events in label order at each state (TCT's
+    numbering); returns the state tuples and the delta."""
     deltas = [g.delta for g in automata]
+    ordered = _leaders_in_label_order(moves)
     start = tuple(g.initial for g in automata)
     code0 = sum(s * k for s, k in zip(start, strides))
     index = {code0: 0}
@@ -114,30 +116,45 @@ def _explore(automata, moves, strides, limit):
     for i, t in enumerate(tuples):  # grows while we walk it
         out: dict[int, int] = {}
         code = codes[i]
-        for c, s in enumerate(t):
-            for label, step, dst, partners in moves[c][s]:
-                nxt = code + step
+        row = [m for c, s in enumerate(t) for m in moves[c][s]]
+        if not ordered:
+            row.sort()  # labels are unique in a row: only labels are compared
+        for label, c, step, dst, partners in row:
+            nxt = code + step
+            if partners:
+                moved = _partners(deltas, t, label, partners)
+                if moved is None:
+                    continue
+                for o, d, stride in moved:
+                    nxt += (d - t[o]) * stride
+            j = index.get(nxt)
+            if j is None:
+                j = index[nxt] = len(tuples)
+                if j == limit:
+                    raise BudgetExceeded(limit)
+                nt = list(t)
+                nt[c] = dst
                 if partners:
-                    moved = _partners(deltas, t, label, partners)
-                    if moved is None:
-                        continue
-                    for o, d, stride in moved:
-                        nxt += (d - t[o]) * stride
-                j = index.get(nxt)
-                if j is None:
-                    j = index[nxt] = len(tuples)
-                    if j == limit:
-                        raise BudgetExceeded(limit)
-                    nt = list(t)
-                    nt[c] = dst
-                    if partners:
-                        for o, d, _ in moved:
-                            nt[o] = d
-                    tuples.append(tuple(nt))
-                    codes.append(nxt)
-                out[label] = j
+                    for o, d, _ in moved:
+                        nt[o] = d
+                tuples.append(tuple(nt))
+                codes.append(nxt)
+            out[label] = j
         delta.append(out)
     return tuples, delta
+
+
+def _leaders_in_label_order(moves) -> bool:
+    """Whether visiting components in order already visits labels in order
+    (every label led by component c is below those led by c+1)."""
+    last = -1
+    for table in moves:
+        labels = [m[0] for row in table for m in row]
+        if labels:
+            if min(labels) <= last:
+                return False
+            last = max(labels)
+    return True
 
 
 def _partners(deltas, t, label, partners):
@@ -160,7 +177,7 @@ def _strides(automata: Sequence[Automaton]) -> list[int]:
 
 
 def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[int]):
-    """Per state of component ``c``: ``(label, code step, target, partners)`` for the
+    """Per state of component ``c``: ``(label, c, code step, target, partners)`` for the
     events that ``c`` leads (it is their first owner); ``partners`` are the
     other owners with their strides, which must also enable the event."""
     table = []
@@ -171,6 +188,6 @@ def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[
             if own[0] != c:
                 continue
             partners = tuple((o, strides[o]) for o in own[1:])
-            row.append((label, (d[label] - s) * strides[c], d[label], partners))
+            row.append((label, c, (d[label] - s) * strides[c], d[label], partners))
         table.append(tuple(row))
     return table
