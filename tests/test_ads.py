@@ -192,3 +192,15 @@ def test_gen_loads_in_libfaudes(tmp_path):
     text = write_gen(named, tmp_path / "N.gen").read_text()
     assert "start_11 +C+" in text and "e10\n" in text
     assert faudes.System(str(tmp_path / "N.gen")).Size() == 2
+
+
+def test_state_map_restores_labels_and_events(tmp_path):
+    g = Automaton.build("W", [Event(11, False, "slip"), Event(3, True, "go")], 2, [(0, 3, 1), (1, 11, 0)],
+                        initial=1, marked=[0], state_labels=[("a", 1), "b"])
+    path = write_ads(g, tmp_path / "W.ADS").path
+    back = read_ads(path, state_map=True)
+    assert back.events == g.events
+    assert [back.label_of(s) for s in range(2)] == ["b", ("a", 1)]
+    assert isomorph(back, g)
+    (tmp_path / "W.json").write_text("{not json")
+    assert read_ads(path, state_map=True).state_labels is None  # a broken map is ignored

@@ -35,7 +35,8 @@ def test_small_factory_session(factory):
     assert ok("supcon", "SUPER.ADS", "FACT.ADS", "SPEC.ADS", cwd=factory) == "SUPER (12,24)\n"
     sup = read_ads(factory / "SUPER.ADS")
     assert isomorph(sup, sf["SUPER"])
-    assert json.loads((factory / "SUPER.json").read_text())["states"]["0"] == [0, 0]  # (FACT state, SPEC state)
+    # product states remember where they came from, across files (NAME.json)
+    assert json.loads((factory / "SUPER.json").read_text())["states"]["0"] == [[0, 0], [0, 0]]
     ok("condat", "SUPDAT.TXT", "FACT.ADS", "SUPER.ADS", cwd=factory)
     text = (factory / "SUPDAT.TXT").read_text()
     assert "SUPER is CONTROLLABLE" in text

@@ -1,7 +1,9 @@
 """``lookahead tct PROC OUT IN...``: TCT's procedures on ADS files.
 
 As in TCT the output comes first; its name is the output file's stem.
-Every written ``.ADS`` gets its state map in ``NAME.json`` beside it.
+Every written ``.ADS`` gets its state map in ``NAME.json`` beside it, and
+an input's map, when present, is read back (product states keep their
+components' labels across files).
 ``nonconflict`` and ``isomorph`` exit 0 when the answer is yes, 1 when no.
 """
 
@@ -76,7 +78,7 @@ def _read_all(paths) -> list:
     autos, errors = [], []
     for path in paths:
         try:
-            autos.append(api.read_ads(path))
+            autos.append(api.read_ads(path, state_map=True))
         except DiagnosticError as exc:
             errors += exc.diagnostics
     if errors:

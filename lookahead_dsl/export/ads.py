@@ -298,8 +298,13 @@ def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool
     return False
 
 
-def read_ads(path: str | Path) -> Automaton:
-    """Read a TCT ADS file; a missing or unreadable file is error E901."""
+def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
+    """Read a TCT ADS file; a missing or unreadable file is error E901.
+
+    With ``state_map``, a ``NAME.json`` written beside it by :func:`write_ads`
+    restores the state labels and the original event labels, names and
+    controllability (a map that does not fit the file is ignored).
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8", errors="replace")
@@ -308,4 +313,25 @@ def read_ads(path: str | Path) -> Automaton:
             Diagnostic("E901", f"cannot read {path}: {exc.strerror or exc}", None,
                        "check the file name (TCT files end in .ADS)")
         ) from None
-    return parse_ads(text, str(path))
+    g = parse_ads(text, str(path))
+    if state_map and path.with_suffix(".json").is_file():
+        return _apply_state_map(g, path.with_suffix(".json"))
+    return g
+
+
+def _tupled(value):
+    return tuple(_tupled(v) for v in value) if isinstance(value, list) else value
+
+
+def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
+    try:
+        data = json.loads(json_path.read_text(encoding="utf-8"))
+        states = data["states"]
+        labels = [_tupled(states[str(i)]) for i in range(g.num_states)]
+        events = {int(k): v for k, v in data.get("events", {}).items()}
+        mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
+                                events[label].get("name")) for label in g.events if label in events}
+        restored = relabel(g, mapping)
+    except (ValueError, KeyError, TypeError, AttributeError, OSError):
+        return g
+    return Automaton(g.name, restored.events, restored.delta, restored.initial, restored.marked, labels)
