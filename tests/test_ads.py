@@ -4,21 +4,19 @@ from __future__ import annotations
 
 import json
 import re
-from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from conftest import ROOT, check_golden, require_module, require_tool
-from lookahead_dsl.automata import Automaton, Event, isomorph, supcon, sync
+from des_strategies import automata
+from lookahead_dsl.automata import Automaton, Event, isomorph, supcon
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.export.ads import ads_text, parse_ads, read_ads, write_ads
 from lookahead_dsl.export.dot import dot_text, write_dot
 from lookahead_dsl.export.gen import write_gen
 from peers import Tct, faudes_size, to_faudes
 from small_factory import machine, small_factory
-from test_differential import automata
 
 CASES = ROOT / "tests" / "cases" / "ads"
 MACH1_ADS = CASES / "MACH1.ADS"  # written by CTCT (Wonham's MACH1)
