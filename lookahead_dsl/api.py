@@ -18,9 +18,9 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 # --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
 
 # JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
-from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
+from .export.json import automaton_from_json, automaton_json  # noqa: E402
 
-__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
+__all__ += ["automaton_from_json", "automaton_json"]
 
 
 # --- language: load, check, format ------------------------------------------

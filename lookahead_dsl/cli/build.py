@@ -12,10 +12,9 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Callable
-
 from .. import api
 from ..automata.automaton import Automaton
+from ..export.ads import tct_order, write_state_map
 from ..semantics.model import Model
 from . import _output
 from .progress import ProgressBar
@@ -59,52 +58,65 @@ def _formats(text: str) -> list[str]:
     return sorted(set(chosen), key=list(SUFFIX).index)
 
 
-def _writer(fmt: str) -> Callable[[Automaton], str]:
-    """The text writer of one format."""
-    if fmt == "json":
-        return api.automaton_json
+def _write(fmt: str, g: Automaton, path: Path) -> list:
+    """Write ``g`` in one format; returns the warnings the writer gave."""
     if fmt == "ads":
-        return api.write_ads
-    if fmt == "dot":
-        return api.write_dot
-    return api.write_gen
+        return list(api.write_ads(g, path).warnings)
+    if fmt == "json":
+        path.write_text(api.automaton_json(g), encoding="utf-8")
+    elif fmt == "dot":
+        api.write_dot(g, path)
+    else:
+        api.write_gen(g, path)
+    return []
 
 
-def build_files(model: Model, formats: list[str], budget: int, bar: ProgressBar | None = None):
-    """``(files, warnings)``: file name -> text for everything to write."""
-    files: dict[str, str] = {}
-    warnings = []
+def build_automata(model: Model, budget: int, bar: ProgressBar | None = None):
+    """``(automata, warnings)``: every automaton to write, by file name.
+
+    Warehouse automata are relabelled with their cells (a cell per robot
+    state, a tuple of cells per product state), so every state map and
+    picture names cells."""
     named: dict[str, Automaton] = {}
-    maps: dict[str, list] = {}
+    warnings = []
     if model.warehouse is not None and model.robots:
         compiled = api.compile_warehouse(model, budget, progress=bar.update if bar else None)
         warnings += compiled.diagnostics
-        named.update(compiled.automata())
-        maps.update(api.state_cells(compiled))
+        cells = api.state_cells(compiled)
+        for name, g in compiled.automata().items():
+            named[name] = api.Automaton(name, g.events, g.delta, g.initial, g.marked, cells[name])
     if model.automata or model.compositions:
-        for name, g in evaluate_named(model).items():
-            named[name] = g
-            maps[name] = [g.label_of(s) for s in range(g.num_states)]
+        named.update(evaluate_named(model))
+    return named, warnings
+
+
+def write_all(named: dict[str, Automaton], formats: list[str], out: Path) -> tuple[list[str], list]:
+    """Write every automaton in every format with ``NAME.json`` beside it."""
+    out.mkdir(parents=True, exist_ok=True)
+    written, warnings = [], []
     for name, g in sorted(named.items()):
         for fmt in formats:
-            files[name + SUFFIX[fmt]] = _writer(fmt)(g)
-        files[name + ".json"] = api.state_map_json(dict(enumerate(maps[name])))
-    return files, warnings
+            path = out / (name + SUFFIX[fmt])
+            warnings += _write(fmt, g, path)
+            written.append(path.name)
+        if "ads" not in formats:
+            states = {i: g.label_of(s) for i, s in enumerate(tct_order(g))}
+            write_state_map(out / (name + ".json"), name, states, g, {l: l for l in sorted(g.events)})
+        written.append(name + ".json")
+    return written, warnings
 
 
 def run(args) -> int:
     model = api.load(args.file)
     with ProgressBar() as bar:
-        files, warnings = build_files(model, args.format, args.budget, bar)
-    if warnings:
-        _output.print_diagnostics(warnings)
+        named, warnings = build_automata(model, args.budget, bar)
     out = Path(args.output)
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        for name, text in files.items():
-            (out / name).write_text(text, encoding="utf-8")
+        written, more = write_all(named, args.format, out)
     except OSError as exc:
         print(f"lookahead build: error: cannot write to {out}: {exc.strerror}", file=sys.stderr)
         return 2
-    print(f"wrote {len(files)} files to {out}: {', '.join(sorted(files))}")
+    if warnings or more:
+        _output.print_diagnostics(warnings + more)
+    print(f"wrote {len(written)} files to {out}: {', '.join(sorted(written))}")
     return 0

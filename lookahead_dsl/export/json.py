@@ -1,4 +1,4 @@
-"""JSON export of automata, and the state maps written beside ADS files.
+"""JSON export of automata (the state maps beside ADS files are ads.py's).
 
 An automaton as JSON (keys in this order, lists sorted)::
 
@@ -13,7 +13,7 @@ lists.  :func:`automaton_from_json` reads it back (round trip).
 from __future__ import annotations
 
 import json
-from typing import Any, Hashable, Mapping
+from typing import Any, Hashable
 
 from ..automata.automaton import Automaton, Event
 
@@ -86,8 +86,3 @@ def automaton_from_json(text: str) -> Automaton:
         marked=data["marked"],
         state_labels=[_hashable(x) for x in labels] if labels is not None else None,
     )
-
-
-def state_map_json(states: Mapping[int, Any]) -> str:
-    """``{"0": cells, "1": cells, ...}`` in state order (ADS number -> cells)."""
-    return dumps({str(k): _plain(v) for k, v in sorted(states.items())})
