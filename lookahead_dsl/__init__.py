@@ -16,10 +16,8 @@ __all__ = ["api"]
 
 
 def __getattr__(name: str) -> Any:
-    # importlib, not ``from . import api``: that form looks the attribute up
-    # first, which would call this function again before api is imported.
+    # not ``from . import api``: that asks this very hook for ``api`` again
     api = importlib.import_module(f"{__name__}.api")
-
     if name == "api":
         return api
     try:

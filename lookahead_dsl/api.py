@@ -17,10 +17,6 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
 
-# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
-from .export.json import automaton_from_json, automaton_json  # noqa: E402
-
-__all__ += ["automaton_from_json", "automaton_json"]
 
 
 # --- language: load, check, format ------------------------------------------
@@ -39,7 +35,12 @@ from .warehouse.plant import (  # noqa: E402
 )
 from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
 
+# JSON automata (written by ``lookahead build --format json``).
+from .export.json import automaton_from_json, automaton_json  # noqa: E402
+
 __all__ += [
+    "automaton_from_json",
+    "automaton_json",
     "DEFAULT_BUDGET",
     "Compiled",
     "RobotModel",
