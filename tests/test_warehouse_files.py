@@ -36,7 +36,7 @@ def robots_dir(tmp_path_factory):
 
 
 @pytest.mark.parametrize("robot", [1, 2, 3])
-@pytest.mark.parametrize("suffix", [".ADS", ".dot"])
+@pytest.mark.parametrize("suffix", [".ADS", ".dot", ".json"])
 def test_robot_golden(robots_dir, robot, suffix, update_golden):
     name = f"ROBOT{robot}{suffix}"
     check_golden(CASES / name, (robots_dir / name).read_text(), update_golden)
