@@ -44,6 +44,20 @@ def _faudes_machine(faudes, k):
     return g
 
 
+def _faudes_spec(faudes, moves, loops):
+    """A two-state spec over the factory's ten events, ``loops`` selflooped."""
+    g = faudes.System()
+    for e in (10, 11, 12, 13, 20, 21, 22, 23):
+        (g.InsControllableEvent if e % 2 else g.InsUncontrollableEvent)(f"e{e}")
+    g.InsInitState("0"), g.InsState("1"), g.SetMarkedState("0")
+    for a, e, b in moves:
+        g.SetTransition(a, f"e{e}", b)
+    for state in ("0", "1"):
+        for e in loops:
+            g.SetTransition(state, f"e{e}", state)
+    return g
+
+
 def test_small_factory_agrees_with_libfaudes():
     done = run_example("small_factory.py")
     assert done.returncode == 0, done.stderr
@@ -52,8 +66,13 @@ def test_small_factory_agrees_with_libfaudes():
     fact = faudes.System()
     faudes.Parallel(_faudes_machine(faudes, 1), _faudes_machine(faudes, 2), fact)
     assert sizes["FACT"] == (fact.Size(), fact.TransRelSize())
+    buf = _faudes_spec(faudes, [("0", 10, "1"), ("1", 21, "0")], [11, 12, 13, 20, 22, 23])
+    br = _faudes_spec(faudes, [("0", 22, "1"), ("1", 23, "0"), ("0", 13, "0")], [10, 11, 12, 20, 21])
+    spec, sup = faudes.System(), faudes.System()
+    faudes.Parallel(buf, br, spec)
+    faudes.SupCon(fact, spec, sup)
+    assert sizes["SUPER"] == (sup.Size(), sup.TransRelSize())
     assert "SUPER controllable: True, nonblocking: True" in done.stdout
-    assert sizes["SUPER"][0] < sizes["FACT"][0] * sizes["SPEC"][0]
 
 
 def test_render_grid_writes_an_svg(tmp_path):
