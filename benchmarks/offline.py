@@ -15,14 +15,17 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from lookahead_dsl.export.ads import write_ads  # noqa: E402
 from lookahead_dsl.warehouse.plant import compile_warehouse  # noqa: E402
 from lookahead_dsl.warehouse.robots import robot_models  # noqa: E402
 from tests.case_study import case_study  # noqa: E402
@@ -86,6 +89,23 @@ def main() -> int:
         return plant, sup
 
     their_time, (plant, sup) = median_time(theirs, args.runs)
+    folder = Path(tempfile.mkdtemp(prefix="offline-bench-"))
+
+    def ours_files():
+        done = compile_warehouse(model)
+        for name, g in done.automata().items():
+            write_ads(g, folder / f"{name}.ADS")
+
+    def their_files():
+        p, s = theirs()
+        for name, g in (("PLANT", p), ("SPEC", spec), ("SUPER", s)):
+            g.Write(str(folder / f"{name}.gen"))
+        for k, g in enumerate(gens, 1):
+            g.Write(str(folder / f"ROBOT{k}.gen"))
+
+    ours_build, _ = median_time(ours_files, max(1, args.runs // 2))
+    their_build, _ = median_time(their_files, max(1, args.runs // 2))
+    shutil.rmtree(folder)
     assert plant.Size() == compiled.plant.num_states == 21_250
     assert sup.Size() == compiled.supervisor.num_states == 18_715
     print(f"case study: plant {plant.Size():,} states, supervisor {sup.Size():,} states "
@@ -95,6 +115,8 @@ def main() -> int:
     print(f"  libFAUDES Parallel + SupCon        {their_time * 1000:8.1f} ms")
     print(f"  ratio ours / libFAUDES: {ours_synth / their_time:.2f}x "
           f"(whole pipeline {ours_all / their_time:.2f}x; target <= 1.0x)")
+    print(f"  build with files: ours (ADS) {ours_build * 1000:.1f} ms, "
+          f"libFAUDES (.gen) {their_build * 1000:.1f} ms, ratio {ours_build / their_build:.2f}x")
     return 0
 
 
