@@ -88,7 +88,7 @@ from .warehouse.plant import (  # noqa: E402
     plant_of,
     state_cells,
 )
-from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
 
 # JSON automata (written by ``lookahead build --format json``).
 from .export.json import automaton_from_json, automaton_json  # noqa: E402
@@ -102,6 +102,7 @@ __all__ += [
     "compile_warehouse",
     "mutex_spec",
     "plant_of",
+    "resume_model",
     "robot_model",
     "robot_models",
     "state_cells",

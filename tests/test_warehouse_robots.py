@@ -183,3 +183,51 @@ def test_uncontrollable_directions_from_the_scheme():
     model = Model(model.file, warehouse=model.warehouse, robots=model.robots, scheme=scheme)
     g = robot_models(model)[0].automaton
     assert {l for l, e in g.events.items() if not e.controllable} == {15}
+
+
+def test_parts_follow_the_task():
+    rm = robot_models(case_study())[0]
+    part = {rm.cells[s]: p for s, p in enumerate(rm.part)}
+    assert part[0] == (0, "waiting") and part[7] == (0, "start") and part[24] == (0, "fetch")
+    assert part[22] == (0, "fetch") and part[32] == (0, "item") and part[42] == (0, "exit")
+    assert part[70] == (0, "deliver") and part[71] == (0, "delivery")
+
+
+def test_resume_replans_around_a_blocked_cell():
+    from lookahead_dsl.warehouse.robots import resume_model
+
+    model = case_study()
+    robot = model.robots[0]
+    rm = robot_model(model, robot)
+    new = resume_model(model, robot, rm, rm.state_of(24), blocked={23})
+    assert new.cells[0] == 24 and 23 not in new.cells
+    paths = _paths(new, 0, new.delivery)
+    assert paths and all(p[0] == 24 and p[-1] == 71 and 32 in p for p in paths)
+    # the detour 24 -> 14 -> 4 -> 3 -> 2 -> 1 -> 11 -> 21 -> 22
+    assert {14, 4, 1, 11, 21} <= set(new.cells)
+
+
+def test_resume_in_the_rack_and_at_the_ends():
+    from lookahead_dsl.warehouse.robots import resume_model
+
+    model = case_study()
+    robot = model.robots[0]
+    rm = robot_model(model, robot)
+    in_rack = resume_model(model, robot, rm, rm.state_of(32))
+    assert in_rack.cells[0] == 32 and in_rack.cells[in_rack.automaton.delta[0][15]] == 42
+    assert in_rack.automaton.num_states == 1 + 19 + 1  # item, the paths 42 -> 70, 71
+    done = resume_model(model, robot, rm, rm.delivery)
+    assert done.cells == (71,) and done.automaton.marked == {0}
+    fresh = resume_model(model, robot, rm, 0)
+    assert list(fresh.automaton.transitions()) == list(rm.automaton.transitions())
+
+
+def test_resume_keeps_the_later_tasks():
+    from lookahead_dsl.warehouse.robots import resume_model
+
+    model = _two_task_model()
+    robot = model.robots[0]
+    rm = robot_model(model, robot)
+    new = resume_model(model, robot, rm, rm.state_of(48, 1))
+    assert new.cells[0] == 48 and 18 in new.cells and new.cells[-1] == 71
+    assert {p for _, p in new.part} >= {"deliver", "approach", "fetch", "item", "delivery"}

@@ -41,7 +41,11 @@ class RobotModel:
     - ``segment[s]``: which part of the tasks ``s`` lies on (0 waiting, then
       one number per leg, item and the delivery, in task order);
     - ``direction[label]``: "north", "east", "south" or "west";
-    - ``labels[direction]``: the reverse map.
+    - ``labels[direction]``: the reverse map;
+    - ``part[s]``: ``(task index, part)`` with part one of "waiting",
+      "start", "approach" (goal of the task before -> start), "fetch"
+      (start -> front of the item), "item", "exit" (behind the item),
+      "deliver" (-> goal) and "delivery"; a leg's last cell belongs to it.
     """
 
     robot: int
@@ -52,6 +56,7 @@ class RobotModel:
     segment: tuple[int, ...] = ()
     tasks: tuple[Task, ...] = ()
     labels: dict[str, int] = field(default_factory=dict)
+    part: tuple[tuple[int, str], ...] = ()
 
     @property
     def delivery(self) -> int:
@@ -114,56 +119,126 @@ def robot_model(
     (default: the model's).  Raises :class:`DiagnosticError` when a task
     cannot be done.
     """
-    warehouse = model.warehouse
-    if warehouse is None:
-        raise DiagnosticError(Diagnostic("E401", "the spec has no warehouse", None))
-    policy = lookahead or model.lookahead
-    graph = grid_graph(warehouse, blocked)
-    events, direction = robot_events(model, robot)
-    labels = {d: l for l, d in direction.items()}
-    builder = _Builder(warehouse.waiting, labels)
+    plan = _Plan.of(model, robot, blocked, lookahead)
+    builder = _Builder(plan.warehouse.waiting, plan.labels, (0, "waiting"))
     prev = builder.initial
-    for index, task in enumerate(robot.tasks):
-        prev = _add_task(builder, graph, warehouse, robot, task, index, prev, labels, policy)
-    goal = builder.add_point(warehouse.delivery_cell)
-    builder.move(prev, labels["south"], goal)
-    return builder.finish(f"ROBOT{robot.id}", robot, events, direction, labels)
+    for index in range(len(robot.tasks)):
+        prev = _add_task(builder, plan, index, prev)
+    return _deliver(builder, plan, prev)
 
 
-def _add_task(builder, graph, warehouse, robot, task, index, prev, labels, policy):
-    """Add one task's legs after state ``prev``; returns the goal's state."""
-    entry, through, exit_ = rack_passage(warehouse, task.item)
-    free = set(graph.nodes)
-    for cell, what in ((entry, "entry"), (exit_, "exit")):
-        if cell is None or cell not in free:
-            side = "in front of" if what == "entry" else "behind"
-            raise _task_error(robot, task, f"the cell {side} item {task.item} is not free")
-    if index == 0:
-        start = builder.add_point(task.start)
-        builder.move(prev, labels["south"], start)
-        heading: str | None = "south"
-    else:
-        leg = _leg(graph, robot, task, builder.goal_cell(prev), task.start, policy, None)
-        start = builder.add_leg(leg, prev)
-        heading = None
-    leg = _leg(graph, robot, task, task.start, entry, policy, heading)
-    above = builder.add_leg(leg, start)
-    item = builder.add_point(task.item)
-    builder.move(above, labels[through], item)
-    leg = _leg(graph, robot, task, exit_, task.goal, policy, through)
-    below = builder.add_point(exit_)
-    builder.move(item, labels[through], below)
-    return builder.add_leg(leg, below)
+def resume_model(
+    model: Model,
+    robot: Robot,
+    current: RobotModel,
+    state: int,
+    *,
+    blocked: Iterable[int] = frozenset(),
+    lookahead: Lookahead | None = None,
+) -> RobotModel:
+    """The rest of the robot's tasks from ``state`` of ``current``, replanned.
+
+    The new model's initial state 0 is the cell of ``state``; from there it
+    follows the same plan (the rest of the current leg, the item, the later
+    tasks, 71) with paths that avoid ``blocked``, e.g. cells blocked during a
+    run (the paper's Remark 2).  Raises :class:`DiagnosticError` when the
+    rest cannot be done.
+    """
+    index, part = current.part[state]
+    if part == "waiting":
+        return robot_model(model, robot, blocked=blocked, lookahead=lookahead)
+    plan = _Plan.of(model, robot, blocked, lookahead)
+    builder = _Builder(current.cells[state], plan.labels, (index, part))
+    if part == "delivery":
+        return builder.finish(plan)
+    prev = _add_task(builder, plan, index, builder.initial, resume=part)
+    for later in range(index + 1, len(robot.tasks)):
+        prev = _add_task(builder, plan, later, prev)
+    return _deliver(builder, plan, prev)
 
 
-def _leg(graph, robot, task, source, target, policy, heading) -> Leg:
-    try:
-        if policy.path == "slack":
-            return slack_leg(graph, source, target, policy.slack, heading)
-        return shortest_leg(graph, source, target)
-    except NoPath as exc:
-        why = f" ({exc.reason})" if exc.reason else ""
-        raise _task_error(robot, task, f"no path from cell {source} to cell {target}{why}")
+@dataclass(frozen=True)
+class _Plan:
+    """What every leg of one robot needs."""
+
+    model: Model
+    robot: Robot
+    graph: object
+    policy: Lookahead
+    events: list
+    direction: dict[int, str]
+    labels: dict[str, int]
+
+    @staticmethod
+    def of(model, robot, blocked, lookahead) -> "_Plan":
+        if model.warehouse is None:
+            raise DiagnosticError(Diagnostic("E401", "the spec has no warehouse", None))
+        events, direction = robot_events(model, robot)
+        labels = {d: l for l, d in direction.items()}
+        graph = grid_graph(model.warehouse, blocked)
+        return _Plan(model, robot, graph, lookahead or model.lookahead, events, direction, labels)
+
+    @property
+    def warehouse(self):
+        return self.model.warehouse
+
+    def passage(self, task: Task) -> tuple[int, str, int]:
+        """The cells in front of and behind the item, and the move through it."""
+        entry, through, exit_ = rack_passage(self.warehouse, task.item)
+        free = set(self.graph.nodes)
+        for cell, side in ((entry, "in front of"), (exit_, "behind")):
+            if cell is None or cell not in free:
+                raise _task_error(self.robot, task, f"the cell {side} item {task.item} is not free")
+        return entry, through, exit_
+
+    def leg(self, task: Task, source: int, target: int, heading: str | None) -> Leg:
+        try:
+            if self.policy.path == "slack":
+                return slack_leg(self.graph, source, target, self.policy.slack, heading)
+            return shortest_leg(self.graph, source, target)
+        except NoPath as exc:
+            why = f" ({exc.reason})" if exc.reason else ""
+            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}")
+
+
+# Where a resumed task picks up: 0 reach the start, 1 fetch, 2 in the rack,
+# 3 deliver to the goal.
+_STAGE = {"start": 0, "approach": 0, "fetch": 1, "item": 2, "exit": 3, "deliver": 3}
+
+
+def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = None) -> int:
+    """Add task ``index``'s legs after state ``prev`` (from part ``resume`` of
+    it when resuming); returns the goal's state."""
+    task = plan.robot.tasks[index]
+    entry, through, exit_ = plan.passage(task)
+    first = _STAGE[resume] if resume else 0
+    at, heading = prev, None
+    if first == 0 and resume is None and index == 0:
+        at = builder.add_point(task.start, (index, "start"))
+        builder.move(prev, plan.labels["south"], at)
+        heading = "south"
+    elif first == 0 and resume != "start":
+        leg = plan.leg(task, builder.cells[prev], task.start, None)
+        at = builder.add_leg(leg, prev, (index, "approach"))
+    if first <= 1:
+        leg = plan.leg(task, builder.cells[at], entry, heading)
+        above = builder.add_leg(leg, at, (index, "fetch"))
+        at = builder.add_point(task.item, (index, "item"))
+        builder.move(above, plan.labels[through], at)
+    if first <= 2:
+        below = builder.add_point(exit_, (index, "exit"))
+        builder.move(at, plan.labels[through], below)
+        at, heading = below, through
+    leg = plan.leg(task, builder.cells[at], task.goal, heading)
+    return builder.add_leg(leg, at, (index, "deliver"))
+
+
+def _deliver(builder, plan: _Plan, prev: int) -> RobotModel:
+    """The last goal's move into the delivery, and the finished model."""
+    last = max(len(plan.robot.tasks) - 1, 0)
+    goal = builder.add_point(plan.warehouse.delivery_cell, (last, "delivery"))
+    builder.move(prev, plan.labels["south"], goal)
+    return builder.finish(plan)
 
 
 def _task_error(robot: Robot, task: Task, message: str) -> DiagnosticError:
@@ -178,35 +253,37 @@ def _task_error(robot: Robot, task: Task, message: str) -> DiagnosticError:
 
 
 class _Builder:
-    """Collects labelled states and transitions, then numbers them."""
+    """Collects states (cell, segment, part) and transitions, then numbers them."""
 
-    def __init__(self, waiting: int, labels: dict[str, int]) -> None:
+    def __init__(self, first: int, labels: dict[str, int], part: tuple[int, str]) -> None:
         self.labels = labels
         self.cells: list[int] = []
         self.segments: list[int] = []
+        self.parts: list[tuple[int, str]] = []
         self.transitions: list[tuple[int, int, int]] = []
         self.segment = 0
-        self.initial = self._new(waiting)
+        self.part = part
+        self.initial = self._new(first)
 
     def _new(self, cell: int) -> int:
         self.cells.append(cell)
         self.segments.append(self.segment)
+        self.parts.append(self.part)
         return len(self.cells) - 1
 
-    def goal_cell(self, state: int) -> int:
-        return self.cells[state]
-
-    def add_point(self, cell: int) -> int:
+    def add_point(self, cell: int, part: tuple[int, str]) -> int:
         """A one-state segment (the start, an item, an exit cell, 71)."""
         self.segment += 1
+        self.part = part
         return self._new(cell)
 
     def move(self, src: int, label: int, dst: int) -> None:
         self.transitions.append((src, label, dst))
 
-    def add_leg(self, leg: Leg, source_state: int) -> int:
+    def add_leg(self, leg: Leg, source_state: int, part: tuple[int, str]) -> int:
         """Add a leg whose source node is ``source_state``; returns its target."""
         self.segment += 1
+        self.part = part
         state: dict[Hashable, int] = {leg.source: source_state}
         for node in leg.ordered_nodes():
             if node not in state:
@@ -216,11 +293,11 @@ class _Builder:
             self.transitions.append((state[a], self.labels[direction], state[b]))
         return state[leg.target]
 
-    def finish(self, name, robot, events, direction, labels) -> RobotModel:
+    def finish(self, plan: _Plan) -> RobotModel:
         occurrence = _occurrences(self.cells, self.segments)
         automaton = Automaton.build(
-            name,
-            events,
+            f"ROBOT{plan.robot.id}",
+            plan.events,
             len(self.cells),
             sorted(self.transitions),
             initial=0,
@@ -228,14 +305,15 @@ class _Builder:
             state_labels=_state_labels(self.cells, occurrence),
         )
         return RobotModel(
-            robot.id,
+            plan.robot.id,
             automaton,
             tuple(self.cells),
             occurrence,
-            dict(direction),
+            dict(plan.direction),
             tuple(self.segments),
-            robot.tasks,
-            labels,
+            plan.robot.tasks,
+            dict(plan.labels),
+            tuple(self.parts),
         )
 
 
