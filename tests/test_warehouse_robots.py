@@ -231,3 +231,13 @@ def test_resume_keeps_the_later_tasks():
     new = resume_model(model, robot, rm, rm.state_of(48, 1))
     assert new.cells[0] == 48 and 18 in new.cells and new.cells[-1] == 71
     assert {p for _, p in new.part} >= {"deliver", "approach", "fetch", "item", "delivery"}
+
+
+@pytest.mark.parametrize("path", ["shortest", "slack"])
+def test_a_task_may_start_at_the_last_goal(path):
+    base = case_study(path=path, slack=2)
+    model = Model("x", warehouse=base.warehouse, lookahead=base.lookahead,
+                  robots=(Robot(2, (Task(4, 18, 64), Task(64, 55, 61))),))
+    rm = robot_models(model)[0]
+    assert rm.cells.count(64) >= 2 and rm.cells[-1] == 71
+    assert _paths(rm, 0, rm.delivery)

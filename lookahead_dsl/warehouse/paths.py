@@ -71,6 +71,10 @@ def slack_leg(
     dist = distances_to(graph, target)
     if source not in graph or source not in dist:
         raise NoPath(source, target)
+    if source == target:
+        single = nx.DiGraph()
+        single.add_node(0, cell=source)
+        return Leg(single, 0, 0)
     tree = _explore(graph, dist, source, target, dist[source] + slack, heading, slack >= 4)
     return _minimise(tree, target)
 
