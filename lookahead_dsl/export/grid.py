@@ -21,6 +21,8 @@ SIDE = 0.72
 PALETTE = (
     "#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd",
     "#17becf", "#e377c2", "#8c564b", "#bcbd22", "#7f7f7f",
+    "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173",
+    "#3182bd", "#e6550d", "#31a354", "#756bb1", "#636363",
 )
 
 
@@ -106,7 +108,7 @@ def _cell_node(model, cell, users, badges, items) -> str:
         if len(others) == 1:
             attrs["fillcolor"] = f'"{tint(robot_colour(others[0]))}"'
         elif others:
-            share = 1 / len(others)
+            share = int(1000 / len(others)) / 1000  # Graphviz wants a sum <= 1
             attrs["style"] = '"striped"'
             attrs["fillcolor"] = '"' + ":".join(
                 f"{tint(robot_colour(k))};{share:.3f}" for k in others
@@ -119,11 +121,13 @@ def _cell_node(model, cell, users, badges, items) -> str:
 
 
 def _cell_label(cell: int, badges, fg: str) -> str:
-    marks = "".join(
-        f'<TD BGCOLOR="{robot_colour(k)}"><FONT COLOR="white" POINT-SIZE="10"><B>{text}</B></FONT></TD>'
+    size = 10 if len(badges) == 1 else 8
+    cells = [
+        f'<TD BGCOLOR="{robot_colour(k)}"><FONT COLOR="white" POINT-SIZE="{size}"><B>{text}</B></FONT></TD>'
         for text, k in badges
-    )
-    second = f"<TR><TD><TABLE BORDER=\"0\" CELLSPACING=\"1\" CELLPADDING=\"1\"><TR>{marks}</TR></TABLE></TD></TR>"
+    ]
+    rows = "".join("<TR>" + "".join(cells[i : i + 2]) + "</TR>" for i in range(0, len(cells), 2))
+    second = f"<TR><TD><TABLE BORDER=\"0\" CELLSPACING=\"1\" CELLPADDING=\"1\">{rows}</TABLE></TD></TR>"
     return (
         '<<TABLE BORDER="0" CELLBORDER="0" CELLSPACING="0" CELLPADDING="0">'
         f'<TR><TD><FONT COLOR="{fg}" POINT-SIZE="14">{cell}</FONT></TD></TR>'
