@@ -78,7 +78,8 @@ def test_robot_model_picture_uses_cells_and_compass_moves():
     edges = [g for g in ET.fromstring(svg).iter(f"{SVG}g") if g.get("class") == "edge"]
     moves = {t for e in edges for t in _texts(e)}
     assert moves <= {"N", "E", "S", "W"} and {"E", "S", "W"} <= moves
-    assert "doublecircle" not in robot_dot(rm) or "71" in robot_dot(rm)
+    marked = [l for l in robot_dot(rm).splitlines() if "peripheries=2" in l]
+    assert len(marked) == 1 and 'label="71"' in marked[0]
 
 
 def test_png_and_pdf():

@@ -15,6 +15,7 @@ import graphviz
 from ..automata.automaton import Automaton
 from ..semantics.model import Model
 from ..warehouse.robots import RobotModel
+from .dot import state_text
 from .grid import grid_dot
 
 FORMATS = ("svg", "png", "pdf")
@@ -46,8 +47,9 @@ def automaton_dot(
     event_label: Callable[[int], str] | None = None,
 ) -> str:
     """DOT text for a picture of ``g``: states by number, sorted edges, an
-    arrow into the initial state, marker states double circles, controllable
-    events solid and uncontrollable dashed; parallel events share an edge."""
+    arrow into the initial state, marker states with a double ring, controllable
+    events solid and uncontrollable dashed; parallel events share an edge.
+    Product states show as ``7,4,1`` (inner tuples in parentheses)."""
     name_of = state_label or g.label_of
     event_of = event_label or (lambda label: str(g.events[label]) if label in g.events else str(label))
     lines = [
@@ -60,8 +62,10 @@ def automaton_dot(
         lines.append('  init [shape="point", width="0.08", label=""];')
         lines.append(f"  init -> s{g.initial};")
     for s in range(g.num_states):
-        shape = "doublecircle" if s in g.marked else "circle"
-        lines.append(f"  s{s} [label={_quote(name_of(s))}, shape={shape}];")
+        text = state_text(name_of(s))
+        shape = "circle" if len(text) <= 4 else "ellipse"
+        rings = ", peripheries=2" if s in g.marked else ""
+        lines.append(f"  s{s} [label={_quote(text)}, shape={shape}{rings}];")
     grouped: dict[tuple[int, int, bool], list[int]] = {}
     for src, label, dst in g.transitions():
         ctrl = g.events[label].controllable if label in g.events else True
