@@ -15,6 +15,9 @@ goal ``i`` to start ``i+1``; only the last goal moves on to 71.  So 0 and 71
 occur once, while a grid cell may occur on several legs: each occurrence is
 its own state (keyed by cell and leg), which keeps the automaton
 deterministic; ``RobotModel.occurrence`` numbers them.
+
+:func:`resume_model` replans the rest of a robot's tasks from where it is
+(e.g. around a cell blocked during a run).
 """
 
 from __future__ import annotations
@@ -33,8 +36,9 @@ from .paths import Leg, NoPath, shortest_leg, slack_leg
 class RobotModel:
     """A robot's automaton with the cell of every state.
 
-    - ``robot``: the robot id; ``automaton``: initial state 0 = waiting, the
-      marker state = the delivery;
+    - ``robot``: the robot id; ``automaton``: initial state 0 (the waiting
+      area; for :func:`resume_model` the cell it resumes at), the one marker
+      state is the last, the delivery;
     - ``cells[s]``: the cell of state ``s`` (waiting 0, delivery 71);
     - ``occurrence[s]``: ``n`` when ``s`` is the ``n``-th occurrence (1-based)
       of its cell along the robot's tasks (for ``--at cell:n``);
