@@ -72,10 +72,6 @@ __all__ += [
     "write_gen",
 ]
 
-# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
-from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
-
-__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
 
 
 # --- language: load, check, format ------------------------------------------
@@ -92,15 +88,21 @@ from .warehouse.plant import (  # noqa: E402
     plant_of,
     state_cells,
 )
-from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
+
+# JSON automata (written by ``lookahead build --format json``).
+from .export.json import automaton_from_json, automaton_json  # noqa: E402
 
 __all__ += [
+    "automaton_from_json",
+    "automaton_json",
     "DEFAULT_BUDGET",
     "Compiled",
     "RobotModel",
     "compile_warehouse",
     "mutex_spec",
     "plant_of",
+    "resume_model",
     "robot_model",
     "robot_models",
     "state_cells",
