@@ -75,7 +75,17 @@ __all__ += [
 
 
 # --- language: load, check, format ------------------------------------------
+# load(path) -> Model (DiagnosticError with every error); load_text(text, file);
+# check(path) -> (Model | None, diagnostics incl. warnings); format_text(text,
+# file) -> canonical text; evaluate(model) -> {name: Automaton} for the file's
+# automata and compositions. See docs/language.md.
 
+from .semantics import check, load, load_text  # noqa: E402
+from .semantics.evaluate import evaluate  # noqa: E402
+from .semantics.model import Model  # noqa: E402
+from .syntax import format_text  # noqa: E402
+
+__all__ += ["Model", "check", "load", "load_text", "format_text", "evaluate"]
 
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
