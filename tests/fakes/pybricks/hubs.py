@@ -1,0 +1,8 @@
+"""Fake pybricks.hubs."""
+
+from ._common import ColorLight as _ColorLight, Speaker as _Speaker
+
+
+class EV3Brick:
+    speaker = _Speaker()
+    light = _ColorLight()
