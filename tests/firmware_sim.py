@@ -4,6 +4,7 @@ test host that speaks docs/protocol.md over loopback."""
 from __future__ import annotations
 
 import json
+import math
 import os
 import socket
 import struct
@@ -56,6 +57,8 @@ class ScriptedHost:
         self.errors: list[str] = []
         self._stop = False
         self._pending_extra = list(script.finally_send)
+        self.trace: Path | None = None  # the robot's trace file, if any
+        self.trace_at_hello: list = []  # its last record when each hello came
         self.thread = threading.Thread(target=self._serve, daemon=True)
         self.thread.start()
 
@@ -127,6 +130,9 @@ class ScriptedHost:
         kind = msg.get("type")
         if kind == "hello":
             self.hellos.append(msg)
+            if self.trace is not None:
+                records = read_trace(self.trace)
+                self.trace_at_hello.append(records[-1] if records else None)
             if msg.get("token") != self.script.token:
                 self._send(conn, {"type": "error", "reason": "bad token"})
                 return False
@@ -222,3 +228,55 @@ def stop_robot(proc: subprocess.Popen) -> tuple[str, str]:
         proc.kill()
     out, err = proc.communicate(timeout=10)
     return out, err
+
+
+# -- geometry and trace checks ---------------------------------------------------
+def cell_xy(wh, task, cell: int, cell_mm: float) -> tuple[float, float]:
+    """Floor position of a cell's intersection; waiting and delivery are the
+    spots one cell north of the start and one cell south of the goal."""
+    if cell == wh.waiting:
+        r, c = wh.coords(task.start)
+        r -= 1
+    elif cell == wh.delivery_cell:
+        r, c = wh.coords(task.goal)
+        r += 1
+    else:
+        r, c = wh.coords(cell)
+    return c * cell_mm, r * cell_mm
+
+
+HEADING_DEG = {"north": 0.0, "east": 90.0, "south": 180.0, "west": 270.0}
+
+
+def angle_error(a: float, b: float) -> float:
+    return abs((a - b + 180.0) % 360.0 - 180.0)
+
+
+def check_trace(records, wh, task, moves, cell_mm=300.0, tol_mm=20.0, tol_deg=8.0) -> dict:
+    """The robot stopped (and rested) on exactly the expected intersections, in order, facing
+    the move's direction; it turned only on intersections; never backwards.
+    Returns the worst errors seen."""
+    problems = [r for r in records if r["kind"] in ("back", "backwards", "timeout")]
+    assert not problems, problems[:3]
+    expected = [moves[0][0]] + [b for _, b, _ in moves]
+    headings = ["south"] + [d for _, _, d in moves]
+    points = {c: cell_xy(wh, task, c, cell_mm) for c in expected}
+    worst = {"mm": 0.0, "deg": 0.0}
+    visited = []  # (cell, heading at rest)
+    for rec in records:
+        if rec["kind"] not in ("start", "stop", "rest", "turn"):
+            continue
+        cell, dist = min(((c, math.dist(p, (rec["x"], rec["y"]))) for c, p in points.items()),
+                         key=lambda item: item[1])
+        assert dist <= tol_mm, f"{rec['kind']} {dist:.1f} mm from the nearest expected cell: {rec}"
+        worst["mm"] = max(worst["mm"], dist)
+        if rec["kind"] == "turn":
+            continue
+        if not visited or visited[-1][0] != cell:
+            visited.append((cell, rec["h"]))  # the heading on arrival
+    assert [c for c, _ in visited] == expected, f"rested on {[c for c, _ in visited]}, expected {expected}"
+    for (cell, h), want in zip(visited, headings):
+        err = angle_error(h, HEADING_DEG[want])
+        assert err <= tol_deg, f"at {cell} heading {h}, expected {want}"
+        worst["deg"] = max(worst["deg"], err)
+    return worst
