@@ -150,17 +150,21 @@ SWEEP_TASK = Task(start=2, item=7, goal=15)
 # Every kind of turn: straight, left, right, right, left.
 SWEEP_MOVES = [(0, 2, "south"), (2, 6, "south"), (6, 7, "east"), (7, 8, "east"),
                (8, 12, "south"), (12, 11, "west"), (11, 15, "south"), (15, 17, "south")]
-# The ranges that work (each varied alone from the defaults); see docs/firmware.md.
+# Values inside the ranges that work, each varied alone from the defaults
+# (speed 150 mm/s, turn 90 deg/s, kp 1.2, exact wheels and axle, lines 20 mm,
+# sensors 40 mm apart); the ranges are in docs/firmware.md.
 SWEEP = [
-    *[({"drive_speed": v}, {}) for v in (40, 100, 250, 400)],
-    *[({"turn_rate": v}, {}) for v in (30, 180, 360)],
-    *[({}, {"wheel_scale": v}) for v in (0.85, 1.15)],
-    *[({}, {"axle_scale": v}) for v in (0.85, 1.15)],
-    *[({}, {"line_width": v}) for v in (10, 30)],
-    *[({}, {"motor_lag_ms": v}) for v in (60,)],
-    *[({}, {"noise": v, "seed": 1}) for v in (3,)],
-    ({"drive_speed": 250, "turn_rate": 180}, {"wheel_scale": 1.1, "axle_scale": 0.9, "line_width": 12,
-                                              "motor_lag_ms": 30}),
+    *[({"drive_speed": v}, {}) for v in (40, 400, 700)],
+    *[({"turn_rate": v}, {}) for v in (30, 360)],
+    *[({"kp": v}, {}) for v in (0.3, 8.0)],
+    *[({}, {"wheel_scale": v}) for v in (0.8, 1.25)],
+    *[({}, {"axle_scale": v}) for v in (0.7, 1.4)],
+    *[({}, {"line_width": v}) for v in (8, 36)],
+    *[({}, {"sensor_spacing": v}) for v in (28, 56)],
+    ({}, {"motor_lag_ms": 100}),
+    ({}, {"noise": 8, "seed": 1}),
+    ({"drive_speed": 250, "turn_rate": 180}, {"wheel_scale": 1.1, "axle_scale": 0.85, "line_width": 12,
+                                              "motor_lag_ms": 30, "noise": 3}),
 ]
 
 

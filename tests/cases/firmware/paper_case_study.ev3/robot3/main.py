@@ -60,6 +60,8 @@ RECONNECT_MS = 1000
 ERROR_BACKOFF_MS = 5000
 HOOK_PAUSE_MS = 1000
 LOOP_MS = 10
+TURN_SEEK_FROM = 30  # degrees turned before the new line may show
+TURN_GIVE_UP = 150
 MAX_LINE = 4096
 DIRECTIONS = ("north", "east", "south", "west")
 
@@ -100,7 +102,10 @@ class Motion:
         self.halted = False
         self.hook = ""
         self.turn_sign = 0
-        self.turn_goal = 0
+        self.turn_from = 0
+        self.line_seen = False
+        self.was_dark = False
+        self.same = 0
         self.start_mm = 0
         self.enter_mm = 0
         self.stop_mm = 0
@@ -120,7 +125,10 @@ class Motion:
             self.follow()
         else:
             self.turn_sign = turn
-            self.turn_goal = self.base.angle() + 90 * turn
+            self.turn_from = self.base.angle()
+            self.line_seen = False
+            self.was_dark = False
+            self.same = 0
             self.phase = "turn"
 
     def follow(self):  # type: () -> None
@@ -149,14 +157,23 @@ class Motion:
             self.step_line()
 
     def step_turn(self):  # type: () -> None
-        remaining = (self.turn_goal - self.base.angle()) * self.turn_sign
-        if remaining <= 0:
+        # Turn until the sensor leading the turn has crossed the new line, so
+        # that the line lies between the sensors; odometry bounds the search.
+        turned = (self.base.angle() - self.turn_from) * self.turn_sign
+        lead = self.right if self.turn_sign > 0 else self.left
+        dark = self.level(lead) < LINE_THRESHOLD
+        # Two readings in a row, so that one noisy reading does not count.
+        self.same = self.same + 1 if dark == self.was_dark else 1
+        self.was_dark = dark
+        if turned >= TURN_SEEK_FROM and dark and self.same >= 2:
+            self.line_seen = True
+        if (self.line_seen and not dark and self.same >= 2) or turned >= TURN_GIVE_UP:
             self.base.drive(0, 0)
             self.follow()
             return
         rate = TURN_RATE
-        if remaining < 20:
-            rate = max(TURN_RATE // 3, 15)
+        if turned >= 60:
+            rate = max(TURN_RATE // 2, 15)
         self.base.drive(0, rate * self.turn_sign)
 
     def step_line(self):  # type: () -> None
