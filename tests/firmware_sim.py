@@ -15,6 +15,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from lookahead_dsl.semantics.model import MOVES
+
 FAKES = Path(__file__).resolve().parent / "fakes"
 
 
@@ -231,18 +233,17 @@ def stop_robot(proc: subprocess.Popen) -> tuple[str, str]:
 
 
 # -- geometry and trace checks ---------------------------------------------------
-def cell_xy(wh, task, cell: int, cell_mm: float) -> tuple[float, float]:
+def cell_xy(wh, task, cell: int, cell_mm: float, parking="north", delivery="south") -> tuple[float, float]:
     """Floor position of a cell's intersection; waiting and delivery are the
-    spots one cell north of the start and one cell south of the goal."""
+    spots one cell to the parking side of the start and to the delivery side
+    of the goal."""
     if cell == wh.waiting:
-        r, c = wh.coords(task.start)
-        r -= 1
+        (r, c), (dr, dc) = wh.coords(task.start), MOVES[parking]
     elif cell == wh.delivery_cell:
-        r, c = wh.coords(task.goal)
-        r += 1
+        (r, c), (dr, dc) = wh.coords(task.goal), MOVES[delivery]
     else:
-        r, c = wh.coords(cell)
-    return c * cell_mm, r * cell_mm
+        (r, c), (dr, dc) = wh.coords(cell), (0, 0)
+    return (c + dc) * cell_mm, (r + dr) * cell_mm
 
 
 HEADING_DEG = {"north": 0.0, "east": 90.0, "south": 180.0, "west": 270.0}
@@ -252,15 +253,16 @@ def angle_error(a: float, b: float) -> float:
     return abs((a - b + 180.0) % 360.0 - 180.0)
 
 
-def check_trace(records, wh, task, moves, cell_mm=300.0, tol_mm=20.0, tol_deg=8.0) -> dict:
+def check_trace(records, wh, task, moves, cell_mm=300.0, tol_mm=20.0, tol_deg=8.0,
+                parking="north", delivery="south") -> dict:
     """The robot stopped (and rested) on exactly the expected intersections, in order, facing
     the move's direction; it turned only on intersections; never backwards.
     Returns the worst errors seen."""
     problems = [r for r in records if r["kind"] in ("back", "backwards", "timeout")]
     assert not problems, problems[:3]
     expected = [moves[0][0]] + [b for _, b, _ in moves]
-    headings = ["south"] + [d for _, _, d in moves]
-    points = {c: cell_xy(wh, task, c, cell_mm) for c in expected}
+    headings = [moves[0][2]] + [d for _, _, d in moves]
+    points = {c: cell_xy(wh, task, c, cell_mm, parking, delivery) for c in expected}
     worst = {"mm": 0.0, "deg": 0.0}
     visited = []  # (cell, heading at rest)
     for rec in records:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections import deque
 
 from lookahead_dsl.semantics.model import (
-    DIRECTIONS, MOVES, Host, Layout, Model, Rack, Robot, Task, Warehouse,
+    DIRECTIONS, MOVES, OPPOSITE, Host, Layout, Model, Rack, Robot, Task, Warehouse,
 )
 
 CASE_STUDY_RACKS = (12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59)
@@ -51,13 +51,13 @@ def direction(wh: Warehouse, a: int, b: int) -> str:
     raise ValueError(f"{a} and {b} are not neighbours")
 
 
-def route(wh: Warehouse, task: Task) -> list[tuple[int, int, str]]:
+def route(wh: Warehouse, task: Task, layout: Layout = Layout()) -> list[tuple[int, int, str]]:
     """The (from, to, dir) moves of one task: waiting -> start -> ... -> delivery."""
     above = wh.neighbour(task.item, "north")
     below = wh.neighbour(task.item, "south")
     cells = _shortest(wh, task.start, above)
     cells += [task.item] + _shortest(wh, below, task.goal)
-    moves = [(wh.waiting, task.start, "south")]
+    moves = [(wh.waiting, task.start, OPPOSITE[layout.parking_side])]
     moves += [(a, b, direction(wh, a, b)) for a, b in zip(cells, cells[1:])]
-    moves.append((task.goal, wh.delivery_cell, "south"))
+    moves.append((task.goal, wh.delivery_cell, layout.delivery_side))
     return moves

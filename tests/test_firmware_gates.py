@@ -178,8 +178,8 @@ def test_templates_use_strict_undefined():
 
 
 @pytest.mark.parametrize("change, code", [
-    (dict(transport="carrier-pigeon"), "E602"),
-    (dict(port=70000), "E603"),
+    (dict(transport="carrier-pigeon"), "E802"),
+    (dict(port=70000), "E803"),
 ])
 def test_bad_options_are_diagnostics(change, code, tmp_path):
     with pytest.raises(DiagnosticError) as err:
@@ -188,11 +188,11 @@ def test_bad_options_are_diagnostics(change, code, tmp_path):
 
 
 @pytest.mark.parametrize("calibration, code", [
-    (Calibration(left_motor="E"), "E604"),
-    (Calibration(left_sensor="S9"), "E604"),
-    (Calibration(line_color="red"), "E604"),
-    (Calibration(wheel_diameter=0), "E605"),
-    (Calibration(left_motor="C", right_motor="C"), "E606"),
+    (Calibration(left_motor="E"), "E804"),
+    (Calibration(left_sensor="S9"), "E804"),
+    (Calibration(line_color="red"), "E804"),
+    (Calibration(wheel_diameter=0), "E805"),
+    (Calibration(left_motor="C", right_motor="C"), "E806"),
 ])
 def test_bad_calibration_is_a_diagnostic(calibration, code, tmp_path):
     with pytest.raises(DiagnosticError) as err:
@@ -204,4 +204,4 @@ def test_no_warehouse_is_a_diagnostic(tmp_path):
     model = replace(case_study_model(), warehouse=None)
     with pytest.raises(DiagnosticError) as err:
         generate_firmware(model, tmp_path)
-    assert [d.code for d in err.value.diagnostics] == ["E601"]
+    assert [d.code for d in err.value.diagnostics] == ["E801"]

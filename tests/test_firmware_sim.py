@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 
 from lookahead_dsl.codegen import generate_firmware
-from lookahead_dsl.semantics.model import Calibration, Host, Layout, Model, Robot, Task, Warehouse
+from lookahead_dsl.semantics.model import OPPOSITE, Calibration, Host, Layout, Model, Robot, Task, Warehouse
 from tests.firmware_sim import (
-    ScriptedHost, Script, cell_xy, check_trace, read_trace, start_robot, stop_robot,
+    HEADING_DEG, ScriptedHost, Script, cell_xy, check_trace, read_trace, start_robot, stop_robot,
 )
 from tests.firmware_support import case_study_model, route
 
@@ -28,9 +28,10 @@ def run(model: Model, robot_id: int, script: Script, tmp: Path, world=None,
     host = ScriptedHost(script, mailbox=transport == "bluetooth")
     try:
         generate_firmware(model, tmp / "fw", transport=transport, port=host.port, token=token)
-        wh, task = model.warehouse, robot.tasks[0]
-        x, y = cell_xy(wh, task, wh.waiting, model.layout.cell_mm)
-        cfg = {"x": x, "y": y, "heading": 180.0, "speedup": SPEEDUP,
+        wh, task, layout = model.warehouse, robot.tasks[0], model.layout
+        x, y = cell_xy(wh, task, wh.waiting, layout.cell_mm, layout.parking_side, layout.delivery_side)
+        heading = HEADING_DEG[OPPOSITE[layout.parking_side]]
+        cfg = {"x": x, "y": y, "heading": heading, "speedup": SPEEDUP,
                "cell_mm": model.layout.cell_mm, "bt_port": host.port,
                "sensor_offset": robot.calibration.sensor_offset}
         cfg.update(world or {})
@@ -177,3 +178,19 @@ def test_sweep_over_calibration_values_still_reaches_every_intersection(calibrat
     assert host.finished.is_set(), err[-2000:]
     assert dones(host) == [(i + 1, b) for i, (_, b, _) in enumerate(SWEEP_MOVES)]
     check_trace(trace, SWEEP_GRID, SWEEP_TASK, SWEEP_MOVES, tol_mm=25, tol_deg=10)
+
+
+def test_other_parking_and_delivery_sides(tmp_path):
+    """Parked west of the start (facing east), delivering east of the goal."""
+    layout = Layout(parking_side="west", delivery_side="east")
+    task = Task(start=5, item=10, goal=12)
+    wh = Warehouse(rows=3, cols=4, waiting=0, delivery=13)
+    model = Model(file="sides.des", warehouse=wh, robots=(Robot(id=2, tasks=(task,)),),
+                  host=QUIET, layout=layout)
+    moves = [(0, 5, "east"), (5, 6, "east"), (6, 10, "south"), (10, 11, "east"),
+             (11, 12, "east"), (12, 13, "east")]
+    host, trace, err = run(model, 2, Script(robot=2, moves=moves), tmp_path, world={"speedup": 60.0})
+    assert host.finished.is_set(), err[-2000:]
+    assert host.hellos[0]["heading"] == "east"
+    assert dones(host) == [(i + 1, b) for i, (_, b, _) in enumerate(moves)]
+    check_trace(trace, wh, task, moves, parking="west", delivery="east")

@@ -15,7 +15,7 @@ from pathlib import Path, PurePath
 import jinja2
 
 from ..diagnostics import Diagnostic, DiagnosticError
-from ..semantics.model import Calibration, Model, Robot
+from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot
 
 TRANSPORTS = ("tcp", "bluetooth")
 MOTOR_PORTS = ("A", "B", "C", "D")
@@ -66,11 +66,11 @@ def connection(model: Model, transport=None, host=None, port=None, token=None) -
     chosen = transport if transport is not None else model.host.transport
     if chosen not in TRANSPORTS:
         raise DiagnosticError(Diagnostic(
-            "E602", f"unknown transport `{chosen}`", None, "use tcp or bluetooth"))
+            "E802", f"unknown transport `{chosen}`", None, "use tcp or bluetooth"))
     chosen_port = port if port is not None else model.host.port
     if not 0 < int(chosen_port) < 65536:
         raise DiagnosticError(Diagnostic(
-            "E603", f"port {chosen_port} is out of range", None, "use a port in 1..65535"))
+            "E803", f"port {chosen_port} is out of range", None, "use a port in 1..65535"))
     return Connection(
         transport=chosen,
         host=host if host is not None else model.host.address,
@@ -92,15 +92,15 @@ def _check_calibration(robot: Robot) -> list[Diagnostic]:
     ):
         if value not in allowed:
             problems.append(Diagnostic(
-                "E604", f"robot {robot.id}: {name} `{value}` is not one of {', '.join(allowed)}",
+                "E804", f"robot {robot.id}: {name} `{value}` is not one of {', '.join(allowed)}",
                 robot.span, None))
     for name in ("wheel_diameter", "axle_track", "drive_speed", "turn_rate"):
         if getattr(cal, name) <= 0:
             problems.append(Diagnostic(
-                "E605", f"robot {robot.id}: {name} must be positive", robot.span, None))
+                "E805", f"robot {robot.id}: {name} must be positive", robot.span, None))
     if len({cal.left_motor, cal.right_motor}) < 2 or len({cal.left_sensor, cal.right_sensor}) < 2:
         problems.append(Diagnostic(
-            "E606", f"robot {robot.id}: two devices share a port", robot.span,
+            "E806", f"robot {robot.id}: two devices share a port", robot.span,
             "give the motors two ports and the sensors two ports"))
     return problems
 
@@ -151,6 +151,9 @@ def robot_context(model: Model, robot: Robot, conn: Connection) -> dict:
         "mailbox": f"robot{robot.id}",
         "heartbeat_ms": conn.heartbeat_ms,
         "cell_mm": round(model.layout.cell_mm),
+        "parking_side": model.layout.parking_side,
+        "start_heading": OPPOSITE[model.layout.parking_side],
+        "delivery_side": model.layout.delivery_side,
         "waiting": wh.waiting,
         "delivery": wh.delivery_cell,
         "items": tuple(sorted({t.item for t in robot.tasks})),
@@ -162,12 +165,16 @@ def check_model(model: Model) -> None:
     """Raise DiagnosticError unless firmware can be made for ``model``."""
     if model.warehouse is None or not model.robots:
         raise DiagnosticError(Diagnostic(
-            "E601", "the spec has no warehouse robots to generate firmware for", None,
+            "E801", "the spec has no warehouse robots to generate firmware for", None,
             "add a `warehouse { ... }` block and `robot N { ... }` blocks"))
     problems = []
+    for side in (model.layout.parking_side, model.layout.delivery_side):
+        if side not in DIRECTIONS:
+            problems.append(Diagnostic("E808", f"unknown side `{side}`", None,
+                                       "use north, east, south or west"))
     for robot in model.robots:
         if not robot.tasks:
-            problems.append(Diagnostic("E607", f"robot {robot.id} has no task", robot.span, None))
+            problems.append(Diagnostic("E807", f"robot {robot.id} has no task", robot.span, None))
         problems.extend(_check_calibration(robot))
     if problems:
         raise DiagnosticError(problems)

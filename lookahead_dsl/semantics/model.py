@@ -168,7 +168,13 @@ class Host:
 
 @dataclass(frozen=True)
 class Layout:
+    """Physical layout: cells ``cell_mm`` apart; each robot parks one cell to
+    the ``parking_side`` of its start (facing back) and delivers one cell to
+    the ``delivery_side`` of its goal (DESIGN.md section 2)."""
+
     cell_mm: float = 300.0
+    parking_side: str = "north"
+    delivery_side: str = "south"
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ WAITING = 0
 DELIVERY = 71
 ITEMS = (18,)
 START_CELL = WAITING
-START_HEADING = "south"
+START_HEADING = 'south'
 
 # Calibration (millimetres, mm/s, deg/s; line levels in percent).
 LEFT_MOTOR = Port.B
