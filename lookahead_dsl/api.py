@@ -36,6 +36,13 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 
 # --- firmware ----------------------------------------------------------------
+# generate_firmware(model, out_dir, transport=None, host=None, port=None,
+# token=None) -> [Path]: DIR/robotK/main.py (EV3 MicroPython v2.0) and
+# README.md per robot; docs/firmware.md, protocol in docs/protocol.md.
+
+from .codegen import generate_firmware  # noqa: E402
+
+__all__ += ["generate_firmware"]
 
 
 

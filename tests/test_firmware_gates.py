@@ -166,9 +166,16 @@ def test_options_override_the_spec_host_settings():
     model = case_study_model(token="s3cret")
     conn = connection(model, host="10.0.0.5", port=6000, token="other")
     text = render_robot(model, model.robots[0], conn)["main.py"]
-    assert "HOST = '10.0.0.5'" in text and "PORT = 6000" in text and "TOKEN = 'other'" in text
+    assert 'HOST = "10.0.0.5"' in text and "PORT = 6000" in text and 'TOKEN = "other"' in text
     text = render_robot(model, model.robots[0], connection(model))["main.py"]
-    assert "HOST = '127.0.0.1'" in text and "PORT = 5050" in text and "TOKEN = 's3cret'" in text
+    assert 'HOST = "127.0.0.1"' in text and "PORT = 5050" in text and 'TOKEN = "s3cret"' in text
+
+
+def test_strings_with_quotes_stay_python_literals():
+    model = case_study_model(token='a"b\\c\'d\u00e9')
+    text = render_robot(model, model.robots[0], connection(model))["main.py"]
+    line = next(l for l in text.splitlines() if l.startswith("TOKEN = "))
+    assert ast.literal_eval(line.split(" = ", 1)[1]) == 'a"b\\c\'d\u00e9'
 
 
 def test_templates_use_strict_undefined():

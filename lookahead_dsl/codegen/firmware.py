@@ -9,6 +9,7 @@ version or absolute path reaches a file.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path, PurePath
 
@@ -43,8 +44,15 @@ def _environment() -> jinja2.Environment:
         keep_trailing_newline=True,
         autoescape=False,
     )
-    env.filters["py"] = repr
+    env.filters["py"] = python_literal
     return env
+
+
+def python_literal(value) -> str:
+    """A value as Python source; strings in double quotes, like the rest."""
+    if isinstance(value, str):
+        return json.dumps(value)
+    return repr(value)
 
 
 def spec_name(file: str) -> str:

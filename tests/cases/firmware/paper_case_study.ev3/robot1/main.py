@@ -26,8 +26,8 @@ except ImportError:
 
 # --- from the spec, specs/paper_case_study.des
 ROBOT = 1
-TOKEN = ''
-HOST = '127.0.0.1'
+TOKEN = ""
+HOST = "127.0.0.1"
 PORT = 5050
 HEARTBEAT_MS = 1000
 
@@ -38,7 +38,7 @@ WAITING = 0
 DELIVERY = 71
 ITEMS = (32,)
 START_CELL = WAITING
-START_HEADING = 'south'
+START_HEADING = "south"
 
 # Calibration (millimetres, mm/s, deg/s; line levels in percent).
 LEFT_MOTOR = Port.B

@@ -1,0 +1,48 @@
+"""``lookahead firmware FILE -o DIR [--transport tcp|bluetooth] [--host H]
+[--port P] [--token T]``: one EV3 MicroPython program per robot, with a
+README each (DIR/robot1/main.py, DIR/robot1/README.md, ...)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "firmware",
+        help="generate one EV3 MicroPython program per robot",
+        description="Write DIR/robotK/main.py (EV3 MicroPython v2.0) and DIR/robotK/README.md "
+        "for every robot of the spec. The host settings come from the spec's `host` block; "
+        "the options override them.",
+    )
+    p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write into")
+    p.add_argument("--transport", choices=("tcp", "bluetooth"), help="how the robots reach the host")
+    p.add_argument("--host", metavar="H", help="host address (IP or name; Bluetooth address for bluetooth)")
+    p.add_argument("--port", type=_port, metavar="P", help="TCP port of the permit server")
+    p.add_argument("--token", metavar="T", help="token every robot presents (overrides the spec's)")
+    p.set_defaults(func=run)
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
+    if not 0 < value < 65536:
+        raise argparse.ArgumentTypeError("a port is 1..65535")
+    return value
+
+
+def run(args) -> int:
+    from .. import api  # lazily: the language is loaded only when needed
+
+    model = api.load(args.file)
+    written = api.generate_firmware(model, args.output, transport=args.transport,
+                                    host=args.host, port=args.port, token=args.token)
+    for path in written:
+        print(path.as_posix())
+    robots = len({p.parent for p in written})
+    print(f"{robots} robot program{'s' if robots != 1 else ''} written to {args.output}", file=sys.stderr)
+    return 0
