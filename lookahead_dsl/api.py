@@ -12,11 +12,70 @@ from .diagnostics import Diagnostic, DiagnosticError
 __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- automata kernel (sync, supcon, truncate, ...) --------------------------
+# TCT's procedures on Automaton objects; see docs/kernel.md.
 
+from .automata import (  # noqa: E402
+    BudgetExceeded,
+    Truncation,
+    allevents,
+    condat,
+    is_controllable,
+    is_nonblocking,
+    isomorph,
+    meet,
+    nonconflict,
+    parity_renumbering,
+    selfloop,
+    supcon,
+    sync,
+    trim,
+    truncate,
+)
+
+__all__ += [
+    "BudgetExceeded",
+    "Truncation",
+    "allevents",
+    "condat",
+    "is_controllable",
+    "is_nonblocking",
+    "isomorph",
+    "meet",
+    "nonconflict",
+    "parity_renumbering",
+    "selfloop",
+    "supcon",
+    "sync",
+    "trim",
+    "truncate",
+]
 
 
 # --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+# read_ads(path) -> Automaton (tolerant; DiagnosticError E901-E907 on bad input);
+# write_ads(g, path) -> AdsExport (path, state map, event map, warnings), writes
+# NAME.json beside; write_dot(g, path); write_gen(g, path) for libFAUDES.
 
+from .export.ads import AdsExport, ads_text, parse_ads, read_ads, write_ads  # noqa: E402
+from .export.dot import dot_text, write_dot  # noqa: E402
+from .export.gen import gen_text, write_gen  # noqa: E402
+
+__all__ += [
+    "AdsExport",
+    "ads_text",
+    "parse_ads",
+    "read_ads",
+    "write_ads",
+    "dot_text",
+    "write_dot",
+    "gen_text",
+    "write_gen",
+]
+
+# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
+from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
+
+__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
 
 
 # --- language: load, check, format ------------------------------------------
@@ -25,6 +84,27 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
 
+from .warehouse.plant import (  # noqa: E402
+    DEFAULT_BUDGET,
+    Compiled,
+    compile_warehouse,
+    mutex_spec,
+    plant_of,
+    state_cells,
+)
+from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+
+__all__ += [
+    "DEFAULT_BUDGET",
+    "Compiled",
+    "RobotModel",
+    "compile_warehouse",
+    "mutex_spec",
+    "plant_of",
+    "robot_model",
+    "robot_models",
+    "state_cells",
+]
 
 
 # --- online supervisor: step, run -------------------------------------------
@@ -33,6 +113,10 @@ __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- pictures: render automata, the grid, replays ---------------------------
 
+from .export.grid import grid_dot  # noqa: E402
+from .export.render import RenderError, automaton_dot, render_automaton, render_grid  # noqa: E402
+
+__all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "render_grid"]
 
 
 # --- firmware ----------------------------------------------------------------
