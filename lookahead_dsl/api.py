@@ -72,10 +72,6 @@ __all__ += [
     "write_gen",
 ]
 
-# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
-from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
-
-__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
 
 
 # --- language: load, check, format ------------------------------------------
@@ -102,15 +98,21 @@ from .warehouse.plant import (  # noqa: E402
     plant_of,
     state_cells,
 )
-from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
+
+# JSON automata (written by ``lookahead build --format json``).
+from .export.json import automaton_from_json, automaton_json  # noqa: E402
 
 __all__ += [
+    "automaton_from_json",
+    "automaton_json",
     "DEFAULT_BUDGET",
     "Compiled",
     "RobotModel",
     "compile_warehouse",
     "mutex_spec",
     "plant_of",
+    "resume_model",
     "robot_model",
     "robot_models",
     "state_cells",
@@ -130,6 +132,13 @@ __all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "ren
 
 
 # --- firmware ----------------------------------------------------------------
+# generate_firmware(model, out_dir, transport=None, host=None, port=None,
+# token=None) -> [Path]: DIR/robotK/main.py (EV3 MicroPython v2.0) and
+# README.md per robot; docs/firmware.md, protocol in docs/protocol.md.
+
+from .codegen import generate_firmware  # noqa: E402
+
+__all__ += ["generate_firmware"]
 
 
 

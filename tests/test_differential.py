@@ -17,32 +17,18 @@ from hypothesis import strategies as st
 from conftest import require_module
 from lookahead_dsl.automata import (
     Automaton,
-    Event,
+    condat,
     is_controllable,
     is_nonblocking,
-    isomorph,
     reachable,
     selfloop,
     supcon,
     sync,
 )
+from des_strategies import automata
 from peers import Tct, faudes_size, to_faudes
 
 LABELS = [1, 2, 3, 4, 5, 6, 7, 8]  # odd controllable, even uncontrollable (TCT)
-
-
-@st.composite
-def automata(draw, name: str, labels: list[int], max_states: int = 4) -> Automaton:
-    """A deterministic automaton whose alphabet is the labels it uses."""
-    n = draw(st.integers(1, max_states))
-    trans = []
-    for s in range(n):
-        for e in labels:
-            if draw(st.integers(0, 2)) != 2:  # most moves exist (the simplest draw keeps one)
-                trans.append((s, e, draw(st.integers(0, n - 1))))
-    marked = [s for s in range(n) if not draw(st.booleans())]
-    used = sorted({e for _, e, _ in trans})
-    return Automaton.build(name, [Event.tct(e) for e in used], n, trans, marked=marked)
 
 
 @st.composite
@@ -57,7 +43,7 @@ def cases(draw):
     plant_labels = sorted({e for g in comps for e in g.events})
     extra = draw(st.sampled_from([[], [9], [10]]))  # spec events the plant lacks
     spec = draw(automata("E", plant_labels + extra or [1], 5))
-    if draw(st.booleans()):  # often, as in TCT practice, leave uncontrollable events free
+    if draw(st.integers(0, 3)) != 3:  # mostly, as in TCT practice, leave uncontrollable events free
         spec = selfloop(spec, [e for e in plant_labels if e % 2 == 0])
     return comps, spec
 
@@ -119,6 +105,8 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     plant = sync(*comps)
     pitct.sync("PLANT", *names)
     assert (plant.num_states, plant.num_transitions) == tct.size("PLANT")
+    tplant = tct.automaton("PLANT")  # same numbering as TCT's
+    assert sorted(plant.transitions()) == sorted(tplant.transitions()) and plant.marked == tplant.marked
     sup = supcon(plant, spec)
     _classify(comps, spec, plant, sup)
     pitct.supcon("SUP", "PLANT", "E")
@@ -126,3 +114,8 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     if not sup.is_empty():
         tct.create("OURS", sup)
         assert pitct.isomorph("OURS", "SUP")
+        # on TCT's own plant, supcon numbers states as TCT does, and condat
+        # gives TCT's control data
+        tsup = tct.automaton("SUP")
+        assert sorted(supcon(tplant, spec).transitions()) == sorted(tsup.transitions())
+        assert condat(tplant, tsup) == tct.condat("PLANT", "SUP")

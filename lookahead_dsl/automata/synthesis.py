@@ -24,7 +24,7 @@ reachable from the initial state.
 from __future__ import annotations
 
 from .automaton import Automaton
-from .product import BudgetExceeded, union_events
+from .product import BudgetExceeded
 
 
 def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None = None) -> Automaton:
@@ -34,7 +34,8 @@ def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None
     Controllability is the plant's.  ``state_labels`` are
     ``(plant label, spec label)`` pairs; the alphabet is the union of both.
     """
-    events = union_events((plant, spec))
+    merged = {**spec.events, **plant.events}  # the plant decides controllability
+    events = {label: merged[label] for label in sorted(merged)}
     if plant.is_empty() or spec.is_empty():
         return Automaton.empty(name, events)
     codes, succ, bad, upred, pred = _meet_graph(plant, spec, budget)
@@ -48,9 +49,10 @@ def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
     """Reachable meet of plant and spec as flat lists: ``codes[i]`` = x*ny+y,
     ``succ[i]`` = {label: j}, ``bad`` flags, predecessor lists (``upred``
     over uncontrollable transitions only, ``pred`` over all)."""
+    assert plant.initial is not None and spec.initial is not None
     ny = spec.num_states
     unc = plant.uncontrollable
-    prows = [sorted(d.items()) for d in plant.delta]
+    prows = [sorted(d.items()) if len(d) > 1 else d.items() for d in plant.delta]
     sdelta = spec.delta
     code0 = plant.initial * ny + spec.initial
     index = {code0: 0}
@@ -135,13 +137,15 @@ def _extract(plant, spec, codes, succ, bad, events, name) -> Automaton:
         delta.append({e: new[j] for e, j in row.items() if not bad[j]})
     ny = spec.num_states
     marked = [k for k, i in enumerate(order) if codes[i] // ny in plant.marked and codes[i] % ny in spec.marked]
-    labels = [(plant.label_of(codes[i] // ny), spec.label_of(codes[i] % ny)) for i in order]
+    plabels = plant.state_labels or range(plant.num_states)
+    slabels = spec.state_labels or range(spec.num_states)
+    labels = [(plabels[codes[i] // ny], slabels[codes[i] % ny]) for i in order]
     return Automaton(name, events, delta, 0, marked, labels)
 
 
 def _pairs(plant: Automaton, sup: Automaton):
     """Reachable state pairs of meet(plant, sup), breadth-first."""
-    if plant.is_empty() or sup.is_empty():
+    if plant.initial is None or sup.initial is None:
         return []
     start = (plant.initial, sup.initial)
     seen = {start}

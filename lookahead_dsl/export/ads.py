@@ -125,9 +125,12 @@ def _jsonable(label: Hashable):
 
 
 def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g: Automaton,
-                    events: dict[int, int]) -> Path:
+                    events: dict[int, int] | None = None) -> Path:
     """Write ``{"name", "states": {number: label}, "events": {label: {"original",
-    "controllable", "name"}}}`` as JSON (keys in numeric order)."""
+    "controllable", "name"}}}`` as JSON (keys in numeric order); ``events``
+    maps written labels to original ones (identity by default)."""
+    if events is None:
+        events = {label: label for label in g.events}
     data = {
         "name": name,
         "states": {str(i): _jsonable(states[i]) for i in sorted(states)},
@@ -178,7 +181,7 @@ class _Reader:
         self.size_line = 0
         self.marks: list[tuple[int, int, int]] = []  # (state, line, col)
         self.all_marked = False
-        self.triples: list[tuple[int, int, int, int, int]] = []  # src, label, dst, line, col
+        self.triples: list[tuple[int, int, int, int, tuple[int, ...]]] = []  # src, label, dst, line, columns
         self.section: str | None = None
         for number, raw in enumerate(text.splitlines(), 1):
             self.line(number, raw.split("#", 1)[0].rstrip(), len(raw) - len(raw.lstrip()) + 1)
@@ -249,7 +252,8 @@ class _Reader:
     def read_trans(self, number: int, tokens) -> None:
         values = self.ints(number, tokens, 3, "a transition `source label target`", "0 11 1")
         if values is not None:
-            self.triples.append((*values, number, tokens[0][1]))
+            src, label, dst = values
+            self.triples.append((src, label, dst, number, tuple(col for _, col in tokens)))
 
 
 def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
@@ -265,15 +269,16 @@ def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
     for state, line, col in r.marks:
         _check_state(r, state, size, line, col)
     delta: list[dict[int, int]] = [{} for _ in range(size)]
-    for src, label, dst, line, col in r.triples:
+    for src, label, dst, line, cols in r.triples:
         if not 0 <= label <= MAX_TCT_LABEL:
-            r.error("E906", f"event label {label} out of range", line, col, 1,
+            r.error("E906", f"event label {label} out of range", line, cols[1], len(str(label)),
                     f"TCT labels are 0 to {MAX_TCT_LABEL}")
-        if _check_state(r, src, size, line, col) and _check_state(r, dst, size, line, col):
+        ok_src = _check_state(r, src, size, line, cols[0])
+        if _check_state(r, dst, size, line, cols[2]) and ok_src:
             old = delta[src].setdefault(label, dst)
             if old != dst:
-                r.error("E905", f"state {src} has event {label} to both {old} and {dst}", line, col, 1,
-                        "ADS automata are deterministic: keep one of the two transitions")
+                r.error("E905", f"state {src} has event {label} to both {old} and {dst}", line, cols[0],
+                        len(str(src)), "ADS automata are deterministic: keep one of the two transitions")
     if r.errors:
         raise DiagnosticError(r.errors)
     name = r.name or Path(filename).stem
@@ -288,13 +293,18 @@ def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool
     if 0 <= state < size:
         return True
     r.error("E903", f"state {state} out of range (states are 0 to {size - 1})" if size else
-            f"state {state} in an automaton of size 0", line, col, 1,
+            f"state {state} in an automaton of size 0", line, col, len(str(state)),
             f"raise the state size (line {r.size_line}) or fix the state number")
     return False
 
 
-def read_ads(path: str | Path) -> Automaton:
-    """Read a TCT ADS file; a missing or unreadable file is error E901."""
+def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
+    """Read a TCT ADS file; a missing or unreadable file is error E901.
+
+    With ``state_map``, a ``NAME.json`` written beside it by :func:`write_ads`
+    restores the state labels and the original event labels, names and
+    controllability (a map that does not fit the file is ignored).
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8", errors="replace")
@@ -303,4 +313,25 @@ def read_ads(path: str | Path) -> Automaton:
             Diagnostic("E901", f"cannot read {path}: {exc.strerror or exc}", None,
                        "check the file name (TCT files end in .ADS)")
         ) from None
-    return parse_ads(text, str(path))
+    g = parse_ads(text, str(path))
+    if state_map and path.with_suffix(".json").is_file():
+        return _apply_state_map(g, path.with_suffix(".json"))
+    return g
+
+
+def _tupled(value):
+    return tuple(_tupled(v) for v in value) if isinstance(value, list) else value
+
+
+def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
+    try:
+        data = json.loads(json_path.read_text(encoding="utf-8"))
+        states = data["states"]
+        labels = [_tupled(states[str(i)]) for i in range(g.num_states)]
+        events = {int(k): v for k, v in data.get("events", {}).items()}
+        mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
+                                events[label].get("name")) for label in g.events if label in events}
+        restored = relabel(g, mapping)
+    except (ValueError, KeyError, TypeError, AttributeError, OSError):
+        return g
+    return Automaton(g.name, restored.events, restored.delta, restored.initial, restored.marked, labels)
