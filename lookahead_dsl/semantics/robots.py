@@ -81,12 +81,14 @@ def _tasks(rid: int, block: Block, fleet: Fleet) -> tuple[Task, ...]:
 
 def _task(rid: int, items: list[Item], span: Span, fleet: Fleet) -> Task | None:
     found: dict[str, tuple[int | None, Span]] = {}
+    first: dict[str, Span] = {}
     for item in items:
         if item.key in found:
             fleet.report.error("E110", f"`{item.key}` is given twice", item.span,
-                               notes=((found[item.key][1], "first given here"),))
+                               notes=((first[item.key], "first given here"),))
             continue
         found[item.key] = (fleet.values.number(item.args[0]), item.args[0].span)
+        first[item.key] = item.span
     missing = [k for k in ("start", "item", "goal") if k not in found]
     if missing:
         fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
