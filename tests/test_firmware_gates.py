@@ -148,7 +148,8 @@ def test_golden_programs_pass_the_gates_and_carry_their_robot(tmp_path):
         path = GOLDEN / f"robot{k}" / "main.py"
         text = path.read_text(encoding="utf-8")
         assert text.startswith(SHEBANG)
-        assert f"\nROBOT = {k}\n" in text and f"\nITEMS = ({item},)\n" in text
+        assert f"\nROBOT = {k}\n" in text
+        assert f'\nERRANDS = (({item}, "pickup"), (71, "drop"))\n' in text
         assert f"# Robot {k}: start {start}, item {item}, goal {goal}." in text
         done = subprocess.run([mpy_cross, "-c", "1.11", "-mcache-lookup-bc", "-o",
                                str(tmp_path / f"g{k}.mpy"), str(path)], capture_output=True, text=True)
@@ -212,3 +213,23 @@ def test_no_warehouse_is_a_diagnostic(tmp_path):
     with pytest.raises(DiagnosticError) as err:
         generate_firmware(model, tmp_path)
     assert [d.code for d in err.value.diagnostics] == ["E801"]
+
+
+def test_tasks_that_arrive_later_get_programs_and_errands(tmp_path):
+    """Robot 1 gets a second task at step 30; robot 4 arrives at step 20."""
+    from lookahead_dsl.codegen.firmware import errands, fleet
+    from lookahead_dsl.semantics.model import Change, Robot, Task
+
+    base = case_study_model()
+    later = (Change(step=30, kind="arrive", robot=Robot(id=1, tasks=(Task(70, 59, 68),))),
+             Change(step=20, kind="arrive", robot=Robot(id=4, tasks=(Task(10, 35, 65),), token="k4")),
+             Change(step=45, kind="fail", robot_id=3))
+    model = replace(base, changes=later)
+    robots = fleet(model)
+    assert [r.id for r in robots] == [1, 2, 3, 4]
+    assert robots[0].tasks == (Task(7, 32, 70), Task(70, 59, 68))
+    assert errands(robots[0], 71) == ((32, "pickup"), (70, "drop"), (59, "pickup"), (71, "drop"))
+    written = generate_firmware(model, tmp_path)
+    assert (tmp_path / "robot4" / "main.py") in written
+    text = (tmp_path / "robot4" / "main.py").read_text(encoding="utf-8")
+    assert 'TOKEN = "k4"' in text and "# Robot 4: start 10, item 35, goal 65." in text

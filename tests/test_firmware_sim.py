@@ -105,21 +105,22 @@ def test_repeated_permits_are_answered_again_never_run_again(tmp_path):
     check_trace(trace, model.warehouse, task, moves)
 
 
-def test_reversals_and_wrong_cells_are_refused_without_moving(tmp_path):
+def test_a_reversal_turns_round_in_place_and_bad_permits_are_refused(tmp_path):
     model = replace(case_study_model(), host=QUIET)
     task = model.robot(1).tasks[0]
-    moves = route(model.warehouse, task)[:2]  # 0 -> 7 -> 17, heading south
-    at = moves[-1][1]
+    moves = route(model.warehouse, task)[:2] + [(17, 7, "north"), (7, 6, "west")]
+    at = 6
     extra = [
-        {"type": "permit", "event": 11, "dir": "north", "from": at, "to": at - 10},
         {"type": "permit", "event": 13, "dir": "east", "from": at + 1, "to": at + 2},
         {"type": "permit", "event": 13, "dir": "up", "from": at, "to": at + 1},
     ]
     host, trace, err = run(model, 1, Script(robot=1, moves=moves, finally_send=extra), tmp_path)
     assert host.finished.is_set(), err[-2000:]
-    assert [(f["seq"], f["reason"]) for f in host.faults] == [
-        (3, "reversal"), (4, "wrong cell"), (5, "bad permit")]
-    check_trace(trace, model.warehouse, task, moves)
+    assert dones(host) == [(i + 1, b) for i, (_, b, _) in enumerate(moves)]
+    assert [(f["seq"], f["reason"]) for f in host.faults] == [(5, "wrong cell"), (6, "bad permit")]
+    check_trace(trace, model.warehouse, task, moves)  # never backwards, only on intersections
+    turns = [r for r in trace if r["kind"] == "turn"]
+    assert [r["w"] > 0 for r in turns] == [True, True, False]  # round (2 x right), then left
 
 
 def test_a_bad_token_is_refused_and_the_robot_stays_parked(tmp_path):

@@ -10,7 +10,7 @@ version or absolute path reaches a file.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path, PurePath
 
 import jinja2
@@ -52,6 +52,9 @@ def python_literal(value) -> str:
     """A value as Python source; strings in double quotes, like the rest."""
     if isinstance(value, str):
         return json.dumps(value)
+    if isinstance(value, tuple):
+        items = ", ".join(python_literal(v) for v in value)
+        return f"({items},)" if len(value) == 1 else f"({items})"
     return repr(value)
 
 
@@ -164,9 +167,34 @@ def robot_context(model: Model, robot: Robot, conn: Connection) -> dict:
         "delivery_side": model.layout.delivery_side,
         "waiting": wh.waiting,
         "delivery": wh.delivery_cell,
-        "items": tuple(sorted({t.item for t in robot.tasks})),
+        "errands": errands(robot, wh.delivery_cell),
         **_calibration_context(robot.calibration),
     }
+
+
+def errands(robot: Robot, delivery: int) -> tuple[tuple[int, str], ...]:
+    """Where the robot's hooks run, in order: each task's item ("pickup"),
+    then its goal ("drop"; the last task's drop is at the delivery spot)."""
+    out = []
+    for index, task in enumerate(robot.tasks):
+        last = index == len(robot.tasks) - 1
+        out += [(task.item, "pickup"), (delivery if last else task.goal, "drop")]
+    return tuple(out)
+
+
+def fleet(model: Model) -> list[Robot]:
+    """Every robot that needs a program, by id: the spec's robots with the
+    tasks that arrive for them later appended, and robots that arrive later."""
+    robots = {r.id: r for r in model.robots}
+    for change in sorted(model.changes, key=lambda c: c.step):
+        if change.kind != "arrive" or change.robot is None:
+            continue
+        known = robots.get(change.robot.id)
+        if known is None:
+            robots[change.robot.id] = change.robot
+        else:
+            robots[known.id] = replace(known, tasks=known.tasks + change.robot.tasks)
+    return [robots[k] for k in sorted(robots)]
 
 
 def check_model(model: Model) -> None:
@@ -175,12 +203,12 @@ def check_model(model: Model) -> None:
         raise DiagnosticError(Diagnostic(
             "E801", "the spec has no warehouse robots to generate firmware for", None,
             "add a `warehouse { ... }` block and `robot N { ... }` blocks"))
-    problems = []
+    problems: list[Diagnostic] = []
     for side in (model.layout.parking_side, model.layout.delivery_side):
         if side not in DIRECTIONS:
             problems.append(Diagnostic("E808", f"unknown side `{side}`", None,
                                        "use north, east, south or west"))
-    for robot in model.robots:
+    for robot in fleet(model):
         if not robot.tasks:
             problems.append(Diagnostic("E807", f"robot {robot.id} has no task", robot.span, None))
         problems.extend(_check_calibration(robot))
@@ -209,7 +237,7 @@ def generate_firmware(model: Model, out_dir, transport=None, host=None, port=Non
     conn = connection(model, transport, host, port, token)
     out = Path(out_dir)
     written = []
-    for robot in sorted(model.robots, key=lambda r: r.id):
+    for robot in fleet(model):
         folder = out / f"robot{robot.id}"
         folder.mkdir(parents=True, exist_ok=True)
         for name, text in render_robot(model, robot, conn).items():

@@ -36,7 +36,8 @@ HEARTBEAT_MS = 1000
 CELL_MM = 300
 WAITING = 0
 DELIVERY = 71
-ITEMS = (32,)
+# Where the hooks run, in order: each item, then its goal (the last: DELIVERY).
+ERRANDS = ((32, "pickup"), (71, "drop"))
 START_CELL = WAITING
 START_HEADING = "south"
 
@@ -102,6 +103,7 @@ class Motion:
         self.halted = False
         self.hook = ""
         self.turn_sign = 0
+        self.quarters = 0
         self.turn_from = 0
         self.line_seen = False
         self.was_dark = False
@@ -118,18 +120,23 @@ class Motion:
         return sensor.reflection()
 
     def begin(self, turn, hook):  # type: (int, str) -> None
-        """Start a move: turn -1 left, 0 straight on, 1 right; then follow."""
+        """Start a move: turn -1 left, 0 straight on, 1 right, 2 round (two
+        right turns in place; never backwards); then follow the line."""
         self.result = ""
         self.hook = hook
         if turn == 0:
             self.follow()
-        else:
-            self.turn_sign = turn
-            self.turn_from = self.base.angle()
-            self.line_seen = False
-            self.was_dark = False
-            self.same = 0
-            self.phase = "turn"
+            return
+        self.turn_sign = -1 if turn < 0 else 1
+        self.quarters = 2 if turn == 2 else 1
+        self.quarter()
+
+    def quarter(self):  # type: () -> None
+        self.turn_from = self.base.angle()
+        self.line_seen = False
+        self.was_dark = False
+        self.same = 0
+        self.phase = "turn"
 
     def follow(self):  # type: () -> None
         self.start_mm = self.base.distance()
@@ -169,7 +176,11 @@ class Motion:
             self.line_seen = True
         if (self.line_seen and not dark and self.same >= 2) or turned >= TURN_GIVE_UP:
             self.base.drive(0, 0)
-            self.follow()
+            self.quarters -= 1
+            if self.quarters > 0:
+                self.quarter()
+            else:
+                self.follow()
             return
         rate = TURN_RATE
         if turned >= 60:
@@ -336,6 +347,7 @@ class Client:
         self.fault_reason = ""
         self.welcomed = False
         self.next_connect = 0
+        self.errand = 0  # the next of ERRANDS
 
     def tick(self):  # type: () -> None
         now = self.clock.time()
@@ -433,10 +445,8 @@ class Client:
         elif msg.get("from") != self.cell:
             self.refuse(seq, "wrong cell", now)
         else:
+            # 0 straight on, 1 right, 2 turn round (in place), 3 left.
             turn = (DIRECTIONS.index(direction) - DIRECTIONS.index(self.heading)) % 4
-            if turn == 2:
-                self.refuse(seq, "reversal", now)
-                return
             self.start(msg, direction, turn, now)
 
     def start(self, msg, direction, turn, now):  # type: (dict, str, int, int) -> None
@@ -445,10 +455,9 @@ class Client:
         self.heading = direction
         self.send({"type": "ack", "seq": self.last_seq}, now)
         hook = ""
-        if msg["to"] in ITEMS:
-            hook = "pickup"
-        elif msg["to"] == DELIVERY:
-            hook = "drop"
+        if self.errand < len(ERRANDS) and msg["to"] == ERRANDS[self.errand][0]:
+            hook = ERRANDS[self.errand][1]
+            self.errand += 1
         self.motion.begin(-1 if turn == 3 else turn, hook)
 
     def arrived(self, now):  # type: (int) -> None
