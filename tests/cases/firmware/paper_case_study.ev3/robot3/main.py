@@ -413,12 +413,26 @@ class Client:
             return
         self.welcomed = True
         self.ev3.light.on(Color.GREEN)
+        if self.last_seq == 0 and self.cell == WAITING and self.current is None:
+            self.restore(msg)
         if self.fault_seq and self.fault_seq == self.last_seq:
             self.send({"type": "fault", "seq": self.fault_seq,
                        "reason": self.fault_reason}, now)
         elif self.done_seq and self.done_seq == self.last_seq:
             self.send({"type": "done", "seq": self.done_seq,
                        "cell": self.cell}, now)
+
+    def restore(self, msg):  # type: (dict) -> None
+        """A restarted program takes the host's record of where it stands
+        (docs/protocol.md section 5); the operator has put it there."""
+        seq = msg.get("last_seq")
+        cell = msg.get("cell")
+        heading = msg.get("heading")
+        if isinstance(seq, int) and seq > 0 and isinstance(cell, int) and heading in DIRECTIONS:
+            self.last_seq = seq
+            self.done_seq = seq
+            self.cell = cell
+            self.heading = heading
 
     def refuse(self, seq, reason, now):  # type: (int, str, int) -> None
         self.send({"type": "fault", "seq": seq, "reason": reason}, now)
