@@ -32,6 +32,7 @@ class Script:
     duplicate_after_ack: set = field(default_factory=set)
     finally_send: list = field(default_factory=list)  # extra permits after the script
     token: str = ""
+    record: dict | None = None  # the host's record sent in welcome: cell, heading, last_seq
 
 
 class ScriptedHost:
@@ -51,7 +52,8 @@ class ScriptedHost:
         self.done: dict[int, dict] = {}  # seq -> first done
         self.done_count: dict[int, int] = {}
         self.faults: list[dict] = []
-        self.issued = 0  # highest seq sent
+        self.offset = script.record["last_seq"] if script.record else 0
+        self.issued = self.offset  # highest seq sent
         self.connections = 0
         self.finished = threading.Event()
         self.n_out = 0
@@ -111,12 +113,12 @@ class ScriptedHost:
 
     # -- protocol --------------------------------------------------------------
     def _permit(self, seq):
-        a, b, d = self.script.moves[seq - 1]
+        a, b, d = self.script.moves[seq - 1 - self.offset]
         event = 10 * self.script.robot + self.script.event_base[d]
         return {"type": "permit", "seq": seq, "event": event, "dir": d, "from": a, "to": b}
 
     def _next(self, conn):
-        if self.issued < len(self.script.moves):
+        if self.issued - self.offset < len(self.script.moves):
             self.issued += 1
             self._send(conn, self._permit(self.issued))
         elif self._pending_extra:
@@ -138,10 +140,12 @@ class ScriptedHost:
             if msg.get("token") != self.script.token:
                 self._send(conn, {"type": "error", "reason": "bad token"})
                 return False
-            self._send(conn, {"type": "welcome", "robot": self.script.robot, "seq": self.issued})
-            if self.issued > msg["last_seq"] and self.issued not in self.done:
+            welcome = {"type": "welcome", "robot": self.script.robot, "seq": self.issued}
+            welcome.update(self.script.record or {})
+            self._send(conn, welcome)
+            if self.issued > msg["last_seq"] and self.issued not in self.done and self.issued > self.offset:
                 self._send(conn, self._permit(self.issued))
-            elif self.issued == 0:
+            elif self.issued == self.offset:
                 self._next(conn)
         elif kind == "ack":
             seq = msg["seq"]

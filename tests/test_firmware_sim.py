@@ -123,6 +123,22 @@ def test_a_reversal_turns_round_in_place_and_bad_permits_are_refused(tmp_path):
     assert [r["w"] > 0 for r in turns] == [True, True, False]  # round (2 x right), then left
 
 
+def test_a_restarted_program_takes_the_hosts_record_from_welcome(tmp_path):
+    """Restarted at cell 17 (put there, facing south) after permit 2's done."""
+    model = replace(case_study_model(), host=QUIET)
+    task = model.robot(1).tasks[0]
+    moves = route(model.warehouse, task)[2:5]  # 17 -> 27 -> 26 -> 25
+    record = {"cell": 17, "heading": "south", "last_seq": 2}
+    x, y = cell_xy(model.warehouse, task, 17, 300.0)
+    host, trace, err = run(model, 1, Script(robot=1, moves=moves, record=record), tmp_path,
+                           world={"x": x, "y": y, "heading": 180.0})
+    assert host.finished.is_set(), err[-2000:]
+    assert host.hellos[0]["last_seq"] == 0 and host.hellos[0]["cell"] == 0
+    assert host.done[2] == {"type": "done", "seq": 2, "cell": 17}  # the re-sent done, from the record
+    assert dones(host) == [(2, 17)] + [(i + 3, b) for i, (_, b, _) in enumerate(moves)]
+    check_trace(trace, model.warehouse, task, moves)  # from 17 on, nothing repeated
+
+
 def test_a_bad_token_is_refused_and_the_robot_stays_parked(tmp_path):
     model = replace(case_study_model(), host=QUIET)
     moves = route(model.warehouse, model.robot(1).tasks[0])[:2]
