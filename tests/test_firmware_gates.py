@@ -233,3 +233,26 @@ def test_tasks_that_arrive_later_get_programs_and_errands(tmp_path):
     assert (tmp_path / "robot4" / "main.py") in written
     text = (tmp_path / "robot4" / "main.py").read_text(encoding="utf-8")
     assert 'TOKEN = "k4"' in text and "# Robot 4: start 10, item 35, goal 65." in text
+
+
+def test_no_task_and_unknown_sides_are_diagnostics(tmp_path):
+    from lookahead_dsl.semantics.model import Layout, Robot
+
+    model = replace(case_study_model(), robots=(Robot(id=1, tasks=()),))
+    with pytest.raises(DiagnosticError) as err:
+        generate_firmware(model, tmp_path)
+    assert [d.code for d in err.value.diagnostics] == ["E807"]
+    model = replace(case_study_model(), layout=Layout(parking_side="up"))
+    with pytest.raises(DiagnosticError) as err:
+        generate_firmware(model, tmp_path)
+    assert [d.code for d in err.value.diagnostics] == ["E808"]
+
+
+def test_every_firmware_code_is_catalogued_and_tested():
+    from lookahead_dsl.codegen.firmware import CODES
+
+    source = (ROOT / "lookahead_dsl" / "codegen" / "firmware.py").read_text(encoding="utf-8")
+    used = set(re.findall(r'Diagnostic\(\s*"(E8\d\d)"', source))
+    assert used == set(CODES)
+    tests = "".join(p.read_text(encoding="utf-8") for p in (ROOT / "tests").glob("test_firmware_*.py"))
+    assert {c for c in CODES if f'"{c}"' in tests or f"[{c}]" in tests} == set(CODES)

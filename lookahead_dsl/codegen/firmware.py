@@ -18,6 +18,18 @@ import jinja2
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot
 
+# The firmware generator's diagnostics (the language's are in semantics/codes.py).
+CODES = {
+    "E801": "no warehouse robots to generate firmware for",
+    "E802": "unknown transport",
+    "E803": "port out of range",
+    "E804": "unknown port or line colour",
+    "E805": "calibration value must be positive",
+    "E806": "two devices share a port",
+    "E807": "robot without a task",
+    "E808": "unknown parking or delivery side",
+}
+
 TRANSPORTS = ("tcp", "bluetooth")
 MOTOR_PORTS = ("A", "B", "C", "D")
 SENSOR_PORTS = ("S1", "S2", "S3", "S4")
