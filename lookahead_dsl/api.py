@@ -12,19 +12,80 @@ from .diagnostics import Diagnostic, DiagnosticError
 __all__ = ["Automaton", "Event", "Diagnostic", "DiagnosticError"]
 
 # --- automata kernel (sync, supcon, truncate, ...) --------------------------
+# TCT's procedures on Automaton objects; see docs/kernel.md.
 
+from .automata import (  # noqa: E402
+    BudgetExceeded,
+    Truncation,
+    allevents,
+    condat,
+    is_controllable,
+    is_nonblocking,
+    isomorph,
+    meet,
+    nonconflict,
+    parity_renumbering,
+    selfloop,
+    supcon,
+    sync,
+    trim,
+    truncate,
+)
+
+__all__ += [
+    "BudgetExceeded",
+    "Truncation",
+    "allevents",
+    "condat",
+    "is_controllable",
+    "is_nonblocking",
+    "isomorph",
+    "meet",
+    "nonconflict",
+    "parity_renumbering",
+    "selfloop",
+    "supcon",
+    "sync",
+    "trim",
+    "truncate",
+]
 
 
 # --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+# read_ads(path) -> Automaton (tolerant; DiagnosticError E901-E907 on bad input);
+# write_ads(g, path) -> AdsExport (path, state map, event map, warnings), writes
+# NAME.json beside; write_dot(g, path); write_gen(g, path) for libFAUDES.
 
-# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
-from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
+from .export.ads import AdsExport, ads_text, parse_ads, read_ads, write_ads  # noqa: E402
+from .export.dot import dot_text, write_dot  # noqa: E402
+from .export.gen import gen_text, write_gen  # noqa: E402
 
-__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
+__all__ += [
+    "AdsExport",
+    "ads_text",
+    "parse_ads",
+    "read_ads",
+    "write_ads",
+    "dot_text",
+    "write_dot",
+    "gen_text",
+    "write_gen",
+]
+
 
 
 # --- language: load, check, format ------------------------------------------
+# load(path) -> Model (DiagnosticError with every error); load_text(text, file);
+# check(path) -> (Model | None, diagnostics incl. warnings); format_text(text,
+# file) -> canonical text; evaluate(model) -> {name: Automaton} for the file's
+# automata and compositions. See docs/language.md.
 
+from .semantics import check, load, load_text  # noqa: E402
+from .semantics.evaluate import evaluate  # noqa: E402
+from .semantics.model import Model  # noqa: E402
+from .syntax import format_text  # noqa: E402
+
+__all__ += ["Model", "check", "load", "load_text", "format_text", "evaluate"]
 
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
@@ -37,15 +98,21 @@ from .warehouse.plant import (  # noqa: E402
     plant_of,
     state_cells,
 )
-from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
+
+# JSON automata (written by ``lookahead build --format json``).
+from .export.json import automaton_from_json, automaton_json  # noqa: E402
 
 __all__ += [
+    "automaton_from_json",
+    "automaton_json",
     "DEFAULT_BUDGET",
     "Compiled",
     "RobotModel",
     "compile_warehouse",
     "mutex_spec",
     "plant_of",
+    "resume_model",
     "robot_model",
     "robot_models",
     "state_cells",
@@ -65,6 +132,13 @@ __all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "ren
 
 
 # --- firmware ----------------------------------------------------------------
+# generate_firmware(model, out_dir, transport=None, host=None, port=None,
+# token=None) -> [Path]: DIR/robotK/main.py (EV3 MicroPython v2.0) and
+# README.md per robot; docs/firmware.md, protocol in docs/protocol.md.
+
+from .codegen import generate_firmware  # noqa: E402
+
+__all__ += ["generate_firmware"]
 
 
 

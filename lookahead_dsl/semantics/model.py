@@ -119,6 +119,7 @@ class Calibration:
     right_motor: str = "C"
     left_sensor: str = "S1"
     right_sensor: str = "S4"
+    sensor_offset: float = 60.0  # from the wheel axle forward to the sensors
 
 
 @dataclass(frozen=True)
@@ -167,7 +168,13 @@ class Host:
 
 @dataclass(frozen=True)
 class Layout:
+    """Physical layout: cells ``cell_mm`` apart; each robot parks one cell to
+    the ``parking_side`` of its start (facing back) and delivers one cell to
+    the ``delivery_side`` of its goal (DESIGN.md section 2)."""
+
     cell_mm: float = 300.0
+    parking_side: str = "north"
+    delivery_side: str = "south"
 
 
 @dataclass(frozen=True)
