@@ -121,6 +121,27 @@ __all__ += [
 
 # --- online supervisor: step, run -------------------------------------------
 
+from .online import (  # noqa: E402
+    ChungBaseline,
+    Completion,
+    Decision,
+    OnlineSupervisor,
+    Run,
+    Settings,
+    Step,
+    run_model,
+    run_supervisor,
+)
+
+
+def run(model, at=None, steps=None, seed=None, **overrides) -> Run:
+    """Run the online supervisor on ``model``; see :func:`lookahead_dsl.online.run_model`."""
+    return run_model(model, at=at, steps=steps, seed=seed, **overrides)
+
+
+__all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run", "Settings", "Step",
+            "run", "run_model", "run_supervisor"]
+
 
 
 # --- pictures: render automata, the grid, replays ---------------------------

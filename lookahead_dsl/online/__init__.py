@@ -1,0 +1,25 @@
+"""The online limited-lookahead supervisor (the paper's section 2 and 3.3).
+
+Public entry points: :class:`OnlineSupervisor` (``decide``, ``step``,
+``concurrent_safe``, ``completion``), :func:`run_model` and the records
+:class:`Decision`, :class:`Run`, :class:`Step`, :class:`Settings`.
+"""
+
+from .baseline import ChungBaseline, reference_step
+from .blocking import Completion
+from .run import Run, Step, run_model, run_supervisor
+from .settings import Settings
+from .supervisor import Decision, OnlineSupervisor
+
+__all__ = [
+    "ChungBaseline",
+    "Completion",
+    "Decision",
+    "OnlineSupervisor",
+    "Run",
+    "Settings",
+    "Step",
+    "reference_step",
+    "run_model",
+    "run_supervisor",
+]

@@ -8,9 +8,9 @@ event count is reached.  Only the robot models a change touches are rebuilt:
 - ``fail``: the robot leaves the supervisor; with ``mode="obstacle"`` its
   cell becomes an obstacle that no robot may enter.
 - ``block``: the cell becomes an obstacle; every robot whose remaining model
-  uses it is rebuilt around it (``robot_model(..., blocked=...)``) when its
-  current cell is still on the new model, and otherwise keeps its model and
-  simply may not enter the cell.
+  uses it is replanned around it from where it stands
+  (``resume_model(..., blocked=...)``); a robot with no way around keeps its
+  model and may not enter the cell (the run then reports it blocked).
 """
 
 from __future__ import annotations
@@ -18,18 +18,23 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any, Callable, Sequence
 
+from ..diagnostics import DiagnosticError
 from ..semantics.model import Change, Model
 from .supervisor import OnlineSupervisor
 
 Builder = Callable[..., Any]
 
 
-def _default_builder(model: Model, rid: int, blocked: frozenset[int] = frozenset()) -> Any:
-    from ..warehouse.robots import robot_model
+def _default_builder(model: Model, rid: int, blocked: frozenset[int] = frozenset(),
+                     current: Any = None, state: int | None = None) -> Any:
+    """A robot's model; with ``current`` and ``state``, the rest of its tasks from there."""
+    from ..warehouse.robots import resume_model, robot_model
 
     robot = model.robot(rid)
     if robot is None:
         raise ValueError(f"no robot {rid}")
+    if current is not None and state is not None:
+        return resume_model(model, robot, current, state, blocked=blocked)
     return robot_model(model, robot, blocked=blocked)
 
 
@@ -80,14 +85,24 @@ class ChangeApplier:
 
     def _arrive(self, c: Change, state):
         robot = c.robot
+        pos = self._positions(state)
+        old = self.model.robot(robot.id)
+        running = robot.id in pos and pos[robot.id] not in self.sup.robot_model(robot.id).automaton.marked
+        if old is not None and running:  # more tasks for a robot still at work
+            robot = replace(old, tasks=old.tasks + robot.tasks)
         others = tuple(r for r in self.model.robots if r.id != robot.id)
         self.model = replace(self.model, robots=others + (robot,))
-        rm = self.build(self.model, robot.id, blocked=frozenset(self.blocked))
-        pos = self._positions(state)
         self.sup.model = self.model
+        blocked = frozenset(self.blocked)
+        if running:
+            rm = self.build(self.model, robot.id, blocked, self.sup.robot_model(robot.id), pos[robot.id])
+            what = f"robot {robot.id} gets {len(c.robot.tasks)} more task(s)"
+        else:
+            rm = self.build(self.model, robot.id, blocked)
+            what = f"robot {robot.id} arrives" if old is None else f"robot {robot.id} starts new task(s)"
         self.sup.replace_robot(rm)
         pos[robot.id] = rm.automaton.initial
-        return self._rebuild_from(pos), f"robot {robot.id} arrives"
+        return self._rebuild_from(pos), what
 
     def _fail(self, c: Change, state):
         rid = c.robot_id if c.robot_id is not None else (c.robot.id if c.robot else None)
@@ -110,21 +125,11 @@ class ChangeApplier:
             rm = self.sup.robot_model(rid)
             if cell not in self.sup.guard.reach_cells(rid, pos[rid]):
                 continue
-            new = self.build(self.model, rid, blocked=frozenset(self.blocked))
-            here = _same_place(rm, pos[rid], new)
-            if here is not None:
-                self.sup.replace_robot(new)
-                pos[rid] = here
+            try:
+                new = self.build(self.model, rid, frozenset(self.blocked), rm, pos[rid])
+            except DiagnosticError:
+                continue  # no way around: it keeps its model and may not enter the cell
+            self.sup.replace_robot(new)
+            pos[rid] = new.automaton.initial
         self.sup.set_obstacles(self.blocked)
         return self._rebuild_from(pos)
-
-
-def _same_place(old: Any, s: int, new: Any) -> int | None:
-    """The state of ``new`` at the same cell and occurrence as ``s`` of ``old``, if any."""
-    cell = old.cells[s]
-    occ = old.occurrence.get(s) if hasattr(old, "occurrence") else None
-    try:
-        t = new.state_of(cell, occ)
-    except (KeyError, ValueError, IndexError):
-        return None
-    return t

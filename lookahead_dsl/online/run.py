@@ -10,6 +10,7 @@ section 5 with :meth:`Run.to_json`.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass, field
 from statistics import median
@@ -103,6 +104,18 @@ class Run:
         return out
 
 
+def run_json_text(data: dict[str, Any]) -> str:
+    """A run's JSON with one step per line (readable, diffable golden traces)."""
+    parts = []
+    for key, value in data.items():
+        if key == "steps":
+            steps = ",\n".join("    " + json.dumps(s) for s in value)
+            parts.append(f'  "steps": [\n{steps}\n  ]' if value else '  "steps": []')
+        else:
+            parts.append(f"  {json.dumps(key)}: {json.dumps(value)}")
+    return "{\n" + ",\n".join(parts) + "\n}\n"
+
+
 def run_supervisor(
     sup: OnlineSupervisor,
     start: tuple[int, ...] | None = None,
@@ -110,11 +123,14 @@ def run_supervisor(
     on_step: Callable[[Step], None] | None = None,
     changes: ChangeApplier | None = None,
 ) -> Run:
-    """Run ``sup`` from ``start`` (default: every robot waiting) to an outcome."""
+    """Run ``sup`` from ``start`` (default: every robot waiting) to an outcome.
+
+    ``changes`` defaults to the model's own (``sup.model.changes``).
+    """
     s = sup.settings
     policy = ChoicePolicy(s.choice, s.seed)
     state = tuple(start) if start is not None else sup.initial_state()
-    changes = changes if changes is not None else ChangeApplier(sup, ())
+    changes = changes if changes is not None else ChangeApplier(sup, sup.model.changes)
     record: list[Step] = []
     remaining = _remaining(sup)
     while True:
@@ -141,6 +157,19 @@ def run_supervisor(
                 continue
             return _end(sup, "blocked", record, state, d)
         state = sup.step(state, fired)
+
+
+def run_model(model, at=None, steps: int | None = None, seed: int | None = None,
+              robot_models=None, on_step: Callable[[Step], None] | None = None, **overrides) -> Run:
+    """Run the online supervisor on ``model`` (its changes included).
+
+    ``at``: one entry per robot (a cell, ``"cell:n"`` or ``(cell, n)``) to
+    start from instead of everyone waiting; ``steps``: stop after that many
+    events; ``seed`` and ``overrides``: :class:`~.settings.Settings` fields.
+    """
+    sup = OnlineSupervisor(model, robot_models, seed=seed, **overrides)
+    start = sup.state_at(at) if at is not None else None
+    return run_supervisor(sup, start, steps, on_step)
 
 
 def _remaining(sup: OnlineSupervisor) -> Callable[[tuple[int, ...], int], int]:

@@ -108,6 +108,28 @@ class OnlineSupervisor:
     def initial_state(self) -> tuple[int, ...]:
         return tuple(self._models[r].automaton.initial for r in self.robot_ids)
 
+    def state_at(self, entries: Sequence[int | str | tuple[int, int]]) -> tuple[int, ...]:
+        """The global state with the robots at ``entries`` (one per robot, in order).
+
+        An entry is a cell (0 waiting, the delivery cell delivered), ``"cell:n"``
+        or ``(cell, n)`` for the n-th occurrence along the robot's tasks.
+        Raises ``ValueError`` naming the robot for a wrong count, a cell off
+        the robot's paths or a bare cell that occurs more than once.
+        """
+        ids = self.robot_ids
+        if len(entries) != len(ids):
+            raise ValueError(f"expected {len(ids)} cells (robots {', '.join(map(str, ids))}), "
+                             f"got {len(entries)}")
+        out = []
+        for rid, entry in zip(ids, entries):
+            cell, occ = _entry(entry)
+            try:
+                out.append(self._models[rid].state_of(cell, occ))
+            except ValueError as exc:
+                msg = str(exc)
+                raise ValueError(msg if f"robot {rid}" in msg else f"robot {rid}: {msg}") from None
+        return tuple(out)
+
     def cells(self, state: Sequence[int]) -> tuple[int, ...]:
         return tuple(self._models[r].cells[s] for r, s in zip(self.robot_ids, state))
 
@@ -252,6 +274,21 @@ class OnlineSupervisor:
                         return False
         return (b in self.decide(self.step(state, a)).enabled
                 and a in self.decide(self.step(state, b)).enabled)
+
+
+def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
+    if isinstance(entry, tuple):
+        return int(entry[0]), int(entry[1])
+    if isinstance(entry, int):
+        return entry, None
+    text = str(entry).strip()
+    try:
+        if ":" in text:
+            cell, occ = text.split(":", 1)
+            return int(cell), int(occ)
+        return int(text), None
+    except ValueError:
+        raise ValueError(f"{text!r} is not a cell or cell:n") from None
 
 
 def _check_budget(windows: Sequence[Window], budget: int) -> None:

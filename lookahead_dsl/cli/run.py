@@ -1,0 +1,179 @@
+"""``lookahead run FILE``: the online limited-lookahead supervisor, event by event.
+
+Human output is one line per event and a summary; ``--json`` prints the run
+(DESIGN.md section 5); ``--trace F`` writes the same JSON to F.  Exit 0 when
+the robots are delivered or ``--steps`` stopped the run, 1 when it is
+blocked (or the spec has errors), 2 on bad usage.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .. import api
+from ..online.policy import POLICIES
+from ..online.run import run_json_text
+from ..online.settings import GUARDS
+from .progress import ProgressBar
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "run",
+        help="run the online limited-lookahead supervisor",
+        description="Run the paper's online supervisor on a warehouse spec: at each state "
+        "truncate every robot to N steps, synthesize SUP(q) and fire one enabled event.",
+    )
+    p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse")
+    p.add_argument("--json", action="store_true", help="print the run as JSON")
+    p.add_argument("--no-timing", action="store_true", help="leave the times out (for golden traces)")
+    p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
+    p.add_argument("--lookahead", type=_at_least_one, metavar="N", help="lookahead N (default: the spec's)")
+    p.add_argument("--attitude", choices=("optimistic", "conservative"))
+    p.add_argument("--reading", choices=("window", "horizon"))
+    p.add_argument("--at", metavar="CELLS", help="start with the robots at these cells: one entry "
+                   "per robot, a cell (0 waiting, 71 delivered) or cell:n, e.g. 7,4,1")
+    p.add_argument("--steps", type=_at_least_zero, metavar="K", help="stop after K events")
+    p.add_argument("--seed", type=int, metavar="S", help="seed of the random choice policy")
+    p.add_argument("--choice", choices=POLICIES, help="which enabled event fires (default: the spec's)")
+    p.add_argument("--decompose", action=argparse_bool(), default=None,
+                   help="synthesize independent groups of robots alone (less halting)")
+    p.add_argument("--grow", type=_at_least_zero, metavar="M",
+                   help="variable lookahead: when nothing is enabled retry up to N = M")
+    p.add_argument("--guard", choices=GUARDS,
+                   help="blocking answer: filter = never enter a state without a completion "
+                   "order (banker's test); rescue = also move the first robot of such an order "
+                   "when nothing else may move")
+    p.set_defaults(func=run)
+
+
+def argparse_bool():
+    import argparse
+
+    return argparse.BooleanOptionalAction
+
+
+def _at_least_one(text: str) -> int:
+    return _int_at_least(text, 1)
+
+
+def _at_least_zero(text: str) -> int:
+    return _int_at_least(text, 0)
+
+
+def _int_at_least(text: str, low: int) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be at least {low}")
+    return value
+
+
+def _usage(message: str) -> int:
+    print(f"lookahead run: error: {message}", file=sys.stderr)
+    return 2
+
+
+def run(args) -> int:
+    model = api.load(args.file)
+    if model.warehouse is None or not model.robots:
+        return _usage(f"{args.file} has no warehouse with robots to run")
+    overrides = dict(lookahead=args.lookahead, attitude=args.attitude, reading=args.reading,
+                     choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard)
+    try:
+        sup = api.OnlineSupervisor(model, seed=args.seed, **overrides)
+        start = sup.state_at(args.at.split(",")) if args.at else None
+    except ValueError as exc:
+        return _usage(f"--at {args.at}: {exc}" if args.at else str(exc))
+    timing = not args.no_timing
+    printer = _EventPrinter(sup, timing) if not args.json else None
+    with ProgressBar(enabled=not args.json) as bar:
+        total = _moves_left(sup, start)
+
+        def on_step(step):
+            bar.update("events", len(on_step.seen), total)
+            on_step.seen.append(step)
+            if printer:
+                printer.line(step)
+
+        on_step.seen = []  # type: ignore[attr-defined]
+        try:
+            result = api.run_supervisor(sup, start, args.steps, on_step)
+        except MemoryError as exc:
+            print(f"lookahead run: {exc}", file=sys.stderr)
+            return 1
+    text = run_json_text(result.to_json(timing))
+    if args.trace:
+        try:
+            Path(args.trace).write_text(text, encoding="utf-8")
+        except OSError as exc:
+            return _usage(f"cannot write {args.trace}: {exc.strerror}")
+    if args.json:
+        sys.stdout.write(text)
+    else:
+        printer.summary(result)
+    return 1 if result.outcome == "blocked" else 0
+
+
+def _moves_left(sup, start) -> int:
+    from ..online.policy import moves_to_marker
+
+    state = start if start is not None else sup.initial_state()
+    total = 0
+    for rid, s in zip(sup.robot_ids, state):
+        g = sup.robot_model(rid).automaton
+        total += moves_to_marker(g.delta, g.marked)[s]
+    return max(total, 1)
+
+
+class _EventPrinter:
+    """One line per decision, then the summary."""
+
+    def __init__(self, sup, timing: bool) -> None:
+        self.sup = sup
+        self.timing = timing
+        self.count = 0
+
+    def line(self, step) -> None:
+        state = ",".join(map(str, step.state))
+        enabled = " ".join(map(str, step.enabled)) or "-"
+        if step.fired is None:
+            fired = "nothing enabled"
+        else:
+            self.count += 1
+            fired = f"fire {step.fired} ({_move(self.sup, step.fired)})"
+        extra = f"  [{step.note}]" if step.note else ""
+        for change in step.changes:
+            print(f"      change: {change}")
+        t = f"  {step.seconds * 1000:.2f} ms" if self.timing else ""
+        num = f"{self.count:4d}" if step.fired is not None else "   -"
+        print(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
+              f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
+
+    def summary(self, result) -> None:
+        state = ",".join(map(str, result.final_state))
+        if result.outcome == "delivered":
+            head = f"delivered: every robot reached the delivery in {result.events_fired} events"
+        elif result.outcome == "stopped":
+            head = f"stopped after {result.events_fired} events at ({state})"
+        else:
+            head = f"blocked at ({state}) after {result.events_fired} events: {result.reason}"
+        print(head)
+        print(f"largest SUP(q): {result.max_supervisor_states} states")
+        if self.timing:
+            med, mx = result.step_seconds()
+            print(f"per-step time: median {med * 1000:.3f} ms, max {mx * 1000:.3f} ms "
+                  f"over {len(result.steps)} decisions")
+
+
+def _move(sup, label: int) -> str:
+    rid = sup.robot_of(label)
+    if rid is None:
+        return "?"
+    direction = getattr(sup.robot_model(rid), "direction", {}).get(label, "?")
+    return f"robot {rid} {direction}"
