@@ -15,7 +15,7 @@ def random_model(rng: random.Random, robots: int, rows: int, cols: int, *, racks
 
     Racks sit in rows 2 .. rows-1 so that every rack has cells above and below.
     """
-    n_racks = racks if racks is not None else max(1, (rows * cols) // 6)
+    n_racks = racks if racks is not None else max(robots + 1, (rows * cols) // 6)
     inner = [r * cols + c + 1 for r in range(1, rows - 1) for c in range(cols)]
     rack_cells = sorted(rng.sample(inner, min(n_racks, len(inner))))
     free = [c for c in range(1, rows * cols + 1) if c not in rack_cells]

@@ -15,7 +15,7 @@ product in memory.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from ..automata import Automaton, subautomaton, supcon, sync, truncate
@@ -24,9 +24,13 @@ from .conflicts import MutexTable
 
 @dataclass(frozen=True)
 class ReferenceStep:
+    """One decision from the kernel: |SUP(q)|, gamma(q), |G(q)|, and the automata."""
+
     supervisor_states: int
     enabled: tuple[int, ...]
     plant_states: int
+    plant: Automaton | None = field(default=None, compare=False, repr=False)
+    supervisor: Automaton | None = field(default=None, compare=False, repr=False)
 
 
 def _marked_copy(g: Automaton, marked) -> Automaton:
@@ -56,7 +60,7 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
     enabled = set(unc)
     if not sup.is_empty():
         enabled |= {lab for lab in sup.delta[sup.initial] if events[lab].controllable}
-    return ReferenceStep(sup.num_states, tuple(sorted(enabled)), plant.num_states)
+    return ReferenceStep(sup.num_states, tuple(sorted(enabled)), plant.num_states, plant, sup)
 
 
 def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, reading: str,
