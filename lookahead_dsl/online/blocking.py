@@ -130,8 +130,8 @@ def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> 
     p = sup.product
     if not any(p.marked):
         if attitude == "conservative":
-            why = (f"{_names(p.robots)}: with the conservative attitude a supervisor needs a delivery "
-                   f"within {n - 1} steps, and there is none")
+            why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
+                   f"marked, and they cannot all deliver within {n} steps")
             return p.robots, why
     involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
                       | {r for rs in p.obstacle_hits.values() for r in rs}) or list(p.robots)
