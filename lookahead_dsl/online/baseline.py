@@ -31,6 +31,7 @@ class ReferenceStep:
     plant_states: int
     plant: Automaton | None = field(default=None, compare=False, repr=False)
     supervisor: Automaton | None = field(default=None, compare=False, repr=False)
+    spec: Automaton | None = field(default=None, compare=False, repr=False)
 
 
 def _marked_copy(g: Automaton, marked) -> Automaton:
@@ -51,6 +52,7 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
     """supcon(plant, K) with K = plant restricted to ``keep``, every state marked;
     ``unc``: the uncontrollable events the real plant allows at q."""
     events = plant.events
+    spec = None
     if not keep or keep[0] != plant.initial:
         sup = Automaton.empty("SUP", events)
     else:
@@ -60,7 +62,7 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
     enabled = set(unc)
     if not sup.is_empty():
         enabled |= {lab for lab in sup.delta[sup.initial] if events[lab].controllable}
-    return ReferenceStep(sup.num_states, tuple(sorted(enabled)), plant.num_states, plant, sup)
+    return ReferenceStep(sup.num_states, tuple(sorted(enabled)), plant.num_states, plant, sup, spec)
 
 
 def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, reading: str,
