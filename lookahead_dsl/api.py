@@ -151,6 +151,10 @@ from .export.render import RenderError, automaton_dot, render_automaton, render_
 
 __all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "render_grid"]
 
+from .export.replay import render_replay  # noqa: E402
+
+__all__ += ["render_replay"]
+
 
 # --- firmware ----------------------------------------------------------------
 # generate_firmware(model, out_dir, transport=None, host=None, port=None,

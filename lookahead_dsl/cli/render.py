@@ -34,7 +34,9 @@ def register(subparsers) -> None:
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("name", nargs="?", metavar="NAME", help="ROBOT1, PLANT, SPEC, SUPER or an automaton's name")
     what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
-    what.add_argument("--replay", metavar="TRACE", help="draw a run (a trace from lookahead run --trace)")
+    what.add_argument("--replay", metavar="TRACE", nargs="?", const="",
+                      help="animate a run over the grid (.svg or .html): the trace from "
+                      "lookahead run --trace, or without TRACE a fresh run with the spec's settings")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
     p.add_argument("--max-states", type=int, default=MAX_STATES, metavar="N",
                    help=f"refuse to draw more than N states (default {MAX_STATES})")
@@ -49,11 +51,13 @@ def _usage(message: str) -> int:
 def run(args) -> int:
     out = Path(args.output)
     fmt = out.suffix.lstrip(".").lower()
+    if args.replay is not None and fmt in ("svg", "html"):
+        return _replay(api.load(args.file), args, fmt)
     if fmt not in ("svg", "png", "pdf"):
         return _usage(f"cannot tell the picture format from {args.output!r} (use .svg, .png or .pdf)")
     model = api.load(args.file)
-    if args.replay:
-        return _replay(model, args, fmt)
+    if args.replay is not None:
+        return _usage("a replay is drawn as .svg or .html")
     if args.grid:
         if model.warehouse is None:
             return _usage(f"{args.file} has no warehouse to draw")
@@ -102,14 +106,23 @@ def _find(model: Model, name: str):
 
 
 def _replay(model: Model, args, fmt: str) -> int:
-    """Draw a run's trace on the grid: the online supervisor engineer's place.
-
-    Expected: a function ``render_replay(model, robots, trace, fmt) -> bytes``
-    in :mod:`lookahead_dsl.export` reached through the api.
-    """
-    render_replay = getattr(api, "render_replay", None)
-    if render_replay is None:
-        return _usage("--replay is not available yet")
-    trace = Path(args.replay).read_text(encoding="utf-8")
-    Path(args.output).write_bytes(render_replay(model, api.robot_models(model), trace, fmt))
+    """Animate a run's trace over the grid (a fresh run when no TRACE is given)."""
+    if model.warehouse is None or not model.robots:
+        return _usage(f"{args.file} has no warehouse with robots to replay")
+    if args.replay:
+        try:
+            trace = Path(args.replay).read_text(encoding="utf-8")
+        except OSError as exc:
+            return _usage(f"cannot read {args.replay}: {exc.strerror}")
+    else:
+        trace = api.run(model).to_json(timing=False)
+    robots = api.robot_models(model)
+    try:
+        picture = api.render_replay(model, robots, trace, fmt)
+    except (ValueError, KeyError) as exc:
+        return _usage(f"{args.replay or 'the run'} is not a trace of lookahead run: {exc}")
+    try:
+        Path(args.output).write_bytes(picture)
+    except OSError as exc:
+        return _usage(f"cannot write {args.output}: {exc.strerror}")
     return 0

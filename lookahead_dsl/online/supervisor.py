@@ -171,7 +171,20 @@ class OnlineSupervisor:
                     break
         if s.guard != "off" and not d.delivered:
             d = self._guarded(state, d)
+        if not d.enabled and not d.delivered and s.guard == "off":
+            d = self._diagnose(state, d)
         return d
+
+    def _diagnose(self, state: tuple[int, ...], d: Decision) -> Decision:
+        """Say whether a halt is a true deadlock (banker's test) or spurious."""
+        c = self.completion(state)
+        if c.possible:
+            why = (f"{d.reason}; a delivery is still possible (robots can finish one at a time in "
+                   f"the order {', '.join(map(str, c.order or ()))}): a longer lookahead (--grow) or "
+                   "--guard rescue gets past this halt")
+            return _with(d, reason=why)
+        involved = tuple(sorted(set(d.robots_involved) | set(c.stuck)))
+        return _with(d, reason=f"{d.reason}; deadlock: {describe_completion(c)}", robots_involved=involved)
 
     def _decide_at(self, state: tuple[int, ...], n: int) -> Decision:
         s = self.settings
@@ -262,18 +275,30 @@ class OnlineSupervisor:
         if self.robot_of(a) == self.robot_of(b):
             return False
         d = self.decide(state)
-        if a not in d.enabled or b not in d.enabled:
+        if a not in d.enabled or b not in d.enabled or not self.both_in_sup(d, a, b):
             return False
-        for g in d.supervisors:
-            if any(lab in g.enabled for lab in (a, b)) and not (a in g.enabled and b in g.enabled):
-                continue
-            if a in g.enabled and b in g.enabled:
-                for x, y in ((a, b), (b, a)):
-                    mid = g.after(x)
-                    if mid is None or g.after(y, mid) is None:
-                        return False
         return (b in self.decide(self.step(state, a)).enabled
                 and a in self.decide(self.step(state, b)).enabled)
+
+    @staticmethod
+    def both_in_sup(d: Decision, a: int, b: int) -> bool:
+        """Inside SUP(q) of decision ``d``: a then b, and b then a, both stay in SUP.
+
+        Events of two independent groups always commute; a rescue move, which
+        lies outside SUP(q), never passes.
+        """
+        ga = [g for g in d.supervisors if a in g.enabled and g.after(a) is not None]
+        gb = [g for g in d.supervisors if b in g.enabled and g.after(b) is not None]
+        if not ga or not gb:
+            return False
+        if ga[0] is not gb[0]:
+            return True  # independent groups: the moves commute
+        g = ga[0]
+        for x, y in ((a, b), (b, a)):
+            mid = g.after(x)
+            if mid is None or g.after(y, mid) is None:
+                return False
+        return True
 
 
 def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
