@@ -10,8 +10,10 @@ a cell other than 0 and 71, all marked), then times, in the same run,
   (converted before timing);
 - TCT through ``pitct`` (``sync``, ``supcon``; file based), if installed.
 
-Prints the medians of several repetitions and our/peer ratios.  Run from the
-repository root: ``python benchmarks/kernel.py [--repeat N]``.
+Prints the medians of several repetitions (ours and libFAUDES run in turn in
+each repetition, so load changes hit both alike), our/peer ratios, and
+whether the sizes agree.  Run from the repository root:
+``python benchmarks/kernel.py [--repeat N] [--tct-repeat M]``.
 """
 
 from __future__ import annotations
@@ -93,13 +95,17 @@ def mutex_spec(plant: Automaton) -> Automaton:
     return Automaton("SPEC", spec.events, spec.delta, spec.initial, range(spec.num_states), spec.state_labels)
 
 
-def median_time(fn, repeat: int) -> tuple[float, object]:
-    times, result = [], None
+def median_times(fns: dict, repeat: int) -> dict:
+    """``{name: (median seconds, last result)}``, the functions run in turn
+    in every repetition so that a change of machine load hits all alike."""
+    times: dict = {name: [] for name in fns}
+    results: dict = {}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), result
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            results[name] = fn()
+            times[name].append(time.perf_counter() - t0)
+    return {name: (statistics.median(times[name]), results[name]) for name in fns}
 
 
 def to_faudes(faudes, g: Automaton):
@@ -116,7 +122,8 @@ def to_faudes(faudes, g: Automaton):
     return gen
 
 
-def bench_faudes(robots, spec, repeat):
+def faudes_contenders(robots, spec):
+    """libFAUDES' Parallel and SupCon on generators built (untimed) from ours."""
     try:
         import faudes
     except ImportError:
@@ -132,18 +139,18 @@ def bench_faudes(robots, spec, repeat):
             p = nxt
         return p
 
-    t_sync, fplant = median_time(parallel, repeat)
+    fplant = parallel()
 
     def synth():
         sup = faudes.Generator()
         faudes.SupCon(fplant, fspec, sup)
         return sup
 
-    t_sup, fsup = median_time(synth, repeat)
-    return t_sync, (fplant.Size(), fplant.TransRelSize()), t_sup, (fsup.Size(), fsup.TransRelSize())
+    return parallel, synth, lambda gen: (gen.Size(), gen.TransRelSize())
 
 
-def bench_tct(robots, spec, repeat):
+def tct_contenders(robots, spec):
+    """TCT's sync and supcon through pitct (file based, in a temporary folder)."""
     try:
         import pitct
     except ImportError:
@@ -153,33 +160,56 @@ def bench_tct(robots, spec, repeat):
     for g in list(robots) + [spec]:
         pitct.create(g.name, g.num_states, list(g.transitions()), sorted(g.marked))
     names = [g.name for g in robots]
-    t_sync, _ = median_time(lambda: pitct.sync("PLANT", *names), repeat)
-    t_sup, _ = median_time(lambda: pitct.supcon("SUPER", "PLANT", "SPEC"), repeat)
-    return t_sync, (pitct.statenum("PLANT"), pitct.transnum("PLANT")), t_sup, (
-        pitct.statenum("SUPER"), pitct.transnum("SUPER"))
+    pitct.sync("PLANT", *names)
+
+    def size(name):
+        return pitct.statenum(name), pitct.transnum(name)
+
+    return (lambda: pitct.sync("PLANT", *names) or "PLANT",
+            lambda: pitct.supcon("SUPER", "PLANT", "SPEC") or "SUPER", size)
+
+
+def report(peer, ours, theirs, size, plant, sup) -> None:
+    (t_sync, _), (t_sup, _) = ours
+    (p_sync, p_plant), (p_sup, p_result) = theirs
+    p_plant, p_result = size(p_plant), size(p_result)
+    print(f"{peer:<10} sync {p_sync * 1000:8.1f} ms   supcon {p_sup * 1000:8.1f} ms   "
+          f"(plant {p_plant[0]}/{p_plant[1]}, supervisor {p_result[0]}/{p_result[1]})")
+    print(f"{'ratio':<10} sync {t_sync / p_sync:8.2f} x    supcon {t_sup / p_sup:8.2f} x   (ours / {peer})")
+    same = p_plant == (plant.num_states, plant.num_transitions) and p_result == (sup.num_states, sup.num_transitions)
+    print(f"{'':<10} sizes {'agree' if same else 'DIFFER'} with {peer}")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=7, help="repetitions for ours and libFAUDES (default 7)")
+    ap.add_argument("--tct-repeat", type=int, default=3, help="repetitions for TCT, which is slow (default 3)")
     args = ap.parse_args(argv)
     robots = [robot(k) for k in (1, 2, 3)]
     print("robots:", ", ".join(f"{g.name} {g.num_states} states" for g in robots))
-    t_sync, plant = median_time(lambda: sync(*robots, name="PLANT"), args.repeat)
+    plant = sync(*robots, name="PLANT")
     spec = mutex_spec(plant)
-    t_sup, sup = median_time(lambda: supcon(plant, spec, name="SUPER"), args.repeat)
+    fns = {"sync": lambda: sync(*robots, name="PLANT"), "supcon": lambda: supcon(plant, spec, name="SUPER")}
+    fa = faudes_contenders(robots, spec)
+    if fa:
+        fns.update({"faudes sync": fa[0], "faudes supcon": fa[1]})
+    t = median_times(fns, args.repeat)
+    sup = t["supcon"][1]
     print(f"plant {plant.num_states} states {plant.num_transitions} transitions; "
           f"spec {spec.num_states} states; supervisor {sup.num_states} states {sup.num_transitions} transitions")
-    print(f"ours       sync {t_sync * 1000:8.1f} ms   supcon {t_sup * 1000:8.1f} ms")
-    for peer, result in (("libFAUDES", bench_faudes(robots, spec, args.repeat)),
-                         ("TCT/pitct", bench_tct(robots, spec, args.repeat))):
-        if result is None:
-            print(f"{peer}: not installed")
-            continue
-        p_sync, p_plant, p_sup, p_size = result
-        print(f"{peer:<10} sync {p_sync * 1000:8.1f} ms   supcon {p_sup * 1000:8.1f} ms   "
-              f"(plant {p_plant[0]}/{p_plant[1]}, supervisor {p_size[0]}/{p_size[1]})")
-        print(f"{'ratio':<10} sync {t_sync / p_sync:8.2f} x    supcon {t_sup / p_sup:8.2f} x   (ours / {peer})")
+    print(f"ours       sync {t['sync'][0] * 1000:8.1f} ms   supcon {t['supcon'][0] * 1000:8.1f} ms   "
+          f"(medians of {args.repeat})")
+    ours = (t["sync"], t["supcon"])
+    if fa:
+        report("libFAUDES", ours, (t["faudes sync"], t["faudes supcon"]), fa[2], plant, sup)
+    else:
+        print("libFAUDES: not installed")
+    tc = tct_contenders(robots, spec)
+    if tc:
+        tt = median_times({"sync": tc[0], "supcon": tc[1]}, args.tct_repeat)
+        report("TCT/pitct", ours, (tt["sync"], tt["supcon"]), tc[2], plant, sup)
+    else:
+        print("TCT/pitct: not installed")
     return 0
 
 
