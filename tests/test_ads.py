@@ -202,3 +202,16 @@ def test_state_map_restores_labels_and_events(tmp_path):
     assert isomorph(back, g)
     (tmp_path / "W.json").write_text("{not json")
     assert read_ads(path, state_map=True).state_labels is None  # a broken map is ignored
+
+
+def test_outputs_do_not_depend_on_construction_order():
+    from lookahead_dsl.export.gen import gen_text
+
+    fact = small_factory()["FACT"]
+    triples = list(fact.transitions())
+    shuffled = Automaton.build("FACT", reversed(list(fact.events.values())), fact.num_states,
+                               reversed(triples), marked=sorted(fact.marked, reverse=True),
+                               state_labels=fact.state_labels)
+    assert list(shuffled.delta[0]) != list(fact.delta[0])  # really built in another order
+    for render in (ads_text, dot_text, gen_text):
+        assert render(shuffled) == render(fact)
