@@ -20,6 +20,8 @@ from lookahead_dsl.automata import (
     condat,
     is_controllable,
     is_nonblocking,
+    isomorph,
+    nonconflict,
     reachable,
     selfloop,
     supcon,
@@ -57,6 +59,13 @@ def _classify(comps, spec, plant, sup):
         event("spec events the plant lacks")
     if any(not e.controllable for e in plant.events.values()):
         event("uncontrollable events")
+
+
+def _renumbered(g: Automaton) -> Automaton:
+    n = g.num_states
+    perm = [0] + list(range(n - 1, 0, -1))
+    trans = [(perm[a], e, perm[b]) for a, e, b in g.transitions()]
+    return Automaton.build("TWIN", g.events.values(), n, trans, marked=[perm[m] for m in g.marked])
 
 
 def _faudes_plant(faudes, comps):
@@ -107,6 +116,13 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     assert (plant.num_states, plant.num_transitions) == tct.size("PLANT")
     tplant = tct.automaton("PLANT")  # same numbering as TCT's
     assert sorted(plant.transitions()) == sorted(tplant.transitions()) and plant.marked == tplant.marked
+    assert nonconflict(plant, spec) == pitct.nonconflict("PLANT", "E")
+    assert isomorph(comps[0], comps[1]) == pitct.isomorph(comps[0].name, comps[1].name)
+    twin = _renumbered(comps[0])  # states 1.. in reverse order, 0 stays initial
+    assert isomorph(comps[0], twin)
+    if reachable(twin) == set(range(twin.num_states)):  # TCT misses unreachable twins
+        tct.create("TWIN", twin)
+        assert pitct.isomorph(comps[0].name, "TWIN")
     sup = supcon(plant, spec)
     _classify(comps, spec, plant, sup)
     pitct.supcon("SUP", "PLANT", "E")
