@@ -3,7 +3,10 @@
 from itertools import product as cartesian
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from des_strategies import automata
 from lookahead_dsl.automata import Automaton, Event, truncate
 
 EVENTS = [Event(1, True), Event(3, True), Event(2, False), Event(5, True)]
@@ -94,3 +97,17 @@ def test_depth_zero_and_errors():
     assert t.automaton.num_states == 1 and t.automaton.num_transitions == 1  # self-loop on 2
     with pytest.raises(ValueError):
         truncate(G, 9, 1)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True)
+@given(g=automata("R", [1, 2, 3, 4], 5), n=st.integers(1, 4), data=st.data())
+def test_truncation_on_random_automata(g, n, data):
+    q = data.draw(st.integers(0, g.num_states - 1))
+    qn, sigma, delta, qm = paper(g, q, n)
+    t = truncate(g, q, n)
+    orig = t.original
+    assert set(orig) == qn and set(t.automaton.events) == sigma
+    assert {(orig[s], e, orig[d]) for s, e, d in t.automaton.transitions()} == delta
+    assert {orig[m] for m in t.automaton.marked} == qm
+    inside = reach_by_strings(t.automaton, 0, n)
+    assert t.exact == {s for s, ls in inside.items() if n in ls}
