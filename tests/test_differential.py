@@ -1,9 +1,12 @@
-"""Differential tests: our sync and supcon against libFAUDES and TCT (pitct).
+"""Differential tests: our kernel against libFAUDES and TCT (pitct).
 
 Hypothesis generates plants of several components (shared and private
 events, controllable and uncontrollable, blocking components) and
-specifications over the plant's events; sizes must agree, and the
-supervisors' marked languages must be equal (``faudes.LanguageEquality``).
+specifications over the plant's events.  Against libFAUDES: sizes of
+sync (Parallel), meet (Product), trim (Trim) and supcon (SupCon) agree and
+the supervisors' marked languages are equal (``faudes.LanguageEquality``).
+Against TCT: sync and supcon give the very same numbered automata, condat
+the same control data, nonconflict and isomorph the same answers.
 """
 
 from __future__ import annotations
@@ -21,11 +24,13 @@ from lookahead_dsl.automata import (
     is_controllable,
     is_nonblocking,
     isomorph,
+    meet,
     nonconflict,
     reachable,
     selfloop,
     supcon,
     sync,
+    trim,
 )
 from des_strategies import automata
 from peers import Tct, faudes_size, to_faudes
@@ -94,6 +99,14 @@ def test_sync_and_supcon_agree_with_libfaudes(case):
     _classify(comps, spec, plant, sup)
     fplant = _faudes_plant(faudes, comps)
     assert (plant.num_states, plant.num_transitions) == faudes_size(fplant)
+    fmeet = faudes.Generator()
+    faudes.Product(to_faudes(faudes, comps[0]), to_faudes(faudes, comps[1]), fmeet)
+    m = meet(comps[0], comps[1])
+    assert (m.num_states, m.num_transitions) == faudes_size(fmeet)
+    ftrim = faudes.System(fplant)
+    ftrim.Trim()
+    trimmed = trim(plant)
+    assert (trimmed.num_states, trimmed.num_transitions) == faudes_size(ftrim)
     fsup = faudes.Generator()
     faudes.SupCon(fplant, to_faudes(faudes, _spec_over(spec, plant)), fsup)
     assert (sup.num_states, sup.num_transitions) == faudes_size(fsup)
