@@ -9,15 +9,16 @@ import pytest
 from conftest import run_cli
 from lookahead_dsl.automata import condat, isomorph
 from lookahead_dsl.export.ads import read_ads, write_ads
-from small_factory import small_factory
+from small_factory import small_factory, tct_automaton
 
 
 @pytest.fixture(scope="module")
 def factory(tmp_path_factory):
     folder = tmp_path_factory.mktemp("sf")
-    for name, g in small_factory().items():
-        if name not in ("FACT", "SPEC", "SUPER"):
-            write_ads(g, folder / f"{name}.ADS", state_map=False)
+    sf = small_factory()
+    for g in (sf["MACH1"], sf["MACH2"], tct_automaton("BUF", 2, [(0, 10, 1), (1, 21, 0)], [0]),
+              tct_automaton("BR", 2, [(0, 22, 1), (1, 23, 0), (0, 13, 0)], [0])):
+        write_ads(g, folder / f"{g.name}.ADS", state_map=False)
     return folder
 
 
@@ -31,6 +32,8 @@ def ok(*args, cwd):
 def test_small_factory_session(factory):
     sf = small_factory()
     assert ok("sync", "FACT.ADS", "MACH1.ADS", "MACH2.ADS", cwd=factory) == "FACT (9,24)\n"
+    assert ok("selfloop", "BUFSPEC.ADS", "BUF.ADS", "11", "12", "13", "20", "22", "23", cwd=factory) == "BUFSPEC (2,14)\n"
+    assert ok("selfloop", "BRSPEC.ADS", "BR.ADS", "10", "11", "12", "20", "21", cwd=factory) == "BRSPEC (2,13)\n"
     assert ok("meet", "SPEC.ADS", "BUFSPEC.ADS", "BRSPEC.ADS", cwd=factory) == "SPEC (4,22)\n"
     assert ok("supcon", "SUPER.ADS", "FACT.ADS", "SPEC.ADS", cwd=factory) == "SUPER (12,24)\n"
     sup = read_ads(factory / "SUPER.ADS")
@@ -58,9 +61,14 @@ def test_yes_no_answers_use_the_exit_code(factory):
     r = run_cli("tct", "isomorph", "MACH1.ADS", "MACH2.ADS", cwd=factory)
     assert r.returncode == 1 and "not isomorphic" in r.stdout
     assert "nonconflicting" in ok("nonconflict", "MACH1.ADS", "MACH2.ADS", cwd=factory)
-    write_ads(small_factory()["MACH1"].renamed("M"), factory / "M.ADS", state_map=False)
-    r = run_cli("tct", "nonconflict", "BUFSPEC.ADS", "BRSPEC.ADS", "--json", cwd=factory)
+    r = run_cli("tct", "nonconflict", "BUF.ADS", "BR.ADS", "--json", cwd=factory)
     assert json.loads(r.stdout) == {"nonconflicting": True} and r.returncode == 0
+
+
+def test_allevents(factory):
+    assert ok("allevents", "ALL.ADS", "MACH1.ADS", cwd=factory) == "ALL (1,4)\n"
+    r = run_cli("tct", "selfloop", "X.ADS", "MACH1.ADS", "12000", cwd=factory)
+    assert r.returncode == 1 and "error[E906]" in r.stderr
 
 
 def test_dot(factory):

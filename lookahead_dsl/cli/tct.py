@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Callable
 
 from .. import api
+from ..automata.structure import MAX_TCT_LABEL
 from ..diagnostics import Diagnostic, DiagnosticError
 from . import _output
 
@@ -26,6 +27,8 @@ PROCEDURES = {
     "meet": ("meet (product, every event synchronised) of two or more automata", "OUT.ADS", "+"),
     "supcon": ("supervisor: supremal controllable nonblocking sublanguage", "OUT.ADS", ("PLANT.ADS", "SPEC.ADS")),
     "trim": ("reachable and coreachable part", "OUT.ADS", ("IN.ADS",)),
+    "selfloop": ("add self-loops on the given events at every state", "OUT.ADS", ("IN.ADS",)),
+    "allevents": ("one marked state with a self-loop on every event", "OUT.ADS", ("IN.ADS",)),
     "condat": ("control data: disabled controllable events per supervisor state", "OUT.TXT",
                ("PLANT.ADS", "SUP.ADS")),
     "nonconflict": ("is meet(A, B) nonblocking?", None, ("A.ADS", "B.ADS")),
@@ -48,6 +51,8 @@ def register(subparsers) -> None:
         else:
             for metavar in inputs:
                 q.add_argument("inputs", metavar=metavar, nargs=1, action="extend")
+        if name == "selfloop":
+            q.add_argument("events", metavar="EVENT", type=int, nargs="+", help="TCT event labels")
         q.add_argument("--json", action="store_true", help="print the result as JSON")
         if name in ("sync", "meet", "supcon"):
             q.add_argument("--budget", type=int, default=DEFAULT_BUDGET,
@@ -118,6 +123,20 @@ def _supcon(args) -> int:
 def _trim(args) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.trim(g))
+
+
+def _selfloop(args) -> int:
+    (g,) = _read_all(args.inputs)
+    bad = [e for e in args.events if not 0 <= e <= MAX_TCT_LABEL]
+    if bad:
+        raise DiagnosticError(Diagnostic("E906", f"event label {bad[0]} out of range", None,
+                                         f"TCT labels are 0 to {MAX_TCT_LABEL}"))
+    return _write(args, api.selfloop(g, args.events))
+
+
+def _allevents(args) -> int:
+    (g,) = _read_all(args.inputs)
+    return _write(args, api.allevents(g))
 
 
 def _condat(args) -> int:
