@@ -39,6 +39,7 @@ PROCEDURES = {
 
 
 def register(subparsers) -> None:
+    """Add ``tct`` and one sub-parser per procedure."""
     p = subparsers.add_parser("tct", help="TCT procedures on ADS files (output first)",
                               description=__doc__.splitlines()[0])
     procs = p.add_subparsers(dest="procedure", metavar="PROC")
@@ -67,6 +68,7 @@ def _usage(p: argparse.ArgumentParser) -> int:
 
 
 def run(args) -> int:
+    """Run one procedure; budget and write failures become diagnostics."""
     handler: Callable = globals()["_" + args.procedure]
     try:
         return handler(args)
