@@ -92,8 +92,10 @@ def _product(
     strides = _strides(automata)
     moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
     tuples, delta = _explore(automata, moves, strides, -1 if budget is None else budget)
-    marks = [g.marked for g in automata]
-    marked = [i for i, t in enumerate(tuples) if all(s in m for s, m in zip(t, marks))]
+    marked: Sequence[int] = range(len(tuples))
+    for c, g in enumerate(automata):  # filter component by component: marks are sparse
+        m = g.marked
+        marked = [i for i in marked if tuples[i][c] in m]
     if all(g.state_labels is None for g in automata):
         labels = tuples
     else:
