@@ -62,6 +62,11 @@ def test_small_factory_round_trip_and_tct_agree(tmp_path):
     pitct.supcon("TCTSUPER", "FACT", "SPEC")
     assert tct.size("TCTSUPER") == (12, 24)
     assert pitct.isomorph("TCTSUPER", "SUPER")
+    # same numbering as TCT: our SUPER.ADS holds exactly TCT's transitions and marks
+    ours, theirs = read_ads(tmp_path / "SUPER.ADS"), tct.automaton("TCTSUPER")
+    assert list(ours.transitions()) == sorted(theirs.transitions()) and ours.marked == theirs.marked
+    pitct.sync("TCTFACT", "MACH1", "MACH2")
+    assert list(read_ads(tmp_path / "FACT.ADS").transitions()) == sorted(tct.automaton("TCTFACT").transitions())
 
 
 @pytest.mark.filterwarnings("ignore:Too many number of state")
