@@ -1,4 +1,4 @@
-"""Offline synthesis of the paper's case study: ours against libFAUDES.
+"""Offline synthesis of a warehouse spec: ours against libFAUDES.
 
 Both sides start from the same three robot automata.  Ours: the plant
 (``sync``), the mutex spec and ``supcon`` (``compile_warehouse`` from given
@@ -8,12 +8,13 @@ the same spec (handed over ready made: converting it is not timed).  Prints
 the median of each over the runs and the ratio ours / libFAUDES (target:
 at most 1.0x).
 
-    python benchmarks/offline.py [--runs 7]
+    python benchmarks/offline.py [--runs 7] [--spec specs/paper_case_study.des]
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import shutil
 import statistics
@@ -25,10 +26,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from lookahead_dsl.api import load  # noqa: E402
 from lookahead_dsl.export.ads import write_ads  # noqa: E402
 from lookahead_dsl.warehouse.plant import compile_warehouse  # noqa: E402
 from lookahead_dsl.warehouse.robots import robot_models  # noqa: E402
-from tests.case_study import case_study  # noqa: E402
 
 
 def _quiet_import_faudes():
@@ -59,37 +60,44 @@ def to_faudes(faudes, g):
     return gen
 
 
-def median_time(work, runs: int) -> tuple[float, object]:
-    times, result = [], None
-    for _ in range(runs):
-        clock = time.perf_counter()
-        result = work()
-        times.append(time.perf_counter() - clock)
-    return statistics.median(times), result
+def median_times(works: dict, runs: int) -> tuple[dict[str, float], dict[str, object]]:
+    """Median seconds of each piece of work, run interleaved (one warm-up
+    round first) so that a busy machine slows every side alike; the heap is
+    collected before each, so no side pays for another's garbage."""
+    times: dict[str, list[float]] = {k: [] for k in works}
+    results: dict[str, object] = {}
+    for round_ in range(runs + 1):
+        for key, work in works.items():
+            gc.collect()  # start every side with the same clean heap
+            clock = time.perf_counter()
+            results[key] = work()
+            if round_:
+                times[key].append(time.perf_counter() - clock)
+    return {k: statistics.median(v) for k, v in times.items()}, results
 
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--runs", type=int, default=7)
+    p.add_argument("--spec", default=str(ROOT / "specs" / "paper_case_study.des"),
+                   help="a warehouse spec (default: the paper's case study)")
     args = p.parse_args()
     faudes = _quiet_import_faudes()
-    model = case_study()
+    model = load(args.spec)
     robots = robot_models(model)
-    ours_synth, compiled = median_time(lambda: compile_warehouse(model, robots=robots), args.runs)
-    ours_all, _ = median_time(lambda: compile_warehouse(model), args.runs)
+    compiled = compile_warehouse(model, robots=robots)
     gens = [to_faudes(faudes, rm.automaton) for rm in robots]
     spec = to_faudes(faudes, compiled.spec)
+    folder = Path(tempfile.mkdtemp(prefix="offline-bench-"))
 
     def theirs():
         plant = faudes.System()
         faudes.Parallel(gens[0], gens[1], plant)
-        faudes.Parallel(plant, gens[2], plant)
+        for gen in gens[2:]:
+            faudes.Parallel(plant, gen, plant)
         sup = faudes.System()
         faudes.SupCon(plant, spec, sup)
         return plant, sup
-
-    their_time, (plant, sup) = median_time(theirs, args.runs)
-    folder = Path(tempfile.mkdtemp(prefix="offline-bench-"))
 
     def ours_files():
         done = compile_warehouse(model)
@@ -103,12 +111,20 @@ def main() -> int:
         for k, g in enumerate(gens, 1):
             g.Write(str(folder / f"ROBOT{k}.gen"))
 
-    ours_build, _ = median_time(ours_files, max(1, args.runs // 2))
-    their_build, _ = median_time(their_files, max(1, args.runs // 2))
+    t, results = median_times({
+        "ours": lambda: compile_warehouse(model, robots=robots),
+        "ours_all": lambda: compile_warehouse(model),
+        "theirs": theirs,
+    }, args.runs)
+    ours_synth, ours_all, their_time = t["ours"], t["ours_all"], t["theirs"]
+    plant, sup = results["theirs"]
+    files, _ = median_times({"ours": ours_files, "theirs": their_files}, max(1, args.runs // 2))
+    ours_build, their_build = files["ours"], files["theirs"]
     shutil.rmtree(folder)
-    assert plant.Size() == compiled.plant.num_states == 21_250
-    assert sup.Size() == compiled.supervisor.num_states == 18_715
-    print(f"case study: plant {plant.Size():,} states, supervisor {sup.Size():,} states "
+    assert plant.Size() == compiled.plant.num_states
+    assert sup.Size() == compiled.supervisor.num_states
+    assert faudes.LanguageEquality(sup, to_faudes(faudes, compiled.supervisor))
+    print(f"{Path(args.spec).name}: plant {plant.Size():,} states, supervisor {sup.Size():,} states "
           f"(both tools), median of {args.runs} runs")
     print(f"  ours  sync + spec + supcon         {ours_synth * 1000:8.1f} ms")
     print(f"  ours  from the model (all stages)  {ours_all * 1000:8.1f} ms")
