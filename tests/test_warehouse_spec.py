@@ -5,14 +5,14 @@ from __future__ import annotations
 import json
 
 from lookahead_dsl import api
-from tests.case_study import case_study
+from tests.case_study import hand_built
 from tests.conftest import ROOT, run_cli
 
 CASE = ROOT / "specs" / "paper_case_study.des"
 
 
 def test_the_spec_file_is_the_hand_built_case_study():
-    model, mine = api.load(str(CASE)), case_study()
+    model, mine = api.load(str(CASE)), hand_built()
     assert (model.warehouse.rows, model.warehouse.cols) == (7, 10)
     assert model.warehouse.rack_cells == mine.warehouse.rack_cells
     assert [(r.id, r.tasks) for r in model.robots] == [(r.id, r.tasks) for r in mine.robots]
