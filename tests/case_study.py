@@ -18,7 +18,7 @@ TASKS = {1: (7, 32, 70), 2: (4, 18, 64), 3: (1, 38, 67)}
 
 @lru_cache(maxsize=1)
 def _loaded() -> Model:
-    from lookahead_dsl.api import load
+    from lookahead_dsl.semantics import load
 
     return load(str(SPEC))
 

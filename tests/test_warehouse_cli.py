@@ -112,3 +112,19 @@ def test_progress_bar_draws_only_on_a_terminal():
     assert "plant 1/3" in tty.getvalue() and "[########" in tty.getvalue()
     assert tty.getvalue().endswith("\r\x1b[K")
     assert pipe.getvalue() == ""
+
+
+def test_render_grid_for_some_robots(tmp_path, capsys):
+    require_tool("neato")
+    import xml.etree.ElementTree as ET
+
+    def texts(name):
+        root = ET.parse(tmp_path / name).getroot()
+        return {t.text for t in root.iter("{http://www.w3.org/2000/svg}text")}
+
+    assert main(["render", "case.des", "--grid", "--robots", "1", "-o", str(tmp_path / "fig4.svg")]) == 0
+    assert "S1" in texts("fig4.svg") and "S2" not in texts("fig4.svg")
+    assert main(["render", "case.des", "--grid", "--robots", "none", "-o", str(tmp_path / "fig3.svg")]) == 0
+    assert not {"S1", "S2", "S3"} & texts("fig3.svg") and "70" in texts("fig3.svg")
+    assert main(["render", "case.des", "--grid", "--robots", "5", "-o", str(tmp_path / "x.svg")]) == 2
+    assert "robots are 1, 2, 3" in capsys.readouterr().err

@@ -4,7 +4,8 @@
   (cells as state labels, moves as N/E/S/W), ``PLANT``, ``SPEC``, ``SUPER``,
   or any named automaton of a generic spec.
 - ``--grid``: the warehouse with each robot's start, item, goal and path
-  region in its own colour (the paper's Figs. 3, 4 and 6).
+  region in its own colour (the paper's Fig. 6; ``--robots 1`` draws one
+  robot as in Fig. 4, ``--robots none`` the bare grid of Fig. 3).
 - ``--replay TRACE``: a run drawn on the grid (the online supervisor's part;
   see :func:`_replay`).
 
@@ -36,6 +37,8 @@ def register(subparsers) -> None:
     what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
     what.add_argument("--replay", metavar="TRACE", help="draw a run (a trace from lookahead run --trace)")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
+    p.add_argument("--robots", metavar="LIST", default=None,
+                   help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)")
     p.add_argument("--max-states", type=int, default=MAX_STATES, metavar="N",
                    help=f"refuse to draw more than N states (default {MAX_STATES})")
     p.set_defaults(func=run)
@@ -52,12 +55,23 @@ def run(args) -> int:
     if fmt not in ("svg", "png", "pdf"):
         return _usage(f"cannot tell the picture format from {args.output!r} (use .svg, .png or .pdf)")
     model = api.load(args.file)
+    try:
+        return _draw(model, args, out, fmt)
+    except api.RenderError as exc:
+        print(f"lookahead render: error: {exc}", file=sys.stderr)
+        return 1
+
+
+def _draw(model: Model, args, out: Path, fmt: str) -> int:
     if args.replay:
         return _replay(model, args, fmt)
     if args.grid:
         if model.warehouse is None:
             return _usage(f"{args.file} has no warehouse to draw")
-        picture = api.render_grid(model, api.robot_models(model), fmt)
+        robots = _chosen_robots(api.robot_models(model), args.robots)
+        if isinstance(robots, str):
+            return _usage(robots)
+        picture = api.render_grid(model, robots, fmt)
     else:
         target = _find(model, args.name)
         if isinstance(target, str):
@@ -73,6 +87,23 @@ def run(args) -> int:
     except OSError as exc:
         return _usage(f"cannot write {out}: {exc.strerror}")
     return 0
+
+
+def _chosen_robots(robots, wanted: str | None):
+    """The robot models ``--robots`` names (all when not given), or an error."""
+    if wanted is None:
+        return robots
+    if wanted.strip().lower() == "none":
+        return []
+    try:
+        ids = {int(x) for x in wanted.replace(",", " ").split()}
+    except ValueError:
+        return f"--robots takes robot numbers or `none`, not {wanted!r}"
+    known = {rm.robot for rm in robots}
+    if ids - known:
+        missing = ", ".join(map(str, sorted(ids - known)))
+        return f"no robot {missing} (robots are {', '.join(map(str, sorted(known)))})"
+    return [rm for rm in robots if rm.robot in ids]
 
 
 def _find(model: Model, name: str):

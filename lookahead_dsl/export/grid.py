@@ -56,7 +56,8 @@ def grid_dot(model: Model, robots: Sequence[RobotModel]) -> str:
         lines.append(_cell_node(model, cell, regions.get(cell, []), badges.get(cell, []), items))
     lines += _areas(model, robots)
     lines += _path_edges(model, robots)
-    lines.append(_legend(model, robots))
+    if robots:
+        lines.append(_legend(model, robots))
     lines.append("}")
     return "\n".join(lines) + "\n"
 
