@@ -42,3 +42,15 @@ def test_build_generic_spec(tmp_path):
 def test_render_of_an_unknown_file_is_a_diagnostic(tmp_path):
     done = run_cli("render", tmp_path / "missing.des", "--grid", "-o", tmp_path / "g.svg")
     assert done.returncode != 0 and "Traceback" not in done.stderr
+
+
+def test_synth_and_build_agree_on_a_generic_spec(tmp_path):
+    spec = ROOT / "specs" / "small_factory.des"
+    done = run_cli("synth", spec, "--json")
+    assert done.returncode == 0, done.stderr
+    sizes = json.loads(done.stdout)["automata"]
+    assert run_cli("build", spec, "-o", tmp_path).returncode == 0
+    for name, size in sizes.items():
+        g = api.read_ads(tmp_path / f"{name}.ADS")
+        assert (size["states"], size["transitions"]) == (g.num_states, g.num_transitions), name
+    assert {"FACT", "SPEC", "SUPER"} <= set(sizes) and "robots" not in json.loads(done.stdout)
