@@ -10,8 +10,10 @@ The plant and supervisor are skipped over the state budget, with a warning.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
+
 from .. import api
 from ..automata.automaton import Automaton
 from ..export.ads import tct_order, write_state_map
@@ -20,7 +22,7 @@ from . import _output
 from .progress import ProgressBar
 from .synth import _positive, evaluate_named
 
-# format -> file suffix; the writers are looked up in _writer().
+# format -> file suffix (the writers: _write).
 SUFFIX = {"ads": ".ADS", "dot": ".dot", "gen": ".gen", "json": ".automaton.json"}
 DEFAULT_FORMATS = "ads,dot"
 
@@ -47,8 +49,6 @@ def register(subparsers) -> None:
 
 
 def _formats(text: str) -> list[str]:
-    import argparse
-
     chosen = [f.strip().lower() for f in text.split(",") if f.strip()]
     bad = [f for f in chosen if f not in SUFFIX]
     if bad or not chosen:
