@@ -54,8 +54,8 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     rules.event_clashes(all_robots, fleet)
     rules.shared_places(robot_list, fleet)
     if len(all_robots) > 1 and not mutexes and warehouse is not None:
-        report.warning("W004", "no `mutex` rule: robots may share cells", all_robots[1].span,
-                       "add `mutex cells except waiting delivery` (the paper's rule)")
+        report.warning("W004", "no `mutex` rule: the default applies (no two robots in one grid cell)",
+                       all_robots[1].span, "write `mutex cells except waiting delivery` to say so")
     decls, comps = _automata(statements, report)
     return Model(
         file=file,
