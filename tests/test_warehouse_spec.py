@@ -5,14 +5,14 @@ from __future__ import annotations
 import json
 
 from lookahead_dsl import api
-from tests.case_study import case_study
+from tests.case_study import hand_built
 from tests.conftest import ROOT, run_cli
 
 CASE = ROOT / "specs" / "paper_case_study.des"
 
 
 def test_the_spec_file_is_the_hand_built_case_study():
-    model, mine = api.load(str(CASE)), case_study()
+    model, mine = api.load(str(CASE)), hand_built()
     assert (model.warehouse.rows, model.warehouse.cols) == (7, 10)
     assert model.warehouse.rack_cells == mine.warehouse.rack_cells
     assert [(r.id, r.tasks) for r in model.robots] == [(r.id, r.tasks) for r in mine.robots]
@@ -42,3 +42,15 @@ def test_build_generic_spec(tmp_path):
 def test_render_of_an_unknown_file_is_a_diagnostic(tmp_path):
     done = run_cli("render", tmp_path / "missing.des", "--grid", "-o", tmp_path / "g.svg")
     assert done.returncode != 0 and "Traceback" not in done.stderr
+
+
+def test_synth_and_build_agree_on_a_generic_spec(tmp_path):
+    spec = ROOT / "specs" / "small_factory.des"
+    done = run_cli("synth", spec, "--json")
+    assert done.returncode == 0, done.stderr
+    sizes = json.loads(done.stdout)["automata"]
+    assert run_cli("build", spec, "-o", tmp_path).returncode == 0
+    for name, size in sizes.items():
+        g = api.read_ads(tmp_path / f"{name}.ADS")
+        assert (size["states"], size["transitions"]) == (g.num_states, g.num_transitions), name
+    assert {"FACT", "SPEC", "SUPER"} <= set(sizes) and "robots" not in json.loads(done.stdout)
