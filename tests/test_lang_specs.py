@@ -138,10 +138,10 @@ def test_large_warehouse_has_a_dozen_robots():
 def test_case_study_file_gives_the_hand_built_model():
     from dataclasses import replace
 
-    from case_study import case_study
+    from case_study import hand_built
 
     m = load(str(ROOT / "specs" / "paper_case_study.des"))
-    hand = case_study(n=3, attitude="optimistic", reading="window")
+    hand = hand_built(n=3, attitude="optimistic", reading="window")
     assert m.warehouse.delivery_cell == hand.warehouse.delivery_cell
     same = replace(m, file=hand.file, mutex=(), warehouse=replace(m.warehouse, delivery=None))
     assert same == hand
