@@ -187,6 +187,8 @@ def fleet_model(n: int, seed: int, rows: int = 15, cols: int = 20) -> Model:
 
 
 FLEET = dict(reading="horizon", decompose=True, guard="rescue", choice="progress")
+# (robots, N) where the window reading's worst decision took many seconds.
+WINDOW_TOO_SLOW = {(8, 4), (10, 2), (10, 4), (20, 2), (20, 3), (20, 4), (10, 3)}
 
 
 def fleet_row(model, rms, n, kw, faudes=None):
@@ -219,6 +221,10 @@ def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
         for n in depths:
             for label, kw in (("horizon+decomp+rescue", FLEET),
                               ("window+decomp+rescue", dict(FLEET, reading="window"))):
+                if kw["reading"] == "window" and (n_robots, n) in WINDOW_TOO_SLOW:
+                    print(f"   {n_robots:6d} {n}  {label:22s} skipped (single decisions of 5 s to "
+                          "minutes in a trial run)")
+                    continue
                 got = fleet_row(model, rms, n, kw, faudes if n == 3 else None)
                 if got is None:
                     print(f"   {n_robots:6d} {n}  {label:22s} over budget (a window product above "

@@ -75,12 +75,16 @@ def conflict_graph(windows: Sequence[Window], mutex: MutexTable) -> nx.Graph:
     """Robots as nodes, an edge where two windows share a cell they clash at."""
     g = nx.Graph()
     g.add_nodes_from(w.robot for w in windows)
-    guarded = [(w.robot, mutex.cells_of(w.robot, w.cells)) for w in windows]
-    for i, (a, ca) in enumerate(guarded):
-        for b, cb in guarded[i + 1 :]:
-            shared = ca & cb
-            if any(mutex.clash(a, b, c) for c in shared):
-                g.add_edge(a, b, cells=tuple(sorted(shared)))
+    seen: dict[int, list[int]] = {}
+    for w in windows:
+        a = w.robot
+        cells = w.guarded if w.guarded is not None else mutex.cells_of(a, w.cells)
+        for c in cells:
+            others = seen.setdefault(c, [])
+            for b in others:
+                if b != a and mutex.clash(a, b, c):
+                    g.add_edge(a, b)
+            others.append(a)
     return g
 
 

@@ -12,6 +12,7 @@ the groups the moving robot belongs to are recomputed.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from math import prod
 from typing import Any, Iterable, Mapping, Sequence
@@ -24,6 +25,12 @@ from .product import horizon_product, window_product
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
 from .window import Window, WindowCache
+
+
+# Group supervisors kept for reuse: consecutive states share all groups but
+# the moving robot's, so a few hundred suffice; a large cache of products
+# only feeds the garbage collector.
+_GROUP_CACHE = 256
 
 
 @dataclass(frozen=True)
@@ -63,8 +70,9 @@ class OnlineSupervisor:
         self.obstacles: frozenset[int] = frozenset()
         self._models: dict[int, Any] = {}
         self._windows: dict[int, WindowCache] = {}
-        self._sups: dict[tuple, GroupSupervisor] = {}
+        self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
+        self._unc: frozenset[int] | None = None
         for rm in _as_models(model, robot_models):
             self._install(rm)
 
@@ -79,9 +87,10 @@ class OnlineSupervisor:
 
     def _install(self, rm: Any) -> None:
         self._models[rm.robot] = rm
-        self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells)
+        self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells, self.mutex.cells_of)
         self.guard.install(rm)
         self._sups.clear()
+        self._unc = None
 
     def replace_robot(self, rm: Any) -> None:
         """Add a robot model, or replace the one with the same robot id."""
@@ -92,6 +101,7 @@ class OnlineSupervisor:
         del self._windows[rid]
         self.guard.remove(rid)
         self._sups.clear()
+        self._unc = None
 
     def set_obstacles(self, cells: Iterable[int]) -> None:
         """Cells no robot may enter (failed robots left standing, blocked cells)."""
@@ -101,7 +111,10 @@ class OnlineSupervisor:
 
     @property
     def uncontrollable(self) -> frozenset[int]:
-        return frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
+        """The uncontrollable events of all robots."""
+        if self._unc is None:
+            self._unc = frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
+        return self._unc
 
     # -- states ---------------------------------------------------------------
 
@@ -222,9 +235,11 @@ class OnlineSupervisor:
                 p = horizon_product(windows, self.mutex, s.attitude, n, self.uncontrollable,
                                     self.obstacles)
             sup = supervise(p, self.uncontrollable)
-            if len(self._sups) > 20000:
-                self._sups.clear()
+            if len(self._sups) >= _GROUP_CACHE:
+                self._sups.popitem(last=False)  # least recently used
             self._sups[key] = sup
+        else:
+            self._sups.move_to_end(key)
         return sup
 
     def _why(self, sups: Sequence[GroupSupervisor], n: int) -> tuple[tuple[int, ...], str]:

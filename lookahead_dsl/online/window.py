@@ -11,8 +11,8 @@ window.  Windows depend only on the robot automaton, the state and N, so a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Callable, Iterable, Mapping, Sequence
 
 from ..automata.automaton import Automaton
 
@@ -31,6 +31,7 @@ class Window:
     dead_end: tuple[bool, ...]  # no transition inside the window
     level: tuple[int, ...]  # breadth-first distance from q_k
     graded: bool  # every transition inside the window goes from level d to d + 1
+    guarded: frozenset[int] | None = None  # cells where a mutex rule applies (None: not known)
 
     @property
     def size(self) -> int:
@@ -97,17 +98,26 @@ def window_of(
 
 
 class WindowCache:
-    """Windows of one robot model, computed once per (state, N)."""
+    """Windows of one robot model, computed once per (state, N).
 
-    def __init__(self, robot: int, automaton: Automaton, cells: Mapping[int, int]) -> None:
+    ``guard(robot, cells)`` (optional) gives the cells where the robot can
+    clash; the result is stored on each window as ``guarded``.
+    """
+
+    def __init__(self, robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int],
+                 guard: Callable[[int, Iterable[int]], frozenset[int]] | None = None) -> None:
         self.robot = robot
         self.automaton = automaton
         self.cells = cells
+        self.guard = guard
         self._cache: dict[tuple[int, int], Window] = {}
 
     def get(self, state: int, n: int) -> Window:
         key = (state, n)
         w = self._cache.get(key)
         if w is None:
-            w = self._cache[key] = window_of(self.robot, self.automaton, self.cells, state, n)
+            w = window_of(self.robot, self.automaton, self.cells, state, n)
+            if self.guard is not None:
+                w = replace(w, guarded=self.guard(self.robot, w.cells))
+            self._cache[key] = w
         return w
