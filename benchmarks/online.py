@@ -222,8 +222,8 @@ def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
             for label, kw in (("horizon+decomp+rescue", FLEET),
                               ("window+decomp+rescue", dict(FLEET, reading="window"))):
                 if kw["reading"] == "window" and (n_robots, n) in WINDOW_TOO_SLOW:
-                    print(f"   {n_robots:6d} {n}  {label:22s} skipped (single decisions of 5 s to "
-                          "minutes in a trial run)")
+                    print(f"   {n_robots:6d} {n}  {label:22s} skipped (a trial run went over the "
+                          "2,000,000-state budget or took seconds per decision)")
                     continue
                 got = fleet_row(model, rms, n, kw, faudes if n == 3 else None)
                 if got is None:
