@@ -70,7 +70,7 @@ class CompletionGuard:
         key = (rid, s, blockers)
         got = self._free.get(key)
         if got is None:
-            if len(self._free) > 50_000:
+            if len(self._free) > 4096:
                 self._free.clear()
             got = self._free[key] = self._search(rid, s, blockers)
         return got

@@ -174,16 +174,22 @@ def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
     ex = _Explorer(windows, mutex, uncontrollable, obstacles)
     true_mark = [w.marked for w in windows]
     if all(w.graded for w in windows):
-        levels = [w.level for w in windows]
-        depth = lambda u: sum(lv[x] for lv, x in zip(levels, u))  # noqa: E731
-        keep = (lambda u: depth(u) <= n) if attitude == "optimistic" else (
-            lambda u: depth(u) < n or _all(true_mark, u))
+        # every move raises the depth by one, so breadth-first order is by depth
+        depth = [0]
+        last = n if attitude == "optimistic" else n - 1
+        allow_deep = (lambda u: True) if attitude == "optimistic" else (  # noqa: E731
+            lambda u: _all(true_mark, u))
         i = 0 if ex.root() else 1
+        if i:
+            depth.append(0)
         while i < len(ex.states):
-            if depth(ex.states[i]) < n:
-                ex.expand(i, keep)
+            d = depth[i]
+            if d < n:
+                allow = (lambda u: True) if d + 1 <= last else allow_deep  # noqa: E731
+                ex.expand(i, allow)
+                depth.extend([d + 1] * (len(ex.states) - len(depth)))
             i += 1
-        exact = [depth(t) == n for t in ex.states]
+        exact = [d == n for d in depth]
         return _horizon_marks(ex, exact, true_mark, attitude, True)
     return _horizon_layered(ex, n, true_mark, attitude)
 

@@ -32,7 +32,7 @@ class GroupSupervisor:
 
     def after(self, label: int, state: int = 0) -> int | None:
         """The surviving product state that ``label`` leads to from ``state``."""
-        for lab, v in self.product.succ[state]:
+        for lab, v in self.product.succ.get(state, ()):  # type: ignore[attr-defined]
             if lab == label:
                 return v if self.alive[v] else None
         return None
@@ -117,7 +117,19 @@ def supervise(p: Product, uncontrollable: frozenset[int] = frozenset()) -> Group
             if alive[v] or lab in uncontrollable:
                 enabled.add(lab)
         enabled.update(_uncontrollable_out(p, uncontrollable))
+    _compact(p, alive)
     return GroupSupervisor(p, alive, size, tuple(sorted(enabled)))
+
+
+def _compact(p: Product, alive: list[bool]) -> None:
+    """Keep only what later questions need: q and the edges of SUP(q)'s states.
+
+    Cached supervisors otherwise hold every explored tuple, and the garbage
+    collector's full passes over them cost more than the synthesis.
+    """
+    p.succ = {i: tuple(row) for i, row in enumerate(p.succ) if alive[i]}  # type: ignore[assignment]
+    p.states = p.states[:1]
+    p.marked = [any(p.marked)]
 
 
 def _uncontrollable_out(p: Product, unc: frozenset[int]) -> set[int]:
