@@ -139,6 +139,9 @@ BAD = [
     ("X\nState size:\n2\nTransitions:\n0 10000 1\n", "x.ADS:5:3: error[E906]: event label 10000 out of range"),
     ("X\nY\nState size:\n1\n", "x.ADS:2:1: error[E907]: unexpected text `Y` before the first section"),
     ("X\nState size:\n2\nMarker states:\nzero\n", "x.ADS:5:1: error[E904]: expected a marker state, found `zero`"),
+    ("X\nState size:\n99999999999\n", "x.ADS:3:1: error[E902]: state size 99,999,999,999 is above TCT's limit of 2,000,000"),
+    ("X\nState size:\n1_0\n", "x.ADS:3:1: error[E904]: expected the state size, found `1_0`"),
+    ("X\nState size:\n2\nMarker states:\n\u0661\n", "x.ADS:5:1: error[E904]: expected a marker state, found `\u0661`"),
 ]
 
 

@@ -53,6 +53,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # an output path that cannot be written
+        _output.print_diagnostics([_output.write_error(exc)])
+        return 1
 
 
 def entry() -> None:

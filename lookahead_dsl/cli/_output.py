@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from ..diagnostics import Diagnostic, summary
+
+WRITE_HINT = "check that the output folder exists, is a folder, and can be written"
 
 _sources: dict[str, str] = {}
 
@@ -34,3 +37,27 @@ def print_diagnostics(diags: Sequence[Diagnostic], file=None) -> None:
 def print_json(data: Any) -> None:
     json.dump(data, sys.stdout, indent=2, sort_keys=False)
     sys.stdout.write("\n")
+
+
+def write_error(exc: OSError, path: object = None) -> Diagnostic:
+    """E901 for a file the command could not write (``path`` if ``exc`` names none)."""
+    name = exc.filename if exc.filename is not None else path
+    reason = exc.strerror or str(exc)
+    where = f" `{name}`" if name is not None else ""
+    return Diagnostic("E901", f"cannot write{where}: {reason}", None, WRITE_HINT)
+
+
+def positive_number(what: str) -> Callable[[str], int]:
+    """An argparse ``type`` for a whole number of at least 1 (``2_000_000``
+    and ``2,000,000`` are read too); ``what`` names it in the error."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text.replace("_", "").replace(",", ""))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{what} must be at least 1")
+        return value
+
+    return parse

@@ -11,7 +11,6 @@ The plant and supervisor are skipped over the state budget, with a warning.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from .. import api
@@ -111,11 +110,7 @@ def run(args) -> int:
     with ProgressBar() as bar:
         named, warnings = build_automata(model, args.budget, bar)
     out = Path(args.output)
-    try:
-        written, more = write_all(named, args.format, out)
-    except OSError as exc:
-        print(f"lookahead build: error: cannot write to {out}: {exc.strerror}", file=sys.stderr)
-        return 2
+    written, more = write_all(named, args.format, out)  # OSError: E901 (cli/__init__.py)
     if warnings or more:
         _output.print_diagnostics(warnings + more)
     print(f"wrote {len(written)} files to {out}: {', '.join(sorted(written))}")

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from .. import api
 from ..semantics.model import Model
+from . import _output
 
 # Drawing more states than this takes Graphviz minutes and shows nothing.
 MAX_STATES = 2000
@@ -39,7 +40,8 @@ def register(subparsers) -> None:
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
     p.add_argument("--robots", metavar="LIST", default=None,
                    help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)")
-    p.add_argument("--max-states", type=int, default=MAX_STATES, metavar="N",
+    p.add_argument("--max-states", type=_output.positive_number("the number of states"), default=MAX_STATES,
+                   metavar="N",
                    help=f"refuse to draw more than N states (default {MAX_STATES})")
     p.set_defaults(func=run)
 
@@ -82,10 +84,7 @@ def _draw(model: Model, args, out: Path, fmt: str) -> int:
                   f"--max-states {args.max_states:,}: not drawn", file=sys.stderr)
             return 1
         picture = api.render_automaton(target, fmt)
-    try:
-        out.write_bytes(picture)
-    except OSError as exc:
-        return _usage(f"cannot write {out}: {exc.strerror}")
+    out.write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0
 
 

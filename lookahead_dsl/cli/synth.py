@@ -4,7 +4,6 @@ specs), with the time each took."""
 
 from __future__ import annotations
 
-import argparse
 import time
 from typing import Any
 
@@ -35,14 +34,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text.replace("_", "").replace(",", ""))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError("the budget must be at least 1")
-    return value
+_positive = _output.positive_number("the budget")
 
 
 def _size(g) -> dict[str, int] | None:

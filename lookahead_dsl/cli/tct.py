@@ -50,7 +50,7 @@ def register(subparsers) -> None:
                 q.add_argument("inputs", metavar=metavar, nargs=1, action="extend")
         q.add_argument("--json", action="store_true", help="print the result as JSON")
         if name in ("sync", "meet", "supcon"):
-            q.add_argument("--budget", type=int, default=DEFAULT_BUDGET,
+            q.add_argument("--budget", type=_output.positive_number("the budget"), default=DEFAULT_BUDGET,
                            help=f"largest product to build (default {DEFAULT_BUDGET:,} states)")
         q.set_defaults(func=run)
     p.set_defaults(func=lambda args: _usage(p))
@@ -69,8 +69,7 @@ def run(args) -> int:
         raise DiagnosticError(Diagnostic("E910", f"{args.procedure}: {exc}", None,
                                          "raise --budget, or split the problem")) from None
     except OSError as exc:
-        raise DiagnosticError(Diagnostic("E901", f"cannot write {exc.filename or args.output}: "
-                                         f"{exc.strerror or exc}", None, "check that the folder exists")) from None
+        raise DiagnosticError(_output.write_error(exc, getattr(args, "output", None))) from None
 
 
 def _read_all(paths) -> list:

@@ -21,6 +21,7 @@ from ..automata.structure import MAX_TCT_LABEL
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 
 HEADER = "# CTCT ADS auto-generated"
+MAX_ADS_STATES = 2_000_000  # TCT's limit, as the state size block says
 SIZE_BLOCK = (
     "State size (State set will be (0,1....,size-1)):",
     "# <-- Enter state size, in range 0 to 2000000, on line below.",
@@ -152,6 +153,7 @@ def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g:
 
 _SECTIONS = (("state size", "size"), ("marker", "marker"), ("vocal", "vocal"), ("transition", "trans"))
 _NUMBER = re.compile(r"[^\s,\[\]()]+")
+_DECIMAL = re.compile(r"[+-]?[0-9]+")
 
 
 def _section(text: str) -> str | None:
@@ -165,6 +167,13 @@ def _section(text: str) -> str | None:
         if low.startswith(prefix):
             return key
     return None
+
+
+def _int(token: str) -> int:
+    """An ASCII decimal number (``int`` alone would take ``1_0`` and other scripts' digits)."""
+    if not _DECIMAL.fullmatch(token):
+        raise ValueError(token)
+    return int(token)
 
 
 def _tokens(text: str) -> list[tuple[str, int]]:
@@ -211,7 +220,7 @@ class _Reader:
         values = []
         for tok, col in tokens:
             try:
-                values.append(int(tok))
+                values.append(_int(tok))
             except ValueError:
                 self.error("E904", f"expected {what}, found `{tok}`", number, col, len(tok), f"write e.g. `{example}`")
                 return None
@@ -233,6 +242,10 @@ class _Reader:
                 self.error("E902", f"negative state size {values[0]}", number, tokens[0][1], len(tokens[0][0]),
                            "the state size is a count, 0 or more")
                 return
+            if values[0] > MAX_ADS_STATES:
+                self.error("E902", f"state size {values[0]:,} is above TCT's limit of {MAX_ADS_STATES:,}", number,
+                           tokens[0][1], len(tokens[0][0]), "an ADS file holds at most 2,000,000 states")
+                return
             self.size, self.size_line = values[0], number
 
     def read_marker(self, number: int, tokens) -> None:
@@ -241,7 +254,7 @@ class _Reader:
                 self.all_marked = True
                 continue
             try:
-                self.marks.append((int(tok), number, col))
+                self.marks.append((_int(tok), number, col))
             except ValueError:
                 self.error("E904", f"expected a marker state, found `{tok}`", number, col, len(tok),
                            "list marker states one per line, or `*` to mark all states")
