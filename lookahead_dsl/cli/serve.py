@@ -1,0 +1,143 @@
+"""``lookahead serve FILE``: the permit server for the spec's robots.
+
+Prints one line per permit and report as the run goes, and exits 0 when every
+robot is delivered, 1 when the run blocks (docs/host.md, docs/protocol.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import sys
+from dataclasses import replace
+from typing import Any
+
+from .. import api
+from ..diagnostics import Diagnostic, DiagnosticError
+from ..semantics.model import Model
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "serve",
+        help="serve permits to the robots (the online supervisor on the host)",
+        description="Run the online supervisor as a permit server for the robots of FILE "
+        "(JSON lines over TCP, or EV3 mailboxes over Bluetooth).",
+    )
+    p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
+    p.add_argument("--host", default=None, help="address to bind (default: the spec's, 127.0.0.1)")
+    p.add_argument("--port", type=_port, default=None, help="port (default: the spec's, 5050; 0: any)")
+    p.add_argument("--log", metavar="RUN.jsonl", default=None, help="append every permit and report here")
+    p.add_argument("--resume", metavar="RUN.jsonl", default=None,
+                   help="continue the run recorded in this log (and keep logging to it)")
+    p.add_argument("--view-port", type=_port, default=None, metavar="P",
+                   help="serve the live view on this port (0: any)")
+    p.add_argument("--transport", choices=("tcp", "bluetooth", "mailbox-tcp"), default=None,
+                   help="tcp (JSON lines), bluetooth (EV3 mailboxes over RFCOMM), or mailbox-tcp "
+                   "(mailbox frames over TCP, for simulators)")
+    p.add_argument("--heartbeat", type=_seconds, default=None, metavar="S",
+                   help="heartbeat period in seconds (default: the spec's)")
+    p.add_argument("--on-silence", choices=("wait", "remove"), default=None,
+                   help="what to do with a robot silent for 3 periods (default: the spec's)")
+    p.add_argument("--guard", choices=("off", "filter", "rescue"), default="rescue",
+                   help="the blocking answer of the online supervisor (default rescue)")
+    p.add_argument("--quiet", action="store_true", help="print only the outcome")
+    p.set_defaults(func=run)
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a port: {text!r}") from None
+    if not 0 <= value < 65536:
+        raise argparse.ArgumentTypeError(f"port {value} is out of range")
+    return value
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError("the heartbeat must be positive")
+    return value
+
+
+def _load(path: str) -> Model:
+    return api.load(path)
+
+
+def line(rec: dict[str, Any]) -> str | None:
+    """The printed line for a log record, or None for records not printed."""
+    kind = rec.get("kind")
+    if kind == "permit":
+        return (f"permit  robot {rec['robot']} seq {rec['seq']}: event {rec['event']}, "
+                f"{rec['dir']} {rec['from']} -> {rec['to']}")
+    if kind == "done":
+        return (f"done    robot {rec['robot']} seq {rec['seq']} at {rec['cell']}: "
+                f"event {rec['event']} fired ({rec['count']} so far)")
+    if kind == "fault":
+        return f"fault   robot {rec['robot']} seq {rec['seq']}: {rec['reason']}"
+    if kind == "silent":
+        return f"silent  robot {rec['robot']} at {rec['cell']}: stopped, then {rec['then']}"
+    if kind == "remove":
+        return f"removed robot {rec['robot']}; obstacles now at {rec['cells']}"
+    if kind == "changed":
+        return "change  " + "; ".join(rec["what"])
+    return None
+
+
+def _printer(quiet: bool):
+    def report(rec: dict[str, Any]) -> None:
+        if rec.get("kind") == "rejected":
+            print(f"rejected {rec.get('peer')}: {rec.get('reason')}", file=sys.stderr, flush=True)
+            return
+        text = None if quiet else line(rec)
+        if text:
+            print(text, flush=True)
+    return report
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..host import ServerOptions, serve
+
+    model = _load(args.file)
+    if model.warehouse is None or not model.robots:
+        raise DiagnosticError(Diagnostic("E702", f"{args.file} has no warehouse robots to serve",
+                                         None, "add a `warehouse { ... }` block and robots"))
+    h = model.host
+    if args.heartbeat is not None:
+        h = replace(h, heartbeat=args.heartbeat)
+    options = ServerOptions(
+        host=args.host if args.host is not None else h.address,
+        port=args.port if args.port is not None else h.port,
+        heartbeat=h.heartbeat,
+        on_silence=args.on_silence or h.on_silence,
+        transport=args.transport or h.transport,
+    )
+
+    def started(port: int, view_port: int | None) -> None:
+        where = f"listening on {options.host}:{port} ({options.transport})"
+        if view_port is not None:
+            where += f", live view on http://{options.host}:{view_port}/"
+        print(where, flush=True)
+
+    try:
+        result = asyncio.run(serve(model, options, log=args.log, resume=args.resume,
+                                   view_port=args.view_port, report=_printer(args.quiet),
+                                   guard=args.guard, started=started))
+    except OSError as exc:
+        print(f"error: cannot serve on {options.host}:{options.port}: {exc}", file=sys.stderr)
+        return 2
+    med, mx = result.latency()
+    summary = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
+               f"median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+    if result.removed:
+        summary += f"; removed robots {', '.join(map(str, result.removed))}"
+    print(summary, flush=True)
+    if result.outcome == "blocked":
+        print(f"blocked: {result.reason or 'no move is possible'}", file=sys.stderr)
+        return 1
+    return 0

@@ -1,0 +1,376 @@
+"""The fleet as the host sees it, and which moves to permit now.
+
+:class:`Fleet` holds the online supervisor, every robot's automaton state
+(the state after the events fired so far: an event fires on ``done``), the
+permits outstanding, and the robots removed.  It never touches the network
+or the log: the server asks it to *check* a report (``check_done`` ...),
+logs the report, then *applies* it (``apply_done`` ...); replaying a log
+through the same ``apply_*`` methods rebuilds the same fleet.
+
+Which moves are permitted at once (:meth:`Fleet.propose`), in the spec's
+choice order, at the state q of the events fired so far:
+
+1. the event is in gamma(q) of the online supervisor with its blocking guard;
+2. its robot is connected and has no permit outstanding;
+3. its target cell is held by no other robot (every robot holds its cell; a
+   robot with a permit outstanding holds its target too) and is no obstacle;
+4. with every move under way, the supervisor's concurrency test holds for
+   the pair (both in SUP(q), each still in SUP after the other, both orders);
+5. the state after all moves under way and this one still passes the
+   banker's test (an order in which the robots finish one at a time).
+
+docs/host.md explains why this keeps the fleet safe and unstranded.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+from typing import Any, Iterable
+
+from ..online.changes import ChangeApplier
+from ..online.policy import moves_to_marker
+from ..online.supervisor import OnlineSupervisor
+from ..semantics.model import Model, Robot
+from ..warehouse.robots import robot_models
+from . import protocol
+
+# Faults after which the robot never carries out a permit again.
+FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
+
+
+@dataclass(frozen=True)
+class Permit:
+    """One permitted move of one robot."""
+
+    robot: int
+    seq: int
+    event: int
+    direction: str
+    src: int
+    dst: int
+
+    def message(self) -> dict[str, Any]:
+        return protocol.permit(self.seq, self.event, self.direction, self.src, self.dst)
+
+    def record(self) -> dict[str, Any]:
+        return {"kind": "permit", "robot": self.robot, "seq": self.seq, "event": self.event,
+                "dir": self.direction, "from": self.src, "to": self.dst}
+
+    @classmethod
+    def of_record(cls, rec: dict[str, Any]) -> "Permit":
+        return cls(rec["robot"], rec["seq"], rec["event"], rec["dir"], rec["from"], rec["to"])
+
+
+@dataclass
+class Slot:
+    """One robot's bookkeeping: sequence numbers, the permit under way, its status."""
+
+    robot: int
+    token: str | None
+    issued: int = 0  # highest seq issued
+    finished: int = 0  # highest seq done or faulted
+    acked: int = 0
+    outstanding: Permit | None = None
+    heading: str = "south"
+    status: str = "active"  # "active", "waiting" (not arrived yet), "removed"
+    cell: int = 0  # last known cell (kept for removed robots)
+    history: list[int] = field(default_factory=list)  # events fired
+
+
+class Fleet:
+    """The run's state and the host's decisions (see the module docstring)."""
+
+    def __init__(self, model: Model, supervisor: OnlineSupervisor | None = None,
+                 guard: str = "rescue") -> None:
+        self.model = model
+        self.sup = supervisor or OnlineSupervisor(model, robot_models(model), guard=guard)
+        self.changes = ChangeApplier(self.sup, model.changes)
+        self.slots: dict[int, Slot] = {}
+        for robot in model.robots:
+            self._add_slot(robot, "active")
+        for change in model.changes:
+            if change.kind == "arrive" and change.robot is not None and change.robot.id not in self.slots:
+                self._add_slot(change.robot, "waiting")
+        self.state: dict[int, int] = dict(zip(self.sup.robot_ids, self.sup.initial_state()))
+        for rid in self.state:
+            self.slots[rid].cell = self._cell_of(rid, self.state[rid])
+        self.fired = 0
+        self.rng = random.Random(self.sup.settings.seed)
+        self.last_reason: str | None = None
+
+    def _add_slot(self, robot: Robot, status: str) -> None:
+        wh = self.model.warehouse
+        self.slots[robot.id] = Slot(robot.id, robot.token, status=status,
+                                    cell=wh.waiting if wh is not None else 0)
+
+    # -- questions ------------------------------------------------------------
+
+    def known(self, rid: int) -> bool:
+        return rid in self.slots
+
+    def token_ok(self, rid: int, token: str) -> bool:
+        want = self.slots[rid].token
+        return want is None or want == "" or token == want
+
+    def _cell_of(self, rid: int, s: int) -> int:
+        return self.sup.robot_model(rid).cells[s]
+
+    def cell(self, rid: int) -> int:
+        """Where robot ``rid`` stands as far as the fired events say."""
+        if rid in self.state:
+            return self._cell_of(rid, self.state[rid])
+        return self.slots[rid].cell
+
+    def global_state(self) -> tuple[int, ...]:
+        return tuple(self.state[r] for r in self.sup.robot_ids)
+
+    def outstanding(self) -> list[Permit]:
+        return [s.outstanding for s in self.slots.values() if s.outstanding is not None]
+
+    def exempt(self, cell: int) -> bool:
+        return cell in self.sup.mutex.exempt
+
+    def held(self) -> dict[int, int]:
+        """Cell -> robot for every cell a robot stands on or is moving into."""
+        out: dict[int, int] = {}
+        for rid in self.state:
+            out[self.cell(rid)] = rid
+        for p in self.outstanding():
+            out[p.dst] = p.robot
+        return {c: r for c, r in out.items() if not self.exempt(c)}
+
+    def held_by(self, rid: int) -> set[int]:
+        """The cells robot ``rid`` holds: where it stands, and its target while moving."""
+        p = self.slots[rid].outstanding
+        return {self.cell(rid)} | ({p.dst} if p is not None else set())
+
+    def delivered(self) -> bool:
+        return bool(self.state) and self.sup.delivered(self.global_state())
+
+    def changes_due(self) -> bool:
+        todo = self.changes.todo
+        return bool(todo) and todo[0].step <= self.fired
+
+    # -- decisions --------------------------------------------------------------
+
+    def propose(self, ready: Iterable[int]) -> list[Permit]:
+        """The permits to send now to robots in ``ready`` (not yet issued)."""
+        ready = set(ready)
+        if self.changes_due() or not self.state:
+            return []
+        sup, ids = self.sup, self.sup.robot_ids
+        q = self.global_state()
+        decision = sup.decide(q)
+        moving = [p.event for p in self.outstanding()]
+        after = dict(self.state)
+        for p in self.outstanding():
+            after[p.robot] = sup.robot_model(p.robot).automaton.delta[after[p.robot]][p.event]
+        projected_ok = sup.completion(tuple(after[r] for r in ids)).possible
+        held = self.held()
+        chosen: list[Permit] = []
+        for ev in self._ordered(decision.enabled, q):
+            rid = sup.robot_of(ev)
+            if rid is None or rid not in ready or self.slots[rid].outstanding is not None:
+                continue
+            rm = sup.robot_model(rid)
+            t = rm.automaton.delta[self.state[rid]].get(ev)
+            if t is None:
+                continue
+            src, dst = rm.cells[self.state[rid]], rm.cells[t]
+            if not self._free(rid, dst, held):
+                continue
+            if projected_ok:
+                if any(not sup.concurrent_safe(q, a, ev) for a in moving):
+                    continue
+                trial = {**after, rid: t}
+                if not sup.completion(tuple(trial[r] for r in ids)).possible:
+                    continue
+                after = trial
+            elif moving:
+                continue  # no projected completion: one move at a time, as the supervisor says
+            slot = self.slots[rid]
+            chosen.append(Permit(rid, slot.issued + 1, ev, rm.direction[ev], src, dst))
+            moving.append(ev)
+            if not self.exempt(dst):
+                held[dst] = rid
+            if not projected_ok:
+                break
+        return chosen
+
+    def _free(self, rid: int, cell: int, held: dict[int, int]) -> bool:
+        if self.exempt(cell):
+            return True
+        if cell in self.sup.obstacles:
+            return False
+        other = held.get(cell)
+        return other is None or other == rid or not self.sup.mutex.clash(rid, other, cell)
+
+    def _ordered(self, enabled: Iterable[int], q: tuple[int, ...]) -> list[int]:
+        labels = sorted(enabled)
+        choice = self.sup.settings.choice
+        if choice == "largest":
+            return labels[::-1]
+        if choice == "random":
+            self.rng.shuffle(labels)
+            return labels
+        if choice == "progress":
+            def left(lab: int) -> int:
+                rid = self.sup.robot_of(lab)
+                a = self.sup.robot_model(rid).automaton
+                return moves_to_marker(a.delta, a.marked)[self.state[rid]]
+            return sorted(labels, key=lambda lab: (-left(lab), lab))
+        return labels
+
+    def outcome(self) -> str | None:
+        """"delivered", "blocked", or None while the run goes on."""
+        if self.outstanding() or self.changes_due():
+            return None
+        if self.delivered() or not self.state:
+            return None if self.changes.pending else "delivered"
+        d = self.sup.decide(self.global_state())
+        if d.enabled:
+            return None
+        self.last_reason = d.reason
+        return "blocked"
+
+    # -- reports: check (before logging), apply (after) ---------------------------
+
+    def check_ack(self, rid: int, seq: int) -> str | None:
+        """None if the ack is new and fits; else why it is ignored."""
+        slot = self.slots[rid]
+        if seq > slot.issued:
+            return f"ack for seq {seq}, never issued"
+        if seq <= slot.acked or seq <= slot.finished:
+            return f"duplicate ack {seq}"
+        return None
+
+    def apply_ack(self, rid: int, seq: int) -> None:
+        self.slots[rid].acked = max(self.slots[rid].acked, seq)
+
+    def check_done(self, rid: int, seq: int, cell: int) -> str | None:
+        slot = self.slots[rid]
+        if seq <= slot.finished:
+            return f"duplicate done {seq}"
+        p = slot.outstanding
+        if p is None or seq != p.seq:
+            return f"done for seq {seq}, not the permit outstanding"
+        if cell != p.dst:
+            return f"done {seq} at cell {cell}, the permit goes to {p.dst}"
+        return None
+
+    def apply_done(self, rid: int, seq: int) -> Permit:
+        """Fire the event of permit ``seq``; returns the permit."""
+        slot = self.slots[rid]
+        p = slot.outstanding
+        assert p is not None and p.seq == seq
+        self.state[rid] = self.sup.robot_model(rid).automaton.delta[self.state[rid]][p.event]
+        slot.outstanding = None
+        slot.finished = seq
+        slot.acked = max(slot.acked, seq)
+        slot.heading = p.direction
+        slot.cell = p.dst
+        slot.history.append(p.event)
+        self.fired += 1
+        return p
+
+    def check_fault(self, rid: int, seq: int) -> str | None:
+        slot = self.slots[rid]
+        if seq <= slot.finished:
+            return f"duplicate fault {seq}"
+        if slot.outstanding is None or seq != slot.outstanding.seq:
+            return f"fault for seq {seq}, not the permit outstanding"
+        return None
+
+    def apply_fault(self, rid: int, seq: int, reason: str) -> str:
+        """Record a fault; returns "retry" (the move may be permitted again) or "failed"."""
+        slot = self.slots[rid]
+        p = slot.outstanding
+        assert p is not None and p.seq == seq
+        slot.outstanding = None
+        slot.finished = seq
+        if reason not in FAILING_FAULTS:
+            return "retry"
+        cells = (p.src, p.dst) if reason == "lost line" else (p.src,)
+        self.remove(rid, cells)
+        return "failed"
+
+    def issue(self, p: Permit) -> None:
+        slot = self.slots[p.robot]
+        assert p.seq == slot.issued + 1 and slot.outstanding is None
+        slot.issued = p.seq
+        slot.outstanding = p
+
+    def remove(self, rid: int, cells: Iterable[int] | None = None) -> None:
+        """Take ``rid`` out of the run; ``cells`` (default: the cells it holds) become obstacles."""
+        slot = self.slots[rid]
+        if slot.status == "removed" or rid not in self.state:
+            slot.status = "removed"
+            return
+        if cells is None:
+            cells = [self.cell(rid)] + ([slot.outstanding.dst] if slot.outstanding else [])
+        slot.cell = self.cell(rid)
+        slot.outstanding = None
+        slot.status = "removed"
+        del self.state[rid]
+        self.sup.remove_robot(rid)
+        self.changes.blocked |= {c for c in cells if not self.exempt(c)}
+        self.sup.set_obstacles(self.changes.blocked)
+
+    def apply_changes(self) -> tuple[str, ...]:
+        """Apply the spec's changes that are due (or the next one when all are delivered)."""
+        ids = self.sup.robot_ids
+        q = tuple(self.state[r] for r in ids)
+        if self.changes_due():
+            q, what = self.changes.apply(self.fired, q)
+        else:
+            q, what = self.changes.skip_to_next(q), ("next change brought forward",)
+        self.state = dict(zip(self.sup.robot_ids, q))
+        for rid, slot in self.slots.items():
+            if rid in self.state and slot.status == "waiting":
+                slot.status = "active"
+            elif rid not in self.state and slot.status == "active":
+                slot.status = "removed"
+        return what
+
+    # -- views ------------------------------------------------------------------
+
+    def snapshot(self) -> dict[str, Any]:
+        """The run as plain data, for the live view."""
+        wh = self.model.warehouse
+        robots = []
+        for rid in sorted(self.slots):
+            slot = self.slots[rid]
+            p = slot.outstanding
+            robots.append({
+                "robot": rid, "cell": self.cell(rid), "status": slot.status,
+                "moving_to": p.dst if p else None, "heading": slot.heading,
+                "delivered": rid in self.state and self.state[rid] in self.sup.robot_model(rid).automaton.marked,
+                "events": len(slot.history),
+            })
+        return {
+            "grid": {"rows": wh.rows, "cols": wh.cols, "waiting": wh.waiting,
+                     "delivery": wh.delivery_cell} if wh else None,
+            "racks": sorted(wh.rack_cells) if wh else [],
+            "obstacles": sorted(self.sup.obstacles),
+            "robots": robots,
+            "events_fired": self.fired,
+        }
+
+    # -- replay -------------------------------------------------------------------
+
+    def replay(self, rec: dict[str, Any]) -> None:
+        """Apply one durable log record (``--resume``)."""
+        kind, rid = rec.get("kind"), rec.get("robot")
+        if kind == "permit":
+            self.issue(Permit.of_record(rec))
+        elif kind == "ack":
+            self.apply_ack(rid, rec["seq"])
+        elif kind == "done":
+            self.apply_done(rid, rec["seq"])
+        elif kind == "fault":
+            self.apply_fault(rid, rec["seq"], rec["reason"])
+        elif kind == "remove":
+            self.remove(rid, rec.get("cells"))
+        elif kind == "change":
+            self.apply_changes()

@@ -1,0 +1,86 @@
+"""Light simulated robots (asyncio) that speak docs/protocol.md, for host tests and benchmarks.
+
+A :class:`SimRobot` connects, says hello, and carries out each permit by
+waiting ``move_s`` before reporting ``done``; it keeps its last seq and cell
+across reconnections, as the firmware does.  ``hold`` makes it stop after
+that many moves (it stays connected and silent about further permits).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from dataclasses import dataclass, field
+
+
+@dataclass
+class SimRobot:
+    robot: int
+    port: int
+    token: str = ""
+    move_s: float = 0.02
+    host: str = "127.0.0.1"
+    hold: int | None = None
+    cell: int = 0
+    heading: str = "south"
+    last_seq: int = 0
+    moves: list = field(default_factory=list)  # (seq, from, to)
+    delivered: bool = False
+    delivery: int = 71
+
+    async def run(self, stop: asyncio.Event) -> None:
+        """Connect (again after a loss) until ``stop`` or delivery."""
+        while not stop.is_set() and not self.delivered:
+            try:
+                reader, writer = await asyncio.open_connection(self.host, self.port)
+            except OSError:
+                await asyncio.sleep(0.05)
+                continue
+            try:
+                await self._talk(reader, writer, stop)
+            except (ConnectionError, OSError, asyncio.IncompleteReadError):
+                pass
+            finally:
+                writer.close()
+            await asyncio.sleep(0.05)
+
+    def _send(self, writer, msg) -> None:
+        writer.write((json.dumps(msg) + "\n").encode())
+
+    async def _talk(self, reader, writer, stop) -> None:
+        self._send(writer, {"type": "hello", "robot": self.robot, "token": self.token,
+                            "cell": self.cell, "heading": self.heading,
+                            "last_seq": self.last_seq, "moving": False})
+        while not stop.is_set() and not self.delivered:
+            try:
+                line = await asyncio.wait_for(reader.readline(), 0.3)
+            except asyncio.TimeoutError:
+                self._send(writer, {"type": "heartbeat"})
+                continue
+            if not line:
+                return
+            msg = json.loads(line)
+            kind = msg["type"]
+            if kind == "error":
+                return
+            if kind == "welcome" and self.last_seq:
+                self._send(writer, {"type": "done", "seq": self.last_seq, "cell": self.cell})
+            elif kind == "permit":
+                await self._permit(writer, msg)
+
+    async def _permit(self, writer, msg) -> None:
+        seq = msg["seq"]
+        if seq <= self.last_seq:
+            self._send(writer, {"type": "ack", "seq": seq})
+            return
+        if self.hold is not None and len(self.moves) >= self.hold:
+            return
+        self.last_seq = seq
+        self._send(writer, {"type": "ack", "seq": seq})
+        await asyncio.sleep(self.move_s)
+        self.cell, self.heading = msg["to"], msg["dir"]
+        self.moves.append((seq, msg["from"], msg["to"]))
+        self._send(writer, {"type": "done", "seq": seq, "cell": self.cell})
+        if self.cell == self.delivery:
+            await writer.drain()
+            self.delivered = True

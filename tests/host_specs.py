@@ -1,0 +1,16 @@
+"""The specs the host tests serve, as models, when ``api.load`` is not available yet."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from firmware_support import case_study_model
+from lookahead_dsl.semantics.model import Host, Mutex
+
+
+def fallback_model(path: str):
+    """The model of ``path`` (only the case study is known without the parser)."""
+    if Path(path).name == "paper_case_study.des":
+        return replace(case_study_model(path), mutex=(Mutex(),), host=Host())
+    raise SystemExit(f"no parser in this tree for {path}")
