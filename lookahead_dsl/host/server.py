@@ -137,6 +137,8 @@ class PermitServer:
         self.stats.connections += 1
         if len(self.clients) >= self.options.max_clients:
             self.stats.refused_busy += 1
+            self.stats.rejected += 1
+            self._log({"kind": "rejected", "robot": None, "reason": "server busy", "peer": link.peer})
             link.send(protocol.error("server busy"))
             link.close()
             return
@@ -153,7 +155,7 @@ class PermitServer:
                     break
                 self._received(s)
                 if msg is None:
-                    self._reject(s, "message type not for the host", fatal=False)
+                    self._reject(s, "message type not for the host", fatal=s.robot is None)
                 else:
                     self._handle(s, msg)
         finally:
