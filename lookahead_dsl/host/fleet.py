@@ -32,11 +32,19 @@ from ..online.changes import ChangeApplier
 from ..online.policy import moves_to_marker
 from ..online.supervisor import OnlineSupervisor
 from ..semantics.model import Model, Robot
-from ..warehouse.robots import robot_models
+from ..warehouse.robots import robot_model, robot_models
 from . import protocol
 
 # Faults after which the robot never carries out a permit again.
 FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
+
+
+def _build_robot(model: Model, rid: int, blocked: frozenset[int] = frozenset()) -> Any:
+    """Robot ``rid``'s model around the ``blocked`` cells (for changes during a run)."""
+    robot = model.robot(rid)
+    if robot is None:
+        raise ValueError(f"no robot {rid}")
+    return robot_model(model, robot, blocked=blocked)
 
 
 @dataclass(frozen=True)
@@ -85,7 +93,7 @@ class Fleet:
                  guard: str = "rescue") -> None:
         self.model = model
         self.sup = supervisor or OnlineSupervisor(model, robot_models(model), guard=guard)
-        self.changes = ChangeApplier(self.sup, model.changes)
+        self.changes = ChangeApplier(self.sup, model.changes, _build_robot)
         self.slots: dict[int, Slot] = {}
         for robot in model.robots:
             self._add_slot(robot, "active")
@@ -151,6 +159,13 @@ class Fleet:
     def changes_due(self) -> bool:
         todo = self.changes.todo
         return bool(todo) and todo[0].step <= self.fired
+
+    def change_ready(self) -> bool:
+        """A change of the spec should be applied now: due (or everything else is
+        delivered), and no move is under way (changes apply between moves)."""
+        if not self.changes.pending or self.outstanding():
+            return False
+        return self.changes_due() or self.delivered() or not self.state
 
     # -- decisions --------------------------------------------------------------
 

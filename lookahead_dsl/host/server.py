@@ -128,10 +128,16 @@ class PermitServer:
     # -- connections ----------------------------------------------------------------
 
     async def _on_tcp(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
-        await self._serve(LineLink(reader, writer))
+        try:
+            await self._serve(LineLink(reader, writer))
+        except asyncio.CancelledError:  # the server is shutting down
+            pass
 
     async def _on_mailbox(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
-        await self._serve(MailboxLink(reader, writer))
+        try:
+            await self._serve(MailboxLink(reader, writer))
+        except asyncio.CancelledError:
+            pass
 
     async def _serve(self, link: Any) -> None:
         self.stats.connections += 1
@@ -284,8 +290,7 @@ class PermitServer:
         t0 = time.perf_counter()
         fleet = self.fleet
         for _ in range(len(fleet.changes.todo) + 1):
-            due = fleet.changes_due() or (fleet.delivered() and fleet.changes.pending)
-            if not due or fleet.outstanding():
+            if not fleet.change_ready():
                 break
             self._log({"kind": "change", "count": fleet.fired})
             what = fleet.apply_changes()
@@ -342,7 +347,7 @@ class PermitServer:
         self._log({"kind": "silent", "robot": rid, "cell": self.fleet.cell(rid),
                    "then": self.options.on_silence})
         if self.options.on_silence == "remove":
-            cells = sorted(self.fleet.held_by(rid))
+            cells = sorted(c for c in self.fleet.held_by(rid) if not self.fleet.exempt(c))
             self._log({"kind": "remove", "robot": rid, "cells": cells})
             self.fleet.remove(rid, cells)
             self._dispatch(None)

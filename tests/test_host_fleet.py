@@ -1,0 +1,150 @@
+"""The host's decisions, without a network: whatever order the reports come back
+in, no two robots are ever permitted into one cell, every robot is delivered,
+and a log replay rebuilds the same fleet."""
+
+from __future__ import annotations
+
+import random
+from dataclasses import replace
+
+from hypothesis import given, settings, strategies as st
+
+from host_specs import fallback_model
+from lookahead_dsl.host.fleet import Fleet
+from lookahead_dsl.semantics.model import Change, Robot, Task
+
+SPEC = "specs/paper_case_study.des"
+
+
+def case_study():
+    return fallback_model(SPEC)
+
+
+def held_ok(fleet: Fleet) -> None:
+    cells = [fleet.cell(r) for r in fleet.state] + [p.dst for p in fleet.outstanding()]
+    cells = [c for c in cells if not fleet.exempt(c)]
+    assert len(cells) == len(set(cells)), f"two robots hold one cell: {cells}"
+    assert not set(cells) & set(fleet.sup.obstacles)
+
+
+def drive(fleet: Fleet, rng: random.Random, ready=None, limit: int = 2000):
+    """Complete outstanding moves in a random order; returns (outcome, records, most moving)."""
+    records, most = [], 0
+    for _ in range(limit):
+        while fleet.change_ready():
+            records.append({"kind": "change"})
+            fleet.apply_changes()
+        ids = set(fleet.state) if ready is None else ready(fleet)
+        for p in fleet.propose(ids):
+            records.append(p.record())
+            fleet.issue(p)
+            held_ok(fleet)
+        most = max(most, len(fleet.outstanding()))
+        outcome = fleet.outcome()
+        if outcome:
+            return outcome, records, most
+        flying = fleet.outstanding()
+        assert flying, "nothing under way and no outcome: the run is stranded"
+        p = rng.choice(flying)
+        assert fleet.check_done(p.robot, p.seq, p.dst) is None
+        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
+        fleet.apply_done(p.robot, p.seq)
+        held_ok(fleet)
+    raise AssertionError("no outcome")
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10**6))
+def test_any_report_order_delivers_the_case_study_safely(seed):
+    fleet = Fleet(case_study())
+    outcome, records, most = drive(fleet, random.Random(seed))
+    assert outcome == "delivered"
+    assert fleet.fired == 53
+    assert most >= 2
+    again = Fleet(case_study())
+    for rec in records:
+        again.replay(rec)
+    assert again.state == fleet.state and again.fired == fleet.fired
+
+
+def test_moves_are_refused_into_a_cell_held_by_a_moving_robot():
+    fleet = Fleet(case_study())
+    first = fleet.propose({1, 2, 3})
+    assert [p.event for p in first] == [15, 25, 35]  # all three leave waiting at once
+    for p in first:
+        fleet.issue(p)
+    assert fleet.propose({1, 2, 3}) == []  # one permit outstanding per robot
+    for p in first:
+        fleet.apply_done(p.robot, p.seq)
+    nxt = fleet.propose({1, 2, 3})
+    targets = [p.dst for p in nxt]
+    assert len(targets) == len(set(targets))
+    assert not set(targets) & {7, 4, 1} - {p.src for p in nxt}
+
+
+def test_concurrent_moves_pass_the_supervisors_pair_test():
+    fleet = Fleet(case_study())
+    rng = random.Random(3)
+    for _ in range(30):
+        q = fleet.global_state()
+        moving = [p.event for p in fleet.outstanding()]
+        new = fleet.propose(set(fleet.state))
+        for p in new:
+            for a in moving:
+                assert fleet.sup.concurrent_safe(q, a, p.event)
+            fleet.issue(p)
+            moving.append(p.event)
+        p = rng.choice(fleet.outstanding())
+        fleet.apply_done(p.robot, p.seq)
+
+
+def test_reports_that_do_not_fit_are_named_and_change_nothing():
+    fleet = Fleet(case_study())
+    p = fleet.propose({1})[0]
+    fleet.issue(p)
+    assert "never issued" in fleet.check_ack(1, 5)
+    assert fleet.check_ack(1, 1) is None
+    fleet.apply_ack(1, 1)
+    assert "duplicate" in fleet.check_ack(1, 1)
+    assert "not the permit outstanding" in fleet.check_done(1, 2, 7)
+    assert "the permit goes to 7" in fleet.check_done(1, 1, 8)
+    assert fleet.check_done(1, 1, 7) is None
+    fleet.apply_done(1, 1)
+    assert "duplicate done" in fleet.check_done(1, 1, 7)
+    assert fleet.fired == 1 and fleet.cell(1) == 7
+
+
+def test_a_robot_that_loses_its_line_becomes_an_obstacle_and_the_rest_finish():
+    fleet = Fleet(case_study())
+    rng = random.Random(1)
+    for step in range(200):
+        for p in fleet.propose(set(fleet.state)):
+            fleet.issue(p)
+        p = fleet.slots[2].outstanding
+        if step >= 6 and p is not None:
+            break
+        p = rng.choice(fleet.outstanding())
+        fleet.apply_done(p.robot, p.seq)
+    assert p is not None and p.robot == 2
+    assert fleet.apply_fault(2, p.seq, "lost line") == "failed"
+    assert {p.src, p.dst} - {0, 71} <= set(fleet.sup.obstacles)
+    outcome, _, _ = drive(fleet, rng)
+    assert outcome in ("delivered", "blocked")
+    assert fleet.slots[2].status == "removed"
+    if outcome == "delivered":
+        assert all(fleet.state[r] in fleet.sup.robot_model(r).automaton.marked for r in fleet.state)
+
+
+def test_changes_during_a_run_robot_arrives_and_one_fails():
+    robot4 = Robot(4, (Task(10, 35, 65),))
+    model = replace(case_study(), changes=(Change(8, "arrive", robot=robot4),
+                                           Change(20, "fail", robot_id=3, mode="obstacle")))
+    fleet = Fleet(model)
+    assert fleet.slots[4].status == "waiting" and 4 not in fleet.state
+    outcome, records, _ = drive(fleet, random.Random(5))
+    assert fleet.slots[4].status == "active"
+    assert fleet.slots[3].status == "removed"
+    assert outcome in ("delivered", "blocked")
+    assert sum(r["kind"] == "change" for r in records) >= 1
+    if outcome == "delivered":
+        assert fleet.state[4] in fleet.sup.robot_model(4).automaton.marked

@@ -1,0 +1,196 @@
+"""The server's answers, in process: tokens, unknown robots, duplicates, stale and
+out-of-order reports, reconnection from hello, silence (stop, then wait or remove)."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from dataclasses import replace
+
+import pytest
+
+from host_clients import SimRobot
+from host_specs import fallback_model
+from lookahead_dsl.host import ServerOptions, read_journal, serve
+
+HELLO = {"type": "hello", "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
+
+
+def tokens_model():
+    return fallback_model("specs/host_tokens.des")
+
+
+class Raw:
+    """A hand-driven protocol client."""
+
+    def __init__(self, reader, writer):
+        self.reader, self.writer = reader, writer
+
+    @classmethod
+    async def open(cls, port):
+        return cls(*await asyncio.open_connection("127.0.0.1", port))
+
+    def send(self, **msg):
+        self.writer.write((json.dumps(msg) + "\n").encode())
+
+    async def expect(self, kind, timeout=5.0):
+        """The next message of type ``kind`` (skipping heartbeats); None at the end."""
+        while True:
+            line = await asyncio.wait_for(self.reader.readline(), timeout)
+            if not line:
+                return None
+            msg = json.loads(line)
+            if msg["type"] == kind:
+                return msg
+            if msg["type"] not in ("heartbeat", "resume") and kind != "any":
+                raise AssertionError(f"expected {kind}, got {msg}")
+
+    def close(self):
+        self.writer.close()
+
+
+async def started(model, tmp_path, **opts):
+    ready = asyncio.Event()
+    ports = {}
+
+    def on_start(port, view):
+        ports["port"] = port
+        ready.set()
+
+    options = ServerOptions(port=0, heartbeat=opts.pop("heartbeat", 0.2), **opts)
+    task = asyncio.create_task(serve(model, options, log=str(tmp_path / "run.jsonl"), started=on_start))
+    await asyncio.wait_for(ready.wait(), 10)
+    return task, ports["port"]
+
+
+def run(coro):
+    return asyncio.run(asyncio.wait_for(coro, 60))
+
+
+def test_tokens_unknown_robots_and_second_connections_are_refused(tmp_path):
+    async def main():
+        task, port = await started(tokens_model(), tmp_path)
+        for robot, token, reason in ((9, "", "unknown robot"), (1, "wrong", "bad token"),
+                                     (2, "", "bad token")):
+            c = await Raw.open(port)
+            c.send(**dict(HELLO, robot=robot, token=token))
+            assert (await c.expect("error"))["reason"] == reason
+            assert await c.expect("any") is None  # closed
+        good = await Raw.open(port)
+        good.send(**dict(HELLO, robot=1, token="r1-7f3a"))
+        welcome = await good.expect("welcome")
+        assert welcome == {"type": "welcome", "robot": 1, "seq": 0, "cell": 0, "heading": "south",
+                           "last_seq": 0}
+        twin = await Raw.open(port)
+        twin.send(**dict(HELLO, robot=1, token="r1-7f3a"))
+        assert (await twin.expect("error"))["reason"] == "robot already connected"
+        before = await Raw.open(port)
+        before.send(type="done", seq=1, cell=7)
+        assert (await before.expect("error"))["reason"] == "hello first"
+        task.cancel()
+    run(main())
+
+
+def test_duplicate_stale_and_out_of_order_reports_are_rejected_without_harm(tmp_path):
+    async def main():
+        task, port = await started(tokens_model(), tmp_path)
+        c = await Raw.open(port)
+        c.send(**dict(HELLO, robot=1, token="r1-7f3a"))
+        await c.expect("welcome")
+        await c.expect("resume")
+        p = await c.expect("permit")
+        assert (p["seq"], p["from"], p["to"], p["dir"]) == (1, 0, 7, "south")
+        c.send(type="ack", seq=5)  # never issued
+        c.send(type="done", seq=2, cell=6)  # out of order
+        c.send(type="done", seq=1, cell=8)  # the wrong cell
+        c.send(type="ack", seq=1)
+        c.send(type="ack", seq=1)  # duplicate
+        c.send(type="done", seq=1, cell=7)
+        c.send(type="done", seq=1, cell=7)  # duplicate: never fires twice
+        c.send(type="permit", seq=1, event=15, dir="south", **{"from": 0, "to": 7})  # replayed
+        c.send(type="fault", seq=1, reason="busy")  # stale
+        p2 = await c.expect("permit")
+        assert (p2["seq"], p2["from"]) == (2, 7)
+        await asyncio.sleep(0.2)
+        task.cancel()
+        recs = read_journal(tmp_path / "run.jsonl")
+        assert [r["seq"] for r in recs if r["kind"] == "done"] == [1]
+        reasons = [r["reason"] for r in recs if r["kind"] == "rejected"]
+        assert len(reasons) == 7, reasons
+        assert any("never issued" in r for r in reasons) and any("duplicate done" in r for r in reasons)
+        assert any("goes to 7" in r for r in reasons) and any("not for the host" in r for r in reasons)
+    run(main())
+
+
+def test_reconnecting_robot_resumes_from_its_hello(tmp_path):
+    async def main():
+        task, port = await started(tokens_model(), tmp_path)
+        c = await Raw.open(port)
+        c.send(**dict(HELLO, robot=3, token="r3-09be"))
+        await c.expect("welcome")
+        p = await c.expect("permit")
+        c.close()  # the link drops before the robot read the permit
+        c = await Raw.open(port)
+        c.send(**dict(HELLO, robot=3, token="r3-09be"))
+        assert (await c.expect("welcome"))["seq"] == p["seq"]
+        again = await c.expect("permit")
+        assert again == p  # the same permit, the same seq
+        c.send(type="ack", seq=p["seq"])
+        c.close()  # the link drops mid-move; the robot finishes the move
+        c = await Raw.open(port)
+        c.send(**dict(HELLO, robot=3, token="r3-09be", cell=p["to"], last_seq=p["seq"]))
+        w = await c.expect("welcome")
+        assert (w["seq"], w["last_seq"]) == (p["seq"], 0)
+        c.send(type="done", seq=p["seq"], cell=p["to"])
+        nxt = await c.expect("permit")
+        assert nxt["seq"] == p["seq"] + 1 and nxt["from"] == p["to"]
+        ahead = await Raw.open(port)
+        c.close()
+        await asyncio.sleep(0.1)
+        ahead.send(**dict(HELLO, robot=3, token="r3-09be", last_seq=99))
+        assert (await ahead.expect("error"))["reason"] == "seq ahead of host"
+        task.cancel()
+    run(main())
+
+
+@pytest.mark.parametrize("on_silence", ["wait", "remove"])
+def test_a_silent_robot_is_stopped_then_waited_for_or_removed(tmp_path, on_silence):
+    model = replace(tokens_model(), robots=tuple(replace(r, token=None) for r in tokens_model().robots))
+
+    async def main():
+        task, port = await started(model, tmp_path, on_silence=on_silence)
+        c = await Raw.open(port)
+        c.send(**dict(HELLO, robot=2))
+        await c.expect("welcome")
+        p = await c.expect("permit")
+        c.send(type="ack", seq=p["seq"])
+        assert await c.expect("stop", timeout=3) is not None  # silent for 3 periods
+        assert await c.expect("any") is None  # and cut off
+        stop = asyncio.Event()
+        others = [SimRobot(k, port) for k in (1, 3)]
+        jobs = [asyncio.create_task(r.run(stop)) for r in others]
+        if on_silence == "wait":
+            await asyncio.sleep(1.0)
+            c = await Raw.open(port)  # robot 2 comes back, having finished its move
+            c.send(**dict(HELLO, robot=2, cell=p["to"], last_seq=p["seq"]))
+            await c.expect("welcome")
+            c.send(type="done", seq=p["seq"], cell=p["to"])
+            robot2 = SimRobot(2, port, cell=p["to"], last_seq=p["seq"], heading=p["dir"])
+            c.close()
+            jobs.append(asyncio.create_task(robot2.run(stop)))
+        result = await asyncio.wait_for(task, 40)
+        stop.set()
+        await asyncio.gather(*jobs, return_exceptions=True)
+        return result, p
+
+    result, p = run(main())
+    recs = read_journal(tmp_path / "run.jsonl")
+    assert any(r["kind"] == "silent" and r["robot"] == 2 for r in recs)
+    assert result.outcome == "delivered"
+    if on_silence == "remove":
+        assert result.removed == (2,)
+        removed = next(r for r in recs if r["kind"] == "remove")
+        assert removed["cells"] == sorted({p["to"]} - {0})
+        assert result.events_fired == 37  # robots 1 and 3: 21 + 16 moves
+    else:
+        assert result.removed == () and result.events_fired == 53
