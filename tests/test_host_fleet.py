@@ -10,7 +10,7 @@ from dataclasses import replace
 from hypothesis import given, settings, strategies as st
 
 from host_specs import fallback_model
-from lookahead_dsl.host.fleet import Fleet
+from lookahead_dsl.host.fleet import Fleet, pair_safe
 from lookahead_dsl.semantics.model import Change, Robot, Task
 
 SPEC = "specs/paper_case_study.des"
@@ -91,7 +91,8 @@ def test_concurrent_moves_pass_the_supervisors_pair_test():
         new = fleet.propose(set(fleet.state))
         for p in new:
             for a in moving:
-                assert fleet.sup.concurrent_safe(q, a, p.event)
+                assert pair_safe(fleet.sup.decide(q), a, p.event)
+                assert pair_safe(fleet.sup.decide(q), p.event, a)
             fleet.issue(p)
             moving.append(p.event)
         p = rng.choice(fleet.outstanding())

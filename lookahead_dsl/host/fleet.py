@@ -14,8 +14,8 @@ choice order, at the state q of the events fired so far:
 2. its robot is connected and has no permit outstanding;
 3. its target cell is held by no other robot (every robot holds its cell; a
    robot with a permit outstanding holds its target too) and is no obstacle;
-4. with every move under way, the supervisor's concurrency test holds for
-   the pair (both in SUP(q), each still in SUP after the other, both orders);
+4. with every move under way, the pair passes :func:`pair_safe` (both in
+   gamma(q), each still in SUP(q) after the other, in both orders);
 5. the state after all moves under way and this one still passes the
    banker's test (an order in which the robots finish one at a time).
 
@@ -30,13 +30,28 @@ from typing import Any, Iterable
 
 from ..online.changes import ChangeApplier
 from ..online.policy import moves_to_marker
-from ..online.supervisor import OnlineSupervisor
+from ..online.supervisor import Decision, OnlineSupervisor
 from ..semantics.model import Model, Robot
 from ..warehouse.robots import robot_model, robot_models
 from . import protocol
 
 # Faults after which the robot never carries out a permit again.
 FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
+
+
+def pair_safe(decision: Decision, a: int, b: int) -> bool:
+    """DESIGN.md section 6's rule for two moves under way at once at q: both are in
+    gamma(q), and inside SUP(q) each is still possible after the other, in both
+    orders.  Moves of independent groups commute inside the product of their SUPs."""
+    if a not in decision.enabled or b not in decision.enabled:
+        return False
+    for g in decision.supervisors:
+        if a in g.enabled and b in g.enabled:
+            for x, y in ((a, b), (b, a)):
+                mid = g.after(x)
+                if mid is None or g.after(y, mid) is None:
+                    return False
+    return True
 
 
 def _build_robot(model: Model, rid: int, blocked: frozenset[int] = frozenset()) -> Any:
@@ -90,8 +105,9 @@ class Fleet:
     """The run's state and the host's decisions (see the module docstring)."""
 
     def __init__(self, model: Model, supervisor: OnlineSupervisor | None = None,
-                 guard: str = "rescue") -> None:
+                 guard: str = "rescue", max_moving: int | None = None) -> None:
         self.model = model
+        self.max_moving = max_moving  # None: as many as the rules allow
         self.sup = supervisor or OnlineSupervisor(model, robot_models(model), guard=guard)
         self.changes = ChangeApplier(self.sup, model.changes, _build_robot)
         self.slots: dict[int, Slot] = {}
@@ -185,8 +201,11 @@ class Fleet:
         held = self.held()
         chosen: list[Permit] = []
         for ev in self._ordered(decision.enabled, q):
+            if self.max_moving is not None and len(moving) >= self.max_moving:
+                break
             rid = sup.robot_of(ev)
-            if rid is None or rid not in ready or self.slots[rid].outstanding is not None:
+            if (rid is None or rid not in ready or self.slots[rid].outstanding is not None
+                    or any(p.robot == rid for p in chosen)):
                 continue
             rm = sup.robot_model(rid)
             t = rm.automaton.delta[self.state[rid]].get(ev)
@@ -196,7 +215,7 @@ class Fleet:
             if not self._free(rid, dst, held):
                 continue
             if projected_ok:
-                if any(not sup.concurrent_safe(q, a, ev) for a in moving):
+                if any(not pair_safe(decision, a, ev) for a in moving):
                     continue
                 trial = {**after, rid: t}
                 if not sup.completion(tuple(trial[r] for r in ids)).possible:

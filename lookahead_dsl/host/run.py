@@ -44,10 +44,11 @@ def start_record(model: Model, fleet: Fleet) -> dict[str, Any]:
                          "choice": s.choice, "guard": s.guard}}
 
 
-def resumed_fleet(model: Model, path: str, guard: str) -> tuple[Fleet, str | None]:
+def resumed_fleet(model: Model, path: str, guard: str,
+                  max_moving: int | None = None) -> tuple[Fleet, str | None]:
     """The fleet rebuilt from the durable records of log ``path``, and its end, if it ended."""
     records = read_journal(path)
-    fleet = Fleet(model, guard=guard)
+    fleet = Fleet(model, guard=guard, max_moving=max_moving)
     starts = [r for r in records if r.get("kind") == "start"]
     if not starts or starts[0].get("robots") != sorted(fleet.slots):
         raise DiagnosticError(Diagnostic(
@@ -65,10 +66,13 @@ def resumed_fleet(model: Model, path: str, guard: str) -> tuple[Fleet, str | Non
 async def serve(model: Model, options: ServerOptions, log: str | None = None,
                 resume: str | None = None, view_port: int | None = None,
                 report: Reporter | None = None, guard: str = "rescue",
-                started: Callable[[int, int | None], None] | None = None) -> ServeResult:
-    """Run the host until the run ends; ``started(port, view_port)`` once listening."""
+                started: Callable[[int, int | None], None] | None = None,
+                max_moving: int | None = None) -> ServeResult:
+    """Run the host until the run ends; ``started(port, view_port)`` once listening.
+
+    ``max_moving`` caps the robots moving at once (1: one move at a time)."""
     if resume is not None:
-        fleet, ended = resumed_fleet(model, resume, guard)
+        fleet, ended = resumed_fleet(model, resume, guard, max_moving)
         journal = Journal(log or resume, fresh=(log is not None and log != resume))
         if journal.path is not None and log is not None and log != resume:
             journal.append(start_record(model, fleet))
@@ -77,7 +81,7 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
             journal.close()
             return ServeResult(ended, fleet.fired, "the logged run had already ended")
     else:
-        fleet = Fleet(model, guard=guard)
+        fleet = Fleet(model, guard=guard, max_moving=max_moving)
         journal = Journal(log)
         journal.append(start_record(model, fleet))
     server = PermitServer(fleet, journal, options, report)
