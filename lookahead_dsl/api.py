@@ -124,4 +124,11 @@ __all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "ren
 
 
 # --- host --------------------------------------------------------------------
+# serve(model, options, log=, resume=, view_port=) -> ServeResult (a coroutine: the
+# permit server, docs/host.md); Fleet: the host's decisions without a network;
+# read_journal(path): the records of a run log.
+
+from .host import Fleet, Permit, PermitServer, ServeResult, ServerOptions, read_journal, serve  # noqa: E402
+
+__all__ += ["Fleet", "Permit", "PermitServer", "ServeResult", "ServerOptions", "read_journal", "serve"]
 
