@@ -84,3 +84,28 @@ class SimRobot:
         if self.cell == self.delivery:
             await writer.drain()
             self.delivered = True
+
+
+class RobotThread:
+    """Simulated robots on their own event loop in a thread (for tests that run
+    `lookahead serve` as a child process)."""
+
+    def __init__(self, robots: list[SimRobot]) -> None:
+        import threading
+
+        self.robots = robots
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=lambda: asyncio.run(self._main()), daemon=True)
+        self.thread.start()
+
+    async def _main(self) -> None:
+        flag = asyncio.Event()
+        tasks = [asyncio.create_task(r.run(flag)) for r in self.robots]
+        while not self.stop.is_set() and not all(t.done() for t in tasks):
+            await asyncio.sleep(0.05)
+        flag.set()
+        await asyncio.gather(*tasks, return_exceptions=True)
+
+    def close(self) -> None:
+        self.stop.set()
+        self.thread.join(10)

@@ -8,6 +8,7 @@ block); with the language front end present, the real loader is used.
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from pathlib import Path
 
 from lookahead_dsl.semantics.model import Host, Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse
@@ -26,6 +27,10 @@ def _cells(text: str) -> list[int]:
 def fallback_model(path: str) -> Model:
     """The model of one of the host tests' simple spec files."""
     file = Path(path) if Path(path).is_absolute() else ROOT / path
+    if not file.exists() and file.name == "paper_case_study.des":
+        from firmware_support import case_study_model  # the language branch brings the file
+
+        return replace(case_study_model(str(path)), mutex=(Mutex(),), host=Host())
     text = re.sub(r"#.*", "", file.read_text())
     rows, cols = map(int, re.search(r"grid\s+(\d+)\s*x\s*(\d+)", text).groups())
     storage = re.search(r"storage((?:\s+\d+(?:\.\.\d+)?)+)", text).group(1)
@@ -35,7 +40,8 @@ def fallback_model(path: str) -> Model:
                          r'(?:\s+token\s+"([^"]*)")?\s*\}', text):
         rid, start, item, goal = map(int, m.groups()[:4])
         robots.append(Robot(rid, (Task(start, item, goal),), token=m.group(5)))
-    la = re.search(r"lookahead\s+(\d+)\s+(\w+)\s+(\w+)", text)
-    lookahead = Lookahead(int(la.group(1)), la.group(2), la.group(3)) if la else Lookahead()
+    la = re.search(r"lookahead\s+(\d+)\s+(\w+)\s+(\w+)(?:\s+choice\s+(\w+))?", text)
+    lookahead = Lookahead(int(la.group(1)), la.group(2), la.group(3),
+                          choice=la.group(4) or "smallest") if la else Lookahead()
     return Model(str(path), warehouse=wh, robots=tuple(robots), mutex=(Mutex(),),
                  lookahead=lookahead, host=Host())

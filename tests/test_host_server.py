@@ -194,3 +194,26 @@ def test_a_silent_robot_is_stopped_then_waited_for_or_removed(tmp_path, on_silen
         assert result.events_fired == 37  # robots 1 and 3: 21 + 16 moves
     else:
         assert result.removed == () and result.events_fired == 53
+
+
+@pytest.mark.parametrize("guard,code", [("off", 1), ("rescue", 0)])
+def test_serve_exits_1_when_the_run_blocks(tmp_path, guard, code):
+    """The largest-label policy halts the bare online supervisor; the guard delivers."""
+    from host_clients import RobotThread
+    from host_support import Server
+
+    server = Server(tmp_path, "--port", "0", "--guard", guard, "--heartbeat", "0.5",
+                    spec="specs/host_blocking.des")
+    robots = RobotThread([SimRobot(k, server.port) for k in (1, 2, 3)])
+    try:
+        rc = server.wait(60)
+    finally:
+        robots.close()
+    assert rc == code, server.err.read_text()[-1500:]
+    out = server.out.read_text()
+    assert out.startswith("listening on 127.0.0.1:")  # loopback unless told otherwise
+    if code:
+        assert "blocked: robots 1 and 3" in server.err.read_text()
+        assert out.splitlines()[-1].startswith("blocked:")
+    else:
+        assert out.splitlines()[-1].startswith("delivered: 53 events fired")

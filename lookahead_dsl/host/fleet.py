@@ -251,6 +251,8 @@ class Fleet:
         if choice == "progress":
             def left(lab: int) -> int:
                 rid = self.sup.robot_of(lab)
+                if rid is None:
+                    return 0
                 a = self.sup.robot_model(rid).automaton
                 return moves_to_marker(a.delta, a.marked)[self.state[rid]]
             return sorted(labels, key=lambda lab: (-left(lab), lab))
@@ -395,7 +397,7 @@ class Fleet:
 
     def replay(self, rec: dict[str, Any]) -> None:
         """Apply one durable log record (``--resume``)."""
-        kind, rid = rec.get("kind"), rec.get("robot")
+        kind, rid = rec.get("kind"), int(rec.get("robot") or 0)
         if kind == "permit":
             self.issue(Permit.of_record(rec))
         elif kind == "ack":
