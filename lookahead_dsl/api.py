@@ -19,13 +19,17 @@ from .automata import (  # noqa: E402
     Truncation,
     allevents,
     condat,
+    coreachable,
     is_controllable,
     is_nonblocking,
     isomorph,
     meet,
     nonconflict,
     parity_renumbering,
+    reachable,
+    relabel,
     selfloop,
+    subautomaton,
     supcon,
     sync,
     trim,
@@ -37,13 +41,17 @@ __all__ += [
     "Truncation",
     "allevents",
     "condat",
+    "coreachable",
     "is_controllable",
     "is_nonblocking",
     "isomorph",
     "meet",
     "nonconflict",
     "parity_renumbering",
+    "reachable",
+    "relabel",
     "selfloop",
+    "subautomaton",
     "supcon",
     "sync",
     "trim",
@@ -72,14 +80,20 @@ __all__ += [
     "write_gen",
 ]
 
-# JSON automata and state maps (the warehouse compiler's; ADS/DOT/.gen below).
-from .export.json import automaton_from_json, automaton_json, state_map_json  # noqa: E402
-
-__all__ += ["automaton_from_json", "automaton_json", "state_map_json"]
 
 
 # --- language: load, check, format ------------------------------------------
+# load(path) -> Model (DiagnosticError with every error); load_text(text, file);
+# check(path) -> (Model | None, diagnostics incl. warnings); format_text(text,
+# file) -> canonical text; evaluate(model) -> {name: Automaton} for the file's
+# automata and compositions. See docs/language.md.
 
+from .semantics import check, load, load_text  # noqa: E402
+from .semantics.evaluate import evaluate  # noqa: E402
+from .semantics.model import Model  # noqa: E402
+from .syntax import format_text  # noqa: E402
+
+__all__ += ["Model", "check", "load", "load_text", "format_text", "evaluate"]
 
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
@@ -92,15 +106,21 @@ from .warehouse.plant import (  # noqa: E402
     plant_of,
     state_cells,
 )
-from .warehouse.robots import RobotModel, robot_model, robot_models  # noqa: E402
+from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
+
+# JSON automata (written by ``lookahead build --format json``).
+from .export.json import automaton_from_json, automaton_json  # noqa: E402
 
 __all__ += [
+    "automaton_from_json",
+    "automaton_json",
     "DEFAULT_BUDGET",
     "Compiled",
     "RobotModel",
     "compile_warehouse",
     "mutex_spec",
     "plant_of",
+    "resume_model",
     "robot_model",
     "robot_models",
     "state_cells",
@@ -120,6 +140,13 @@ __all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "ren
 
 
 # --- firmware ----------------------------------------------------------------
+# generate_firmware(model, out_dir, transport=None, host=None, port=None,
+# token=None) -> [Path]: DIR/robotK/main.py (EV3 MicroPython v2.0) and
+# README.md per robot; docs/firmware.md, protocol in docs/protocol.md.
+
+from .codegen import generate_firmware  # noqa: E402
+
+__all__ += ["generate_firmware"]
 
 
 

@@ -1,9 +1,12 @@
-"""Differential tests: our sync and supcon against libFAUDES and TCT (pitct).
+"""Differential tests: our kernel against libFAUDES and TCT (pitct).
 
 Hypothesis generates plants of several components (shared and private
 events, controllable and uncontrollable, blocking components) and
-specifications over the plant's events; sizes must agree, and the
-supervisors' marked languages must be equal (``faudes.LanguageEquality``).
+specifications over the plant's events.  Against libFAUDES: sizes of
+sync (Parallel), meet (Product), trim (Trim) and supcon (SupCon) agree and
+the supervisors' marked languages are equal (``faudes.LanguageEquality``).
+Against TCT: sync and supcon give the very same numbered automata, condat
+the same control data, nonconflict and isomorph the same answers.
 """
 
 from __future__ import annotations
@@ -17,32 +20,22 @@ from hypothesis import strategies as st
 from conftest import require_module
 from lookahead_dsl.automata import (
     Automaton,
-    Event,
+    condat,
     is_controllable,
     is_nonblocking,
     isomorph,
+    meet,
+    nonconflict,
     reachable,
     selfloop,
     supcon,
     sync,
+    trim,
 )
+from des_strategies import automata
 from peers import Tct, faudes_size, to_faudes
 
 LABELS = [1, 2, 3, 4, 5, 6, 7, 8]  # odd controllable, even uncontrollable (TCT)
-
-
-@st.composite
-def automata(draw, name: str, labels: list[int], max_states: int = 4) -> Automaton:
-    """A deterministic automaton whose alphabet is the labels it uses."""
-    n = draw(st.integers(1, max_states))
-    trans = []
-    for s in range(n):
-        for e in labels:
-            if draw(st.integers(0, 2)) != 2:  # most moves exist (the simplest draw keeps one)
-                trans.append((s, e, draw(st.integers(0, n - 1))))
-    marked = [s for s in range(n) if not draw(st.booleans())]
-    used = sorted({e for _, e, _ in trans})
-    return Automaton.build(name, [Event.tct(e) for e in used], n, trans, marked=marked)
 
 
 @st.composite
@@ -57,7 +50,7 @@ def cases(draw):
     plant_labels = sorted({e for g in comps for e in g.events})
     extra = draw(st.sampled_from([[], [9], [10]]))  # spec events the plant lacks
     spec = draw(automata("E", plant_labels + extra or [1], 5))
-    if draw(st.booleans()):  # often, as in TCT practice, leave uncontrollable events free
+    if draw(st.integers(0, 3)) != 3:  # mostly, as in TCT practice, leave uncontrollable events free
         spec = selfloop(spec, [e for e in plant_labels if e % 2 == 0])
     return comps, spec
 
@@ -71,6 +64,13 @@ def _classify(comps, spec, plant, sup):
         event("spec events the plant lacks")
     if any(not e.controllable for e in plant.events.values()):
         event("uncontrollable events")
+
+
+def _renumbered(g: Automaton) -> Automaton:
+    n = g.num_states
+    perm = [0] + list(range(n - 1, 0, -1))
+    trans = [(perm[a], e, perm[b]) for a, e, b in g.transitions()]
+    return Automaton.build("TWIN", g.events.values(), n, trans, marked=[perm[m] for m in g.marked])
 
 
 def _faudes_plant(faudes, comps):
@@ -99,6 +99,14 @@ def test_sync_and_supcon_agree_with_libfaudes(case):
     _classify(comps, spec, plant, sup)
     fplant = _faudes_plant(faudes, comps)
     assert (plant.num_states, plant.num_transitions) == faudes_size(fplant)
+    fmeet = faudes.Generator()
+    faudes.Product(to_faudes(faudes, comps[0]), to_faudes(faudes, comps[1]), fmeet)
+    m = meet(comps[0], comps[1])
+    assert (m.num_states, m.num_transitions) == faudes_size(fmeet)
+    ftrim = faudes.System(fplant)
+    ftrim.Trim()
+    trimmed = trim(plant)
+    assert (trimmed.num_states, trimmed.num_transitions) == faudes_size(ftrim)
     fsup = faudes.Generator()
     faudes.SupCon(fplant, to_faudes(faudes, _spec_over(spec, plant)), fsup)
     assert (sup.num_states, sup.num_transitions) == faudes_size(fsup)
@@ -119,6 +127,15 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     plant = sync(*comps)
     pitct.sync("PLANT", *names)
     assert (plant.num_states, plant.num_transitions) == tct.size("PLANT")
+    tplant = tct.automaton("PLANT")  # same numbering as TCT's
+    assert sorted(plant.transitions()) == sorted(tplant.transitions()) and plant.marked == tplant.marked
+    assert nonconflict(plant, spec) == pitct.nonconflict("PLANT", "E")
+    assert isomorph(comps[0], comps[1]) == pitct.isomorph(comps[0].name, comps[1].name)
+    twin = _renumbered(comps[0])  # states 1.. in reverse order, 0 stays initial
+    assert isomorph(comps[0], twin)
+    if reachable(twin) == set(range(twin.num_states)):  # TCT misses unreachable twins
+        tct.create("TWIN", twin)
+        assert pitct.isomorph(comps[0].name, "TWIN")
     sup = supcon(plant, spec)
     _classify(comps, spec, plant, sup)
     pitct.supcon("SUP", "PLANT", "E")
@@ -126,3 +143,8 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     if not sup.is_empty():
         tct.create("OURS", sup)
         assert pitct.isomorph("OURS", "SUP")
+        # on TCT's own plant, supcon numbers states as TCT does, and condat
+        # gives TCT's control data
+        tsup = tct.automaton("SUP")
+        assert sorted(supcon(tplant, spec).transitions()) == sorted(tsup.transitions())
+        assert condat(tplant, tsup) == tct.condat("PLANT", "SUP")
