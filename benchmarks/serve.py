@@ -30,14 +30,6 @@ from lookahead_dsl import api  # noqa: E402
 from lookahead_dsl.host import ServerOptions, serve  # noqa: E402
 
 
-def load(spec: str):
-    if hasattr(api, "load"):
-        return api.load(spec)
-    from host_specs import fallback_model
-
-    return fallback_model(spec)
-
-
 async def one_run(model, move_s: float, max_moving: int | None, log: str):
     ready = asyncio.Event()
     ports: dict[str, int] = {}
@@ -66,7 +58,7 @@ def main() -> None:
     ap.add_argument("--spec", default=str(ROOT / "specs" / "warehouse_20.des"))
     ap.add_argument("--move", type=float, default=0.1, help="seconds per simulated move")
     args = ap.parse_args()
-    model = load(args.spec)
+    model = api.load(args.spec)
     print(f"{Path(args.spec).name}: {len(model.robots)} robots, "
           f"{model.warehouse.rows} x {model.warehouse.cols} grid, "
           f"lookahead {model.lookahead.n} {model.lookahead.attitude} {model.lookahead.reading}; "

@@ -28,21 +28,16 @@ ROBOT_HEARTBEAT = SERVER_HEARTBEAT * SPEEDUP
 
 def fakes_dir() -> Path:
     """The fake pybricks package's parent folder (tests/fakes)."""
-    for d in (TESTS / "fakes", Path(os.environ.get("LOOKAHEAD_FAKES", "/nonexistent"))):
-        if (d / "pybricks" / "_sim.py").exists():
-            return d
-    pytest.skip("the fake pybricks (tests/fakes) is not in this tree")
+    d = TESTS / "fakes"
+    if not (d / "pybricks" / "_sim.py").exists():
+        pytest.fail("the fake pybricks (tests/fakes) is missing")
+    return d
 
 
 def load_model(spec: str = SPEC):
-    sys.path.insert(0, str(TESTS))
     from lookahead_dsl import api
 
-    if hasattr(api, "load"):
-        return api.load(str(ROOT / spec))
-    from host_specs import fallback_model
-
-    return fallback_model(spec)
+    return api.load(str(ROOT / spec))
 
 
 class Server:
@@ -51,7 +46,7 @@ class Server:
     def __init__(self, tmp: Path, *args: str, spec: str = SPEC, name: str = "serve") -> None:
         self.out = tmp / f"{name}.out"
         self.err = tmp / f"{name}.err"
-        cmd = [sys.executable, str(TESTS / "host_serve.py"), "serve", str(ROOT / spec), *args]
+        cmd = [sys.executable, "-m", "lookahead_dsl", "serve", spec, *args]
         env = dict(os.environ, PYTHONPATH=str(ROOT))
         with open(self.out, "w") as out, open(self.err, "w") as err:
             self.proc = subprocess.Popen(cmd, stdout=out, stderr=err, cwd=ROOT, env=env)

@@ -9,7 +9,7 @@ from dataclasses import replace
 
 from hypothesis import given, settings, strategies as st
 
-from host_specs import fallback_model
+from host_support import load_model
 from lookahead_dsl.host.fleet import Fleet, pair_safe
 from lookahead_dsl.semantics.model import Change, Robot, Task
 
@@ -17,7 +17,7 @@ SPEC = "specs/paper_case_study.des"
 
 
 def case_study():
-    return fallback_model(SPEC)
+    return load_model(SPEC)
 
 
 def held_ok(fleet: Fleet) -> None:

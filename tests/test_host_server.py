@@ -10,14 +10,14 @@ from dataclasses import replace
 import pytest
 
 from host_clients import SimRobot
-from host_specs import fallback_model
+from host_support import load_model
 from lookahead_dsl.host import ServerOptions, read_journal, serve
 
 HELLO = {"type": "hello", "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
 
 
 def tokens_model():
-    return fallback_model("specs/host_tokens.des")
+    return load_model("specs/host_tokens.des")
 
 
 class Raw:

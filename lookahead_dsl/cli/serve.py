@@ -66,7 +66,7 @@ def _seconds(text: str) -> float:
 
 
 def _load(path: str) -> Model:
-    return api.load(path)  # type: ignore[attr-defined,no-any-return]  # the language stage's
+    return api.load(path)
 
 
 def line(rec: dict[str, Any]) -> str | None:

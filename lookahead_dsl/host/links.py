@@ -104,6 +104,8 @@ class MailboxLink(LineLink):
     def send(self, msg: dict[str, Any]) -> None:
         if self.closed:
             return
+        if msg.get("type") == "heartbeat" and not self.queue.empty():
+            return  # a message is already on its way: that is sign of life enough
         try:
             self.queue.put_nowait(msg)
         except asyncio.QueueFull:
