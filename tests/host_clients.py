@@ -44,18 +44,23 @@ class SimRobot:
                 writer.close()
             await asyncio.sleep(0.05)
 
+    beat_s: float = 0.1  # send a heartbeat after this long without sending
+
     def _send(self, writer, msg) -> None:
         writer.write((json.dumps(msg) + "\n").encode())
+        self._last_tx = asyncio.get_running_loop().time()
 
     async def _talk(self, reader, writer, stop) -> None:
         self._send(writer, {"type": "hello", "robot": self.robot, "token": self.token,
                             "cell": self.cell, "heading": self.heading,
                             "last_seq": self.last_seq, "moving": False})
+        loop = asyncio.get_running_loop()
         while not stop.is_set() and not self.delivered:
-            try:
-                line = await asyncio.wait_for(reader.readline(), 0.3)
-            except asyncio.TimeoutError:
+            if loop.time() - self._last_tx >= self.beat_s:
                 self._send(writer, {"type": "heartbeat"})
+            try:
+                line = await asyncio.wait_for(reader.readline(), self.beat_s)
+            except asyncio.TimeoutError:
                 continue
             if not line:
                 return

@@ -217,3 +217,35 @@ def test_serve_exits_1_when_the_run_blocks(tmp_path, guard, code):
         assert out.splitlines()[-1].startswith("blocked:")
     else:
         assert out.splitlines()[-1].startswith("delivered: 53 events fired")
+
+
+def test_changes_of_the_spec_happen_during_serve(tmp_path):
+    """specs/warehouse_changes.des: a robot arrives at step 20, robot 3 fails at 45,
+    cell 44 is blocked at 50; the robots left in the run are delivered."""
+    from host_support import load_model
+
+    model = load_model("specs/warehouse_changes.des")
+    tokens = {r.id: r.token for r in model.robots}
+    tokens.update({c.robot.id: c.robot.token for c in model.changes
+                   if c.robot is not None and c.robot.id not in tokens})
+
+    async def main():
+        task, port = await started(model, tmp_path, host="127.0.0.1", on_silence="remove")
+        stop = asyncio.Event()
+        robots = {k: SimRobot(k, port, token=tokens[k] or "") for k in sorted(tokens)}
+        jobs = [asyncio.create_task(r.run(stop)) for r in robots.values()]
+        result = await asyncio.wait_for(task, 60)
+        stop.set()
+        await asyncio.gather(*jobs, return_exceptions=True)
+        return result, robots
+
+    result, robots = run(main())
+    recs = read_journal(tmp_path / "run.jsonl")
+    assert result.outcome == "delivered"
+    assert [r["count"] for r in recs if r["kind"] == "change"] == [20, 30, 45, 50]
+    assert result.removed == (3,)  # it failed
+    assert robots[4].moves and robots[4].delivered  # the late robot did its task
+    first4 = next(r for r in recs if r["kind"] == "permit" and r["robot"] == 4)
+    assert sum(r["kind"] == "done" for r in recs[:recs.index(first4)]) >= 20
+    after_block = recs[[i for i, r in enumerate(recs) if r["kind"] == "change"][-1]:]
+    assert not any(r["kind"] == "permit" and r["to"] == 44 for r in after_block)

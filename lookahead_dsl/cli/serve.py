@@ -140,4 +140,7 @@ def run(args: argparse.Namespace) -> int:
     if result.outcome == "blocked":
         print(f"blocked: {result.reason or 'no move is possible'}", file=sys.stderr)
         return 1
+    if result.outcome == "error":
+        print(f"error: {result.reason}", file=sys.stderr)
+        return 1
     return 0

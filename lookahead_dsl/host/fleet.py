@@ -28,11 +28,12 @@ import random
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 
+from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
 from ..online.policy import moves_to_marker
 from ..online.supervisor import Decision, OnlineSupervisor
 from ..semantics.model import Model, Robot
-from ..warehouse.robots import robot_model, robot_models
+from ..warehouse.robots import robot_models
 from . import protocol
 
 # Faults after which the robot never carries out a permit again.
@@ -52,14 +53,6 @@ def pair_safe(decision: Decision, a: int, b: int) -> bool:
                 if mid is None or g.after(y, mid) is None:
                     return False
     return True
-
-
-def _build_robot(model: Model, rid: int, blocked: frozenset[int] = frozenset()) -> Any:
-    """Robot ``rid``'s model around the ``blocked`` cells (for changes during a run)."""
-    robot = model.robot(rid)
-    if robot is None:
-        raise ValueError(f"no robot {rid}")
-    return robot_model(model, robot, blocked=blocked)
 
 
 @dataclass(frozen=True)
@@ -109,7 +102,7 @@ class Fleet:
         self.model = model
         self.max_moving = max_moving  # None: as many as the rules allow
         self.sup = supervisor or OnlineSupervisor(model, robot_models(model), guard=guard)
-        self.changes = ChangeApplier(self.sup, model.changes, _build_robot)
+        self.changes = ChangeApplier(self.sup, model.changes)
         self.slots: dict[int, Slot] = {}
         for robot in model.robots:
             self._add_slot(robot, "active")
@@ -409,4 +402,7 @@ class Fleet:
         elif kind == "remove":
             self.remove(rid, rec.get("cells"))
         elif kind == "change":
-            self.apply_changes()
+            try:
+                self.apply_changes()
+            except DiagnosticError:
+                pass  # as when it was first applied: the change is used up

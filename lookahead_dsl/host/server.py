@@ -22,6 +22,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+from ..diagnostics import DiagnosticError
 from . import protocol
 from .fleet import Fleet, Permit
 from .journal import Journal
@@ -116,11 +117,15 @@ class PermitServer:
             except asyncio.TimeoutError:
                 pass
 
+    def _crash(self, exc: Exception) -> None:
+        self.fleet.last_reason = f"internal error: {type(exc).__name__}: {exc}"
+        self._finish("error")
+
     def _finish(self, outcome: str) -> None:
         if self.outcome is None:
             self.outcome = outcome
             rec = {"kind": "end", "outcome": outcome, "events": self.fleet.fired}
-            if outcome == "blocked" and self.fleet.last_reason:
+            if outcome in ("blocked", "error") and self.fleet.last_reason:
                 rec["reason"] = self.fleet.last_reason
             self._log(rec)
             self.finished.set()
@@ -163,7 +168,11 @@ class PermitServer:
                 if msg is None:
                     self._reject(s, "message type not for the host", fatal=s.robot is None)
                 else:
-                    self._handle(s, msg)
+                    try:
+                        self._handle(s, msg)
+                    except Exception as exc:  # a bug must end the run loudly, not a connection quietly
+                        self._crash(exc)
+                        raise
         finally:
             self._gone(s)
 
@@ -293,7 +302,10 @@ class PermitServer:
             if not fleet.change_ready():
                 break
             self._log({"kind": "change", "count": fleet.fired})
-            what = fleet.apply_changes()
+            try:
+                what = fleet.apply_changes()
+            except DiagnosticError as exc:
+                what = ("a change could not be applied: " + "; ".join(d.message for d in exc.diagnostics),)
             self.report({"kind": "changed", "what": list(what)})
             for rid, slot in fleet.slots.items():
                 if slot.status == "removed":
@@ -315,9 +327,12 @@ class PermitServer:
 
     async def _tick(self) -> None:
         period = self.options.heartbeat
+        last = time.monotonic()
         while True:
             await asyncio.sleep(period / 4)
             now = time.monotonic()
+            self._forgive_stall(now - last - period / 4)
+            last = now
             for s in list(self.clients):
                 if now - s.last_rx > 3 * period:
                     self._session_silent(s)
@@ -326,6 +341,15 @@ class PermitServer:
             for rid, seen in list(self.last_seen.items()):
                 if rid not in self.sessions and rid not in self.silent and now - seen > 3 * period:
                     self._robot_silent(rid)
+
+    def _forgive_stall(self, stall: float) -> None:
+        """Time the server spent not listening (a long decision) is nobody's silence."""
+        if stall <= 0.01:
+            return
+        for s in self.clients:
+            s.last_rx += stall
+        for rid in self.last_seen:
+            self.last_seen[rid] += stall
 
     def _session_silent(self, s: Session) -> None:
         if s.robot is None:
