@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import asyncio
 import sys
-from dataclasses import replace
 from typing import Any
 
 from .. import api
@@ -100,23 +99,28 @@ def _printer(quiet: bool):
     return report
 
 
+def server_options(model: Model, args: argparse.Namespace):
+    """The spec's host settings with the command line's overrides."""
+    from ..host import ServerOptions
+
+    h = model.host
+    return ServerOptions(
+        host=args.host if args.host is not None else h.address,
+        port=args.port if args.port is not None else h.port,
+        heartbeat=args.heartbeat if args.heartbeat is not None else h.heartbeat,
+        on_silence=args.on_silence or h.on_silence,
+        transport=args.transport or h.transport,
+    )
+
+
 def run(args: argparse.Namespace) -> int:
-    from ..host import ServerOptions, serve
+    from ..host import serve
 
     model = _load(args.file)
     if model.warehouse is None or not model.robots:
         raise DiagnosticError(Diagnostic("E702", f"{args.file} has no warehouse robots to serve",
                                          None, "add a `warehouse { ... }` block and robots"))
-    h = model.host
-    if args.heartbeat is not None:
-        h = replace(h, heartbeat=args.heartbeat)
-    options = ServerOptions(
-        host=args.host if args.host is not None else h.address,
-        port=args.port if args.port is not None else h.port,
-        heartbeat=h.heartbeat,
-        on_silence=args.on_silence or h.on_silence,
-        transport=args.transport or h.transport,
-    )
+    options = server_options(model, args)
 
     def started(port: int, view_port: int | None) -> None:
         where = f"listening on {options.host}:{port} ({options.transport})"

@@ -187,43 +187,54 @@ class Fleet:
         q = self.global_state()
         decision = sup.decide(q)
         moving = [p.event for p in self.outstanding()]
-        after = dict(self.state)
-        for p in self.outstanding():
-            after[p.robot] = sup.robot_model(p.robot).automaton.delta[after[p.robot]][p.event]
+        after = self._projected()
         projected_ok = sup.completion(tuple(after[r] for r in ids)).possible
         held = self.held()
         chosen: list[Permit] = []
         for ev in self._ordered(decision.enabled, q):
             if self.max_moving is not None and len(moving) >= self.max_moving:
                 break
-            rid = sup.robot_of(ev)
-            if (rid is None or rid not in ready or self.slots[rid].outstanding is not None
-                    or any(p.robot == rid for p in chosen)):
+            move = self._candidate(ev, ready, chosen, held)
+            if move is None:
                 continue
-            rm = sup.robot_model(rid)
-            t = rm.automaton.delta[self.state[rid]].get(ev)
-            if t is None:
-                continue
-            src, dst = rm.cells[self.state[rid]], rm.cells[t]
-            if not self._free(rid, dst, held):
-                continue
+            rid, t, src, dst = move
             if projected_ok:
-                if any(not pair_safe(decision, a, ev) for a in moving):
-                    continue
                 trial = {**after, rid: t}
-                if not sup.completion(tuple(trial[r] for r in ids)).possible:
+                if (any(not pair_safe(decision, a, ev) for a in moving)
+                        or not sup.completion(tuple(trial[r] for r in ids)).possible):
                     continue
                 after = trial
             elif moving:
                 continue  # no projected completion: one move at a time, as the supervisor says
-            slot = self.slots[rid]
-            chosen.append(Permit(rid, slot.issued + 1, ev, rm.direction[ev], src, dst))
+            chosen.append(Permit(rid, self.slots[rid].issued + 1, ev,
+                                 sup.robot_model(rid).direction[ev], src, dst))
             moving.append(ev)
             if not self.exempt(dst):
                 held[dst] = rid
             if not projected_ok:
                 break
         return chosen
+
+    def _projected(self) -> dict[int, int]:
+        """Every robot's state once the moves under way have fired (they commute)."""
+        after = dict(self.state)
+        for p in self.outstanding():
+            after[p.robot] = self.sup.robot_model(p.robot).automaton.delta[after[p.robot]][p.event]
+        return after
+
+    def _candidate(self, ev: int, ready: set[int], chosen: list[Permit],
+                   held: dict[int, int]) -> tuple[int, int, int, int] | None:
+        """(robot, next state, from, to) when rules 2 and 3 let event ``ev`` go."""
+        rid = self.sup.robot_of(ev)
+        if (rid is None or rid not in ready or self.slots[rid].outstanding is not None
+                or any(p.robot == rid for p in chosen)):
+            return None
+        rm = self.sup.robot_model(rid)
+        t = rm.automaton.delta[self.state[rid]].get(ev)
+        if t is None:
+            return None
+        src, dst = rm.cells[self.state[rid]], rm.cells[t]
+        return (rid, t, src, dst) if self._free(rid, dst, held) else None
 
     def _free(self, rid: int, cell: int, held: dict[int, int]) -> bool:
         if self.exempt(cell):
