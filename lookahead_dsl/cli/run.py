@@ -115,7 +115,7 @@ def run(args) -> int:
             return _usage(f"cannot write {args.trace}: {exc.strerror}")
     if args.json:
         sys.stdout.write(text)
-    else:
+    elif printer is not None:
         printer.summary(result)
     return 1 if result.outcome == "blocked" else 0
 

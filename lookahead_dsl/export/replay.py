@@ -15,7 +15,7 @@ import html
 import json
 from typing import Any, Sequence
 
-from ..semantics.model import MOVES, Model
+from ..semantics.model import MOVES, Model, Warehouse
 
 CELL = 40
 PAD = 30
@@ -24,8 +24,14 @@ COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e
            "#17becf", "#bcbd22", "#7f7f7f")
 
 
+def _warehouse(model: Model) -> Warehouse:
+    if model.warehouse is None:
+        raise ValueError("the spec has no warehouse to replay on")
+    return model.warehouse
+
+
 def _centre(model: Model, cell: int, robot_index: int) -> tuple[float, float]:
-    w = model.warehouse
+    w = _warehouse(model)
     if cell == w.waiting:
         return PAD + (robot_index + 0.5) * CELL * 0.6, PAD * 0.5
     if cell == w.delivery_cell:
@@ -35,7 +41,7 @@ def _centre(model: Model, cell: int, robot_index: int) -> tuple[float, float]:
 
 
 def _grid(model: Model) -> list[str]:
-    w = model.warehouse
+    w = _warehouse(model)
     out = []
     racks, blocked = w.rack_cells, w.blocked
     for cell in range(1, w.rows * w.cols + 1):
@@ -69,8 +75,9 @@ def _disabled_marks(model, robots, steps, total) -> list[str]:
     for i, step in enumerate(steps):
         marks = []
         enabled = set(step["enabled"])
+        w = _warehouse(model)
         for k, (rid, cell) in enumerate(zip(step["robots"], step["state"])):
-            if cell in (model.warehouse.waiting, model.warehouse.delivery_cell):
+            if cell in (w.waiting, w.delivery_cell):
                 continue
             x, y = _centre(model, cell, k)
             for lab, direction in sorted(_offered(robots, rid, cell).items()):
@@ -123,7 +130,7 @@ def _robots(model, steps, total) -> list[str]:
 
 def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> str:
     """The animated SVG of a run (``trace``: the JSON of ``lookahead run``)."""
-    w = model.warehouse
+    w = _warehouse(model)
     steps = list(trace["steps"])
     final = {"state": trace["final_state"], "robots": trace["robots"], "enabled": [], "fired": None}
     frames = steps + [final]

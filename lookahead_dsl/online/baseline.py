@@ -61,7 +61,7 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
         sup = supcon(plant, spec, name="SUP")
     enabled = set(unc)
     if not sup.is_empty():
-        enabled |= {lab for lab in sup.delta[sup.initial] if events[lab].controllable}
+        enabled |= {lab for lab in sup.delta[sup.initial or 0] if events[lab].controllable}
     return ReferenceStep(sup.num_states, tuple(sorted(enabled)), plant.num_states, plant, sup, spec)
 
 
@@ -85,7 +85,7 @@ def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, re
         g = product
         pending = terminal
     else:
-        tr = truncate(product, product.initial, n)
+        tr = truncate(product, product.initial or 0, n)
         g = tr.automaton
         orig = tr.original
         true_mark = [true_mark[o] for o in orig]

@@ -85,6 +85,7 @@ class ChangeApplier:
 
     def _arrive(self, c: Change, state):
         robot = c.robot
+        assert robot is not None
         pos = self._positions(state)
         old = self.model.robot(robot.id)
         running = robot.id in pos and pos[robot.id] not in self.sup.robot_model(robot.id).automaton.marked
@@ -96,7 +97,7 @@ class ChangeApplier:
         blocked = frozenset(self.blocked)
         if running:
             rm = self.build(self.model, robot.id, blocked, self.sup.robot_model(robot.id), pos[robot.id])
-            what = f"robot {robot.id} gets {len(c.robot.tasks)} more task(s)"
+            what = f"robot {robot.id} gets {len(c.robot.tasks)} more task(s)"  # type: ignore[union-attr]
         else:
             rm = self.build(self.model, robot.id, blocked)
             what = f"robot {robot.id} arrives" if old is None else f"robot {robot.id} starts new task(s)"
@@ -107,7 +108,7 @@ class ChangeApplier:
     def _fail(self, c: Change, state):
         rid = c.robot_id if c.robot_id is not None else (c.robot.id if c.robot else None)
         pos = self._positions(state)
-        if rid not in pos:
+        if rid is None or rid not in pos:
             return state, f"robot {rid} fails (not running)"
         cell = self.sup.robot_model(rid).cells[pos.pop(rid)]
         self.sup.remove_robot(rid)

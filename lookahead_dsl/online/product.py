@@ -219,7 +219,7 @@ def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: str) -> Product
 def _drop_pending(ex: _Explorer, exact: list[bool], true_mark):
     """Remove exact-N states that are not true markers (conservative horizon)."""
     keep = [not e or _all(true_mark, t) for e, t in zip(exact, ex.states)]
-    remap = {}
+    remap: dict[int, int] = {}
     for i, k in enumerate(keep):
         if k:
             remap[i] = len(remap)

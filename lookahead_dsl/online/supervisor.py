@@ -214,7 +214,8 @@ class OnlineSupervisor:
         else:
             enabled = tuple(sorted({lab for g in sups for lab in g.enabled}))
         delivered = self.delivered(state)
-        reason, involved = None, ()
+        reason: str | None = None
+        involved: tuple[int, ...] = ()
         if not enabled and not delivered:
             involved, reason = self._why(sups, n)
         collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.product.collisions.items()
@@ -355,9 +356,9 @@ def _labels(labels: Iterable[int]) -> str:
 
 def _as_models(model: Model, robot_models) -> list[Any]:
     if robot_models is None:
-        from ..warehouse.robots import robot_models
+        from ..warehouse.robots import robot_models as build_all
 
-        return robot_models(model)
+        return build_all(model)
     if isinstance(robot_models, Mapping):
         return list(robot_models.values())
     return list(robot_models)
