@@ -217,6 +217,11 @@ def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
     for n_robots in sizes:
         model = fleet_model(n_robots, seed)
         rms = robot_models(model)
+        bound = 1
+        for rm in rms:
+            bound *= rm.automaton.num_states
+        print(f"   {n_robots:6d} -  Chung baseline: the full plant has up to {bound:.2e} states "
+              f"(budget 2e6): {'skipped' if bound > 2_000_000 else 'fits'}")
         plan = cbs(rms, frozenset({0, model.warehouse.delivery_cell}), node_limit=cbs_limit)
         lower = max(len(_path_len(rm)) for rm in rms)
         for n in depths:
