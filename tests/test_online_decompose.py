@@ -35,6 +35,7 @@ def test_same_gamma_as_monolithic_on_200_runs():
                 compared += 1
                 split += len(d.groups) > 1
             state = deco.step(state, deco_choice(d, rng))
+    print(f"{runs} runs, {compared} steps compared, {split} with several groups")
     assert runs == 200 and compared > 2000 and split > 500
 
 
