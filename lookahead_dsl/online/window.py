@@ -77,12 +77,7 @@ def window_of(
         d = automaton.delta[s]
         succ.append(tuple((lab, local[t]) for lab, t in sorted(d.items()) if t in local))
     marked = automaton.marked
-    level = [0] * len(order)
-    for i, sc in enumerate(succ):
-        for _, j in sc:
-            if j > i and level[j] == 0:
-                level[j] = level[i] + 1
-    graded = all(level[j] == level[i] + 1 for i, sc in enumerate(succ) for _, j in sc)
+    level, graded = _levels(succ)
     return Window(
         robot=robot,
         depth=n,
@@ -92,9 +87,21 @@ def window_of(
         marked=tuple(s in marked for s in order),
         exact=tuple(s in exact_n for s in order),
         dead_end=tuple(not sc for sc in succ),
-        level=tuple(level),
+        level=level,
         graded=graded,
     )
+
+
+def _levels(succ: Sequence[Sequence[tuple[int, int]]]) -> tuple[tuple[int, ...], bool]:
+    """Breadth-first levels of the local states (numbered in discovery order),
+    and whether every transition goes one level down."""
+    level = [0] * len(succ)
+    for i, sc in enumerate(succ):
+        for _, j in sc:
+            if j > i and level[j] == 0:
+                level[j] = level[i] + 1
+    graded = all(level[j] == level[i] + 1 for i, sc in enumerate(succ) for _, j in sc)
+    return tuple(level), graded
 
 
 class WindowCache:
