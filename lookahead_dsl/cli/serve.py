@@ -38,8 +38,9 @@ def register(subparsers) -> None:
                    help="heartbeat period in seconds (default: the spec's)")
     p.add_argument("--on-silence", choices=("wait", "remove"), default=None,
                    help="what to do with a robot silent for 3 periods (default: the spec's)")
-    p.add_argument("--guard", choices=("off", "filter", "rescue"), default="rescue",
-                   help="the blocking answer of the online supervisor (default rescue)")
+    p.add_argument("--guard", choices=("off", "filter", "rescue"), default=None,
+                   help="the blocking answer of the online supervisor (default: the spec's "
+                   "`guard`, or rescue when its lookahead line names none)")
     p.add_argument("--quiet", action="store_true", help="print only the outcome")
     p.set_defaults(func=run)
 

@@ -32,12 +32,20 @@ from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
 from ..online.policy import moves_to_marker
 from ..online.supervisor import Decision, OnlineSupervisor
-from ..semantics.model import Model, Robot
+from ..semantics.model import Lookahead, Model, Robot
 from ..warehouse.robots import robot_models
 from . import protocol
 
 # Faults after which the robot never carries out a permit again.
 FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
+# The host's blocking guard when the spec's lookahead line names none.
+SERVE_GUARD = "rescue"
+
+
+def serve_guard(lookahead: Lookahead) -> str:
+    """The guard the host uses by default: the spec's when its lookahead line
+    names one (``guard off`` included), else ``rescue``."""
+    return lookahead.guard if "guard" in lookahead.written else SERVE_GUARD
 
 
 def pair_safe(decision: Decision, a: int, b: int) -> bool:
@@ -98,10 +106,12 @@ class Fleet:
     """The run's state and the host's decisions (see the module docstring)."""
 
     def __init__(self, model: Model, supervisor: OnlineSupervisor | None = None,
-                 guard: str = "rescue", max_moving: int | None = None) -> None:
+                 guard: str | None = None, max_moving: int | None = None) -> None:
+        """``guard``: the blocking guard (None: :func:`serve_guard` of the spec)."""
         self.model = model
         self.max_moving = max_moving  # None: as many as the rules allow
-        self.sup = supervisor or OnlineSupervisor(model, robot_models(model), guard=guard)
+        self.sup = supervisor or OnlineSupervisor(
+            model, robot_models(model), guard=guard or serve_guard(model.lookahead))
         self.changes = ChangeApplier(self.sup, model.changes)
         self.slots: dict[int, Slot] = {}
         for robot in model.robots:

@@ -44,7 +44,7 @@ def start_record(model: Model, fleet: Fleet) -> dict[str, Any]:
                          "choice": s.choice, "guard": s.guard}}
 
 
-def resumed_fleet(model: Model, path: str, guard: str,
+def resumed_fleet(model: Model, path: str, guard: str | None = None,
                   max_moving: int | None = None) -> tuple[Fleet, str | None]:
     """The fleet rebuilt from the durable records of log ``path``, and its end, if it ended."""
     records = read_journal(path)
@@ -65,10 +65,13 @@ def resumed_fleet(model: Model, path: str, guard: str,
 
 async def serve(model: Model, options: ServerOptions, log: str | None = None,
                 resume: str | None = None, view_port: int | None = None,
-                report: Reporter | None = None, guard: str = "rescue",
+                report: Reporter | None = None, guard: str | None = None,
                 started: Callable[[int, int | None], None] | None = None,
                 max_moving: int | None = None) -> ServeResult:
     """Run the host until the run ends; ``started(port, view_port)`` once listening.
+
+    ``guard`` overrides the spec's blocking guard (None: the spec's, or
+    ``rescue`` when its lookahead line names none).
 
     ``max_moving`` caps the robots moving at once (1: one move at a time)."""
     if resume is not None:

@@ -5,10 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass, fields, replace
 
 from ..semantics.model import Lookahead
+from ..semantics.settings import GUARDS
 from .policy import POLICIES
 from .product import ATTITUDES, READINGS
 
-GUARDS = ("off", "filter", "rescue")
+__all__ = ["GUARDS", "Settings"]
 
 
 @dataclass(frozen=True)
@@ -57,8 +58,8 @@ class Settings:
     def of(cls, spec: Lookahead | None = None, **overrides) -> "Settings":
         """Settings from a spec's lookahead line; ``None`` overrides are ignored."""
         la = spec or Lookahead()
-        base = cls(lookahead=la.n, attitude=la.attitude, reading=la.reading,
-                   choice=la.choice, seed=la.seed, decompose=la.decompose)
+        base = cls(lookahead=la.n, attitude=la.attitude, reading=la.reading, choice=la.choice,
+                   seed=la.seed, decompose=la.decompose, grow=la.grow, guard=la.guard)
         names = {f.name for f in fields(cls)}
         unknown = set(overrides) - names
         if unknown:

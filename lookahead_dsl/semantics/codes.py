@@ -54,6 +54,8 @@ CODES: dict[str, str] = {
     "E401": "lookahead below 1",
     "E402": "conflicting lookahead options",
     "E403": "unknown choice policy",
+    "E404": "unknown blocking guard",
+    "E405": "grown lookahead not above the lookahead",
     # changes during a run
     "E501": "arriving robot redefined",
     "E502": "robot not present at that step",

@@ -154,6 +154,11 @@ class Lookahead:
     choice: str = "smallest"  # "smallest", "largest", "random", "progress"
     seed: int = 0
     decompose: bool = False
+    grow: int = 0  # variable lookahead: retry with N+1 .. grow when stuck (0: off)
+    guard: str = "off"  # the blocking answer: "off", "filter" or "rescue"
+    # The kinds of option the line names ("guard", "reading", ...), like a span
+    # a fact about the text, not the settings: ignored by ==.
+    written: tuple[str, ...] = field(default=(), compare=False, repr=False)
     span: Span | None = _pos()
 
 

@@ -52,6 +52,7 @@ LAYOUT = {
 }
 SCHEMAS = {"calibration": CALIBRATION, "host": HOST, "layout": LAYOUT}
 CHOICES = ("smallest", "largest", "random", "progress")
+GUARDS = ("off", "filter", "rescue")
 
 
 def read_settings(block: Block, report: Report) -> dict[str, int | float | str]:
@@ -174,7 +175,8 @@ def _check_scheme(s: EventScheme, where: dict[str, Span], block: Span, report: R
 
 
 def lookahead(statement: Statement, values: Values, report: Report) -> Lookahead:
-    """``lookahead 3 optimistic window [shortest|slack K] [choice X] [seed S] [decompose]``."""
+    """``lookahead 3 optimistic window [shortest|slack K] [choice X] [seed S] [decompose]
+    [grow M] [guard off|filter|rescue]``."""
     n = values.number(statement.fields["n"])
     fields: dict = {}
     if n is not None and n < 1:
@@ -187,12 +189,23 @@ def lookahead(statement: Statement, values: Values, report: Report) -> Lookahead
         _option(opt, fields, groups, values, report)
     if "seed" in fields and fields.get("choice", "smallest") != "random":
         report.warning("W006", "a seed only matters with `choice random`", groups["seed"])
-    return replace(Lookahead(), **fields, span=statement.span)
+    _check_grow(fields, groups, report)
+    return replace(Lookahead(), **fields, written=tuple(sorted(groups)), span=statement.span)
+
+
+def _check_grow(fields: dict, groups: dict[str, Span], report: Report) -> None:
+    """``grow M`` retries with N+1 .. M, so M must be above N."""
+    grow, n = fields.get("grow"), fields.get("n")
+    if grow is not None and n is not None and grow <= n:
+        report.error("E405", f"`grow {grow}` is not above the lookahead {n}", groups["grow"],
+                     f"grow retries with lookahead {n + 1} .. M when nothing is enabled: "
+                     f"write `grow {n + 1}` or more, or leave it out")
+        del fields["grow"]
 
 
 _GROUP = {"optimistic": "attitude", "conservative": "attitude", "window": "reading",
           "horizon": "reading", "shortest": "path", "slack": "path", "choice": "choice",
-          "seed": "seed", "decompose": "decompose"}
+          "seed": "seed", "decompose": "decompose", "grow": "grow", "guard": "guard"}
 
 
 def _option(opt: Word | Item, fields: dict, groups: dict[str, Span], values: Values, report: Report) -> None:
@@ -213,14 +226,23 @@ def _option(opt: Word | Item, fields: dict, groups: dict[str, Span], values: Val
         k = values.number(opt.args[0])
         if k is not None:
             fields.update(path="slack", slack=k)
-    elif key == "choice":
-        name = opt.args[0]
-        if name.text not in CHOICES:
-            hint = did_you_mean(name.text, CHOICES) or "choices: " + ", ".join(CHOICES)
-            report.error("E403", f"unknown choice policy `{name.text}`", name.span, hint)
-        else:
-            fields["choice"] = name.text
-    elif key == "seed":
-        seed = values.number(opt.args[0])
-        if seed is not None:
-            fields["seed"] = seed
+    elif key in _NAMED:
+        _named(opt.args[0], key, fields, report)
+    elif key in ("seed", "grow"):
+        number = values.number(opt.args[0])
+        if number is not None:
+            fields[key] = number
+
+
+# Options that take one of a few names: (allowed, code, what it is, plural).
+_NAMED = {"choice": (CHOICES, "E403", "choice policy", "choices"),
+          "guard": (GUARDS, "E404", "blocking guard", "guards")}
+
+
+def _named(name: Word, key: str, fields: dict, report: Report) -> None:
+    allowed, code, what, plural = _NAMED[key]
+    if name.text not in allowed:
+        hint = did_you_mean(name.text, allowed) or f"{plural}: " + ", ".join(allowed)
+        report.error(code, f"unknown {what} `{name.text}`", name.span, hint)
+    else:
+        fields[key] = name.text

@@ -222,6 +222,7 @@ class ToNodes(Transformer):
     task_goal = _single("goal")
     seed = _single("seed")
     slack = _single("slack")
+    grow = _single("grow")
 
     def storage(self, meta, ch):
         return Item("storage", [[self._num(c) for c in ch[:-1]], ch[-1]], self._span(meta))
@@ -290,6 +291,9 @@ class ToNodes(Transformer):
 
     def choice(self, meta, ch):
         return Item("choice", [self._word(ch[0])], self._span(meta))
+
+    def guard(self, meta, ch):
+        return Item("guard", [self._word(ch[0])], self._span(meta))
 
     # -- changes --------------------------------------------------------------
 
