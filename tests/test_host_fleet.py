@@ -21,10 +21,12 @@ def case_study():
 
 
 def held_ok(fleet: Fleet) -> None:
+    """No two robots hold one cell; no robot moves into an obstacle (a robot may
+    stand on one: a cell blocked under it, which it may only leave)."""
     cells = [fleet.cell(r) for r in fleet.state] + [p.dst for p in fleet.outstanding()]
     cells = [c for c in cells if not fleet.exempt(c)]
     assert len(cells) == len(set(cells)), f"two robots hold one cell: {cells}"
-    assert not set(cells) & set(fleet.sup.obstacles)
+    assert not {p.dst for p in fleet.outstanding()} & set(fleet.sup.obstacles)
 
 
 def drive(fleet: Fleet, rng: random.Random, ready=None, limit: int = 2000):
@@ -149,3 +151,20 @@ def test_changes_during_a_run_robot_arrives_and_one_fails():
     assert sum(r["kind"] == "change" for r in records) >= 1
     if outcome == "delivered":
         assert fleet.state[4] in fleet.sup.robot_model(4).automaton.marked
+
+
+def test_the_changes_spec_delivers_in_any_report_order_and_new_tasks_start_where_the_robot_is():
+    """specs/warehouse_changes.des: robot 1 gets a task at step 30, whether it is
+    still at work or already delivered; it never drives from its parking spot
+    (cell 0) again, and nobody enters the cell blocked at step 50."""
+    model = load_model("specs/warehouse_changes.des")
+    for seed in range(6):
+        fleet = Fleet(model)
+        outcome, records, most = drive(fleet, random.Random(seed))
+        assert outcome == "delivered", (seed, fleet.last_reason)
+        permits = [r for r in records if r["kind"] == "permit"]
+        from_parking = [r for r in permits if r["robot"] == 1 and r["from"] == 0]
+        assert len(from_parking) == 1, from_parking  # only the very first move
+        changes = [i for i, r in enumerate(records) if r["kind"] == "change"]
+        assert not any(r["kind"] == "permit" and r["to"] == 54 for r in records[changes[-1]:])
+        assert most >= 2

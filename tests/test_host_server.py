@@ -220,8 +220,9 @@ def test_serve_exits_1_when_the_run_blocks(tmp_path, guard, code):
 
 
 def test_changes_of_the_spec_happen_during_serve(tmp_path):
-    """specs/warehouse_changes.des: a robot arrives at step 20, robot 3 fails at 45,
-    cell 44 is blocked at 50; the robots left in the run are delivered."""
+    """specs/warehouse_changes.des: a robot arrives at step 20, robot 1 gets a task
+    at 30, robot 3 fails at 45, cell 54 is blocked at 50; the robots left in the
+    run are delivered."""
     from host_support import load_model
 
     model = load_model("specs/warehouse_changes.des")
@@ -242,10 +243,14 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
     result, robots = run(main())
     recs = read_journal(tmp_path / "run.jsonl")
     assert result.outcome == "delivered"
-    assert [r["count"] for r in recs if r["kind"] == "change"] == [20, 30, 45, 50]
+    # A change takes effect once its step is reached and the moves under way
+    # (at most one per robot) have finished.
+    counts = [r["count"] for r in recs if r["kind"] == "change"]
+    assert len(counts) == 4 and counts == sorted(counts)
+    assert all(step <= n < step + len(tokens) for step, n in zip((20, 30, 45, 50), counts)), counts
     assert result.removed == (3,)  # it failed
     assert robots[4].moves and robots[4].delivered  # the late robot did its task
     first4 = next(r for r in recs if r["kind"] == "permit" and r["robot"] == 4)
     assert sum(r["kind"] == "done" for r in recs[:recs.index(first4)]) >= 20
     after_block = recs[[i for i, r in enumerate(recs) if r["kind"] == "change"][-1]:]
-    assert not any(r["kind"] == "permit" and r["to"] == 44 for r in after_block)
+    assert not any(r["kind"] == "permit" and r["to"] == 54 for r in after_block)

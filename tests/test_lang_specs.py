@@ -124,7 +124,8 @@ def test_changes_spec_holds_every_kind_of_change():
     m = load(str(ROOT / "specs" / "warehouse_changes.des"))
     kinds = [(c.step, c.kind) for c in m.changes]
     assert kinds == sorted(kinds) and {k for _, k in kinds} == {"arrive", "fail", "block"}
-    assert m.lookahead.path == "slack" and m.lookahead.slack == 1
+    assert m.lookahead.path == "slack" and m.lookahead.slack == 2
+    assert (m.lookahead.attitude, m.lookahead.guard) == ("optimistic", "rescue")
     assert m.host.address == "192.168.0.10" and m.robot(2).calibration.wheel_diameter == 43.2
     assert m.robot(1).calibration.drive_speed == 120.0 and m.robot(1).token == "robot-1-key"
     assert len(m.robot(2).tasks) == 2

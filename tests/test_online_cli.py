@@ -27,7 +27,7 @@ GOLDEN = {
     "paper_22_27_26": [CASE, "--at", "22,27,26", "--steps", "3"],
     "remark2_22_27_26_10": ["specs/paper_remark2.des", "--at", "22,27,26,10", "--steps", "2"],
     "paper_horizon_rescue": [CASE, "--reading", "horizon", "--guard", "rescue"],
-    "changes_rescue": ["specs/warehouse_changes.des", "--attitude", "optimistic", "--guard", "rescue"],
+    "changes_rescue": ["specs/warehouse_changes.des"],  # its own settings: optimistic, slack 2, guard rescue
 }
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import networkx as nx
 import pytest
 
@@ -241,3 +243,44 @@ def test_a_task_may_start_at_the_last_goal(path):
     rm = robot_models(model)[0]
     assert rm.cells.count(64) >= 2 and rm.cells[-1] == 71
     assert _paths(rm, 0, rm.delivery)
+
+
+def test_slack_one_equals_shortest_when_the_first_move_goes_north():
+    # Start 70 in the bottom row, item 59 entered from 49: every way starts
+    # north.  The waiting area is no grid cell, so that is no reversal:
+    # `slack 1` (no even detour fits) must give the shortest model, as on a
+    # grid every detour is an even number of moves.
+    base = case_study()
+    robots = (Robot(1, (Task(70, 59, 68),)),)
+    shortest = robot_models(Model("x", warehouse=base.warehouse, robots=robots))[0]
+    slack = robot_models(Model("x", warehouse=base.warehouse, robots=robots,
+                               lookahead=case_study(path="slack", slack=1).lookahead))[0]
+    assert shortest.cells[shortest.automaton.delta[0][15]] == 70
+    assert _paths(slack, 0, slack.delivery) == _paths(shortest, 0, shortest.delivery)
+    assert all(p[:3] == (0, 70, 60) for p in _paths(slack, 0, slack.delivery))
+
+
+def test_resume_at_the_delivery_with_new_tasks_sets_off_from_the_last_goal():
+    from lookahead_dsl.warehouse.robots import resume_model
+
+    model = case_study(path="slack", slack=2)
+    robot = model.robots[0]  # start 7, item 32, goal 70
+    rm = robot_model(model, robot)
+    more = replace(robot, tasks=robot.tasks + (Task(70, 59, 68),))
+    new = resume_model(model, more, rm, rm.delivery)
+    assert new.cells[0] == 71 and 0 not in new.cells  # never back to the parking spot
+    assert new.direction[next(iter(new.automaton.delta[0]))] == "north"
+    paths = _paths(new, 0, new.delivery)
+    assert paths and all(p[:2] == (71, 70) and p[-2:] == (68, 71) and 59 in p for p in paths)
+    assert new.automaton.marked == {new.delivery} and new.delivery != 0
+
+
+@pytest.mark.parametrize("path", ["shortest", "slack"])
+def test_resume_with_the_goal_blocked_is_a_diagnostic(path):
+    from lookahead_dsl.warehouse.robots import resume_model
+
+    model = case_study(path=path, slack=2)
+    robot = model.robots[0]
+    rm = robot_model(model, robot)
+    with pytest.raises(DiagnosticError, match="no path from cell 42 to cell 70"):
+        resume_model(model, robot, rm, rm.state_of(42), blocked={70})

@@ -4,13 +4,17 @@ Each :class:`~lookahead_dsl.semantics.model.Change` takes effect when its
 event count is reached.  Only the robot models a change touches are rebuilt:
 
 - ``arrive``: the new robot's model is built and it joins at its waiting
-  state (an existing robot gets a new model for its new tasks, from waiting).
+  state; a robot already in the run (at work or delivered) gets its new
+  tasks after the old ones, replanned from where it stands
+  (``resume_model``; a delivered robot goes back onto its last goal).
 - ``fail``: the robot leaves the supervisor; with ``mode="obstacle"`` its
-  cell becomes an obstacle that no robot may enter.
+  cell becomes an obstacle that no robot may enter, handled like a blocked
+  cell (the robots whose way it was are replanned around it).
 - ``block``: the cell becomes an obstacle; every robot whose remaining model
   uses it is replanned around it from where it stands
-  (``resume_model(..., blocked=...)``); a robot with no way around keeps its
-  model and may not enter the cell (the run then reports it blocked).
+  (``resume_model(..., blocked=...)``; a robot standing on the cell may
+  leave it but not come back); a robot with no way around keeps its model
+  and may not enter the cell (the run then reports it blocked).
 """
 
 from __future__ import annotations
@@ -88,14 +92,14 @@ class ChangeApplier:
         assert robot is not None
         pos = self._positions(state)
         old = self.model.robot(robot.id)
-        running = robot.id in pos and pos[robot.id] not in self.sup.robot_model(robot.id).automaton.marked
-        if old is not None and running:  # more tasks for a robot still at work
+        present = old is not None and robot.id in pos
+        if present:  # more tasks for a robot in the run (at work or delivered)
             robot = replace(old, tasks=old.tasks + robot.tasks)
         others = tuple(r for r in self.model.robots if r.id != robot.id)
         self.model = replace(self.model, robots=others + (robot,))
         self.sup.model = self.model
         blocked = frozenset(self.blocked)
-        if running:
+        if present:  # it goes on from where it stands, not from its parking spot
             rm = self.build(self.model, robot.id, blocked, self.sup.robot_model(robot.id), pos[robot.id])
             what = f"robot {robot.id} gets {len(c.robot.tasks)} more task(s)"  # type: ignore[union-attr]
         else:
@@ -112,12 +116,11 @@ class ChangeApplier:
             return state, f"robot {rid} fails (not running)"
         cell = self.sup.robot_model(rid).cells[pos.pop(rid)]
         self.sup.remove_robot(rid)
-        what = f"robot {rid} fails and is removed"
+        state = self._rebuild_from(pos)
         if c.mode == "obstacle" and cell not in self.sup.mutex.exempt:
-            self.blocked.add(cell)
-            self.sup.set_obstacles(self.blocked)
-            what = f"robot {rid} fails and stays at cell {cell} as an obstacle"
-        return self._rebuild_from(pos), what
+            # like a blocked cell: the robots whose way it was go round it
+            return self._block(cell, state), f"robot {rid} fails and stays at cell {cell} as an obstacle"
+        return state, f"robot {rid} fails and is removed"
 
     def _block(self, cell: int, state):
         self.blocked.add(cell)

@@ -41,7 +41,10 @@ class CompletionGuard:
         self._last = ()
 
     def reach_cells(self, rid: int, s: int) -> frozenset[int]:
-        """Cells robot ``rid`` can still visit from state ``s`` (guarded cells only)."""
+        """Cells robot ``rid`` can still enter from state ``s`` (guarded cells only).
+
+        The cell it stands on counts only when a later state returns to it
+        (a later task passing the same cell)."""
         key = (rid, s)
         got = self._reach.get(key)
         if got is None:
@@ -55,7 +58,7 @@ class CompletionGuard:
                     if t not in seen:
                         seen.add(t)
                         todo.append(t)
-            got = self._reach[key] = self.mutex.cells_of(rid, {rm.cells[t] for t in seen} - {rm.cells[s]})
+            got = self._reach[key] = self.mutex.cells_of(rid, {rm.cells[t] for t in seen if t != s})
         return got
 
     def free(self, rid: int, s: int, held: dict[int, int]) -> tuple[bool, int | None]:

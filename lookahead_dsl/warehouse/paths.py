@@ -68,6 +68,8 @@ def slack_leg(
     ``heading`` is the direction the robot faces on arrival at ``source``
     (None: any), so the first move cannot reverse either.
     """
+    if target not in graph:  # e.g. a goal blocked during a run
+        raise NoPath(source, target)
     dist = distances_to(graph, target)
     if source not in graph or source not in dist:
         raise NoPath(source, target)

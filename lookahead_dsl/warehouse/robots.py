@@ -27,7 +27,7 @@ from typing import Hashable, Iterable
 
 from ..automata.automaton import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError
-from ..semantics.model import DIRECTIONS, Lookahead, Model, Robot, Task
+from ..semantics.model import DIRECTIONS, OPPOSITE, Lookahead, Model, Robot, Task
 from .grid import grid_graph, rack_passage
 from .paths import Leg, NoPath, shortest_leg, slack_leg
 
@@ -145,18 +145,30 @@ def resume_model(
     The new model's initial state 0 is the cell of ``state``; from there it
     follows the same plan (the rest of the current leg, the item, the later
     tasks, 71) with paths that avoid ``blocked``, e.g. cells blocked during a
-    run (the paper's Remark 2).  Raises :class:`DiagnosticError` when the
-    rest cannot be done.
+    run (the paper's Remark 2).  When ``robot`` has more tasks than
+    ``current`` (tasks added during a run), they follow; a robot already at
+    the delivery goes back onto its last goal and sets off from there.
+    Raises :class:`DiagnosticError` when the rest cannot be done.
     """
     index, part = current.part[state]
     if part == "waiting":
         return robot_model(model, robot, blocked=blocked, lookahead=lookahead)
-    plan = _Plan.of(model, robot, blocked, lookahead)
-    builder = _Builder(current.cells[state], plan.labels, (index, part))
+    here = current.cells[state]
+    plan = _Plan.of(model, robot, blocked, lookahead, leave=here)
+    builder = _Builder(here, plan.labels, (index, part))
     if part == "delivery":
-        return builder.finish(plan)
-    prev = _add_task(builder, plan, index, builder.initial, resume=part)
-    for later in range(index + 1, len(robot.tasks)):
+        done = len(current.tasks)
+        if len(robot.tasks) <= done:
+            return builder.finish(plan)
+        # New tasks for a delivered robot: back from the delivery spot onto
+        # the last goal, then on from there (not from the parking spot).
+        prev = builder.add_point(robot.tasks[done - 1].goal, (done - 1, "deliver"))
+        builder.move(builder.initial, plan.labels[OPPOSITE[_DELIVERY_MOVE]], prev)
+        first_new = done
+    else:
+        prev = _add_task(builder, plan, index, builder.initial, resume=part)
+        first_new = index + 1
+    for later in range(first_new, len(robot.tasks)):
         prev = _add_task(builder, plan, later, prev)
     return _deliver(builder, plan, prev)
 
@@ -174,12 +186,17 @@ class _Plan:
     labels: dict[str, int]
 
     @staticmethod
-    def of(model, robot, blocked, lookahead) -> "_Plan":
+    def of(model, robot, blocked, lookahead, leave: int | None = None) -> "_Plan":
+        """``leave``: the cell the robot stands on; when it is blocked (a cell
+        blocked under a robot) the robot may still leave it, never re-enter."""
         if model.warehouse is None:
             raise DiagnosticError(Diagnostic("E401", "the spec has no warehouse", None))
         events, direction = robot_events(model, robot)
         labels = {d: l for l, d in direction.items()}
-        graph = grid_graph(model.warehouse, blocked)
+        blocked = frozenset(blocked)
+        graph = grid_graph(model.warehouse, blocked - {leave})
+        if leave in blocked and leave in graph:
+            graph.remove_edges_from(list(graph.in_edges(leave)))
         return _Plan(model, robot, graph, lookahead or model.lookahead, events, direction, labels)
 
     @property
@@ -205,6 +222,9 @@ class _Plan:
             raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}")
 
 
+# The move from the last goal into the delivery (the spot south of the goal).
+_DELIVERY_MOVE = "south"
+
 # Where a resumed task picks up: 0 reach the start, 1 fetch, 2 in the rack,
 # 3 deliver to the goal.
 _STAGE = {"start": 0, "approach": 0, "fetch": 1, "item": 2, "exit": 3, "deliver": 3}
@@ -218,9 +238,10 @@ def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = 
     first = _STAGE[resume] if resume else 0
     at, heading = prev, None
     if first == 0 and resume is None and index == 0:
+        # From the waiting area, which is no grid cell: any first move is
+        # allowed (as with `shortest`), north included.
         at = builder.add_point(task.start, (index, "start"))
         builder.move(prev, plan.labels["south"], at)
-        heading = "south"
     elif first == 0 and resume != "start":
         leg = plan.leg(task, builder.cells[prev], task.start, None)
         at = builder.add_leg(leg, prev, (index, "approach"))
@@ -241,7 +262,7 @@ def _deliver(builder, plan: _Plan, prev: int) -> RobotModel:
     """The last goal's move into the delivery, and the finished model."""
     last = max(len(plan.robot.tasks) - 1, 0)
     goal = builder.add_point(plan.warehouse.delivery_cell, (last, "delivery"))
-    builder.move(prev, plan.labels["south"], goal)
+    builder.move(prev, plan.labels[_DELIVERY_MOVE], goal)
     return builder.finish(plan)
 
 
