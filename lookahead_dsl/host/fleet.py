@@ -54,13 +54,8 @@ def pair_safe(decision: Decision, a: int, b: int) -> bool:
     orders.  Moves of independent groups commute inside the product of their SUPs."""
     if a not in decision.enabled or b not in decision.enabled:
         return False
-    for g in decision.supervisors:
-        if a in g.enabled and b in g.enabled:
-            for x, y in ((a, b), (b, a)):
-                mid = g.after(x)
-                if mid is None or g.after(y, mid) is None:
-                    return False
-    return True
+    return all(g.both_orders(a, b) for g in decision.supervisors
+               if a in g.enabled and b in g.enabled)
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,7 @@ class Completion:
         return self.order is not None
 
 
-def _free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> list[int] | None:
+def free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> list[int] | None:
     """Labels of a path from ``start`` to a marker state avoiding ``forbidden(cell)``."""
     if start in g.marked:
         return []
@@ -70,7 +70,7 @@ def completion_order(
     while pending:
         for k, (rid, g, cells, s) in enumerate(pending):
             held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
-            path = _free_path(g, cells, s, lambda c: c in obstacles or (
+            path = free_path(g, cells, s, lambda c: c in obstacles or (
                 c in held and mutex.clash(rid, held[c], c)))
             if path is not None:
                 order.append(rid)

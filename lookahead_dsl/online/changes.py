@@ -92,8 +92,8 @@ class ChangeApplier:
         assert robot is not None
         pos = self._positions(state)
         old = self.model.robot(robot.id)
-        present = old is not None and robot.id in pos
-        if present:  # more tasks for a robot in the run (at work or delivered)
+        present = robot.id in pos  # in the run: at work or delivered
+        if old is not None and present:  # more tasks, after its own
             robot = replace(old, tasks=old.tasks + robot.tasks)
         others = tuple(r for r in self.model.robots if r.id != robot.id)
         self.model = replace(self.model, robots=others + (robot,))

@@ -9,10 +9,9 @@ in robots) before the greedy search runs.
 
 from __future__ import annotations
 
-from collections import deque
 from typing import Any, Sequence
 
-from .blocking import Completion, _needs
+from .blocking import Completion, _needs, free_path
 from .conflicts import MutexTable
 
 
@@ -80,22 +79,8 @@ class CompletionGuard:
 
     def _search(self, rid: int, s: int, blockers: frozenset[int]) -> tuple[bool, int | None]:
         rm = self._models[rid]
-        g, cells = rm.automaton, rm.cells
-        if s in g.marked:
-            return True, None
-        first: dict[int, int | None] = {s: None}
-        todo = deque([s])
-        while todo:
-            u = todo.popleft()
-            for lab in sorted(g.delta[u]):
-                t = g.delta[u][lab]
-                if t in first or cells[t] in blockers:
-                    continue
-                first[t] = lab if u == s else first[u]
-                if t in g.marked:
-                    return True, first[t]
-                todo.append(t)
-        return False, None
+        path = free_path(rm.automaton, rm.cells, s, blockers.__contains__)
+        return path is not None, (path[0] if path else None)
 
     def check(self, ids: Sequence[int], state: tuple[int, ...]) -> Completion:
         pending = {r: s for r, s in zip(ids, state) if s not in self._models[r].automaton.marked}

@@ -309,12 +309,7 @@ class OnlineSupervisor:
             return False
         if ga[0] is not gb[0]:
             return True  # independent groups: the moves commute
-        g = ga[0]
-        for x, y in ((a, b), (b, a)):
-            mid = g.after(x)
-            if mid is None or g.after(y, mid) is None:
-                return False
-        return True
+        return ga[0].both_orders(a, b)
 
 
 def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:

@@ -37,6 +37,14 @@ class GroupSupervisor:
                 return v if self.alive[v] else None
         return None
 
+    def both_orders(self, a: int, b: int) -> bool:
+        """From q, ``a`` then ``b`` and ``b`` then ``a`` both stay inside this SUP."""
+        for x, y in ((a, b), (b, a)):
+            mid = self.after(x)
+            if mid is None or self.after(y, mid) is None:
+                return False
+        return True
+
 
 def _sweep(p: Product, unc: frozenset[int]) -> list[bool]:
     """Greatest fixpoint on a topologically ordered product, one backward pass."""
