@@ -1,12 +1,18 @@
-"""A run replayed over the warehouse grid: a self-contained animated SVG or HTML page.
+"""A run replayed over the warehouse grid: a self-contained animated SVG.
 
-The picture draws the grid (racks dark, blocked cells hatched grey), each
-robot as a coloured disc that jumps from cell to cell at every event
-(SMIL ``<animate>``, no script), and, at each step, the moves the robot's
-model offers there that the supervisor disabled, as short red bars on the
-side of the cell they would leave by.  The HTML page wraps the same SVG with
-a legend and the step list.  Nothing depends on time or paths, so the output
-is deterministic.
+The picture is laid out like ``lookahead render --grid`` (same palette from
+:mod:`.palette`, same cell pitch, racks dark, blocked cells hatched, the
+waiting band above and the delivery band below, path regions tinted and
+item racks outlined in the robot's colour).  Each robot is a disc in its
+colour labelled with its number; it rests on its cell for most of a step and
+then glides to the next one (SMIL ``<animateTransform>``, one keyframe per
+frame, no script).  At each step the moves the robot's model offers there
+and the supervisor disabled are drawn as red arrows stopped by a bar, on the
+side of the cell they would leave by (the arrow in the robot's colour, the bar
+red); a caption gives the step, the cells,
+SUP(q), the enabled events and the fired one.  :mod:`.replay_page` wraps the
+same SVG in an HTML page with play/pause and a step slider.  Nothing depends
+on time or paths: the output is deterministic.
 """
 
 from __future__ import annotations
@@ -15,87 +21,126 @@ import html
 import json
 from typing import Any, Sequence
 
-from ..semantics.model import MOVES, Model, Warehouse
+from ..semantics.model import Model, Warehouse
+from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
+from .replay_frames import Frame, replay_frames
 
-CELL = 40
-PAD = 30
-STEP_SECONDS = 0.6
-COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
-           "#17becf", "#bcbd22", "#7f7f7f")
-
-
-def _warehouse(model: Model) -> Warehouse:
-    if model.warehouse is None:
-        raise ValueError("the spec has no warehouse to replay on")
-    return model.warehouse
-
-
-def _centre(model: Model, cell: int, robot_index: int) -> tuple[float, float]:
-    w = _warehouse(model)
-    if cell == w.waiting:
-        return PAD + (robot_index + 0.5) * CELL * 0.6, PAD * 0.5
-    if cell == w.delivery_cell:
-        return PAD + (robot_index + 0.5) * CELL * 0.6, PAD * 1.5 + w.rows * CELL
-    r, c = w.coords(cell)
-    return PAD + (c + 0.5) * CELL, PAD + (r + 0.5) * CELL
+PITCH = 72  # between cell centres, as in the grid picture
+SIDE = 52
+MARGIN = 24
+BAND_H = 44
+GAP = 28
+LEGEND_W = 200
+STEP_SECONDS = 0.8
+# Rest on the cell, then move quickly: the pace of each step's glide.
+SPLINE = "0.8 0 0.95 1"
 
 
-def _grid(model: Model) -> list[str]:
-    w = _warehouse(model)
+class Layout:
+    """Where things go on the picture of warehouse ``w``."""
+
+    def __init__(self, w: Warehouse, ids: Sequence[int]):
+        self.w = w
+        self.ids = list(ids)
+        self.top = MARGIN + BAND_H + GAP
+        self.grid_w = (w.cols - 1) * PITCH + SIDE
+        self.grid_h = (w.rows - 1) * PITCH + SIDE
+        self.delivery_y = self.top + self.grid_h + GAP
+        self.width = 2 * MARGIN + self.grid_w + LEGEND_W
+        self.height = self.delivery_y + BAND_H + 60
+        slots = max(len(self.ids), 1)
+        self.spacing = min(40.0, (self.grid_w - 200) / slots)
+        self.radius = min(16.0, self.spacing * 0.45)
+
+    def cell_box(self, cell: int) -> tuple[float, float]:
+        """Top-left corner of a grid cell."""
+        r, c = self.w.coords(cell)
+        return MARGIN + c * PITCH, self.top + r * PITCH
+
+    def in_grid(self, cell: int) -> bool:
+        return 1 <= cell <= self.w.rows * self.w.cols
+
+    def centre(self, cell: int) -> tuple[float, float]:
+        x, y = self.cell_box(cell)
+        return x + SIDE / 2, y + SIDE / 2
+
+    def disc(self, cell: int, rid: int) -> tuple[float, float]:
+        """Where robot ``rid``'s disc sits when it is at ``cell``."""
+        if self.in_grid(cell):
+            x, y = self.centre(cell)
+            return x + 4, y + 5
+        slot = self.ids.index(rid) if rid in self.ids else 0
+        x = MARGIN + 200 + (slot + 0.5) * self.spacing
+        band_y = MARGIN if cell == self.w.waiting else self.delivery_y
+        return x, band_y + BAND_H / 2
+
+
+def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) -> list[str]:
+    w = lay.w
+    x, y = lay.cell_box(cell)
+    box = f'x="{x}" y="{y}" width="{SIDE}" height="{SIDE}" rx="2"'
     out = []
-    racks, blocked = w.rack_cells, w.blocked
-    for cell in range(1, w.rows * w.cols + 1):
-        r, c = w.coords(cell)
-        fill = "#333" if cell in racks else ("#bbb" if cell in blocked else "#fff")
-        x, y = PAD + c * CELL, PAD + r * CELL
-        out.append(f'<rect x="{x}" y="{y}" width="{CELL}" height="{CELL}" fill="{fill}" stroke="#999"/>')
-        colour = "#eee" if cell in racks else "#999"
-        out.append(f'<text x="{x + 3}" y="{y + 11}" font-size="9" fill="{colour}">{cell}</text>')
-    out.append(f'<text x="{PAD}" y="{PAD * 0.5 - 8}" font-size="10">waiting {w.waiting}</text>')
-    out.append(f'<text x="{PAD}" y="{PAD * 1.5 + w.rows * CELL + 18}" font-size="10">'
-               f'delivery {w.delivery_cell}</text>')
+    if cell in w.rack_cells:
+        stroke = items.get(cell)
+        extra = f' stroke="{stroke}" stroke-width="5"' if stroke else f' stroke="{OUTLINE}"'
+        out.append(f'<rect {box} fill="{RACK}"{extra}/>')
+    elif cell in w.blocked:
+        out.append(f'<rect {box} fill="url(#hatch)" stroke="{OUTLINE}"/>')
+    else:
+        out.append(f'<rect {box} fill="white"/>')
+        share = SIDE / max(len(users), 1)
+        for k, colour in enumerate(users):
+            out.append(f'<rect x="{x + k * share:.1f}" y="{y}" width="{share:.1f}" height="{SIDE}" '
+                       f'fill="{tint(colour)}"/>')
+        out.append(f'<rect {box} fill="none" stroke="{OUTLINE}"/>')
+    fg = "white" if cell in w.rack_cells else "#222"
+    out.append(f'<text x="{x + 5}" y="{y + 16}" font-size="14" fill="{fg}">{cell}</text>')
     return out
 
 
-def _offered(robots: Sequence[Any], rid: int, cell: int) -> dict[int, str]:
-    """label -> direction of every move robot ``rid``'s model has out of ``cell``."""
+def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
+    w = lay.w
+    users: dict[int, list[str]] = {}
     for rm in robots:
-        if rm.robot == rid:
-            out = {}
-            for s, c in enumerate(rm.cells):
-                if c == cell:
-                    for lab in rm.automaton.delta[s]:
-                        out[lab] = rm.direction.get(lab, "")
-            return out
-    return {}
+        for cell in sorted(set(rm.cells)):
+            users.setdefault(cell, []).append(colour_of_robot(rm.robot))
+    items = {t.item: colour_of_robot(rm.robot) for rm in robots for t in rm.tasks}
+    out = ['<defs><pattern id="hatch" width="8" height="8" patternUnits="userSpaceOnUse">'
+           f'<rect width="8" height="8" fill="{BLOCKED}"/>'
+           '<path d="M0,8 L8,0" stroke="#666" stroke-width="1.2"/></pattern></defs>',
+           '<rect width="100%" height="100%" fill="white"/>']
+    for cell in range(1, w.rows * w.cols + 1):
+        out += _cell_rect(lay, cell, users.get(cell, []), items)
+    for y, cell, text in ((MARGIN, w.waiting, "waiting area"), (lay.delivery_y, w.delivery_cell, "delivery")):
+        out.append(f'<rect x="{MARGIN}" y="{y}" width="{lay.grid_w}" height="{BAND_H}" fill="{BAND}" '
+                   f'stroke="{OUTLINE}"/>')
+        out.append(f'<text x="{MARGIN + 12}" y="{y + BAND_H / 2 + 6}" font-size="16">'
+                   f'{cell} – {text}</text>')
+    return out
 
 
-def _disabled_marks(model, robots, steps, total) -> list[str]:
+def _legend(lay: Layout, robots: Sequence[Any]) -> list[str]:
+    x = MARGIN + lay.grid_w + 24
     out = []
-    for i, step in enumerate(steps):
-        marks = []
-        enabled = set(step["enabled"])
-        w = _warehouse(model)
-        for k, (rid, cell) in enumerate(zip(step["robots"], step["state"])):
-            if cell in (w.waiting, w.delivery_cell):
-                continue
-            x, y = _centre(model, cell, k)
-            for lab, direction in sorted(_offered(robots, rid, cell).items()):
-                if lab in enabled or direction not in MOVES:
-                    continue
-                dr, dc = MOVES[direction]
-                bx, by = x + dc * CELL * 0.42, y + dr * CELL * 0.42
-                hx, hy = (CELL * 0.3, 3) if dr else (3, CELL * 0.3)
-                marks.append(f'<rect x="{bx - hx / 2:.1f}" y="{by - hy / 2:.1f}" width="{hx:.1f}" '
-                             f'height="{hy:.1f}" fill="#e00"><title>{lab} disabled</title></rect>')
-        if marks:
-            out.append(f'<g visibility="hidden">{"".join(marks)}{_only_at(i, len(steps), total)}</g>')
+    for k, rm in enumerate(robots):
+        y = lay.top + k * 26
+        tasks = "; ".join(f"{t.start} → {t.item} → {t.goal}" for t in rm.tasks)
+        out.append(f'<rect x="{x}" y="{y}" width="66" height="20" fill="{colour_of_robot(rm.robot)}"/>')
+        out.append(f'<text x="{x + 6}" y="{y + 15}" font-size="13" font-weight="bold" fill="white">'
+                   f'robot {rm.robot}</text>')
+        out.append(f'<text x="{x + 72}" y="{y + 15}" font-size="12">{html.escape(tasks)}</text>')
+    y = lay.top + len(robots) * 26 + 14
+    out.append(f'<path d="M{x},{y} h22" stroke="{DISABLED}" stroke-width="3"/>'
+               f'<rect x="{x + 22}" y="{y - 9}" width="6" height="18" rx="2" fill="{DISABLED}"/>')
+    out.append(f'<text x="{x + 36}" y="{y + 5}" font-size="12">move disabled</text>')
     return out
 
 
 def _only_at(i: int, frames: int, total: float) -> str:
     """A looping animation that shows its parent during frame ``i`` only."""
     a, b = i / frames, (i + 1) / frames
+    if frames == 1:
+        return ""
     if i == 0:
         values, times = "visible;hidden", f"0;{b:.6f}"
     elif i + 1 == frames:
@@ -106,70 +151,114 @@ def _only_at(i: int, frames: int, total: float) -> str:
             f'dur="{total:.2f}s" calcMode="discrete" repeatCount="indefinite"/>')
 
 
-def _robots(model, steps, total) -> list[str]:
-    ids: list[int] = sorted({r for s in steps for r in s["robots"]})
+def _edge_points(lay: Layout, a: int, b: int):
+    """The facing edges of a move from cell ``a`` to ``b``: (start, bar centre, direction)."""
+    w = lay.w
+    if lay.in_grid(a) and lay.in_grid(b):
+        (ax, ay), (bx, by) = lay.centre(a), lay.centre(b)
+        dx, dy = (bx > ax) - (bx < ax), (by > ay) - (by < ay)
+        start = (ax + dx * SIDE / 2, ay + dy * SIDE / 2)
+    elif a == w.waiting and lay.in_grid(b):
+        bx, _ = lay.centre(b)
+        dx, dy, start = 0, 1, (bx, MARGIN + BAND_H)
+    elif b == w.delivery_cell and lay.in_grid(a):
+        ax, ay = lay.centre(a)
+        dx, dy, start = 0, 1, (ax, ay + SIDE / 2)
+    else:
+        return None
+    return start, (start[0] + dx * GAP * 0.7, start[1] + dy * GAP * 0.7), (dx, dy)
+
+
+def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
+    points = _edge_points(lay, a, b)
+    if points is None:
+        return ""
+    (sx, sy), (bx, by), (dx, dy) = points
+    hx, hy = (7, 26) if dx else (26, 7)
+    return (f'<g><title>robot {rid}: {label} ({a} → {b}) disabled</title>'
+            f'<path d="M{sx:.1f},{sy:.1f} L{bx - dx * 3:.1f},{by - dy * 3:.1f}" stroke="{colour_of_robot(rid)}" '
+            f'stroke-width="3.5"/><rect x="{bx - hx / 2:.1f}" y="{by - hy / 2:.1f}" width="{hx}" '
+            f'height="{hy}" rx="2" fill="{DISABLED}" stroke="white" stroke-width="1"/></g>')
+
+
+def _caption(lay: Layout, i: int, f: Frame) -> str:
+    y = lay.delivery_y + BAND_H + 26
+    return (f'<text x="{MARGIN}" y="{y}" font-size="15">{html.escape(f.caption(i))}</text>')
+
+
+def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
+    """Per frame: the disabled moves and the caption, shown during that frame only."""
     out = []
-    for k, rid in enumerate(ids):
-        xs, ys = [], []
-        for s in steps:
-            if rid in s["robots"]:
-                j = s["robots"].index(rid)
-                x, y = _centre(model, s["state"][j], j)
-            else:
-                x, y = -CELL, -CELL
-            xs.append(f"{x:.1f}")
-            ys.append(f"{y:.1f}")
-        colour = COLOURS[k % len(COLOURS)]
-        anim = "".join(
-            f'<animate attributeName="{a}" values="{";".join(v)}" dur="{total:.2f}s" '
-            f'calcMode="discrete" repeatCount="indefinite"/>' for a, v in (("cx", xs), ("cy", ys)))
-        out.append(f'<circle r="{CELL * 0.3}" cx="{xs[0]}" cy="{ys[0]}" fill="{colour}" stroke="#000">'
-                   f'<title>robot {rid}</title>{anim}</circle>')
+    for i, f in enumerate(frames):
+        marks = "".join(_disabled_mark(lay, *d) for d in f.disabled)
+        hidden = ' visibility="hidden"' if i else ""
+        out.append(f'<g class="frame"{hidden}>{marks}{_caption(lay, i, f)}'
+                   f'{_only_at(i, len(frames), total)}</g>')
+    return out
+
+
+def _discs(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
+    out = []
+    n = len(frames)
+    times = ";".join(f"{i / n:.6f}" for i in range(n)) + ";1"
+    splines = ";".join([SPLINE] * n)
+    for rid in lay.ids:
+        spots, seen = [], []
+        for f in frames:
+            cell = f.cell_of(rid)
+            seen.append(cell is not None)
+            spots.append(lay.disc(cell, rid) if cell is not None else None)
+        first = next(p for p in spots if p is not None)
+        filled = []
+        for p in spots:
+            first = p or first
+            filled.append(first)
+        filled.append(filled[-1])  # the last frame rests until the loop restarts
+        values = ";".join(f"{x:.1f},{y:.1f}" for x, y in filled)
+        move = (f'<animateTransform attributeName="transform" type="translate" values="{values}" '
+                f'keyTimes="{times}" calcMode="spline" keySplines="{splines}" dur="{total:.2f}s" '
+                f'repeatCount="indefinite"/>') if n > 1 else ""
+        show = ""
+        if not all(seen):
+            vis = ";".join("visible" if s else "hidden" for s in seen)
+            show = (f'<animate attributeName="visibility" values="{vis}" '
+                    f'keyTimes="{";".join(f"{i / n:.6f}" for i in range(n))}" dur="{total:.2f}s" '
+                    f'calcMode="discrete" repeatCount="indefinite"/>')
+        x0, y0 = filled[0]
+        out.append(f'<g class="robot" data-robot="{rid}" transform="translate({x0:.1f},{y0:.1f})">'
+                   f'<title>robot {rid}</title>{move}{show}'
+                   f'<circle r="{lay.radius:.1f}" fill="{colour_of_robot(rid)}" stroke="#222" '
+                   f'stroke-width="1.5"/><text text-anchor="middle" y="5" font-size="14" '
+                   f'font-weight="bold" fill="white">{rid}</text></g>')
     return out
 
 
 def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> str:
     """The animated SVG of a run (``trace``: the JSON of ``lookahead run``)."""
-    w = _warehouse(model)
-    steps = list(trace["steps"])
-    final = {"state": trace["final_state"], "robots": trace["robots"], "enabled": [], "fired": None}
-    frames = steps + [final]
-    total = max(len(frames), 1) * STEP_SECONDS
-    width = 2 * PAD + w.cols * CELL
-    height = 3 * PAD + w.rows * CELL + 10
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-             f'viewBox="0 0 {width} {height}" font-family="sans-serif">']
-    parts += _grid(model)
-    parts += _disabled_marks(model, robots, frames, total)
-    parts += _robots(model, frames, total)
-    outcome = html.escape(f"{trace['outcome']}: {trace['events_fired']} events, "
-                          f"largest SUP {trace['max_supervisor_states']}")
-    parts.append(f'<text x="{PAD}" y="{height - 4}" font-size="11">{outcome}</text>')
+    if model.warehouse is None:
+        raise ValueError("the spec has no warehouse to replay on")
+    frames = replay_frames(robots, trace)
+    ids = sorted({r for f in frames for r in f.robots})
+    lay = Layout(model.warehouse, ids)
+    total = len(frames) * STEP_SECONDS
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{lay.width}" height="{lay.height}" '
+             f'viewBox="0 0 {lay.width} {lay.height}" font-family="Helvetica, Arial, sans-serif" '
+             f'data-step-seconds="{STEP_SECONDS}" data-frames="{len(frames)}">']
+    parts += _grid(lay, robots)
+    parts += _legend(lay, robots)
+    parts += _frames(lay, frames, total)
+    parts += _discs(lay, frames, total)
+    outcome = f"{trace['outcome']}: {trace['events_fired']} events, largest SUP(q) {trace['max_supervisor_states']}"
+    parts.append(f'<text x="{MARGIN}" y="{lay.delivery_y + BAND_H + 48}" font-size="13" '
+                 f'fill="#555">{html.escape(outcome)}</text>')
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
 
-def replay_html(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> str:
-    """A self-contained page: the animated SVG, a legend and the steps."""
-    svg = replay_svg(model, robots, trace)
-    rows = []
-    for i, s in enumerate(trace["steps"]):
-        rows.append(f"<tr><td>{i}</td><td>{html.escape(str(s['state']))}</td>"
-                    f"<td>{s['supervisor_states']}</td><td>{html.escape(str(s['enabled']))}</td>"
-                    f"<td>{'' if s['fired'] is None else s['fired']}</td></tr>")
-    ids = sorted({r for s in trace["steps"] for r in s["robots"]} | set(trace["robots"]))
-    legend = " ".join(f'<span style="color:{COLOURS[k % len(COLOURS)]}">&#9679; robot {r}</span>'
-                      for k, r in enumerate(ids))
-    return ("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>lookahead replay</title>"
-            "<style>body{font-family:sans-serif} td{padding:0 .6em}</style></head><body>\n"
-            f"<h1>Replay of {html.escape(model.file.split('/')[-1])}</h1>\n<p>{legend}; red bars: "
-            "moves the supervisor disabled at that step.</p>\n"
-            f"{svg}<table><tr><th>step</th><th>cells</th><th>SUP(q)</th><th>enabled</th>"
-            f"<th>fired</th></tr>\n" + "\n".join(rows) + "\n</table></body></html>\n")
-
-
 def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any], fmt: str) -> bytes:
     """The replay as bytes: ``fmt`` is "svg" or "html"."""
+    from .replay_page import replay_html  # the page embeds replay_svg
+
     data = json.loads(trace) if isinstance(trace, str) else trace
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")

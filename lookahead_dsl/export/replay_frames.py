@@ -1,0 +1,123 @@
+"""The frames of a replay: one per step of a ``lookahead run`` trace, and the
+final state, each with the moves the supervisor disabled there.
+
+A trace records cells, not model states, so each robot's possible model
+states are followed along the fired events (an observer over its automaton,
+narrowed by the cell of every step); when a change during the run makes the
+trace leave the model, the robot's states at its cell are taken instead.  A
+move is *disabled* at a step when one of those states offers it and it is
+not among the enabled events.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One picture of the replay."""
+
+    robots: tuple[int, ...]
+    state: tuple[int, ...]
+    supervisor_states: int | None = None
+    window_states: tuple[int, ...] = ()
+    enabled: tuple[int, ...] = ()
+    fired: int | None = None
+    fired_robot: int | None = None
+    fired_direction: str = ""
+    # (robot, label, from cell, to cell), sorted
+    disabled: tuple[tuple[int, int, int, int], ...] = field(default=())
+
+    def cell_of(self, rid: int) -> int | None:
+        """The cell of robot ``rid`` in this frame, or None when it is not in the run."""
+        return self.state[self.robots.index(rid)] if rid in self.robots else None
+
+    def caption(self, i: int) -> str:
+        """One line: step, cells, SUP(q), enabled, fired."""
+        cells = " ".join(f"R{r}@{c}" for r, c in zip(self.robots, self.state))
+        if self.supervisor_states is None:
+            return f"final state {i}: {cells}"
+        fired = "none (halt)" if self.fired is None else f"{self.fired} (robot {self.fired_robot} {self.fired_direction})"
+        enabled = ",".join(map(str, self.enabled)) or "∅"
+        return f"step {i}: {cells} · SUP(q) {self.supervisor_states} · γ {{{enabled}}} · fired {fired}"
+
+    def as_json(self) -> dict[str, Any]:
+        """The frame for the HTML page's script."""
+        return {
+            "robots": list(self.robots), "state": list(self.state),
+            "supervisor_states": self.supervisor_states, "window_states": list(self.window_states),
+            "enabled": list(self.enabled), "fired": self.fired, "fired_robot": self.fired_robot,
+            "fired_direction": self.fired_direction,
+            "disabled": [list(d) for d in self.disabled],
+        }
+
+
+class _Observer:
+    """The model states robot models may be in, followed along a trace."""
+
+    def __init__(self, robots: Sequence[Any]):
+        self.models = {rm.robot: rm for rm in robots}
+        self.owner = {lab: rm.robot for rm in robots for lab in rm.automaton.events}
+        self.states: dict[int, set[int]] = {}
+
+    def at(self, rid: int, cell: int) -> set[int]:
+        """Narrow robot ``rid``'s states to those at ``cell`` (all of them there if none is left)."""
+        rm = self.models.get(rid)
+        if rm is None:
+            return set()
+        here = {s for s in self.states.get(rid, ()) if rm.cells[s] == cell}
+        if not here:
+            here = {s for s, c in enumerate(rm.cells) if c == cell}
+        self.states[rid] = here
+        return here
+
+    def fire(self, label: int | None) -> None:
+        rid = self.owner.get(label) if label is not None else None
+        if rid is None:
+            return
+        delta = self.models[rid].automaton.delta
+        self.states[rid] = {delta[s][label] for s in self.states.get(rid, ()) if label in delta[s]}
+
+    def offered(self, rid: int, states: set[int]) -> set[tuple[int, int]]:
+        """(label, target cell) of every move out of ``states`` to another cell."""
+        rm = self.models[rid]
+        out = set()
+        for s in states:
+            for lab, t in rm.automaton.delta[s].items():
+                if rm.cells[t] != rm.cells[s]:
+                    out.add((lab, rm.cells[t]))
+        return out
+
+
+def _frame(obs: _Observer, step: dict[str, Any]) -> Frame:
+    robots, state = tuple(step["robots"]), tuple(step["state"])
+    enabled = tuple(step.get("enabled", ()))
+    disabled = []
+    for rid, cell in zip(robots, state):
+        states = obs.at(rid, cell)
+        if "supervisor_states" not in step or not states:
+            continue
+        for lab, target in sorted(obs.offered(rid, states)):
+            if lab not in enabled:
+                disabled.append((rid, lab, cell, target))
+    fired = step.get("fired")
+    rid = obs.owner.get(fired) if fired is not None else None
+    direction = obs.models[rid].direction.get(fired, "") if rid is not None else ""
+    return Frame(robots, state, step.get("supervisor_states"), tuple(step.get("window_states", ())),
+                 enabled, fired, rid, direction, tuple(sorted(disabled)))
+
+
+def replay_frames(robots: Sequence[Any], trace: dict[str, Any]) -> list[Frame]:
+    """The frames of ``trace`` (the JSON of ``lookahead run``): every step, then
+    the final state unless the last step already shows it (a halt)."""
+    steps = list(trace["steps"])
+    if not steps or steps[-1].get("fired") is not None:
+        steps.append({"state": trace["final_state"], "robots": trace["robots"]})
+    obs = _Observer(robots)
+    out = []
+    for step in steps:
+        out.append(_frame(obs, step))
+        obs.fire(step.get("fired"))
+    return out
