@@ -7,12 +7,12 @@ item racks outlined in the robot's colour).  Each robot is a disc in its
 colour labelled with its number; it rests on its cell for most of a step and
 then glides to the next one (SMIL ``<animateTransform>``, one keyframe per
 frame, no script).  At each step the moves the robot's model offers there
-and the supervisor disabled are drawn as red arrows stopped by a bar, on the
-side of the cell they would leave by (the arrow in the robot's colour, the bar
-red); a caption gives the step, the cells,
-SUP(q), the enabled events and the fired one.  :mod:`.replay_page` wraps the
-same SVG in an HTML page with play/pause and a step slider.  Nothing depends
-on time or paths: the output is deterministic.
+and the supervisor disabled are drawn as arrows in the robot's colour stopped
+by a red bar, on the side of the cell they would leave by; a caption gives
+the step, the cells, SUP(q), the enabled events and the fired one.
+:mod:`.replay_page` wraps the same SVG in an HTML page with play/pause and
+a step slider.  Nothing depends on time or paths: the output is
+deterministic.
 """
 
 from __future__ import annotations

@@ -39,7 +39,7 @@ h1{font-size:22px;margin:0 0 8px}
 #outcome{margin-top:8px;font-size:14px}
 """.replace("DISABLED", DISABLED)
 
-SCRIPT = """
+SCRIPT = r"""
 (function(){
 const data = JSON.parse(document.getElementById('replay-data').textContent);
 const svg = document.querySelector('#picture svg');
