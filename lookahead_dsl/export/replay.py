@@ -23,7 +23,7 @@ from typing import Any, Sequence
 
 from ..semantics.model import Model, Warehouse
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
-from .replay_frames import Frame, replay_frames
+from .replay_frames import Frame, replay_frames, with_arrivals
 
 PITCH = 72  # between cell centres, as in the grid picture
 SIDE = 52
@@ -260,6 +260,7 @@ def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, An
     from .replay_page import replay_html  # the page embeds replay_svg
 
     data = json.loads(trace) if isinstance(trace, str) else trace
+    robots = with_arrivals(model, robots)
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")
     if fmt == "html":

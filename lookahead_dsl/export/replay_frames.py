@@ -14,6 +14,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
+from ..diagnostics import DiagnosticError
+from ..semantics.model import Model
+from ..warehouse.robots import robot_model
+
+# The SVG's one-line caption names at most this many robots and events.
+CAPTION_ROBOTS = 6
+CAPTION_EVENTS = 10
+
 
 @dataclass(frozen=True)
 class Frame:
@@ -36,11 +44,13 @@ class Frame:
 
     def caption(self, i: int) -> str:
         """One line: step, cells, SUP(q), enabled, fired."""
-        cells = " ".join(f"R{r}@{c}" for r, c in zip(self.robots, self.state))
+        cells = " ".join(f"R{r}@{c}" for r, c in zip(self.robots[:CAPTION_ROBOTS], self.state))
+        cells += " …" if len(self.robots) > CAPTION_ROBOTS else ""
         if self.supervisor_states is None:
             return f"final state {i}: {cells}"
         fired = "none (halt)" if self.fired is None else f"{self.fired} (robot {self.fired_robot} {self.fired_direction})"
-        enabled = ",".join(map(str, self.enabled)) or "∅"
+        enabled = ",".join(map(str, self.enabled[:CAPTION_EVENTS])) or "∅"
+        enabled += ",…" if len(self.enabled) > CAPTION_EVENTS else ""
         return f"step {i}: {cells} · SUP(q) {self.supervisor_states} · γ {{{enabled}}} · fired {fired}"
 
     def as_json(self) -> dict[str, Any]:
@@ -52,6 +62,24 @@ class Frame:
             "fired_direction": self.fired_direction,
             "disabled": [list(d) for d in self.disabled],
         }
+
+
+def with_arrivals(model: Model, robots: Sequence[Any]) -> list[Any]:
+    """``robots`` and a model for every robot that only arrives during the run
+    (a change of the spec), so the replay can colour it and show its disabled
+    moves; a robot whose model cannot be built is left out."""
+    out = list(robots)
+    known = {rm.robot for rm in out}
+    for change in model.changes:
+        robot = change.robot
+        if change.kind != "arrive" or robot is None or robot.id in known:
+            continue
+        try:
+            out.append(robot_model(model, robot))
+        except DiagnosticError:
+            continue
+        known.add(robot.id)
+    return sorted(out, key=lambda rm: rm.robot)
 
 
 class _Observer:

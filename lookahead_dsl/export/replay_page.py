@@ -26,7 +26,8 @@ h1{font-size:22px;margin:0 0 8px}
 #picture svg{max-width:calc(100vw - 460px);height:auto}
 #panel{width:400px;flex:none}
 #controls{display:flex;gap:8px;align-items:center;margin-bottom:10px}
-#controls button{font-size:15px;padding:4px 12px}
+#controls button{font-size:15px;padding:4px 12px;white-space:nowrap}
+#stepno{white-space:nowrap;min-width:6em}
 #slider{flex:1}
 #info td{padding:2px 8px;vertical-align:top}
 #info td:first-child{font-weight:bold;white-space:nowrap}
