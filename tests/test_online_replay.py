@@ -131,3 +131,19 @@ def test_rendering_twice_gives_the_same_bytes(tmp_path):
         first, second = (o.read_bytes() for o in outs)
         assert first == second
         assert str(tmp_path).encode() not in first and b"/work" not in first
+
+
+def test_a_robot_arriving_during_the_run_gets_a_disc_that_appears_late():
+    model = api.load("specs/warehouse_changes.des")
+    trace = json.loads(json.dumps(api.run(model, attitude="optimistic").to_json(timing=False)))
+    ids = sorted({r for s in trace["steps"] for r in s["robots"]})
+    late = [r for r in ids if r not in trace["steps"][0]["robots"]]
+    assert late  # the spec has robot 4 arrive at step 20
+    root = ET.fromstring(api.render_replay(model, api.robot_models(model), trace, "svg"))
+    discs = {int(d.get("data-robot")): d for d in root.findall(f".//{SVG}g[@class='robot']")}
+    assert sorted(discs) == ids
+    for r in late:
+        shown = discs[r].find(f"{SVG}animate[@attributeName='visibility']").get("values").split(";")
+        assert shown[0] == "hidden" and "visible" in shown
+    legend = [t.text for t in root.iter(f"{SVG}text") if (t.text or "").startswith("robot ")]
+    assert legend == [f"robot {r}" for r in ids]  # the late robot has a model, so a legend line
