@@ -165,24 +165,22 @@ def condat(plant: Automaton, sup: Automaton) -> dict[int, list[int]]:
     labels that the plant enables and ``sup`` disables there (over the
     reachable meet of the two).  States with nothing to disable are left out.
     """
-    ctrl = plant.controllable
-    disabled: dict[int, set[int]] = {}
-    for x, y in _pairs(plant, sup):
-        srow = sup.delta[y]
-        off = {e for e in plant.delta[x] if e in ctrl and e not in srow}
-        if off:
-            disabled.setdefault(y, set()).update(off)
-    return {y: sorted(disabled[y]) for y in sorted(disabled)}
+    return _disabled(plant, sup, plant.controllable)
 
 
 def uncontrollable_disablements(plant: Automaton, sup: Automaton) -> dict[int, list[int]]:
     """Like :func:`condat` for uncontrollable events: where ``sup`` disables
     an uncontrollable event the plant enables (empty iff controllable)."""
-    unc = plant.uncontrollable
+    return _disabled(plant, sup, plant.uncontrollable)
+
+
+def _disabled(plant: Automaton, sup: Automaton, events) -> dict[int, list[int]]:
+    """Per state of ``sup`` (reachable in the meet), the sorted labels of
+    ``events`` that the plant enables there and ``sup`` does not."""
     found: dict[int, set[int]] = {}
     for x, y in _pairs(plant, sup):
         srow = sup.delta[y]
-        off = {e for e in plant.delta[x] if e in unc and e not in srow}
+        off = {e for e in plant.delta[x] if e in events and e not in srow}
         if off:
             found.setdefault(y, set()).update(off)
     return {y: sorted(found[y]) for y in sorted(found)}

@@ -19,7 +19,7 @@ from ..export.ads import tct_order, write_state_map
 from ..semantics.model import Model
 from . import _output
 from .progress import ProgressBar
-from .synth import _positive, evaluate_named
+from .synth import add_budget, evaluate_named
 
 # format -> file suffix (the writers: _write).
 SUFFIX = {"ads": ".ADS", "dot": ".dot", "gen": ".gen", "json": ".automaton.json"}
@@ -42,8 +42,7 @@ def register(subparsers) -> None:
         metavar="LIST",
         help=f"comma-separated: {', '.join(SUFFIX)} (default {DEFAULT_FORMATS})",
     )
-    p.add_argument("--budget", type=_positive, default=api.DEFAULT_BUDGET, metavar="N",
-                   help=f"skip a plant or supervisor above N states (default {api.DEFAULT_BUDGET:,})")
+    add_budget(p)
     p.set_defaults(func=run)
 
 

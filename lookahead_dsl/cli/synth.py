@@ -23,18 +23,18 @@ def register(subparsers) -> None:
     )
     p.add_argument("file", metavar="FILE", help="a .des spec")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
-    p.add_argument(
-        "--budget",
-        type=_positive,
-        default=api.DEFAULT_BUDGET,
-        metavar="N",
-        help=f"skip a plant or supervisor above N states (default {api.DEFAULT_BUDGET:,})",
-    )
+    add_budget(p)
     p.add_argument("--no-timing", action="store_true", help="leave the times out")
     p.set_defaults(func=run)
 
 
 _positive = _output.positive_number("the budget")
+
+
+def add_budget(p) -> None:
+    """The ``--budget N`` option of build and synth."""
+    p.add_argument("--budget", type=_positive, default=api.DEFAULT_BUDGET, metavar="N",
+                   help=f"skip a plant or supervisor above N states (default {api.DEFAULT_BUDGET:,})")
 
 
 def _size(g) -> dict[str, int] | None:
