@@ -62,6 +62,11 @@ def test_small_factory_round_trip_and_tct_agree(tmp_path):
     pitct.supcon("TCTSUPER", "FACT", "SPEC")
     assert tct.size("TCTSUPER") == (12, 24)
     assert pitct.isomorph("TCTSUPER", "SUPER")
+    # same numbering as TCT: our SUPER.ADS holds exactly TCT's transitions and marks
+    ours, theirs = read_ads(tmp_path / "SUPER.ADS"), tct.automaton("TCTSUPER")
+    assert list(ours.transitions()) == sorted(theirs.transitions()) and ours.marked == theirs.marked
+    pitct.sync("TCTFACT", "MACH1", "MACH2")
+    assert list(read_ads(tmp_path / "FACT.ADS").transitions()) == sorted(tct.automaton("TCTFACT").transitions())
 
 
 @pytest.mark.filterwarnings("ignore:Too many number of state")
@@ -205,3 +210,16 @@ def test_state_map_restores_labels_and_events(tmp_path):
     assert isomorph(back, g)
     (tmp_path / "W.json").write_text("{not json")
     assert read_ads(path, state_map=True).state_labels is None  # a broken map is ignored
+
+
+def test_outputs_do_not_depend_on_construction_order():
+    from lookahead_dsl.export.gen import gen_text
+
+    fact = small_factory()["FACT"]
+    triples = list(fact.transitions())
+    shuffled = Automaton.build("FACT", reversed(list(fact.events.values())), fact.num_states,
+                               reversed(triples), marked=sorted(fact.marked, reverse=True),
+                               state_labels=fact.state_labels)
+    assert list(shuffled.delta[0]) != list(fact.delta[0])  # really built in another order
+    for render in (ads_text, dot_text, gen_text):
+        assert render(shuffled) == render(fact)

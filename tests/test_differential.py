@@ -1,9 +1,12 @@
-"""Differential tests: our sync and supcon against libFAUDES and TCT (pitct).
+"""Differential tests: our kernel against libFAUDES and TCT (pitct).
 
 Hypothesis generates plants of several components (shared and private
 events, controllable and uncontrollable, blocking components) and
-specifications over the plant's events; sizes must agree, and the
-supervisors' marked languages must be equal (``faudes.LanguageEquality``).
+specifications over the plant's events.  Against libFAUDES: sizes of
+sync (Parallel), meet (Product), trim (Trim) and supcon (SupCon) agree and
+the supervisors' marked languages are equal (``faudes.LanguageEquality``).
+Against TCT: sync and supcon give the very same numbered automata, condat
+the same control data, nonconflict and isomorph the same answers.
 """
 
 from __future__ import annotations
@@ -20,10 +23,14 @@ from lookahead_dsl.automata import (
     condat,
     is_controllable,
     is_nonblocking,
+    isomorph,
+    meet,
+    nonconflict,
     reachable,
     selfloop,
     supcon,
     sync,
+    trim,
 )
 from des_strategies import automata
 from peers import Tct, faudes_size, to_faudes
@@ -59,6 +66,13 @@ def _classify(comps, spec, plant, sup):
         event("uncontrollable events")
 
 
+def _renumbered(g: Automaton) -> Automaton:
+    n = g.num_states
+    perm = [0] + list(range(n - 1, 0, -1))
+    trans = [(perm[a], e, perm[b]) for a, e, b in g.transitions()]
+    return Automaton.build("TWIN", g.events.values(), n, trans, marked=[perm[m] for m in g.marked])
+
+
 def _faudes_plant(faudes, comps):
     fp = to_faudes(faudes, comps[0])
     for g in comps[1:]:
@@ -85,6 +99,14 @@ def test_sync_and_supcon_agree_with_libfaudes(case):
     _classify(comps, spec, plant, sup)
     fplant = _faudes_plant(faudes, comps)
     assert (plant.num_states, plant.num_transitions) == faudes_size(fplant)
+    fmeet = faudes.Generator()
+    faudes.Product(to_faudes(faudes, comps[0]), to_faudes(faudes, comps[1]), fmeet)
+    m = meet(comps[0], comps[1])
+    assert (m.num_states, m.num_transitions) == faudes_size(fmeet)
+    ftrim = faudes.System(fplant)
+    ftrim.Trim()
+    trimmed = trim(plant)
+    assert (trimmed.num_states, trimmed.num_transitions) == faudes_size(ftrim)
     fsup = faudes.Generator()
     faudes.SupCon(fplant, to_faudes(faudes, _spec_over(spec, plant)), fsup)
     assert (sup.num_states, sup.num_transitions) == faudes_size(fsup)
@@ -107,6 +129,13 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
     assert (plant.num_states, plant.num_transitions) == tct.size("PLANT")
     tplant = tct.automaton("PLANT")  # same numbering as TCT's
     assert sorted(plant.transitions()) == sorted(tplant.transitions()) and plant.marked == tplant.marked
+    assert nonconflict(plant, spec) == pitct.nonconflict("PLANT", "E")
+    assert isomorph(comps[0], comps[1]) == pitct.isomorph(comps[0].name, comps[1].name)
+    twin = _renumbered(comps[0])  # states 1.. in reverse order, 0 stays initial
+    assert isomorph(comps[0], twin)
+    if reachable(twin) == set(range(twin.num_states)):  # TCT misses unreachable twins
+        tct.create("TWIN", twin)
+        assert pitct.isomorph(comps[0].name, "TWIN")
     sup = supcon(plant, spec)
     _classify(comps, spec, plant, sup)
     pitct.supcon("SUP", "PLANT", "E")
