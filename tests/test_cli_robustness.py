@@ -183,10 +183,14 @@ TCT_READERS = [
     ["info", "{bad}"],
     ["trim", "{out}", "{bad}"],
     ["sync", "{out}", "{good}", "{bad}"],
+    ["meet", "{out}", "{bad}", "{good}"],
+    ["isomorph", "{good}", "{bad}"],
     ["supcon", "{out}", "{good}", "{bad}"],
     ["nonconflict", "{bad}", "{good}"],
     ["dot", "{tmp}/OUT.dot", "{bad}"],
     ["condat", "{tmp}/OUT.TXT", "{good}", "{bad}"],
+    ["selfloop", "{out}", "{bad}", "11"],
+    ["allevents", "{out}", "{bad}"],
 ]
 
 
@@ -230,6 +234,7 @@ OUTPUT_CASES = {
     "tct-sync": lambda out: ["tct", "sync", out / "S.ADS", MACH1, MACH1],
     "tct-dot": lambda out: ["tct", "dot", out / "S.dot", MACH1],
     "tct-condat": lambda out: ["tct", "condat", out / "C.TXT", MACH1, MACH1],
+    "tct-selfloop": lambda out: ["tct", "selfloop", out / "S.ADS", MACH1, "11"],
 }
 
 
@@ -281,6 +286,7 @@ USAGE_CASES = {
     "tct-nothing": (["tct"], ""),
     "tct-unknown": (["tct", "supremum"], "invalid choice"),
     "tct-inputs": (["tct", "supcon", "{tmp}/S.ADS", MACH1], "required"),
+    "tct-selfloop-event": (["tct", "selfloop", "{tmp}/S.ADS", MACH1, "start"], "invalid int"),
     "tct-budget": (["tct", "sync", "{tmp}/S.ADS", MACH1, "--budget", "0"], "at least 1"),
     "run-lookahead-zero": (["run", SPEC, "--lookahead", "0"], "--lookahead"),
     "run-lookahead-negative": (["run", SPEC, "--lookahead=-2"], "--lookahead"),
@@ -305,6 +311,12 @@ def test_bad_usage(case, tmp_path):
         assert status == 2 and "usage:" in err and "Traceback" not in err
         return
     expect_usage(result, words)
+
+
+def test_every_tct_procedure_has_cases():
+    from lookahead_dsl.cli.tct import PROCEDURES
+
+    assert set(PROCEDURES) == {argv[0] for argv in TCT_READERS}
 
 
 def test_every_command_has_cases():
