@@ -11,7 +11,9 @@ that a real run prints no traceback either.
 from __future__ import annotations
 
 import argparse
+import json
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -322,3 +324,24 @@ def test_every_tct_procedure_has_cases():
 def test_every_command_has_cases():
     covered = {c for c in SPEC_COMMANDS} | {"tct"}
     assert COMMANDS <= covered, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
+
+
+# A state map beside an ADS file that does not fit it is ignored, whatever it holds.
+BAD_STATE_MAPS = {
+    "not-json": "nonsense",
+    "a-list": "[1, 2]",
+    "too-few-states": '{"states": {"0": 1}}',
+    "infinite-event": '{"states": {"0": 1, "1": 2, "2": 3}, "events": {"11": {"original": 1e400, '
+                      '"controllable": true}}}',
+    "word-event": '{"states": {"0": 1, "1": 2, "2": 3}, "events": {"11": {"original": "x"}}}',
+    "deep": '{"states": ' + "[" * 100_000 + "]" * 100_000 + "}",
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_STATE_MAPS))
+def test_a_state_map_that_does_not_fit_is_ignored(case, tmp_path):
+    shutil.copy(MACH1, tmp_path / "MACH1.ADS")
+    (tmp_path / "MACH1.json").write_text(BAD_STATE_MAPS[case], encoding="utf-8")
+    status, out, err = invoke("tct", "info", tmp_path / "MACH1.ADS", "--json")
+    assert status == 0 and "Traceback" not in err, err
+    assert json.loads(out)["states"] == 3

@@ -345,6 +345,6 @@ def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
         mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
                                 events[label].get("name")) for label in g.events if label in events}
         restored = relabel(g, mapping)
-    except (ValueError, KeyError, TypeError, AttributeError, OSError):
+    except (ValueError, KeyError, TypeError, AttributeError, OSError, OverflowError, RecursionError):
         return g
     return Automaton(g.name, restored.events, restored.delta, restored.initial, restored.marked, labels)
