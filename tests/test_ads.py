@@ -132,6 +132,9 @@ def test_tolerant_reader():
     assert sorted(g.transitions()) == [(0, 10, 1), (1, 21, 0)]
     assert parse_ads("State size:\n0\n", "EMPTY.ADS").is_empty()
     assert parse_ads("State size:\n1\nTransitions:\n", "ONE.ADS").name == "ONE"
+    # separators alone make a blank line, in every section
+    odd = parse_ads("X\nState size:\n,\n2\nMarker states:\n()\nVocal states:\n)\nTransitions:\n[ ]\n0 11 1\n", "x.ADS")
+    assert odd.num_states == 2 and sorted(odd.transitions()) == [(0, 11, 1)] and not odd.marked
 
 
 BAD = [

@@ -17,6 +17,8 @@ import shutil
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from conftest import ROOT, run_cli
 from lookahead_dsl.cli import main, parser
@@ -345,3 +347,46 @@ def test_a_state_map_that_does_not_fit_is_ignored(case, tmp_path):
     status, out, err = invoke("tct", "info", tmp_path / "MACH1.ADS", "--json")
     assert status == 0 and "Traceback" not in err, err
     assert json.loads(out)["states"] == 3
+
+
+# --- ADS files broken line by line --------------------------------------------
+
+ADS_WORDS = ["*", "0", "1", "-1", "9999", "10000", "2000001", "+3", "1.5", "x", ",", "(", ")", "[ ]",
+             "\t", "", "\x00", "é", "State size:", "Marker states:", "Vocal states:", "Transitions:",
+             "MARKER STATES", "# note"]
+
+
+@st.composite
+def broken_ads(draw) -> str:
+    lines = draw(st.sampled_from([MACH1, ROOT / "tests" / "cases" / "warehouse" / "ROBOT1.ADS"])) \
+        .read_text(encoding="utf-8").splitlines()
+    for _ in range(draw(st.integers(1, 5))):
+        at = draw(st.integers(0, len(lines)))
+        op = draw(st.sampled_from(["delete", "insert", "replace"]))
+        if op == "insert" or not lines:
+            lines.insert(at, draw(st.sampled_from(ADS_WORDS)))
+            continue
+        at = min(at, len(lines) - 1)
+        if op == "delete":
+            del lines[at]
+        else:
+            words = lines[at].split() or [""]
+            words[draw(st.integers(0, len(words) - 1))] = draw(st.sampled_from(ADS_WORDS))
+            lines[at] = " ".join(words)
+    return "\n".join(lines)
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(broken_ads())
+def test_a_broken_ads_file_gives_an_automaton_or_diagnostics_inside_it(text):
+    from lookahead_dsl.api import ads_text, parse_ads, trim
+    from lookahead_dsl.diagnostics import DiagnosticError
+
+    try:
+        g = parse_ads(text, "x.ADS")
+    except DiagnosticError as exc:
+        lines = max(1, len(text.splitlines()))
+        assert all(d.span is not None and 1 <= d.span.line <= lines for d in exc.diagnostics)
+        return
+    assert parse_ads(ads_text(g), "y.ADS").num_states == g.num_states
+    trim(g)

@@ -214,7 +214,9 @@ class _Reader:
                            len(body), "an ADS file starts with its name, then `State size`, `Marker states`, "
                            "`Vocal states` and `Transitions`")
             return
-        getattr(self, "read_" + self.section)(number, _tokens(text))
+        tokens = _tokens(text)
+        if tokens:  # a line of separators only (`,`, brackets) is as good as blank
+            getattr(self, "read_" + self.section)(number, tokens)
 
     def ints(self, number: int, tokens, count: int, what: str, example: str) -> list[int] | None:
         values = []
