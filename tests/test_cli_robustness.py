@@ -390,3 +390,14 @@ def test_a_broken_ads_file_gives_an_automaton_or_diagnostics_inside_it(text):
         return
     assert parse_ads(ads_text(g), "y.ADS").num_states == g.num_states
     trim(g)
+
+
+def test_a_byte_order_mark_is_not_part_of_the_text(tmp_path):
+    spec = tmp_path / "bom.des"
+    spec.write_bytes(b"\xef\xbb\xbf" + FACTORY.read_bytes())
+    assert invoke("check", spec)[0] == 0
+    assert invoke("fmt", "--check", spec)[0] == 0
+    bad = tmp_path / "bad.des"
+    bad.write_bytes(b"\xef\xbb\xbfrobot 1 { start 7 }\xff\n")
+    status, _, err = invoke("check", bad)
+    assert status == 1 and f"{bad}:1:20: error[E101]" in err and "(byte 0xff)" in err, err

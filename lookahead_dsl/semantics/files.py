@@ -8,6 +8,7 @@ take the place of the include, and keep their own file in their positions.
 
 from __future__ import annotations
 
+import codecs
 import os
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
@@ -25,6 +26,8 @@ def read_source(path: str, at: Span | None = None) -> str:
         raise DiagnosticError(Diagnostic(code, f"cannot find `{path}`", at)) from None
     except OSError as exc:
         raise DiagnosticError(Diagnostic("E101", f"cannot read `{path}`: {exc.strerror}", at)) from None
+    if data.startswith(codecs.BOM_UTF8):  # a byte order mark (Windows editors) is not part of the text
+        data = data[len(codecs.BOM_UTF8):]
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
