@@ -1,8 +1,8 @@
 """The same spec gives byte-identical files, wherever and however it is run.
 
 Every spec in specs/ goes through ``lookahead build`` (all four formats),
-``fmt``, and for warehouse specs ``firmware`` and ``render --grid`` (SVG, and
-a robot as PDF and PNG).  Two runs differ in everything that must not matter:
+``fmt``, and for warehouse specs ``firmware``, ``render --grid`` (SVG, and
+a robot as PDF and PNG) and, where the build has it, ``run --json --no-timing``.  Two runs differ in everything that must not matter:
 the working folder, where the specs lie (a copy in the second run) and
 PYTHONHASHSEED (0, then 1).  Each run is one process that drives the
 commands through ``cli.main``, so the test stays quick.  Then every file is
@@ -31,16 +31,18 @@ BUDGET = "30000"
 DRIVER = r"""
 import contextlib, io, sys
 from pathlib import Path
-from lookahead_dsl.cli import main
+from lookahead_dsl.cli import main, parser
 
-def call(*args, stdout=None):
+def call(*args, stdout=None, ok=(0,)):
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
         status = main([str(a) for a in args])
     if stdout:
         Path(stdout).write_text(buf.getvalue(), encoding="utf-8")
-    if status:
+    if status not in ok:
         sys.exit(f"lookahead {' '.join(map(str, args))} exited {status}")
+
+commands = set(next(a for a in parser()._actions if hasattr(a, "choices") and a.choices).choices)
 
 specs, budget = Path(sys.argv[1]), sys.argv[2]
 for spec in sorted(specs.glob("*.des")):
@@ -53,6 +55,9 @@ for spec in sorted(specs.glob("*.des")):
         call("render", spec, "--grid", "-o", out / "grid.svg")
         call("render", spec, "ROBOT1", "-o", out / "robot1.pdf")
         call("render", spec, "ROBOT1", "-o", out / "robot1.png")
+        if "run" in commands:  # blocked (exit 1) is an outcome like any other
+            call("run", spec, "--json", "--no-timing", "--steps", "60", "--trace", out / "trace.json",
+                 stdout=out / "run.json", ok=(0, 1))
     else:
         call("synth", spec, "--json", "--no-timing", stdout=out / "synth.json")
 """
@@ -95,6 +100,14 @@ def test_every_spec_gives_the_same_files(two_runs):
     assert "warehouse_15x20/build/ROBOT14.ADS" in a and "warehouse_15x20/build/PLANT.ADS" not in a
     assert a["paper_case_study/robot1.pdf"].startswith(b"%PDF")
     assert "warehouse_15x20/firmware/robot14/main.py" in a
+    if "run" in _commands():
+        assert b'"outcome"' in a["paper_case_study/run.json"] and "warehouse_15x20/trace.json" in a
+
+
+def _commands() -> set[str]:
+    from lookahead_dsl.cli import parser
+
+    return set(next(a for a in parser()._actions if hasattr(a, "choices") and a.choices).choices)
 
 
 def _version() -> str:
