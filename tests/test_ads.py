@@ -226,3 +226,22 @@ def test_outputs_do_not_depend_on_construction_order():
     assert list(shuffled.delta[0]) != list(fact.delta[0])  # really built in another order
     for render in (ads_text, dot_text, gen_text):
         assert render(shuffled) == render(fact)
+
+
+def test_labels_tct_cannot_carry_are_renumbered_and_read_back(tmp_path):
+    # 9998 controllable has no free odd label above 9999; 12345 is outside TCT's range.
+    g = Automaton.build("Z", [Event(9999, True), Event(9998, True), Event(12345, False)], 2,
+                        [(0, 9999, 1), (1, 9998, 0), (1, 12345, 1)], marked=[0])
+    out = write_ads(g, tmp_path / "Z.ADS")
+    assert [d.code for d in out.warnings] == ["W901"]
+    assert out.events == {0: 12345, 1: 9998, 9999: 9999}
+    back = read_ads(out.path, state_map=True)
+    assert isomorph(g, back) and sorted(back.events) == [9998, 9999, 12345]
+
+
+def test_more_events_than_tct_labels_is_e908(tmp_path):
+    events = [Event(2 * k + 1, True) for k in range(5000)] + [Event(20_001, True)]
+    g = Automaton.build("FULL", events, 1, [(0, e.label, 0) for e in events])
+    with pytest.raises(DiagnosticError) as info:
+        write_ads(g, tmp_path / "FULL.ADS")
+    assert info.value.diagnostics[0].code == "E908" and "FULL" in info.value.diagnostics[0].message

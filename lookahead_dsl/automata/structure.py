@@ -131,22 +131,37 @@ MAX_TCT_LABEL = 9999
 
 
 def parity_renumbering(g: Automaton) -> dict[int, int]:
-    """Fresh labels for the events whose controllability breaks TCT's parity
-    rule (odd = controllable): ``{old label: new label}``, empty when all
-    agree.  New labels have the right parity, are unused by ``g`` and are
-    taken in increasing order above its largest label (sorted old labels
-    first), so the map is deterministic.  Apply it with :func:`relabel`.
+    """Fresh labels for the events TCT cannot carry as they are: those whose
+    controllability breaks TCT's parity rule (odd = controllable) and those
+    outside its labels 0..9999.  ``{old label: new label}``, empty when all
+    fit.  New labels have the right parity, are unused by ``g`` and are taken
+    in increasing order above its largest label (sorted old labels first),
+    or, when none is left up there, from the lowest free one; so the map is
+    deterministic.  Apply it with :func:`relabel`.  ``ValueError`` when TCT's
+    labels run out.
+
+    >>> g = Automaton.build("G", [Event(10, True), Event(20001, True)], 1, [])
+    >>> parity_renumbering(g)
+    {10: 11, 20001: 13}
     """
-    wrong = [label for label, ev in sorted(g.events.items()) if (label % 2 == 1) != ev.controllable]
+    wrong = [label for label, ev in sorted(g.events.items())
+             if (label % 2 == 1) != ev.controllable or not 0 <= label <= MAX_TCT_LABEL]
     used = set(g.events)
     mapping: dict[int, int] = {}
-    candidate = max(used, default=0) + 1
+    top = max((label for label in used if label <= MAX_TCT_LABEL), default=-1)
     for label in wrong:
-        want_odd = g.events[label].controllable
-        while candidate in used or (candidate % 2 == 1) != want_odd:
-            candidate += 1
-        if candidate > MAX_TCT_LABEL:
+        want = 1 if g.events[label].controllable else 0
+        free = _free_label(used, want, top + 1)
+        if free is None:
+            free = _free_label(used, want, 0)
+        if free is None:
             raise ValueError(f"no free TCT label of the right parity for event {label}")
-        mapping[label] = candidate
-        used.add(candidate)
+        mapping[label] = free
+        used.add(free)
     return mapping
+
+
+def _free_label(used: set[int], parity: int, start: int) -> int | None:
+    """The lowest label from ``start`` up to 9999 with ``parity`` not in ``used``."""
+    first = start + (start % 2 != parity)
+    return next((c for c in range(first, MAX_TCT_LABEL + 1, 2) if c not in used), None)

@@ -94,7 +94,12 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
     """
     path = Path(path)
     name = name or g.name or path.stem
-    mapping = parity_renumbering(g)
+    try:
+        mapping = parity_renumbering(g)
+    except ValueError:
+        raise DiagnosticError(Diagnostic(
+            "E908", f"{name} cannot be written as TCT ADS: more events than TCT's labels 0..{MAX_TCT_LABEL} hold",
+            None, "write it as .gen, .dot or JSON instead (--format gen,dot,json)")) from None
     warnings: tuple[Diagnostic, ...] = ()
     if mapping:
         g = relabel(g, mapping)
@@ -102,7 +107,7 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
         warnings = (
             Diagnostic(
                 "W901",
-                f"{name}: events renumbered to keep TCT's parity (odd = controllable): {moved}",
+                f"{name}: events renumbered for TCT (odd = controllable, labels 0..{MAX_TCT_LABEL}): {moved}",
                 Span(str(path), 1, 1),
                 f"the event map is in {path.with_suffix('.json').name}",
                 severity="warning",
