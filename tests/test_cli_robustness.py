@@ -401,3 +401,22 @@ def test_a_byte_order_mark_is_not_part_of_the_text(tmp_path):
     bad.write_bytes(b"\xef\xbb\xbfrobot 1 { start 7 }\xff\n")
     status, _, err = invoke("check", bad)
     assert status == 1 and f"{bad}:1:20: error[E101]" in err and "(byte 0xff)" in err, err
+
+
+@pytest.mark.parametrize("argv", [["tct", "info", MACH1], ["fmt", FACTORY], ["check", FACTORY]],
+                         ids=["tct-info", "fmt", "check"])
+def test_a_reader_that_goes_away_is_no_error(argv):
+    """``lookahead ... | head -1``: the pipe closes before the output is written."""
+    import os
+    import subprocess
+    import sys
+
+    read, write = os.pipe()
+    os.close(read)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    try:
+        done = subprocess.run([sys.executable, "-m", "lookahead_dsl", *map(str, argv)], stdout=write,
+                              stderr=subprocess.PIPE, text=True, env=env, timeout=60)
+    finally:
+        os.close(write)
+    assert done.returncode == 0 and done.stderr == "", done.stderr

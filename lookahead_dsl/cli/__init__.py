@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from typing import Sequence
 
@@ -44,18 +45,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         p.print_help(sys.stderr)
         return 2
     try:
-        return int(args.func(args) or 0)
+        status = int(args.func(args) or 0)
+        sys.stdout.flush()  # a closed pipe shows here, not at exit
+        return status
     except DiagnosticError as exc:
         _output.print_diagnostics(exc.diagnostics)
         return 1
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:
+    except BrokenPipeError:  # the reader went away (`| head`): stop quietly
+        _quiet_stdout()
         return 0
     except OSError as exc:  # an output path that cannot be written
         _output.print_diagnostics([_output.write_error(exc)])
         return 1
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null so the exit's flush finds no closed pipe."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout is not a file (tests redirect it)
+        pass
 
 
 def entry() -> None:

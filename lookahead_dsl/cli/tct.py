@@ -75,6 +75,8 @@ def run(args) -> int:
     except api.BudgetExceeded as exc:
         raise DiagnosticError(Diagnostic("E910", f"{args.procedure}: {exc}", None,
                                          "raise --budget, or split the problem")) from None
+    except BrokenPipeError:
+        raise
     except OSError as exc:
         raise DiagnosticError(_output.write_error(exc, getattr(args, "output", None))) from None
 
