@@ -420,3 +420,14 @@ def test_a_reader_that_goes_away_is_no_error(argv):
     finally:
         os.close(write)
     assert done.returncode == 0 and done.stderr == "", done.stderr
+
+
+def test_build_writes_ads_that_reads_back_whatever_the_labels(tmp_path):
+    spec = tmp_path / "labels.des"
+    spec.write_text("automaton A { events { 9999 a  9998 b controllable  20000 c } states x y initial x\n"
+                    "  marked x  x -9998-> y  y -9999-> x  y -20000-> y }\n", encoding="utf-8")
+    status, _, err = invoke("build", spec, "-o", tmp_path / "out")
+    assert status == 0 and "warning[W901]" in err, err
+    status, out, err = invoke("tct", "info", tmp_path / "out" / "A.ADS", "--json")
+    assert status == 0, err
+    assert json.loads(out)["events"] == [9998, 9999, 20000]  # the state map restores the labels
