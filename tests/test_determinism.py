@@ -2,7 +2,8 @@
 
 Every spec in specs/ goes through ``lookahead build`` (all four formats),
 ``fmt``, and for warehouse specs ``firmware``, ``render --grid`` (SVG, and
-a robot as PDF and PNG) and, where the build has it, ``run --json --no-timing``.  Two runs differ in everything that must not matter:
+a robot as PDF and PNG) and, where the build has it, ``run --json --no-timing``;
+the Small Factory's files go through ``tct`` sync, supcon, condat, dot and info.  Two runs differ in everything that must not matter:
 the working folder, where the specs lie (a copy in the second run) and
 PYTHONHASHSEED (0, then 1).  Each run is one process that drives the
 commands through ``cli.main``, so the test stays quick.  Then every file is
@@ -60,6 +61,15 @@ for spec in sorted(specs.glob("*.des")):
                  stdout=out / "run.json", ok=(0, 1))
     else:
         call("synth", spec, "--json", "--no-timing", stdout=out / "synth.json")
+
+# TCT's procedures on the Small Factory's files.
+ads, tct = Path("out/small_factory/build"), Path("out/small_factory/tct")
+tct.mkdir()
+call("tct", "sync", tct / "FACT.ADS", ads / "MACH1.ADS", ads / "MACH2.ADS", stdout=tct / "sync.txt")
+call("tct", "supcon", tct / "SUP.ADS", tct / "FACT.ADS", ads / "SPEC.ADS", stdout=tct / "supcon.txt")
+call("tct", "condat", tct / "SUP.TXT", tct / "FACT.ADS", tct / "SUP.ADS", stdout=tct / "condat.txt")
+call("tct", "dot", tct / "SUP.dot", tct / "SUP.ADS", stdout=tct / "dot.txt")
+call("tct", "info", tct / "SUP.ADS", "--json", stdout=tct / "info.json")
 """
 
 
@@ -100,6 +110,7 @@ def test_every_spec_gives_the_same_files(two_runs):
     assert "warehouse_15x20/build/ROBOT14.ADS" in a and "warehouse_15x20/build/PLANT.ADS" not in a
     assert a["paper_case_study/robot1.pdf"].startswith(b"%PDF")
     assert "warehouse_15x20/firmware/robot14/main.py" in a
+    assert b"(12,24)" in a["small_factory/tct/supcon.txt"]  # Wonham's SUPER
     if "run" in _commands():
         assert b'"outcome"' in a["paper_case_study/run.json"] and "warehouse_15x20/trace.json" in a
 
