@@ -129,6 +129,27 @@ __all__ += [
 
 # --- online supervisor: step, run -------------------------------------------
 
+from .online import (  # noqa: E402
+    ChungBaseline,
+    Completion,
+    Decision,
+    OnlineSupervisor,
+    Run,
+    Settings,
+    Step,
+    run_model,
+    run_supervisor,
+)
+
+
+def run(model, at=None, steps=None, seed=None, **overrides) -> Run:
+    """Run the online supervisor on ``model``; see :func:`lookahead_dsl.online.run_model`."""
+    return run_model(model, at=at, steps=steps, seed=seed, **overrides)
+
+
+__all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run", "Settings", "Step",
+            "run", "run_model", "run_supervisor"]
+
 
 
 # --- pictures: render automata, the grid, replays ---------------------------
@@ -151,4 +172,11 @@ __all__ += ["generate_firmware"]
 
 
 # --- host --------------------------------------------------------------------
+# serve(model, options, log=, resume=, view_port=) -> ServeResult (a coroutine: the
+# permit server, docs/host.md); Fleet: the host's decisions without a network;
+# read_journal(path): the records of a run log.
+
+from .host import Fleet, Permit, PermitServer, ServeResult, ServerOptions, read_journal, serve  # noqa: E402
+
+__all__ += ["Fleet", "Permit", "PermitServer", "ServeResult", "ServerOptions", "read_journal", "serve"]
 
