@@ -431,3 +431,22 @@ def test_build_writes_ads_that_reads_back_whatever_the_labels(tmp_path):
     status, out, err = invoke("tct", "info", tmp_path / "out" / "A.ADS", "--json")
     assert status == 0, err
     assert json.loads(out)["events"] == [9998, 9999, 20000]  # the state map restores the labels
+
+
+@pytest.mark.parametrize("trace", ["missing", "folder", "binary", "not-a-trace"])
+def test_replay_of_a_bad_trace(trace, tmp_path):
+    from lookahead_dsl import api
+
+    if not hasattr(api, "render_replay"):
+        pytest.skip("`lookahead render --replay` is not in this build")
+    path = tmp_path / "trace.json"
+    if trace == "folder":
+        path.mkdir()
+    elif trace == "binary":
+        path.write_bytes(bytes(range(256)))
+    elif trace == "not-a-trace":
+        path.write_text('{"steps": 5}', encoding="utf-8")
+    status, _, err = invoke("render", SPEC, "--replay", path, "-o", tmp_path / "replay.svg")
+    assert "Traceback" not in err
+    assert status in (1, 2) and (DIAGNOSTIC.search(err) or USAGE.search(err)), err
+    assert str(path) in err, err
