@@ -65,7 +65,8 @@ def _excerpt(source: str, span: Span) -> list[str]:
     text_lines = source.splitlines()
     if not 1 <= span.line <= len(text_lines):
         return []
-    text = text_lines[span.line - 1].expandtabs(1)
+    # Control characters from a binary file would steer the terminal: show them as U+FFFD.
+    text = "".join(c if c.isprintable() else "\ufffd" for c in text_lines[span.line - 1].expandtabs(1))
     gutter = f"{span.line:>4} | "
     width = 1
     if span.end_line == span.line and span.end_col > span.col:

@@ -27,6 +27,7 @@ SPEC = ROOT / "specs" / "paper_case_study.des"
 FACTORY = ROOT / "specs" / "small_factory.des"
 MACH1 = ROOT / "tests" / "cases" / "ads" / "MACH1.ADS"
 DIAGNOSTIC = re.compile(r"^(?:\S+:\d+:\d+: )?error\[E\d{3}\]: ", re.M)
+CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 USAGE = re.compile(r"^lookahead( \w+)*: error: ", re.M)
 
 
@@ -56,6 +57,7 @@ def expect_diagnostic(result, name: str, code: str | None = None) -> None:
     status, _, err = result
     assert "Traceback" not in err
     assert status == 1, err
+    assert not CONTROL.search(err), f"control characters reach the terminal: {err!r}"
     assert DIAGNOSTIC.search(err), err
     assert name in err, f"the message does not name {name}:\n{err}"
     if code:

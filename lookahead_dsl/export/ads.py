@@ -174,6 +174,16 @@ def _section(text: str) -> str | None:
     return None
 
 
+def _shown(text: str, width: int = 40) -> str:
+    """``text`` fit for a message: control characters escaped, long text cut.
+
+    >>> print(_shown("a\\x1bb"), _shown("x" * 50))
+    a\\x1bb xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...
+    """
+    text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return text if len(text) <= width else text[: width - 3] + "..."
+
+
 def _int(token: str) -> int:
     """An ASCII decimal number (``int`` alone would take ``1_0`` and other scripts' digits)."""
     if not _DECIMAL.fullmatch(token):
@@ -215,7 +225,7 @@ class _Reader:
             if self.name is None:
                 self.name = body
             else:
-                self.error("E907", f"unexpected text `{body}` before the first section", number, indent,
+                self.error("E907", f"unexpected text `{_shown(body)}` before the first section", number, indent,
                            len(body), "an ADS file starts with its name, then `State size`, `Marker states`, "
                            "`Vocal states` and `Transitions`")
             return
@@ -229,7 +239,8 @@ class _Reader:
             try:
                 values.append(_int(tok))
             except ValueError:
-                self.error("E904", f"expected {what}, found `{tok}`", number, col, len(tok), f"write e.g. `{example}`")
+                self.error("E904", f"expected {what}, found `{_shown(tok)}`", number, col, len(tok),
+                           f"write e.g. `{example}`")
                 return None
         if len(values) != count:
             col = tokens[0][1]
@@ -263,7 +274,7 @@ class _Reader:
             try:
                 self.marks.append((_int(tok), number, col))
             except ValueError:
-                self.error("E904", f"expected a marker state, found `{tok}`", number, col, len(tok),
+                self.error("E904", f"expected a marker state, found `{_shown(tok)}`", number, col, len(tok),
                            "list marker states one per line, or `*` to mark all states")
 
     def read_vocal(self, number: int, tokens) -> None:
