@@ -403,6 +403,7 @@ def test_a_byte_order_mark_is_not_part_of_the_text(tmp_path):
     bad.write_bytes(b"\xef\xbb\xbfrobot 1 { start 7 }\xff\n")
     status, _, err = invoke("check", bad)
     assert status == 1 and f"{bad}:1:20: error[E101]" in err and "(byte 0xff)" in err, err
+    assert "   1 | robot 1 { start 7 }\ufffd\n     |                    ^\n" in err, err
 
 
 @pytest.mark.parametrize("argv", [["tct", "info", MACH1], ["fmt", FACTORY], ["check", FACTORY]],

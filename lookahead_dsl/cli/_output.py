@@ -19,7 +19,7 @@ def source_of(path: str) -> str | None:
     """The text of a file named in a diagnostic (cached), or None."""
     if path not in _sources:
         try:
-            _sources[path] = Path(path).read_text(encoding="utf-8", errors="replace")
+            _sources[path] = Path(path).read_text(encoding="utf-8-sig", errors="replace")
         except OSError:
             return None
     return _sources[path]
