@@ -288,6 +288,8 @@ USAGE_CASES = {
     "render-robots-unknown": (["render", SPEC, "--grid", "--robots", "7", "-o", "{tmp}/g.svg"], "no robot 7"),
     "render-max-states": (["render", SPEC, "ROBOT1", "--max-states", "0", "-o", "{tmp}/m.svg"], "at least 1"),
     "firmware-port": (["firmware", SPEC, "-o", "{tmp}", "--port", "0"], "1..65535"),
+    "firmware-host-empty": (["firmware", SPEC, "-o", "{tmp}", "--host", ""], "not a host address"),
+    "firmware-host-space": (["firmware", SPEC, "-o", "{tmp}", "--host", "my host"], "not a host address"),
     "firmware-transport": (["firmware", SPEC, "-o", "{tmp}", "--transport", "pigeon"], "invalid choice"),
     "tct-nothing": (["tct"], ""),
     "tct-unknown": (["tct", "supremum"], "invalid choice"),

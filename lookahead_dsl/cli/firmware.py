@@ -19,10 +19,17 @@ def register(subparsers) -> None:
     p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write into")
     p.add_argument("--transport", choices=("tcp", "bluetooth"), help="how the robots reach the host")
-    p.add_argument("--host", metavar="H", help="host address (IP or name; Bluetooth address for bluetooth)")
+    p.add_argument("--host", type=_host, metavar="H",
+                   help="host address (IP or name; Bluetooth address for bluetooth)")
     p.add_argument("--port", type=_port, metavar="P", help="TCP port of the permit server")
     p.add_argument("--token", metavar="T", help="token every robot presents (overrides the spec's)")
     p.set_defaults(func=run)
+
+
+def _host(text: str) -> str:
+    if not text.strip() or any(c.isspace() for c in text.strip()):
+        raise argparse.ArgumentTypeError(f"not a host address: {text!r}")
+    return text.strip()
 
 
 def _port(text: str) -> int:
