@@ -84,6 +84,11 @@ def _value(s: Setting, f: Field, kind: str, report: Report) -> int | float | str
         elif s.value_kind in ("int", "float"):
             report.error("E112", f"`{key}` takes one of {', '.join(f.choices)}, not a number", span)
             return None
+        if not f.choices and (not str(value).strip() or any(c.isspace() for c in str(value))):
+            problem = "is empty" if not str(value).strip() else f"`{value}` has spaces in it"
+            report.error("E112", f"`{key}` {problem}: it takes a host name or address", span,
+                         'write e.g. `address "192.168.0.10"`')
+            return None
         if f.choices and value not in f.choices:
             hint = did_you_mean(str(value), f.choices) or "one of: " + ", ".join(f.choices)
             report.error("E112", f"`{value}` is not a {kind} {key.replace('_', ' ')}", span, hint)
