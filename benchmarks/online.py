@@ -144,18 +144,19 @@ def _spec(faudes, ref, to_faudes):
 
 def paper_case(faudes, repeat: int) -> None:
     model = api.load(str(ROOT / "specs" / "paper_case_study.des"))
-    print("== paper case study: 3 robots, N = 3, optimistic (per-step ms: median / max)")
+    print("== paper case study: 3 robots, N = 3, optimistic (per-step ms: median / max over the run's "
+          "states; ours: best of --repeat fresh runs per state)")
     run = api.run(model)
     states = [OnlineSupervisor(model).state_at(s.state) for s in run.steps]
     print(f"   run: {run.outcome}, {run.events_fired} events, largest SUP {run.max_supervisor_states}")
     rows = []
     for label, kw in (("ours window (groups)", {}), ("ours window (one product)", {"factor": False}),
                       ("ours horizon", {"reading": "horizon"})):
-        ts = []
+        reps = []
         for _ in range(repeat):
             sup = OnlineSupervisor(model, **kw)  # fresh caches each repetition
-            ts += [timed(sup.decide, q)[1] for q in states]
-        rows.append((label, ts))
+            reps.append([timed(sup.decide, q)[1] for q in states])
+        rows.append((label, [min(r) for r in zip(*reps)]))  # per step: best of the repetitions
     (base, build) = timed(lambda: ChungBaseline([OnlineSupervisor(model).robot_model(r) for r in (1, 2, 3)],
                                                 OnlineSupervisor(model).mutex))
     rows.append(("Chung baseline (f^N of full plant)", [timed(base.step, q, 3)[1] for q in states]))
@@ -187,6 +188,8 @@ def fleet_model(n: int, seed: int, rows: int = 15, cols: int = 20) -> Model:
 
 
 FLEET = dict(reading="horizon", decompose=True, guard="rescue", choice="progress")
+# (robots, N) where the window reading's worst decision took many seconds.
+WINDOW_TOO_SLOW = {(8, 4), (10, 2), (10, 4), (20, 2), (20, 3), (20, 4), (10, 3)}
 
 
 def fleet_row(model, rms, n, kw, faudes=None):
@@ -214,11 +217,20 @@ def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
     for n_robots in sizes:
         model = fleet_model(n_robots, seed)
         rms = robot_models(model)
+        bound = 1
+        for rm in rms:
+            bound *= rm.automaton.num_states
+        print(f"   {n_robots:6d} -  Chung baseline: the full plant has up to {bound:.2e} states "
+              f"(budget 2e6): {'skipped' if bound > 2_000_000 else 'fits'}")
         plan = cbs(rms, frozenset({0, model.warehouse.delivery_cell}), node_limit=cbs_limit)
         lower = max(len(_path_len(rm)) for rm in rms)
         for n in depths:
             for label, kw in (("horizon+decomp+rescue", FLEET),
                               ("window+decomp+rescue", dict(FLEET, reading="window"))):
+                if kw["reading"] == "window" and (n_robots, n) in WINDOW_TOO_SLOW:
+                    print(f"   {n_robots:6d} {n}  {label:22s} skipped (a trial run went over the "
+                          "2,000,000-state budget or took seconds per decision)")
+                    continue
                 got = fleet_row(model, rms, n, kw, faudes if n == 3 else None)
                 if got is None:
                     print(f"   {n_robots:6d} {n}  {label:22s} over budget (a window product above "

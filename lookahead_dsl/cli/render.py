@@ -6,8 +6,9 @@
 - ``--grid``: the warehouse with each robot's start, item, goal and path
   region in its own colour (the paper's Fig. 6; ``--robots 1`` draws one
   robot as in Fig. 4, ``--robots none`` the bare grid of Fig. 3).
-- ``--replay TRACE``: a run drawn on the grid (the online supervisor's part;
-  see :func:`_replay`).
+- ``--replay [TRACE]``: a run animated over the grid, .svg or .html (a trace from
+  ``lookahead run --trace``, or a fresh run; see :mod:`lookahead_dsl.export.replay`
+  and :func:`_replay`).
 
 The picture format comes from OUT's suffix: .svg, .png or .pdf.
 """
@@ -36,7 +37,9 @@ def register(subparsers) -> None:
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("name", nargs="?", metavar="NAME", help="ROBOT1, PLANT, SPEC, SUPER or an automaton's name")
     what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
-    what.add_argument("--replay", metavar="TRACE", help="draw a run (a trace from lookahead run --trace)")
+    what.add_argument("--replay", metavar="TRACE", nargs="?", const="",
+                      help="animate a run over the grid (.svg or .html): the trace from "
+                      "lookahead run --trace, or without TRACE a fresh run with the spec's settings")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
     p.add_argument("--robots", metavar="LIST", default=None,
                    help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)")
@@ -54,6 +57,8 @@ def _usage(message: str) -> int:
 def run(args) -> int:
     out = Path(args.output)
     fmt = out.suffix.lstrip(".").lower()
+    if args.replay is not None and fmt in ("svg", "html"):
+        return _replay(api.load(args.file), args, fmt)
     if fmt not in ("svg", "png", "pdf"):
         return _usage(f"cannot tell the picture format from {args.output!r} (use .svg, .png or .pdf)")
     model = api.load(args.file)
@@ -65,8 +70,8 @@ def run(args) -> int:
 
 
 def _draw(model: Model, args, out: Path, fmt: str) -> int:
-    if args.replay:
-        return _replay(model, args, fmt)
+    if args.replay is not None:
+        return _usage("a replay is drawn as .svg or .html")
     if args.grid:
         if model.warehouse is None:
             return _usage(f"{args.file} has no warehouse to draw")
@@ -132,14 +137,23 @@ def _find(model: Model, name: str):
 
 
 def _replay(model: Model, args, fmt: str) -> int:
-    """Draw a run's trace on the grid: the online supervisor engineer's place.
-
-    Expected: a function ``render_replay(model, robots, trace, fmt) -> bytes``
-    in :mod:`lookahead_dsl.export` reached through the api.
-    """
-    render_replay = getattr(api, "render_replay", None)
-    if render_replay is None:
-        return _usage("--replay is not available yet")
-    trace = Path(args.replay).read_text(encoding="utf-8")
-    Path(args.output).write_bytes(render_replay(model, api.robot_models(model), trace, fmt))
+    """Animate a run's trace over the grid (a fresh run when no TRACE is given)."""
+    if model.warehouse is None or not model.robots:
+        return _usage(f"{args.file} has no warehouse with robots to replay")
+    if args.replay:
+        try:
+            trace = Path(args.replay).read_text(encoding="utf-8")
+        except OSError as exc:
+            return _usage(f"cannot read {args.replay}: {exc.strerror}")
+    else:
+        trace = api.run(model).to_json(timing=False)
+    robots = api.robot_models(model)
+    try:
+        picture = api.render_replay(model, robots, trace, fmt)
+    except (ValueError, KeyError) as exc:
+        return _usage(f"{args.replay or 'the run'} is not a trace of lookahead run: {exc}")
+    try:
+        Path(args.output).write_bytes(picture)
+    except OSError as exc:
+        return _usage(f"cannot write {args.output}: {exc.strerror}")
     return 0

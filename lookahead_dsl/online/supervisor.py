@@ -12,6 +12,7 @@ the groups the moving robot belongs to are recomputed.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from math import prod
 from typing import Any, Iterable, Mapping, Sequence
@@ -24,6 +25,12 @@ from .product import horizon_product, window_product
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
 from .window import Window, WindowCache
+
+
+# Group supervisors kept for reuse: consecutive states share all groups but
+# the moving robot's, so a few hundred suffice; a large cache of products
+# only feeds the garbage collector.
+_GROUP_CACHE = 256
 
 
 @dataclass(frozen=True)
@@ -63,8 +70,9 @@ class OnlineSupervisor:
         self.obstacles: frozenset[int] = frozenset()
         self._models: dict[int, Any] = {}
         self._windows: dict[int, WindowCache] = {}
-        self._sups: dict[tuple, GroupSupervisor] = {}
+        self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
+        self._unc: frozenset[int] | None = None
         for rm in _as_models(model, robot_models):
             self._install(rm)
 
@@ -79,9 +87,10 @@ class OnlineSupervisor:
 
     def _install(self, rm: Any) -> None:
         self._models[rm.robot] = rm
-        self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells)
+        self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells, self.mutex.cells_of)
         self.guard.install(rm)
         self._sups.clear()
+        self._unc = None
 
     def replace_robot(self, rm: Any) -> None:
         """Add a robot model, or replace the one with the same robot id."""
@@ -92,6 +101,7 @@ class OnlineSupervisor:
         del self._windows[rid]
         self.guard.remove(rid)
         self._sups.clear()
+        self._unc = None
 
     def set_obstacles(self, cells: Iterable[int]) -> None:
         """Cells no robot may enter (failed robots left standing, blocked cells)."""
@@ -101,7 +111,10 @@ class OnlineSupervisor:
 
     @property
     def uncontrollable(self) -> frozenset[int]:
-        return frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
+        """The uncontrollable events of all robots."""
+        if self._unc is None:
+            self._unc = frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
+        return self._unc
 
     # -- states ---------------------------------------------------------------
 
@@ -171,7 +184,20 @@ class OnlineSupervisor:
                     break
         if s.guard != "off" and not d.delivered:
             d = self._guarded(state, d)
+        if not d.enabled and not d.delivered and s.guard == "off":
+            d = self._diagnose(state, d)
         return d
+
+    def _diagnose(self, state: tuple[int, ...], d: Decision) -> Decision:
+        """Say whether a halt is a true deadlock (banker's test) or spurious."""
+        c = self.completion(state)
+        if c.possible:
+            why = (f"{d.reason}; a delivery is still possible (robots can finish one at a time in "
+                   f"the order {', '.join(map(str, c.order or ()))}): a longer lookahead (--grow) or "
+                   "--guard rescue gets past this halt")
+            return _with(d, reason=why)
+        involved = tuple(sorted(set(d.robots_involved) | set(c.stuck)))
+        return _with(d, reason=f"{d.reason}; deadlock: {describe_completion(c)}", robots_involved=involved)
 
     def _decide_at(self, state: tuple[int, ...], n: int) -> Decision:
         s = self.settings
@@ -188,7 +214,8 @@ class OnlineSupervisor:
         else:
             enabled = tuple(sorted({lab for g in sups for lab in g.enabled}))
         delivered = self.delivered(state)
-        reason, involved = None, ()
+        reason: str | None = None
+        involved: tuple[int, ...] = ()
         if not enabled and not delivered:
             involved, reason = self._why(sups, n)
         collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.product.collisions.items()
@@ -209,9 +236,11 @@ class OnlineSupervisor:
                 p = horizon_product(windows, self.mutex, s.attitude, n, self.uncontrollable,
                                     self.obstacles)
             sup = supervise(p, self.uncontrollable)
-            if len(self._sups) > 20000:
-                self._sups.clear()
+            if len(self._sups) >= _GROUP_CACHE:
+                self._sups.popitem(last=False)  # least recently used
             self._sups[key] = sup
+        else:
+            self._sups.move_to_end(key)
         return sup
 
     def _why(self, sups: Sequence[GroupSupervisor], n: int) -> tuple[tuple[int, ...], str]:
@@ -262,18 +291,30 @@ class OnlineSupervisor:
         if self.robot_of(a) == self.robot_of(b):
             return False
         d = self.decide(state)
-        if a not in d.enabled or b not in d.enabled:
+        if a not in d.enabled or b not in d.enabled or not self.both_in_sup(d, a, b):
             return False
-        for g in d.supervisors:
-            if any(lab in g.enabled for lab in (a, b)) and not (a in g.enabled and b in g.enabled):
-                continue
-            if a in g.enabled and b in g.enabled:
-                for x, y in ((a, b), (b, a)):
-                    mid = g.after(x)
-                    if mid is None or g.after(y, mid) is None:
-                        return False
         return (b in self.decide(self.step(state, a)).enabled
                 and a in self.decide(self.step(state, b)).enabled)
+
+    @staticmethod
+    def both_in_sup(d: Decision, a: int, b: int) -> bool:
+        """Inside SUP(q) of decision ``d``: a then b, and b then a, both stay in SUP.
+
+        Events of two independent groups always commute; a rescue move, which
+        lies outside SUP(q), never passes.
+        """
+        ga = [g for g in d.supervisors if a in g.enabled and g.after(a) is not None]
+        gb = [g for g in d.supervisors if b in g.enabled and g.after(b) is not None]
+        if not ga or not gb:
+            return False
+        if ga[0] is not gb[0]:
+            return True  # independent groups: the moves commute
+        g = ga[0]
+        for x, y in ((a, b), (b, a)):
+            mid = g.after(x)
+            if mid is None or g.after(y, mid) is None:
+                return False
+        return True
 
 
 def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
@@ -315,9 +356,9 @@ def _labels(labels: Iterable[int]) -> str:
 
 def _as_models(model: Model, robot_models) -> list[Any]:
     if robot_models is None:
-        from ..warehouse.robots import robot_models
+        from ..warehouse.robots import robot_models as build_all
 
-        return robot_models(model)
+        return build_all(model)
     if isinstance(robot_models, Mapping):
         return list(robot_models.values())
     return list(robot_models)

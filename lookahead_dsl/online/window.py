@@ -11,8 +11,8 @@ window.  Windows depend only on the robot automaton, the state and N, so a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Callable, Iterable, Mapping, Sequence
 
 from ..automata.automaton import Automaton
 
@@ -31,6 +31,7 @@ class Window:
     dead_end: tuple[bool, ...]  # no transition inside the window
     level: tuple[int, ...]  # breadth-first distance from q_k
     graded: bool  # every transition inside the window goes from level d to d + 1
+    guarded: frozenset[int] | None = None  # cells where a mutex rule applies (None: not known)
 
     @property
     def size(self) -> int:
@@ -76,12 +77,7 @@ def window_of(
         d = automaton.delta[s]
         succ.append(tuple((lab, local[t]) for lab, t in sorted(d.items()) if t in local))
     marked = automaton.marked
-    level = [0] * len(order)
-    for i, sc in enumerate(succ):
-        for _, j in sc:
-            if j > i and level[j] == 0:
-                level[j] = level[i] + 1
-    graded = all(level[j] == level[i] + 1 for i, sc in enumerate(succ) for _, j in sc)
+    level, graded = _levels(succ)
     return Window(
         robot=robot,
         depth=n,
@@ -91,23 +87,44 @@ def window_of(
         marked=tuple(s in marked for s in order),
         exact=tuple(s in exact_n for s in order),
         dead_end=tuple(not sc for sc in succ),
-        level=tuple(level),
+        level=level,
         graded=graded,
     )
 
 
-class WindowCache:
-    """Windows of one robot model, computed once per (state, N)."""
+def _levels(succ: Sequence[Sequence[tuple[int, int]]]) -> tuple[tuple[int, ...], bool]:
+    """Breadth-first levels of the local states (numbered in discovery order),
+    and whether every transition goes one level down."""
+    level = [0] * len(succ)
+    for i, sc in enumerate(succ):
+        for _, j in sc:
+            if j > i and level[j] == 0:
+                level[j] = level[i] + 1
+    graded = all(level[j] == level[i] + 1 for i, sc in enumerate(succ) for _, j in sc)
+    return tuple(level), graded
 
-    def __init__(self, robot: int, automaton: Automaton, cells: Mapping[int, int]) -> None:
+
+class WindowCache:
+    """Windows of one robot model, computed once per (state, N).
+
+    ``guard(robot, cells)`` (optional) gives the cells where the robot can
+    clash; the result is stored on each window as ``guarded``.
+    """
+
+    def __init__(self, robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int],
+                 guard: Callable[[int, Iterable[int]], frozenset[int]] | None = None) -> None:
         self.robot = robot
         self.automaton = automaton
         self.cells = cells
+        self.guard = guard
         self._cache: dict[tuple[int, int], Window] = {}
 
     def get(self, state: int, n: int) -> Window:
         key = (state, n)
         w = self._cache.get(key)
         if w is None:
-            w = self._cache[key] = window_of(self.robot, self.automaton, self.cells, state, n)
+            w = window_of(self.robot, self.automaton, self.cells, state, n)
+            if self.guard is not None:
+                w = replace(w, guarded=self.guard(self.robot, w.cells))
+            self._cache[key] = w
         return w
