@@ -145,12 +145,14 @@ def _replay(model: Model, args, fmt: str) -> int:
             trace = Path(args.replay).read_text(encoding="utf-8")
         except OSError as exc:
             return _usage(f"cannot read {args.replay}: {exc.strerror}")
+        except UnicodeDecodeError:
+            return _usage(f"{args.replay} is not a trace of lookahead run: not UTF-8 text")
     else:
         trace = api.run(model).to_json(timing=False)
     robots = api.robot_models(model)
     try:
         picture = api.render_replay(model, robots, trace, fmt)
-    except (ValueError, KeyError) as exc:
+    except (ValueError, KeyError, TypeError, AttributeError) as exc:  # JSON of another shape
         return _usage(f"{args.replay or 'the run'} is not a trace of lookahead run: {exc}")
     try:
         Path(args.output).write_bytes(picture)
