@@ -166,7 +166,7 @@ def test_unreachable_goal_is_a_diagnostic():
     model = Model("x", warehouse=w, robots=(Robot(1, (Task(1, 2, 8),)),))
     with pytest.raises(DiagnosticError) as exc:
         robot_models(model)
-    assert exc.value.diagnostics[0].code == "E402"
+    assert exc.value.diagnostics[0].code == "E452"
 
 
 def test_blocked_cells_reroute():

@@ -118,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
 
     model = _load(args.file)
     if model.warehouse is None or not model.robots:
-        raise DiagnosticError(Diagnostic("E702", f"{args.file} has no warehouse robots to serve",
+        raise DiagnosticError(Diagnostic("E852", f"{args.file} has no warehouse robots to serve",
                                          None, "add a `warehouse { ... }` block and robots"))
     options = server_options(model, args)
 

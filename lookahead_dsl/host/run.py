@@ -52,7 +52,7 @@ def resumed_fleet(model: Model, path: str, guard: str,
     starts = [r for r in records if r.get("kind") == "start"]
     if not starts or starts[0].get("robots") != sorted(fleet.slots):
         raise DiagnosticError(Diagnostic(
-            "E701", f"{path} is not a run log of this spec (its robots differ)", None,
+            "E851", f"{path} is not a run log of this spec (its robots differ)", None,
             "resume with the spec the run was started with"))
     ended = None
     for rec in records:

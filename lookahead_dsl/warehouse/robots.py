@@ -176,7 +176,7 @@ class _Plan:
     @staticmethod
     def of(model, robot, blocked, lookahead) -> "_Plan":
         if model.warehouse is None:
-            raise DiagnosticError(Diagnostic("E401", "the spec has no warehouse", None))
+            raise DiagnosticError(Diagnostic("E451", "the spec has no warehouse", None))
         events, direction = robot_events(model, robot)
         labels = {d: l for l, d in direction.items()}
         graph = grid_graph(model.warehouse, blocked)
@@ -248,7 +248,7 @@ def _deliver(builder, plan: _Plan, prev: int) -> RobotModel:
 def _task_error(robot: Robot, task: Task, message: str) -> DiagnosticError:
     return DiagnosticError(
         Diagnostic(
-            "E402",
+            "E452",
             f"robot {robot.id}: {message}",
             task.span or robot.span,
             "move the start, item or goal, or unblock the cells between them",
