@@ -109,10 +109,7 @@ def run(args) -> int:
             return 1
     text = run_json_text(result.to_json(timing))
     if args.trace:
-        try:
-            Path(args.trace).write_text(text, encoding="utf-8")
-        except OSError as exc:
-            return _usage(f"cannot write {args.trace}: {exc.strerror}")
+        Path(args.trace).write_text(text, encoding="utf-8")  # OSError: E901 from the dispatcher
     if args.json:
         sys.stdout.write(text)
     elif printer is not None:

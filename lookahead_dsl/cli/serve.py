@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import sys
+from pathlib import Path
 from typing import Any
 
 from .. import api
@@ -120,6 +121,9 @@ def run(args: argparse.Namespace) -> int:
     if model.warehouse is None or not model.robots:
         raise DiagnosticError(Diagnostic("E852", f"{args.file} has no warehouse robots to serve",
                                          None, "add a `warehouse { ... }` block and robots"))
+    if args.resume and not Path(args.resume).is_file():
+        raise DiagnosticError(Diagnostic("E853", f"cannot resume: no run log at `{args.resume}`", None,
+                                         "give the --log file of the interrupted run"))
     options = server_options(model, args)
 
     def started(port: int, view_port: int | None) -> None:
@@ -133,6 +137,8 @@ def run(args: argparse.Namespace) -> int:
                                    view_port=args.view_port, report=_printer(args.quiet),
                                    guard=args.guard, started=started))
     except OSError as exc:
+        if exc.filename is not None:  # the log or the resume file: E901 from the dispatcher
+            raise
         print(f"error: cannot serve on {options.host}:{options.port}: {exc}", file=sys.stderr)
         return 2
     med, mx = result.latency()
