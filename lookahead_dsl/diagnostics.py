@@ -71,9 +71,18 @@ def _excerpt(source: str, span: Span) -> list[str]:
     width = 1
     if span.end_line == span.line and span.end_col > span.col:
         width = span.end_col - span.col
-    width = max(1, min(width, len(text) - span.col + 2))
-    underline = " " * (span.col - 1) + "^" + "~" * (width - 1)
+    col = span.col
+    if len(text) > _EXCERPT_WIDTH:  # a very long line: show a window around the column
+        start = max(0, min(col - 1 - _EXCERPT_WIDTH // 2, len(text) - _EXCERPT_WIDTH))
+        end = start + _EXCERPT_WIDTH
+        text = ("…" if start else "") + text[start:end] + ("…" if end < len(text) else "")
+        col = col - start + (1 if start else 0)
+    width = max(1, min(width, len(text) - col + 2))
+    underline = " " * (col - 1) + "^" + "~" * (width - 1)
     return [gutter + text, " " * (len(gutter) - 2) + "| " + underline]
+
+
+_EXCERPT_WIDTH = 160
 
 
 class DiagnosticError(Exception):

@@ -24,3 +24,14 @@ def test_serve_log_into_a_file_path_is_E901(tmp_path):
 def test_serve_resume_from_a_missing_log_is_E853(tmp_path):
     done = run_cli("serve", SPEC, "--port", "0", "--resume", tmp_path / "missing.jsonl", timeout=60)
     assert done.returncode == 1 and "error[E853]" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_very_long_line_is_shown_as_a_window_around_the_error(tmp_path):
+    spec = tmp_path / "long.des"
+    spec.write_text("# " + "x" * 5000 + "\nrobot 1 { start 7 item 32 goal 70 }  " + " " * 3000 + "@\n")
+    done = run_cli("check", spec)
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    excerpt = [l for l in done.stderr.splitlines() if l.startswith("   2 | ")][0]
+    caret = done.stderr.splitlines()[done.stderr.splitlines().index(excerpt) + 1]
+    assert len(excerpt) < 200
+    assert excerpt[caret.index("^")] == "@"
