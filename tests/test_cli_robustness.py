@@ -11,10 +11,14 @@ that a real run prints no traceback either.
 from __future__ import annotations
 
 import argparse
+import json
 import re
+import shutil
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from conftest import ROOT, run_cli
 from lookahead_dsl.cli import main, parser
@@ -23,6 +27,7 @@ SPEC = ROOT / "specs" / "paper_case_study.des"
 FACTORY = ROOT / "specs" / "small_factory.des"
 MACH1 = ROOT / "tests" / "cases" / "ads" / "MACH1.ADS"
 DIAGNOSTIC = re.compile(r"^(?:\S+:\d+:\d+: )?error\[E\d{3}\]: ", re.M)
+CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 USAGE = re.compile(r"^lookahead( \w+)*: error: ", re.M)
 
 
@@ -52,6 +57,7 @@ def expect_diagnostic(result, name: str, code: str | None = None) -> None:
     status, _, err = result
     assert "Traceback" not in err
     assert status == 1, err
+    assert not CONTROL.search(err), f"control characters reach the terminal: {err!r}"
     assert DIAGNOSTIC.search(err), err
     assert name in err, f"the message does not name {name}:\n{err}"
     if code:
@@ -183,10 +189,14 @@ TCT_READERS = [
     ["info", "{bad}"],
     ["trim", "{out}", "{bad}"],
     ["sync", "{out}", "{good}", "{bad}"],
+    ["meet", "{out}", "{bad}", "{good}"],
+    ["isomorph", "{good}", "{bad}"],
     ["supcon", "{out}", "{good}", "{bad}"],
     ["nonconflict", "{bad}", "{good}"],
     ["dot", "{tmp}/OUT.dot", "{bad}"],
     ["condat", "{tmp}/OUT.TXT", "{good}", "{bad}"],
+    ["selfloop", "{out}", "{bad}", "11"],
+    ["allevents", "{out}", "{bad}"],
 ]
 
 
@@ -230,6 +240,7 @@ OUTPUT_CASES = {
     "tct-sync": lambda out: ["tct", "sync", out / "S.ADS", MACH1, MACH1],
     "tct-dot": lambda out: ["tct", "dot", out / "S.dot", MACH1],
     "tct-condat": lambda out: ["tct", "condat", out / "C.TXT", MACH1, MACH1],
+    "tct-selfloop": lambda out: ["tct", "selfloop", out / "S.ADS", MACH1, "11"],
 }
 
 
@@ -277,10 +288,13 @@ USAGE_CASES = {
     "render-robots-unknown": (["render", SPEC, "--grid", "--robots", "7", "-o", "{tmp}/g.svg"], "no robot 7"),
     "render-max-states": (["render", SPEC, "ROBOT1", "--max-states", "0", "-o", "{tmp}/m.svg"], "at least 1"),
     "firmware-port": (["firmware", SPEC, "-o", "{tmp}", "--port", "0"], "1..65535"),
+    "firmware-host-empty": (["firmware", SPEC, "-o", "{tmp}", "--host", ""], "not a host address"),
+    "firmware-host-space": (["firmware", SPEC, "-o", "{tmp}", "--host", "my host"], "not a host address"),
     "firmware-transport": (["firmware", SPEC, "-o", "{tmp}", "--transport", "pigeon"], "invalid choice"),
     "tct-nothing": (["tct"], ""),
     "tct-unknown": (["tct", "supremum"], "invalid choice"),
     "tct-inputs": (["tct", "supcon", "{tmp}/S.ADS", MACH1], "required"),
+    "tct-selfloop-event": (["tct", "selfloop", "{tmp}/S.ADS", MACH1, "start"], "invalid int"),
     "tct-budget": (["tct", "sync", "{tmp}/S.ADS", MACH1, "--budget", "0"], "at least 1"),
     "run-lookahead-zero": (["run", SPEC, "--lookahead", "0"], "--lookahead"),
     "run-lookahead-negative": (["run", SPEC, "--lookahead=-2"], "--lookahead"),
@@ -307,6 +321,137 @@ def test_bad_usage(case, tmp_path):
     expect_usage(result, words)
 
 
+def test_every_tct_procedure_has_cases():
+    from lookahead_dsl.cli.tct import PROCEDURES
+
+    assert set(PROCEDURES) == {argv[0] for argv in TCT_READERS}
+
+
 def test_every_command_has_cases():
     covered = {c for c in SPEC_COMMANDS} | {"tct"}
     assert COMMANDS <= covered, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
+
+
+# A state map beside an ADS file that does not fit it is ignored, whatever it holds.
+BAD_STATE_MAPS = {
+    "not-json": "nonsense",
+    "a-list": "[1, 2]",
+    "too-few-states": '{"states": {"0": 1}}',
+    "infinite-event": '{"states": {"0": 1, "1": 2, "2": 3}, "events": {"11": {"original": 1e400, '
+                      '"controllable": true}}}',
+    "word-event": '{"states": {"0": 1, "1": 2, "2": 3}, "events": {"11": {"original": "x"}}}',
+    "deep": '{"states": ' + "[" * 100_000 + "]" * 100_000 + "}",
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_STATE_MAPS))
+def test_a_state_map_that_does_not_fit_is_ignored(case, tmp_path):
+    shutil.copy(MACH1, tmp_path / "MACH1.ADS")
+    (tmp_path / "MACH1.json").write_text(BAD_STATE_MAPS[case], encoding="utf-8")
+    status, out, err = invoke("tct", "info", tmp_path / "MACH1.ADS", "--json")
+    assert status == 0 and "Traceback" not in err, err
+    assert json.loads(out)["states"] == 3
+
+
+# --- ADS files broken line by line --------------------------------------------
+
+ADS_WORDS = ["*", "0", "1", "-1", "9999", "10000", "2000001", "+3", "1.5", "x", ",", "(", ")", "[ ]",
+             "\t", "", "\x00", "é", "State size:", "Marker states:", "Vocal states:", "Transitions:",
+             "MARKER STATES", "# note"]
+
+
+@st.composite
+def broken_ads(draw) -> str:
+    lines = draw(st.sampled_from([MACH1, ROOT / "tests" / "cases" / "warehouse" / "ROBOT1.ADS"])) \
+        .read_text(encoding="utf-8").splitlines()
+    for _ in range(draw(st.integers(1, 5))):
+        at = draw(st.integers(0, len(lines)))
+        op = draw(st.sampled_from(["delete", "insert", "replace"]))
+        if op == "insert" or not lines:
+            lines.insert(at, draw(st.sampled_from(ADS_WORDS)))
+            continue
+        at = min(at, len(lines) - 1)
+        if op == "delete":
+            del lines[at]
+        else:
+            words = lines[at].split() or [""]
+            words[draw(st.integers(0, len(words) - 1))] = draw(st.sampled_from(ADS_WORDS))
+            lines[at] = " ".join(words)
+    return "\n".join(lines)
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(broken_ads())
+def test_a_broken_ads_file_gives_an_automaton_or_diagnostics_inside_it(text):
+    from lookahead_dsl.api import ads_text, parse_ads, trim
+    from lookahead_dsl.diagnostics import DiagnosticError
+
+    try:
+        g = parse_ads(text, "x.ADS")
+    except DiagnosticError as exc:
+        lines = max(1, len(text.splitlines()))
+        assert all(d.span is not None and 1 <= d.span.line <= lines for d in exc.diagnostics)
+        return
+    assert parse_ads(ads_text(g), "y.ADS").num_states == g.num_states
+    trim(g)
+
+
+def test_a_byte_order_mark_is_not_part_of_the_text(tmp_path):
+    spec = tmp_path / "bom.des"
+    spec.write_bytes(b"\xef\xbb\xbf" + FACTORY.read_bytes())
+    assert invoke("check", spec)[0] == 0
+    assert invoke("fmt", "--check", spec)[0] == 0
+    bad = tmp_path / "bad.des"
+    bad.write_bytes(b"\xef\xbb\xbfrobot 1 { start 7 }\xff\n")
+    status, _, err = invoke("check", bad)
+    assert status == 1 and f"{bad}:1:20: error[E101]" in err and "(byte 0xff)" in err, err
+    assert "   1 | robot 1 { start 7 }\ufffd\n     |                    ^\n" in err, err
+
+
+@pytest.mark.parametrize("argv", [["tct", "info", MACH1], ["fmt", FACTORY], ["check", FACTORY]],
+                         ids=["tct-info", "fmt", "check"])
+def test_a_reader_that_goes_away_is_no_error(argv):
+    """``lookahead ... | head -1``: the pipe closes before the output is written."""
+    import os
+    import subprocess
+    import sys
+
+    read, write = os.pipe()
+    os.close(read)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    try:
+        done = subprocess.run([sys.executable, "-m", "lookahead_dsl", *map(str, argv)], stdout=write,
+                              stderr=subprocess.PIPE, text=True, env=env, timeout=60)
+    finally:
+        os.close(write)
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+
+
+def test_build_writes_ads_that_reads_back_whatever_the_labels(tmp_path):
+    spec = tmp_path / "labels.des"
+    spec.write_text("automaton A { events { 9999 a  9998 b controllable  20000 c } states x y initial x\n"
+                    "  marked x  x -9998-> y  y -9999-> x  y -20000-> y }\n", encoding="utf-8")
+    status, _, err = invoke("build", spec, "-o", tmp_path / "out")
+    assert status == 0 and "warning[W901]" in err, err
+    status, out, err = invoke("tct", "info", tmp_path / "out" / "A.ADS", "--json")
+    assert status == 0, err
+    assert json.loads(out)["events"] == [9998, 9999, 20000]  # the state map restores the labels
+
+
+@pytest.mark.parametrize("trace", ["missing", "folder", "binary", "not-a-trace"])
+def test_replay_of_a_bad_trace(trace, tmp_path):
+    from lookahead_dsl import api
+
+    if not hasattr(api, "render_replay"):
+        pytest.skip("`lookahead render --replay` is not in this build")
+    path = tmp_path / "trace.json"
+    if trace == "folder":
+        path.mkdir()
+    elif trace == "binary":
+        path.write_bytes(bytes(range(256)))
+    elif trace == "not-a-trace":
+        path.write_text('{"steps": 5}', encoding="utf-8")
+    status, _, err = invoke("render", SPEC, "--replay", path, "-o", tmp_path / "replay.svg")
+    assert "Traceback" not in err
+    assert status in (1, 2) and (DIAGNOSTIC.search(err) or USAGE.search(err)), err
+    assert str(path) in err, err

@@ -94,7 +94,12 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
     """
     path = Path(path)
     name = name or g.name or path.stem
-    mapping = parity_renumbering(g)
+    try:
+        mapping = parity_renumbering(g)
+    except ValueError:
+        raise DiagnosticError(Diagnostic(
+            "E908", f"{name} cannot be written as TCT ADS: more events than TCT's labels 0..{MAX_TCT_LABEL} hold",
+            None, "write it as .gen, .dot or JSON instead (--format gen,dot,json)")) from None
     warnings: tuple[Diagnostic, ...] = ()
     if mapping:
         g = relabel(g, mapping)
@@ -102,7 +107,7 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
         warnings = (
             Diagnostic(
                 "W901",
-                f"{name}: events renumbered to keep TCT's parity (odd = controllable): {moved}",
+                f"{name}: events renumbered for TCT (odd = controllable, labels 0..{MAX_TCT_LABEL}): {moved}",
                 Span(str(path), 1, 1),
                 f"the event map is in {path.with_suffix('.json').name}",
                 severity="warning",
@@ -169,6 +174,16 @@ def _section(text: str) -> str | None:
     return None
 
 
+def _shown(text: str, width: int = 40) -> str:
+    """``text`` fit for a message: control characters escaped, long text cut.
+
+    >>> print(_shown("a\\x1bb"), _shown("x" * 50))
+    a\\x1bb xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...
+    """
+    text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return text if len(text) <= width else text[: width - 3] + "..."
+
+
 def _int(token: str) -> int:
     """An ASCII decimal number (``int`` alone would take ``1_0`` and other scripts' digits)."""
     if not _DECIMAL.fullmatch(token):
@@ -210,11 +225,13 @@ class _Reader:
             if self.name is None:
                 self.name = body
             else:
-                self.error("E907", f"unexpected text `{body}` before the first section", number, indent,
+                self.error("E907", f"unexpected text `{_shown(body)}` before the first section", number, indent,
                            len(body), "an ADS file starts with its name, then `State size`, `Marker states`, "
                            "`Vocal states` and `Transitions`")
             return
-        getattr(self, "read_" + self.section)(number, _tokens(text))
+        tokens = _tokens(text)
+        if tokens:  # a line of separators only (`,`, brackets) is as good as blank
+            getattr(self, "read_" + self.section)(number, tokens)
 
     def ints(self, number: int, tokens, count: int, what: str, example: str) -> list[int] | None:
         values = []
@@ -222,7 +239,8 @@ class _Reader:
             try:
                 values.append(_int(tok))
             except ValueError:
-                self.error("E904", f"expected {what}, found `{tok}`", number, col, len(tok), f"write e.g. `{example}`")
+                self.error("E904", f"expected {what}, found `{_shown(tok)}`", number, col, len(tok),
+                           f"write e.g. `{example}`")
                 return None
         if len(values) != count:
             col = tokens[0][1]
@@ -256,7 +274,7 @@ class _Reader:
             try:
                 self.marks.append((_int(tok), number, col))
             except ValueError:
-                self.error("E904", f"expected a marker state, found `{tok}`", number, col, len(tok),
+                self.error("E904", f"expected a marker state, found `{_shown(tok)}`", number, col, len(tok),
                            "list marker states one per line, or `*` to mark all states")
 
     def read_vocal(self, number: int, tokens) -> None:
@@ -345,6 +363,6 @@ def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
         mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
                                 events[label].get("name")) for label in g.events if label in events}
         restored = relabel(g, mapping)
-    except (ValueError, KeyError, TypeError, AttributeError, OSError):
+    except (ValueError, KeyError, TypeError, AttributeError, OSError, OverflowError, RecursionError):
         return g
     return Automaton(g.name, restored.events, restored.delta, restored.initial, restored.marked, labels)
