@@ -121,6 +121,8 @@ class _Observer:
 
 def _frame(obs: _Observer, step: dict[str, Any]) -> Frame:
     robots, state = tuple(step["robots"]), tuple(step["state"])
+    if len(robots) != len(state) or not all(isinstance(x, int) for x in robots + state):
+        raise ValueError(f"a step needs one cell per robot, not robots {list(robots)} at {list(state)}")
     enabled = tuple(step.get("enabled", ()))
     disabled = []
     for rid, cell in zip(robots, state):
