@@ -65,14 +65,24 @@ def _excerpt(source: str, span: Span) -> list[str]:
     text_lines = source.splitlines()
     if not 1 <= span.line <= len(text_lines):
         return []
-    text = text_lines[span.line - 1].expandtabs(1)
+    # Control characters from a binary file would steer the terminal: show them as U+FFFD.
+    text = "".join(c if c.isprintable() else "\ufffd" for c in text_lines[span.line - 1].expandtabs(1))
     gutter = f"{span.line:>4} | "
     width = 1
     if span.end_line == span.line and span.end_col > span.col:
         width = span.end_col - span.col
-    width = max(1, min(width, len(text) - span.col + 2))
-    underline = " " * (span.col - 1) + "^" + "~" * (width - 1)
+    col = span.col
+    if len(text) > _EXCERPT_WIDTH:  # a very long line: show a window around the column
+        start = max(0, min(col - 1 - _EXCERPT_WIDTH // 2, len(text) - _EXCERPT_WIDTH))
+        end = start + _EXCERPT_WIDTH
+        text = ("…" if start else "") + text[start:end] + ("…" if end < len(text) else "")
+        col = col - start + (1 if start else 0)
+    width = max(1, min(width, len(text) - col + 2))
+    underline = " " * (col - 1) + "^" + "~" * (width - 1)
     return [gutter + text, " " * (len(gutter) - 2) + "| " + underline]
+
+
+_EXCERPT_WIDTH = 160
 
 
 class DiagnosticError(Exception):

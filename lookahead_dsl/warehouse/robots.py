@@ -190,7 +190,7 @@ class _Plan:
         """``leave``: the cell the robot stands on; when it is blocked (a cell
         blocked under a robot) the robot may still leave it, never re-enter."""
         if model.warehouse is None:
-            raise DiagnosticError(Diagnostic("E401", "the spec has no warehouse", None))
+            raise DiagnosticError(Diagnostic("E451", "the spec has no warehouse", None))
         events, direction = robot_events(model, robot)
         labels = {d: l for l, d in direction.items()}
         blocked = frozenset(blocked)
@@ -269,7 +269,7 @@ def _deliver(builder, plan: _Plan, prev: int) -> RobotModel:
 def _task_error(robot: Robot, task: Task, message: str) -> DiagnosticError:
     return DiagnosticError(
         Diagnostic(
-            "E402",
+            "E452",
             f"robot {robot.id}: {message}",
             task.span or robot.span,
             "move the start, item or goal, or unblock the cells between them",
