@@ -15,13 +15,22 @@ from pathlib import Path
 import pytest
 
 from conftest import ROOT, check_golden
+from lookahead_dsl.api import load, robot_models
 from lookahead_dsl.cli import main
+from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.semantics.codes import CODES
 
 CASES = ROOT / "tests" / "cases" / "check"
 CASE_FILES = sorted(CASES.glob("*.des"))
 EXPECT = re.compile(r"^# expect: ([EW]\d{3})$", re.M)
 REPORTED = re.compile(r"^\S+: (?:error|warning)\[([EW]\d{3})\]", re.M)
+# `check` also builds the robot models, so it may report the warehouse
+# compiler's codes (E45x) beside the language's catalogue.
+WAREHOUSE_CODES = {
+    code
+    for path in sorted((ROOT / "lookahead_dsl" / "warehouse").glob("*.py"))
+    for code in re.findall(r'"(E\d{3})"', path.read_text(encoding="utf-8"))
+}
 
 
 def _run_check(case: Path, capsys) -> tuple[int, str, str]:
@@ -50,6 +59,24 @@ def test_check_case(case: Path, capsys, update_golden):
         assert err.rstrip().splitlines()[-1].startswith(str(case.relative_to(ROOT)) + ": ")
 
 
+def _expected_code(case: Path) -> str | None:
+    found = EXPECT.search(case.read_bytes().decode("utf-8", "replace"))
+    return found.group(1) if found else None
+
+
+PATH_CASES = [c for c in CASE_FILES if _expected_code(c) in WAREHOUSE_CODES]
+
+
+@pytest.mark.parametrize("case", PATH_CASES, ids=[c.stem for c in PATH_CASES])
+def test_path_errors_are_what_the_build_raises(case: Path, monkeypatch):
+    """A case about a robot-model code loads clean and fails where `run` would."""
+    monkeypatch.chdir(ROOT)
+    model = load(str(case.relative_to(ROOT)))
+    with pytest.raises(DiagnosticError) as exc:
+        robot_models(model)
+    assert _expected_code(case) in [d.code for d in exc.value.diagnostics]
+
+
 def test_every_code_has_a_case():
     covered = set()
     for case in CASE_FILES:
@@ -61,7 +88,7 @@ def test_every_code_has_a_case():
 def test_every_reported_code_is_in_the_catalogue():
     for err in sorted(CASES.glob("*.err")):
         for code in REPORTED.findall(err.read_text(encoding="utf-8")):
-            assert code in CODES, f"{err.name}: {code} is not in semantics/codes.py"
+            assert code in CODES or code in WAREHOUSE_CODES, f"{err.name}: {code} is not in semantics/codes.py"
 
 
 def test_no_stale_golden_files():

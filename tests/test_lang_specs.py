@@ -26,6 +26,14 @@ def test_spec_checks_clean(spec, monkeypatch):
     assert not [d for d in diagnostics if d.severity == "error"]
 
 
+def test_cli_check_passes_every_spec(monkeypatch):
+    """`lookahead check` also builds the robot models: every spec still passes."""
+    monkeypatch.chdir(ROOT)
+    done = run_cli("check", *[_rel(s) for s in SPECS])
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count(": ok (") == len(SPECS)
+
+
 @pytest.mark.parametrize("spec", SPECS, ids=IDS)
 def test_fmt_round_trip(spec, monkeypatch):
     monkeypatch.chdir(ROOT)

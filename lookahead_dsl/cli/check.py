@@ -1,11 +1,16 @@
-"""``lookahead check FILE...``: parse and check specs, report every problem."""
+"""``lookahead check FILE...``: parse and check specs, report every problem.
+
+Beyond the language checks, a warehouse spec's robot models are built (as
+``lookahead run`` would build them, under the spec's path policy), so a task
+whose paths cannot be laid out (E452) shows here too.
+"""
 
 from __future__ import annotations
 
 import sys
 
-from ..api import check
-from ..diagnostics import Diagnostic, summary
+from ..api import check, robot_model
+from ..diagnostics import Diagnostic, DiagnosticError, summary
 from . import _output
 
 
@@ -19,6 +24,10 @@ def run(args) -> int:
     status = 0
     for path in args.files:
         model, diagnostics = check(path)
+        if model is not None:
+            path_errors = robot_model_errors(model)
+            if path_errors:
+                model, diagnostics = None, sorted(diagnostics + path_errors, key=Diagnostic.sort_key)
         _print(diagnostics)
         if model is None:
             print(f"{path}: {summary(diagnostics)}", file=sys.stderr)
@@ -27,6 +36,19 @@ def run(args) -> int:
         warnings = f", {summary(diagnostics)}" if diagnostics else ""
         print(f"{path}: ok ({describe(model)}){warnings}")
     return status
+
+
+def robot_model_errors(model) -> list[Diagnostic]:
+    """What building each robot's model reports (E452), robot by robot."""
+    if model.warehouse is None:
+        return []
+    found: list[Diagnostic] = []
+    for robot in sorted(model.robots, key=lambda r: r.id):
+        try:
+            robot_model(model, robot)
+        except DiagnosticError as exc:
+            found.extend(exc.diagnostics)
+    return found
 
 
 def _print(diagnostics: list[Diagnostic]) -> None:
