@@ -26,9 +26,12 @@ import time
 from collections import deque
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from lookahead_dsl.automata import Automaton, Event, subautomaton, supcon, sync  # noqa: E402
+from peers import to_faudes  # noqa: E402
 
 ROWS, COLS = 7, 10
 RACKS = {12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59}
@@ -106,20 +109,6 @@ def median_times(fns: dict, repeat: int) -> dict:
             results[name] = fn()
             times[name].append(time.perf_counter() - t0)
     return {name: (statistics.median(times[name]), results[name]) for name in fns}
-
-
-def to_faudes(faudes, g: Automaton):
-    gen = faudes.System()
-    for label, ev in sorted(g.events.items()):
-        (gen.InsControllableEvent if ev.controllable else gen.InsUncontrollableEvent)(f"e{label}")
-    ev_index = {label: gen.EventIndex(f"e{label}") for label in g.events}
-    idx = [gen.InsState() for _ in range(g.num_states)]
-    gen.SetInitState(idx[g.initial])
-    for m in g.marked:
-        gen.SetMarkedState(idx[m])
-    for src, label, dst in g.transitions():
-        gen.SetTransition(idx[src], ev_index[label], idx[dst])
-    return gen
 
 
 def faudes_contenders(robots, spec):

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import gc
-import os
 import shutil
 import statistics
 import sys
@@ -25,39 +24,20 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from lookahead_dsl.api import load  # noqa: E402
 from lookahead_dsl.export.ads import write_ads  # noqa: E402
 from lookahead_dsl.warehouse.plant import compile_warehouse  # noqa: E402
 from lookahead_dsl.warehouse.robots import robot_models  # noqa: E402
+from peers import stdout_silenced, to_faudes  # noqa: E402
 
 
 def _quiet_import_faudes():
     """libFAUDES prints warnings about optional graphics modules on import."""
-    saved = os.dup(1)
-    try:
-        with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 1)
-            import faudes
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+    with stdout_silenced():
+        import faudes
     return faudes
-
-
-def to_faudes(faudes, g):
-    gen = faudes.System()
-    for label, ev in sorted(g.events.items()):
-        (gen.InsControllableEvent if ev.controllable else gen.InsUncontrollableEvent)(f"e{label}")
-    idx = [gen.InsState() for _ in range(g.num_states)]
-    ev = {label: gen.EventIndex(f"e{label}") for label in g.events}
-    if g.initial is not None:
-        gen.SetInitState(idx[g.initial])
-    for m in sorted(g.marked):
-        gen.SetMarkedState(idx[m])
-    for src, label, dst in g.transitions():
-        gen.SetTransition(idx[src], ev[label], idx[dst])
-    return gen
 
 
 def median_times(works: dict, runs: int) -> tuple[dict[str, float], dict[str, object]]:

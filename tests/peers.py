@@ -5,9 +5,25 @@ Test-only: the package itself never imports ``faudes`` or ``pitct``.
 
 from __future__ import annotations
 
+import os
+from contextlib import contextmanager
 from pathlib import Path
 
 from lookahead_dsl.automata import Automaton
+
+
+@contextmanager
+def stdout_silenced():
+    """Point file descriptor 1 at /dev/null for the block: libFAUDES prints
+    notes about optional graphics modules from C on import."""
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def faudes_event(label: int) -> str:

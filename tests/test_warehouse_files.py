@@ -10,7 +10,6 @@
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import networkx as nx
@@ -22,6 +21,7 @@ from lookahead_dsl.export.ads import read_ads
 from lookahead_dsl.warehouse import grid_graph
 from tests.case_study import TASKS, case_study
 from tests.conftest import check_golden, require_module
+from tests.peers import stdout_silenced, to_faudes
 
 CASES = Path(__file__).parent / "cases" / "warehouse"
 
@@ -94,29 +94,9 @@ def offline_dir(tmp_path_factory):
     return out, named
 
 
-def _to_faudes(faudes, g):
-    gen = faudes.System()
-    for label, ev in sorted(g.events.items()):
-        (gen.InsControllableEvent if ev.controllable else gen.InsUncontrollableEvent)(f"e{label}")
-    idx = [gen.InsState() for _ in range(g.num_states)]
-    ev = {label: gen.EventIndex(f"e{label}") for label in g.events}
-    gen.SetInitState(idx[g.initial])
-    for m in g.marked:
-        gen.SetMarkedState(idx[m])
-    for s, label, t in g.transitions():
-        gen.SetTransition(idx[s], ev[label], idx[t])
-    return gen
-
-
 def _quiet_faudes():
-    saved = os.dup(1)
-    try:
-        with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 1)
-            return require_module("faudes")
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+    with stdout_silenced():
+        return require_module("faudes")
 
 
 def test_libfaudes_supcon_of_the_ads_files_equals_ours(offline_dir):
@@ -126,9 +106,9 @@ def test_libfaudes_supcon_of_the_ads_files_equals_ours(offline_dir):
     assert (plant.num_states, sup.num_states) == (21_250, 18_715)
     assert isomorph(sup, named["SUPER"])
     theirs = faudes.System()
-    faudes.SupCon(_to_faudes(faudes, plant), _to_faudes(faudes, spec), theirs)
+    faudes.SupCon(to_faudes(faudes, plant), to_faudes(faudes, spec), theirs)
     assert theirs.Size() == 18_715
-    assert faudes.LanguageEquality(theirs, _to_faudes(faudes, sup))
+    assert faudes.LanguageEquality(theirs, to_faudes(faudes, sup))
 
 
 def test_libfaudes_reads_our_gen_files(offline_dir):
