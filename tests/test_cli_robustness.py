@@ -236,6 +236,7 @@ OUTPUT_CASES = {
     "build": lambda out: ["build", FACTORY, "-o", out],
     "render-automaton": lambda out: ["render", FACTORY, "MACH1", "-o", out / "m.svg"],
     "render-grid": lambda out: ["render", SPEC, "--grid", "-o", out / "g.svg"],
+    "render-replay": lambda out: ["render", SPEC, "--replay", "-o", out / "r.html"],
     "firmware": lambda out: ["firmware", SPEC, "-o", out],
     "tct-sync": lambda out: ["tct", "sync", out / "S.ADS", MACH1, MACH1],
     "tct-dot": lambda out: ["tct", "dot", out / "S.dot", MACH1],

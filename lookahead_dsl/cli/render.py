@@ -154,8 +154,5 @@ def _replay(model: Model, args, fmt: str) -> int:
         picture = api.render_replay(model, robots, trace, fmt)
     except (ValueError, KeyError, TypeError, AttributeError) as exc:  # JSON of another shape
         return _usage(f"{args.replay or 'the run'} is not a trace of lookahead run: {exc}")
-    try:
-        Path(args.output).write_bytes(picture)
-    except OSError as exc:
-        return _usage(f"cannot write {args.output}: {exc.strerror}")
+    Path(args.output).write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0
