@@ -441,10 +441,6 @@ def test_build_writes_ads_that_reads_back_whatever_the_labels(tmp_path):
 
 @pytest.mark.parametrize("trace", ["missing", "folder", "binary", "not-a-trace"])
 def test_replay_of_a_bad_trace(trace, tmp_path):
-    from lookahead_dsl import api
-
-    if not hasattr(api, "render_replay"):
-        pytest.skip("`lookahead render --replay` is not in this build")
     path = tmp_path / "trace.json"
     if trace == "folder":
         path.mkdir()

@@ -18,13 +18,7 @@ GOLDEN = ROOT / "tests" / "cases" / "firmware" / "paper_case_study.ev3"
 SPECS = sorted((ROOT / "specs").glob("*.des"))
 
 
-def _language():
-    if not hasattr(api, "load"):
-        pytest.skip("the language front end (api.load) is not in this build yet")
-
-
 def test_case_study_from_the_spec_matches_the_golden_programs(tmp_path):
-    _language()
     done = run_cli("firmware", "specs/paper_case_study.des", "-o", tmp_path / "out")
     assert done.returncode == 0, done.stderr
     assert done.stderr.strip() == f"3 robot programs written to {tmp_path / 'out'}"
@@ -36,7 +30,6 @@ def test_case_study_from_the_spec_matches_the_golden_programs(tmp_path):
 
 
 def test_every_warehouse_spec_gives_programs_that_pass_the_gates(tmp_path):
-    _language()
     mpy_cross = require_tool("mpy-cross")
     require_module("mypy")
     checked = []
@@ -76,7 +69,6 @@ def test_bad_usage_exits_2_without_a_traceback(args, tmp_path):
 
 
 def test_a_spec_without_robots_is_an_error_not_a_traceback(tmp_path):
-    _language()
     spec = tmp_path / "plain.des"
     spec.write_text("automaton A {\n  events { 1 go }\n  states s\n  initial s\n  marked s\n  s -1-> s\n}\n",
                     encoding="utf-8")

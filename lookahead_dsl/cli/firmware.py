@@ -45,9 +45,6 @@ def _port(text: str) -> int:
 def run(args) -> int:
     from .. import api  # lazily: the language is loaded only when needed
 
-    if not hasattr(api, "load"):
-        print("error: this build has no language front end to read FILE", file=sys.stderr)
-        return 2
     model = api.load(args.file)
     written = api.generate_firmware(model, args.output, transport=args.transport,
                                     host=args.host, port=args.port, token=args.token)
