@@ -19,6 +19,7 @@ from typing import Hashable, NamedTuple
 from ..automata import Automaton, Event, parity_renumbering, relabel
 from ..automata.structure import MAX_TCT_LABEL
 from ..diagnostics import Diagnostic, DiagnosticError, Span
+from .json import label_from_json, label_json
 
 HEADER = "# CTCT ADS auto-generated"
 MAX_ADS_STATES = 2_000_000  # TCT's limit, as the state size block says
@@ -122,14 +123,6 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
     return AdsExport(path, states, events, warnings)
 
 
-def _jsonable(label: Hashable):
-    if isinstance(label, (tuple, list)):
-        return [_jsonable(x) for x in label]
-    if label is None or isinstance(label, (int, float, str, bool)):
-        return label
-    return str(label)
-
-
 def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g: Automaton,
                     events: dict[int, int] | None = None) -> Path:
     """Write ``{"name", "states": {number: label}, "events": {label: {"original",
@@ -139,7 +132,7 @@ def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g:
         events = {label: label for label in g.events}
     data = {
         "name": name,
-        "states": {str(i): _jsonable(states[i]) for i in sorted(states)},
+        "states": {str(i): label_json(states[i]) for i in sorted(states)},
         "events": {
             str(label): {
                 "original": events[label],
@@ -350,15 +343,11 @@ def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
     return g
 
 
-def _tupled(value):
-    return tuple(_tupled(v) for v in value) if isinstance(value, list) else value
-
-
 def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
     try:
         data = json.loads(json_path.read_text(encoding="utf-8"))
         states = data["states"]
-        labels = [_tupled(states[str(i)]) for i in range(g.num_states)]
+        labels = [label_from_json(states[str(i)]) for i in range(g.num_states)]
         events = {int(k): v for k, v in data.get("events", {}).items()}
         mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
                                 events[label].get("name")) for label in g.events if label in events}

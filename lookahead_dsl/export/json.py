@@ -18,18 +18,20 @@ from typing import Any, Hashable
 from ..automata.automaton import Automaton, Event
 
 
-def _plain(label: Hashable) -> Any:
-    """A state label as JSON data: tuples become lists, recursively."""
-    if isinstance(label, tuple):
-        return [_plain(x) for x in label]
+def label_json(label: Hashable) -> Any:
+    """A state label as JSON data: tuples become lists, recursively; a label
+    of another type becomes its text."""
+    if isinstance(label, (tuple, list)):
+        return [label_json(x) for x in label]
     if isinstance(label, (int, str, float, bool)) or label is None:
         return label
     return str(label)
 
 
-def _hashable(data: Any) -> Hashable:
+def label_from_json(data: Any) -> Hashable:
+    """A state label read back from JSON data: lists become tuples, recursively."""
     if isinstance(data, list):
-        return tuple(_hashable(x) for x in data)
+        return tuple(label_from_json(x) for x in data)
     return data
 
 
@@ -47,7 +49,7 @@ def automaton_data(g: Automaton) -> dict[str, Any]:
         "transitions": [list(t) for t in g.transitions()],
     }
     if g.state_labels is not None:
-        data["state_labels"] = [_plain(x) for x in g.state_labels]
+        data["state_labels"] = [label_json(x) for x in g.state_labels]
     return data
 
 
@@ -84,5 +86,5 @@ def automaton_from_json(text: str) -> Automaton:
         [tuple(t) for t in data["transitions"]],
         initial=data["initial"] if data["initial"] is not None else 0,
         marked=data["marked"],
-        state_labels=[_hashable(x) for x in labels] if labels is not None else None,
+        state_labels=[label_from_json(x) for x in labels] if labels is not None else None,
     )
