@@ -14,8 +14,10 @@ from typing import Hashable
 from ..automata import Automaton
 
 
-def _quote(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+def dot_quote(text: object) -> str:
+    """``text`` as a DOT double-quoted string (backslashes, quotes and
+    newlines escaped)."""
+    return '"' + str(text).replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
 def state_text(label: Hashable, nested: bool = False) -> str:
@@ -30,7 +32,7 @@ def state_text(label: Hashable, nested: bool = False) -> str:
 def dot_text(g: Automaton, name: str | None = None) -> str:
     """The DOT text of ``g``."""
     title = name or g.name or "G"
-    lines = [f"digraph {_quote(title)} {{", "  rankdir=LR;", '  node [shape=circle, fontname="Helvetica"];',
+    lines = [f"digraph {dot_quote(title)} {{", "  rankdir=LR;", '  node [shape=circle, fontname="Helvetica"];',
              '  edge [fontname="Helvetica"];']
     if g.initial is not None:
         lines += ['  __start [shape=point, label=""];', f"  __start -> {g.initial};"]
@@ -39,12 +41,12 @@ def dot_text(g: Automaton, name: str | None = None) -> str:
         if g.state_labels is not None and state_text(g.label_of(s)) != text:
             text += "\n" + state_text(g.label_of(s))
         shape = ", shape=doublecircle" if s in g.marked else ""
-        lines.append(f"  {s} [label={_quote(text)}{shape}];")
+        lines.append(f"  {s} [label={dot_quote(text)}{shape}];")
     for src, label, dst in g.transitions():
         ev = g.events.get(label)
         shown = f"{ev.name} ({label})" if ev is not None and ev.name else str(label)
         style = "" if ev is None or ev.controllable else ", style=dashed"
-        lines.append(f"  {src} -> {dst} [label={_quote(shown)}{style}];")
+        lines.append(f"  {src} -> {dst} [label={dot_quote(shown)}{style}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 

@@ -16,7 +16,7 @@ import graphviz
 from ..automata.automaton import Automaton
 from ..semantics.model import Model
 from ..warehouse.robots import RobotModel
-from .dot import state_text
+from .dot import dot_quote, state_text
 from .grid import grid_dot
 
 FORMATS = ("svg", "png", "pdf")
@@ -57,10 +57,6 @@ def reproducible(picture: bytes) -> bytes:
     return _PDF_DATE.sub(rb"\g<1>19700101000000", picture)
 
 
-def _quote(text: object) -> str:
-    return '"' + str(text).replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
 def automaton_dot(
     g: Automaton,
     state_label: Callable[[int], Hashable] | None = None,
@@ -73,7 +69,7 @@ def automaton_dot(
     name_of = state_label or g.label_of
     event_of = event_label or (lambda label: str(g.events[label]) if label in g.events else str(label))
     lines = [
-        f"digraph {_quote(g.name or 'G')} {{",
+        f"digraph {dot_quote(g.name or 'G')} {{",
         '  graph [rankdir="LR", fontname="Helvetica"];',
         '  node [shape="circle", fontname="Helvetica"];',
         '  edge [fontname="Helvetica", fontsize="11"];',
@@ -85,7 +81,7 @@ def automaton_dot(
         text = state_text(name_of(s))
         shape = "circle" if len(text) <= 4 else "ellipse"
         rings = ", peripheries=2" if s in g.marked else ""
-        lines.append(f"  s{s} [label={_quote(text)}, shape={shape}{rings}];")
+        lines.append(f"  s{s} [label={dot_quote(text)}, shape={shape}{rings}];")
     grouped: dict[tuple[int, int, bool], list[int]] = {}
     for src, label, dst in g.transitions():
         ctrl = g.events[label].controllable if label in g.events else True
@@ -93,7 +89,7 @@ def automaton_dot(
     for (src, dst, ctrl), labels in sorted(grouped.items()):
         style = "solid" if ctrl else "dashed"
         text = ",".join(event_of(l) for l in labels)
-        lines.append(f"  s{src} -> s{dst} [label={_quote(text)}, style={style}];")
+        lines.append(f"  s{src} -> s{dst} [label={dot_quote(text)}, style={style}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 
@@ -101,11 +97,7 @@ def automaton_dot(
 def robot_dot(rm: RobotModel) -> str:
     """DOT text of a robot model: cells as state labels, N/E/S/W moves."""
     g = rm.automaton
-    return automaton_dot(
-        g,
-        state_label=lambda s: g.label_of(s),
-        event_label=lambda label: _ARROW.get(rm.direction.get(label, ""), str(label)),
-    )
+    return automaton_dot(g, event_label=lambda label: _ARROW.get(rm.direction.get(label, ""), str(label)))
 
 
 def render_automaton(g: Automaton | RobotModel, fmt: str = "svg") -> bytes:
