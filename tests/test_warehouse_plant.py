@@ -95,8 +95,19 @@ def test_mutex_on_the_waiting_area_empties_the_spec():
     assert out.spec.is_empty() and out.supervisor.is_empty()
 
 
-def test_plant_and_spec_functions_agree_with_compile(compiled):
+def test_plant_and_spec_functions_agree_with_a_search(compiled):
+    """plant_of and mutex_spec on their own: K holds exactly the plant states
+    a breadth-first search reaches through collision-free states."""
     robots = robot_models(case_study())
     plant = plant_of(robots)
     spec = mutex_spec(case_study(), plant, robots)
-    assert (plant.num_states, spec.num_states) == (21_250, compiled.spec.num_states)
+    cells = plant_cells(plant, robots)
+    free = [len(g) == len(set(g)) for g in ([c for c in t if 1 <= c <= 70] for t in cells)]
+    seen, todo = {plant.initial}, [plant.initial]
+    while todo:
+        for nxt in plant.delta[todo.pop()].values():
+            if free[nxt] and nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+    assert plant.num_states == 21_250
+    assert sorted(spec.state_labels) == sorted(plant.label_of(s) for s in seen)
