@@ -66,6 +66,8 @@ def test_build_writes_every_file(tmp_path, capsys):
     data = json.loads((tmp_path / "ROBOT1.automaton.json").read_text())
     back = api.automaton_from_json((tmp_path / "ROBOT1.automaton.json").read_text())
     assert data["states"] == back.num_states == 34
+    robot1 = api.robot_models(case_study())[0].automaton  # the JSON reads back as the model
+    assert api.isomorph(back, robot1) and tuple(back.state_labels) == robot1.state_labels
 
 
 def test_build_over_budget_writes_the_robots(tmp_path, capsys):
