@@ -17,6 +17,7 @@ import jinja2
 
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot
+from ..semantics.settings import LINE_COLORS, MOTOR_PORTS, SENSOR_PORTS, TRANSPORTS
 
 # The firmware generator's diagnostics (the language's are in semantics/codes.py).
 CODES = {
@@ -29,11 +30,6 @@ CODES = {
     "E807": "robot without a task",
     "E808": "unknown parking or delivery side",
 }
-
-TRANSPORTS = ("tcp", "bluetooth")
-MOTOR_PORTS = ("A", "B", "C", "D")
-SENSOR_PORTS = ("S1", "S2", "S3", "S4")
-LINE_COLORS = ("black", "blue")
 
 
 @dataclass(frozen=True)

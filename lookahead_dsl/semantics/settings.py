@@ -24,6 +24,8 @@ class Field:
 
 MOTOR_PORTS = ("A", "B", "C", "D")
 SENSOR_PORTS = ("S1", "S2", "S3", "S4")
+LINE_COLORS = ("black", "blue")
+TRANSPORTS = ("tcp", "bluetooth")
 CALIBRATION = {
     "wheel_diameter": Field("number", positive=True),
     "axle_track": Field("number", positive=True),
@@ -31,7 +33,7 @@ CALIBRATION = {
     "turn_rate": Field("number", positive=True),
     "kp": Field("number", low=0),
     "line_threshold": Field("number", low=0, high=100),
-    "line_color": Field("word", ("black", "blue")),
+    "line_color": Field("word", LINE_COLORS),
     "left_motor": Field("word", MOTOR_PORTS),
     "right_motor": Field("word", MOTOR_PORTS),
     "left_sensor": Field("word", SENSOR_PORTS),
@@ -41,7 +43,7 @@ CALIBRATION = {
 HOST = {
     "address": Field("word"),
     "port": Field("int", low=1, high=65535),
-    "transport": Field("word", ("tcp", "bluetooth")),
+    "transport": Field("word", TRANSPORTS),
     "heartbeat": Field("number", positive=True),
     "on_silence": Field("word", ("wait", "remove")),
 }
