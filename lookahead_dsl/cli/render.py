@@ -22,6 +22,7 @@ from pathlib import Path
 from .. import api
 from ..semantics.model import Model
 from . import _output
+from .synth import evaluate_named
 
 # Drawing more states than this takes Graphviz minutes and shows nothing.
 MAX_STATES = 2000
@@ -124,8 +125,6 @@ def _find(model: Model, name: str):
         g = compiled.automata().get(key)
         return g if g is not None else f"{key} is over the state budget"
     if model.automata or model.compositions:
-        from .synth import evaluate_named
-
         named = evaluate_named(model)
         if name in named:
             return named[name]

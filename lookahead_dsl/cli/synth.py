@@ -70,9 +70,7 @@ def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None) -
 
 def evaluate_named(model: Model) -> dict[str, Any]:
     """Every named automaton of a generic spec (the language's evaluator)."""
-    from ..semantics.evaluate import evaluate
-
-    return dict(evaluate(model))
+    return dict(api.evaluate(model))
 
 
 def run(args) -> int:
