@@ -16,7 +16,7 @@ from ..semantics.model import Model
 from ..warehouse.robots import RobotModel
 from .palette import BAND, BLOCKED, RACK, colour_of_robot, robot_colour, tint
 
-__all__ = ["grid_dot", "robot_colour", "tint"]
+__all__ = ["PITCH", "grid_dot", "item_colours", "path_colours", "robot_colour", "tint"]
 
 # Points between cell centres, and a cell's side in inches.
 PITCH = 72
@@ -35,9 +35,9 @@ def grid_dot(model: Model, robots: Sequence[RobotModel]) -> str:
         f'width="{SIDE}", height="{SIDE}", penwidth="1", color="#555555"];',
         '  edge [arrowsize="0.6", penwidth="2.5"];',
     ]
-    regions = _regions(robots)
+    regions = path_colours(robots)
     badges = _badges(robots)
-    items = {t.item: colour_of_robot(rm.robot) for rm in robots for t in rm.tasks}
+    items = item_colours(robots)
     for cell in range(1, w.rows * w.cols + 1):
         lines.append(_cell_node(model, cell, regions.get(cell, []), badges.get(cell, []), items))
     lines += _areas(model, robots)
@@ -54,13 +54,18 @@ def _pos(model: Model, row: float, col: float) -> str:
     return f'"{col * PITCH:.1f},{(w.rows - row) * PITCH:.1f}!"'
 
 
-def _regions(robots: Sequence[RobotModel]) -> dict[int, list[str]]:
-    """cell -> colours of the robots whose paths use it."""
+def path_colours(robots: Sequence[RobotModel]) -> dict[int, list[str]]:
+    """cell -> colours of the robots whose paths use it (robot order)."""
     out: dict[int, list[str]] = {}
     for rm in robots:
         for cell in sorted(set(rm.cells)):
             out.setdefault(cell, []).append(colour_of_robot(rm.robot))
     return out
+
+
+def item_colours(robots: Sequence[RobotModel]) -> dict[int, str]:
+    """rack -> colour of the robot that fetches its item."""
+    return {t.item: colour_of_robot(rm.robot) for rm in robots for t in rm.tasks}
 
 
 def _badges(robots: Sequence[RobotModel]) -> dict[int, list[tuple[str, str]]]:

@@ -22,10 +22,10 @@ import json
 from typing import Any, Sequence
 
 from ..semantics.model import Model, Warehouse
+from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
 from .replay_frames import Frame, replay_frames, with_arrivals
 
-PITCH = 72  # between cell centres, as in the grid picture
 SIDE = 52
 MARGIN = 24
 BAND_H = 44
@@ -100,11 +100,8 @@ def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) 
 
 def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
     w = lay.w
-    users: dict[int, list[str]] = {}
-    for rm in robots:
-        for cell in sorted(set(rm.cells)):
-            users.setdefault(cell, []).append(colour_of_robot(rm.robot))
-    items = {t.item: colour_of_robot(rm.robot) for rm in robots for t in rm.tasks}
+    users = path_colours(robots)
+    items = item_colours(robots)
     out = ['<defs><pattern id="hatch" width="8" height="8" patternUnits="userSpaceOnUse">'
            f'<rect width="8" height="8" fill="{BLOCKED}"/>'
            '<path d="M0,8 L8,0" stroke="#666" stroke-width="1.2"/></pattern></defs>',
