@@ -3,7 +3,9 @@
 Each case names the code it is about in a header comment (`# expect: E301`);
 beside the exact stderr, the test checks that this code is reported, that the
 run fails exactly when an error is reported, and that every code in the
-catalogue has a case.  Rewrite the .err files with `pytest --update-golden`.
+catalogue has a case.  A case about a robot-model code (E45x: `check`
+builds the robot models too) is also checked against what building them
+raises.  Rewrite the .err files with `pytest --update-golden`.
 """
 
 from __future__ import annotations
