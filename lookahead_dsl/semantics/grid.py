@@ -1,12 +1,14 @@
-"""The warehouse block and the cells, racks and paths of its grid."""
+"""The warehouse block: its grid, areas, racks and blocked cells.
+
+Which cells are free, reachable or beside a rack are methods of
+:class:`~lookahead_dsl.semantics.model.Warehouse`.
+"""
 
 from __future__ import annotations
 
-from collections import deque
-
 from ..diagnostics import Span
 from ..syntax.tree import Block, Item
-from .model import OPPOSITE, Rack, Warehouse
+from .model import Rack, Warehouse
 from .report import Report
 from .values import Values
 
@@ -98,29 +100,3 @@ def in_grid(cell: int, size: int, span: Span, report: Report, what: str = "cell"
     report.error("E301", f"{what} {cell} is outside the grid (cells are 1..{size})", span)
     return False
 
-
-def free(w: Warehouse, cell: int) -> bool:
-    """A cell a robot may drive through: in the grid, not a rack, not blocked."""
-    return 1 <= cell <= w.rows * w.cols and cell not in w.rack_cells and cell not in w.blocked
-
-
-def reachable(w: Warehouse, source: int) -> set[int]:
-    """The free cells a robot can reach from ``source`` (itself included)."""
-    walls = w.rack_cells | w.blocked
-    seen = {source}
-    todo = deque([source])
-    while todo:
-        cell = todo.popleft()
-        for d in ("north", "east", "south", "west"):
-            n = w.neighbour(cell, d)
-            if n is not None and n not in seen and n not in walls:
-                seen.add(n)
-                todo.append(n)
-    return seen
-
-
-def rack_ends(w: Warehouse, cell: int) -> tuple[int | None, int | None]:
-    """(the cell a robot enters the rack from, the cell it leaves to)."""
-    rack = w.rack(cell)
-    assert rack is not None
-    return w.neighbour(cell, rack.entry), w.neighbour(cell, OPPOSITE[rack.entry])

@@ -13,7 +13,9 @@ rows*cols + 1, the paper's 71) the delivery.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections import deque
+from dataclasses import dataclass, field, replace
+from typing import Iterable, Iterator
 
 from ..diagnostics import Span
 
@@ -73,6 +75,50 @@ class Warehouse:
         r, c = self.coords(cell)
         dr, dc = MOVES[direction]
         return self.cell_at(r + dr, c + dc)
+
+    def walls(self, blocked: Iterable[int] = ()) -> frozenset[int]:
+        """The grid cells no robot may drive through: racks, blocked cells and ``blocked``."""
+        return self.rack_cells | self.blocked | frozenset(blocked)
+
+    def is_free(self, cell: int, blocked: Iterable[int] = ()) -> bool:
+        """A cell a robot may drive through: in the grid, not a rack, not blocked."""
+        return 1 <= cell <= self.rows * self.cols and cell not in self.walls(blocked)
+
+    def free_cells(self, blocked: Iterable[int] = ()) -> list[int]:
+        """The free cells (see :meth:`is_free`), in order."""
+        walls = self.walls(blocked)
+        return [c for c in range(1, self.rows * self.cols + 1) if c not in walls]
+
+    def free_moves(self, cell: int, walls: frozenset[int]) -> Iterator[tuple[str, int]]:
+        """``(direction, cell)`` for each move from ``cell`` to a grid cell not in ``walls``."""
+        for direction in DIRECTIONS:
+            other = self.neighbour(cell, direction)
+            if other is not None and other not in walls:
+                yield direction, other
+
+    def reachable(self, source: int, blocked: Iterable[int] = ()) -> set[int]:
+        """The free cells a robot can reach from ``source`` (itself included)."""
+        walls = self.walls(blocked)
+        seen = {source}
+        todo = deque([source])
+        while todo:
+            for _, other in self.free_moves(todo.popleft(), walls):
+                if other not in seen:
+                    seen.add(other)
+                    todo.append(other)
+        return seen
+
+    def rack_passage(self, item: int) -> tuple[int | None, str, int | None]:
+        """``(entry_cell, direction, exit_cell)`` for passing through rack ``item``.
+
+        The robot drives from the entry cell (beside the rack on its entry
+        side; north when ``item`` is no rack) into the rack and on, in the
+        same direction, to the exit cell on the opposite side.  A cell is
+        ``None`` when it falls outside the grid.
+        """
+        rack = self.rack(item)
+        entry = rack.entry if rack is not None else "north"
+        return self.neighbour(item, entry), OPPOSITE[entry], self.neighbour(item, OPPOSITE[entry])
 
 
 @dataclass(frozen=True)

@@ -110,7 +110,7 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
         return
     for key in ("start", "goal"):
         cell = getattr(task, key)
-        if not grid.free(w, cell):
+        if not w.is_free(cell):
             kind = "a storage rack" if cell in w.rack_cells else "blocked"
             report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key],
                          "robots start and end on free cells")
@@ -126,17 +126,17 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
 
 
 def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
-    entry, leave = grid.rack_ends(w, task.item)
+    entry, _, leave = w.rack_passage(task.item)
     side = w.rack(task.item).entry
     for cell, what in ((entry, f"entered from the {side}"), (leave, "left on the other side")):
-        if cell is None or not grid.free(w, cell):
+        if cell is None or not w.is_free(cell):
             reason = "the grid ends there" if cell is None else f"cell {cell} is not free"
             report.error("E307", f"rack {task.item} cannot be {what}: {reason}", at["item"],
                          "change the rack's side with `storage CELL from SIDE`")
             return
-    if entry not in grid.reachable(w, task.start):
+    if entry not in w.reachable(task.start):
         report.error("E303", f"robot {rid} cannot get from its start {task.start} to cell {entry}, "
                      f"where it enters rack {task.item}", at["item"], "racks and blocked cells wall it in")
-    elif task.goal not in grid.reachable(w, leave):
+    elif task.goal not in w.reachable(leave):
         report.error("E303", f"robot {rid} cannot get from rack {task.item} (leaving at {leave}) to its "
                      f"goal {task.goal}", at["goal"], "racks and blocked cells wall it in")

@@ -22,13 +22,7 @@ from typing import Iterable
 
 import networkx as nx
 
-from ..semantics.model import DIRECTIONS, OPPOSITE, Warehouse
-
-
-def free_cells(warehouse: Warehouse, blocked: Iterable[int] = ()) -> list[int]:
-    """Grid cells a robot may drive through: not a rack, not blocked."""
-    closed = warehouse.rack_cells | warehouse.blocked | frozenset(blocked)
-    return [c for c in range(1, warehouse.rows * warehouse.cols + 1) if c not in closed]
+from ..semantics.model import Warehouse
 
 
 def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
@@ -38,32 +32,20 @@ def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
     along an aisle).  Racks and blocked cells (the warehouse's and ``blocked``)
     are left out.
     """
-    cells = free_cells(warehouse, blocked)
-    free = set(cells)
+    walls = warehouse.walls(blocked)
+    cells = warehouse.free_cells(walls)
     g = nx.DiGraph()
     g.add_nodes_from(cells)
     for cell in cells:
-        for direction in DIRECTIONS:
-            other = warehouse.neighbour(cell, direction)
-            if other in free:
-                g.add_edge(cell, other, direction=direction)
+        for direction, other in warehouse.free_moves(cell, walls):
+            g.add_edge(cell, other, direction=direction)
     return g
 
 
 def rack_passage(warehouse: Warehouse, item: int) -> tuple[int | None, str, int | None]:
-    """``(entry_cell, direction, exit_cell)`` for passing through rack ``item``.
-
-    The robot drives from the entry cell (beside the rack on its entry side)
-    into the rack and on, in the same direction, to the exit cell on the
-    opposite side.  A cell is ``None`` when it falls outside the grid.
-    """
-    rack = warehouse.rack(item)
-    entry = rack.entry if rack is not None else "north"
-    return (
-        warehouse.neighbour(item, entry),
-        OPPOSITE[entry],
-        warehouse.neighbour(item, OPPOSITE[entry]),
-    )
+    """``(entry_cell, direction, exit_cell)`` for passing through rack ``item``
+    (:meth:`Warehouse.rack_passage <lookahead_dsl.semantics.model.Warehouse.rack_passage>`)."""
+    return warehouse.rack_passage(item)
 
 
 def distances_to(graph: nx.DiGraph, target: int) -> dict[int, int]:
