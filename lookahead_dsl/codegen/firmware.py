@@ -10,13 +10,13 @@ version or absolute path reaches a file.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path, PurePath
 
 import jinja2
 
 from ..diagnostics import Diagnostic, DiagnosticError
-from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot
+from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot, fleet
 from ..semantics.settings import LINE_COLORS, MOTOR_PORTS, SENSOR_PORTS, TRANSPORTS
 
 # The firmware generator's diagnostics (the language's are in semantics/codes.py).
@@ -188,21 +188,6 @@ def errands(robot: Robot, delivery: int) -> tuple[tuple[int, str], ...]:
         last = index == len(robot.tasks) - 1
         out += [(task.item, "pickup"), (delivery if last else task.goal, "drop")]
     return tuple(out)
-
-
-def fleet(model: Model) -> list[Robot]:
-    """Every robot that needs a program, by id: the spec's robots with the
-    tasks that arrive for them later appended, and robots that arrive later."""
-    robots = {r.id: r for r in model.robots}
-    for change in sorted(model.changes, key=lambda c: c.step):
-        if change.kind != "arrive" or change.robot is None:
-            continue
-        known = robots.get(change.robot.id)
-        if known is None:
-            robots[change.robot.id] = change.robot
-        else:
-            robots[known.id] = replace(known, tasks=known.tasks + change.robot.tasks)
-    return [robots[k] for k in sorted(robots)]
 
 
 def check_model(model: Model) -> None:

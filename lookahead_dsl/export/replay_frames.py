@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from ..diagnostics import DiagnosticError
-from ..semantics.model import Model
+from ..semantics.model import Model, fleet
 from ..warehouse.robots import robot_model
 
 # The SVG's one-line caption names at most this many robots and events.
@@ -66,19 +66,18 @@ class Frame:
 
 def with_arrivals(model: Model, robots: Sequence[Any]) -> list[Any]:
     """``robots`` and a model for every robot that only arrives during the run
-    (a change of the spec), so the replay can colour it and show its disabled
-    moves; a robot whose model cannot be built is left out."""
+    (a change of the spec; with all its tasks, see
+    :func:`~lookahead_dsl.semantics.model.fleet`), so the replay can colour it
+    and show its disabled moves; a robot whose model cannot be built is left out."""
     out = list(robots)
     known = {rm.robot for rm in out}
-    for change in model.changes:
-        robot = change.robot
-        if change.kind != "arrive" or robot is None or robot.id in known:
+    for robot in fleet(model):
+        if robot.id in known:
             continue
         try:
             out.append(robot_model(model, robot))
         except DiagnosticError:
             continue
-        known.add(robot.id)
     return sorted(out, key=lambda rm: rm.robot)
 
 

@@ -299,3 +299,21 @@ class Model:
 
     def scheme_for(self, robot: Robot) -> EventScheme:
         return robot.events if robot.events is not None else self.scheme
+
+
+def fleet(model: Model) -> list[Robot]:
+    """Every robot that takes part in the run, by id, with all its tasks in order.
+
+    The spec's robots and those that arrive later (``Change(kind="arrive")``);
+    an arrival for a robot already known appends its tasks, in step order.
+    """
+    robots = {r.id: r for r in model.robots}
+    for change in sorted(model.changes, key=lambda c: c.step):
+        if change.kind != "arrive" or change.robot is None:
+            continue
+        known = robots.get(change.robot.id)
+        if known is None:
+            robots[change.robot.id] = change.robot
+        else:
+            robots[known.id] = replace(known, tasks=known.tasks + change.robot.tasks)
+    return [robots[k] for k in sorted(robots)]
