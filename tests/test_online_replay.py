@@ -147,3 +147,21 @@ def test_a_robot_arriving_during_the_run_gets_a_disc_that_appears_late():
         assert shown[0] == "hidden" and "visible" in shown
     legend = [t.text for t in root.iter(f"{SVG}text") if (t.text or "").startswith("robot ")]
     assert legend == [f"robot {r}" for r in ids]  # the late robot has a model, so a legend line
+
+
+def test_a_late_robot_that_arrives_twice_is_replayed_with_all_its_tasks():
+    from dataclasses import replace
+
+    from lookahead_dsl.export.replay_frames import with_arrivals
+    from lookahead_dsl.semantics.model import Change, Robot, Task
+
+    model = case_study()
+    first, second = Task(10, 35, 65), Task(65, 59, 68)
+    model = replace(model, changes=(Change(step=30, kind="arrive", robot=Robot(id=4, tasks=(second,))),
+                                    Change(step=20, kind="arrive", robot=Robot(id=4, tasks=(first,)))))
+    robots = with_arrivals(model, api.robot_models(model))
+    assert [rm.robot for rm in robots] == [1, 2, 3, 4]
+    late = robots[3]
+    assert {35, 59} <= set(late.cells)  # both racks, in step order: 35 before 59
+    assert late.cells.index(35) < late.cells.index(59)
+    assert late.cells[late.automaton.initial] == model.warehouse.waiting
