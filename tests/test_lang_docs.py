@@ -24,3 +24,18 @@ def test_example_checks_clean(block):
     errors = [d.render(block) for d in diagnostics if d.severity == "error"]
     assert model is not None and not errors, "\n".join(errors)
     assert format_text(block, str(DOC)) == block
+
+
+README = ROOT / "README.md"
+README_BLOCKS = re.findall(r"^```des\n(.*?)^```$", README.read_text(encoding="utf-8"), re.S | re.M)
+
+
+def test_the_readme_example_checks_clean_and_says_what_the_spec_says():
+    from lookahead_dsl.api import load
+
+    assert README_BLOCKS, "README.md has no ```des example"
+    for block in README_BLOCKS:
+        model, diagnostics = check_text(block, str(README))
+        assert model is not None and not [d for d in diagnostics if d.severity == "error"]
+        spec = load(str(ROOT / "specs" / "paper_case_study.des"))
+        assert model.robots == spec.robots and model.warehouse == spec.warehouse
