@@ -46,7 +46,11 @@ def random_model(rng: random.Random, robots: int, rows: int, cols: int, *, racks
 
 def some_model(seed: int, robots: int, rows: int, cols: int, **kw):
     """The first possible random model from ``seed`` on."""
-    rng = random.Random(seed)
+    return first_model(random.Random(seed), robots, rows, cols, **kw)
+
+
+def first_model(rng: random.Random, robots: int, rows: int, cols: int, **kw):
+    """The first possible random model that ``rng`` draws."""
     for _ in range(1000):
         got = random_model(rng, robots, rows, cols, **kw)
         if got is not None:

@@ -1,5 +1,9 @@
 """Safety over random warehouses: no two robots ever share a grid cell, and
-every run ends delivered or blocked with a reason (hypothesis, 1,000 cases)."""
+every run ends delivered or blocked with a reason (hypothesis, 1,000 cases).
+
+The warehouse is drawn from a Random that hypothesis controls, not from a drawn
+seed: inside a composite, hypothesis repeats small integers so often that 1,000
+examples held only about 150 distinct seeds (430 distinct warehouses)."""
 
 from __future__ import annotations
 
@@ -7,16 +11,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
-from tests.online_instances import some_model
+from tests.online_instances import first_model
 
 
 @st.composite
 def instances(draw):
-    robots = draw(st.integers(2, 4))
-    n = draw(st.integers(1, 4 if robots < 4 else 2))
+    robots = draw(st.sampled_from([2, 3, 4]))
+    n = draw(st.sampled_from([1, 2, 3, 4] if robots < 4 else [1, 2]))
+    rows, cols = draw(st.integers(5, 6)), draw(st.integers(4, 7))
     return dict(
-        seed=draw(st.integers(0, 10**6)), robots=robots,
-        rows=draw(st.integers(5, 6)), cols=draw(st.integers(4, 7)),
+        model=first_model(draw(st.randoms(use_true_random=False)), robots, rows, cols),
         lookahead=n,
         attitude=draw(st.sampled_from(["optimistic", "conservative"])),
         reading=draw(st.sampled_from(["window", "horizon"])),
@@ -44,9 +48,22 @@ def _check_run(run, sup):
 @settings(max_examples=1000, deadline=None)
 @given(instances())
 def test_runs_are_safe_and_end_with_an_answer(case):
-    model, rms = some_model(case.pop("seed"), case.pop("robots"), case.pop("rows"), case.pop("cols"))
+    model, rms = case.pop("model")
     sup = OnlineSupervisor(model, rms, **case)
     run = run_supervisor(sup)
     _check_run(run, sup)
     if case["guard"] == "rescue":
         assert run.outcome == "delivered"
+
+
+def test_the_instances_are_1000_distinct_warehouses():
+    seen: list[tuple] = []
+
+    @settings(max_examples=1000, deadline=None, database=None)
+    @given(instances())
+    def collect(case):
+        model = case["model"][0]
+        seen.append((model.warehouse, model.robots))
+
+    collect()
+    assert len(seen) == 1000 and len(set(seen)) > 900, len(set(seen))
