@@ -10,37 +10,48 @@ from tests.case_study import case_study
 from tests.online_instances import some_model
 
 
-
-
 def test_same_gamma_as_monolithic_on_200_runs():
-    compared = runs = split = 0
-    for seed in range(200):
-        rng = random.Random(seed)
-        robots = rng.choice([2, 3, 3, 4])
-        n = rng.choice([2, 3]) if robots < 4 else 2
-        model, rms = some_model(seed, robots, 6, rng.randint(6, 9))
-        deco = OnlineSupervisor(model, rms, lookahead=n, decompose=True, choice="random", seed=seed)
-        mono = OnlineSupervisor(model, rms, lookahead=n, factor=False)
-        state = deco.initial_state()
-        runs += 1
-        for _ in range(60):
-            d = deco.decide(state)
-            if d.delivered or not d.enabled:
-                break
-            if all(size > 0 for size in d.group_supervisor_states):
-                m = mono.decide(state)
-                assert len(m.groups) == 1
-                assert m.enabled == d.enabled, (seed, deco.cells(state))
-                assert m.supervisor_states == d.supervisor_states
-                compared += 1
-                split += len(d.groups) > 1
-            state = deco.step(state, deco_choice(d, rng))
-    print(f"{runs} runs, {compared} steps compared, {split} with several groups")
-    assert runs == 200 and compared > 2000 and split > 500
+    """Random runs until 200 of them had every group's SUP non-empty at every
+    step; on the other runs' steps with an empty group the monolithic γ is empty."""
+    whole = compared = split = empty = seed = 0
+    while whole < 200 and seed < 1000:
+        run_compared, run_split, run_empty = _compare_run(seed)
+        compared += run_compared
+        split += run_split
+        empty += run_empty
+        whole += run_compared > 0 and not run_empty
+        seed += 1
+    print(f"{seed} runs, {whole} with every group's SUP non-empty throughout, {compared} steps "
+          f"compared, {split} with several groups, {empty} steps with an empty group")
+    assert whole == 200 and compared > 2000 and split > 500 and empty > 0
 
 
-def deco_choice(d, rng):
-    return rng.choice(d.enabled)
+def _compare_run(seed: int) -> tuple[int, int, int]:
+    """Steps compared, of which split into several groups, and steps with an empty group."""
+    rng = random.Random(seed)
+    robots = rng.choice([2, 3, 3, 4])
+    n = rng.choice([2, 3]) if robots < 4 else 2
+    model, rms = some_model(seed, robots, 6, rng.randint(6, 9))
+    deco = OnlineSupervisor(model, rms, lookahead=n, decompose=True, choice="random", seed=seed)
+    mono = OnlineSupervisor(model, rms, lookahead=n, factor=False)
+    state = deco.initial_state()
+    compared = split = empty = 0
+    for _ in range(60):
+        d = deco.decide(state)
+        if d.delivered or not d.enabled:
+            break
+        m = mono.decide(state)
+        assert len(m.groups) == 1
+        if all(size > 0 for size in d.group_supervisor_states):
+            assert m.enabled == d.enabled, (seed, deco.cells(state))
+            assert m.supervisor_states == d.supervisor_states
+            compared += 1
+            split += len(d.groups) > 1
+        else:
+            assert m.enabled == () and m.supervisor_states == 0, (seed, deco.cells(state))
+            empty += 1
+        state = deco.step(state, rng.choice(d.enabled))
+    return compared, split, empty
 
 
 def test_empty_group_halts_monolithic_but_not_decomposed():
