@@ -10,8 +10,10 @@ from dataclasses import replace
 from hypothesis import given, settings, strategies as st
 
 from host_support import load_model
+from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.host.fleet import Fleet, pair_safe
 from lookahead_dsl.semantics.model import Change, Robot, Task
+from lookahead_dsl.warehouse.robots import resume_model
 
 SPEC = "specs/paper_case_study.des"
 
@@ -136,6 +138,61 @@ def test_a_robot_that_loses_its_line_becomes_an_obstacle_and_the_rest_finish():
     assert fleet.slots[2].status == "removed"
     if outcome == "delivered":
         assert all(fleet.state[r] in fleet.sup.robot_model(r).automaton.marked for r in fleet.state)
+
+
+def cut_off(fleet: Fleet) -> list[int]:
+    """Robots standing still whose remaining way meets an obstacle although
+    their tasks could be replanned around the obstacles."""
+    out = []
+    for rid, s in fleet.state.items():
+        if fleet.slots[rid].outstanding is not None:
+            continue
+        if not fleet.sup.guard.reach_cells(rid, s) & fleet.sup.obstacles:
+            continue
+        try:
+            resume_model(fleet.model, fleet.model.robot(rid), fleet.sup.robot_model(rid), s,
+                         blocked=frozenset(fleet.sup.obstacles))
+        except DiagnosticError:
+            continue  # no way around
+        out.append(rid)
+    return out
+
+
+def test_the_others_are_replanned_around_a_removed_robot():
+    """Fleet.remove: a robot standing still is replanned at once, a moving one
+    when its move is done; the fleet then mostly delivers, and a log replay
+    replans at the same records."""
+    outcomes = []
+    for seed in range(20):
+        rng = random.Random(seed)
+        fleet, victim = Fleet(case_study()), 1 + seed % 3
+        records = step_randomly(fleet, rng, rng.randint(3, 25))
+        fleet.remove(victim)
+        records.append({"kind": "remove", "robot": victim})
+        assert cut_off(fleet) == []
+        while fleet.outcome() is None:
+            records += step_randomly(fleet, rng, 1)
+            held_ok(fleet)
+            assert cut_off(fleet) == [], seed
+        outcomes.append(fleet.outcome())
+        again = Fleet(case_study())
+        for rec in records:
+            again.replay(rec)
+        assert again.state == fleet.state and again.sup.obstacles == fleet.sup.obstacles
+    assert outcomes.count("delivered") >= 15, outcomes
+
+
+def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[dict]:
+    """Permit what may go, then finish one move at random, ``count`` times."""
+    records = []
+    for _ in range(count):
+        for p in fleet.propose(set(fleet.state)):
+            fleet.issue(p)
+            records.append(p.record())
+        p = rng.choice(fleet.outstanding())
+        fleet.apply_done(p.robot, p.seq)
+        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
+    return records
 
 
 def test_changes_during_a_run_robot_arrives_and_one_fails():

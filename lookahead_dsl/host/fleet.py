@@ -2,10 +2,12 @@
 
 :class:`Fleet` holds the online supervisor, every robot's automaton state
 (the state after the events fired so far: an event fires on ``done``), the
-permits outstanding, and the robots removed.  It never touches the network
-or the log: the server asks it to *check* a report (``check_done`` ...),
-logs the report, then *applies* it (``apply_done`` ...); replaying a log
-through the same ``apply_*`` methods rebuilds the same fleet.
+permits outstanding, and the robots removed (their cells become obstacles,
+the others are replanned around them: :meth:`Fleet.remove`).  It never
+touches the network or the log: the server asks it to *check* a report
+(``check_done`` ...), logs the report, then *applies* it (``apply_done``
+...); replaying a log through the same ``apply_*`` methods rebuilds the same
+fleet.
 
 Which moves are permitted at once (:meth:`Fleet.propose`), in the spec's
 choice order, at the state q of the events fired so far:
@@ -118,6 +120,7 @@ class Fleet:
         for rid in self.state:
             self.slots[rid].cell = self._cell_of(rid, self.state[rid])
         self.fired = 0
+        self.replan_after_move: set[int] = set()  # moving when a robot was removed
         self.rng = random.Random(self.sup.settings.seed)
         self.last_reason: str | None = None
 
@@ -317,6 +320,9 @@ class Fleet:
         slot.cell = p.dst
         slot.history.append(p.event)
         self.fired += 1
+        if rid in self.replan_after_move:
+            self.replan_after_move.discard(rid)
+            self._replan(self.changes.blocked, keep=set(self.state) - {rid})
         return p
 
     def check_fault(self, rid: int, seq: int) -> str | None:
@@ -359,8 +365,17 @@ class Fleet:
         slot.status = "removed"
         del self.state[rid]
         self.sup.remove_robot(rid)
-        self.changes.blocked |= {c for c in cells if not self.exempt(c)}
-        self.sup.set_obstacles(self.changes.blocked)
+        self.replan_after_move.discard(rid)
+        moving = {p.robot for p in self.outstanding()}
+        self._replan({c for c in cells if not self.exempt(c)}, keep=moving)
+        self.replan_after_move |= moving
+
+    def _replan(self, cells: Iterable[int], keep: Iterable[int]) -> None:
+        """Make ``cells`` obstacles; the robots not in ``keep`` whose way they were
+        are replanned around them (the spec's change handling).  A moving robot
+        is kept: its permit's event must still fire in its model."""
+        q = self.changes.block(cells, self.global_state(), keep)
+        self.state = dict(zip(self.sup.robot_ids, q))
 
     def apply_changes(self) -> tuple[str, ...]:
         """Apply the spec's changes that are due (or the next one when all are delivered)."""

@@ -20,7 +20,7 @@ event count is reached.  Only the robot models a change touches are rebuilt:
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Iterable, Sequence
 
 from ..diagnostics import DiagnosticError
 from ..semantics.model import Change, Model
@@ -78,7 +78,7 @@ class ChangeApplier:
         if c.kind == "fail":
             return self._fail(c, state)
         if c.kind == "block" and c.cell is not None:
-            return self._block(c.cell, state), f"cell {c.cell} blocked"
+            return self.block((c.cell,), state), f"cell {c.cell} blocked"
         raise ValueError(f"unknown change {c.kind!r}")
 
     def _positions(self, state):
@@ -119,15 +119,20 @@ class ChangeApplier:
         state = self._rebuild_from(pos)
         if c.mode == "obstacle" and cell not in self.sup.mutex.exempt:
             # like a blocked cell: the robots whose way it was go round it
-            return self._block(cell, state), f"robot {rid} fails and stays at cell {cell} as an obstacle"
+            return self.block((cell,), state), f"robot {rid} fails and stays at cell {cell} as an obstacle"
         return state, f"robot {rid} fails and is removed"
 
-    def _block(self, cell: int, state):
-        self.blocked.add(cell)
+    def block(self, cells: Iterable[int], state: tuple[int, ...],
+              keep: Iterable[int] = ()) -> tuple[int, ...]:
+        """Make ``cells`` obstacles and replan, from ``state``, every robot not in
+        ``keep`` that could still enter one of them; returns the new state."""
+        cells = frozenset(cells)
+        keep = frozenset(keep)
+        self.blocked |= cells
         pos = self._positions(state)
         for rid in self.sup.robot_ids:
             rm = self.sup.robot_model(rid)
-            if cell not in self.sup.guard.reach_cells(rid, pos[rid]):
+            if rid in keep or not cells & self.sup.guard.reach_cells(rid, pos[rid]):
                 continue
             try:
                 new = self.build(self.model, rid, frozenset(self.blocked), rm, pos[rid])
