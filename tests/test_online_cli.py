@@ -101,6 +101,7 @@ def test_trace_file(tmp_path):
     ("7,4", "expected 3 cells"),
     ("7,x,1", "not a cell"),
     ("7,99,1", "not on robot 2"),
+    ("4,4,1", "robots 1 and 2 are both at cell 4"),
 ])
 def test_bad_at_is_usage_error(at, message):
     out = run_cli("run", CASE, "--at", at)

@@ -88,6 +88,8 @@ def run(args) -> int:
     try:
         sup = api.OnlineSupervisor(model, seed=args.seed, **overrides)
         start = sup.state_at(args.at.split(",")) if args.at else None
+        if start is not None:
+            _no_shared_cell(sup, start)
     except ValueError as exc:
         return _usage(f"--at {args.at}: {exc}" if args.at else str(exc))
     timing = not args.no_timing
@@ -115,6 +117,16 @@ def run(args) -> int:
     elif printer is not None:
         printer.summary(result)
     return 1 if result.outcome == "blocked" else 0
+
+
+def _no_shared_cell(sup, state) -> None:
+    """``ValueError`` when ``--at`` puts two robots in one cell they may not share."""
+    ids = sup.robot_ids
+    cells = sup.cells(state)
+    for i, (a, cell) in enumerate(zip(ids, cells)):
+        for b, other in zip(ids[i + 1:], cells[i + 1:]):
+            if cell == other and sup.mutex.clash(a, b, cell):
+                raise ValueError(f"robots {a} and {b} are both at cell {cell}")
 
 
 def _moves_left(sup, start) -> int:
