@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import asyncio
 import json
+import socket
 from dataclasses import replace
 
 import pytest
 
+from conftest import run_cli
 from host_clients import SimRobot
 from host_support import load_model
 from lookahead_dsl.host import ServerOptions, read_journal, serve
@@ -254,3 +256,22 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
     assert sum(r["kind"] == "done" for r in recs[:recs.index(first4)]) >= 20
     after_block = recs[[i for i, r in enumerate(recs) if r["kind"] == "change"][-1]:]
     assert not any(r["kind"] == "permit" and r["to"] == 54 for r in after_block)
+
+
+@pytest.mark.parametrize("which", ["--port", "--view-port"])
+def test_a_port_in_use_is_a_usage_error_that_keeps_the_old_log(tmp_path, which):
+    """Both ports are bound before the log is made: a failed start leaves the
+    log of an earlier run as it was, and says which port was taken."""
+    log = tmp_path / "run.jsonl"
+    log.write_text('{"kind": "start"}\n')
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        other = [] if which == "--port" else ["--port", "0"]
+        out = run_cli("serve", "specs/paper_case_study.des", which, str(port), *other,
+                      "--log", str(log), timeout=60)
+    assert out.returncode == 2, out.stderr
+    assert "Traceback" not in out.stderr and f"127.0.0.1', {port}" in out.stderr
+    assert ("the live view" in out.stderr) == (which == "--view-port")
+    assert log.read_text() == '{"kind": "start"}\n'

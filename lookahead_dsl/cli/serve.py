@@ -140,7 +140,9 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         if exc.filename is not None:  # the log or the resume file: E901 from the dispatcher
             raise
-        print(f"error: cannot serve on {options.host}:{options.port}: {exc}", file=sys.stderr)
+        why = exc.strerror if exc.strerror and exc.strerror.startswith("the live view") else exc
+        where = "" if why is not exc else f" on {options.host}:{options.port}"
+        print(f"error: cannot serve{where}: {why}", file=sys.stderr)
         return 2
     med, mx = result.latency()
     summary = (f"{result.outcome}: {result.events_fired} events fired; decision latency "

@@ -74,6 +74,7 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
     ``rescue`` when its lookahead line names none).
 
     ``max_moving`` caps the robots moving at once (1: one move at a time)."""
+    journal: Journal | None = None
     if resume is not None:
         fleet, ended = resumed_fleet(model, resume, guard, max_moving)
         journal = Journal(log or resume, fresh=(log is not None and log != resume))
@@ -83,18 +84,24 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
         if ended is not None:
             journal.close()
             return ServeResult(ended, fleet.fired, "the logged run had already ended")
-    else:
+    else:  # the log is made once both ports are bound: a failed start keeps an old log
         fleet = Fleet(model, guard=guard, max_moving=max_moving)
-        journal = Journal(log)
-        journal.append(start_record(model, fleet))
-    server = PermitServer(fleet, journal, options, report)
+    server = PermitServer(fleet, journal or Journal(None), options, report)
     view = None
     try:
-        port = await server.start()
+        port = await server.listen()
         view_bound = None
         if view_port is not None:
             view = LiveView(lambda: _snapshot(server), options.host, view_port)
-            view_bound = await view.start()
+            try:
+                view_bound = await view.start()
+            except OSError as exc:
+                raise OSError(exc.errno, f"the live view on {options.host}:{view_port}: "
+                              f"{exc.strerror or exc}") from None
+        if journal is None:
+            server.journal = Journal(log)
+            server.journal.append(start_record(model, fleet))
+        server.begin()
         if started:
             started(port, view_bound)
         await server.finished.wait()
@@ -103,7 +110,7 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
         await server.close()
         if view is not None:
             await view.close()
-        journal.close()
+        server.journal.close()
     removed = tuple(sorted(r for r, s in fleet.slots.items() if s.status == "removed"))
     return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats)
 

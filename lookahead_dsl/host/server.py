@@ -87,7 +87,13 @@ class PermitServer:
     # -- life cycle ---------------------------------------------------------------
 
     async def start(self) -> int:
-        """Listen; returns the port bound (useful with port 0)."""
+        """Listen and begin; returns the port bound (useful with port 0)."""
+        port = await self.listen()
+        self.begin()
+        return port
+
+    async def listen(self) -> int:
+        """Bind the robots' port, nothing more; returns the port bound."""
         o = self.options
         if o.transport == "bluetooth":
             from .mailbox import rfcomm_listener
@@ -100,9 +106,12 @@ class PermitServer:
             server = await asyncio.start_server(handler, o.host, o.port, limit=MAX_LINE)
             self.port = server.sockets[0].getsockname()[1]
         self._servers.append(server)
+        return self.port
+
+    def begin(self) -> None:
+        """Start the heartbeat and send the first permits (they are logged)."""
         self._ticker = asyncio.get_running_loop().create_task(self._tick())
         self._dispatch(None)
-        return self.port
 
     async def close(self) -> None:
         if self._ticker:
