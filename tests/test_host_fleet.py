@@ -7,11 +7,13 @@ from __future__ import annotations
 import random
 from dataclasses import replace
 
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from host_support import load_model
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.host.fleet import Fleet, pair_safe
+from lookahead_dsl.online.policy import ChoicePolicy
 from lookahead_dsl.semantics.model import Change, Robot, Task
 from lookahead_dsl.warehouse.robots import resume_model
 
@@ -225,3 +227,19 @@ def test_the_changes_spec_delivers_in_any_report_order_and_new_tasks_start_where
         changes = [i for i, r in enumerate(records) if r["kind"] == "change"]
         assert not any(r["kind"] == "permit" and r["to"] == 54 for r in records[changes[-1]:])
         assert most >= 2
+
+
+@pytest.mark.parametrize("name", ["smallest", "largest", "random", "progress"])
+def test_the_host_orders_moves_as_the_run_chooses_them(name):
+    """ChoicePolicy.order (the host) puts first what ChoicePolicy.choose (the run)
+    picks; a random order is a seeded shuffle (not the run's draw), the same
+    for the same seed."""
+    left = {15: 4, 23: 9, 33: 9, 35: 1}.__getitem__
+    for seed in range(20):
+        enabled = [35, 15, 33, 23][: 1 + seed % 4]
+        order = ChoicePolicy(name, seed).order(enabled, left)
+        assert sorted(order) == sorted(enabled)
+        if name == "random":
+            assert order == ChoicePolicy(name, seed).order(enabled, left)
+        else:
+            assert order[0] == ChoicePolicy(name, seed).choose(enabled, left)

@@ -66,10 +66,6 @@ def _seconds(text: str) -> float:
     return value
 
 
-def _load(path: str) -> Model:
-    return api.load(path)
-
-
 def line(rec: dict[str, Any]) -> str | None:
     """The printed line for a log record, or None for records not printed."""
     kind = rec.get("kind")
@@ -118,7 +114,7 @@ def server_options(model: Model, args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     from ..host import serve
 
-    model = _load(args.file)
+    model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         raise DiagnosticError(Diagnostic("E852", f"{args.file} has no warehouse robots to serve",
                                          None, "add a `warehouse { ... }` block and robots"))

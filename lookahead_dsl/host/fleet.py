@@ -26,13 +26,12 @@ docs/host.md explains why this keeps the fleet safe and unstranded.
 
 from __future__ import annotations
 
-import random
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 
 from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
-from ..online.policy import moves_to_marker
+from ..online.policy import ChoicePolicy, moves_to_marker
 from ..online.supervisor import Decision, OnlineSupervisor
 from ..semantics.model import Lookahead, Model, Robot
 from ..warehouse.robots import robot_models
@@ -121,7 +120,7 @@ class Fleet:
             self.slots[rid].cell = self._cell_of(rid, self.state[rid])
         self.fired = 0
         self.replan_after_move: set[int] = set()  # moving when a robot was removed
-        self.rng = random.Random(self.sup.settings.seed)
+        self.policy = ChoicePolicy(self.sup.settings.choice, self.sup.settings.seed)
         self.last_reason: str | None = None
 
     def _add_slot(self, robot: Robot, status: str) -> None:
@@ -199,7 +198,7 @@ class Fleet:
         projected_ok = sup.completion(tuple(after[r] for r in ids)).possible
         held = self.held()
         chosen: list[Permit] = []
-        for ev in self._ordered(decision.enabled, q):
+        for ev in self._ordered(decision.enabled):
             if self.max_moving is not None and len(moving) >= self.max_moving:
                 break
             move = self._candidate(ev, ready, chosen, held)
@@ -252,23 +251,14 @@ class Fleet:
         other = held.get(cell)
         return other is None or other == rid or not self.sup.mutex.clash(rid, other, cell)
 
-    def _ordered(self, enabled: Iterable[int], q: tuple[int, ...]) -> list[int]:
-        labels = sorted(enabled)
-        choice = self.sup.settings.choice
-        if choice == "largest":
-            return labels[::-1]
-        if choice == "random":
-            self.rng.shuffle(labels)
-            return labels
-        if choice == "progress":
-            def left(lab: int) -> int:
-                rid = self.sup.robot_of(lab)
-                if rid is None:
-                    return 0
-                a = self.sup.robot_model(rid).automaton
-                return moves_to_marker(a.delta, a.marked)[self.state[rid]]
-            return sorted(labels, key=lambda lab: (-left(lab), lab))
-        return labels
+    def _ordered(self, enabled: Iterable[int]) -> list[int]:
+        def left(lab: int) -> int:
+            rid = self.sup.robot_of(lab)
+            if rid is None:
+                return 0
+            a = self.sup.robot_model(rid).automaton
+            return moves_to_marker(a.delta, a.marked)[self.state[rid]]
+        return self.policy.order(list(enabled), left)
 
     def outcome(self) -> str | None:
         """"delivered", "blocked", or None while the run goes on."""

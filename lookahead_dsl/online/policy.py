@@ -37,6 +37,20 @@ class ChoicePolicy:
         rem: Callable[[int], int] = remaining or (lambda _l: 0)
         return min(labels, key=lambda lab: (-rem(lab), lab))
 
+    def order(self, enabled: Sequence[int], remaining: Callable[[int], int] | None = None) -> list[int]:
+        """Every label of ``enabled``, most preferred first (the host permits
+        several moves at once, in this order)."""
+        labels = sorted(enabled)
+        if self.name == "largest":
+            return labels[::-1]
+        if self.name == "random":
+            self.rng.shuffle(labels)
+            return labels
+        if self.name == "progress":
+            rem: Callable[[int], int] = remaining or (lambda _l: 0)
+            return sorted(labels, key=lambda lab: (-rem(lab), lab))
+        return labels
+
 
 def moves_to_marker(delta: Sequence[Mapping[int, int]], marked: frozenset[int]) -> list[int]:
     """Fewest moves from each state to a marker state (large when none)."""

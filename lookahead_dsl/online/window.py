@@ -42,10 +42,6 @@ class Window:
         """The window reading's per-robot pending flag: frontier, dead end or marker."""
         return tuple(e or d or m for e, d, m in zip(self.exact, self.dead_end, self.marked))
 
-    @property
-    def cell_set(self) -> frozenset[int]:
-        return frozenset(self.cells)
-
 
 def window_of(
     robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int], state: int, n: int
