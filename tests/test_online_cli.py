@@ -2,8 +2,9 @@
 
 Each golden trace (``tests/cases/online/*.trace.json``, made with
 ``--no-timing``) is paired with invariants that do not depend on it: no
-collision in any step, the counts agree with the steps, and the first
-step's SUP(q) and gamma(q) agree with the kernel's truncate + sync + supcon.
+collision in any step, the counts agree with the steps, and (for specs
+without changes) every step's SUP(q) and gamma(q) agree with the kernel's
+truncate + sync + supcon (a blocking guard may only narrow gamma(q)).
 """
 
 from __future__ import annotations
@@ -56,14 +57,18 @@ def _invariants(data, args):
         assert steps[-1]["enabled"] == [] and steps[-1]["fired"] is None and data["reason"]
     model = api.load(str(ROOT / args[0]))
     settings = data["settings"]
-    if not model.changes and settings["guard"] == "off":
-        sup = api.OnlineSupervisor(model)
-        first = steps[0]
-        state = sup.state_at(first["state"])
+    if model.changes or settings["grow"]:
+        return
+    sup = api.OnlineSupervisor(model)
+    for step in steps:  # every step against the kernel; a guard may only narrow gamma(q)
+        state = sup.state_at(step["state"])
         ref = reference_step([sup.robot_model(r) for r in sup.robot_ids], state, settings["lookahead"],
                              settings["reading"], settings["attitude"], sup.mutex)
-        assert ref.supervisor_states == first["supervisor_states"]
-        assert list(ref.enabled) == first["enabled"]
+        assert ref.supervisor_states == step["supervisor_states"], step["state"]
+        if settings["guard"] == "off":
+            assert list(ref.enabled) == step["enabled"], step["state"]
+        elif "rescue" not in step.get("note", ""):
+            assert set(step["enabled"]) <= set(ref.enabled), step["state"]
 
 
 def test_json_contract_at_7_4_1():
