@@ -136,10 +136,9 @@ def test_a_robot_that_loses_its_line_becomes_an_obstacle_and_the_rest_finish():
     assert fleet.apply_fault(2, p.seq, "lost line") == "failed"
     assert {p.src, p.dst} - {0, 71} <= set(fleet.sup.obstacles)
     outcome, _, _ = drive(fleet, rng)
-    assert outcome in ("delivered", "blocked")
+    assert outcome == "delivered"
     assert fleet.slots[2].status == "removed"
-    if outcome == "delivered":
-        assert all(fleet.state[r] in fleet.sup.robot_model(r).automaton.marked for r in fleet.state)
+    assert all(fleet.state[r] in fleet.sup.robot_model(r).automaton.marked for r in fleet.state)
 
 
 def cut_off(fleet: Fleet) -> list[int]:
