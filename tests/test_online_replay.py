@@ -147,3 +147,19 @@ def test_a_robot_arriving_during_the_run_gets_a_disc_that_appears_late():
         assert shown[0] == "hidden" and "visible" in shown
     legend = [t.text for t in root.iter(f"{SVG}text") if (t.text or "").startswith("robot ")]
     assert legend == [f"robot {r}" for r in ids]  # the late robot has a model, so a legend line
+
+
+def test_a_trace_of_another_warehouse_is_refused():
+    """A robot the spec does not know, or a cell outside its grid, is a trace of
+    another spec: a usage message, not a picture of robots off the grid."""
+    model = case_study()
+    for where, value, message in [("robots", [1, 2, 4], "robot 4 is not in the spec"),
+                                  ("state", [999, 0, 0], "cell 999 of robot 1 is not in the warehouse")]:
+        trace = _trace(steps=4)
+        trace["steps"][2][where] = value
+        try:
+            api.render_replay(model, api.robot_models(model), trace, "svg")
+        except ValueError as exc:
+            assert str(exc) == message
+        else:
+            raise AssertionError(f"{where} {value} was drawn")

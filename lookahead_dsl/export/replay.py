@@ -260,9 +260,27 @@ def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, An
     from .replay_page import replay_html  # the page embeds replay_svg
 
     data = json.loads(trace) if isinstance(trace, str) else trace
+    _check_fits(model, data)
     robots = with_arrivals(model, robots)
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")
     if fmt == "html":
         return replay_html(model, robots, data).encode("utf-8")
     raise ValueError(f"a replay is drawn as .svg or .html, not .{fmt}")
+
+
+def _check_fits(model: Model, trace: dict[str, Any]) -> None:
+    """``ValueError`` when a step of ``trace`` has a robot the spec does not
+    know or a cell outside its warehouse (a trace of another spec)."""
+    w = model.warehouse
+    if w is None:
+        return
+    ids = {r.id for r in model.robots}
+    ids |= {c.robot.id for c in model.changes if c.kind == "arrive" and c.robot is not None}
+    cells = set(range(1, w.rows * w.cols + 1)) | {w.waiting, w.delivery_cell}
+    for step in trace["steps"] + [{"robots": trace["robots"], "state": trace["final_state"]}]:
+        for rid, cell in zip(step["robots"], step["state"]):
+            if rid not in ids:
+                raise ValueError(f"robot {rid} is not in the spec")
+            if cell not in cells:
+                raise ValueError(f"cell {cell} of robot {rid} is not in the warehouse")
