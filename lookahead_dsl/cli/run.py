@@ -8,6 +8,7 @@ blocked (or the spec has errors), 2 on bad usage.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -37,7 +38,7 @@ def register(subparsers) -> None:
     p.add_argument("--steps", type=_at_least_zero, metavar="K", help="stop after K events")
     p.add_argument("--seed", type=int, metavar="S", help="seed of the random choice policy")
     p.add_argument("--choice", choices=POLICIES, help="which enabled event fires (default: the spec's)")
-    p.add_argument("--decompose", action=argparse_bool(), default=None,
+    p.add_argument("--decompose", action=argparse.BooleanOptionalAction, default=None,
                    help="synthesize independent groups of robots alone (less halting)")
     p.add_argument("--grow", type=_at_least_zero, metavar="M",
                    help="variable lookahead: when nothing is enabled retry up to N = M")
@@ -46,12 +47,6 @@ def register(subparsers) -> None:
                    "order (banker's test); rescue = also move the first robot of such an order "
                    "when nothing else may move")
     p.set_defaults(func=run)
-
-
-def argparse_bool():
-    import argparse
-
-    return argparse.BooleanOptionalAction
 
 
 def _at_least_one(text: str) -> int:
@@ -63,8 +58,6 @@ def _at_least_zero(text: str) -> int:
 
 
 def _int_at_least(text: str, low: int) -> int:
-    import argparse
-
     try:
         value = int(text)
     except ValueError:
