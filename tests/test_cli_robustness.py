@@ -236,6 +236,7 @@ OUTPUT_CASES = {
     "build": lambda out: ["build", FACTORY, "-o", out],
     "render-automaton": lambda out: ["render", FACTORY, "MACH1", "-o", out / "m.svg"],
     "render-grid": lambda out: ["render", SPEC, "--grid", "-o", out / "g.svg"],
+    "render-replay": lambda out: ["render", SPEC, "--replay", "-o", out / "r.html"],
     "firmware": lambda out: ["firmware", SPEC, "-o", out],
     "tct-sync": lambda out: ["tct", "sync", out / "S.ADS", MACH1, MACH1],
     "tct-dot": lambda out: ["tct", "dot", out / "S.dot", MACH1],
@@ -440,10 +441,6 @@ def test_build_writes_ads_that_reads_back_whatever_the_labels(tmp_path):
 
 @pytest.mark.parametrize("trace", ["missing", "folder", "binary", "not-a-trace"])
 def test_replay_of_a_bad_trace(trace, tmp_path):
-    from lookahead_dsl import api
-
-    if not hasattr(api, "render_replay"):
-        pytest.skip("`lookahead render --replay` is not in this build")
     path = tmp_path / "trace.json"
     if trace == "folder":
         path.mkdir()

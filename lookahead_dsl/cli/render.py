@@ -22,6 +22,7 @@ from pathlib import Path
 from .. import api
 from ..semantics.model import Model
 from . import _output
+from .synth import evaluate_named
 
 # Drawing more states than this takes Graphviz minutes and shows nothing.
 MAX_STATES = 2000
@@ -124,8 +125,6 @@ def _find(model: Model, name: str):
         g = compiled.automata().get(key)
         return g if g is not None else f"{key} is over the state budget"
     if model.automata or model.compositions:
-        from .synth import evaluate_named
-
         named = evaluate_named(model)
         if name in named:
             return named[name]
@@ -154,8 +153,5 @@ def _replay(model: Model, args, fmt: str) -> int:
         picture = api.render_replay(model, robots, trace, fmt)
     except (ValueError, KeyError, TypeError, AttributeError) as exc:  # JSON of another shape
         return _usage(f"{args.replay or 'the run'} is not a trace of lookahead run: {exc}")
-    try:
-        Path(args.output).write_bytes(picture)
-    except OSError as exc:
-        return _usage(f"cannot write {args.output}: {exc.strerror}")
+    Path(args.output).write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0
