@@ -1,5 +1,6 @@
 """Safety over random warehouses: no two robots ever share a grid cell, and
-every run ends delivered or blocked with a reason (hypothesis, 1,000 cases).
+every run ends delivered or blocked with a reason (hypothesis, 1,200 cases,
+of which at least 1,000 distinct warehouses with their tasks).
 
 The warehouse is drawn from a Random that hypothesis controls, not from a drawn
 seed: inside a composite, hypothesis repeats small integers so often that 1,000
@@ -45,7 +46,7 @@ def _check_run(run, sup):
         assert run.steps[-1].enabled == () and run.steps[-1].fired is None
 
 
-@settings(max_examples=1000, deadline=None)
+@settings(max_examples=1200, deadline=None)
 @given(instances())
 def test_runs_are_safe_and_end_with_an_answer(case):
     model, rms = case.pop("model")
@@ -57,13 +58,14 @@ def test_runs_are_safe_and_end_with_an_answer(case):
 
 
 def test_the_instances_are_1000_distinct_warehouses():
+    """Small grids repeat: 1,200 examples hold about 1,080 to 1,100 distinct ones."""
     seen: list[tuple] = []
 
-    @settings(max_examples=1000, deadline=None, database=None)
+    @settings(max_examples=1200, deadline=None, database=None)
     @given(instances())
     def collect(case):
         model = case["model"][0]
         seen.append((model.warehouse, model.robots))
 
     collect()
-    assert len(seen) == 1000 and len(set(seen)) > 900, len(set(seen))
+    assert len(seen) == 1200 and len(set(seen)) >= 1000, len(set(seen))
