@@ -74,19 +74,14 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
     ``rescue`` when its lookahead line names none).
 
     ``max_moving`` caps the robots moving at once (1: one move at a time)."""
-    journal: Journal | None = None
     if resume is not None:
         fleet, ended = resumed_fleet(model, resume, guard, max_moving)
-        journal = Journal(log or resume, fresh=(log is not None and log != resume))
-        if journal.path is not None and log is not None and log != resume:
-            journal.append(start_record(model, fleet))
-        journal.append({"kind": "resume", "events": fleet.fired})
         if ended is not None:
-            journal.close()
+            _open_log(model, fleet, log, resume).close()
             return ServeResult(ended, fleet.fired, "the logged run had already ended")
-    else:  # the log is made once both ports are bound: a failed start keeps an old log
+    else:
         fleet = Fleet(model, guard=guard, max_moving=max_moving)
-    server = PermitServer(fleet, journal or Journal(None), options, report)
+    server = PermitServer(fleet, Journal(None), options, report)
     view = None
     try:
         port = await server.listen()
@@ -98,9 +93,8 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
             except OSError as exc:
                 raise OSError(exc.errno, f"the live view on {options.host}:{view_port}: "
                               f"{exc.strerror or exc}") from None
-        if journal is None:
-            server.journal = Journal(log)
-            server.journal.append(start_record(model, fleet))
+        # the log is opened once both ports are bound: a failed start keeps an old log
+        server.journal = _open_log(model, fleet, log, resume)
         server.begin()
         if started:
             started(port, view_bound)
@@ -113,6 +107,20 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
         server.journal.close()
     removed = tuple(sorted(r for r, s in fleet.slots.items() if s.status == "removed"))
     return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats)
+
+
+def _open_log(model: Model, fleet: Fleet, log: str | None, resume: str | None) -> Journal:
+    """The run log: ``log`` made afresh with a start record, or, resuming,
+    ``resume`` (or a fresh ``log``) continued with a resume record."""
+    if resume is None:
+        journal = Journal(log)
+        journal.append(start_record(model, fleet))
+        return journal
+    journal = Journal(log or resume, fresh=(log is not None and log != resume))
+    if journal.path is not None and log is not None and log != resume:
+        journal.append(start_record(model, fleet))
+    journal.append({"kind": "resume", "events": fleet.fired})
+    return journal
 
 
 def _snapshot(server: PermitServer) -> dict[str, Any]:

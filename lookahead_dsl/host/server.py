@@ -83,6 +83,7 @@ class PermitServer:
         self._servers: list[asyncio.AbstractServer] = []
         self._ticker: asyncio.Task | None = None
         self.port: int | None = None
+        self._begun = asyncio.Event()  # set by begin(): connections wait for it
 
     # -- life cycle ---------------------------------------------------------------
 
@@ -111,6 +112,7 @@ class PermitServer:
     def begin(self) -> None:
         """Start the heartbeat and send the first permits (they are logged)."""
         self._ticker = asyncio.get_running_loop().create_task(self._tick())
+        self._begun.set()
         self._dispatch(None)
 
     async def close(self) -> None:
@@ -154,6 +156,7 @@ class PermitServer:
             pass
 
     async def _serve(self, link: Any) -> None:
+        await self._begun.wait()  # nothing is logged before the log is open
         self.stats.connections += 1
         if len(self.clients) >= self.options.max_clients:
             self.stats.refused_busy += 1
