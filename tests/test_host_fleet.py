@@ -7,11 +7,15 @@ from __future__ import annotations
 import random
 from dataclasses import replace
 
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from host_support import load_model
+from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.host.fleet import Fleet, pair_safe
+from lookahead_dsl.online.policy import ChoicePolicy
 from lookahead_dsl.semantics.model import Change, Robot, Task
+from lookahead_dsl.warehouse.robots import resume_model
 
 SPEC = "specs/paper_case_study.des"
 
@@ -132,10 +136,64 @@ def test_a_robot_that_loses_its_line_becomes_an_obstacle_and_the_rest_finish():
     assert fleet.apply_fault(2, p.seq, "lost line") == "failed"
     assert {p.src, p.dst} - {0, 71} <= set(fleet.sup.obstacles)
     outcome, _, _ = drive(fleet, rng)
-    assert outcome in ("delivered", "blocked")
+    assert outcome == "delivered"
     assert fleet.slots[2].status == "removed"
-    if outcome == "delivered":
-        assert all(fleet.state[r] in fleet.sup.robot_model(r).automaton.marked for r in fleet.state)
+    assert all(fleet.state[r] in fleet.sup.robot_model(r).automaton.marked for r in fleet.state)
+
+
+def cut_off(fleet: Fleet) -> list[int]:
+    """Robots standing still whose remaining way meets an obstacle although
+    their tasks could be replanned around the obstacles."""
+    out = []
+    for rid, s in fleet.state.items():
+        if fleet.slots[rid].outstanding is not None:
+            continue
+        if not fleet.sup.guard.reach_cells(rid, s) & fleet.sup.obstacles:
+            continue
+        try:
+            resume_model(fleet.model, fleet.model.robot(rid), fleet.sup.robot_model(rid), s,
+                         blocked=frozenset(fleet.sup.obstacles))
+        except DiagnosticError:
+            continue  # no way around
+        out.append(rid)
+    return out
+
+
+def test_the_others_are_replanned_around_a_removed_robot():
+    """Fleet.remove: a robot standing still is replanned at once, a moving one
+    when its move is done; the fleet then mostly delivers, and a log replay
+    replans at the same records."""
+    outcomes = []
+    for seed in range(20):
+        rng = random.Random(seed)
+        fleet, victim = Fleet(case_study()), 1 + seed % 3
+        records = step_randomly(fleet, rng, rng.randint(3, 25))
+        fleet.remove(victim)
+        records.append({"kind": "remove", "robot": victim})
+        assert cut_off(fleet) == []
+        while fleet.outcome() is None:
+            records += step_randomly(fleet, rng, 1)
+            held_ok(fleet)
+            assert cut_off(fleet) == [], seed
+        outcomes.append(fleet.outcome())
+        again = Fleet(case_study())
+        for rec in records:
+            again.replay(rec)
+        assert again.state == fleet.state and again.sup.obstacles == fleet.sup.obstacles
+    assert outcomes.count("delivered") >= 15, outcomes
+
+
+def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[dict]:
+    """Permit what may go, then finish one move at random, ``count`` times."""
+    records = []
+    for _ in range(count):
+        for p in fleet.propose(set(fleet.state)):
+            fleet.issue(p)
+            records.append(p.record())
+        p = rng.choice(fleet.outstanding())
+        fleet.apply_done(p.robot, p.seq)
+        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
+    return records
 
 
 def test_changes_during_a_run_robot_arrives_and_one_fails():
@@ -168,3 +226,19 @@ def test_the_changes_spec_delivers_in_any_report_order_and_new_tasks_start_where
         changes = [i for i, r in enumerate(records) if r["kind"] == "change"]
         assert not any(r["kind"] == "permit" and r["to"] == 54 for r in records[changes[-1]:])
         assert most >= 2
+
+
+@pytest.mark.parametrize("name", ["smallest", "largest", "random", "progress"])
+def test_the_host_orders_moves_as_the_run_chooses_them(name):
+    """ChoicePolicy.order (the host) puts first what ChoicePolicy.choose (the run)
+    picks; a random order is a seeded shuffle (not the run's draw), the same
+    for the same seed."""
+    left = {15: 4, 23: 9, 33: 9, 35: 1}.__getitem__
+    for seed in range(20):
+        enabled = [35, 15, 33, 23][: 1 + seed % 4]
+        order = ChoicePolicy(name, seed).order(enabled, left)
+        assert sorted(order) == sorted(enabled)
+        if name == "random":
+            assert order == ChoicePolicy(name, seed).order(enabled, left)
+        else:
+            assert order[0] == ChoicePolicy(name, seed).choose(enabled, left)

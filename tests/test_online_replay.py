@@ -165,3 +165,19 @@ def test_a_late_robot_that_arrives_twice_is_replayed_with_all_its_tasks():
     assert {35, 59} <= set(late.cells)  # both racks, in step order: 35 before 59
     assert late.cells.index(35) < late.cells.index(59)
     assert late.cells[late.automaton.initial] == model.warehouse.waiting
+
+
+def test_a_trace_of_another_warehouse_is_refused():
+    """A robot the spec does not know, or a cell outside its grid, is a trace of
+    another spec: a usage message, not a picture of robots off the grid."""
+    model = case_study()
+    for where, value, message in [("robots", [1, 2, 4], "robot 4 is not in the spec"),
+                                  ("state", [999, 0, 0], "cell 999 of robot 1 is not in the warehouse")]:
+        trace = _trace(steps=4)
+        trace["steps"][2][where] = value
+        try:
+            api.render_replay(model, api.robot_models(model), trace, "svg")
+        except ValueError as exc:
+            assert str(exc) == message
+        else:
+            raise AssertionError(f"{where} {value} was drawn")

@@ -66,10 +66,6 @@ def _seconds(text: str) -> float:
     return value
 
 
-def _load(path: str) -> Model:
-    return api.load(path)
-
-
 def line(rec: dict[str, Any]) -> str | None:
     """The printed line for a log record, or None for records not printed."""
     kind = rec.get("kind")
@@ -118,7 +114,7 @@ def server_options(model: Model, args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     from ..host import serve
 
-    model = _load(args.file)
+    model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         raise DiagnosticError(Diagnostic("E852", f"{args.file} has no warehouse robots to serve",
                                          None, "add a `warehouse { ... }` block and robots"))
@@ -140,7 +136,9 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         if exc.filename is not None:  # the log or the resume file: E901 from the dispatcher
             raise
-        print(f"error: cannot serve on {options.host}:{options.port}: {exc}", file=sys.stderr)
+        why = exc.strerror if exc.strerror and exc.strerror.startswith("the live view") else exc
+        where = "" if why is not exc else f" on {options.host}:{options.port}"
+        print(f"error: cannot serve{where}: {why}", file=sys.stderr)
         return 2
     med, mx = result.latency()
     summary = (f"{result.outcome}: {result.events_fired} events fired; decision latency "

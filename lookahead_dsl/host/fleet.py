@@ -2,10 +2,12 @@
 
 :class:`Fleet` holds the online supervisor, every robot's automaton state
 (the state after the events fired so far: an event fires on ``done``), the
-permits outstanding, and the robots removed.  It never touches the network
-or the log: the server asks it to *check* a report (``check_done`` ...),
-logs the report, then *applies* it (``apply_done`` ...); replaying a log
-through the same ``apply_*`` methods rebuilds the same fleet.
+permits outstanding, and the robots removed (their cells become obstacles,
+the others are replanned around them: :meth:`Fleet.remove`).  It never
+touches the network or the log: the server asks it to *check* a report
+(``check_done`` ...), logs the report, then *applies* it (``apply_done``
+...); replaying a log through the same ``apply_*`` methods rebuilds the same
+fleet.
 
 Which moves are permitted at once (:meth:`Fleet.propose`), in the spec's
 choice order, at the state q of the events fired so far:
@@ -24,13 +26,12 @@ docs/host.md explains why this keeps the fleet safe and unstranded.
 
 from __future__ import annotations
 
-import random
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 
 from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
-from ..online.policy import moves_to_marker
+from ..online.policy import ChoicePolicy, moves_to_marker
 from ..online.supervisor import Decision, OnlineSupervisor
 from ..semantics.model import Lookahead, Model, Robot
 from ..warehouse.robots import robot_models
@@ -118,7 +119,8 @@ class Fleet:
         for rid in self.state:
             self.slots[rid].cell = self._cell_of(rid, self.state[rid])
         self.fired = 0
-        self.rng = random.Random(self.sup.settings.seed)
+        self.replan_after_move: set[int] = set()  # moving when a robot was removed
+        self.policy = ChoicePolicy(self.sup.settings.choice, self.sup.settings.seed)
         self.last_reason: str | None = None
 
     def _add_slot(self, robot: Robot, status: str) -> None:
@@ -196,7 +198,7 @@ class Fleet:
         projected_ok = sup.completion(tuple(after[r] for r in ids)).possible
         held = self.held()
         chosen: list[Permit] = []
-        for ev in self._ordered(decision.enabled, q):
+        for ev in self._ordered(decision.enabled):
             if self.max_moving is not None and len(moving) >= self.max_moving:
                 break
             move = self._candidate(ev, ready, chosen, held)
@@ -249,23 +251,14 @@ class Fleet:
         other = held.get(cell)
         return other is None or other == rid or not self.sup.mutex.clash(rid, other, cell)
 
-    def _ordered(self, enabled: Iterable[int], q: tuple[int, ...]) -> list[int]:
-        labels = sorted(enabled)
-        choice = self.sup.settings.choice
-        if choice == "largest":
-            return labels[::-1]
-        if choice == "random":
-            self.rng.shuffle(labels)
-            return labels
-        if choice == "progress":
-            def left(lab: int) -> int:
-                rid = self.sup.robot_of(lab)
-                if rid is None:
-                    return 0
-                a = self.sup.robot_model(rid).automaton
-                return moves_to_marker(a.delta, a.marked)[self.state[rid]]
-            return sorted(labels, key=lambda lab: (-left(lab), lab))
-        return labels
+    def _ordered(self, enabled: Iterable[int]) -> list[int]:
+        def left(lab: int) -> int:
+            rid = self.sup.robot_of(lab)
+            if rid is None:
+                return 0
+            a = self.sup.robot_model(rid).automaton
+            return moves_to_marker(a.delta, a.marked)[self.state[rid]]
+        return self.policy.order(list(enabled), left)
 
     def outcome(self) -> str | None:
         """"delivered", "blocked", or None while the run goes on."""
@@ -317,6 +310,9 @@ class Fleet:
         slot.cell = p.dst
         slot.history.append(p.event)
         self.fired += 1
+        if rid in self.replan_after_move:
+            self.replan_after_move.discard(rid)
+            self._replan(self.changes.blocked, keep=set(self.state) - {rid})
         return p
 
     def check_fault(self, rid: int, seq: int) -> str | None:
@@ -359,8 +355,17 @@ class Fleet:
         slot.status = "removed"
         del self.state[rid]
         self.sup.remove_robot(rid)
-        self.changes.blocked |= {c for c in cells if not self.exempt(c)}
-        self.sup.set_obstacles(self.changes.blocked)
+        self.replan_after_move.discard(rid)
+        moving = {p.robot for p in self.outstanding()}
+        self._replan({c for c in cells if not self.exempt(c)}, keep=moving)
+        self.replan_after_move |= moving
+
+    def _replan(self, cells: Iterable[int], keep: Iterable[int]) -> None:
+        """Make ``cells`` obstacles; the robots not in ``keep`` whose way they were
+        are replanned around them (the spec's change handling).  A moving robot
+        is kept: its permit's event must still fire in its model."""
+        q = self.changes.block(cells, self.global_state(), keep)
+        self.state = dict(zip(self.sup.robot_ids, q))
 
     def apply_changes(self) -> tuple[str, ...]:
         """Apply the spec's changes that are due (or the next one when all are delivered)."""

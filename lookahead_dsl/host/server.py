@@ -83,11 +83,18 @@ class PermitServer:
         self._servers: list[asyncio.AbstractServer] = []
         self._ticker: asyncio.Task | None = None
         self.port: int | None = None
+        self._begun = asyncio.Event()  # set by begin(): connections wait for it
 
     # -- life cycle ---------------------------------------------------------------
 
     async def start(self) -> int:
-        """Listen; returns the port bound (useful with port 0)."""
+        """Listen and begin; returns the port bound (useful with port 0)."""
+        port = await self.listen()
+        self.begin()
+        return port
+
+    async def listen(self) -> int:
+        """Bind the robots' port, nothing more; returns the port bound."""
         o = self.options
         if o.transport == "bluetooth":
             from .mailbox import rfcomm_listener
@@ -100,9 +107,13 @@ class PermitServer:
             server = await asyncio.start_server(handler, o.host, o.port, limit=MAX_LINE)
             self.port = server.sockets[0].getsockname()[1]
         self._servers.append(server)
-        self._ticker = asyncio.get_running_loop().create_task(self._tick())
-        self._dispatch(None)
         return self.port
+
+    def begin(self) -> None:
+        """Start the heartbeat and send the first permits (they are logged)."""
+        self._ticker = asyncio.get_running_loop().create_task(self._tick())
+        self._begun.set()
+        self._dispatch(None)
 
     async def close(self) -> None:
         if self._ticker:
@@ -145,6 +156,7 @@ class PermitServer:
             pass
 
     async def _serve(self, link: Any) -> None:
+        await self._begun.wait()  # nothing is logged before the log is open
         self.stats.connections += 1
         if len(self.clients) >= self.options.max_clients:
             self.stats.refused_busy += 1
