@@ -18,6 +18,7 @@ from __future__ import annotations
 import sys
 from difflib import get_close_matches
 from pathlib import Path
+from typing import Any
 
 from .. import api
 from ..semantics.model import Model
@@ -139,6 +140,7 @@ def _replay(model: Model, args, fmt: str) -> int:
     """Animate a run's trace over the grid (a fresh run when no TRACE is given)."""
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to replay")
+    trace: str | dict[str, Any]
     if args.replay:
         try:
             trace = Path(args.replay).read_text(encoding="utf-8")

@@ -94,14 +94,14 @@ def run(args) -> int:
     printer = _EventPrinter(sup, timing) if not args.json else None
     with ProgressBar(enabled=not args.json) as bar:
         total = _moves_left(sup, start)
+        seen: list = []
 
         def on_step(step):
-            bar.update("events", len(on_step.seen), total)
-            on_step.seen.append(step)
+            bar.update("events", len(seen), total)
+            seen.append(step)
             if printer:
                 printer.line(step)
 
-        on_step.seen = []  # type: ignore[attr-defined]
         try:
             result = api.run_supervisor(sup, start, args.steps, on_step)
         except MemoryError as exc:

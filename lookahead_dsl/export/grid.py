@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from ..semantics.model import Model
+from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
 from .palette import BAND, BLOCKED, RACK, colour_of_robot, robot_colour, tint
 
@@ -48,9 +48,15 @@ def grid_dot(model: Model, robots: Sequence[RobotModel]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _warehouse(model: Model) -> Warehouse:
+    """The model's warehouse: :func:`grid_dot` has checked there is one."""
+    assert model.warehouse is not None, "grid_dot draws only models with a warehouse"
+    return model.warehouse
+
+
 def _pos(model: Model, row: float, col: float) -> str:
     """A pinned position: row 0 at the top, in points."""
-    w = model.warehouse
+    w = _warehouse(model)
     return f'"{col * PITCH:.1f},{(w.rows - row) * PITCH:.1f}!"'
 
 
@@ -131,7 +137,7 @@ def _cell_label(cell: int, badges, fg: str) -> str:
 def _areas(model: Model, robots: Sequence[RobotModel]) -> list[str]:
     """The waiting area above the grid and the delivery below, with the
     robots' moves into and out of the grid."""
-    w = model.warehouse
+    w = _warehouse(model)
     width = w.cols * SIDE + (w.cols - 1) * (PITCH / 72 - SIDE)
     mid = (w.cols - 1) / 2
     out = []
@@ -154,7 +160,8 @@ def _areas(model: Model, robots: Sequence[RobotModel]) -> list[str]:
 def _path_edges(model: Model, robots: Sequence[RobotModel]) -> list[str]:
     """One arrow per cell pair a robot moves along (several robots: parallel
     lines in their colours)."""
-    grid = set(range(1, model.warehouse.rows * model.warehouse.cols + 1))
+    w = _warehouse(model)
+    grid = set(range(1, w.rows * w.cols + 1))
     users: dict[tuple[int, int], list[str]] = {}
     for rm in robots:
         pairs = {
@@ -172,7 +179,7 @@ def _path_edges(model: Model, robots: Sequence[RobotModel]) -> list[str]:
 
 
 def _legend(model: Model, robots: Sequence[RobotModel]) -> str:
-    w = model.warehouse
+    w = _warehouse(model)
     rows = "".join(
         f'<TR><TD BGCOLOR="{colour_of_robot(rm.robot)}"><FONT COLOR="white"><B>robot {rm.robot}</B>'
         f'</FONT></TD><TD ALIGN="LEFT">{_tasks_text(rm)}</TD></TR>'

@@ -35,7 +35,7 @@ class Alphabet:
     def declare(self, e: EventNode) -> EventDecl:
         controllable = e.control.text == "controllable" if e.control is not None else e.label % 2 == 1
         name = e.name.text if e.name is not None else None
-        if name is not None:
+        if e.name is not None and name is not None:
             other = self.by_name.get(name)
             if other is not None and other[0] != e.label:
                 self.report.error("E607", f"event name `{name}` is {other[0]} elsewhere, here {e.label}",
@@ -139,13 +139,13 @@ def _expand(args: list, report: Report) -> list[Word]:
     for a in args:
         if not isinstance(a, Range):
             out.append(a)
-        elif a.lo.value > a.hi.value:
-            report.error("E108", f"the range {a.lo.value}..{a.hi.value} is empty", a.span,
-                         f"write it low to high: `{a.hi.value}..{a.lo.value}`")
-        elif a.hi.value - a.lo.value >= 100_000:
-            report.error("E113", f"the range {a.lo.value}..{a.hi.value} is too large", a.span)
+        elif a.lo.literal > a.hi.literal:
+            report.error("E108", f"the range {a.lo.literal}..{a.hi.literal} is empty", a.span,
+                         f"write it low to high: `{a.hi.literal}..{a.lo.literal}`")
+        elif a.hi.literal - a.lo.literal >= 100_000:
+            report.error("E113", f"the range {a.lo.literal}..{a.hi.literal} is too large", a.span)
         else:
-            out += [Word(str(v), a.span) for v in range(a.lo.value, a.hi.value + 1)]
+            out += [Word(str(v), a.span) for v in range(a.lo.literal, a.hi.literal + 1)]
     return out
 
 

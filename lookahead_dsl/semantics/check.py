@@ -164,10 +164,10 @@ def _automata(statements: list[Statement], report: Report):
                          notes=((defined[name.text], "first defined here"),))
             continue
         if s.kind == "automaton":
-            result = automata.automaton(s, alphabet)
-            decls += [result] if result is not None else []
+            decl = automata.automaton(s, alphabet)
+            decls += [decl] if decl is not None else []
         else:
-            result = automata.composition(s, defined, later, alphabet)
-            comps += [result] if result is not None else []
+            comp = automata.composition(s, defined, later, alphabet)
+            comps += [comp] if comp is not None else []
         defined[name.text] = name.span
     return decls, comps

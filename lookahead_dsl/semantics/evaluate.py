@@ -38,14 +38,16 @@ def evaluate(model: Model) -> dict:
 def _apply(comp: Composition, results: dict):
     from .. import automata as kernel
 
-    args = [results[a] if isinstance(a, str) else a for a in comp.args]
+    # The check leaves automaton names (str) and event lists (tuple of labels).
+    operands = [results[a] for a in comp.args if isinstance(a, str)]
+    events = [a for a in comp.args if isinstance(a, tuple)]
     try:
         if comp.op in ("sync", "meet"):
-            return getattr(kernel, comp.op)(*args, name=comp.name)
+            return getattr(kernel, comp.op)(*operands, name=comp.name)
         if comp.op == "supcon":
-            return kernel.supcon(args[0], args[1], name=comp.name)
+            return kernel.supcon(operands[0], operands[1], name=comp.name)
         if comp.op == "selfloop":
-            return kernel.selfloop(args[0], list(args[1])).renamed(comp.name)
-        return getattr(kernel, comp.op)(args[0]).renamed(comp.name)
+            return kernel.selfloop(operands[0], list(events[0])).renamed(comp.name)
+        return getattr(kernel, comp.op)(operands[0]).renamed(comp.name)
     except ValueError as exc:  # e.g. an event controllable in one operand, not in another
         raise DiagnosticError(Diagnostic("E608", f"{comp.name} = {comp.op}(...): {exc}", comp.span)) from None

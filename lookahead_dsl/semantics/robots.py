@@ -30,16 +30,16 @@ def robot(statement: Statement, fleet: Fleet) -> Robot | None:
     """A ``robot N { ... }`` statement."""
     rid: Num = statement.fields["id"]
     report = fleet.report
-    if rid.value < 1:
-        report.error("E203", f"robot {rid.value}: robot numbers start at 1", rid.span)
+    if rid.literal < 1:
+        report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
         return None
-    if rid.value in fleet.known:
-        report.error("E202", f"robot {rid.value} is declared twice", rid.span,
+    if rid.literal in fleet.known:
+        report.error("E202", f"robot {rid.literal} is declared twice", rid.span,
                      "give each robot its own number, or put several tasks in one robot block",
-                     notes=((fleet.known[rid.value], "first declared here"),))
+                     notes=((fleet.known[rid.literal], "first declared here"),))
         return None
-    fleet.known[rid.value] = rid.span
-    return _robot_body(rid.value, statement.fields["block"], statement.span, fleet)
+    fleet.known[rid.literal] = rid.span
+    return _robot_body(rid.literal, statement.fields["block"], statement.span, fleet)
 
 
 def _robot_body(rid: int, block: Block, span: Span, fleet: Fleet) -> Robot:
@@ -94,9 +94,10 @@ def _task(rid: int, items: list[Item], span: Span, fleet: Fleet) -> Task | None:
         fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
                            "a task is `start CELL item CELL goal CELL`")
         return None
-    if any(v is None for v, _ in found.values()):
+    start, rack, goal = (found[k][0] for k in ("start", "item", "goal"))
+    if start is None or rack is None or goal is None:  # a bad constant, already reported
         return None
-    task = Task(found["start"][0], found["item"][0], found["goal"][0], span)
+    task = Task(start, rack, goal, span)
     if fleet.warehouse is not None:
         check_task(rid, task, {k: s for k, (_, s) in found.items()}, fleet.warehouse, fleet.report)
     return task
@@ -127,13 +128,16 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
 
 def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
     entry, leave = grid.rack_ends(w, task.item)
-    side = w.rack(task.item).entry
+    rack = w.rack(task.item)
+    assert rack is not None, f"check_task found {task.item} among the racks"
+    side = rack.entry
     for cell, what in ((entry, f"entered from the {side}"), (leave, "left on the other side")):
         if cell is None or not grid.free(w, cell):
             reason = "the grid ends there" if cell is None else f"cell {cell} is not free"
             report.error("E307", f"rack {task.item} cannot be {what}: {reason}", at["item"],
                          "change the rack's side with `storage CELL from SIDE`")
             return
+    assert entry is not None and leave is not None, "the loop above returns when either is off the grid"
     if entry not in grid.reachable(w, task.start):
         report.error("E303", f"robot {rid} cannot get from its start {task.start} to cell {entry}, "
                      f"where it enters rack {task.item}", at["item"], "racks and blocked cells wall it in")

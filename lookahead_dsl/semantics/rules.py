@@ -11,8 +11,8 @@ from .robots import Fleet
 
 def unknown_robot(rid: Num, fleet: Fleet) -> None:
     known = ", ".join(str(r) for r in sorted(set(fleet.known) | set(fleet.arrivals))) or "none"
-    fleet.report.error("E201", f"unknown robot {rid.value} (robots are {known})", rid.span,
-                       f"declare it: `robot {rid.value} {{ start CELL item CELL goal CELL }}`")
+    fleet.report.error("E201", f"unknown robot {rid.literal} (robots are {known})", rid.span,
+                       f"declare it: `robot {rid.literal} {{ start CELL item CELL goal CELL }}`")
 
 
 def mutex(statement: Statement, fleet: Fleet, names: dict[str, Span]) -> Mutex | None:
@@ -28,7 +28,7 @@ def mutex(statement: Statement, fleet: Fleet, names: dict[str, Span]) -> Mutex |
     rids = None
     if f["robots"] is not None:
         for rid in f["robots"]:
-            if rid.value not in fleet.known and rid.value not in fleet.arrivals:
+            if rid.literal not in fleet.known and rid.literal not in fleet.arrivals:
                 unknown_robot(rid, fleet)
         rids = frozenset(r.value for r in f["robots"])
     if w is None:
@@ -64,40 +64,40 @@ def change(statement: Statement, fleet: Fleet, failed: dict[int, int]) -> list[C
 def _arrive(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
     rid: Num = what.args[0]
     block: Block = what.args[1]
-    if rid.value < 1:
-        fleet.report.error("E203", f"robot {rid.value}: robot numbers start at 1", rid.span)
+    if rid.literal < 1:
+        fleet.report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
         return []
-    exists = rid.value in fleet.known or rid.value in fleet.arrived
-    fleet.arrived.add(rid.value)
+    exists = rid.literal in fleet.known or rid.literal in fleet.arrived
+    fleet.arrived.add(rid.literal)
     if exists:
         for item in block.items:
             if not (isinstance(item, Block) and item.kind == "task") and not (
                 isinstance(item, Item) and item.key in ("start", "item", "goal")
             ):
                 word = item.kind if isinstance(item, Block) else item.key
-                fleet.report.error("E501", f"robot {rid.value} already exists: its `{word}` belongs "
+                fleet.report.error("E501", f"robot {rid.literal} already exists: its `{word}` belongs "
                                    "where it is first declared", item.span,
                                    "an arrival for an existing robot only adds tasks")
-    robot = robots._robot_body(rid.value, block, span, fleet)
-    return [Change(step, "arrive", robot=robot, robot_id=rid.value, span=span)]
+    robot = robots._robot_body(rid.literal, block, span, fleet)
+    return [Change(step, "arrive", robot=robot, robot_id=rid.literal, span=span)]
 
 
 def _fail(step: int, what: Item, span: Span, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
     rid: Num = what.args[0]
     mode = what.args[1].text if what.args[1] is not None else "obstacle"
-    if rid.value not in fleet.known and rid.value not in fleet.arrivals:
+    if rid.literal not in fleet.known and rid.literal not in fleet.arrivals:
         unknown_robot(rid, fleet)
         return []
-    arrives = fleet.arrivals.get(rid.value)
-    if rid.value not in fleet.known and arrives is not None and arrives > step:
-        fleet.report.error("E502", f"robot {rid.value} cannot fail at step {step}: it arrives at step {arrives}",
+    arrives = fleet.arrivals.get(rid.literal)
+    if rid.literal not in fleet.known and arrives is not None and arrives > step:
+        fleet.report.error("E502", f"robot {rid.literal} cannot fail at step {step}: it arrives at step {arrives}",
                            rid.span)
         return []
-    if rid.value in failed:
-        fleet.report.error("E502", f"robot {rid.value} has already failed at step {failed[rid.value]}", rid.span)
+    if rid.literal in failed:
+        fleet.report.error("E502", f"robot {rid.literal} has already failed at step {failed[rid.literal]}", rid.span)
         return []
-    failed[rid.value] = step
-    return [Change(step, "fail", robot_id=rid.value, mode=mode, span=span)]
+    failed[rid.literal] = step
+    return [Change(step, "fail", robot_id=rid.literal, mode=mode, span=span)]
 
 
 def _block(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
@@ -143,6 +143,7 @@ def shared_places(all_robots: list[Robot], fleet: Fleet) -> None:
                 if cell in first and first[cell][0] != r.id:
                     other, task = first[cell]
                     spot = "parking spots" if key == "start" else "delivery spots"
+                    notes = ((task.span, f"robot {other}'s task"),) if task.span is not None else ()
                     fleet.report.warning(code, f"robots {other} and {r.id} both have {key} {cell}: their "
-                                         f"{spot} coincide", t.span, notes=((task.span, f"robot {other}'s task"),))
+                                         f"{spot} coincide", t.span, notes=notes)
                 first.setdefault(cell, (r.id, t))

@@ -101,6 +101,7 @@ def _value(s: Setting, f: Field, kind: str, report: Report) -> int | float | str
         want = "a whole number" if f.kind == "int" else "a number"
         report.error("E112", f"`{key}` takes {want}, not `{value}`", span)
         return None
+    assert isinstance(value, (int, float)), f"`{key}` is a {s.value_kind} setting but holds {value!r}"
     if (f.positive and value <= 0) or (f.low is not None and value < f.low) or (
         f.high is not None and value > f.high
     ):
@@ -229,6 +230,8 @@ def _option(opt: Word | Item, fields: dict, groups: dict[str, Span], values: Val
         fields["decompose"] = True
     elif key == "shortest":
         fields["path"] = "shortest"
+    elif not isinstance(opt, Item):
+        raise AssertionError(f"`{key}` takes an argument: the grammar makes it an item, not a word")
     elif key == "slack":
         k = values.number(opt.args[0])
         if k is not None:

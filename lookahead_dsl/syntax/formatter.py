@@ -20,10 +20,11 @@ never change what a file means: it only rewrites the space between tokens.
 from __future__ import annotations
 
 import re
-from typing import Any, Iterable
+from typing import AbstractSet, Any, Iterable
 
 from lark import Token
 
+from .grammar import token_line
 from .parser import parse, tokens
 from .tree import Block, Item, Statement
 
@@ -86,7 +87,7 @@ def _align_comments(lines: list[tuple[str, str | None]]) -> list[str]:
 def _by_line(toks: list[Token]) -> list[tuple[int, list[Token]]]:
     lines: dict[int, list[Token]] = {}
     for t in toks:
-        lines.setdefault(t.line, []).append(t)
+        lines.setdefault(token_line(t), []).append(t)
     return sorted(lines.items())
 
 
@@ -101,7 +102,7 @@ def _text(t: Token) -> str:
     return s
 
 
-def _join(line: list[Token], starts: set[tuple[int, int]] = frozenset()) -> str:
+def _join(line: list[Token], starts: AbstractSet[tuple[int, int]] = frozenset()) -> str:
     out = ""
     prev: Token | None = None
     for t in line:

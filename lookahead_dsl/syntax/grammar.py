@@ -12,6 +12,8 @@ from pathlib import Path
 
 from lark import Lark, Token
 
+from ..diagnostics import Span
+
 GRAMMAR_FILE = "des.lark"
 
 
@@ -24,6 +26,32 @@ def grammar_text() -> str:
     except (ModuleNotFoundError, FileNotFoundError):
         source = Path(__file__).resolve().parents[2] / "grammar" / GRAMMAR_FILE
         return source.read_text(encoding="utf-8")
+
+
+def token_span(file: str, tok: Token) -> Span:
+    """Where a token the lexer made lies in ``file``.
+
+    lark types a token's position as optional (a token built by hand has
+    none); every token the lexer hands out has one.
+    """
+    line, col, end_line, end_col = tok.line, tok.column, tok.end_line, tok.end_column
+    assert line is not None and col is not None and end_line is not None and end_col is not None, (
+        f"token {tok!r} has no position: it did not come from the lexer"
+    )
+    return Span(file, line, col, end_line, end_col)
+
+
+def token_line(tok: Token) -> int:
+    """The line a token the lexer made starts on."""
+    assert tok.line is not None, f"token {tok!r} has no position: it did not come from the lexer"
+    return tok.line
+
+
+def token_offsets(tok: Token) -> tuple[int, int]:
+    """(start, end) character offsets of a token the lexer made."""
+    start, end = tok.start_pos, tok.end_pos
+    assert start is not None and end is not None, f"token {tok!r} has no offsets: it did not come from the lexer"
+    return start, end
 
 
 class CommentSink:

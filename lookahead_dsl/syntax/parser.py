@@ -12,7 +12,7 @@ from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
-from .grammar import COMMENTS, lark_parser
+from .grammar import COMMENTS, lark_parser, token_offsets, token_span
 from .tree import ToNodes, Tree
 
 # What a person calls each named terminal.
@@ -105,16 +105,17 @@ def _glued(token: Token, text: str) -> bool:
     word = str(token)
     if not (word[:1].isalpha() and token.type not in ("NAME", "TRANSITION", "DIMENSIONS", "STRING")):
         return False
-    end = token.end_pos
+    _, end = token_offsets(token)
     return end < len(text) and (text[end].isalnum() or text[end] == "_")
 
 
 def _glued_word(token: Token, text: str, file: str, interactive) -> Diagnostic:
-    end = token.end_pos
+    start, end = token_offsets(token)
     while end < len(text) and (text[end].isalnum() or text[end] == "_"):
         end += 1
-    word = text[token.start_pos:end]
-    span = Span(file, token.line, token.column, token.line, token.column + len(word))
+    word = text[start:end]
+    at = token_span(file, token)
+    span = Span(file, at.line, at.col, at.line, at.col + len(word))
     expected = interactive.accepts()
     hint = did_you_mean(word, _keywords(expected)) or f"did you mean `{token}`?"
     return Diagnostic("E005", f"unknown word `{word}`: expected {_expected(expected)}", span, hint)
@@ -126,14 +127,14 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
         return _bad_character(exc, text, file)
     assert isinstance(exc, UnexpectedToken)
     token = exc.token
-    names = _acceptable(text, token.start_pos if token.type != "$END" else None) or exc.expected
+    names = _acceptable(text, token_offsets(token)[0] if token.type != "$END" else None) or exc.expected
     expected = _expected(names)
     mistake = _mistake(exc)
     if token.type == "$END":
         span = _end_span(text, file)
         return Diagnostic("E003", f"the file ends too early: expected {expected}", span,
                           mistake[1] if mistake else None)
-    span = Span(file, token.line, token.column, token.end_line, token.end_column)
+    span = token_span(file, token)
     if mistake:
         return Diagnostic("E001", f"{mistake[0]} (found {_describe(token)})", span, mistake[1])
     hint = NOT_NEEDED.get(str(token))
@@ -143,15 +144,27 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
 
 
 def _bad_character(exc: UnexpectedCharacters, text: str, file: str) -> Diagnostic:
-    char = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+    pos = _lexer_position(exc)
+    char = text[pos] if pos < len(text) else ""
     span = Span(file, exc.line, exc.column, exc.line, exc.column + 1)
     if char == '"':
         return Diagnostic("E004", "this string is not closed before the end of the line", span,
                           'add the closing `"`')
     shown = repr(char)[1:-1] if not char.isprintable() or char == "`" else char
-    expected = _expected(_acceptable(text, exc.pos_in_stream) or exc.allowed or set())
+    expected = _expected(_acceptable(text, pos) or exc.allowed or set())
     hint = "numbers are whole numbers; a range is written `32..35`" if char in ".-" else NOT_NEEDED.get(char)
     return Diagnostic("E002", f"unexpected character `{shown}`: expected {expected}", span, hint)
+
+
+def _lexer_position(exc: UnexpectedCharacters) -> int:
+    """The offset of the character the lexer stopped at.
+
+    lark declares ``pos_in_stream = None`` on the base class; the lexer's
+    error always sets it.
+    """
+    pos: object = exc.pos_in_stream
+    assert isinstance(pos, int), "UnexpectedCharacters without a position"
+    return pos
 
 
 def _acceptable(text: str, pos: int | None) -> set[str]:
@@ -163,7 +176,7 @@ def _acceptable(text: str, pos: int | None) -> set[str]:
     interactive = lark_parser().parse_interactive(text)
     try:
         for token in interactive.iter_parse():
-            if pos is not None and token.start_pos >= pos:
+            if pos is not None and token_offsets(token)[0] >= pos:
                 break
     except UnexpectedInput:
         pass

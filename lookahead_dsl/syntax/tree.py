@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Any, Union
+from typing import Any, Callable, Union
 
 from lark import Token, Transformer, v_args
 
 from ..diagnostics import Span
+from .grammar import token_span
 
 
 @dataclass
@@ -24,6 +25,16 @@ class Num:
     value: int | None
     name: str | None
     span: Span
+
+    @property
+    def literal(self) -> int:
+        """The value of a number the grammar only lets be written out.
+
+        Robot numbers, event labels and state ranges are ``INT`` in the
+        grammar, never a constant's name.
+        """
+        assert self.value is not None, f"{self.span}: `{self.name}` where the grammar allows only a number"
+        return self.value
 
 
 @dataclass
@@ -136,6 +147,38 @@ def _unquote(token: Token) -> str:
     return str(token)[1:-1]
 
 
+# The rules that differ only in their key share a builder; these make them
+# (methods of ToNodes once assigned in its body).
+_Rule = Callable[["ToNodes", Any, list[Any]], Any]
+
+
+def _single(key: str) -> _Rule:
+    """``key N``: an item with one number or constant."""
+
+    def build(self: ToNodes, meta: Any, ch: list[Any]) -> Item:
+        return Item(key, [self._num(ch[0])], self._span(meta))
+
+    return build
+
+
+def _settings(kind: str) -> _Rule:
+    """A block of settings (``calibration``, ``host``, ``layout``)."""
+
+    def build(self: ToNodes, meta: Any, ch: list[Any]) -> Block:
+        return Block(kind, list(ch), self._span(meta))
+
+    return build
+
+
+def _states(key: str) -> _Rule:
+    """``states``, ``initial``, ``marked``: an item of state names and ranges."""
+
+    def build(self: ToNodes, meta: Any, ch: list[Any]) -> Item:
+        return Item(key, [self._state(c) for c in ch], self._span(meta))
+
+    return build
+
+
 @v_args(meta=True)
 class ToNodes(Transformer):
     """lark tree -> :class:`Statement` nodes, keeping every position."""
@@ -152,7 +195,7 @@ class ToNodes(Transformer):
         return Span(self.file, meta.line, meta.column, meta.end_line, meta.end_column)
 
     def _tspan(self, tok: Token) -> Span:
-        return Span(self.file, tok.line, tok.column, tok.end_line, tok.end_column)
+        return token_span(self.file, tok)
 
     def _word(self, tok: Token) -> Word:
         return Word(str(tok), self._tspan(tok))
@@ -208,12 +251,6 @@ class ToNodes(Transformer):
             return Item("grid", [Num(int(rows), None, sp), Num(int(cols), None, sp)], self._span(meta))
         return Item("grid", [self._num(ch[0]), self._num(ch[1])], self._span(meta))
 
-    def _single(key):  # type: ignore[misc]
-        def build(self, meta, ch):
-            return Item(key, [self._num(ch[0])], self._span(meta))
-
-        return build
-
     waiting = _single("waiting")
     delivery = _single("delivery")
     multiplier = _single("multiplier")
@@ -251,16 +288,11 @@ class ToNodes(Transformer):
     def setting(self, meta, ch):
         tok = ch[1]
         kind = {"INT": "int", "FLOAT": "float", "NAME": "name", "STRING": "string"}[tok.type]
-        value: int | float | str = {
+        convert: dict[str, Callable[[Token], int | float | str]] = {
             "int": int, "float": float, "name": str, "string": _unquote
-        }[kind](tok)
+        }
+        value = convert[kind](tok)
         return Setting(self._word(ch[0]), value, kind, self._tspan(tok), self._span(meta))
-
-    def _settings(kind):  # type: ignore[misc]
-        def build(self, meta, ch):
-            return Block(kind, list(ch), self._span(meta))
-
-        return build
 
     calibration = _settings("calibration")
     host = _settings("host")
@@ -320,11 +352,12 @@ class ToNodes(Transformer):
     def _transition(self, tok: Token) -> Transition:
         m = _TRANSITION.fullmatch(str(tok))
         assert m is not None
+        whole = self._tspan(tok)
         parts = []
         for g in (1, 2, 3):
-            col = tok.column + m.start(g)
-            parts.append(Word(m.group(g), Span(self.file, tok.line, col, tok.line, col + len(m.group(g)))))
-        return Transition(parts[0], parts[1], parts[2], self._tspan(tok))
+            col = whole.col + m.start(g)
+            parts.append(Word(m.group(g), Span(self.file, whole.line, col, whole.line, col + len(m.group(g)))))
+        return Transition(parts[0], parts[1], parts[2], whole)
 
     def events(self, meta, ch):
         return Block("automaton-events", list(ch), self._span(meta))
@@ -332,12 +365,6 @@ class ToNodes(Transformer):
     def event(self, meta, ch):
         name = self._word(ch[1]) if ch[1] is not None else None
         return EventNode(int(ch[0]), self._tspan(ch[0]), name, ch[2], self._span(meta))
-
-    def _states(key):  # type: ignore[misc]
-        def build(self, meta, ch):
-            return Item(key, [self._state(c) for c in ch], self._span(meta))
-
-        return build
 
     states = _states("states")
     initial = _states("initial")

@@ -19,7 +19,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 from math import prod
-from typing import Callable, Sequence
+from typing import Callable, Hashable, Sequence, cast
 
 from ..automata import Automaton, BudgetExceeded, supcon, sync
 from ..diagnostics import Diagnostic
@@ -102,7 +102,8 @@ def plant_cells(plant: Automaton, robots: Sequence[RobotModel]) -> list[tuple[in
     for rm in robots:
         labels = rm.automaton.state_labels or range(rm.automaton.num_states)
         maps.append({label: rm.cells[s] for s, label in enumerate(labels)})
-    labels = plant.state_labels or ()
+    # sync labels each product state with the tuple of its components' labels.
+    labels = cast(tuple[tuple[Hashable, ...], ...], plant.state_labels or ())
     return [tuple(m[x] for m, x in zip(maps, t)) for t in labels]
 
 
@@ -114,10 +115,11 @@ def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel]) -> 
     breaks = _cell_conflict(mutex_rules(model, robots), grid)
     cells = plant_cells(plant, robots)
     allowed = [not breaks(c) for c in cells]
-    if plant.is_empty() or not allowed[plant.initial]:
+    initial = plant.initial
+    if plant.is_empty() or initial is None or not allowed[initial]:
         return Automaton.empty("SPEC", plant.events)
-    index = {plant.initial: 0}
-    order = [plant.initial]
+    index = {initial: 0}
+    order = [initial]
     delta: list[dict[int, int]] = []
     for old in order:  # grows while walked: breadth-first over allowed states
         row = {}

@@ -25,9 +25,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Hashable, Iterable
 
+import networkx as nx
+
 from ..automata.automaton import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError
-from ..semantics.model import DIRECTIONS, OPPOSITE, Lookahead, Model, Robot, Task
+from ..semantics.model import DIRECTIONS, OPPOSITE, Lookahead, Model, Robot, Task, Warehouse
 from .grid import grid_graph, rack_passage
 from .paths import Leg, NoPath, shortest_leg, slack_leg
 
@@ -179,7 +181,7 @@ class _Plan:
 
     model: Model
     robot: Robot
-    graph: object
+    graph: nx.DiGraph
     policy: Lookahead
     events: list
     direction: dict[int, str]
@@ -200,7 +202,9 @@ class _Plan:
         return _Plan(model, robot, graph, lookahead or model.lookahead, events, direction, labels)
 
     @property
-    def warehouse(self):
+    def warehouse(self) -> Warehouse:
+        """The model's warehouse (:meth:`of` refuses a model without one)."""
+        assert self.model.warehouse is not None, "_Plan.of checks the model has a warehouse"
         return self.model.warehouse
 
     def passage(self, task: Task) -> tuple[int, str, int]:
@@ -210,6 +214,7 @@ class _Plan:
         for cell, side in ((entry, "in front of"), (exit_, "behind")):
             if cell is None or cell not in free:
                 raise _task_error(self.robot, task, f"the cell {side} item {task.item} is not free")
+        assert entry is not None and exit_ is not None, "the loop above raises when either is off the grid"
         return entry, through, exit_
 
     def leg(self, task: Task, source: int, target: int, heading: str | None) -> Leg:
