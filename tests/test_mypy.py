@@ -1,0 +1,38 @@
+"""The package type-checks with mypy under the ``[tool.mypy]`` settings of
+pyproject.toml (the EV3 stubs are checked with the generated firmware)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from conftest import ROOT, require_module
+
+CONFIG = ROOT / "pyproject.toml"
+
+
+def _mypy(cache: Path, *targets: str) -> subprocess.CompletedProcess:
+    env = {k: v for k, v in os.environ.items() if k not in ("MYPYPATH", "MYPY_CONFIG_FILE_DIR")}
+    return subprocess.run(
+        [sys.executable, "-m", "mypy", "--config-file", str(CONFIG), "--cache-dir", str(cache), *targets],
+        capture_output=True, text=True, env=env, cwd=ROOT, timeout=300,
+    )
+
+
+def test_the_package_has_no_type_errors(tmp_path):
+    require_module("mypy")
+    done = _mypy(tmp_path / "cache", "lookahead_dsl")
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "Success: no issues found" in done.stdout, done.stdout
+
+
+def test_the_settings_check_the_bodies_of_unannotated_functions(tmp_path):
+    """``check_untyped_defs``: without it an error in an unannotated function
+    would pass unseen, and so would the package's own."""
+    require_module("mypy")
+    bad = tmp_path / "untyped.py"
+    bad.write_text("def f(x):\n    return len(3)\n", encoding="utf-8")
+    done = _mypy(tmp_path / "cache", str(bad))
+    assert done.returncode == 1 and 'Argument 1 to "len"' in done.stdout, done.stdout + done.stderr
