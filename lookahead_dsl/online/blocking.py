@@ -127,8 +127,8 @@ def _names(robots: Sequence[int]) -> str:
 
 def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> tuple[tuple[int, ...], str]:
     """(robots involved, why) for a group whose SUP(q) is empty."""
-    p = sup.product
-    if not any(p.marked):
+    p = sup
+    if not p.any_marked:
         if attitude == "conservative":
             why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
                    f"marked, and they cannot all deliver within {n} steps")

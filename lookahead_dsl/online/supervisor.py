@@ -218,7 +218,7 @@ class OnlineSupervisor:
         involved: tuple[int, ...] = ()
         if not enabled and not delivered:
             involved, reason = self._why(sups, n)
-        collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.product.collisions.items()
+        collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.collisions.items()
                                   for pair in pairs))
         return Decision(state, self.cells(state), ids, enabled, prod(sizes), sizes,
                         tuple(groups), tuple(w.size for w in windows), collisions, n,

@@ -19,22 +19,24 @@ from .product import Product
 
 @dataclass
 class GroupSupervisor:
-    """SUP(q) of one group: which product states survive, and the control at q."""
+    """SUP(q) of one group: its surviving edges, the control at q, and what a
+    halt report needs from the product (which is not kept: cached supervisors
+    would otherwise hold every explored tuple, and the garbage collector's full
+    passes over them cost more than the synthesis)."""
 
-    product: Product
-    alive: list[bool]  # reachable from q and surviving
+    robots: tuple[int, ...]
+    edges: dict[int, tuple[tuple[int, int], ...]]  # surviving state -> (label, target)
     size: int
     enabled: tuple[int, ...]  # gamma(q) of the group, sorted
-
-    @property
-    def robots(self) -> tuple[int, ...]:
-        return self.product.robots
+    any_marked: bool  # whether the group product had a marked state at all
+    collisions: dict[int, set[tuple[int, int]]]
+    obstacle_hits: dict[int, set[int]]
 
     def after(self, label: int, state: int = 0) -> int | None:
         """The surviving product state that ``label`` leads to from ``state``."""
-        for lab, v in self.product.succ.get(state, ()):  # type: ignore[attr-defined]
+        for lab, v in self.edges.get(state, ()):
             if lab == label:
-                return v if self.alive[v] else None
+                return v if v in self.edges else None
         return None
 
     def both_orders(self, a: int, b: int) -> bool:
@@ -125,19 +127,9 @@ def supervise(p: Product, uncontrollable: frozenset[int] = frozenset()) -> Group
             if alive[v] or lab in uncontrollable:
                 enabled.add(lab)
         enabled.update(_uncontrollable_out(p, uncontrollable))
-    _compact(p, alive)
-    return GroupSupervisor(p, alive, size, tuple(sorted(enabled)))
-
-
-def _compact(p: Product, alive: list[bool]) -> None:
-    """Keep only what later questions need: q and the edges of SUP(q)'s states.
-
-    Cached supervisors otherwise hold every explored tuple, and the garbage
-    collector's full passes over them cost more than the synthesis.
-    """
-    p.succ = {i: tuple(row) for i, row in enumerate(p.succ) if alive[i]}  # type: ignore[assignment]
-    p.states = p.states[:1]
-    p.marked = [any(p.marked)]
+    edges = {i: tuple(row) for i, row in enumerate(p.succ) if alive[i]}
+    return GroupSupervisor(p.robots, edges, size, tuple(sorted(enabled)), any(p.marked),
+                           p.collisions, p.obstacle_hits)
 
 
 def _uncontrollable_out(p: Product, unc: frozenset[int]) -> set[int]:
