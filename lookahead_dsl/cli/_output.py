@@ -47,8 +47,8 @@ def write_error(exc: OSError, path: object = None) -> Diagnostic:
     return Diagnostic("E901", f"cannot write{where}: {reason}", None, WRITE_HINT)
 
 
-def positive_number(what: str) -> Callable[[str], int]:
-    """An argparse ``type`` for a whole number of at least 1 (``2_000_000``
+def positive_number(what: str, low: int = 1) -> Callable[[str], int]:
+    """An argparse ``type`` for a whole number of at least ``low`` (``2_000_000``
     and ``2,000,000`` are read too); ``what`` names it in the error."""
 
     def parse(text: str) -> int:
@@ -56,8 +56,31 @@ def positive_number(what: str) -> Callable[[str], int]:
             value = int(text.replace("_", "").replace(",", ""))
         except ValueError:
             raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{what} must be at least 1")
+        if value < low:
+            raise argparse.ArgumentTypeError(f"{what} must be at least {low}")
         return value
 
     return parse
+
+
+def port_number(any_port: bool) -> Callable[[str], int]:
+    """An argparse ``type`` for a TCP port, 1..65535 (0 too when ``any_port``:
+    let the system choose)."""
+    low = 0 if any_port else 1
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
+        if not low <= value < 65536:
+            raise argparse.ArgumentTypeError(f"a port is {low}..65535, not {value}")
+        return value
+
+    return parse
+
+
+def usage_error(command: str, message: str) -> int:
+    """Print a usage error the way argparse does; exit code 2."""
+    print(f"lookahead {command}: error: {message}", file=sys.stderr)
+    return 2

@@ -7,6 +7,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from . import _output
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -21,7 +23,8 @@ def register(subparsers) -> None:
     p.add_argument("--transport", choices=("tcp", "bluetooth"), help="how the robots reach the host")
     p.add_argument("--host", type=_host, metavar="H",
                    help="host address (IP or name; Bluetooth address for bluetooth)")
-    p.add_argument("--port", type=_port, metavar="P", help="TCP port of the permit server")
+    p.add_argument("--port", type=_output.port_number(any_port=False), metavar="P",
+                   help="TCP port of the permit server")
     p.add_argument("--token", metavar="T", help="token every robot presents (overrides the spec's)")
     p.set_defaults(func=run)
 
@@ -30,16 +33,6 @@ def _host(text: str) -> str:
     if not text.strip() or any(c.isspace() for c in text.strip()):
         raise argparse.ArgumentTypeError(f"not a host address: {text!r}")
     return text.strip()
-
-
-def _port(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
-    if not 0 < value < 65536:
-        raise argparse.ArgumentTypeError("a port is 1..65535")
-    return value
 
 
 def run(args) -> int:

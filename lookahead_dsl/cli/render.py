@@ -52,8 +52,7 @@ def register(subparsers) -> None:
 
 
 def _usage(message: str) -> int:
-    print(f"lookahead render: error: {message}", file=sys.stderr)
-    return 2
+    return _output.usage_error("render", message)
 
 
 def run(args) -> int:

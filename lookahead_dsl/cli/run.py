@@ -17,6 +17,7 @@ from ..online.policy import POLICIES
 from ..online.run import run_json_text
 from ..online.settings import GUARDS
 from .progress import ProgressBar
+from . import _output
 
 
 def register(subparsers) -> None:
@@ -30,17 +31,19 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print the run as JSON")
     p.add_argument("--no-timing", action="store_true", help="leave the times out (for golden traces)")
     p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
-    p.add_argument("--lookahead", type=_at_least_one, metavar="N", help="lookahead N (default: the spec's)")
+    p.add_argument("--lookahead", type=_output.positive_number("the lookahead"), metavar="N",
+                   help="lookahead N (default: the spec's)")
     p.add_argument("--attitude", choices=("optimistic", "conservative"))
     p.add_argument("--reading", choices=("window", "horizon"))
     p.add_argument("--at", metavar="CELLS", help="start with the robots at these cells: one entry "
                    "per robot, a cell (0 waiting, 71 delivered) or cell:n, e.g. 7,4,1")
-    p.add_argument("--steps", type=_at_least_zero, metavar="K", help="stop after K events")
+    p.add_argument("--steps", type=_output.positive_number("the number of steps", 0), metavar="K",
+                   help="stop after K events")
     p.add_argument("--seed", type=int, metavar="S", help="seed of the random choice policy")
     p.add_argument("--choice", choices=POLICIES, help="which enabled event fires (default: the spec's)")
     p.add_argument("--decompose", action=argparse.BooleanOptionalAction, default=None,
                    help="synthesize independent groups of robots alone (less halting)")
-    p.add_argument("--grow", type=_at_least_zero, metavar="M",
+    p.add_argument("--grow", type=_output.positive_number("the lookahead bound", 0), metavar="M",
                    help="variable lookahead: when nothing is enabled retry up to N = M")
     p.add_argument("--guard", choices=GUARDS,
                    help="blocking answer: filter = never enter a state without a completion "
@@ -49,27 +52,8 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _at_least_one(text: str) -> int:
-    return _int_at_least(text, 1)
-
-
-def _at_least_zero(text: str) -> int:
-    return _int_at_least(text, 0)
-
-
-def _int_at_least(text: str, low: int) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if value < low:
-        raise argparse.ArgumentTypeError(f"must be at least {low}")
-    return value
-
-
 def _usage(message: str) -> int:
-    print(f"lookahead run: error: {message}", file=sys.stderr)
-    return 2
+    return _output.usage_error("run", message)
 
 
 def run(args) -> int:

@@ -15,6 +15,7 @@ from typing import Any
 from .. import api
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import Model
+from . import _output
 
 
 def register(subparsers) -> None:
@@ -26,11 +27,12 @@ def register(subparsers) -> None:
     )
     p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
     p.add_argument("--host", default=None, help="address to bind (default: the spec's, 127.0.0.1)")
-    p.add_argument("--port", type=_port, default=None, help="port (default: the spec's, 5050; 0: any)")
+    p.add_argument("--port", type=_output.port_number(any_port=True), default=None,
+                   help="port (default: the spec's, 5050; 0: any)")
     p.add_argument("--log", metavar="RUN.jsonl", default=None, help="append every permit and report here")
     p.add_argument("--resume", metavar="RUN.jsonl", default=None,
                    help="continue the run recorded in this log (and keep logging to it)")
-    p.add_argument("--view-port", type=_port, default=None, metavar="P",
+    p.add_argument("--view-port", type=_output.port_number(any_port=True), default=None, metavar="P",
                    help="serve the live view on this port (0: any)")
     p.add_argument("--transport", choices=("tcp", "bluetooth", "mailbox-tcp"), default=None,
                    help="tcp (JSON lines), bluetooth (EV3 mailboxes over RFCOMM), or mailbox-tcp "
@@ -44,16 +46,6 @@ def register(subparsers) -> None:
                    "`guard`, or rescue when its lookahead line names none)")
     p.add_argument("--quiet", action="store_true", help="print only the outcome")
     p.set_defaults(func=run)
-
-
-def _port(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a port: {text!r}") from None
-    if not 0 <= value < 65536:
-        raise argparse.ArgumentTypeError(f"port {value} is out of range")
-    return value
 
 
 def _seconds(text: str) -> float:
