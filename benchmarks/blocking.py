@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from lookahead_dsl import api  # noqa: E402
-from lookahead_dsl.online import OnlineSupervisor, run_supervisor  # noqa: E402
+from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor  # noqa: E402
 
 from tests.online_instances import some_model  # noqa: E402
 
@@ -47,28 +47,6 @@ def _supervisor(model, kw, **extra):
     if slack:
         model = replace(model, lookahead=replace(model.lookahead, path="slack", slack=slack))
     return OnlineSupervisor(model, **kw, **extra)
-
-
-def closed_loop(sup):
-    """(reachable states, halting states list) trying every choice in gamma(q)."""
-    start = sup.initial_state()
-    seen = {start}
-    todo = [start]
-    halts = []
-    while todo:
-        q = todo.pop()
-        d = sup.decide(q)
-        if d.delivered:
-            continue
-        if not d.enabled:
-            halts.append(q)
-            continue
-        for e in d.enabled:
-            t = sup.step(q, e)
-            if t not in seen:
-                seen.add(t)
-                todo.append(t)
-    return len(seen), halts
 
 
 def offline_states(model):
@@ -95,7 +73,8 @@ def case_study_loop(model) -> None:
     for label, kw in OPTIONS:
         t0 = time.perf_counter()
         sup = _supervisor(model, kw)
-        reach, halts = closed_loop(sup)
+        seen, halts = closed_loop(sup)
+        reach = len(seen)
         dead = ""
         if alive is not None and label == "none":
             spurious = sum(1 for q in halts if sup.cells(q) in alive)
@@ -104,7 +83,8 @@ def case_study_loop(model) -> None:
               f"  ({time.perf_counter() - t0:.1f} s)")
     for reading in ("horizon",):
         sup = OnlineSupervisor(model, reading=reading)
-        reach, halts = closed_loop(sup)
+        seen, halts = closed_loop(sup)
+        reach = len(seen)
         extra = ""
         if alive is not None:
             outside = sum(1 for q in halts if sup.cells(q) not in alive)

@@ -7,32 +7,14 @@ import json
 import xml.etree.ElementTree as ET
 
 from lookahead_dsl import api
-from lookahead_dsl.online import OnlineSupervisor, run_supervisor
+from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor
 from tests.case_study import case_study
 from tests.conftest import run_cli
 
 
-def _closed_loop(sup):
-    start = sup.initial_state()
-    seen, todo, halts = {start}, [start], []
-    while todo:
-        q = todo.pop()
-        d = sup.decide(q)
-        if d.delivered:
-            continue
-        if not d.enabled:
-            halts.append(q)
-        for e in d.enabled:
-            t = sup.step(q, e)
-            if t not in seen:
-                seen.add(t)
-                todo.append(t)
-    return seen, halts
-
-
 def test_case_study_closed_loop_has_255_spurious_halts():
     sup = OnlineSupervisor(case_study())
-    seen, halts = _closed_loop(sup)
+    seen, halts = closed_loop(sup)
     assert len(halts) == 255
     for q in halts[:20]:
         d = sup.decide(q)
@@ -40,7 +22,7 @@ def test_case_study_closed_loop_has_255_spurious_halts():
         assert sup.completion(q).possible  # a delivery is still possible: spurious
     # with rescue no reachable state halts
     rescued = OnlineSupervisor(case_study(), guard="rescue")
-    _, none = _closed_loop(rescued)
+    _, none = closed_loop(rescued)
     assert none == []
 
 

@@ -1,13 +1,13 @@
 """The online limited-lookahead supervisor (the paper's section 2 and 3.3).
 
 Public entry points: :class:`OnlineSupervisor` (``decide``, ``step``,
-``concurrent_safe``, ``completion``), :func:`run_model` and the records
+``concurrent_safe``, ``completion``), :func:`run_model`, :func:`closed_loop` and the records
 :class:`Decision`, :class:`Run`, :class:`Step`, :class:`Settings`.
 """
 
 from .baseline import ChungBaseline, reference_step
 from .blocking import Completion
-from .run import Run, Step, run_model, run_supervisor
+from .run import Run, Step, closed_loop, run_model, run_supervisor
 from .settings import Settings
 from .supervisor import Decision, OnlineSupervisor
 
@@ -19,6 +19,7 @@ __all__ = [
     "Run",
     "Settings",
     "Step",
+    "closed_loop",
     "reference_step",
     "run_model",
     "run_supervisor",

@@ -196,3 +196,26 @@ def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Deci
                 "guard": s.guard}
     return Run(outcome, record, sup.cells(state), sup.robot_ids,
                d.reason if d else None, d.robots_involved if d else (), settings)
+
+
+def closed_loop(sup: OnlineSupervisor) -> tuple[set[tuple[int, ...]], list[tuple[int, ...]]]:
+    """The whole closed loop from the initial state, trying every event of
+    gamma(q) at every state: (reachable states, states where gamma(q) is empty
+    before every robot is delivered), the halts in discovery order."""
+    start = sup.initial_state()
+    seen = {start}
+    todo = [start]
+    halts = []
+    while todo:
+        q = todo.pop()
+        d = sup.decide(q)
+        if d.delivered:
+            continue
+        if not d.enabled:
+            halts.append(q)
+        for e in d.enabled:
+            t = sup.step(q, e)
+            if t not in seen:
+                seen.add(t)
+                todo.append(t)
+    return seen, halts
