@@ -73,8 +73,7 @@ def expect_usage(result, words: str = "") -> None:
 
 
 def needs(command: str) -> None:
-    if command not in COMMANDS:
-        pytest.skip(f"`lookahead {command}` is not in this build")
+    assert command in COMMANDS, f"`lookahead {command}` is missing from the command line"
 
 
 # --- bad spec files, to every command that reads one ------------------------
@@ -247,8 +246,6 @@ OUTPUT_CASES = {
 
 @pytest.mark.parametrize("case", sorted(OUTPUT_CASES))
 def test_unwritable_output(case, tmp_path):
-    if case.startswith("render"):
-        pytest.importorskip("graphviz")
     out = _blocked(tmp_path)
     expect_diagnostic(invoke(*OUTPUT_CASES[case](out)), str(out), "E901")
 
@@ -313,8 +310,6 @@ def test_bad_usage(case, tmp_path):
     argv, words = USAGE_CASES[case]
     if argv and case != "unknown-command":
         needs(argv[0])
-    if case.startswith("render"):
-        pytest.importorskip("graphviz")
     status, _, err = result = invoke(*[str(a).format(tmp=tmp_path) for a in argv])
     if case in ("no-command", "tct-nothing"):
         assert status == 2 and "usage:" in err and "Traceback" not in err
