@@ -1,33 +1,38 @@
 """Safety over random warehouses: no two robots ever share a grid cell, and
-every run ends delivered or blocked with a reason (hypothesis, 1,200 cases,
-of which at least 1,000 distinct warehouses with their tasks).
+every run ends delivered or blocked with a reason (1,200 cases, of which at
+least 1,000 distinct warehouses with their tasks).
 
-The warehouse is drawn from a Random that hypothesis controls, not from a drawn
-seed: inside a composite, hypothesis repeats small integers so often that 1,000
-examples held only about 150 distinct seeds (430 distinct warehouses)."""
+The cases come from a generator of the tests' own, seeded by the case number,
+so the set of instances is the same on every machine and with every release of
+every library: case ``i`` is ``instance(i)``, and a failure names its seed."""
 
 from __future__ import annotations
 
-from hypothesis import given, settings
-from hypothesis import strategies as st
+import random
+
+import pytest
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
 from tests.online_instances import first_model
 
+CASES = 1200
+BLOCKS = 12
 
-@st.composite
-def instances(draw):
-    robots = draw(st.sampled_from([2, 3, 4]))
-    n = draw(st.sampled_from([1, 2, 3, 4] if robots < 4 else [1, 2]))
-    rows, cols = draw(st.integers(5, 6)), draw(st.integers(4, 7))
+
+def instance(seed: int) -> dict:
+    """Case ``seed``: a random warehouse with its tasks and random settings."""
+    rng = random.Random(seed)
+    robots = rng.choice([2, 3, 4])
+    n = rng.choice([1, 2, 3, 4] if robots < 4 else [1, 2])
+    rows, cols = rng.randint(5, 6), rng.randint(4, 7)
     return dict(
-        model=first_model(draw(st.randoms(use_true_random=False)), robots, rows, cols),
+        model=first_model(rng, robots, rows, cols),
         lookahead=n,
-        attitude=draw(st.sampled_from(["optimistic", "conservative"])),
-        reading=draw(st.sampled_from(["window", "horizon"])),
-        choice=draw(st.sampled_from(["smallest", "largest", "random", "progress"])),
-        decompose=draw(st.booleans()),
-        guard=draw(st.sampled_from(["off", "off", "filter", "rescue"])),
+        attitude=rng.choice(["optimistic", "conservative"]),
+        reading=rng.choice(["window", "horizon"]),
+        choice=rng.choice(["smallest", "largest", "random", "progress"]),
+        decompose=rng.random() < 0.5,
+        guard=rng.choice(["off", "off", "filter", "rescue"]),
     )
 
 
@@ -46,26 +51,22 @@ def _check_run(run, sup):
         assert run.steps[-1].enabled == () and run.steps[-1].fired is None
 
 
-@settings(max_examples=1200, deadline=None)
-@given(instances())
-def test_runs_are_safe_and_end_with_an_answer(case):
-    model, rms = case.pop("model")
-    sup = OnlineSupervisor(model, rms, **case)
-    run = run_supervisor(sup)
-    _check_run(run, sup)
-    if case["guard"] == "rescue":
-        assert run.outcome == "delivered"
+@pytest.mark.parametrize("block", range(BLOCKS))
+def test_runs_are_safe_and_end_with_an_answer(block):
+    for seed in range(block, CASES, BLOCKS):
+        case = instance(seed)
+        model, rms = case.pop("model")
+        sup = OnlineSupervisor(model, rms, **case)
+        run = run_supervisor(sup)
+        try:
+            _check_run(run, sup)
+            if case["guard"] == "rescue":
+                assert run.outcome == "delivered"
+        except AssertionError as e:
+            raise AssertionError(f"instance({seed}) {case}: {e}") from e
 
 
 def test_the_instances_are_1000_distinct_warehouses():
-    """Small grids repeat: 1,200 examples hold about 1,080 to 1,100 distinct ones."""
-    seen: list[tuple] = []
-
-    @settings(max_examples=1200, deadline=None, database=None)
-    @given(instances())
-    def collect(case):
-        model = case["model"][0]
-        seen.append((model.warehouse, model.robots))
-
-    collect()
-    assert len(seen) == 1200 and len(set(seen)) >= 1000, len(set(seen))
+    """Small grids could repeat; the 1,200 cases hold 1,000 distinct ones or more (1,200 today)."""
+    seen = {(m.warehouse, m.robots) for m, _ in (instance(seed)["model"] for seed in range(CASES))}
+    assert len(seen) >= 1000, len(seen)

@@ -1,6 +1,7 @@
 """The README opens with the two commands, and CI runs the second verbatim."""
 
 import re
+import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -24,3 +25,21 @@ def test_ci_runs_the_readme_test_command_verbatim():
     ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
     lines = [line.strip() for line in ci.splitlines()]
     assert readme_commands()[1] in lines
+
+
+def test_the_install_is_pinned():
+    """Both commands install with constraints.txt, which pins every release exactly."""
+    for cmd in readme_commands():
+        assert "-c constraints.txt" in cmd, cmd
+    pins = {}
+    for line in (ROOT / "constraints.txt").read_text(encoding="utf-8").splitlines():
+        if line.strip() and not line.startswith("#"):
+            name, sep, version = line.partition("==")
+            assert sep and version.strip(), f"not an exact pin: {line!r}"
+            pins[re.sub(r"[-_.]+", "-", name).lower()] = version
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    wanted = project["dependencies"] + [d for ds in project["optional-dependencies"].values() for d in ds]
+    for requirement in wanted:
+        name = re.sub(r"[-_.]+", "-", re.match(r"[A-Za-z0-9_.-]+", requirement).group()).lower()
+        if name != "lookahead-dsl":
+            assert name in pins, f"{name} is not pinned in constraints.txt (.ci/refresh-constraints)"
