@@ -121,7 +121,7 @@ def _legend(lay: Layout, robots: Sequence[Any]) -> list[str]:
     out = []
     for k, rm in enumerate(robots):
         y = lay.top + k * 26
-        tasks = "; ".join(f"{t.start} → {t.item} → {t.goal}" for t in rm.tasks)
+        tasks = "; ".join(" → ".join(str(cell) for _, cell in t.stops) for t in rm.tasks)
         out.append(f'<rect x="{x}" y="{y}" width="66" height="20" fill="{colour_of_robot(rm.robot)}"/>')
         out.append(f'<text x="{x + 6}" y="{y + 15}" font-size="13" font-weight="bold" fill="white">'
                    f'robot {rm.robot}</text>')

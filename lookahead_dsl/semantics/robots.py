@@ -116,9 +116,12 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
             report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key],
                          "robots start and end on free cells")
             ok = False
-    if task.item not in w.rack_cells:
+    item = task.item
+    if item is None:  # the reader's checks of tasks without an item are its own
+        return
+    if item not in w.rack_cells:
         racks = sorted(w.rack_cells)
-        near = min(racks, key=lambda r: (abs(r - task.item), r)) if racks else None
+        near = min(racks, key=lambda r: (abs(r - item), r)) if racks else None
         report.error("E302", f"robot {rid}'s item {task.item} is not a storage cell", at["item"],
                      f"the nearest storage cell is {near}" if near is not None else "add `storage CELLS` to the warehouse")
         return
@@ -127,6 +130,7 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
 
 
 def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
+    assert task.item is not None, "check_task passes only tasks with an item"
     entry, _, leave = w.rack_passage(task.item)
     rack = w.rack(task.item)
     assert rack is not None, f"check_task found {task.item} among the racks"

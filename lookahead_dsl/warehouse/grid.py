@@ -18,6 +18,7 @@ the opposite side (see :func:`rack_passage`).
 from __future__ import annotations
 
 from collections import deque
+from functools import lru_cache
 from typing import Iterable
 
 import networkx as nx
@@ -40,6 +41,13 @@ def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
         for direction, other in warehouse.free_moves(cell, walls):
             g.add_edge(cell, other, direction=direction)
     return g
+
+
+@lru_cache(maxsize=8)
+def free_graph(warehouse: Warehouse, blocked: frozenset[int] = frozenset()) -> nx.DiGraph:
+    """:func:`grid_graph`, built once for each warehouse and set of blocked
+    cells and shared: it is frozen (copy it with ``nx.DiGraph(g)`` to change it)."""
+    return nx.freeze(grid_graph(warehouse, blocked))
 
 
 def rack_passage(warehouse: Warehouse, item: int) -> tuple[int | None, str, int | None]:

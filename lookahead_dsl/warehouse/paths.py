@@ -1,7 +1,7 @@
 """Path legs of a robot's task: the cells and moves between two cells.
 
-A leg is a small DAG from a source cell to a target cell whose nodes carry a
-``cell`` attribute and whose edges carry a ``direction``:
+A leg is a small DAG of moves from a source node to a target node, each node
+on a cell (:class:`Leg`):
 
 - ``shortest`` policy: the union of all shortest paths (nodes are cells);
 - ``slack K`` policy: every simple path at most ``K`` moves longer than the
@@ -19,7 +19,8 @@ from typing import Hashable
 import networkx as nx
 
 from ..semantics.model import OPPOSITE
-from .grid import distances_to, shortest_path_dag
+from .free_grid import FreeGrid
+from .grid import distances_to
 
 # Past this many nodes a slack exploration gives up (it grows fast with K).
 SLACK_NODE_LIMIT = 200_000
@@ -35,29 +36,43 @@ class NoPath(Exception):
 
 @dataclass(frozen=True)
 class Leg:
-    """A DAG of moves from node ``source`` to node ``target``."""
+    """A DAG of moves from node ``source`` to node ``target``.
 
-    graph: nx.DiGraph
+    ``nodes`` in order: by depth from the source, then cell, then first-seen
+    order; ``cells[node]`` the cell of each node; ``edges`` the moves
+    ``(node, node, direction)``.
+    """
+
+    nodes: tuple[Hashable, ...]
+    cells: dict[Hashable, int]
+    edges: tuple[tuple[Hashable, Hashable, str], ...]
     source: Hashable
     target: Hashable
 
     def cell(self, node: Hashable) -> int:
-        return self.graph.nodes[node]["cell"]
+        return self.cells[node]
 
-    def ordered_nodes(self) -> list[Hashable]:
-        """Nodes by depth from the source, then cell, then first-seen order."""
-        depth = nx.single_source_shortest_path_length(self.graph, self.source)
-        rank = {n: i for i, n in enumerate(self.graph.nodes)}
-        return sorted(self.graph.nodes, key=lambda n: (depth[n], self.cell(n), rank[n]))
+    def ordered_nodes(self) -> tuple[Hashable, ...]:
+        return self.nodes
+
+    @staticmethod
+    def of_graph(graph: nx.DiGraph, source: Hashable, target: Hashable) -> "Leg":
+        """The leg of a DAG whose nodes carry ``cell`` and edges ``direction``."""
+        depth = nx.single_source_shortest_path_length(graph, source)
+        rank = {n: i for i, n in enumerate(graph.nodes)}
+        cells = {n: graph.nodes[n]["cell"] for n in graph.nodes}
+        nodes = sorted(graph.nodes, key=lambda n: (depth[n], cells[n], rank[n]))
+        return Leg(tuple(nodes), cells, tuple(graph.edges(data="direction")), source, target)
 
 
-def shortest_leg(graph: nx.DiGraph, source: int, target: int) -> Leg:
+def shortest_leg(grid: FreeGrid, source: int, target: int) -> Leg:
     """All shortest paths ``source -> target`` (nodes are the cells)."""
-    dag = shortest_path_dag(graph, source, target)
-    if dag is None:
+    found = grid.shortest_paths(source, target)
+    if found is None:
         raise NoPath(source, target)
-    nx.set_node_attributes(dag, {n: n for n in dag.nodes}, "cell")
-    return Leg(dag, source, target)
+    levels, edges = found
+    nodes = tuple(c for level in levels for c in level)
+    return Leg(nodes, {c: c for c in nodes}, tuple(edges), source, target)
 
 
 def slack_leg(
@@ -74,9 +89,7 @@ def slack_leg(
     if source not in graph or source not in dist:
         raise NoPath(source, target)
     if source == target:
-        single = nx.DiGraph()
-        single.add_node(0, cell=source)
-        return Leg(single, 0, 0)
+        return Leg((0,), {0: source}, (), 0, 0)
     tree = _explore(graph, dist, source, target, dist[source] + slack, heading, slack >= 4)
     return _minimise(tree, target)
 
@@ -152,7 +165,7 @@ def _minimise(tree, target) -> Leg:
         if moves != "T":
             for direction, child in moves:
                 dag.add_edge(cid, child, direction=direction)
-    return Leg(dag, signature[start], signature["T"])
+    return Leg.of_graph(dag, signature[start], signature["T"])
 
 
 def _postorder(start, edges) -> list:

@@ -30,7 +30,8 @@ import networkx as nx
 from ..automata.automaton import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import DIRECTIONS, OPPOSITE, Lookahead, Model, Robot, Task, Warehouse
-from .grid import grid_graph, rack_passage
+from .free_grid import FreeGrid, free_grid
+from .grid import free_graph, rack_passage
 from .paths import Leg, NoPath, shortest_leg, slack_leg
 
 
@@ -181,7 +182,9 @@ class _Plan:
 
     model: Model
     robot: Robot
-    graph: nx.DiGraph
+    grid: FreeGrid
+    blocked: frozenset[int]
+    leave: int | None
     policy: Lookahead
     events: list
     direction: dict[int, str]
@@ -196,10 +199,19 @@ class _Plan:
         events, direction = robot_events(model, robot)
         labels = {d: l for l, d in direction.items()}
         blocked = frozenset(blocked)
-        graph = grid_graph(model.warehouse, blocked - {leave})
-        if leave in blocked and leave in graph:
-            graph.remove_edges_from(list(graph.in_edges(leave)))
-        return _Plan(model, robot, graph, lookahead or model.lookahead, events, direction, labels)
+        grid = free_grid(model.warehouse, blocked - {leave})
+        if leave is not None and leave in blocked and leave in grid:
+            grid = grid.entered_never(leave)
+        policy = lookahead or model.lookahead
+        return _Plan(model, robot, grid, blocked, leave, policy, events, direction, labels)
+
+    def graph(self) -> nx.DiGraph:
+        """The free grid as a networkx graph (for slack paths)."""
+        graph = free_graph(self.warehouse, self.blocked - {self.leave})
+        if self.leave in self.blocked and self.leave in graph:
+            graph = nx.DiGraph(graph)
+            graph.remove_edges_from(list(graph.in_edges(self.leave)))
+        return graph
 
     @property
     def warehouse(self) -> Warehouse:
@@ -207,12 +219,11 @@ class _Plan:
         assert self.model.warehouse is not None, "_Plan.of checks the model has a warehouse"
         return self.model.warehouse
 
-    def passage(self, task: Task) -> tuple[int, str, int]:
-        """The cells in front of and behind the item, and the move through it."""
-        entry, through, exit_ = rack_passage(self.warehouse, task.item)
-        free = set(self.graph.nodes)
+    def passage(self, task: Task, item: int) -> tuple[int, str, int]:
+        """The cells in front of and behind ``item``, and the move through it."""
+        entry, through, exit_ = rack_passage(self.warehouse, item)
         for cell, side in ((entry, "in front of"), (exit_, "behind")):
-            if cell is None or cell not in free:
+            if cell is None or cell not in self.grid:
                 raise _task_error(self.robot, task, f"the cell {side} item {task.item} is not free")
         assert entry is not None and exit_ is not None, "the loop above raises when either is off the grid"
         return entry, through, exit_
@@ -220,8 +231,8 @@ class _Plan:
     def leg(self, task: Task, source: int, target: int, heading: str | None) -> Leg:
         try:
             if self.policy.path == "slack":
-                return slack_leg(self.graph, source, target, self.policy.slack, heading)
-            return shortest_leg(self.graph, source, target)
+                return slack_leg(self.graph(), source, target, self.policy.slack, heading)
+            return shortest_leg(self.grid, source, target)
         except NoPath as exc:
             why = f" ({exc.reason})" if exc.reason else ""
             raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}")
@@ -237,9 +248,10 @@ _STAGE = {"start": 0, "approach": 0, "fetch": 1, "item": 2, "exit": 3, "deliver"
 
 def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = None) -> int:
     """Add task ``index``'s legs after state ``prev`` (from part ``resume`` of
-    it when resuming); returns the goal's state."""
+    it when resuming); returns the goal's state.  A task without an item
+    drives from its start straight to its goal."""
     task = plan.robot.tasks[index]
-    entry, through, exit_ = plan.passage(task)
+    passage = plan.passage(task, task.item) if task.item is not None else None
     first = _STAGE[resume] if resume else 0
     at, heading = prev, None
     if first == 0 and resume is None and index == 0:
@@ -250,6 +262,19 @@ def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = 
     elif first == 0 and resume != "start":
         leg = plan.leg(task, builder.cells[prev], task.start, None)
         at = builder.add_leg(leg, prev, (index, "approach"))
+    if passage is not None:
+        at, heading = _pass_item(builder, plan, index, passage, at, first)
+    leg = plan.leg(task, builder.cells[at], task.goal, heading)
+    return builder.add_leg(leg, at, (index, "deliver"))
+
+
+def _pass_item(builder, plan: _Plan, index: int, passage, at: int, first: int):
+    """Task ``index``'s legs to the cell in front of its item, through the
+    rack and out behind it (from stage ``first`` on); returns the state
+    behind the item and the heading there (None when not yet moved)."""
+    entry, through, exit_ = passage
+    task = plan.robot.tasks[index]
+    heading = None
     if first <= 1:
         leg = plan.leg(task, builder.cells[at], entry, heading)
         above = builder.add_leg(leg, at, (index, "fetch"))
@@ -259,8 +284,7 @@ def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = 
         below = builder.add_point(exit_, (index, "exit"))
         builder.move(at, plan.labels[through], below)
         at, heading = below, through
-    leg = plan.leg(task, builder.cells[at], task.goal, heading)
-    return builder.add_leg(leg, at, (index, "deliver"))
+    return at, heading
 
 
 def _deliver(builder, plan: _Plan, prev: int) -> RobotModel:
@@ -314,25 +338,31 @@ class _Builder:
         """Add a leg whose source node is ``source_state``; returns its target."""
         self.segment += 1
         self.part = part
-        state: dict[Hashable, int] = {leg.source: source_state}
-        for node in leg.ordered_nodes():
-            if node not in state:
-                state[node] = self._new(leg.cell(node))
-        edges = sorted(leg.graph.edges(data="direction"), key=lambda e: (state[e[0]], e[2]))
-        for a, b, direction in edges:
-            self.transitions.append((state[a], self.labels[direction], state[b]))
+        new = [node for node in leg.ordered_nodes() if node != leg.source]
+        first = len(self.cells)
+        state: dict[Hashable, int] = dict(zip(new, range(first, first + len(new))))
+        state[leg.source] = source_state
+        self.cells.extend(leg.cells[node] for node in new)
+        self.segments.extend([self.segment] * len(new))
+        self.parts.extend([part] * len(new))
+        labels = self.labels
+        self.transitions.extend((state[a], labels[d], state[b]) for a, b, d in leg.edges)
         return state[leg.target]
 
     def finish(self, plan: _Plan) -> RobotModel:
         occurrence = _occurrences(self.cells, self.segments)
-        automaton = Automaton.build(
+        # Deterministic by construction (one move per direction out of a
+        # state), so the transitions go straight into the table, by label.
+        delta: list[dict[int, int]] = [{} for _ in self.cells]
+        for src, label, dst in sorted(self.transitions):
+            delta[src][label] = dst
+        automaton = Automaton(
             f"ROBOT{plan.robot.id}",
-            plan.events,
-            len(self.cells),
-            sorted(self.transitions),
-            initial=0,
-            marked=[len(self.cells) - 1],
-            state_labels=_state_labels(self.cells, occurrence),
+            {e.label: e for e in plan.events},
+            delta,
+            0,
+            [len(self.cells) - 1],
+            _state_labels(self.cells, occurrence),
         )
         return RobotModel(
             plan.robot.id,
@@ -349,6 +379,8 @@ class _Builder:
 
 def _occurrences(cells: list[int], segments: list[int]) -> tuple[int, ...]:
     """For each state, the rank of its segment among its cell's segments."""
+    if len(set(cells)) == len(cells):
+        return (1,) * len(cells)
     seen: dict[int, list[int]] = {}
     for cell, seg in zip(cells, segments):
         ranks = seen.setdefault(cell, [])
@@ -363,6 +395,8 @@ def _state_labels(cells: list[int], occurrence: tuple[int, ...]) -> list[Hashabl
     per_cell: dict[int, int] = {}
     for c in cells:
         per_cell[c] = per_cell.get(c, 0) + 1
+    if len(per_cell) == len(cells):
+        return list(cells)
     labels: list[Hashable] = []
     counter: dict[tuple[int, int], int] = {}
     for c, n in zip(cells, occurrence):
