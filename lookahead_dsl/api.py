@@ -96,6 +96,28 @@ from .syntax import format_text  # noqa: E402
 __all__ += ["Model", "check", "load", "load_text", "format_text", "evaluate"]
 
 
+# --- other formats: MovingAI grid benchmarks ---------------------------------
+# import_movingai(map, scen, robots=None, crop=None) -> Imported (.model, the
+# agents kept, ...); movingai_spec(imported) -> the .des text. See docs/movingai.md.
+
+from .importers import Crop, Imported, ImportOptionError, movingai_model, movingai_spec  # noqa: E402
+from .importers import read_map as read_movingai_map  # noqa: E402
+from .importers import read_scenario as read_movingai_scenario  # noqa: E402
+
+
+def import_movingai(map_path: str, scen_path: str, robots: int | None = None,
+                    crop: Crop | None = None) -> Imported:
+    """The warehouse model of a MovingAI map and scenario (DiagnosticError for
+    a bad file, ImportOptionError for options that do not fit it)."""
+    grid = read_movingai_map(map_path)
+    agents = read_movingai_scenario(scen_path, grid)
+    return movingai_model(grid, agents, robots=robots, crop=crop, scenario=scen_path)
+
+
+__all__ += ["Crop", "Imported", "ImportOptionError", "import_movingai", "movingai_model", "movingai_spec",
+            "read_movingai_map", "read_movingai_scenario"]
+
+
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
 
 from .warehouse.plant import (  # noqa: E402

@@ -11,6 +11,7 @@ ORDER = [
     "automata",
     "syntax",
     "semantics",
+    "importers",
     "warehouse",
     "online",
     "export",
