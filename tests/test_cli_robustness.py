@@ -26,6 +26,7 @@ from lookahead_dsl.cli import main, parser
 SPEC = ROOT / "specs" / "paper_case_study.des"
 FACTORY = ROOT / "specs" / "small_factory.des"
 MACH1 = ROOT / "tests" / "cases" / "ads" / "MACH1.ADS"
+MOVINGAI = ROOT / "benchmarks" / "data"
 DIAGNOSTIC = re.compile(r"^(?:\S+:\d+:\d+: )?error\[E\d{3}\]: ", re.M)
 CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 USAGE = re.compile(r"^lookahead( \w+)*: error: ", re.M)
@@ -158,7 +159,7 @@ def test_empty_spec(command, tmp_path):
         assert DIAGNOSTIC.search(err) or USAGE.search(err), err
 
 
-@pytest.mark.parametrize("command", sorted(COMMANDS - {"tct"}))
+@pytest.mark.parametrize("command", sorted(COMMANDS - {"tct", "import"}))  # import: test_movingai.py
 def test_a_real_process_prints_no_traceback(command, tmp_path):
     spec = _make(tmp_path, "binary.des")
     done = run_cli(*_argv(command, spec, tmp_path), timeout=60)
@@ -241,6 +242,8 @@ OUTPUT_CASES = {
     "tct-dot": lambda out: ["tct", "dot", out / "S.dot", MACH1],
     "tct-condat": lambda out: ["tct", "condat", out / "C.TXT", MACH1, MACH1],
     "tct-selfloop": lambda out: ["tct", "selfloop", out / "S.ADS", MACH1, "11"],
+    "import": lambda out: ["import", "movingai", MOVINGAI / "warehouse-10-20-10-2-1.map",
+                           MOVINGAI / "warehouse-10-20-10-2-1-random-1.scen", "--robots", "2", "-o", out / "w.des"],
 }
 
 
@@ -323,8 +326,51 @@ def test_every_tct_procedure_has_cases():
     assert set(PROCEDURES) == {argv[0] for argv in TCT_READERS}
 
 
+# --- MovingAI files, to `lookahead import movingai` ---------------------------
+
+MAP = MOVINGAI / "warehouse-10-20-10-2-1.map"
+SCEN = MOVINGAI / "warehouse-10-20-10-2-1-random-1.scen"
+# name -> (contents or None for "does not exist" or "dir" for a folder, code as map, as scen, positioned)
+BAD_MOVINGAI = {
+    "missing": (None, "E930", "E930", False),
+    "folder": ("dir", "E930", "E930", False),
+    "binary": (bytes(range(256)) * 4, "E930", "E930", True),
+    "latin1": ("type octile caf\xe9\n".encode("latin-1"), "E930", "E930", True),
+    "controls": (b"type octile\nheight 1\nwidth 3\nmap\n\x00\x1b[\n", "E932", "E933", True),
+    "scen-fields": (b"version 1\n0\tm.map\t161\x1b[2J\n", "E931", "E934", True),
+}
+
+
+@pytest.mark.parametrize("which", ["map", "scen"])
+@pytest.mark.parametrize("name", sorted(BAD_MOVINGAI))
+def test_bad_movingai_file(which, name, tmp_path):
+    needs("import")
+    content, as_map, as_scen, positioned = BAD_MOVINGAI[name]
+    path = tmp_path / f"{name}.{which}"
+    if content == "dir":
+        path.mkdir()
+    elif content is not None:
+        path.write_bytes(content)
+    files = [path, SCEN] if which == "map" else [MAP, path]
+    code = as_map if which == "map" else as_scen
+    result = invoke("import", "movingai", *files, "-o", tmp_path / "out.des")
+    expect_diagnostic(result, str(path), code)
+    if positioned:
+        assert re.search(rf"^{re.escape(str(path))}:\d+:\d+: error\[{code}\]", result[2], re.M), result[2]
+        assert "|" in result[2] and "^" in result[2], "no source line and caret"
+    assert not (tmp_path / "out.des").exists()
+
+
+def test_import_in_a_real_process_prints_no_traceback(tmp_path):
+    binary = tmp_path / "binary.map"
+    binary.write_bytes(bytes(range(256)) * 4)
+    done = run_cli("import", "movingai", binary, SCEN, timeout=60)
+    assert "Traceback" not in done.stderr
+    assert done.returncode == 1 and "error[E930]" in done.stderr, done.stderr
+
+
 def test_every_command_has_cases():
-    covered = {c for c in SPEC_COMMANDS} | {"tct"}
+    covered = {c for c in SPEC_COMMANDS} | {"tct", "import"}
     assert COMMANDS <= covered, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
 
 

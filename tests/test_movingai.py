@@ -332,3 +332,55 @@ def test_the_doctests():
     for module in (movingai, movingai_warehouse, free_grid):
         result = doctest.testmod(module)
         assert result.attempted and not result.failed, module.__name__
+
+
+# --- the command line ---------------------------------------------------------
+
+def _import(*args, cwd=ROOT):
+    from conftest import run_cli
+
+    return run_cli("import", "movingai", *args, cwd=cwd, timeout=120)
+
+
+def test_the_command_writes_the_golden_crop(tmp_path):
+    out = tmp_path / "crop.des"
+    done = _import("benchmarks/data/warehouse-10-20-10-2-1.map", "benchmarks/data/warehouse-10-20-10-2-1-random-1.scen",
+                   "--robots", "8", "--crop", "20,10,70,30", "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    assert out.read_bytes() == GOLDEN.read_bytes()
+    free = independent_crop(CROP)[1]
+    assert f"8 robots on a 21 x 51 grid ({len(free)} free cells)" in done.stderr
+    again = _import(str(MAP), str(SCEN), "--robots", "8", "--crop", "20,10,70,30", cwd=tmp_path)
+    assert again.returncode == 0 and again.stdout.encode() == GOLDEN.read_bytes()  # any folder, any path
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--robots", "1001"], "--robots 1001: the scenario has 1000 agents"),
+    (["--robots", "0"], "--robots must be at least 1"),
+    (["--robots", "11", "--crop", "20,10,70,30"], "has 10 agents inside the crop"),
+    (["--crop", "1,2,3"], "a crop is X0,Y0,X1,Y1"),
+    (["--crop", "1,2,3,-4"], "a crop is X0,Y0,X1,Y1"),
+    (["--crop", "0,0,161,62"], "is not a rectangle of the map"),
+])
+def test_options_that_do_not_fit_are_usage_errors(args, words):
+    done = _import(str(MAP), str(SCEN), *args)
+    assert done.returncode == 2 and words in done.stderr and "Traceback" not in done.stderr, done.stderr
+    assert done.stdout == ""
+
+
+def test_swapped_and_bad_files_are_diagnostics(tmp_path):
+    done = _import(str(SCEN), str(MAP))
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert f"{SCEN}:1:1: error[E931]" in done.stderr and "give the .map file first" in done.stderr
+    bad = tmp_path / "bad.scen"
+    bad.write_text("version 1\n0\tw.map\t161\t63\t0\t0\t5\t5\t3\n")
+    done = _import(str(MAP), str(bad))
+    assert done.returncode == 1 and f"{bad}:2:16: error[E935]: the start (0, 0) is an obstacle" in done.stderr
+    assert "   2 | 0\tw.map" not in done.stderr and "^~~" in done.stderr
+    binary = tmp_path / "bin.map"
+    binary.write_bytes(bytes(range(256)) * 4)
+    done = _import(str(binary), str(SCEN))
+    assert done.returncode == 1 and "error[E93" in done.stderr and "Traceback" not in done.stderr
+    assert not re.search(r"[\x00-\x08\x0b-\x1f\x7f]", done.stderr)
+    done = _import(str(tmp_path), str(SCEN))
+    assert done.returncode == 1 and "error[E930]" in done.stderr and "not a regular file" in done.stderr

@@ -159,8 +159,11 @@ def _map_header(lines: list[str], report: _Report) -> tuple[int, int]:
     head = (lines + [""] * 4)[:4]
     words = [line.split() for line in head]
     if words[0] != ["type", "octile"]:
+        scenario = words[0][:1] == ["version"]
         report.error("E931", f"expected `type octile`, found `{_shown(head[0])}`", 1, 1, len(head[0]),
-                     "a MovingAI map starts with the line `type octile`")
+                     "this is a scenario: give the .map file first, then the .scen" if scenario
+                     else "a MovingAI map starts with the line `type octile`")
+        return 0, 0
     found: dict[str, int] = {}
     for number in (2, 3):
         parts = words[number - 1]
@@ -296,5 +299,5 @@ def _number(word: str) -> float | None:
 
 def _shown(text: str) -> str:
     """Text for a message: control characters as U+FFFD, at most 40 characters."""
-    clean = "".join(c if c.isprintable() else "\ufffd" for c in text)
+    clean = "".join(c if c.isprintable() else " " if c == "\t" else "\ufffd" for c in text)
     return clean if len(clean) <= 40 else clean[:39] + "…"
