@@ -42,6 +42,8 @@ class FreeGrid:
             succ[cell] = tuple(other for _, other in warehouse.free_moves(cell, walls))
         self.succ = succ
         self.pred = succ  # every move can be made both ways
+        self.row_of = [(c - 1) // self.cols for c in range(size + 1)]
+        self.col_of = [(c - 1) % self.cols for c in range(size + 1)]
         # The direction of a move by its step in cell numbers; north and
         # south last, so they win on a grid one column wide.
         self.direction = {1: "east", -1: "west", self.cols: "south", -self.cols: "north"}
@@ -54,6 +56,7 @@ class FreeGrid:
         blocked under a robot)."""
         copy = object.__new__(FreeGrid)
         copy.cols, copy.free, copy.succ, copy.direction = self.cols, self.free, list(self.succ), self.direction
+        copy.row_of, copy.col_of = self.row_of, self.col_of
         for other in self.succ[cell]:
             copy.succ[other] = tuple(c for c in self.succ[other] if c != cell)
         copy.pred = list(self.pred)
@@ -74,7 +77,7 @@ class FreeGrid:
         if source not in self or target not in self:
             return None
         depth = self._depths_toward(source, target)
-        if depth[target] < 0:
+        if depth[target] == len(self.free):
             return None
         levels, edges = [[target]], []
         direction, pred = self.direction, self.pred
@@ -90,20 +93,23 @@ class FreeGrid:
         return levels, edges
 
     def _depths_toward(self, source: int, target: int) -> list[int]:
-        """Moves from ``source`` (-1: not searched), exact for every cell that
-        can lie on a shortest path to ``target``.
+        """Moves from ``source`` (``len(self.free)``: not searched), exact for
+        every cell that can lie on a shortest path to ``target``.
 
         A* with the Manhattan distance to the target, which is consistent on
         a grid: a move changes it by exactly one, so ``depth + distance``
         stays or grows by two, and two stacks replace the priority queue.
         The search ends once the target's level of that sum is done.  A
         depth that is not exact is too large, never too small, so
-        ``depth[a] == depth[b] - 1`` for neighbours is still exact.
+        ``depth[a] == depth[b] - 1`` for neighbours is still exact; and a
+        searched neighbour's depth is at most one more, so one comparison
+        skips it.
         """
-        cols, succ = self.cols, self.succ
-        goal_row, goal_col = divmod(target - 1, cols)
-        depth = [-1] * len(self.free)
-        done = bytearray(len(self.free))
+        cols, succ, row_of, col_of = self.cols, self.succ, self.row_of, self.col_of
+        goal_row, goal_col = row_of[target], col_of[target]
+        unseen = len(self.free)
+        depth = [unseen] * unseen
+        done = bytearray(unseen)
         depth[source] = 0
         now: list[int] = [source]
         after: list[int] = []
@@ -114,9 +120,9 @@ class FreeGrid:
                     continue
                 done[cell] = 1
                 reach = depth[cell] + 1
-                row, col = divmod(cell - 1, cols)
+                row, col = row_of[cell], col_of[cell]
                 for other in succ[cell]:
-                    if done[other] or 0 <= depth[other] <= reach:
+                    if depth[other] <= reach:
                         continue
                     depth[other] = reach
                     step = other - cell
