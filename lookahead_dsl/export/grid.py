@@ -6,6 +6,11 @@ delivery 71 below.  Robot n has its own colour (export/palette.py, shared
 with the replay): its path region is tinted (a cell on several robots' paths
 is striped), its moves are drawn as thin arrows, and badges mark its start ``S1``, item ``I1`` and goal ``G1``.  A
 legend names the tasks.  The text is deterministic (sorted, no ids).
+
+A grid too large for cells of :data:`PITCH` points in a picture of
+``MAX_WIDTH`` x ``MAX_HEIGHT`` (a MovingAI map of 161 x 63 cells) is drawn
+as the overview of :mod:`.grid_overview` instead: small unnumbered cells,
+path load, start and goal marks.
 """
 
 from __future__ import annotations
@@ -14,9 +19,10 @@ from typing import Sequence
 
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
+from .grid_overview import MAX_HEIGHT, MAX_WIDTH, overview_dot
 from .palette import BAND, BLOCKED, RACK, colour_of_robot, robot_colour, tint
 
-__all__ = ["PITCH", "grid_dot", "item_colours", "path_colours", "robot_colour", "tint"]
+__all__ = ["PITCH", "grid_dot", "item_colours", "numbered_dot", "path_colours", "robot_colour", "tint"]
 
 # Points between cell centres, and a cell's side in inches.
 PITCH = 72
@@ -24,10 +30,20 @@ SIDE = 0.72
 
 
 def grid_dot(model: Model, robots: Sequence[RobotModel]) -> str:
-    """DOT text of the warehouse of ``model`` with ``robots``' tasks and paths."""
+    """DOT text of the warehouse of ``model`` with ``robots``' tasks and paths
+    (a grid too large for numbered cells of :data:`PITCH` points gets the
+    overview of :mod:`.grid_overview`)."""
     w = model.warehouse
     if w is None:
         raise ValueError("the model has no warehouse")
+    if w.cols * PITCH > MAX_WIDTH or w.rows * PITCH > MAX_HEIGHT:
+        return overview_dot(model, robots)
+    return numbered_dot(model, robots)
+
+
+def numbered_dot(model: Model, robots: Sequence[RobotModel]) -> str:
+    """The picture with numbered cells, badges and every robot's moves."""
+    w = _warehouse(model)
     lines = [
         "digraph warehouse {",
         '  graph [bgcolor="white", pad="0.3", splines="line", outputorder="edgesfirst"];',
