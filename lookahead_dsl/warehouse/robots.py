@@ -9,6 +9,9 @@ marker state); the transitions are the path moves plus
 "below" are the cells on its entry and exit sides and the rack moves go in
 that direction.
 
+A task without an item (``Task.item`` None) has one leg, all shortest paths
+from its start to its goal, and no rack moves.
+
 Several tasks run in sequence: after reaching goal ``i`` (the item is handed
 over beside the delivery) the robot drives along all shortest paths from
 goal ``i`` to start ``i+1``; only the last goal moves on to 71.  So 0 and 71
