@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Sequence
 
 from ..diagnostics import Span, did_you_mean
-from ..syntax.tree import Block, EventList, EventNode, Item, Range, Statement, Word
+from ..syntax.nodes import (
+    AutomatonStmt, Call, CompositionStmt, EventList, EventNode, EventsBlock, InitialItem, MarkedItem, Range, State,
+    StatesItem, Transition, Word,
+)
 from .model import AutomatonDecl, Composition, EventDecl
+from .options import ROLES, Role, member
 from .report import Report
 
 # op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events.
@@ -83,10 +88,10 @@ def _ctrl(c: bool) -> str:
     return "controllable" if c else "uncontrollable"
 
 
-def automaton(statement: Statement, alphabet: Alphabet) -> AutomatonDecl | None:
+def automaton(statement: AutomatonStmt, alphabet: Alphabet) -> AutomatonDecl | None:
     """An ``automaton NAME { events ... states ... initial ... marked ... a -e-> b }``."""
-    name: Word = statement.fields["name"]
-    block: Block = statement.fields["block"]
+    name = statement.name
+    block = statement  # its items: events, states, initial, marked, transitions
     report = alphabet.report
     events = _events(block, alphabet)
     states = _states(block, report)
@@ -95,9 +100,9 @@ def automaton(statement: Statement, alphabet: Alphabet) -> AutomatonDecl | None:
         return None
     initial = _initial(name, block, states, report)
     marked: list[str] = []
-    for item in (i for i in block.items if isinstance(i, Item) and i.key == "marked"):
-        marked += [s for s in _refs(item.args, states, report) if s not in marked]
-    if not any(isinstance(i, Item) and i.key == "marked" for i in block.items):
+    for item in (i for i in block.items if isinstance(i, MarkedItem)):
+        marked += [s for s in _refs(item.states, states, report) if s not in marked]
+    if not any(isinstance(i, MarkedItem) for i in block.items):
         report.warning("W003", f"automaton {name.text} has no marker states", name.span,
                        "add `marked STATE ...` (TCT needs marker states for nonblocking)")
     transitions = _transitions(block, states, events, alphabet)
@@ -108,10 +113,10 @@ def automaton(statement: Statement, alphabet: Alphabet) -> AutomatonDecl | None:
                          tuple(transitions), statement.span)
 
 
-def _events(block: Block, alphabet: Alphabet) -> dict[int, EventDecl]:
+def _events(block: AutomatonStmt, alphabet: Alphabet) -> dict[int, EventDecl]:
     events: dict[int, EventDecl] = {}
     where: dict[int, Span] = {}
-    for b in (i for i in block.items if isinstance(i, Block)):
+    for b in (i for i in block.items if isinstance(i, EventsBlock)):
         for e in b.items:
             if e.label in events:
                 alphabet.report.error("E604", f"event {e.label} is declared twice", e.label_span,
@@ -122,10 +127,10 @@ def _events(block: Block, alphabet: Alphabet) -> dict[int, EventDecl]:
     return events
 
 
-def _states(block: Block, report: Report) -> dict[str, Span]:
+def _states(block: AutomatonStmt, report: Report) -> dict[str, Span]:
     states: dict[str, Span] = {}
-    for item in (i for i in block.items if isinstance(i, Item) and i.key == "states"):
-        for word in _expand(item.args, report):
+    for item in (i for i in block.items if isinstance(i, StatesItem)):
+        for word in _expand(item.states, report):
             if word.text in states:
                 report.error("E603", f"state `{word.text}` is declared twice", word.span,
                              notes=((states[word.text], "first declared here"),))
@@ -134,8 +139,8 @@ def _states(block: Block, report: Report) -> dict[str, Span]:
     return states
 
 
-def _expand(args: list, report: Report) -> list[Word]:
-    out = []
+def _expand(args: Sequence[State], report: Report) -> list[Word]:
+    out: list[Word] = []
     for a in args:
         if not isinstance(a, Range):
             out.append(a)
@@ -145,11 +150,11 @@ def _expand(args: list, report: Report) -> list[Word]:
         elif a.hi.literal - a.lo.literal >= 100_000:
             report.error("E113", f"the range {a.lo.literal}..{a.hi.literal} is too large", a.span)
         else:
-            out += [Word(str(v), a.span) for v in range(a.lo.literal, a.hi.literal + 1)]
+            out += [Word(text=str(v), span=a.span) for v in range(a.lo.literal, a.hi.literal + 1)]
     return out
 
 
-def _refs(args: list, states: dict[str, Span], report: Report) -> list[str]:
+def _refs(args: Sequence[State], states: dict[str, Span], report: Report) -> list[str]:
     out = []
     for word in _expand(args, report):
         if _known_state(word, states, report):
@@ -165,8 +170,8 @@ def _known_state(word: Word, states: dict[str, Span], report: Report) -> bool:
     return False
 
 
-def _initial(name: Word, block: Block, states: dict[str, Span], report: Report) -> str | None:
-    items = [i for i in block.items if isinstance(i, Item) and i.key == "initial"]
+def _initial(name: Word, block: AutomatonStmt, states: dict[str, Span], report: Report) -> str | None:
+    items = [i for i in block.items if isinstance(i, InitialItem)]
     if not items:
         report.error("E605", f"automaton {name.text} has no initial state", name.span,
                      f"add `initial {next(iter(states))}`")
@@ -174,17 +179,18 @@ def _initial(name: Word, block: Block, states: dict[str, Span], report: Report) 
     if len(items) > 1:
         report.error("E605", f"automaton {name.text} has more than one initial state", items[1].span,
                      notes=((items[0].span, "first given here"),))
-    word = items[0].args[0]
+    word = items[0].states[0]
     if isinstance(word, Range):
         report.error("E605", "the initial state is one state, not a range", word.span)
         return None
     return word.text if _known_state(word, states, report) else None
 
 
-def _transitions(block, states, events, alphabet: Alphabet) -> list[tuple[str, int, str]]:
+def _transitions(block: AutomatonStmt, states: dict[str, Span], events: dict[int, EventDecl],
+                 alphabet: Alphabet) -> list[tuple[str, int, str]]:
     out: list[tuple[str, int, str]] = []
     seen: dict[tuple[str, int], tuple[str, Span]] = {}
-    for t in (i for i in block.items if not isinstance(i, (Item, Block))):
+    for t in (i for i in block.items if isinstance(i, Transition)):
         ok = _known_state(t.source, states, alphabet.report) & _known_state(t.target, states, alphabet.report)
         label = alphabet.label(t.event, events)
         if not ok or label is None:
@@ -202,11 +208,11 @@ def _transitions(block, states, events, alphabet: Alphabet) -> list[tuple[str, i
     return out
 
 
-def composition(statement: Statement, defined: dict[str, Span], later: dict[str, Span],
+def composition(statement: CompositionStmt, defined: dict[str, Span], later: dict[str, Span],
                 alphabet: Alphabet) -> Composition | None:
     """``plant|spec|supervisor|automaton NAME = op(args)``."""
     report = alphabet.report
-    call = statement.fields["call"]
+    call = statement.call
     op = call.op.text
     if op not in OPS:
         report.error("E702", f"unknown operation `{op}`", call.op.span,
@@ -215,11 +221,17 @@ def composition(statement: Statement, defined: dict[str, Span], later: dict[str,
     args = _arguments(op, call, defined, later, alphabet)
     if args is None:
         return None
-    return Composition(statement.fields["kind"].text, statement.fields["name"].text, op, tuple(args),
-                       statement.span)
+    return Composition(_role(statement.role), statement.name.text, op, tuple(args), statement.span)
 
 
-def _arguments(op, call, defined, later, alphabet: Alphabet) -> list | None:
+def _role(word: Word) -> Role:
+    role = member(word.text, ROLES)
+    assert role is not None, f"{word.span}: the grammar spells only plant, spec, supervisor and automaton"
+    return role
+
+
+def _arguments(op: str, call: Call, defined: dict[str, Span], later: dict[str, Span],
+               alphabet: Alphabet) -> list[str | tuple[int, ...]] | None:
     report = alphabet.report
     kinds = OPS[op]
     wrong = len(call.args) != len(kinds) if kinds[-1] != "a+" else not call.args
@@ -229,10 +241,15 @@ def _arguments(op, call, defined, later, alphabet: Alphabet) -> list | None:
     if wrong:
         report.error("E703", f"`{op}` takes {SIGNATURES[op]}", call.span)
         return None
-    out: list = []
+    out: list[str | tuple[int, ...]] = []
+    failed = False
     for a in call.args:
-        out.append(_event_list(a, alphabet) if isinstance(a, EventList) else _automaton_ref(a, defined, later, report))
-    return None if any(x is None for x in out) else out
+        found = _event_list(a, alphabet) if isinstance(a, EventList) else _automaton_ref(a, defined, later, report)
+        if found is None:
+            failed = True
+        else:
+            out.append(found)
+    return None if failed else out
 
 
 def _automaton_ref(word: Word, defined: dict[str, Span], later: dict[str, Span], report: Report) -> str | None:
@@ -250,7 +267,7 @@ def _automaton_ref(word: Word, defined: dict[str, Span], later: dict[str, Span],
 def _event_list(events: EventList, alphabet: Alphabet) -> tuple[int, ...] | None:
     labels: list[int] = []
     ok = True
-    for item in events.items:
+    for item in events.events:
         if isinstance(item, Range):
             words = _expand([item], alphabet.report)
             ok &= bool(words)

@@ -7,15 +7,20 @@ all diagnostics sorted by position.
 
 from __future__ import annotations
 
+from typing import TypeVar, Union
+
 from ..diagnostics import Diagnostic, DiagnosticError, Span
-from ..syntax.tree import Statement
+from ..syntax.nodes import (
+    Arrive, AutomatonStmt, CalibrationBlock, ChangeStmt, CompositionStmt, HostBlock, LayoutBlock, LookaheadStmt,
+    MutexStmt, RobotStmt, SchemeBlock, Statement, WarehouseStmt,
+)
 from . import automata, files, grid, robots, rules, settings
-from .model import Calibration, EventScheme, Host, Layout, Lookahead, Model, Warehouse
+from .model import (
+    AutomatonDecl, Calibration, Change, Composition, EventScheme, Host, Layout, Lookahead, Model, Mutex, Robot,
+    Warehouse,
+)
 from .report import Report
 from .values import Values
-
-# Statements that may appear once per file (includes count).
-SINGLE = ("warehouse", "events", "lookahead", "host", "layout", "calibration")
 
 
 def check_text(text: str, file: str = "<string>") -> tuple[Model | None, list[Diagnostic]]:
@@ -44,10 +49,11 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     values = Values(report)
     values.declare_all(statements)
     warehouse = _warehouse(singles, values, report)
-    scheme = settings.scheme(singles["events"].fields["block"], values, report) if "events" in singles else EventScheme()
-    calibration = _calibration(singles, report)
+    scheme_block = _single(singles, SchemeBlock)
+    scheme = settings.scheme(scheme_block, values, report) if scheme_block is not None else EventScheme()
+    calibration = _calibration(_single(singles, CalibrationBlock), report)
     fleet = robots.Fleet(warehouse, scheme, calibration, values, report)
-    robot_list = _robots(statements, fleet, "warehouse" in singles)
+    robot_list = _robots(statements, fleet, WarehouseStmt in singles)
     changes = _changes(statements, fleet)
     mutexes = _mutexes(statements, fleet)
     all_robots = robot_list + [c.robot for c in changes if c.robot is not None and c.robot.id not in fleet.known]
@@ -57,15 +63,17 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
         report.warning("W004", "no `mutex` rule: the default applies (no two robots in one grid cell)",
                        all_robots[1].span, "write `mutex cells except waiting delivery` to say so")
     decls, comps = _automata(statements, report)
+    line = _single(singles, LookaheadStmt)
+    host, layout = _single(singles, HostBlock), _single(singles, LayoutBlock)
     return Model(
         file=file,
         warehouse=warehouse,
         scheme=scheme,
         robots=tuple(sorted(robot_list, key=lambda r: r.id)),
         mutex=tuple(mutexes),
-        lookahead=settings.lookahead(singles["lookahead"], values, report) if "lookahead" in singles else Lookahead(),
-        host=settings.host(settings.read_settings(singles["host"].fields["block"], report)) if "host" in singles else Host(),
-        layout=settings.layout(settings.read_settings(singles["layout"].fields["block"], report)) if "layout" in singles else Layout(),
+        lookahead=settings.lookahead(line, values, report) if line is not None else Lookahead(),
+        host=settings.host(settings.read_settings(host, report)) if host is not None else Host(),
+        layout=settings.layout(settings.read_settings(layout, report)) if layout is not None else Layout(),
         changes=tuple(sorted(changes, key=lambda c: c.step)),
         automata=tuple(decls),
         compositions=tuple(comps),
@@ -73,17 +81,29 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     )
 
 
-def _singles(statements: list[Statement], report: Report) -> dict[str, Statement]:
-    first: dict[str, Statement] = {}
+_Single = Union[WarehouseStmt, SchemeBlock, LookaheadStmt, HostBlock, LayoutBlock, CalibrationBlock]
+# Statements that may appear once per file (includes count).
+SINGLE = (WarehouseStmt, SchemeBlock, LookaheadStmt, HostBlock, LayoutBlock, CalibrationBlock)
+S = TypeVar("S", WarehouseStmt, SchemeBlock, LookaheadStmt, HostBlock, LayoutBlock, CalibrationBlock)
+
+
+def _singles(statements: list[Statement], report: Report) -> dict[type, _Single]:
+    first: dict[type, _Single] = {}
     for s in statements:
-        if s.kind not in SINGLE:
+        if not isinstance(s, SINGLE):
             continue
-        if s.kind in first:
+        if type(s) in first:
             report.error("E109", f"a second `{s.kind}` block", _head(s), "merge it into the first one",
-                         notes=((_head(first[s.kind]), "the first one"),))
+                         notes=((_head(first[type(s)]), "the first one"),))
             continue
-        first[s.kind] = s
+        first[type(s)] = s
     return first
+
+
+def _single(singles: dict[type, _Single], kind: type[S]) -> S | None:
+    """The one statement of ``kind`` in the file, if there is one."""
+    found = singles.get(kind)
+    return found if isinstance(found, kind) else None
 
 
 def _head(s: Statement) -> Span:
@@ -92,16 +112,14 @@ def _head(s: Statement) -> Span:
     return Span(sp.file, sp.line, sp.col, sp.line, sp.col + len(s.kind))
 
 
-def _warehouse(singles: dict[str, Statement], values: Values, report: Report) -> Warehouse | None:
-    if "warehouse" not in singles:
-        return None
-    return grid.warehouse(singles["warehouse"].fields["block"], values, report)
+def _warehouse(singles: dict[type, _Single], values: Values, report: Report) -> Warehouse | None:
+    block = _single(singles, WarehouseStmt)
+    return grid.warehouse(block, values, report) if block is not None else None
 
 
-def _calibration(singles: dict[str, Statement], report: Report) -> Calibration:
-    if "calibration" not in singles:
+def _calibration(block: CalibrationBlock | None, report: Report) -> Calibration:
+    if block is None:
         return Calibration()
-    block = singles["calibration"].fields["block"]
     values = settings.read_settings(block, report)
     settings.calibration_pairs({**_ports(Calibration()), **values}, block.span, report)
     return settings.calibration(values)
@@ -111,16 +129,16 @@ def _ports(c: Calibration) -> dict:
     return {k: getattr(c, k) for k in ("left_motor", "right_motor", "left_sensor", "right_sensor")}
 
 
-def _robots(statements: list[Statement], fleet: robots.Fleet, has_warehouse: bool) -> list:
+def _robots(statements: list[Statement], fleet: robots.Fleet, has_warehouse: bool) -> list[Robot]:
     out = []
-    needs_warehouse = None
+    needs_warehouse: Statement | None = None
     for s in statements:
-        if s.kind == "robot":
+        if isinstance(s, RobotStmt):
             r = robots.robot(s, fleet)
             if r is not None:
                 out.append(r)
             needs_warehouse = needs_warehouse or s
-        elif s.kind == "change" and needs_warehouse is None:
+        elif isinstance(s, ChangeStmt) and needs_warehouse is None:
             needs_warehouse = s
     if needs_warehouse is not None and not has_warehouse:
         fleet.report.error("E207", "robots need a `warehouse { ... }` block", _head(needs_warehouse),
@@ -128,42 +146,41 @@ def _robots(statements: list[Statement], fleet: robots.Fleet, has_warehouse: boo
     return out
 
 
-def _changes(statements: list[Statement], fleet: robots.Fleet) -> list:
+def _changes(statements: list[Statement], fleet: robots.Fleet) -> list[Change]:
     failed: dict[int, int] = {}
-    out = []
-    ordered = sorted((s for s in statements if s.kind == "change"),
-                     key=lambda s: fleet.values.number(s.fields["step"]) or 0)
+    out: list[Change] = []
+    ordered = sorted((s for s in statements if isinstance(s, ChangeStmt)),
+                     key=lambda s: fleet.values.number(s.step) or 0)
     for s in ordered:
-        what = s.fields["what"]
-        rid = what.args[0].value if what.key == "arrive" else None
+        rid = s.what.id.value if isinstance(s.what, Arrive) else None
         if rid is not None and rid not in fleet.known and rid not in fleet.arrivals:
-            fleet.arrivals[rid] = fleet.values.number(s.fields["step"]) or 0
+            fleet.arrivals[rid] = fleet.values.number(s.step) or 0
     for s in ordered:
         out += rules.change(s, fleet, failed)
     return out
 
 
-def _mutexes(statements: list[Statement], fleet: robots.Fleet) -> list:
+def _mutexes(statements: list[Statement], fleet: robots.Fleet) -> list[Mutex]:
     names: dict[str, Span] = {}
-    found = [rules.mutex(s, fleet, names) for s in statements if s.kind == "mutex"]
+    found = [rules.mutex(s, fleet, names) for s in statements if isinstance(s, MutexStmt)]
     return [m for m in found if m is not None]
 
 
-def _automata(statements: list[Statement], report: Report):
+def _automata(statements: list[Statement], report: Report) -> tuple[list[AutomatonDecl], list[Composition]]:
     alphabet = automata.Alphabet(report)
     defined: dict[str, Span] = {}
-    later = {s.fields["name"].text: s.fields["name"].span for s in statements if s.kind in ("automaton", "composition")}
-    decls, comps = [], []
-    for s in statements:
-        if s.kind not in ("automaton", "composition"):
-            continue
-        name = s.fields["name"]
+    named = [s for s in statements if isinstance(s, (AutomatonStmt, CompositionStmt))]
+    later = {s.name.text: s.name.span for s in named}
+    decls: list[AutomatonDecl] = []
+    comps: list[Composition] = []
+    for s in named:
+        name = s.name
         later.pop(name.text, None) if name.text not in defined else None
         if name.text in defined:
             report.error("E105", f"`{name.text}` is defined twice", name.span,
                          notes=((defined[name.text], "first defined here"),))
             continue
-        if s.kind == "automaton":
+        if isinstance(s, AutomatonStmt):
             decl = automata.automaton(s, alphabet)
             decls += [decl] if decl is not None else []
         else:

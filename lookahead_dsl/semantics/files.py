@@ -13,7 +13,7 @@ import os
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..syntax import parse
-from ..syntax.tree import Statement
+from ..syntax.nodes import IncludeStmt, Statement
 from .report import Report
 
 
@@ -50,17 +50,18 @@ def gather(path: str, text: str, report: Report) -> list[Statement]:
 def _expand(path: str, text: str, report: Report, stack: list[str], seen: set[str]) -> list[Statement]:
     out: list[Statement] = []
     for statement in parse(text, path).statements:
-        if statement.kind != "include":
+        if isinstance(statement, IncludeStmt):
+            out.extend(_include(path, statement, report, stack, seen))
+        else:
             out.append(statement)
-            continue
-        out.extend(_include(path, statement, report, stack, seen))
     return out
 
 
-def _include(path: str, statement: Statement, report: Report, stack: list[str], seen: set[str]):
-    at: Span = statement.fields["path_span"]
+def _include(path: str, statement: IncludeStmt, report: Report, stack: list[str],
+             seen: set[str]) -> list[Statement]:
+    at = statement.path_span
     base = os.path.dirname(path) if not path.startswith("<") else ""
-    target = os.path.normpath(os.path.join(base, statement.fields["path"]))
+    target = os.path.normpath(os.path.join(base, statement.path))
     if target in stack:
         chain = " -> ".join(stack[stack.index(target):] + [target])
         report.error("E103", f"include cycle: {chain}", at, "remove one of these includes")

@@ -7,41 +7,49 @@ Which cells are free, reachable or beside a rack are methods of
 from __future__ import annotations
 
 from ..diagnostics import Span
-from ..syntax.tree import Block, Item
+from ..syntax.nodes import Blocked, Delivery, Grid, Storage, Waiting, WarehouseStmt
 from .model import Rack, Warehouse
+from .options import DIRECTIONS, Direction, member
 from .report import Report
 from .values import Values
 
 MAX_CELLS = 1_000_000
+_Single = Grid | Waiting | Delivery
 
 
-def warehouse(block: Block, values: Values, report: Report) -> Warehouse | None:
+def warehouse(block: WarehouseStmt, values: Values, report: Report) -> Warehouse | None:
     """The :class:`Warehouse` of a ``warehouse { ... }`` block, or None if unusable."""
-    singles: dict[str, Item] = {}
+    singles: dict[str, _Single] = {}
     for item in block.items:
-        if item.key in ("grid", "waiting", "delivery"):
-            if item.key in singles:
-                report.error("E110", f"`{item.key}` is given twice", item.span,
-                             notes=((singles[item.key].span, "first given here"),))
+        if isinstance(item, (Grid, Waiting, Delivery)):
+            key = _KEYS[type(item)]
+            if key in singles:
+                report.error("E110", f"`{key}` is given twice", item.span,
+                             notes=((singles[key].span, "first given here"),))
                 continue
-            singles[item.key] = item
-    dims = _grid(singles.get("grid"), block.span, values, report)
+            singles[key] = item
+    grid = singles.get("grid")
+    dims = _grid(grid if isinstance(grid, Grid) else None, block.span, values, report)
     if dims is None:
         return None
     rows, cols = dims
     size = rows * cols
-    waiting = _single(singles.get("waiting"), 0, values)
-    delivery = _single(singles.get("delivery"), None, values)
-    _areas(waiting, delivery, size, singles, report)
+    waiting = _area(singles.get("waiting"), values)
+    delivery = _area(singles.get("delivery"), values)
+    _areas(0 if waiting is None else waiting, delivery, size, singles, report)
     racks, blocked = _racks(block, size, values, report)
-    return Warehouse(rows, cols, waiting, delivery, tuple(racks), frozenset(blocked), block.span)
+    return Warehouse(rows, cols, 0 if waiting is None else waiting, delivery, tuple(racks), frozenset(blocked),
+                     block.span)
 
 
-def _grid(item: Item | None, at: Span, values: Values, report: Report) -> tuple[int, int] | None:
+_KEYS: dict[type, str] = {Grid: "grid", Waiting: "waiting", Delivery: "delivery"}
+
+
+def _grid(item: Grid | None, at: Span, values: Values, report: Report) -> tuple[int, int] | None:
     if item is None:
         report.error("E305", "the warehouse has no grid", at, "add `grid ROWS x COLUMNS`, e.g. `grid 7 x 10`")
         return None
-    rows, cols = (values.number(n) for n in item.args)
+    rows, cols = values.number(item.rows), values.number(item.cols)
     if rows is None or cols is None:
         return None
     if rows < 1 or cols < 1:
@@ -53,44 +61,54 @@ def _grid(item: Item | None, at: Span, values: Values, report: Report) -> tuple[
     return rows, cols
 
 
-def _single(item: Item | None, default, values: Values):
-    if item is None:
-        return default
-    value = values.number(item.args[0])
-    return default if value is None else value
+def _area(item: _Single | None, values: Values) -> int | None:
+    """The cell of ``waiting N`` or ``delivery N`` (None: not given, or a bad constant)."""
+    if not isinstance(item, (Waiting, Delivery)):
+        return None
+    return values.number(item.cell)
 
 
-def _areas(waiting: int, delivery: int | None, size: int, singles: dict[str, Item], report: Report) -> None:
+def _areas(waiting: int, delivery: int | None, size: int, singles: dict[str, _Single], report: Report) -> None:
     for key, value in (("waiting", waiting), ("delivery", delivery)):
-        if value is not None and 1 <= value <= size and key in singles:
+        item = singles.get(key)
+        if value is not None and 1 <= value <= size and isinstance(item, (Waiting, Delivery)):
             report.error("E306", f"the {key} area {value} is a grid cell (cells are 1..{size})",
-                         singles[key].args[0].span,
+                         item.cell.span,
                          f"use a number outside the grid, e.g. {0 if key == 'waiting' else size + 1}")
-    if delivery is not None and delivery == waiting and "delivery" in singles:
+    given = singles.get("delivery")
+    if delivery is not None and delivery == waiting and isinstance(given, Delivery):
         report.error("E306", f"the waiting area and the delivery are both {waiting}",
-                     singles["delivery"].args[0].span, f"the delivery is usually {size + 1}")
+                     given.cell.span, f"the delivery is usually {size + 1}")
 
 
-def _racks(block: Block, size: int, values: Values, report: Report):
+def _racks(block: WarehouseStmt, size: int, values: Values, report: Report) -> tuple[list[Rack], set[int]]:
     racks: dict[int, Rack] = {}
     where: dict[int, Span] = {}
     blocked: set[int] = set()
     for item in block.items:
-        if item.key not in ("storage", "blocked"):
+        if not isinstance(item, (Storage, Blocked)):
             continue
-        for cell, span in values.cells(item.args[0]):
+        for cell, span in values.cells(item.cells):
             if not in_grid(cell, size, span, report):
                 continue
             if cell in where:
                 report.error("E308", f"cell {cell} is listed twice", span, notes=((where[cell], "first listed here"),))
                 continue
             where[cell] = span
-            if item.key == "blocked":
+            if isinstance(item, Blocked):
                 blocked.add(cell)
             else:
-                entry = item.args[1].text if item.args[1] is not None else "north"
-                racks[cell] = Rack(cell, entry)
+                racks[cell] = Rack(cell, _entry(item))
     return sorted(racks.values(), key=lambda r: r.cell), blocked
+
+
+def _entry(item: Storage) -> Direction:
+    """The side a rack is entered from: ``from SIDE``, north by default."""
+    if item.entry is None:
+        return "north"
+    side = member(item.entry.text, DIRECTIONS)
+    assert side is not None, f"{item.entry.span}: the grammar spells only the four directions"
+    return side
 
 
 def in_grid(cell: int, size: int, span: Span, report: Report, what: str = "cell") -> bool:

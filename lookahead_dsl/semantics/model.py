@@ -18,11 +18,14 @@ from dataclasses import dataclass, field, replace
 from typing import Iterable, Iterator
 
 from ..diagnostics import Span
+from .options import (
+    DIRECTIONS, Attitude, Choice, Direction, FailMode, Guard, LineColor, MotorPort, OnSilence, PathMode, Reading,
+    Role, SensorPort, Transport,
+)
 
-DIRECTIONS = ("north", "east", "south", "west")
 # Unit moves (drow, dcol) for each direction.
-MOVES = {"north": (-1, 0), "east": (0, 1), "south": (1, 0), "west": (0, -1)}
-OPPOSITE = {"north": "south", "south": "north", "east": "west", "west": "east"}
+MOVES: dict[str, tuple[int, int]] = {"north": (-1, 0), "east": (0, 1), "south": (1, 0), "west": (0, -1)}
+OPPOSITE: dict[str, Direction] = {"north": "south", "south": "north", "east": "west", "west": "east"}
 
 
 def _pos() -> Span | None:
@@ -35,7 +38,7 @@ class Rack:
     "north" = from above, the paper's rule) and left by the opposite side."""
 
     cell: int
-    entry: str = "north"
+    entry: Direction = "north"
 
 
 @dataclass(frozen=True)
@@ -160,11 +163,11 @@ class Calibration:
     turn_rate: float = 90.0
     kp: float = 1.2
     line_threshold: float = 30.0  # reflection below this = on a line
-    line_color: str = "black"  # "black" (reflection) or "blue" (rgb)
-    left_motor: str = "B"
-    right_motor: str = "C"
-    left_sensor: str = "S1"
-    right_sensor: str = "S4"
+    line_color: LineColor = "black"  # "black" (reflection) or "blue" (rgb)
+    left_motor: MotorPort = "B"
+    right_motor: MotorPort = "C"
+    left_sensor: SensorPort = "S1"
+    right_sensor: SensorPort = "S4"
     sensor_offset: float = 60.0  # from the wheel axle forward to the sensors
 
 
@@ -193,15 +196,15 @@ class Mutex:
 @dataclass(frozen=True)
 class Lookahead:
     n: int = 3
-    attitude: str = "optimistic"  # or "conservative"
-    reading: str = "window"  # or "horizon"
-    path: str = "shortest"  # or "slack"
+    attitude: Attitude = "optimistic"
+    reading: Reading = "window"
+    path: PathMode = "shortest"
     slack: int = 0
-    choice: str = "smallest"  # "smallest", "largest", "random", "progress"
+    choice: Choice = "smallest"
     seed: int = 0
     decompose: bool = False
     grow: int = 0  # variable lookahead: retry with N+1 .. grow when stuck (0: off)
-    guard: str = "off"  # the blocking answer: "off", "filter" or "rescue"
+    guard: Guard = "off"  # the blocking answer
     # The kinds of option the line names ("guard", "reading", ...), like a span
     # a fact about the text, not the settings: ignored by ==.
     written: tuple[str, ...] = field(default=(), compare=False, repr=False)
@@ -212,9 +215,9 @@ class Lookahead:
 class Host:
     address: str = "127.0.0.1"
     port: int = 5050
-    transport: str = "tcp"  # or "bluetooth"
+    transport: Transport = "tcp"
     heartbeat: float = 1.0
-    on_silence: str = "wait"  # or "remove"
+    on_silence: OnSilence = "wait"
 
 
 @dataclass(frozen=True)
@@ -224,8 +227,8 @@ class Layout:
     the ``delivery_side`` of its goal (DESIGN.md section 2)."""
 
     cell_mm: float = 300.0
-    parking_side: str = "north"
-    delivery_side: str = "south"
+    parking_side: Direction = "north"
+    delivery_side: Direction = "south"
 
 
 @dataclass(frozen=True)
@@ -241,7 +244,7 @@ class Change:
     robot: Robot | None = None
     robot_id: int | None = None
     cell: int | None = None
-    mode: str = "obstacle"
+    mode: FailMode = "obstacle"
     span: Span | None = _pos()
 
 
@@ -269,7 +272,7 @@ class AutomatonDecl:
 class Composition:
     """``kind NAME = op(args...)``, e.g. ``plant FACT = sync(MACH1, MACH2)``."""
 
-    kind: str  # "plant", "spec", "supervisor", "automaton"
+    kind: Role
     name: str
     op: str  # "sync", "meet", "supcon", "trim", "selfloop", ...
     args: tuple[str | int | tuple[int, ...], ...]

@@ -1,13 +1,13 @@
-"""Robots and their tasks, mutual-exclusion rules and changes during a run."""
+"""Robots and their tasks: ``robot N { ... }`` and the checks of each task."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 from ..diagnostics import Span
-from ..syntax.tree import Block, Item, Num, Statement
+from ..syntax.nodes import CalibrationBlock, RobotItem, RobotStmt, RobotToken, SchemeBlock, TaskBlock, TaskPart
 from . import grid, settings
-from .model import Calibration, Change, EventScheme, Mutex, Robot, Task, Warehouse
+from .model import Calibration, EventScheme, Robot, Task, Warehouse
 from .report import Report
 from .values import Values
 
@@ -26,9 +26,9 @@ class Fleet:
     arrived: set[int] = field(default_factory=set)  # arrivals checked so far
 
 
-def robot(statement: Statement, fleet: Fleet) -> Robot | None:
+def robot(statement: RobotStmt, fleet: Fleet) -> Robot | None:
     """A ``robot N { ... }`` statement."""
-    rid: Num = statement.fields["id"]
+    rid = statement.id
     report = fleet.report
     if rid.literal < 1:
         report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
@@ -39,21 +39,23 @@ def robot(statement: Statement, fleet: Fleet) -> Robot | None:
                      notes=((fleet.known[rid.literal], "first declared here"),))
         return None
     fleet.known[rid.literal] = rid.span
-    return _robot_body(rid.literal, statement.fields["block"], statement.span, fleet)
+    return robot_body(rid.literal, statement.items, statement.span, statement.span, fleet)
 
 
-def _robot_body(rid: int, block: Block, span: Span, fleet: Fleet) -> Robot:
-    tasks = _tasks(rid, block, fleet)
+def robot_body(rid: int, items: tuple[RobotItem, ...], body: Span, span: Span, fleet: Fleet) -> Robot:
+    """The robot a ``robot N { ... }`` body declares (a statement or an arrival);
+    ``body`` is where the body is written, ``span`` the whole statement."""
+    tasks = _tasks(rid, items, body, fleet)
     scheme, calibration, token = None, fleet.calibration, None
-    for item in block.items:
-        if isinstance(item, Block) and item.kind == "events":
+    for item in items:
+        if isinstance(item, SchemeBlock):
             scheme = settings.scheme(item, fleet.values, fleet.report, fleet.scheme)
-        elif isinstance(item, Block) and item.kind == "calibration":
+        elif isinstance(item, CalibrationBlock):
             values = settings.read_settings(item, fleet.report)
             settings.calibration_pairs({**_calibration_dict(fleet.calibration), **values}, item.span, fleet.report)
             calibration = settings.calibration(values, fleet.calibration)
-        elif isinstance(item, Item) and item.key == "token":
-            token = item.args[0]
+        elif isinstance(item, RobotToken):
+            token = item.value
     return Robot(rid, tasks, calibration, token, scheme, span)
 
 
@@ -62,33 +64,33 @@ def _calibration_dict(c: Calibration) -> dict:
             "left_sensor": c.left_sensor, "right_sensor": c.right_sensor}
 
 
-def _tasks(rid: int, block: Block, fleet: Fleet) -> tuple[Task, ...]:
-    loose = [i for i in block.items if isinstance(i, Item) and i.key in ("start", "item", "goal")]
-    blocks = [i for i in block.items if isinstance(i, Block) and i.kind == "task"]
+def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, fleet: Fleet) -> tuple[Task, ...]:
+    loose = [i for i in items if isinstance(i, TaskPart)]
+    blocks = [i for i in items if isinstance(i, TaskBlock)]
     report = fleet.report
     if loose and blocks:
         report.error("E206", f"robot {rid} has both `start/item/goal` and `task` blocks", loose[0].span,
                      "put every task in its own `task { start .. item .. goal .. }`")
         return ()
     if not loose and not blocks:
-        report.error("E205", f"robot {rid} has no task", block.span,
+        report.error("E205", f"robot {rid} has no task", span,
                      "add `start CELL item CELL goal CELL`")
         return ()
-    groups = [(loose, block.span)] if loose else [(b.items, b.span) for b in blocks]
-    tasks = [_task(rid, items, span, fleet) for items, span in groups]
+    groups = [(tuple(loose), span)] if loose else [(b.items, b.span) for b in blocks]
+    tasks = [_task(rid, parts, at, fleet) for parts, at in groups]
     return tuple(t for t in tasks if t is not None)
 
 
-def _task(rid: int, items: list[Item], span: Span, fleet: Fleet) -> Task | None:
+def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, fleet: Fleet) -> Task | None:
     found: dict[str, tuple[int | None, Span]] = {}
     first: dict[str, Span] = {}
-    for item in items:
-        if item.key in found:
-            fleet.report.error("E110", f"`{item.key}` is given twice", item.span,
-                               notes=((first[item.key], "first given here"),))
+    for part in parts:
+        if part.key in found:
+            fleet.report.error("E110", f"`{part.key}` is given twice", part.span,
+                               notes=((first[part.key], "first given here"),))
             continue
-        found[item.key] = (fleet.values.number(item.args[0]), item.args[0].span)
-        first[item.key] = item.span
+        found[part.key] = (fleet.values.number(part.cell), part.cell.span)
+        first[part.key] = part.span
     missing = [k for k in ("start", "item", "goal") if k not in found]
     if missing:
         fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,

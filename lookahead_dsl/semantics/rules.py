@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 from ..diagnostics import Span
-from ..syntax.tree import Block, Item, Num, Statement
+from ..syntax.nodes import (
+    Arrive, BlockCells, CalibrationBlock, ChangeStmt, Fail, MutexStmt, Num, RobotToken, SchemeBlock, TaskBlock,
+    TaskPart,
+)
 from . import grid, robots
 from .model import DIRECTIONS, Change, Mutex, Robot, Task
+from .options import FAIL_MODES, FailMode, member
 from .robots import Fleet
 
 
@@ -15,32 +19,31 @@ def unknown_robot(rid: Num, fleet: Fleet) -> None:
                        f"declare it: `robot {rid.literal} {{ start CELL item CELL goal CELL }}`")
 
 
-def mutex(statement: Statement, fleet: Fleet, names: dict[str, Span]) -> Mutex | None:
+def mutex(statement: MutexStmt, fleet: Fleet, names: dict[str, Span]) -> Mutex | None:
     """``mutex [NAME] cells [except] CELLS [robots IDS]``."""
-    f = statement.fields
     w, report = fleet.warehouse, fleet.report
-    name = f["name"].text if f["name"] is not None else None
-    if name is not None:
+    name = statement.name.text if statement.name is not None else None
+    if statement.name is not None and name is not None:
         if name in names:
-            report.error("E105", f"mutex rule `{name}` is defined twice", f["name"].span,
+            report.error("E105", f"mutex rule `{name}` is defined twice", statement.name.span,
                          notes=((names[name], "first defined here"),))
-        names.setdefault(name, f["name"].span)
+        names.setdefault(name, statement.name.span)
     rids = None
-    if f["robots"] is not None:
-        for rid in f["robots"]:
+    if statement.robots is not None:
+        for rid in statement.robots:
             if rid.literal not in fleet.known and rid.literal not in fleet.arrivals:
                 unknown_robot(rid, fleet)
-        rids = frozenset(r.value for r in f["robots"])
+        rids = frozenset(r.literal for r in statement.robots)
     if w is None:
-        fleet.values.cells(f["cells"], {"waiting": 0, "delivery": 0})  # still report unknown constants
+        fleet.values.cells(statement.cells, {"waiting": 0, "delivery": 0})  # still report unknown constants
         return None
     size = w.rows * w.cols
     areas = {"waiting": w.waiting, "delivery": w.delivery_cell}
     listed = set()
-    for cell, span in fleet.values.cells(f["cells"], areas):
+    for cell, span in fleet.values.cells(statement.cells, areas):
         if cell in areas.values() or grid.in_grid(cell, size, span, report):
             listed.add(cell)
-    if f["exclude"]:
+    if statement.exclude:
         rest = listed - set(areas.values())
         cells = frozenset(range(1, size + 1)) - rest if rest else None
     else:
@@ -48,43 +51,44 @@ def mutex(statement: Statement, fleet: Fleet, names: dict[str, Span]) -> Mutex |
     return Mutex(cells, rids, name, statement.span)
 
 
-def change(statement: Statement, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
+def change(statement: ChangeStmt, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
     """``at step K robot N {...}`` / ``fail robot N [remove|obstacle]`` / ``block CELLS``."""
-    step = fleet.values.number(statement.fields["step"])
-    what: Item = statement.fields["what"]
+    step = fleet.values.number(statement.step)
+    what = statement.what
     if step is None:
         return []
-    if what.key == "arrive":
+    if isinstance(what, Arrive):
         return _arrive(step, what, statement.span, fleet)
-    if what.key == "fail":
+    if isinstance(what, Fail):
         return _fail(step, what, statement.span, fleet, failed)
     return _block(step, what, statement.span, fleet)
 
 
-def _arrive(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
-    rid: Num = what.args[0]
-    block: Block = what.args[1]
+def _arrive(step: int, what: Arrive, span: Span, fleet: Fleet) -> list[Change]:
+    rid = what.id
     if rid.literal < 1:
         fleet.report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
         return []
     exists = rid.literal in fleet.known or rid.literal in fleet.arrived
     fleet.arrived.add(rid.literal)
     if exists:
-        for item in block.items:
-            if not (isinstance(item, Block) and item.kind == "task") and not (
-                isinstance(item, Item) and item.key in ("start", "item", "goal")
-            ):
-                word = item.kind if isinstance(item, Block) else item.key
-                fleet.report.error("E501", f"robot {rid.literal} already exists: its `{word}` belongs "
+        for item in what.items:
+            if not isinstance(item, (TaskBlock, TaskPart)):
+                fleet.report.error("E501", f"robot {rid.literal} already exists: its `{_word(item)}` belongs "
                                    "where it is first declared", item.span,
                                    "an arrival for an existing robot only adds tasks")
-    robot = robots._robot_body(rid.literal, block, span, fleet)
+    robot = robots.robot_body(rid.literal, what.items, what.span, span, fleet)
     return [Change(step, "arrive", robot=robot, robot_id=rid.literal, span=span)]
 
 
-def _fail(step: int, what: Item, span: Span, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
-    rid: Num = what.args[0]
-    mode = what.args[1].text if what.args[1] is not None else "obstacle"
+def _word(item: SchemeBlock | CalibrationBlock | RobotToken) -> str:
+    """The keyword an item of a robot's body starts with."""
+    return "token" if isinstance(item, RobotToken) else item.kind
+
+
+def _fail(step: int, what: Fail, span: Span, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
+    rid = what.id
+    mode = _fail_mode(what)
     if rid.literal not in fleet.known and rid.literal not in fleet.arrivals:
         unknown_robot(rid, fleet)
         return []
@@ -100,12 +104,21 @@ def _fail(step: int, what: Item, span: Span, fleet: Fleet, failed: dict[int, int
     return [Change(step, "fail", robot_id=rid.literal, mode=mode, span=span)]
 
 
-def _block(step: int, what: Item, span: Span, fleet: Fleet) -> list[Change]:
+def _fail_mode(what: Fail) -> FailMode:
+    """``remove`` or ``obstacle`` (the default)."""
+    if what.mode is None:
+        return "obstacle"
+    mode = member(what.mode.text, FAIL_MODES)
+    assert mode is not None, f"{what.mode.span}: the grammar spells only the fail modes"
+    return mode
+
+
+def _block(step: int, what: BlockCells, span: Span, fleet: Fleet) -> list[Change]:
     w = fleet.warehouse
     if w is None:
         return []
     out = []
-    for cell, at in fleet.values.cells(what.args[0]):
+    for cell, at in fleet.values.cells(what.cells):
         if not grid.in_grid(cell, w.rows * w.cols, at, fleet.report):
             continue
         if cell in w.rack_cells or cell in w.blocked:

@@ -5,8 +5,15 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..diagnostics import Span, did_you_mean
-from ..syntax.tree import Block, Item, Setting, Statement, Word
-from .model import DIRECTIONS, Calibration, EventScheme, Host, Layout, Lookahead
+from ..syntax.nodes import (
+    AttitudeOption, ChoiceOption, DecomposeOption, GuardOption, LookaheadOption, LookaheadStmt, Offset,
+    ReadingOption, SchemeBlock, Setting, SettingsBlock, ShortestOption, SlackOption, SeedOption, Word,
+)
+from .model import Calibration, EventScheme, Host, Layout, Lookahead
+from .options import (
+    ATTITUDES, CHOICES, DIRECTIONS, GUARDS, LINE_COLORS, MOTOR_PORTS, ON_SILENCE, READINGS, SENSOR_PORTS,
+    TRANSPORTS, T, member,
+)
 from .report import Report
 from .values import Values
 
@@ -22,10 +29,6 @@ class Field:
     positive: bool = False
 
 
-MOTOR_PORTS = ("A", "B", "C", "D")
-SENSOR_PORTS = ("S1", "S2", "S3", "S4")
-LINE_COLORS = ("black", "blue")
-TRANSPORTS = ("tcp", "bluetooth")
 CALIBRATION = {
     "wheel_diameter": Field("number", positive=True),
     "axle_track": Field("number", positive=True),
@@ -45,7 +48,7 @@ HOST = {
     "port": Field("int", low=1, high=65535),
     "transport": Field("word", TRANSPORTS),
     "heartbeat": Field("number", positive=True),
-    "on_silence": Field("word", ("wait", "remove")),
+    "on_silence": Field("word", ON_SILENCE),
 }
 LAYOUT = {
     "cell_mm": Field("number", positive=True),
@@ -53,11 +56,9 @@ LAYOUT = {
     "delivery_side": Field("word", DIRECTIONS),
 }
 SCHEMAS = {"calibration": CALIBRATION, "host": HOST, "layout": LAYOUT}
-CHOICES = ("smallest", "largest", "random", "progress")
-GUARDS = ("off", "filter", "rescue")
 
 
-def read_settings(block: Block, report: Report) -> dict[str, int | float | str]:
+def read_settings(block: SettingsBlock, report: Report) -> dict[str, int | float | str]:
     """Check a settings block against its schema; the values that pass."""
     schema = SCHEMAS[block.kind]
     seen: dict[str, Span] = {}
@@ -138,7 +139,7 @@ def calibration_pairs(values: dict, span: Span, report: Report) -> None:
                          "each motor and each sensor needs its own port")
 
 
-def scheme(block: Block, values: Values, report: Report, base: EventScheme | None = None) -> EventScheme:
+def scheme(block: SchemeBlock, values: Values, report: Report, base: EventScheme | None = None) -> EventScheme:
     """``events { north 1 east 3 south 5 west 7 }``, optionally ``multiplier 10``."""
     base = base or EventScheme()
     offsets = dict(base.offsets)
@@ -146,19 +147,19 @@ def scheme(block: Block, values: Values, report: Report, base: EventScheme | Non
     multiplier = base.multiplier
     seen: dict[str, Span] = {}
     for item in block.items:
-        word = item.args[0] if item.key == "offset" else Word("multiplier", item.span)
+        word = item.direction if isinstance(item, Offset) else Word(text="multiplier", span=item.span)
         if word.text in seen:
             report.error("E110", f"`{word.text}` is set twice", word.span, notes=((seen[word.text], "first set here"),))
             continue
         seen[word.text] = word.span
-        value = values.number(item.args[1] if item.key == "offset" else item.args[0])
+        value = values.number(item.value)
         if value is None:
             continue
-        if item.key == "multiplier":
+        if not isinstance(item, Offset):
             multiplier = value
             continue
         offsets[word.text] = value
-        control = item.args[2]
+        control = item.control
         if control is not None:
             (uncontrollable.add if control.text == "uncontrollable" else uncontrollable.discard)(word.text)
     result = EventScheme(tuple((d, offsets[d]) for d in DIRECTIONS), multiplier, frozenset(uncontrollable))
@@ -182,77 +183,74 @@ def _check_scheme(s: EventScheme, where: dict[str, Span], block: Span, report: R
         by_offset.setdefault(o, d)
 
 
-def lookahead(statement: Statement, values: Values, report: Report) -> Lookahead:
+def lookahead(statement: LookaheadStmt, values: Values, report: Report) -> Lookahead:
     """``lookahead 3 optimistic window [shortest|slack K] [choice X] [seed S] [decompose]
     [grow M] [guard off|filter|rescue]``."""
-    n = values.number(statement.fields["n"])
-    fields: dict = {}
+    line = Lookahead()
+    given: set[str] = set()  # the fields set from the text (a bad value sets nothing)
+    n = values.number(statement.n)
     if n is not None and n < 1:
-        report.error("E401", f"lookahead {n} is below 1", statement.fields["n"].span,
+        report.error("E401", f"lookahead {n} is below 1", statement.n.span,
                      "the supervisor must look at least one step ahead: `lookahead 1`")
     elif n is not None:
-        fields["n"] = n
+        line = replace(line, n=n)
+        given.add("n")
     groups: dict[str, Span] = {}
-    for opt in statement.fields["options"]:
-        _option(opt, fields, groups, values, report)
-    if "seed" in fields and fields.get("choice", "smallest") != "random":
+    for opt in statement.options:
+        if opt.group in groups:
+            report.error("E402", f"`{opt.key}` conflicts with an earlier {opt.group} setting", opt.span,
+                         notes=((groups[opt.group], "set here"),))
+            continue
+        groups[opt.group] = opt.span
+        line = _option(opt, line, given, values, report)
+    if "seed" in given and line.choice != "random":
         report.warning("W006", "a seed only matters with `choice random`", groups["seed"])
-    _check_grow(fields, groups, report)
-    return replace(Lookahead(), **fields, written=tuple(sorted(groups)), span=statement.span)
+    if "grow" in given and "n" in given and line.grow <= line.n:
+        report.error("E405", f"`grow {line.grow}` is not above the lookahead {line.n}", groups["grow"],
+                     f"grow retries with lookahead {line.n + 1} .. M when nothing is enabled: "
+                     f"write `grow {line.n + 1}` or more, or leave it out")
+        line = replace(line, grow=0)
+    return replace(line, written=tuple(sorted(groups)), span=statement.span)
 
 
-def _check_grow(fields: dict, groups: dict[str, Span], report: Report) -> None:
-    """``grow M`` retries with N+1 .. M, so M must be above N."""
-    grow, n = fields.get("grow"), fields.get("n")
-    if grow is not None and n is not None and grow <= n:
-        report.error("E405", f"`grow {grow}` is not above the lookahead {n}", groups["grow"],
-                     f"grow retries with lookahead {n + 1} .. M when nothing is enabled: "
-                     f"write `grow {n + 1}` or more, or leave it out")
-        del fields["grow"]
+def _option(opt: LookaheadOption, line: Lookahead, given: set[str], values: Values, report: Report) -> Lookahead:
+    """``line`` with one option of the lookahead line applied."""
+    if isinstance(opt, AttitudeOption):
+        return replace(line, attitude=_spelled(opt.word, ATTITUDES))
+    if isinstance(opt, ReadingOption):
+        return replace(line, reading=_spelled(opt.word, READINGS))
+    if isinstance(opt, DecomposeOption):
+        return replace(line, decompose=True)
+    if isinstance(opt, ShortestOption):
+        return replace(line, path="shortest")
+    if isinstance(opt, ChoiceOption):
+        choice = _named(opt.name, CHOICES, "E403", "choice policy", "choices", report)
+        return line if choice is None else replace(line, choice=choice)
+    if isinstance(opt, GuardOption):
+        guard = _named(opt.name, GUARDS, "E404", "blocking guard", "guards", report)
+        return line if guard is None else replace(line, guard=guard)
+    number = values.number(opt.value)
+    if number is None:
+        return line
+    given.add(opt.key)
+    if isinstance(opt, SlackOption):
+        return replace(line, path="slack", slack=number)
+    if isinstance(opt, SeedOption):
+        return replace(line, seed=number)
+    return replace(line, grow=number)
 
 
-_GROUP = {"optimistic": "attitude", "conservative": "attitude", "window": "reading",
-          "horizon": "reading", "shortest": "path", "slack": "path", "choice": "choice",
-          "seed": "seed", "decompose": "decompose", "grow": "grow", "guard": "guard"}
+def _spelled(word: Word, allowed: tuple[T, ...]) -> T:
+    """An option word the grammar spells: one of ``allowed`` by construction."""
+    found = member(word.text, allowed)
+    assert found is not None, f"{word.span}: `{word.text}` is not one of {allowed}, but the grammar spells it"
+    return found
 
 
-def _option(opt: Word | Item, fields: dict, groups: dict[str, Span], values: Values, report: Report) -> None:
-    key = opt.text if isinstance(opt, Word) else opt.key
-    group = _GROUP[key]
-    if group in groups:
-        report.error("E402", f"`{key}` conflicts with an earlier {group} setting", opt.span,
-                     notes=((groups[group], "set here"),))
-        return
-    groups[group] = opt.span
-    if group in ("attitude", "reading"):
-        fields[group] = key
-    elif key == "decompose":
-        fields["decompose"] = True
-    elif key == "shortest":
-        fields["path"] = "shortest"
-    elif not isinstance(opt, Item):
-        raise AssertionError(f"`{key}` takes an argument: the grammar makes it an item, not a word")
-    elif key == "slack":
-        k = values.number(opt.args[0])
-        if k is not None:
-            fields.update(path="slack", slack=k)
-    elif key in _NAMED:
-        _named(opt.args[0], key, fields, report)
-    elif key in ("seed", "grow"):
-        number = values.number(opt.args[0])
-        if number is not None:
-            fields[key] = number
-
-
-# Options that take one of a few names: (allowed, code, what it is, plural).
-_NAMED = {"choice": (CHOICES, "E403", "choice policy", "choices"),
-          "guard": (GUARDS, "E404", "blocking guard", "guards")}
-
-
-def _named(name: Word, key: str, fields: dict, report: Report) -> None:
-    allowed, code, what, plural = _NAMED[key]
-    if name.text not in allowed:
+def _named(name: Word, allowed: tuple[T, ...], code: str, what: str, plural: str, report: Report) -> T | None:
+    """An option that takes one of a few names (``choice``, ``guard``); None after an error."""
+    found = member(name.text, allowed)
+    if found is None:
         hint = did_you_mean(name.text, allowed) or f"{plural}: " + ", ".join(allowed)
         report.error(code, f"unknown {what} `{name.text}`", name.span, hint)
-    else:
-        fields[key] = name.text
+    return found

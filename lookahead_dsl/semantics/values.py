@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from ..diagnostics import Span, did_you_mean
 from ..syntax.grammar import keywords
-from ..syntax.tree import Area, Num, Range, Statement
+from typing import Sequence
+
+from ..syntax.nodes import Area, ConstStmt, MutexCell, Num, Range, Statement
 from .report import Report
 
 # Expanding a range larger than this is surely a typo (and would eat memory).
@@ -21,17 +23,15 @@ class Values:
 
     def declare_all(self, statements: list[Statement]) -> None:
         """Define every ``const`` in order; a constant may use earlier ones."""
-        later = {s.fields["name"].text: s.fields["name"].span for s in statements if s.kind == "const"}
-        for s in statements:
-            if s.kind != "const":
-                continue
-            name = s.fields["name"]
-            later.pop(name.text, None)
+        consts = [s for s in statements if isinstance(s, ConstStmt)]
+        later = {s.name.text: s.name.span for s in consts}
+        for s in consts:
+            later.pop(s.name.text, None)
             self.pending = later
-            self._define(name.text, name.span, s.fields["cells"])
+            self._define(s.name.text, s.name.span, s.cells)
         self.pending = {}
 
-    def _define(self, name: str, span: Span, cells: list) -> None:
+    def _define(self, name: str, span: Span, cells: Sequence[MutexCell]) -> None:
         if name in keywords():
             self.report.error("E106", f"`{name}` is a reserved word and cannot name a constant", span,
                               "choose another name, e.g. `" + name.upper() + "`")
@@ -63,7 +63,7 @@ class Values:
             return None
         return values[0] if values else None
 
-    def _lookup(self, num: Num):
+    def _lookup(self, num: Num) -> tuple[list[int], bool, Span] | None:
         assert num.name is not None
         if num.name in self.constants:
             return self.constants[num.name]
@@ -76,7 +76,7 @@ class Values:
                           hint or "define it first: `const " + num.name + " = 12`")
         return None
 
-    def cells(self, items: list, areas: dict[str, int] | None = None) -> list[tuple[int, Span]]:
+    def cells(self, items: Sequence[MutexCell], areas: dict[str, int] | None = None) -> list[tuple[int, Span]]:
         """Expand numbers, ranges and list constants to (value, where) pairs."""
         out: list[tuple[int, Span]] = []
         for item in items:
@@ -90,7 +90,7 @@ class Values:
                 if found is not None:
                     out.extend((v, item.span) for v in found[0])
             else:
-                out.append((item.value, item.span))
+                out.append((item.literal, item.span))
         return out
 
     def _range(self, item: Range) -> list[tuple[int, Span]]:

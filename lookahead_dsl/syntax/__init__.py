@@ -1,7 +1,11 @@
-"""Text to syntax tree (lark lives here and nowhere else), and the formatter."""
+"""Text to syntax tree (lark lives here and nowhere else), and the formatter.
 
+The node types are in :mod:`.nodes`, one frozen dataclass per construct.
+"""
+
+from . import nodes
 from .formatter import format_text
 from .parser import parse, tokens
 from .tree import Tree
 
-__all__ = ["format_text", "parse", "tokens", "Tree"]
+__all__ = ["format_text", "nodes", "parse", "tokens", "Tree"]

@@ -19,14 +19,15 @@ never change what a file means: it only rewrites the space between tokens.
 
 from __future__ import annotations
 
+import dataclasses
 import re
-from typing import AbstractSet, Any, Iterable
+from typing import AbstractSet, Iterable
 
 from lark import Token
 
 from .grammar import token_line
 from .parser import parse, tokens
-from .tree import Block, Item, Statement
+from .nodes import Statement
 
 _NO_SPACE_AFTER = {"(", "[", ".."}
 _NO_SPACE_BEFORE = {")", "]", ",", ".."}
@@ -136,25 +137,23 @@ def _second_column(line: list[Token], starts: set[tuple[int, int]]) -> int:
 
 
 def _item_starts(statements: Iterable[Statement]) -> set[tuple[int, int]]:
-    """Where each statement and each block item begins (not a continuation)."""
+    """Where each statement and each block item (a node in a field named
+    ``items``) begins, as opposed to a continuation."""
     found: set[tuple[int, int]] = set()
 
-    def visit(node: Any, in_block: bool) -> None:
-        if in_block or isinstance(node, Statement):
-            found.add((node.span.line, node.span.col))
-        if isinstance(node, Statement):
-            for value in node.fields.values():
-                visit(value, False)
-        elif isinstance(node, Block):
-            for child in node.items:
-                visit(child, True)
-        elif isinstance(node, Item):
-            for child in node.args:
-                visit(child, False)
-        elif isinstance(node, list):
+    def visit(node: object, starts: bool) -> None:
+        if isinstance(node, tuple):
             for child in node:
-                visit(child, False)
+                visit(child, starts)
+            return
+        if not dataclasses.is_dataclass(node) or isinstance(node, type):
+            return
+        if starts:
+            span = getattr(node, "span")
+            found.add((span.line, span.col))
+        for f in dataclasses.fields(node):
+            visit(getattr(node, f.name), f.name == "items")
 
     for s in statements:
-        visit(s, False)
+        visit(s, True)
     return found

@@ -104,7 +104,8 @@ class RobotModel:
 def robot_events(model: Model, robot: Robot) -> tuple[list[Event], dict[int, str]]:
     """The robot's four move events (Table 1) and ``label -> direction``."""
     scheme = model.scheme_for(robot)
-    events, direction = [], {}
+    events: list[Event] = []
+    direction: dict[int, str] = {}
     for d in DIRECTIONS:
         label = scheme.label(robot.id, d)
         events.append(Event(label, d not in scheme.uncontrollable, f"{d}{robot.id}"))
