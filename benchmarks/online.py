@@ -110,10 +110,10 @@ def faudes_window_step(faudes, sup: OnlineSupervisor, state, cap=20000):
             size *= w.size
         if size > cap:
             return None
-        ref = reference_step(rms, sub, sup.settings.lookahead, "window", "optimistic", sup.mutex)
+        ref = reference_step(rms, sub, sup.settings.n, "window", "optimistic", sup.mutex)
         windows = []
         for rm, s in zip(rms, sub):
-            tr = truncate(rm.automaton, s, sup.settings.lookahead)
+            tr = truncate(rm.automaton, s, sup.settings.n)
             g = tr.automaton
             terminal = [i for i in range(g.num_states)
                         if i in tr.exact or not g.delta[i] or tr.original[i] in rm.automaton.marked]
@@ -193,7 +193,7 @@ WINDOW_TOO_SLOW = {(8, 4), (10, 2), (10, 4), (20, 2), (20, 3), (20, 4), (10, 3)}
 
 
 def fleet_row(model, rms, n, kw, faudes=None):
-    sup = OnlineSupervisor(model, rms, lookahead=n, **kw)
+    sup = OnlineSupervisor(model, rms, n=n, **kw)
     try:
         run, total = timed(run_supervisor, sup)
     except MemoryError:
@@ -203,7 +203,7 @@ def fleet_row(model, rms, n, kw, faudes=None):
     rescues = sum(1 for s in run.steps if s.note and "rescue" in s.note)
     fa = None
     if faudes is not None and kw.get("reading") == "window":
-        probe = OnlineSupervisor(model, rms, lookahead=n, **kw)
+        probe = OnlineSupervisor(model, rms, n=n, **kw)
         ts = [faudes_window_step(faudes, probe, probe.state_at(s.state)) for s in run.steps[::5]]
         ts = [t for t in ts if t is not None]
         fa = statistics.median(ts) if ts else None

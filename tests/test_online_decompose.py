@@ -32,8 +32,8 @@ def _compare_run(seed: int) -> tuple[int, int, int]:
     robots = rng.choice([2, 3, 3, 4])
     n = rng.choice([2, 3]) if robots < 4 else 2
     model, rms = some_model(seed, robots, 6, rng.randint(6, 9))
-    deco = OnlineSupervisor(model, rms, lookahead=n, decompose=True, choice="random", seed=seed)
-    mono = OnlineSupervisor(model, rms, lookahead=n, factor=False)
+    deco = OnlineSupervisor(model, rms, n=n, decompose=True, choice="random", seed=seed)
+    mono = OnlineSupervisor(model, rms, n=n, factor=False)
     state = deco.initial_state()
     compared = split = empty = 0
     for _ in range(60):

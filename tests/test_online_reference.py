@@ -43,8 +43,8 @@ def _walk(sup, rng, length):
 def test_agrees_with_kernel(seed, n, robots, reading, attitude, unc):
     rng = random.Random(seed)
     model, rms = some_model(seed, robots, rng.randint(5, 6), rng.randint(4, 6), uncontrollable=frozenset(unc))
-    sup = OnlineSupervisor(model, rms, lookahead=n, reading=reading, attitude=attitude, factor=False)
-    factored = OnlineSupervisor(model, rms, lookahead=n, reading=reading, attitude=attitude)
+    sup = OnlineSupervisor(model, rms, n=n, reading=reading, attitude=attitude, factor=False)
+    factored = OnlineSupervisor(model, rms, n=n, reading=reading, attitude=attitude)
     mutex = MutexTable.of_model(model)
     for state in _walk(sup, rng, 12):
         d = sup.decide(state)
@@ -64,7 +64,7 @@ def test_chung_baseline_is_the_horizon_reading():
     for state in _walk(sup, rng, 40)[::3]:
         for n in (2, 3):
             for attitude in ("optimistic", "conservative"):
-                sup.settings = sup.settings.__class__(lookahead=n, reading="horizon", attitude=attitude)
+                sup.settings = sup.settings.__class__(n=n, reading="horizon", attitude=attitude)
                 sup._sups.clear()
                 d = sup.decide(state)
                 b = base.step(state, n, attitude)

@@ -27,7 +27,7 @@ def instance(seed: int) -> dict:
     rows, cols = rng.randint(5, 6), rng.randint(4, 7)
     return dict(
         model=first_model(rng, robots, rows, cols),
-        lookahead=n,
+        n=n,
         attitude=rng.choice(["optimistic", "conservative"]),
         reading=rng.choice(["window", "horizon"]),
         choice=rng.choice(["smallest", "largest", "random", "progress"]),

@@ -26,7 +26,7 @@ def test_grow_and_guard_reach_the_model_and_the_settings():
     m = _case("lookahead 3 optimistic window grow 5 guard filter")
     assert (m.lookahead.grow, m.lookahead.guard) == (5, "filter")
     s = Settings.of(m.lookahead)
-    assert (s.lookahead, s.grow, s.guard) == (3, 5, "filter")
+    assert (s.n, s.grow, s.guard) == (3, 5, "filter")
     assert Settings.of(m.lookahead, guard="rescue", grow=None).guard == "rescue"
     plain = _case("lookahead 3")
     assert (plain.lookahead.grow, plain.lookahead.guard) == (0, "off")

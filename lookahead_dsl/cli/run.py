@@ -13,9 +13,8 @@ import sys
 from pathlib import Path
 
 from .. import api
-from ..online.policy import POLICIES
 from ..online.run import run_json_text
-from ..online.settings import GUARDS
+from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
 from .progress import ProgressBar
 from . import _output
 
@@ -33,14 +32,14 @@ def register(subparsers) -> None:
     p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
     p.add_argument("--lookahead", type=_output.positive_number("the lookahead"), metavar="N",
                    help="lookahead N (default: the spec's)")
-    p.add_argument("--attitude", choices=("optimistic", "conservative"))
-    p.add_argument("--reading", choices=("window", "horizon"))
+    p.add_argument("--attitude", choices=ATTITUDES)
+    p.add_argument("--reading", choices=READINGS)
     p.add_argument("--at", metavar="CELLS", help="start with the robots at these cells: one entry "
                    "per robot, a cell (0 waiting, 71 delivered) or cell:n, e.g. 7,4,1")
     p.add_argument("--steps", type=_output.positive_number("the number of steps", 0), metavar="K",
                    help="stop after K events")
     p.add_argument("--seed", type=int, metavar="S", help="seed of the random choice policy")
-    p.add_argument("--choice", choices=POLICIES, help="which enabled event fires (default: the spec's)")
+    p.add_argument("--choice", choices=CHOICES, help="which enabled event fires (default: the spec's)")
     p.add_argument("--decompose", action=argparse.BooleanOptionalAction, default=None,
                    help="synthesize independent groups of robots alone (less halting)")
     p.add_argument("--grow", type=_output.positive_number("the lookahead bound", 0), metavar="M",
@@ -60,7 +59,7 @@ def run(args) -> int:
     model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to run")
-    overrides = dict(lookahead=args.lookahead, attitude=args.attitude, reading=args.reading,
+    overrides = dict(n=args.lookahead, attitude=args.attitude, reading=args.reading,
                      choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard)
     try:
         sup = api.OnlineSupervisor(model, seed=args.seed, **overrides)

@@ -15,6 +15,7 @@ from typing import Any
 from .. import api
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import Model
+from ..semantics.options import GUARDS
 from . import _output
 
 
@@ -41,7 +42,7 @@ def register(subparsers) -> None:
                    help="heartbeat period in seconds (default: the spec's)")
     p.add_argument("--on-silence", choices=("wait", "remove"), default=None,
                    help="what to do with a robot silent for 3 periods (default: the spec's)")
-    p.add_argument("--guard", choices=("off", "filter", "rescue"), default=None,
+    p.add_argument("--guard", choices=GUARDS, default=None,
                    help="the blocking answer of the online supervisor (default: the spec's "
                    "`guard`, or rescue when its lookahead line names none)")
     p.add_argument("--quiet", action="store_true", help="print only the outcome")

@@ -17,7 +17,7 @@ import jinja2
 
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot, fleet
-from ..semantics.settings import LINE_COLORS, MOTOR_PORTS, SENSOR_PORTS, TRANSPORTS
+from ..semantics.options import LINE_COLORS, MOTOR_PORTS, SENSOR_PORTS, TRANSPORTS
 
 # The firmware generator's diagnostics (the language's are in semantics/codes.py).
 CODES = {

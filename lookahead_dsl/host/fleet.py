@@ -34,16 +34,17 @@ from ..online.changes import ChangeApplier
 from ..online.policy import ChoicePolicy, moves_to_marker
 from ..online.supervisor import Decision, OnlineSupervisor
 from ..semantics.model import Lookahead, Model, Robot
+from ..semantics.options import Guard
 from ..warehouse.robots import robot_models
 from . import protocol
 
 # Faults after which the robot never carries out a permit again.
 FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
 # The host's blocking guard when the spec's lookahead line names none.
-SERVE_GUARD = "rescue"
+SERVE_GUARD: Guard = "rescue"
 
 
-def serve_guard(lookahead: Lookahead) -> str:
+def serve_guard(lookahead: Lookahead) -> Guard:
     """The guard the host uses by default: the spec's when its lookahead line
     names one (``guard off`` included), else ``rescue``."""
     return lookahead.guard if "guard" in lookahead.written else SERVE_GUARD

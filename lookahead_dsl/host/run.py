@@ -40,7 +40,7 @@ def start_record(model: Model, fleet: Fleet) -> dict[str, Any]:
     s = fleet.sup.settings
     path = PurePath(model.file)
     return {"kind": "start", "spec": path.name, "robots": sorted(fleet.slots),
-            "settings": {"lookahead": s.lookahead, "attitude": s.attitude, "reading": s.reading,
+            "settings": {"lookahead": s.n, "attitude": s.attitude, "reading": s.reading,
                          "choice": s.choice, "guard": s.guard}}
 
 

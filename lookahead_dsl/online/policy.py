@@ -13,16 +13,14 @@ from __future__ import annotations
 import random
 from typing import Callable, Mapping, Sequence
 
-POLICIES = ("smallest", "largest", "random", "progress")
+from ..semantics.options import CHOICES, Choice, require
 
 
 class ChoicePolicy:
     """A stateful chooser; ``remaining(label)`` gives the moves left of the label's robot."""
 
     def __init__(self, name: str, seed: int | None = 0) -> None:
-        if name not in POLICIES:
-            raise ValueError(f"unknown choice policy {name!r} (choose from {', '.join(POLICIES)})")
-        self.name = name
+        self.name: Choice = require(name, CHOICES, "choice policy")
         self.rng = random.Random(seed if seed is not None else 0)
 
     def choose(self, enabled: Sequence[int], remaining: Callable[[int], int] | None = None) -> int:

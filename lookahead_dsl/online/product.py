@@ -23,11 +23,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Sequence
 
+from ..semantics.options import Attitude
 from .conflicts import MutexTable
 from .window import Window
-
-READINGS = ("window", "horizon")
-ATTITUDES = ("optimistic", "conservative")
 
 
 @dataclass
@@ -141,7 +139,7 @@ def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
     return True
 
 
-def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
+def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attitude,
                    uncontrollable: frozenset[int] = frozenset(),
                    obstacles: frozenset[int] = frozenset()) -> Product:
     """G(q) and K(q) for the ``window`` reading: the product of the windows."""
@@ -162,7 +160,7 @@ def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
     return ex.product(marked, graded)
 
 
-def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: str, n: int,
+def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attitude, n: int,
                     uncontrollable: frozenset[int] = frozenset(),
                     obstacles: frozenset[int] = frozenset()) -> Product:
     """G(q) and K(q) for the ``horizon`` reading: f^N of the product at q.
@@ -194,7 +192,7 @@ def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: str,
     return _horizon_layered(ex, n, true_mark, attitude)
 
 
-def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: str) -> Product:
+def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: Attitude) -> Product:
     """Horizon exploration for windows whose paths differ in length."""
     layer = {0} if ex.root() else set()
     expanded: set[int] = set()

@@ -190,12 +190,8 @@ def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...]) -
 
 
 def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
-    s = sup.settings
-    settings = {"lookahead": s.lookahead, "attitude": s.attitude, "reading": s.reading,
-                "choice": s.choice, "seed": s.seed, "decompose": s.decompose, "grow": s.grow,
-                "guard": s.guard}
     return Run(outcome, record, sup.cells(state), sup.robot_ids,
-               d.reason if d else None, d.robots_involved if d else (), settings)
+               d.reason if d else None, d.robots_involved if d else (), sup.settings.summary())
 
 
 def closed_loop(sup: OnlineSupervisor) -> tuple[set[tuple[int, ...]], list[tuple[int, ...]]]:

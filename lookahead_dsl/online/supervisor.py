@@ -59,7 +59,7 @@ class OnlineSupervisor:
 
     ``robot_models`` maps robot id to a robot model (``automaton``, ``cells``,
     ``state_of``); by default the warehouse compiler builds them.  Keyword
-    overrides are :class:`Settings` fields (``lookahead=4``, ``reading=...``).
+    overrides are :class:`Settings` fields (``n=4``, ``reading=...``).
     """
 
     def __init__(self, model: Model, robot_models: Mapping[int, Any] | Iterable[Any] | None = None,
@@ -168,16 +168,16 @@ class OnlineSupervisor:
     # -- decisions ------------------------------------------------------------
 
     def windows(self, state: Sequence[int], n: int | None = None) -> list[Window]:
-        n = n or self.settings.lookahead
+        n = n or self.settings.n
         return [self._windows[r].get(s, n) for r, s in zip(self.robot_ids, state)]
 
     def decide(self, state: Sequence[int]) -> Decision:
         """gamma(q) at ``state`` with the settings' reading, attitude, options."""
         state = tuple(state)
         s = self.settings
-        d = self._decide_at(state, s.lookahead)
-        if not d.enabled and not d.delivered and s.grow > s.lookahead:
-            for n in range(s.lookahead + 1, s.grow + 1):
+        d = self._decide_at(state, s.n)
+        if not d.enabled and not d.delivered and s.grow > s.n:
+            for n in range(s.n + 1, s.grow + 1):
                 d2 = self._decide_at(state, n)
                 if d2.enabled:
                     d = _with(d2, note=f"lookahead grown to {n}")
