@@ -12,10 +12,11 @@ from hypothesis import given, settings, strategies as st
 
 from host_support import load_model
 from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.host.fleet import Fleet, pair_safe
+from lookahead_dsl.host.fleet import Fleet
 from lookahead_dsl.online.policy import ChoicePolicy
 from lookahead_dsl.semantics.model import Change, Robot, Task
 from lookahead_dsl.warehouse.robots import resume_model
+from pair_check import KernelPairs, shared_cell
 
 SPEC = "specs/paper_case_study.des"
 
@@ -88,21 +89,32 @@ def test_moves_are_refused_into_a_cell_held_by_a_moving_robot():
     assert not set(targets) & {7, 4, 1} - {p.src for p in nxt}
 
 
-def test_concurrent_moves_pass_the_supervisors_pair_test():
-    fleet = Fleet(case_study())
-    rng = random.Random(3)
-    for _ in range(30):
-        q = fleet.global_state()
-        moving = [p.event for p in fleet.outstanding()]
-        new = fleet.propose(set(fleet.state))
-        for p in new:
-            for a in moving:
-                assert pair_safe(fleet.sup.decide(q), a, p.event)
-                assert pair_safe(fleet.sup.decide(q), p.event, a)
-            fleet.issue(p)
-            moving.append(p.event)
-        p = rng.choice(fleet.outstanding())
-        fleet.apply_done(p.robot, p.seq)
+def test_concurrent_moves_pass_a_brute_force_pair_check():
+    """Every move permitted while others are under way, checked against the kernel's
+    SUP(q) by brute force (tests/pair_check.py), not by the rule propose() applies:
+    whole runs with reports in 20 random orders (without the rule, 8 of their
+    ~1,560 pairs fail)."""
+    checked = 0
+    for seed in range(20):
+        fleet = Fleet(case_study())
+        rng = random.Random(seed)
+        while not fleet.outcome():
+            q = fleet.global_state()
+            moving = [p.event for p in fleet.outstanding()]
+            new = fleet.propose(set(fleet.state))
+            d = fleet.sup.decide(q)
+            kernel = KernelPairs(fleet.sup, d)
+            for p in new:
+                for a in moving:
+                    assert kernel.safe(a, p.event) and kernel.safe(p.event, a), (fleet.sup.cells(q), a, p.event)
+                    assert shared_cell(fleet.sup, d, a, p.event) is None
+                    checked += 1
+                fleet.issue(p)
+                moving.append(p.event)
+            p = rng.choice(fleet.outstanding())
+            fleet.apply_done(p.robot, p.seq)
+        assert fleet.outcome() == "delivered"
+    assert checked >= 1000
 
 
 def test_reports_that_do_not_fit_are_named_and_change_nothing():

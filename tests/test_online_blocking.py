@@ -4,11 +4,15 @@ and the host's questions (concurrent moves)."""
 from __future__ import annotations
 
 import json
+import random
 import xml.etree.ElementTree as ET
+from collections import Counter
+from itertools import permutations
 
 from lookahead_dsl import api
 from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor
 from tests.case_study import case_study
+from tests.pair_check import KernelPairs, shared_cell
 from tests.conftest import run_cli
 
 
@@ -68,31 +72,38 @@ def test_completion_order_is_linear_and_replayable():
     assert sup.robot_of(lab) == rid == c.order[0]
 
 
-def test_concurrent_moves():
+def test_pair_safety_agrees_with_a_brute_force_check_on_the_kernel():
+    """The one rule for concurrent moves (the host's), against the kernel's SUP(q)
+    tried by brute force, on every ordered pair of enabled moves at the states of
+    random walks, both readings; a safe pair never shares a cell the robots may
+    not share."""
+    seen = Counter()
+    for reading in ("window", "horizon"):
+        sup = OnlineSupervisor(case_study(), reading=reading)
+        for seed in range(3):
+            rng = random.Random(seed)
+            state = sup.initial_state()
+            for k in range(45):
+                d = sup.decide(state)
+                if not d.enabled:
+                    break
+                if k % 2 == 0:
+                    kernel = KernelPairs(sup, d)
+                    for a, b in permutations(d.enabled, 2):
+                        ours = sup.pair_safe(d, a, b)
+                        assert ours == kernel.safe(a, b), (reading, sup.cells(state), a, b)
+                        assert not ours or shared_cell(sup, d, a, b) is None
+                        seen[ours] += 1
+                state = sup.step(state, rng.choice(d.enabled))
+    assert seen[True] >= 20 and seen[False] >= 20, seen
+
+
+def test_pair_safety_at_the_case_studys_start_cells():
     sup = OnlineSupervisor(case_study())
-    q = sup.state_at((7, 4, 1))
-    assert sup.concurrent_safe(q, 15, 33)  # robot 1 south, robot 3 east: far apart
-    assert not sup.concurrent_safe(q, 17, 33)  # 17 is disabled at q
-    assert not sup.concurrent_safe(q, 15, 15)
-    # along random runs some pair of enabled moves of two robots is not safe
-    # at once: check the definition on it
-    unsafe = [pair for seed in range(5) for pair in _unsafe_pairs(sup, seed)]
-    assert unsafe
-    state, a, b = unsafe[0]
-    d = sup.decide(state)
-    after_a = sup.decide(sup.step(state, a)).enabled
-    after_b = sup.decide(sup.step(state, b)).enabled
-    assert b not in after_a or a not in after_b or not sup.both_in_sup(d, a, b)
-
-
-def _unsafe_pairs(sup, seed):
-    run = run_supervisor(OnlineSupervisor(case_study(), choice="random", seed=seed))
-    for step in run.steps:
-        state = sup.state_at(step.state)
-        for a in step.enabled:
-            for b in step.enabled:
-                if a < b and sup.robot_of(a) != sup.robot_of(b) and not sup.concurrent_safe(state, a, b):
-                    yield state, a, b
+    d = sup.decide(sup.state_at((7, 4, 1)))
+    assert sup.pair_safe(d, 15, 33)  # robot 1 south, robot 3 east: far apart
+    assert not sup.pair_safe(d, 17, 33)  # 17 is disabled at q
+    assert not sup.pair_safe(d, 15, 15)  # one robot
 
 
 def test_grow_resolves_the_halt_at_26_0_11():

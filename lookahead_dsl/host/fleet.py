@@ -16,8 +16,9 @@ choice order, at the state q of the events fired so far:
 2. its robot is connected and has no permit outstanding;
 3. its target cell is held by no other robot (every robot holds its cell; a
    robot with a permit outstanding holds its target too) and is no obstacle;
-4. with every move under way, the pair passes :func:`pair_safe` (both in
-   gamma(q), each still in SUP(q) after the other, in both orders);
+4. with every move under way, the pair passes the supervisor's
+   :meth:`~lookahead_dsl.online.OnlineSupervisor.pair_safe` (both in gamma(q),
+   each still in SUP(q) after the other, in both orders);
 5. the state after all moves under way and this one still passes the
    banker's test (an order in which the robots finish one at a time).
 
@@ -32,7 +33,7 @@ from typing import Any, Iterable
 from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
 from ..online.policy import ChoicePolicy, moves_to_marker
-from ..online.supervisor import Decision, OnlineSupervisor
+from ..online.supervisor import OnlineSupervisor
 from ..semantics.model import Lookahead, Model, Robot
 from ..semantics.options import Guard
 from ..warehouse.robots import robot_models
@@ -48,16 +49,6 @@ def serve_guard(lookahead: Lookahead) -> Guard:
     """The guard the host uses by default: the spec's when its lookahead line
     names one (``guard off`` included), else ``rescue``."""
     return lookahead.guard if "guard" in lookahead.written else SERVE_GUARD
-
-
-def pair_safe(decision: Decision, a: int, b: int) -> bool:
-    """DESIGN.md section 6's rule for two moves under way at once at q: both are in
-    gamma(q), and inside SUP(q) each is still possible after the other, in both
-    orders.  Moves of independent groups commute inside the product of their SUPs."""
-    if a not in decision.enabled or b not in decision.enabled:
-        return False
-    return all(g.both_orders(a, b) for g in decision.supervisors
-               if a in g.enabled and b in g.enabled)
 
 
 @dataclass(frozen=True)
@@ -208,7 +199,7 @@ class Fleet:
             rid, t, src, dst = move
             if projected_ok:
                 trial = {**after, rid: t}
-                if (any(not pair_safe(decision, a, ev) for a in moving)
+                if (any(not sup.pair_safe(decision, a, ev) for a in moving)
                         or not sup.completion(tuple(trial[r] for r in ids)).possible):
                     continue
                 after = trial

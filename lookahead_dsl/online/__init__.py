@@ -1,7 +1,7 @@
 """The online limited-lookahead supervisor (the paper's section 2 and 3.3).
 
 Public entry points: :class:`OnlineSupervisor` (``decide``, ``step``,
-``concurrent_safe``, ``completion``), :func:`run_model`, :func:`closed_loop` and the records
+``pair_safe``, ``completion``), :func:`run_model`, :func:`closed_loop` and the records
 :class:`Decision`, :class:`Run`, :class:`Step`, :class:`Settings`.
 """
 

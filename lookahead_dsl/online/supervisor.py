@@ -278,33 +278,24 @@ class OnlineSupervisor:
         """The banker's test at ``state``: an order in which robots finish one at a time."""
         return self.guard.check(self.robot_ids, tuple(state))
 
-    # -- questions the host asks ----------------------------------------------
+    # -- the question the host asks ---------------------------------------------
 
-    def concurrent_safe(self, state: Sequence[int], a: int, b: int) -> bool:
-        """May events ``a`` and ``b`` (of two robots) be under way at once?
+    def pair_safe(self, decision: Decision, a: int, b: int) -> bool:
+        """May moves ``a`` and ``b`` be under way at once at the decision's state q?
 
-        Both must be enabled at q, each must stay inside SUP(q) after the other
-        (both orders), and each must be enabled by the online decision at the
-        state the other one leads to.
+        The one rule for concurrent moves (the host permits by it, docs/host.md):
+        they are moves of two robots, both in gamma(q), and inside SUP(q) each
+        is still possible after the other, in both orders.  Moves of two
+        independent groups commute inside the product of their SUPs; a rescue
+        move, which lies outside SUP(q), never passes.
         """
-        state = tuple(state)
-        if self.robot_of(a) == self.robot_of(b):
+        if a not in decision.enabled or b not in decision.enabled:
             return False
-        d = self.decide(state)
-        if a not in d.enabled or b not in d.enabled or not self.both_in_sup(d, a, b):
+        ra, rb = self.robot_of(a), self.robot_of(b)
+        if ra is None or rb is None or ra == rb:
             return False
-        return (b in self.decide(self.step(state, a)).enabled
-                and a in self.decide(self.step(state, b)).enabled)
-
-    @staticmethod
-    def both_in_sup(d: Decision, a: int, b: int) -> bool:
-        """Inside SUP(q) of decision ``d``: a then b, and b then a, both stay in SUP.
-
-        Events of two independent groups always commute; a rescue move, which
-        lies outside SUP(q), never passes.
-        """
-        ga = [g for g in d.supervisors if a in g.enabled and g.after(a) is not None]
-        gb = [g for g in d.supervisors if b in g.enabled and g.after(b) is not None]
+        ga = [g for g in decision.supervisors if a in g.enabled and g.after(a) is not None]
+        gb = [g for g in decision.supervisors if b in g.enabled and g.after(b) is not None]
         if not ga or not gb:
             return False
         if ga[0] is not gb[0]:
