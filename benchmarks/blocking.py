@@ -113,7 +113,7 @@ def random_instances(count: int) -> None:
                 try:
                     sup = _supervisor(model, kw) if "_slack" in kw else OnlineSupervisor(model, rms, **kw)
                     run = run_supervisor(sup)
-                except (MemoryError, api.DiagnosticError):
+                except (api.BudgetExceeded, api.DiagnosticError):
                     blocked += 1
                     continue
                 blocked += run.outcome == "blocked"

@@ -196,7 +196,7 @@ def fleet_row(model, rms, n, kw, faudes=None):
     sup = OnlineSupervisor(model, rms, n=n, **kw)
     try:
         run, total = timed(run_supervisor, sup)
-    except MemoryError:
+    except api.BudgetExceeded:
         return None
     med, mx = run.step_seconds()
     span = makespan(sup, sup.initial_state(), run.fired)

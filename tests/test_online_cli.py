@@ -10,6 +10,7 @@ truncate + sync + supcon (a blocking guard may only narrow gamma(q)).
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -119,3 +120,15 @@ def test_ambiguous_bare_cell_says_so():
     assert "cell 64 occurs 2 times" in out.stderr and "64:1" in out.stderr
     ok = run_cli("run", "specs/warehouse_changes.des", "--at", "7,64:1,1", "--steps", "0", "--json")
     assert ok.returncode == 0 and json.loads(ok.stdout)["outcome"] == "stopped"
+
+
+def test_over_the_budget_names_the_robots_and_exits_1():
+    out = run_cli("run", CASE, "--budget", "5")
+    assert out.returncode == 1
+    assert re.match(r"lookahead run: the window product of robots 1, 2 \(24 states at most\) exceeds the "
+                    r"budget of 5 states\nhelp: ", out.stderr), out.stderr
+    assert run_cli("run", CASE, "--budget", "24", "--steps", "1").returncode == 0
+    with pytest.raises(api.BudgetExceeded) as info:
+        api.run(api.load(CASE), factor=False, budget=143)  # one product of all windows: 6 * 4 * 6
+    assert info.value.budget == 143 and "robots 1, 2, 3 (144 states at most)" in str(info.value)
+    assert api.run(api.load(CASE), factor=False, budget=144, steps=1).outcome == "stopped"

@@ -48,6 +48,8 @@ def register(subparsers) -> None:
                    help="blocking answer: filter = never enter a state without a completion "
                    "order (banker's test); rescue = also move the first robot of such an order "
                    "when nothing else may move")
+    p.add_argument("--budget", type=_output.positive_number("the budget"), metavar="STATES",
+                   help="the largest window product explored at one state (default: 2,000,000)")
     p.set_defaults(func=run)
 
 
@@ -60,7 +62,8 @@ def run(args) -> int:
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to run")
     overrides = dict(n=args.lookahead, attitude=args.attitude, reading=args.reading,
-                     choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard)
+                     choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard,
+                     budget=args.budget)
     try:
         sup = api.OnlineSupervisor(model, seed=args.seed, **overrides)
         start = sup.state_at(args.at.split(",")) if args.at else None
@@ -82,8 +85,9 @@ def run(args) -> int:
 
         try:
             result = api.run_supervisor(sup, start, args.steps, on_step)
-        except MemoryError as exc:
-            print(f"lookahead run: {exc}", file=sys.stderr)
+        except api.BudgetExceeded as exc:
+            print(f"lookahead run: {exc}\nhelp: read the lookahead as a horizon (--reading horizon), "
+                  "synthesize groups alone (--decompose) or raise --budget", file=sys.stderr)
             return 1
     text = run_json_text(result.to_json(timing))
     if args.trace:

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from math import prod
 from typing import Any, Iterable, Mapping, Sequence
 
+from ..automata import BudgetExceeded
 from ..semantics.model import Model
 from .blocking import Completion, describe_completion, explain_empty
 from .conflicts import MutexTable, conflict_groups
@@ -319,11 +320,11 @@ def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
 
 
 def _check_budget(windows: Sequence[Window], budget: int) -> None:
-    if prod(w.size for w in windows) > budget:
-        raise MemoryError(
-            f"the window product of robots {', '.join(str(w.robot) for w in windows)} may have "
-            f"{prod(w.size for w in windows):,} states, over the budget of {budget:,}: "
-            "use the horizon reading or decomposition")
+    size = prod(w.size for w in windows)
+    if size > budget:
+        ids = ", ".join(str(w.robot) for w in windows)
+        who = f"robot {ids}" if len(windows) == 1 else f"robots {ids}"
+        raise BudgetExceeded(budget, f"the window product of {who} ({size:,} states at most)")
 
 
 def _with(d: Decision, **changes) -> Decision:
