@@ -155,9 +155,9 @@ __all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run"
 # --- pictures: render automata, the grid, replays ---------------------------
 
 from .export.grid import grid_dot  # noqa: E402
-from .export.render import RenderError, automaton_dot, render_automaton, render_grid  # noqa: E402
+from .export.render import RenderError, render_automaton, render_grid  # noqa: E402
 
-__all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "render_grid"]
+__all__ += ["RenderError", "grid_dot", "render_automaton", "render_grid"]
 
 from .export.replay import render_replay  # noqa: E402
 

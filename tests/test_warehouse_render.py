@@ -6,6 +6,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+from lookahead_dsl.export.dot import dot_text
 from lookahead_dsl.export.grid import grid_dot, robot_colour, tint
 from lookahead_dsl.export.render import RenderError, render_automaton, render_grid, robot_dot
 from lookahead_dsl.warehouse.robots import robot_models
@@ -68,18 +69,22 @@ def test_grid_colours_path_regions():
 
 
 def test_robot_model_picture_uses_cells_and_compass_moves():
+    """The picture is drawn from the files' DOT writer: each state shows its
+    number and its cell, moves are N/E/S/W, the delivery is a double circle."""
     require_tool("dot")
     rm = robot_models(case_study())[0]
     svg = render_automaton(rm, "svg")
-    nodes = _nodes(svg)
-    assert len([n for n in nodes if n.startswith("s")]) == 34
-    labels = {t for n, g in nodes.items() if n.startswith("s") for t in _texts(g)}
-    assert labels == {str(c) for c in rm.cells}
+    nodes = {n: g for n, g in _nodes(svg).items() if n != "__start"}
+    assert sorted(nodes, key=int) == [str(s) for s in range(34)]
+    for state, g in nodes.items():
+        cell = str(rm.cells[int(state)])
+        assert _texts(g) == ([state] if cell == state else [state, cell])
     edges = [g for g in ET.fromstring(svg).iter(f"{SVG}g") if g.get("class") == "edge"]
     moves = {t for e in edges for t in _texts(e)}
     assert moves <= {"N", "E", "S", "W"} and {"E", "S", "W"} <= moves
-    marked = [l for l in robot_dot(rm).splitlines() if "peripheries=2" in l]
-    assert len(marked) == 1 and 'label="71"' in marked[0]
+    assert robot_dot(rm).count("->") == dot_text(rm.automaton).count("->")  # one edge per transition
+    marked = [l for l in robot_dot(rm).splitlines() if "doublecircle" in l]
+    assert len(marked) == 1 and 'label="33\\n71"' in marked[0]
 
 
 def test_png_and_pdf():

@@ -1,4 +1,5 @@
-"""Deterministic Graphviz DOT for an automaton.
+"""Deterministic Graphviz DOT for an automaton: the one writer, for ``build``
+files, ``tct dot`` and the pictures of ``render``.
 
 States in number order, edges sorted by (source, label, target); an arrow
 from an invisible point into the initial state; marker states are double
@@ -9,7 +10,7 @@ its number and, when it has one, its label.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Hashable
+from typing import Callable, Hashable
 
 from ..automata import Automaton
 
@@ -29,8 +30,9 @@ def state_text(label: Hashable, nested: bool = False) -> str:
     return str(label)
 
 
-def dot_text(g: Automaton, name: str | None = None) -> str:
-    """The DOT text of ``g``."""
+def dot_text(g: Automaton, name: str | None = None, event_text: Callable[[int], str] | None = None) -> str:
+    """The DOT text of ``g`` (files and pictures alike); ``event_text`` shows an
+    event label differently (robot pictures: N/E/S/W)."""
     title = name or g.name or "G"
     lines = [f"digraph {dot_quote(title)} {{", "  rankdir=LR;", '  node [shape=circle, fontname="Helvetica"];',
              '  edge [fontname="Helvetica"];']
@@ -44,11 +46,17 @@ def dot_text(g: Automaton, name: str | None = None) -> str:
         lines.append(f"  {s} [label={dot_quote(text)}{shape}];")
     for src, label, dst in g.transitions():
         ev = g.events.get(label)
-        shown = f"{ev.name} ({label})" if ev is not None and ev.name else str(label)
         style = "" if ev is None or ev.controllable else ", style=dashed"
-        lines.append(f"  {src} -> {dst} [label={dot_quote(shown)}{style}];")
+        lines.append(f"  {src} -> {dst} [label={dot_quote(event_text(label) if event_text else _event(g, label))}"
+                     f"{style}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def _event(g: Automaton, label: int) -> str:
+    """``name (label)`` for a named event, else the label."""
+    ev = g.events.get(label)
+    return f"{ev.name} ({label})" if ev is not None and ev.name else str(label)
 
 
 def write_dot(g: Automaton, path: str | Path, name: str | None = None) -> Path:

@@ -1,7 +1,8 @@
 """Pictures through Graphviz: any automaton, and the warehouse grid.
 
-``render_automaton`` lays an automaton out with ``dot``; robot models show
-their cells as state labels and moves as N/E/S/W.  ``render_grid`` draws the
+``render_automaton`` lays an automaton out with ``dot`` from the DOT text of
+:func:`.dot.dot_text` (the files' writer); robot models show their moves as
+N/E/S/W.  ``render_grid`` draws the
 warehouse (see :mod:`.grid`) with ``neato -n2`` at pinned positions.  Both
 return the picture's bytes in ``fmt`` ("svg", "png", "pdf", ...).
 """
@@ -9,14 +10,14 @@ return the picture's bytes in ``fmt`` ("svg", "png", "pdf", ...).
 from __future__ import annotations
 
 import re
-from typing import Callable, Hashable, Sequence
+from typing import Sequence
 
 import graphviz
 
 from ..automata.automaton import Automaton
 from ..semantics.model import Model
 from ..warehouse.robots import RobotModel
-from .dot import dot_quote, state_text
+from .dot import dot_text
 from .grid import grid_dot
 
 FORMATS = ("svg", "png", "pdf")
@@ -57,52 +58,14 @@ def reproducible(picture: bytes) -> bytes:
     return _PDF_DATE.sub(rb"\g<1>19700101000000", picture)
 
 
-def automaton_dot(
-    g: Automaton,
-    state_label: Callable[[int], Hashable] | None = None,
-    event_label: Callable[[int], str] | None = None,
-) -> str:
-    """DOT text for a picture of ``g``: states by number, sorted edges, an
-    arrow into the initial state, marker states with a double ring, controllable
-    events solid and uncontrollable dashed; parallel events share an edge.
-    Product states show as ``7,4,1`` (inner tuples in parentheses)."""
-    name_of = state_label or g.label_of
-    event_of = event_label or (lambda label: str(g.events[label]) if label in g.events else str(label))
-    lines = [
-        f"digraph {dot_quote(g.name or 'G')} {{",
-        '  graph [rankdir="LR", fontname="Helvetica"];',
-        '  node [shape="circle", fontname="Helvetica"];',
-        '  edge [fontname="Helvetica", fontsize="11"];',
-    ]
-    if g.initial is not None:
-        lines.append('  init [shape="point", width="0.08", label=""];')
-        lines.append(f"  init -> s{g.initial};")
-    for s in range(g.num_states):
-        text = state_text(name_of(s))
-        shape = "circle" if len(text) <= 4 else "ellipse"
-        rings = ", peripheries=2" if s in g.marked else ""
-        lines.append(f"  s{s} [label={dot_quote(text)}, shape={shape}{rings}];")
-    grouped: dict[tuple[int, int, bool], list[int]] = {}
-    for src, label, dst in g.transitions():
-        ctrl = g.events[label].controllable if label in g.events else True
-        grouped.setdefault((src, dst, ctrl), []).append(label)
-    for (src, dst, ctrl), labels in sorted(grouped.items()):
-        style = "solid" if ctrl else "dashed"
-        text = ",".join(event_of(l) for l in labels)
-        lines.append(f"  s{src} -> s{dst} [label={dot_quote(text)}, style={style}];")
-    lines.append("}")
-    return "\n".join(lines) + "\n"
-
-
 def robot_dot(rm: RobotModel) -> str:
     """DOT text of a robot model: cells as state labels, N/E/S/W moves."""
-    g = rm.automaton
-    return automaton_dot(g, event_label=lambda label: _ARROW.get(rm.direction.get(label, ""), str(label)))
+    return dot_text(rm.automaton, event_text=lambda label: _ARROW.get(rm.direction.get(label, ""), str(label)))
 
 
 def render_automaton(g: Automaton | RobotModel, fmt: str = "svg") -> bytes:
     """A picture of an automaton (or a robot model) in ``fmt``."""
-    source = robot_dot(g) if isinstance(g, RobotModel) else automaton_dot(g)
+    source = robot_dot(g) if isinstance(g, RobotModel) else dot_text(g)
     return _pipe(source, fmt, "dot")
 
 
