@@ -1,8 +1,6 @@
-"""Every diagnostic code means one thing: no two stages use the same code.
-
-The language's codes live in ``semantics/codes.py`` (E0xx-E7xx, W0xx), the
-warehouse compiler's in E45x/W40x, firmware E80x, the host E85x and the
-files E9xx.  A code that two stages raise for different reasons would send a
+"""Every diagnostic code means one thing: the one catalogue (diagnostics/codes.py)
+gives each code its family, and each family's codes are raised by its own
+stages only.  A code that two stages raise for different reasons would send a
 user to the wrong page of the docs.
 """
 
@@ -10,37 +8,55 @@ import re
 from collections import defaultdict
 from pathlib import Path
 
+import pytest
+
+from lookahead_dsl.diagnostics import Diagnostic
+from lookahead_dsl.diagnostics.codes import CODES, FAMILIES, FAMILY, STAGES
+
 PKG = Path(__file__).resolve().parent.parent / "lookahead_dsl"
 CODE = re.compile(r'"([EW]\d{3})"')
 
-# Stages that share one family of codes on purpose.
-SHARED = [
-    {"syntax", "semantics"},  # the language: one catalogue, semantics/codes.py
-    {"export", "cli"},  # file errors (E90x): the dispatcher reports write failures as E901
-]
-
 
 def _stage(path: Path) -> str:
-    rel = path.relative_to(PKG).parts
-    return rel[0].removesuffix(".py")
+    return path.relative_to(PKG).parts[0].removesuffix(".py")
 
 
-def test_no_code_is_used_by_two_unrelated_stages():
-    users = defaultdict(set)
+def _users() -> dict[str, set[str]]:
+    """code -> the stages whose source spells it (the catalogue itself left out)."""
+    users: dict[str, set[str]] = defaultdict(set)
     for path in sorted(PKG.rglob("*.py")):
+        if path == PKG / "diagnostics" / "codes.py":
+            continue
         for code in CODE.findall(path.read_text(encoding="utf-8")):
             users[code].add(_stage(path))
-    clashes = {
-        code: sorted(stages)
-        for code, stages in users.items()
-        if len(stages) > 1 and not any(stages <= group for group in SHARED)
-    }
-    assert not clashes, f"codes used by unrelated stages: {clashes}"
+    return users
 
 
-def test_the_scan_sees_the_codes():
-    users = defaultdict(set)
-    for path in sorted(PKG.rglob("*.py")):
-        for code in CODE.findall(path.read_text(encoding="utf-8")):
-            users[code].add(_stage(path))
-    assert "semantics" in users["E201"] and "warehouse" in users["E452"] and "host" in users["E851"]
+def test_every_code_in_the_source_is_in_the_catalogue():
+    users = _users()
+    assert {"semantics", "warehouse", "codegen", "host", "export"} <= {s for st in users.values() for s in st}
+    assert not set(users) - set(CODES), sorted(set(users) - set(CODES))
+
+
+def test_every_catalogued_code_is_raised_somewhere():
+    assert not set(CODES) - set(_users()), sorted(set(CODES) - set(_users()))
+
+
+def test_each_family_is_raised_by_its_own_stages():
+    wrong = {code: sorted(stages - STAGES[FAMILY[code]]) for code, stages in _users().items()
+             if code in FAMILY and not stages <= STAGES[FAMILY[code]]}
+    assert not wrong, f"codes raised outside their family's stages: {wrong}"
+
+
+def test_families_do_not_overlap_and_follow_their_numbering():
+    assert sum(len(f) for f in FAMILIES.values()) == len(CODES)
+    ranges = {"language": r"[EW]0|E[1-7]", "warehouse": r"E45|W40", "firmware": r"E80",
+              "host": r"E85", "files": r"[EW]9"}
+    for name, family in FAMILIES.items():
+        assert all(re.match(ranges[name], code) for code in family), name
+
+
+def test_a_code_outside_the_catalogue_is_refused():
+    with pytest.raises(KeyError, match="E999"):
+        Diagnostic("E999", "no such code")
+    assert Diagnostic("E452", "a path").code == "E452"

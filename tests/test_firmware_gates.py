@@ -249,7 +249,7 @@ def test_no_task_and_unknown_sides_are_diagnostics(tmp_path):
 
 
 def test_every_firmware_code_is_catalogued_and_tested():
-    from lookahead_dsl.codegen.firmware import CODES
+    from lookahead_dsl.diagnostics.codes import FIRMWARE as CODES
 
     source = (ROOT / "lookahead_dsl" / "codegen" / "firmware.py").read_text(encoding="utf-8")
     used = set(re.findall(r'Diagnostic\(\s*"(E8\d\d)"', source))

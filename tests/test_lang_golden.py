@@ -20,19 +20,15 @@ from conftest import ROOT, check_golden
 from lookahead_dsl.api import load, robot_models
 from lookahead_dsl.cli import main
 from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.semantics.codes import CODES
+from lookahead_dsl.diagnostics.codes import LANGUAGE as CODES
+from lookahead_dsl.diagnostics.codes import WAREHOUSE as WAREHOUSE_CODES
 
 CASES = ROOT / "tests" / "cases" / "check"
 CASE_FILES = sorted(CASES.glob("*.des"))
 EXPECT = re.compile(r"^# expect: ([EW]\d{3})$", re.M)
 REPORTED = re.compile(r"^\S+: (?:error|warning)\[([EW]\d{3})\]", re.M)
 # `check` also builds the robot models, so it may report the warehouse
-# compiler's codes (E45x) beside the language's catalogue.
-WAREHOUSE_CODES = {
-    code
-    for path in sorted((ROOT / "lookahead_dsl" / "warehouse").glob("*.py"))
-    for code in re.findall(r'"(E\d{3})"', path.read_text(encoding="utf-8"))
-}
+# compiler's codes (E45x) beside the language's.
 
 
 def _run_check(case: Path, capsys) -> tuple[int, str, str]:
@@ -90,7 +86,7 @@ def test_every_code_has_a_case():
 def test_every_reported_code_is_in_the_catalogue():
     for err in sorted(CASES.glob("*.err")):
         for code in REPORTED.findall(err.read_text(encoding="utf-8")):
-            assert code in CODES or code in WAREHOUSE_CODES, f"{err.name}: {code} is not in semantics/codes.py"
+            assert code in CODES or code in WAREHOUSE_CODES, f"{err.name}: {code} is not a language or warehouse code"
 
 
 def test_no_stale_golden_files():
@@ -106,8 +102,7 @@ def test_every_code_in_the_language_source_is_in_the_catalogue():
     used = set()
     for folder in ("syntax", "semantics"):
         for path in sorted((ROOT / "lookahead_dsl" / folder).glob("*.py")):
-            if path.name != "codes.py":
-                used.update(re.findall(r'"([EW]\d{3})"', path.read_text(encoding="utf-8")))
+            used.update(re.findall(r'"([EW]\d{3})"', path.read_text(encoding="utf-8")))
     assert used, "no codes found: the pattern is wrong"
     assert used <= set(CODES), sorted(used - set(CODES))
     assert set(CODES) <= used, f"catalogued but never used: {sorted(set(CODES) - used)}"

@@ -19,18 +19,6 @@ from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import DIRECTIONS, OPPOSITE, Calibration, Model, Robot, fleet
 from ..semantics.options import LINE_COLORS, MOTOR_PORTS, SENSOR_PORTS, TRANSPORTS
 
-# The firmware generator's diagnostics (the language's are in semantics/codes.py).
-CODES = {
-    "E801": "no warehouse robots to generate firmware for",
-    "E802": "unknown transport",
-    "E803": "port out of range",
-    "E804": "unknown port or line colour",
-    "E805": "calibration value must be positive",
-    "E806": "two devices share a port",
-    "E807": "robot without a task",
-    "E808": "unknown parking or delivery side",
-}
-
 
 @dataclass(frozen=True)
 class Connection:

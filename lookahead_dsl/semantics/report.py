@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from ..diagnostics import Diagnostic, Span
-from .codes import CODES
+from ..diagnostics.codes import FAMILY
 
 
 class Report:
-    """A list of diagnostics in the making; every code must be in the catalogue."""
+    """A list of diagnostics in the making; every code must be one of the language's."""
 
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
@@ -21,8 +21,8 @@ class Report:
         self._add(Diagnostic(code, message, span, hint, "warning", tuple(notes)))
 
     def _add(self, diagnostic: Diagnostic) -> None:
-        if diagnostic.code not in CODES:
-            raise KeyError(f"diagnostic code {diagnostic.code} is not in semantics/codes.py")
+        if FAMILY[diagnostic.code] != "language":
+            raise KeyError(f"diagnostic code {diagnostic.code} is not one of the language's (diagnostics/codes.py)")
         self.diagnostics.append(diagnostic)
 
     @property

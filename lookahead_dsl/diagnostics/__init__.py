@@ -8,8 +8,9 @@ Rendered the way compilers print them::
     help: did you mean robot 1?
 
 Stages never print; they return or raise :class:`Diagnostic` objects and the
-command line renders them.  The catalogue of codes lives in
-:mod:`lookahead_dsl.semantics.codes` (language) and beside the file readers.
+command line renders them.  Every code is in the one catalogue,
+:mod:`lookahead_dsl.diagnostics.codes`; a diagnostic with any other code is
+refused where it is made.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
+
+from .codes import CODES
 
 
 @dataclass(frozen=True, order=True)
@@ -41,6 +44,10 @@ class Diagnostic:
     hint: str | None = None
     severity: str = "error"  # "error" or "warning"
     notes: tuple[tuple[Span, str], ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        if self.code not in CODES:
+            raise KeyError(f"diagnostic code {self.code} is not in the catalogue (diagnostics/codes.py)")
 
     def sort_key(self) -> tuple:
         s = self.span
