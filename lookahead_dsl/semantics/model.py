@@ -147,10 +147,20 @@ class EventScheme:
 
 @dataclass(frozen=True)
 class Task:
+    """Drive from ``start`` through rack ``item`` to ``goal``; with no item
+    (``None``) straight from ``start`` to ``goal``."""
+
     start: int
-    item: int
+    item: int | None
     goal: int
     span: Span | None = _pos()
+
+    @property
+    def stops(self) -> tuple[tuple[str, int], ...]:
+        """``("start", cell), ("item", cell), ("goal", cell)``, the item left
+        out when there is none."""
+        item = (("item", self.item),) if self.item is not None else ()
+        return (("start", self.start), *item, ("goal", self.goal))
 
 
 @dataclass(frozen=True)

@@ -91,13 +91,14 @@ def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, fleet: Fleet) -> Ta
             continue
         found[part.key] = (fleet.values.number(part.cell), part.cell.span)
         first[part.key] = part.span
-    missing = [k for k in ("start", "item", "goal") if k not in found]
+    missing = [k for k in ("start", "goal") if k not in found]
     if missing:
         fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
-                           "a task is `start CELL item CELL goal CELL`")
+                           "a task is `start CELL goal CELL`, with `item CELL` between to fetch an item")
         return None
-    start, rack, goal = (found[k][0] for k in ("start", "item", "goal"))
-    if start is None or rack is None or goal is None:  # a bad constant, already reported
+    start, goal = found["start"][0], found["goal"][0]
+    rack = found["item"][0] if "item" in found else None
+    if start is None or goal is None or ("item" in found and rack is None):  # a bad constant, already reported
         return None
     task = Task(start, rack, goal, span)
     if fleet.warehouse is not None:
@@ -106,9 +107,10 @@ def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, fleet: Fleet) -> Ta
 
 
 def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
-    """Cells in the grid, the item a rack, start and goal free, everything reachable."""
+    """Cells in the grid, the item (when there is one) a rack, start and goal
+    free, everything reachable."""
     size = w.rows * w.cols
-    ok = all(grid.in_grid(getattr(task, k), size, at[k], report, k) for k in ("start", "item", "goal"))
+    ok = all(grid.in_grid(cell, size, at[key], report, key) for key, cell in task.stops)
     if not ok:
         return
     for key in ("start", "goal"):
@@ -118,31 +120,38 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
             report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key],
                          "robots start and end on free cells")
             ok = False
-    if task.item not in w.rack_cells:
+    item = task.item
+    if item is None:
+        if ok and task.goal not in w.reachable(task.start):
+            report.error("E303", f"robot {rid} cannot get from its start {task.start} to its goal {task.goal}",
+                         at["goal"], "racks and blocked cells wall it in")
+        return
+    if item not in w.rack_cells:
         racks = sorted(w.rack_cells)
-        near = min(racks, key=lambda r: (abs(r - task.item), r)) if racks else None
-        report.error("E302", f"robot {rid}'s item {task.item} is not a storage cell", at["item"],
+        near = min(racks, key=lambda r: (abs(r - item), r)) if racks else None
+        report.error("E302", f"robot {rid}'s item {item} is not a storage cell", at["item"],
                      f"the nearest storage cell is {near}" if near is not None else "add `storage CELLS` to the warehouse")
         return
     if ok:
-        _paths(rid, task, at, w, report)
+        _paths(rid, task.start, item, task.goal, at, w, report)
 
 
-def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
-    entry, _, leave = w.rack_passage(task.item)
-    rack = w.rack(task.item)
-    assert rack is not None, f"check_task found {task.item} among the racks"
+def _paths(rid: int, start: int, item: int, goal: int, at: dict[str, Span], w: Warehouse, report: Report) -> None:
+    """The robot can reach rack ``item`` on its entry side and its goal from the other side."""
+    entry, _, leave = w.rack_passage(item)
+    rack = w.rack(item)
+    assert rack is not None, f"check_task found {item} among the racks"
     side = rack.entry
     for cell, what in ((entry, f"entered from the {side}"), (leave, "left on the other side")):
         if cell is None or not w.is_free(cell):
             reason = "the grid ends there" if cell is None else f"cell {cell} is not free"
-            report.error("E307", f"rack {task.item} cannot be {what}: {reason}", at["item"],
+            report.error("E307", f"rack {item} cannot be {what}: {reason}", at["item"],
                          "change the rack's side with `storage CELL from SIDE`")
             return
     assert entry is not None and leave is not None, "the loop above returns when either is off the grid"
-    if entry not in w.reachable(task.start):
-        report.error("E303", f"robot {rid} cannot get from its start {task.start} to cell {entry}, "
-                     f"where it enters rack {task.item}", at["item"], "racks and blocked cells wall it in")
-    elif task.goal not in w.reachable(leave):
-        report.error("E303", f"robot {rid} cannot get from rack {task.item} (leaving at {leave}) to its "
-                     f"goal {task.goal}", at["goal"], "racks and blocked cells wall it in")
+    if entry not in w.reachable(start):
+        report.error("E303", f"robot {rid} cannot get from its start {start} to cell {entry}, "
+                     f"where it enters rack {item}", at["item"], "racks and blocked cells wall it in")
+    elif goal not in w.reachable(leave):
+        report.error("E303", f"robot {rid} cannot get from rack {item} (leaving at {leave}) to its "
+                     f"goal {goal}", at["goal"], "racks and blocked cells wall it in")
