@@ -11,7 +11,7 @@ from ..syntax.nodes import (
     StatesItem, Transition, Word,
 )
 from .model import AutomatonDecl, Composition, EventDecl
-from .options import ROLES, Role, member
+from .options import ROLES, spelled
 from .report import Report
 
 # op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events.
@@ -221,13 +221,8 @@ def composition(statement: CompositionStmt, defined: dict[str, Span], later: dic
     args = _arguments(op, call, defined, later, alphabet)
     if args is None:
         return None
-    return Composition(_role(statement.role), statement.name.text, op, tuple(args), statement.span)
-
-
-def _role(word: Word) -> Role:
-    role = member(word.text, ROLES)
-    assert role is not None, f"{word.span}: the grammar spells only plant, spec, supervisor and automaton"
-    return role
+    role = spelled(statement.role.text, ROLES, statement.role.span)
+    return Composition(role, statement.name.text, op, tuple(args), statement.span)
 
 
 def _arguments(op: str, call: Call, defined: dict[str, Span], later: dict[str, Span],

@@ -9,7 +9,7 @@ from __future__ import annotations
 from ..diagnostics import Span
 from ..syntax.nodes import Blocked, Delivery, Grid, Storage, Waiting, WarehouseStmt
 from .model import Rack, Warehouse
-from .options import DIRECTIONS, Direction, member
+from .options import DIRECTIONS, Direction, spelled
 from .report import Report
 from .values import Values
 
@@ -104,11 +104,7 @@ def _racks(block: WarehouseStmt, size: int, values: Values, report: Report) -> t
 
 def _entry(item: Storage) -> Direction:
     """The side a rack is entered from: ``from SIDE``, north by default."""
-    if item.entry is None:
-        return "north"
-    side = member(item.entry.text, DIRECTIONS)
-    assert side is not None, f"{item.entry.span}: the grammar spells only the four directions"
-    return side
+    return "north" if item.entry is None else spelled(item.entry.text, DIRECTIONS, item.entry.span)
 
 
 def in_grid(cell: int, size: int, span: Span, report: Report, what: str = "cell") -> bool:

@@ -64,3 +64,12 @@ def require(text: str, allowed: tuple[T, ...], what: str) -> T:
     if found is None:
         raise ValueError(f"unknown {what} {text!r} (choose from {', '.join(allowed)})")
     return found
+
+
+def spelled(text: str, allowed: tuple[T, ...], where: object) -> T:
+    """A word the grammar spells (a direction, a fail mode, ...) as one of
+    ``allowed``; that it is not would be a grammar and types out of step
+    (tests/test_lang_options.py), not the user's mistake."""
+    found = member(text, allowed)
+    assert found is not None, f"{where}: `{text}` is spelled by the grammar but not one of {allowed}"
+    return found

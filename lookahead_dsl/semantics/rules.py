@@ -9,7 +9,7 @@ from ..syntax.nodes import (
 )
 from . import grid, robots
 from .model import DIRECTIONS, Change, Mutex, Robot, Task
-from .options import FAIL_MODES, FailMode, member
+from .options import FAIL_MODES, FailMode, spelled
 from .robots import Fleet
 
 
@@ -106,11 +106,7 @@ def _fail(step: int, what: Fail, span: Span, fleet: Fleet, failed: dict[int, int
 
 def _fail_mode(what: Fail) -> FailMode:
     """``remove`` or ``obstacle`` (the default)."""
-    if what.mode is None:
-        return "obstacle"
-    mode = member(what.mode.text, FAIL_MODES)
-    assert mode is not None, f"{what.mode.span}: the grammar spells only the fail modes"
-    return mode
+    return "obstacle" if what.mode is None else spelled(what.mode.text, FAIL_MODES, what.mode.span)
 
 
 def _block(step: int, what: BlockCells, span: Span, fleet: Fleet) -> list[Change]:

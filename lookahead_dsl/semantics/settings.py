@@ -12,7 +12,7 @@ from ..syntax.nodes import (
 from .model import Calibration, EventScheme, Host, Layout, Lookahead
 from .options import (
     ATTITUDES, CHOICES, DIRECTIONS, GUARDS, LINE_COLORS, MOTOR_PORTS, ON_SILENCE, READINGS, SENSOR_PORTS,
-    TRANSPORTS, T, member,
+    TRANSPORTS, T, member, spelled,
 )
 from .report import Report
 from .values import Values
@@ -216,9 +216,9 @@ def lookahead(statement: LookaheadStmt, values: Values, report: Report) -> Looka
 def _option(opt: LookaheadOption, line: Lookahead, given: set[str], values: Values, report: Report) -> Lookahead:
     """``line`` with one option of the lookahead line applied."""
     if isinstance(opt, AttitudeOption):
-        return replace(line, attitude=_spelled(opt.word, ATTITUDES))
+        return replace(line, attitude=spelled(opt.word.text, ATTITUDES, opt.span))
     if isinstance(opt, ReadingOption):
-        return replace(line, reading=_spelled(opt.word, READINGS))
+        return replace(line, reading=spelled(opt.word.text, READINGS, opt.span))
     if isinstance(opt, DecomposeOption):
         return replace(line, decompose=True)
     if isinstance(opt, ShortestOption):
@@ -238,13 +238,6 @@ def _option(opt: LookaheadOption, line: Lookahead, given: set[str], values: Valu
     if isinstance(opt, SeedOption):
         return replace(line, seed=number)
     return replace(line, grow=number)
-
-
-def _spelled(word: Word, allowed: tuple[T, ...]) -> T:
-    """An option word the grammar spells: one of ``allowed`` by construction."""
-    found = member(word.text, allowed)
-    assert found is not None, f"{word.span}: `{word.text}` is not one of {allowed}, but the grammar spells it"
-    return found
 
 
 def _named(name: Word, allowed: tuple[T, ...], code: str, what: str, plural: str, report: Report) -> T | None:

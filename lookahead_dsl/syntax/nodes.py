@@ -240,83 +240,102 @@ class MutexStmt:
 
 
 # -- the lookahead line -----------------------------------------------------------------
-# Each option belongs to a ``group``: two options of one group conflict.
+# Each option belongs to a ``group``: two options of one group conflict.  The
+# four shapes of option are base classes; each option is one subclass.
 
 
 @dataclass(frozen=True, kw_only=True)
-class AttitudeOption:
+class WordOption:
+    """An option that is one keyword of its group (``optimistic``, ``horizon``)."""
+
+    group: ClassVar[str]
+    word: Word
+    span: Span
+
+    @property
+    def key(self) -> str:
+        return self.word.text
+
+
+@dataclass(frozen=True, kw_only=True)
+class FlagOption:
+    """An option that is its keyword alone (``shortest``, ``decompose``)."""
+
+    group: ClassVar[str]
+    key: ClassVar[str]
+    span: Span
+
+
+@dataclass(frozen=True, kw_only=True)
+class NumberOption:
+    """``keyword N`` (``slack``, ``seed``, ``grow``)."""
+
+    group: ClassVar[str]
+    key: ClassVar[str]
+    value: Num
+    span: Span
+
+
+@dataclass(frozen=True, kw_only=True)
+class NameOption:
+    """``keyword NAME`` (``choice``, ``guard``): the name is checked in semantics."""
+
+    group: ClassVar[str]
+    key: ClassVar[str]
+    name: Word
+    span: Span
+
+
+@dataclass(frozen=True, kw_only=True)
+class AttitudeOption(WordOption):
     group: ClassVar[str] = "attitude"
-    word: Word
-    span: Span
-
-    @property
-    def key(self) -> str:
-        return self.word.text
 
 
 @dataclass(frozen=True, kw_only=True)
-class ReadingOption:
+class ReadingOption(WordOption):
     group: ClassVar[str] = "reading"
-    word: Word
-    span: Span
-
-    @property
-    def key(self) -> str:
-        return self.word.text
 
 
 @dataclass(frozen=True, kw_only=True)
-class ShortestOption:
+class ShortestOption(FlagOption):
     group: ClassVar[str] = "path"
     key: ClassVar[str] = "shortest"
-    span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class SlackOption:
+class SlackOption(NumberOption):
     group: ClassVar[str] = "path"
     key: ClassVar[str] = "slack"
-    value: Num
-    span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class ChoiceOption:
+class ChoiceOption(NameOption):
     group: ClassVar[str] = "choice"
     key: ClassVar[str] = "choice"
-    name: Word
-    span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class SeedOption:
+class SeedOption(NumberOption):
     group: ClassVar[str] = "seed"
     key: ClassVar[str] = "seed"
-    value: Num
-    span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class DecomposeOption:
+class DecomposeOption(FlagOption):
     group: ClassVar[str] = "decompose"
     key: ClassVar[str] = "decompose"
-    span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class GrowOption:
+class GrowOption(NumberOption):
     group: ClassVar[str] = "grow"
     key: ClassVar[str] = "grow"
-    value: Num
-    span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class GuardOption:
+class GuardOption(NameOption):
     group: ClassVar[str] = "guard"
     key: ClassVar[str] = "guard"
-    name: Word
-    span: Span
 
 
 LookaheadOption = Union[AttitudeOption, ReadingOption, ShortestOption, SlackOption, ChoiceOption,
@@ -398,21 +417,26 @@ State = Union[Word, Range]
 
 
 @dataclass(frozen=True, kw_only=True)
-class StatesItem:
+class StateList:
+    """A list of state names and ranges after a keyword."""
+
     states: tuple[State, ...]
     span: Span
 
 
 @dataclass(frozen=True, kw_only=True)
-class InitialItem:
-    states: tuple[State, ...]
-    span: Span
+class StatesItem(StateList):
+    """``states a b 0..3``."""
 
 
 @dataclass(frozen=True, kw_only=True)
-class MarkedItem:
-    states: tuple[State, ...]
-    span: Span
+class InitialItem(StateList):
+    """``initial a``."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class MarkedItem(StateList):
+    """``marked a b``."""
 
 
 @dataclass(frozen=True, kw_only=True)

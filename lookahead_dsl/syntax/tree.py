@@ -23,10 +23,10 @@ from .nodes import (
     Area, Arrive, AttitudeOption, AutomatonItem, AutomatonStmt, BlockCells, Blocked, CalibrationBlock, Call,
     Cell, ChangeStmt, ChoiceOption, CompositionStmt, ConstStmt, DecomposeOption, Delivery, EventList,
     EventNode, EventsBlock, Fail, Grid, GrowOption, GuardOption, HostBlock, IncludeStmt, InitialItem,
-    LayoutBlock, LookaheadOption, LookaheadStmt, MarkedItem, Multiplier, MutexCell, MutexStmt, Num, Offset,
-    Range, ReadingOption, RobotItem, RobotStmt, RobotToken, SchemeBlock, SeedOption, Setting, ShortestOption,
-    SlackOption, State, Statement, StatesItem, Storage, TaskBlock, TaskKey, TaskPart, Transition, Waiting,
-    WarehouseItem, WarehouseStmt, Word,
+    LayoutBlock, LookaheadOption, LookaheadStmt, MarkedItem, Multiplier, MutexCell, MutexStmt, NameOption, Num,
+    NumberOption, Offset, Range, ReadingOption, RobotItem, RobotStmt, RobotToken, SchemeBlock, SeedOption, Setting,
+    ShortestOption, SlackOption, State, Statement, StateList, StatesItem, Storage, TaskBlock, TaskKey, TaskPart,
+    Transition, Waiting, WarehouseItem, WarehouseStmt, Word, WordOption,
 )
 
 T = TypeVar("T")
@@ -129,11 +129,10 @@ def _task_part(key: TaskKey) -> _Rule[TaskPart]:
     return build
 
 
-def _state_list(kind: type[StatesItem] | type[InitialItem] | type[MarkedItem]) -> _Rule[
-        StatesItem | InitialItem | MarkedItem]:
+def _state_list(kind: type[StateList]) -> _Rule[StateList]:
     """``states``, ``initial``, ``marked``: a list of state names and ranges."""
 
-    def build(self: ToNodes, meta: Meta, ch: list[object]) -> StatesItem | InitialItem | MarkedItem:
+    def build(self: ToNodes, meta: Meta, ch: list[object]) -> StateList:
         return kind(states=tuple(self._state(c) for c in ch), span=self._span(meta))
 
     return build
@@ -149,31 +148,30 @@ def _settings_block(kind: type[CalibrationBlock] | type[HostBlock] | type[Layout
     return build
 
 
-def _numbered_option(kind: type[SlackOption] | type[SeedOption] | type[GrowOption]) -> _Rule[
-        SlackOption | SeedOption | GrowOption]:
+def _numbered_option(kind: type[NumberOption]) -> _Rule[NumberOption]:
     """``slack K``, ``seed S``, ``grow M``."""
 
-    def build(self: ToNodes, meta: Meta, ch: list[object]) -> SlackOption | SeedOption | GrowOption:
+    def build(self: ToNodes, meta: Meta, ch: list[object]) -> NumberOption:
         (value,) = _exactly(ch, 1, kind.key)
         return kind(value=self._num(value), span=self._span(meta))
 
     return build
 
 
-def _named_option(kind: type[ChoiceOption] | type[GuardOption]) -> _Rule[ChoiceOption | GuardOption]:
+def _named_option(kind: type[NameOption]) -> _Rule[NameOption]:
     """``choice NAME``, ``guard NAME``."""
 
-    def build(self: ToNodes, meta: Meta, ch: list[object]) -> ChoiceOption | GuardOption:
+    def build(self: ToNodes, meta: Meta, ch: list[object]) -> NameOption:
         (name,) = _exactly(ch, 1, kind.key)
         return kind(name=self._word(name), span=self._span(meta))
 
     return build
 
 
-def _word_option(kind: type[AttitudeOption] | type[ReadingOption]) -> _Rule[AttitudeOption | ReadingOption]:
+def _word_option(kind: type[WordOption]) -> _Rule[WordOption]:
     """``optimistic|conservative``, ``window|horizon``."""
 
-    def build(self: ToNodes, meta: Meta, ch: list[object]) -> AttitudeOption | ReadingOption:
+    def build(self: ToNodes, meta: Meta, ch: list[object]) -> WordOption:
         (tok,) = _exactly(ch, 1, kind.group)
         word = self._word(tok)
         return kind(word=word, span=word.span)
