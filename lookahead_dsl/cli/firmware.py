@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..semantics.options import TRANSPORTS
 from . import _output
 
 
@@ -20,7 +21,7 @@ def register(subparsers) -> None:
     )
     p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write into")
-    p.add_argument("--transport", choices=("tcp", "bluetooth"), help="how the robots reach the host")
+    p.add_argument("--transport", choices=TRANSPORTS, help="how the robots reach the host")
     p.add_argument("--host", type=_host, metavar="H",
                    help="host address (IP or name; Bluetooth address for bluetooth)")
     p.add_argument("--port", type=_output.port_number(any_port=False), metavar="P",

@@ -15,7 +15,7 @@ from typing import Any
 from .. import api
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import Model
-from ..semantics.options import GUARDS
+from ..semantics.options import GUARDS, ON_SILENCE, TRANSPORTS
 from . import _output
 
 
@@ -35,12 +35,12 @@ def register(subparsers) -> None:
                    help="continue the run recorded in this log (and keep logging to it)")
     p.add_argument("--view-port", type=_output.port_number(any_port=True), default=None, metavar="P",
                    help="serve the live view on this port (0: any)")
-    p.add_argument("--transport", choices=("tcp", "bluetooth", "mailbox-tcp"), default=None,
+    p.add_argument("--transport", choices=(*TRANSPORTS, "mailbox-tcp"), default=None,
                    help="tcp (JSON lines), bluetooth (EV3 mailboxes over RFCOMM), or mailbox-tcp "
                    "(mailbox frames over TCP, for simulators)")
     p.add_argument("--heartbeat", type=_seconds, default=None, metavar="S",
                    help="heartbeat period in seconds (default: the spec's)")
-    p.add_argument("--on-silence", choices=("wait", "remove"), default=None,
+    p.add_argument("--on-silence", choices=ON_SILENCE, default=None,
                    help="what to do with a robot silent for 3 periods (default: the spec's)")
     p.add_argument("--guard", choices=GUARDS, default=None,
                    help="the blocking answer of the online supervisor (default: the spec's "

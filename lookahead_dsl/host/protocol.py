@@ -13,8 +13,9 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from ..semantics.options import DIRECTIONS
+
 MAX_LINE = 4096  # bytes, the newline included
-DIRECTIONS = ("north", "east", "south", "west")
 
 # Required fields of each robot-to-host message and their kinds.
 ROBOT_MESSAGES: dict[str, dict[str, str]] = {
