@@ -136,7 +136,7 @@ def robot_context(model: Model, robot: Robot, conn: Connection) -> dict:
     assert wh is not None
     first = robot.tasks[0]
     row, col = wh.coords(first.start)
-    tasks = "; ".join(f"start {t.start}, item {t.item}, goal {t.goal}" for t in robot.tasks)
+    tasks = "; ".join(", ".join(f"{key} {cell}" for key, cell in t.stops) for t in robot.tasks)
     token = conn.token if conn.token is not None else (robot.token or "")
     header = header_lines(model.file)
     return {
@@ -169,12 +169,15 @@ def robot_context(model: Model, robot: Robot, conn: Connection) -> dict:
 
 
 def errands(robot: Robot, delivery: int) -> tuple[tuple[int, str], ...]:
-    """Where the robot's hooks run, in order: each task's item ("pickup"),
-    then its goal ("drop"; the last task's drop is at the delivery spot)."""
+    """Where the robot's hooks run, in order: each task's item ("pickup"; a
+    task without an item has none), then its goal ("drop"; the last task's
+    drop is at the delivery spot)."""
     out = []
     for index, task in enumerate(robot.tasks):
         last = index == len(robot.tasks) - 1
-        out += [(task.item, "pickup"), (delivery if last else task.goal, "drop")]
+        if task.item is not None:
+            out.append((task.item, "pickup"))
+        out.append((delivery if last else task.goal, "drop"))
     return tuple(out)
 
 

@@ -71,7 +71,7 @@ def path_colours(robots: Sequence[RobotModel]) -> dict[int, list[str]]:
 
 def item_colours(robots: Sequence[RobotModel]) -> dict[int, str]:
     """rack -> colour of the robot that fetches its item."""
-    return {t.item: colour_of_robot(rm.robot) for rm in robots for t in rm.tasks}
+    return {t.item: colour_of_robot(rm.robot) for rm in robots for t in rm.tasks if t.item is not None}
 
 
 def _badges(robots: Sequence[RobotModel]) -> dict[int, list[tuple[str, str]]]:
@@ -81,8 +81,8 @@ def _badges(robots: Sequence[RobotModel]) -> dict[int, list[tuple[str, str]]]:
         k = colour_of_robot(rm.robot)
         for n, task in enumerate(rm.tasks):
             suffix = f"{rm.robot}" if len(rm.tasks) == 1 else f"{rm.robot}.{n + 1}"
-            for tag, cell in (("S", task.start), ("I", task.item), ("G", task.goal)):
-                out.setdefault(cell, []).append((tag + suffix, k))
+            for key, cell in task.stops:
+                out.setdefault(cell, []).append((key[0].upper() + suffix, k))
     return out
 
 
@@ -194,4 +194,4 @@ def _legend(model: Model, robots: Sequence[RobotModel]) -> str:
 
 
 def _tasks_text(rm: RobotModel) -> str:
-    return "; ".join(f"start {t.start}, item {t.item}, goal {t.goal}" for t in rm.tasks)
+    return "; ".join(", ".join(f"{key} {cell}" for key, cell in t.stops) for t in rm.tasks)

@@ -210,6 +210,7 @@ class _Plan:
 
     def passage(self, task: Task) -> tuple[int, str, int]:
         """The cells in front of and behind the item, and the move through it."""
+        assert task.item is not None, "only a task with an item passes through a rack"
         entry, through, exit_ = rack_passage(self.warehouse, task.item)
         free = set(self.graph.nodes)
         for cell, side in ((entry, "in front of"), (exit_, "behind")):
