@@ -166,17 +166,14 @@ class SettingsBlock:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
 class CalibrationBlock(SettingsBlock):
     kind: ClassVar[Literal["calibration", "host", "layout"]] = "calibration"
 
 
-@dataclass(frozen=True, kw_only=True)
 class HostBlock(SettingsBlock):
     kind: ClassVar[Literal["calibration", "host", "layout"]] = "host"
 
 
-@dataclass(frozen=True, kw_only=True)
 class LayoutBlock(SettingsBlock):
     kind: ClassVar[Literal["calibration", "host", "layout"]] = "layout"
 
@@ -241,7 +238,8 @@ class MutexStmt:
 
 # -- the lookahead line -----------------------------------------------------------------
 # Each option belongs to a ``group``: two options of one group conflict.  The
-# four shapes of option are base classes; each option is one subclass.
+# four shapes of option are base classes; each option is one subclass (the
+# subclasses add no fields, so they need no decorator of their own).
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -286,53 +284,44 @@ class NameOption:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
 class AttitudeOption(WordOption):
     group: ClassVar[str] = "attitude"
 
 
-@dataclass(frozen=True, kw_only=True)
 class ReadingOption(WordOption):
     group: ClassVar[str] = "reading"
 
 
-@dataclass(frozen=True, kw_only=True)
 class ShortestOption(FlagOption):
     group: ClassVar[str] = "path"
     key: ClassVar[str] = "shortest"
 
 
-@dataclass(frozen=True, kw_only=True)
 class SlackOption(NumberOption):
     group: ClassVar[str] = "path"
     key: ClassVar[str] = "slack"
 
 
-@dataclass(frozen=True, kw_only=True)
 class ChoiceOption(NameOption):
     group: ClassVar[str] = "choice"
     key: ClassVar[str] = "choice"
 
 
-@dataclass(frozen=True, kw_only=True)
 class SeedOption(NumberOption):
     group: ClassVar[str] = "seed"
     key: ClassVar[str] = "seed"
 
 
-@dataclass(frozen=True, kw_only=True)
 class DecomposeOption(FlagOption):
     group: ClassVar[str] = "decompose"
     key: ClassVar[str] = "decompose"
 
 
-@dataclass(frozen=True, kw_only=True)
 class GrowOption(NumberOption):
     group: ClassVar[str] = "grow"
     key: ClassVar[str] = "grow"
 
 
-@dataclass(frozen=True, kw_only=True)
 class GuardOption(NameOption):
     group: ClassVar[str] = "guard"
     key: ClassVar[str] = "guard"
@@ -424,17 +413,14 @@ class StateList:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
 class StatesItem(StateList):
     """``states a b 0..3``."""
 
 
-@dataclass(frozen=True, kw_only=True)
 class InitialItem(StateList):
     """``initial a``."""
 
 
-@dataclass(frozen=True, kw_only=True)
 class MarkedItem(StateList):
     """``marked a b``."""
 
