@@ -17,7 +17,7 @@ from dataclasses import replace
 import networkx as nx
 import pytest
 
-from conftest import require_module, require_tool
+from conftest import ROOT, require_module, require_tool, run_cli
 from itemless_instances import random_grid, random_itemless, small_model
 from lookahead_dsl import api
 from lookahead_dsl.automata import is_controllable, is_nonblocking
@@ -26,7 +26,6 @@ from lookahead_dsl.codegen.firmware import errands
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.export.replay import render_replay
 from lookahead_dsl.host.fleet import Fleet
-from lookahead_dsl.semantics.model import Model, Robot, Task
 from lookahead_dsl.warehouse import grid_graph, robot_model, robot_models
 from lookahead_dsl.warehouse.free_grid import FreeGrid
 from lookahead_dsl.warehouse.grid import shortest_path_dag
@@ -46,6 +45,7 @@ def _on_shortest_paths(graph: nx.DiGraph, a: int, b: int) -> tuple[set, set]:
 
 
 DELIVERY = 36  # the small warehouse's: 5 * 7 + 1
+SPEC = ROOT / "specs" / "itemless.des"  # the same warehouse as text
 
 
 def _grid_moves(rm) -> set:
@@ -274,33 +274,57 @@ def test_the_host_delivers_itemless_robots_in_any_report_order(seed):
     assert again.state == fleet.state and again.fired == fleet.fired
 
 
-def test_generated_itemless_programs_complete_a_run_against_the_host(tmp_path):
-    """The programs under the fake pybricks, the permit server in process."""
-    import asyncio
+def test_generated_itemless_programs_complete_a_run_against_lookahead_serve(tmp_path):
+    """The programs under the fake pybricks, `lookahead serve` of the spec text."""
+    from host_support import (SERVER_HEARTBEAT, Server, check_log, firmware, read_log, robot_pose,
+                              start_fake_robot, stop_all)
 
-    from host_support import check_log, firmware, read_log, robot_pose, start_fake_robot, stop_all
-    from lookahead_dsl.host import ServerOptions, serve
-
-    model = small_model(reading="horizon", decompose=True, guard="rescue")
-    procs = []
-
-    def on_start(port, view):
-        fw = firmware(model, tmp_path / "fw", port)
-        for robot in model.robots:
-            pose = robot_pose(model, robot.id, 0, "south")
-            procs.append(start_fake_robot(fw / f"robot{robot.id}" / "main.py", pose,
-                                          tmp_path / f"trace{robot.id}.jsonl"))
-
-    options = ServerOptions(port=0, heartbeat=0.25)
+    model = api.load(str(SPEC))
+    server = Server(tmp_path, "--port", "0", "--log", str(tmp_path / "run.jsonl"),
+                    "--heartbeat", str(SERVER_HEARTBEAT), spec="specs/itemless.des")
+    fw = firmware(model, tmp_path / "fw", server.port)
+    procs = [start_fake_robot(fw / f"robot{r.id}" / "main.py", robot_pose(model, r.id, 0, "south"),
+                              tmp_path / f"trace{r.id}.jsonl") for r in model.robots]
     try:
-        result = asyncio.run(asyncio.wait_for(
-            serve(model, options, log=str(tmp_path / "run.jsonl"), started=on_start), 180))
+        rc = server.wait(180)
     finally:
         stop_all(procs)
-    records = read_log(tmp_path / "run.jsonl")
-    figures = check_log(records, model)
-    assert figures["outcome"] == "delivered" and figures["delivered"] == [1, 2, 3], result
+        server.kill()
+    assert rc == 0, server.err.read_text()[-2000:]
+    figures = check_log(read_log(tmp_path / "run.jsonl"), model)
+    assert figures["outcome"] == "delivered" and figures["delivered"] == [1, 2, 3]
     for robot, pickups in ((1, 0), (2, 0), (3, 1)):  # the hooks ran where the tasks say
         trace = [json.loads(x) for x in (tmp_path / f"trace{robot}.jsonl").read_text().splitlines()]
         beeps = [r["frequency"] for r in trace if r["kind"] == "beep"]
         assert beeps.count(880) == pickups and beeps.count(440) == len(model.robot(robot).tasks)
+
+
+# --- through the .des text ----------------------------------------------------
+
+
+def test_the_spec_reads_back_as_the_model_built_directly():
+    loaded = api.load(str(SPEC))
+    built = small_model()
+    assert loaded.warehouse == built.warehouse and loaded.robots == built.robots
+    assert loaded.mutex == built.mutex and loaded.lookahead == built.lookahead
+    assert [t.item for t in loaded.robot(3).tasks] == [18, None]
+
+
+def test_the_commands_take_the_itemless_spec(tmp_path):
+    """synth, run, render --grid, render --replay and firmware, from the text."""
+    done = run_cli("synth", SPEC, "--json")
+    assert done.returncode == 0, done.stderr
+    sizes = json.loads(done.stdout)
+    direct = compile_warehouse(small_model())
+    assert sizes["supervisor"]["states"] == direct.supervisor.num_states
+    assert [sizes["robots"][str(k)]["states"] for k in (1, 2, 3)] == [rm.automaton.num_states for rm in direct.robots]
+    done = run_cli("run", SPEC, "--json", "--no-timing")
+    assert done.returncode == 0 and json.loads(done.stdout)["outcome"] == "delivered", done.stderr
+    assert json.loads(done.stdout) == api.run(small_model()).to_json(timing=False)
+    for out in ("grid.svg", "replay.html"):
+        args = ["--grid"] if out == "grid.svg" else ["--replay"]
+        done = run_cli("render", SPEC, *args, "-o", tmp_path / out)
+        assert done.returncode == 0 and (tmp_path / out).stat().st_size > 1000, done.stderr
+    done = run_cli("firmware", SPEC, "-o", tmp_path / "fw")
+    assert done.returncode == 0, done.stderr
+    assert '\nERRANDS = ((36, "drop"),)\n' in (tmp_path / "fw" / "robot1" / "main.py").read_text(encoding="utf-8")

@@ -384,3 +384,52 @@ def test_swapped_and_bad_files_are_diagnostics(tmp_path):
     assert not re.search(r"[\x00-\x08\x0b-\x1f\x7f]", done.stderr)
     done = _import(str(tmp_path), str(SCEN))
     assert done.returncode == 1 and "error[E930]" in done.stderr and "not a regular file" in done.stderr
+
+
+# --- the spec text read back by the language ----------------------------------
+
+def _same_model(loaded, built) -> None:
+    assert loaded.warehouse == built.warehouse and loaded.robots == built.robots
+    assert loaded.mutex == built.mutex and loaded.lookahead == built.lookahead
+    assert loaded.lookahead.written == built.lookahead.written  # the host's guard reads it
+
+
+def test_the_golden_crop_loads_back_as_the_model(full):
+    from lookahead_dsl import api
+
+    done = movingai_model(full.grid, list(full.agents), robots=8, crop=CROP, scenario=str(SCEN))
+    _same_model(api.load(str(GOLDEN)), done.model)
+    from conftest import run_cli
+
+    checked = run_cli("check", GOLDEN)
+    assert checked.returncode == 0 and "ok (8 robots, 21x51 grid)" in checked.stdout, checked.stderr
+    assert run_cli("fmt", "--check", GOLDEN).returncode == 0  # already in the canonical layout
+
+
+def test_the_golden_crop_runs_safely_along_shortest_paths():
+    """Delivered, never two robots in one cell, and each robot moves exactly
+    its shortest path (networkx on the independent parse) plus in and out."""
+    import json
+
+    from conftest import run_cli
+
+    done = run_cli("run", GOLDEN, "--json", "--no-timing")
+    assert done.returncode == 0, done.stderr
+    run = json.loads(done.stdout)
+    assert run["outcome"] == "delivered"
+    for step in run["steps"]:
+        cells = [c for c in step["state"] if 1 <= c <= CROP.width * CROP.height]
+        assert len(cells) == len(set(cells)), step["state"]
+    _, _, kept, _, g = independent_crop(CROP)
+    moves = sum(nx.shortest_path_length(g, (sx, sy), (gx, gy)) + 2 for sx, sy, gx, gy in kept[:8])
+    assert run["events_fired"] == moves
+
+
+def test_an_import_of_the_whole_map_loads_back(tmp_path):
+    from lookahead_dsl import api
+
+    out = tmp_path / "w200.des"
+    done = _import(str(MAP), str(SCEN), "--robots", "200", "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    grid = read_map(str(MAP))
+    _same_model(api.load(str(out)), movingai_model(grid, read_scenario(str(SCEN), grid), robots=200).model)
