@@ -1,7 +1,7 @@
 """The MovingAI warehouse at fleet size: 1,000 robots on the 161 x 63 map.
 
 Times, in one run: reading the map and scenario, the model, writing the
-spec text, loading it back (when the language reads tasks without an item),
+spec text, loading it back (parse and checks),
 every robot's model (``robot_models``: all shortest paths start -> goal),
 and ``render --grid`` (DOT text, then Graphviz to SVG).  Peers, measured in
 the same run:
@@ -62,11 +62,12 @@ def networkx_peer(model, sample: int) -> float:
     return (time.process_time() - start) / sample
 
 
-def load_back(text: str, runs: int) -> str:
+def load_back(text: str) -> str:
+    """CPU seconds of loading the spec text (parse and checks), once."""
     try:
-        seconds, _ = median(lambda: load_text(text, "w.des"), runs)
+        seconds, _ = median(lambda: load_text(text, "w.des"), 1)
     except DiagnosticError as exc:
-        return f"not yet ({exc.diagnostics[0].code}: the language does not read the spec)"
+        return f"refused ({exc.diagnostics[0].code})"
     return f"{seconds:.2f} s"
 
 
@@ -85,7 +86,7 @@ def main() -> int:
     n, states = len(models), sum(rm.automaton.num_states for rm in models)
     print(f"map {MAP.name}: {grid.width} x {grid.height}, {grid.free_count:,} free cells; {n:,} robots")
     print(f"read map + scenario {read * 1000:.0f} ms; model {make * 1000:.0f} ms; spec text {write * 1000:.0f} ms "
-          f"({len(text):,} bytes, {len(text.splitlines()):,} lines); load the spec: {load_back(text, args.runs)}")
+          f"({len(text):,} bytes, {len(text.splitlines()):,} lines); load the spec: {load_back(text)}")
     print(f"robot models: {build:.2f} s for {n:,} robots ({build / n * 1000:.2f} ms each, "
           f"{states / n:.0f} states each, {states:,} in all)")
     print(f"  networkx peer ({min(args.sample, n)} robots): {peer * 1000:.1f} ms each; ratio {peer / (build / n):.0f}x")
