@@ -160,8 +160,9 @@ from .export.render import RenderError, automaton_dot, render_automaton, render_
 __all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "render_grid"]
 
 from .export.replay import render_replay  # noqa: E402
+from .export.replay_trace import read_trace  # noqa: E402
 
-__all__ += ["render_replay"]
+__all__ += ["render_replay", "read_trace"]
 
 
 # --- firmware ----------------------------------------------------------------

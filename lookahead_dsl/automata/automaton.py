@@ -85,8 +85,19 @@ class Automaton:
         """Build from ``(source, label, target)`` triples.
 
         Raises ``ValueError`` on nondeterminism, an unknown event or a state
-        out of range.
+        out of range (in a transition, ``initial`` or ``marked``).
+
+        >>> Automaton.build("M", [], 2, [], initial=2)
+        Traceback (most recent call last):
+        ...
+        ValueError: initial state 2: state out of range (states are 0 to 1)
         """
+        if num_states and initial is not None and not 0 <= initial < num_states:
+            raise ValueError(f"initial state {initial}: {_out_of_range(num_states)}")
+        marked = list(marked)
+        bad = next((m for m in marked if not 0 <= m < num_states), None)
+        if bad is not None:
+            raise ValueError(f"marked state {bad}: {_out_of_range(num_states)}")
         evs = {e.label: e for e in events}
         delta: list[dict[int, int]] = [{} for _ in range(num_states)]
         for src, label, dst in transitions:
@@ -182,3 +193,7 @@ class Automaton:
     def empty(name: str, events: Mapping[int, Event]) -> "Automaton":
         """The automaton with no states (TCT's EMPTY), over the given alphabet."""
         return Automaton(name, events, (), None, ())
+
+
+def _out_of_range(num_states: int) -> str:
+    return f"state out of range (states are 0 to {num_states - 1})" if num_states else "state out of range (no states)"

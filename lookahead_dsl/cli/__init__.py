@@ -20,7 +20,18 @@ from . import _output
 COMMANDS = ("check", "fmt", "build", "synth", "run", "render", "firmware", "serve", "tct")
 
 
+class MissingCommand(ImportError):
+    """A sub-command's module is not installed: a broken installation, said
+    out loud rather than leaving the command out of ``--help``."""
+
+    def __init__(self, name: str, cause: ModuleNotFoundError) -> None:
+        super().__init__(f"the `{name}` command is missing from this installation ({cause}): "
+                         "reinstall lookahead-dsl")
+        self.command = name
+
+
 def parser() -> argparse.ArgumentParser:
+    """The command line's parser; :class:`MissingCommand` when a module is gone."""
     p = argparse.ArgumentParser(
         prog="lookahead",
         description="Supervisory control of discrete-event systems and the "
@@ -33,13 +44,17 @@ def parser() -> argparse.ArgumentParser:
         except ModuleNotFoundError as exc:
             if exc.name != f"{__name__}.{name}":
                 raise
-            continue
+            raise MissingCommand(name, exc) from None
         module.register(sub)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = parser()
+    try:
+        p = parser()
+    except MissingCommand as exc:
+        print(f"lookahead: error: {exc}", file=sys.stderr)
+        return 1
     args = p.parse_args(argv)
     if not getattr(args, "func", None):
         p.print_help(sys.stderr)

@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from ..diagnostics import Diagnostic, summary
+from ..diagnostics import Diagnostic, FileRefused, read_limited, summary
 
 WRITE_HINT = "check that the output folder exists, is a folder, and can be written"
 
@@ -16,11 +15,12 @@ _sources: dict[str, str] = {}
 
 
 def source_of(path: str) -> str | None:
-    """The text of a file named in a diagnostic (cached), or None."""
+    """The text of a file named in a diagnostic (cached), or None (also for a
+    file the readers refuse: a device, a FIFO, one over 16 MiB)."""
     if path not in _sources:
         try:
-            _sources[path] = Path(path).read_text(encoding="utf-8-sig", errors="replace")
-        except OSError:
+            _sources[path] = read_limited(path).decode("utf-8-sig", errors="replace")
+        except (OSError, FileRefused):
             return None
     return _sources[path]
 

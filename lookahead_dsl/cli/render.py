@@ -136,23 +136,18 @@ def _find(model: Model, name: str):
 
 
 def _replay(model: Model, args, fmt: str) -> int:
-    """Animate a run's trace over the grid (a fresh run when no TRACE is given)."""
+    """Animate a run's trace over the grid (a fresh run when no TRACE is given).
+
+    A trace file is read as untrusted input: a file that is not a trace of
+    this spec's runs is a positioned diagnostic (E901, E911-E914), exit 1.
+    """
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to replay")
-    trace: str | dict[str, Any]
+    trace: dict[str, Any]
     if args.replay:
-        try:
-            trace = Path(args.replay).read_text(encoding="utf-8")
-        except OSError as exc:
-            return _usage(f"cannot read {args.replay}: {exc.strerror}")
-        except UnicodeDecodeError:
-            return _usage(f"{args.replay} is not a trace of lookahead run: not UTF-8 text")
+        trace = api.read_trace(args.replay, model)
     else:
         trace = api.run(model).to_json(timing=False)
-    robots = api.robot_models(model)
-    try:
-        picture = api.render_replay(model, robots, trace, fmt)
-    except (ValueError, KeyError, TypeError, AttributeError) as exc:  # JSON of another shape
-        return _usage(f"{args.replay or 'the run'} is not a trace of lookahead run: {exc}")
+    picture = api.render_replay(model, api.robot_models(model), trace, fmt)
     Path(args.output).write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0

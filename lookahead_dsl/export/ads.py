@@ -18,11 +18,14 @@ from typing import Hashable, NamedTuple
 
 from ..automata import Automaton, Event, parity_renumbering, relabel
 from ..automata.structure import MAX_TCT_LABEL
-from ..diagnostics import Diagnostic, DiagnosticError, Span
+from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
 from .json import label_from_json, label_json
 
 HEADER = "# CTCT ADS auto-generated"
 MAX_ADS_STATES = 2_000_000  # TCT's limit, as the state size block says
+# A state label read back from a state map nests at most this deep (a product
+# of products of ... adds one level each time); a deeper one is no map of ours.
+MAX_LABEL_DEPTH = 32
 SIZE_BLOCK = (
     "State size (State set will be (0,1....,size-1)):",
     "# <-- Enter state size, in range 0 to 2000000, on line below.",
@@ -323,7 +326,8 @@ def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool
 
 
 def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
-    """Read a TCT ADS file; a missing or unreadable file is error E901.
+    """Read a TCT ADS file; a missing or unreadable file is error E901, and so
+    is a directory, device or FIFO, or a file over 16 MiB.
 
     With ``state_map``, a ``NAME.json`` written beside it by :func:`write_ads`
     restores the state labels and the original event labels, names and
@@ -331,11 +335,12 @@ def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
+        text = read_limited(path, MAX_FILE_BYTES).decode("utf-8", errors="replace")
+    except (OSError, FileRefused) as exc:
+        reason = f"it {exc}" if isinstance(exc, FileRefused) else exc.strerror or str(exc)
         raise DiagnosticError(
-            Diagnostic("E901", f"cannot read {path}: {exc.strerror or exc}", None,
-                       "check the file name (TCT files end in .ADS)")
+            Diagnostic("E901", f"cannot read {path}: {reason}", None,
+                       "check the file name (TCT files end in .ADS; a file holds at most 16 MiB)")
         ) from None
     g = parse_ads(text, str(path))
     if state_map and path.with_suffix(".json").is_file():
@@ -345,13 +350,28 @@ def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
 
 def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
     try:
-        data = json.loads(json_path.read_text(encoding="utf-8"))
+        data = json.loads(read_limited(json_path, MAX_FILE_BYTES))
         states = data["states"]
+        if any(_depth(states[str(i)]) > MAX_LABEL_DEPTH for i in range(g.num_states)):
+            return g
         labels = [label_from_json(states[str(i)]) for i in range(g.num_states)]
         events = {int(k): v for k, v in data.get("events", {}).items()}
         mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
                                 events[label].get("name")) for label in g.events if label in events}
         restored = relabel(g, mapping)
-    except (ValueError, KeyError, TypeError, AttributeError, OSError, OverflowError, RecursionError):
+    except (ValueError, KeyError, TypeError, AttributeError, OSError, OverflowError, RecursionError, FileRefused):
         return g
     return Automaton(g.name, restored.events, restored.delta, restored.initial, restored.marked, labels)
+
+
+def _depth(data) -> int:
+    """How deep lists nest in JSON data (a label), counted without recursion."""
+    deepest, todo = 0, [(data, 0)]
+    while todo:
+        item, depth = todo.pop()
+        if isinstance(item, list):
+            if depth + 1 > MAX_LABEL_DEPTH:
+                return depth + 1
+            deepest = max(deepest, depth + 1)
+            todo.extend((x, depth + 1) for x in item)
+    return deepest

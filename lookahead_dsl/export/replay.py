@@ -18,13 +18,13 @@ deterministic.
 from __future__ import annotations
 
 import html
-import json
 from typing import Any, Sequence
 
 from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
 from .replay_frames import Frame, replay_frames, with_arrivals
+from .replay_trace import check_fits, fit_problem, parse_trace, trace_problem
 
 SIDE = 52
 MARGIN = 24
@@ -253,31 +253,25 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> st
 
 
 def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any], fmt: str) -> bytes:
-    """The replay as bytes: ``fmt`` is "svg" or "html"."""
+    """The replay as bytes: ``fmt`` is "svg" or "html".
+
+    ``trace`` as text is checked like a file (:class:`DiagnosticError`, E911-E914,
+    positioned in ``<trace>``); as data, a field of the wrong type or a robot
+    or cell of another spec is a ``ValueError``.
+    """
     from .replay_page import replay_html  # the page embeds replay_svg
 
-    data = json.loads(trace) if isinstance(trace, str) else trace
-    _check_fits(model, data)
+    if isinstance(trace, str):
+        data = parse_trace(trace)
+        check_fits(model, data, trace)
+    else:
+        data = trace
+        found = trace_problem(data) or fit_problem(model, data)
+        if found is not None:
+            raise ValueError(found[1])
     robots = with_arrivals(model, robots)
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")
     if fmt == "html":
         return replay_html(model, robots, data).encode("utf-8")
     raise ValueError(f"a replay is drawn as .svg or .html, not .{fmt}")
-
-
-def _check_fits(model: Model, trace: dict[str, Any]) -> None:
-    """``ValueError`` when a step of ``trace`` has a robot the spec does not
-    know or a cell outside its warehouse (a trace of another spec)."""
-    w = model.warehouse
-    if w is None:
-        return
-    ids = {r.id for r in model.robots}
-    ids |= {c.robot.id for c in model.changes if c.kind == "arrive" and c.robot is not None}
-    cells = set(range(1, w.rows * w.cols + 1)) | {w.waiting, w.delivery_cell}
-    for step in trace["steps"] + [{"robots": trace["robots"], "state": trace["final_state"]}]:
-        for rid, cell in zip(step["robots"], step["state"]):
-            if rid not in ids:
-                raise ValueError(f"robot {rid} is not in the spec")
-            if cell not in cells:
-                raise ValueError(f"cell {cell} of robot {rid} is not in the warehouse")

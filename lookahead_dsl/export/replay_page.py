@@ -48,8 +48,9 @@ const F = data.frames.length, T = data.step_seconds;
 const slider = document.getElementById('slider'), button = document.getElementById('play');
 const rows = document.querySelectorAll('#steps tbody tr'), box = document.getElementById('steps');
 let playing = true, shown = -1;
+function esc(x){ return String(x).replace(/[&<>"']/g, c => '&#' + c.charCodeAt(0) + ';'); }
 function colour(r){ return data.palette[(r - 1) % data.palette.length]; }
-function chip(r, text){ return '<span class="chip" style="background:' + colour(r) + '">' + text + '</span>'; }
+function chip(r, text){ return '<span class="chip" style="background:' + esc(colour(r)) + '">' + esc(text) + '</span>'; }
 function owner(f, lab){ const r = data.owner[lab]; return r === undefined ? 0 : r; }
 function show(i){
   if (i === shown) return;
@@ -57,16 +58,16 @@ function show(i){
   const f = data.frames[i];
   const final = f.supervisor_states === null;
   document.getElementById('stepno').textContent = (final ? 'final' : 'step ' + i) + ' / ' + (F - 1);
-  const cells = f.robots.map((r, k) => chip(r, 'robot ' + r) + ' cell ' + f.state[k]).join('<br>');
+  const cells = f.robots.map((r, k) => chip(r, 'robot ' + r) + ' cell ' + esc(f.state[k])).join('<br>');
   const fired = f.fired === null ? (final ? '–' : '<b>none: the run halts</b>')
-    : chip(f.fired_robot, f.fired) + ' robot ' + f.fired_robot + ' ' + f.fired_direction;
+    : chip(f.fired_robot, f.fired) + ' robot ' + esc(f.fired_robot) + ' ' + esc(f.fired_direction);
   const enabled = f.enabled.length ? f.enabled.map(l => chip(owner(f, l), l)).join(' ') : '∅';
   const off = f.disabled.length ? f.disabled.map(d => '<span class="off">×</span> ' + chip(d[0], d[1])
-      + ' ' + d[2] + ' → ' + d[3]).join('<br>') : 'none';
+      + ' ' + esc(d[2]) + ' → ' + esc(d[3])).join('<br>') : 'none';
   document.getElementById('info').innerHTML =
     '<tr><td>state q</td><td>' + cells + '</td></tr>' +
-    (final ? '' : '<tr><td>|SUP(q)|</td><td>' + f.supervisor_states + ' states (windows ' +
-      f.window_states.join(', ') + ')</td></tr><tr><td>enabled γ(q)</td><td>' + enabled +
+    (final ? '' : '<tr><td>|SUP(q)|</td><td>' + esc(f.supervisor_states) + ' states (windows ' +
+      esc(f.window_states.join(', ')) + ')</td></tr><tr><td>enabled γ(q)</td><td>' + enabled +
       '</td></tr><tr><td>fired</td><td>' + fired + '</td></tr><tr><td>disabled</td><td>' + off +
       '</td></tr>');
   rows.forEach((row, k) => row.classList.toggle('now', k === i));
@@ -103,16 +104,17 @@ def _page_data(robots: Sequence[Any], trace: dict[str, Any]) -> str:
         "outcome": trace["outcome"], "reason": trace.get("reason"),
         "frames": [f.as_json() for f in frames],
     }
-    return json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=False).replace("</", "<\\/")
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    # Inside <script> no `<` may start a tag or comment: JSON's own escapes say the same text.
+    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
 def _step_table(trace: dict[str, Any]) -> str:
     rows = []
     for i, s in enumerate(trace["steps"]):
         fired = "" if s["fired"] is None else s["fired"]
-        rows.append(f"<tr><td>{i}</td><td>{html.escape(' '.join(map(str, s['state'])))}</td>"
-                    f"<td>{s['supervisor_states']}</td><td>{html.escape(' '.join(map(str, s['enabled'])))}</td>"
-                    f"<td>{fired}</td></tr>")
+        cells = [" ".join(map(str, s["state"])), s["supervisor_states"], " ".join(map(str, s["enabled"])), fired]
+        rows.append(f"<tr><td>{i}</td>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>")
     return ("<div id=\"steps\"><table><thead><tr><th>step</th><th>cells</th><th>SUP(q)</th>"
             "<th>enabled</th><th>fired</th></tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
 

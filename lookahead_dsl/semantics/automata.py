@@ -8,6 +8,7 @@ from ..diagnostics import Span, did_you_mean
 from ..syntax.tree import Block, EventList, EventNode, Item, Range, Statement, Word
 from .model import AutomatonDecl, Composition, EventDecl
 from .report import Report
+from .values import MAX_RANGE, list_span, reserve
 
 # op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events.
 OPS: dict[str, tuple[str, ...]] = {
@@ -67,9 +68,10 @@ class Alphabet:
         elif word.text in self.by_name:
             label = self.by_name[word.text][0]
         else:
-            names = [n for n, (l, _) in self.by_name.items() if allowed is None or l in allowed]
+            def names() -> list[str]:
+                return [n for n, (l, _) in self.by_name.items() if allowed is None or l in allowed]
             self.report.error("E602", f"unknown event `{word.text}`", word.span,
-                              did_you_mean(word.text, names) or "declare it in an automaton's `events { ... }`")
+                              self.report.suggest(word.text, names) or "declare it in an automaton's `events { ... }`")
             return None
         if allowed is not None and label not in allowed:
             shown = ", ".join(str(l) for l in sorted(allowed)) or "none"
@@ -135,14 +137,18 @@ def _states(block: Block, report: Report) -> dict[str, Span]:
 
 
 def _expand(args: list, report: Report) -> list[Word]:
-    out = []
+    out: list[Word] = []
+    size = sum(a.hi.literal - a.lo.literal + 1 if isinstance(a, Range) and 0 <= a.hi.literal - a.lo.literal
+               < MAX_RANGE else not isinstance(a, Range) for a in args)
+    if args and not reserve(report, size, list_span(args)):
+        return out
     for a in args:
         if not isinstance(a, Range):
             out.append(a)
         elif a.lo.literal > a.hi.literal:
             report.error("E108", f"the range {a.lo.literal}..{a.hi.literal} is empty", a.span,
                          f"write it low to high: `{a.hi.literal}..{a.lo.literal}`")
-        elif a.hi.literal - a.lo.literal >= 100_000:
+        elif a.hi.literal - a.lo.literal >= MAX_RANGE:
             report.error("E113", f"the range {a.lo.literal}..{a.hi.literal} is too large", a.span)
         else:
             out += [Word(str(v), a.span) for v in range(a.lo.literal, a.hi.literal + 1)]
@@ -161,7 +167,7 @@ def _known_state(word: Word, states: dict[str, Span], report: Report) -> bool:
     if word.text in states:
         return True
     report.error("E601", f"unknown state `{word.text}`", word.span,
-                 did_you_mean(word.text, states) or "declare it in `states ...`")
+                 report.suggest(word.text, states) or "declare it in `states ...`")
     return False
 
 
@@ -243,7 +249,7 @@ def _automaton_ref(word: Word, defined: dict[str, Span], later: dict[str, Span],
                      "move its definition above this line", notes=((later[word.text], "defined here"),))
     else:
         report.error("E701", f"unknown automaton `{word.text}`", word.span,
-                     did_you_mean(word.text, defined) or "define it with `automaton NAME { ... }`")
+                     report.suggest(word.text, defined) or "define it with `automaton NAME { ... }`")
     return None
 
 

@@ -16,6 +16,8 @@ CODES: dict[str, str] = {
     "E003": "unexpected end of file",
     "E004": "unclosed string",
     "E005": "unknown word",
+    "E006": "number too long",
+    "E007": "too many tokens",
     # files, names, constants, settings
     "E101": "cannot read file",
     "E102": "included file not found",
@@ -31,6 +33,8 @@ CODES: dict[str, str] = {
     "E112": "bad setting value",
     "E113": "value out of range",
     "E114": "used before it is defined",
+    "E115": "includes nested too deep",
+    "E116": "list too large",
     # robots
     "E201": "unknown robot",
     "E202": "duplicate robot",

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Iterable, Iterator
 
 from ..diagnostics import Span
@@ -52,15 +53,22 @@ class Warehouse:
     def delivery_cell(self) -> int:
         return self.delivery if self.delivery is not None else self.rows * self.cols + 1
 
-    @property
+    # The warehouse never changes: what is derived from its racks is worked
+    # out once (cached_property writes the instance's __dict__, frozen or not).
+    @cached_property
     def rack_cells(self) -> frozenset[int]:
         return frozenset(r.cell for r in self.racks)
 
+    @cached_property
+    def _rack_at(self) -> dict[int, Rack]:
+        return {r.cell: r for r in self.racks}
+
+    @cached_property
+    def _walls(self) -> frozenset[int]:
+        return self.rack_cells | self.blocked
+
     def rack(self, cell: int) -> Rack | None:
-        for r in self.racks:
-            if r.cell == cell:
-                return r
-        return None
+        return self._rack_at.get(cell)
 
     def coords(self, cell: int) -> tuple[int, int]:
         """0-based (row, col) of a grid cell 1..rows*cols."""
@@ -78,7 +86,8 @@ class Warehouse:
 
     def walls(self, blocked: Iterable[int] = ()) -> frozenset[int]:
         """The grid cells no robot may drive through: racks, blocked cells and ``blocked``."""
-        return self.rack_cells | self.blocked | frozenset(blocked)
+        extra = frozenset(blocked)
+        return self._walls | extra if extra else self._walls
 
     def is_free(self, cell: int, blocked: Iterable[int] = ()) -> bool:
         """A cell a robot may drive through: in the grid, not a rack, not blocked."""
@@ -107,6 +116,33 @@ class Warehouse:
                     seen.add(other)
                     todo.append(other)
         return seen
+
+    def connected(self, a: int, b: int) -> bool:
+        """Whether a robot can drive between free cells ``a`` and ``b`` (moves go
+        both ways, so this is :meth:`reachable` without a search each time)."""
+        parts = self._parts
+        return a in parts and parts.get(b) == parts[a]
+
+    @cached_property
+    def _parts(self) -> dict[int, int]:
+        """Free cell -> the number of its connected part (one breadth-first pass)."""
+        walls, cols, size = self._walls, self.cols, self.rows * self.cols
+        parts: dict[int, int] = {}
+        count = 0
+        for first in range(1, size + 1):
+            if first in parts or first in walls:
+                continue
+            part = parts[first] = count
+            count += 1
+            todo = [first]
+            while todo:
+                cell = todo.pop()
+                col = (cell - 1) % cols
+                for other in (cell - cols, cell + cols, cell - 1 if col else 0, cell + 1 if col + 1 < cols else 0):
+                    if 0 < other <= size and other not in walls and other not in parts:
+                        parts[other] = part
+                        todo.append(other)
+        return parts
 
     def rack_passage(self, item: int) -> tuple[int | None, str, int | None]:
         """``(entry_cell, direction, exit_cell)`` for passing through rack ``item``.

@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
-from ..diagnostics import Diagnostic, Span
+from typing import Callable, Iterable
+
+from ..diagnostics import Diagnostic, Span, did_you_mean
 from .codes import CODES
+
+# Did-you-mean hints per check: each looks through a list of names, so a file
+# of 100,000 unknown names must not make a quadratic search of them.
+MAX_SUGGESTIONS = 100
 
 
 class Report:
@@ -11,6 +17,16 @@ class Report:
 
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
+        self.expanded = 0  # cells of the spec's lists expanded so far (values.reserve)
+        self.suggestions = 0
+
+    def suggest(self, word: str, choices: Iterable[str] | Callable[[], Iterable[str]]) -> str | None:
+        """:func:`did_you_mean` for the first :data:`MAX_SUGGESTIONS` asked, then None
+        (``choices`` may be a function that lists them, called only then)."""
+        if self.suggestions >= MAX_SUGGESTIONS:
+            return None
+        self.suggestions += 1
+        return did_you_mean(word, choices() if callable(choices) else choices)
 
     def error(self, code: str, message: str, span: Span | None, hint: str | None = None,
               notes: tuple[tuple[Span, str], ...] = ()) -> None:

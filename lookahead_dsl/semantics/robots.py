@@ -138,9 +138,9 @@ def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Repo
                          "change the rack's side with `storage CELL from SIDE`")
             return
     assert entry is not None and leave is not None, "the loop above returns when either is off the grid"
-    if entry not in w.reachable(task.start):
+    if not w.connected(task.start, entry):
         report.error("E303", f"robot {rid} cannot get from its start {task.start} to cell {entry}, "
                      f"where it enters rack {task.item}", at["item"], "racks and blocked cells wall it in")
-    elif task.goal not in w.reachable(leave):
+    elif not w.connected(leave, task.goal):
         report.error("E303", f"robot {rid} cannot get from rack {task.item} (leaving at {leave}) to its "
                      f"goal {task.goal}", at["goal"], "racks and blocked cells wall it in")

@@ -54,14 +54,29 @@ def token_offsets(tok: Token) -> tuple[int, int]:
     return start, end
 
 
+class TooManyTokens(Exception):
+    """The text has more tokens than the parse may keep; ``token`` is the first one over."""
+
+    def __init__(self, token: Token) -> None:
+        super().__init__(token)
+        self.token = token
+
+
 class CommentSink:
-    """Collects the comments the lexer skips, for the formatter."""
+    """Collects the comments the lexer skips, for the formatter.
+
+    Comments count toward a parse's token limit: a file of comments alone
+    must not fill the memory either (``limit``: the most it may collect).
+    """
 
     def __init__(self) -> None:
         self.comments: list[Token] = []
+        self.limit: int | None = None
 
     def __call__(self, token: Token) -> Token:
         self.comments.append(token)
+        if self.limit is not None and len(self.comments) > self.limit:
+            raise TooManyTokens(token)
         return token
 
 

@@ -4,16 +4,27 @@ Syntax errors are told in a user's words: lark's terminal names are mapped to
 what a person would call them (``a number``, `` `}` ``, ``a new statement``),
 a misspelled keyword gets a did-you-mean, and a few common mistakes are
 recognised by example (``UnexpectedInput.match_examples``).
+
+Limits, checked token by token as the lexer hands them out: a number has at
+most :data:`MAX_DIGITS` digits (E006) and a parse keeps at most
+:data:`MAX_TOKENS` tokens, comments included (E007).
 """
 
 from __future__ import annotations
+
+import re
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
-from .grammar import COMMENTS, lark_parser, token_offsets, token_span
+from .grammar import COMMENTS, TooManyTokens, lark_parser, token_offsets, token_span
 from .tree import ToNodes, Tree
+
+MAX_DIGITS = 9
+MAX_TOKENS = 100_000
+# Tokens whose digit runs are numbers (a name like `s123` is no number).
+_NUMBERS = ("INT", "FLOAT", "DIMENSIONS", "TRANSITION")
 
 # What a person calls each named terminal.
 FRIENDLY = {
@@ -63,14 +74,15 @@ MISTAKES = {
 }
 
 
-def parse(text: str, file: str = "<string>") -> Tree:
-    """Parse ``text``; raise :class:`DiagnosticError` at the first syntax error."""
-    raw, _, comments = _run(text, file)
+def parse(text: str, file: str = "<string>", max_tokens: int = MAX_TOKENS) -> Tree:
+    """Parse ``text``; raise :class:`DiagnosticError` at the first syntax error
+    or past ``max_tokens`` tokens (the part of the limit an include may still use)."""
+    raw, found, comments = _run(text, file, max_tokens)
     try:
         statements = ToNodes(file).transform(raw)
     except VisitError as exc:  # a bug in ToNodes, never the user's input
         raise exc.orig_exc from None
-    return Tree(file, statements, comments)
+    return Tree(file, statements, comments, len(found) + len(comments))
 
 
 def tokens(text: str, file: str = "<string>") -> list[Token]:
@@ -84,20 +96,60 @@ def tokens(text: str, file: str = "<string>") -> list[Token]:
     return sorted(found + comments, key=lambda t: t.start_pos)
 
 
-def _run(text: str, file: str):
+def _run(text: str, file: str, max_tokens: int = MAX_TOKENS):
     """Parse step by step: (lark tree, tokens, comments)."""
     COMMENTS.comments = []
+    COMMENTS.limit = max_tokens
     interactive = lark_parser().parse_interactive(text)
     found: list[Token] = []
     try:
         for token in interactive.iter_parse():
             if _glued(token, text):
                 raise DiagnosticError(_glued_word(token, text, file, interactive))
+            if token.type in _NUMBERS:
+                _check_digits(token, file)
             found.append(token)
+            if len(found) + len(COMMENTS.comments) > max_tokens:
+                raise TooManyTokens(token)
         raw = interactive.feed_eof(found[-1] if found else None)
     except UnexpectedInput as exc:
+        COMMENTS.limit = None  # the diagnostic replays the parse up to the error
         raise DiagnosticError(syntax_diagnostic(exc, text, file)) from None
+    except TooManyTokens as exc:
+        raise DiagnosticError(_too_many(exc.token, file)) from None
+    finally:
+        COMMENTS.limit = None
     return raw, found, list(COMMENTS.comments)
+
+
+def _check_digits(token: Token, file: str) -> None:
+    """E006 for a number of more than :data:`MAX_DIGITS` digits (in a number,
+    a grid's ``7x10`` or a transition's parts)."""
+    word = str(token)
+    if token.type == "TRANSITION":
+        runs = [m for m in _WORDS.finditer(word) if m.group().isdigit()]
+    else:
+        runs = list(_DIGITS.finditer(word))
+    long = next((m for m in runs if m.end() - m.start() > MAX_DIGITS), None)
+    if long is None:
+        return
+    at = token_span(file, token)
+    col = at.col + long.start() if at.line == at.end_line else at.col
+    digits = long.end() - long.start()
+    raise DiagnosticError(Diagnostic(
+        "E006", f"a number of {digits:,} digits: numbers have at most {MAX_DIGITS} digits",
+        Span(file, at.line, col, at.line, col + digits), "cells, robots, events and steps are below 1,000,000,000"))
+
+
+def _too_many(token: Token, file: str) -> Diagnostic:
+    at = token_span(file, token)
+    return Diagnostic("E007", f"more than {MAX_TOKENS:,} words, numbers and comments: a spec and its "
+                      "includes hold at most that many", at,
+                      "split the spec, or use ranges (`12..40`) and constants for long lists")
+
+
+_DIGITS = re.compile(r"[0-9]+")
+_WORDS = re.compile(r"[A-Za-z0-9_]+")
 
 
 def _glued(token: Token, text: str) -> bool:

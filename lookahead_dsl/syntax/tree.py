@@ -138,6 +138,7 @@ class Tree:
     file: str
     statements: list[Statement]
     comments: list[Token] = field(default_factory=list)
+    tokens: int = 0  # tokens and comments read (they count toward the token limit)
 
 
 _TRANSITION = re.compile(r"(\w+)[ \t]*-[ \t]*(\w+)[ \t]*->[ \t]*(\w+)")

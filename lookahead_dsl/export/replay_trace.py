@@ -1,0 +1,251 @@
+"""Reading a trace of ``lookahead run --trace`` for a replay, as untrusted input.
+
+A trace file is read like every file (a regular file of at most 16 MiB), its
+JSON is decoded (E911; nesting deeper than Python's stack allows is E912)
+and every field the replay uses is checked for its type and range before
+anything is drawn (E913), so that no string of the file reaches the picture
+where a number is expected.  A trace of another spec (a robot the spec does
+not know, a cell outside its warehouse) is E914.  Each diagnostic points at
+the line and column of the bad value in the file.
+
+The checks walk the trace's known shape only (an object of steps of lists of
+numbers), so however the file nests, nothing here recurses into it.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from typing import Any, Sequence
+
+from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
+from ..semantics.model import Model
+
+MAX_NUMBER = 999_999_999  # cells, robots, events and counts: at most 9 digits
+MAX_STEPS = 100_000
+OUTCOMES = ("delivered", "blocked", "stopped")
+HINT = "give the trace that `lookahead run --trace FILE` wrote for this spec"
+
+Path = tuple[Any, ...]  # keys and indexes from the top of the trace to a value
+
+
+def read_trace(path: str, model: Model | None = None) -> dict[str, Any]:
+    """The checked trace in file ``path`` (that fits ``model``, if given);
+    :class:`DiagnosticError` (E901, E911-E914) with the position of the first
+    problem."""
+    try:
+        data = read_limited(path, MAX_FILE_BYTES)
+    except FileRefused as exc:
+        raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: it {exc}", None, HINT)) from None
+    except OSError as exc:
+        raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: {exc.strerror or exc}", None,
+                                         HINT)) from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[: exc.start].decode("utf-8", errors="replace")
+        raise DiagnosticError(Diagnostic("E911", f"the trace is not UTF-8 text (byte 0x{data[exc.start]:02x})",
+                                         _span(before, path, len(before)), HINT)) from None
+    trace = parse_trace(text, path)
+    if model is not None:
+        check_fits(model, trace, text, path)
+    return trace
+
+
+def parse_trace(text: str, name: str = "<trace>") -> dict[str, Any]:
+    """The checked trace in ``text`` (the text of file ``name``)."""
+    try:
+        trace = json.loads(text)
+    except json.JSONDecodeError as exc:
+        where = Span(name, exc.lineno, exc.colno, exc.lineno, exc.colno + 1)
+        raise DiagnosticError(Diagnostic("E911", f"the trace is not JSON: {exc.msg}", where, HINT)) from None
+    except RecursionError:
+        offset = _too_deep(text)
+        raise DiagnosticError(Diagnostic("E912", "the trace nests lists or objects too deep to read",
+                                         _span(text, name, offset), HINT)) from None
+    found = trace_problem(trace)
+    if found is not None:
+        raise DiagnosticError(Diagnostic("E913", found[1], _span(text, name, json_offset(text, found[0])), HINT))
+    return trace
+
+
+def fit_problem(model: Model, trace: dict[str, Any]) -> tuple[Path, str] | None:
+    """Where a checked trace does not fit ``model`` (a robot it does not know,
+    a cell outside its warehouse), or None."""
+    w = model.warehouse
+    if w is None:
+        return None
+    ids = {r.id for r in model.robots}
+    ids |= {c.robot.id for c in model.changes if c.kind == "arrive" and c.robot is not None}
+    size = w.rows * w.cols
+    places = [(("steps", i), step) for i, step in enumerate(trace["steps"])]
+    places.append(((), {"robots": trace["robots"], "state": trace["final_state"]}))
+    for at, step in places:
+        state_key = "state" if at else "final_state"
+        for k, (rid, cell) in enumerate(zip(step["robots"], step["state"])):
+            if rid not in ids:
+                return at + ("robots", k), f"robot {rid} is not in the spec"
+            if not (1 <= cell <= size or cell in (w.waiting, w.delivery_cell)):
+                return at + (state_key, k), f"cell {cell} of robot {rid} is not in the warehouse"
+    return None
+
+
+def check_fits(model: Model, trace: dict[str, Any], text: str | None = None, name: str = "<trace>") -> None:
+    """E914 at the value when ``trace`` (read from ``text``) does not fit ``model``."""
+    found = fit_problem(model, trace)
+    if found is not None:
+        where = _span(text, name, json_offset(text, found[0])) if text is not None else None
+        raise DiagnosticError(Diagnostic("E914", f"a trace of another spec: {found[1]}", where, HINT))
+
+
+# --- the shape of a trace ---------------------------------------------------------
+
+# field: (required, kind); kinds: "count" a whole number 0..MAX_NUMBER, "robot"
+# 1..MAX_NUMBER, "counts"/"robots" lists of those, "event?" a count or null,
+# "text", "texts", "number" (seconds), "scalars" an object of plain values.
+TOP = {
+    "outcome": (True, "outcome"), "robots": (True, "robots"), "steps": (True, "steps"),
+    "final_state": (True, "counts"), "max_supervisor_states": (True, "count"),
+    "events_fired": (True, "count"), "settings": (False, "scalars"), "reason": (False, "text"),
+    "robots_involved": (False, "robots"), "seconds": (False, "scalars"),
+}
+STEP = {
+    "state": (True, "counts"), "robots": (True, "robots"), "window_states": (True, "counts"),
+    "supervisor_states": (True, "count"), "enabled": (True, "counts"), "fired": (True, "event?"),
+    "group_supervisor_states": (False, "counts"), "note": (False, "text"), "changes": (False, "texts"),
+    "seconds": (False, "number"),
+}
+WHAT = {
+    "count": f"a whole number 0..{MAX_NUMBER:,}", "robot": f"a robot number 1..{MAX_NUMBER:,}",
+    "counts": "a list of whole numbers", "robots": "a list of robot numbers",
+    "event?": "an event number or null", "text": "a string", "texts": "a list of strings",
+    "number": "a number", "scalars": "an object of numbers, strings, booleans or nulls",
+    "outcome": " or ".join(f'"{o}"' for o in OUTCOMES), "steps": f"a list of at most {MAX_STEPS:,} steps",
+}
+
+
+def trace_problem(trace: Any) -> tuple[Path, str] | None:
+    """The first field of ``trace`` that is not what ``lookahead run`` writes:
+    (where, what is wrong), or None for a good trace."""
+    if not isinstance(trace, dict):
+        return (), "a trace is a JSON object with `outcome`, `robots`, `steps` and `final_state`"
+    found = _fields(trace, TOP, ())
+    if found is not None:
+        return found
+    for i, step in enumerate(trace["steps"]):
+        if not isinstance(step, dict):
+            return ("steps", i), f"step {i} is not an object"
+        found = _fields(step, STEP, ("steps", i))
+        if found is None and len(step["state"]) != len(step["robots"]):
+            found = ("steps", i, "state"), f"step {i} has {len(step['robots'])} robots but {len(step['state'])} cells"
+        if found is not None:
+            return found
+    if len(trace["final_state"]) != len(trace["robots"]):
+        return ("final_state",), (f"`final_state` has {len(trace['final_state'])} cells for "
+                                  f"{len(trace['robots'])} robots")
+    return None
+
+
+def _fields(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Path) -> tuple[Path, str] | None:
+    where = f"step {at[1]}" if at else "the trace"
+    for key, (required, kind) in shape.items():
+        if key not in data:
+            if required:
+                return at, f"{where} has no `{key}`"
+            continue
+        bad = _bad(data[key], kind)
+        if bad is not None:
+            return at + (key,) + bad, f"`{key}` of {where} must be {WHAT[kind]}"
+    return None
+
+
+def _bad(value: Any, kind: str) -> Path | None:
+    """None when ``value`` is of ``kind``, else where inside it the fault is (() itself)."""
+    if kind in ("count", "robot"):
+        return None if _whole(value, 1 if kind == "robot" else 0) else ()
+    if kind == "event?":
+        return None if value is None or _whole(value, 0) else ()
+    if kind in ("counts", "robots"):
+        if not isinstance(value, list):
+            return ()
+        low = 1 if kind == "robots" else 0
+        return next(((i,) for i, x in enumerate(value) if not _whole(x, low)), None)
+    if kind == "text":
+        return None if isinstance(value, str) else ()
+    if kind == "texts":
+        if not isinstance(value, list):
+            return ()
+        return next(((i,) for i, x in enumerate(value) if not isinstance(x, str)), None)
+    if kind == "number":
+        return None if isinstance(value, (int, float)) and not isinstance(value, bool) else ()
+    if kind == "scalars":
+        if not isinstance(value, dict):
+            return ()
+        plain = (str, int, float, bool, type(None))
+        return next(((k,) for k, x in value.items() if not isinstance(x, plain)), None)
+    if kind == "outcome":
+        return None if value in OUTCOMES else ()
+    assert kind == "steps", kind
+    return None if isinstance(value, list) and len(value) <= MAX_STEPS else ()
+
+
+def _whole(value: Any, low: int) -> bool:
+    return type(value) is int and low <= value <= MAX_NUMBER
+
+
+# --- positions in the JSON text ------------------------------------------------------
+
+_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[{}\[\]:,]|[^\s{}\[\]:,"]+')
+_BRACKET = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+
+
+def json_offset(text: str, path: Sequence[Any]) -> int:
+    """The offset in ``text`` (valid JSON) where the value at ``path`` starts
+    (0 when there is none): one pass over the tokens, with a stack of its own."""
+    target = list(path)
+    stack: list[list[Any]] = []  # per open container: [is object, key or index, expecting a key]
+    for m in _TOKEN.finditer(text):
+        tok = m.group()
+        top = stack[-1] if stack else None
+        if top is not None and top[0] and top[2] and tok not in "},":
+            top[1], top[2] = json.loads(tok), False  # a key; its value follows the `:`
+            continue
+        if tok == ":":
+            continue
+        if tok == ",":
+            assert top is not None
+            if top[0]:
+                top[2] = True
+            else:
+                top[1] += 1
+            continue
+        if tok in "]}":
+            stack.pop()
+            continue
+        if [f[1] for f in stack] == target:
+            return m.start()
+        if tok in "{[":
+            stack.append([tok == "{", None if tok == "{" else 0, tok == "{"])
+    return 0
+
+
+def _too_deep(text: str) -> int:
+    """The offset of the first bracket nested deeper than json can read."""
+    depth = 0
+    for m in _BRACKET.finditer(text):
+        tok = m.group()
+        if tok in "[{":
+            depth += 1
+            if depth >= 100:  # far deeper than a trace, long before json's limit
+                return m.start()
+        elif tok in "]}":
+            depth -= 1
+    return 0
+
+
+def _span(text: str | None, name: str, offset: int) -> Span:
+    if text is None:
+        return Span(name, 1, 1, 1, 2)
+    line = text.count("\n", 0, offset) + 1
+    col = offset - (text.rfind("\n", 0, offset) + 1) + 1
+    return Span(name, line, col, line, col + 1)
