@@ -7,7 +7,7 @@ package.  Operations carry TCT's names: ``sync``, ``meet``, ``trim``,
 """
 
 from .automaton import Automaton, Event
-from .product import BudgetExceeded, meet, sync, union_events
+from .product import BudgetExceeded, meet, product_size, sync, union_events
 from .structure import (
     MAX_TCT_LABEL,
     allevents,
@@ -40,6 +40,7 @@ __all__ = [
     "MAX_TCT_LABEL",
     "nonconflict",
     "predecessors",
+    "product_size",
     "reachable",
     "relabel",
     "selfloop",

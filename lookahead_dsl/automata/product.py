@@ -78,6 +78,47 @@ def meet(*automata: Automaton, name: str = "", budget: int | None = None) -> Aut
     return _product(automata, owners, events, name, budget)
 
 
+def product_size(*automata: Automaton, shared_only: bool = True, limit: int) -> int:
+    """How many states ``sync`` (``shared_only``) or ``meet`` of ``automata``
+    would have, counted without building them: only each state's integer code
+    is kept, a few dozen bytes a state where the product keeps hundreds.
+    Raises :class:`BudgetExceeded` as soon as the count passes ``limit``, so a
+    caller can refuse a product before it takes the memory.
+    """
+    if not automata:
+        raise ValueError("a product needs at least one automaton")
+    if any(g.is_empty() for g in automata):
+        return 0
+    events = union_events(automata)
+    everyone = list(range(len(automata)))
+    owners = {label: [c for c, g in enumerate(automata) if label in g.events] if shared_only else everyone
+              for label in events}
+    strides = _strides(automata)
+    moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
+    deltas = [g.delta for g in automata]
+    sizes = [g.num_states for g in automata]
+    code0 = sum(g.initial * k for g, k in zip(automata, strides))
+    seen, todo = {code0}, [code0]
+    while todo:
+        code = todo.pop()
+        t = [code // k % n for k, n in zip(strides, sizes)]
+        for c, s in enumerate(t):
+            for label, _, step, _, partners in moves[c][s]:
+                nxt = code + step
+                if partners:
+                    moved = _partners(deltas, t, label, partners)
+                    if moved is None:
+                        continue
+                    for o, d, stride in moved:
+                        nxt += (d - t[o]) * stride
+                if nxt not in seen:
+                    seen.add(nxt)
+                    if len(seen) > limit:
+                        raise BudgetExceeded(limit)
+                    todo.append(nxt)
+    return len(seen)
+
+
 def _product(
     automata: Sequence[Automaton],
     owners: Mapping[int, list[int]],

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from math import prod
 from pathlib import Path
 from typing import Callable
 
@@ -110,16 +111,25 @@ def _write(args, g) -> int:
     return 0
 
 
+def _counted(autos: list, budget: int, shared_only: bool = True) -> list:
+    """``autos``, once their product is known to fit ``budget`` states: when
+    the sizes multiply past it, the reachable product is counted first (a few
+    dozen bytes a state), so an oversized one is refused before it is built."""
+    if prod(g.num_states for g in autos) > budget:
+        api.product_size(*autos, shared_only=shared_only, limit=budget)
+    return autos
+
+
 def _sync(args) -> int:
-    return _write(args, api.sync(*_read_all(args.inputs), budget=args.budget))
+    return _write(args, api.sync(*_counted(_read_all(args.inputs), args.budget), budget=args.budget))
 
 
 def _meet(args) -> int:
-    return _write(args, api.meet(*_read_all(args.inputs), budget=args.budget))
+    return _write(args, api.meet(*_counted(_read_all(args.inputs), args.budget, False), budget=args.budget))
 
 
 def _supcon(args) -> int:
-    plant, spec = _read_all(args.inputs)
+    plant, spec = _counted(_read_all(args.inputs), args.budget, False)
     return _write(args, api.supcon(plant, spec, budget=args.budget))
 
 

@@ -192,6 +192,16 @@ def _tokens(text: str) -> list[tuple[str, int]]:
     return [(m.group(), m.start() + 1) for m in _NUMBER.finditer(text)]
 
 
+# A plain transition line, read without the general tokenizer (most lines of a
+# large file); at most 18 digits a number, so that int() stays cheap.
+_TRIPLE = re.compile(r"[ \t]*([0-9]{1,18})[ \t]+([0-9]{1,18})[ \t]+([0-9]{1,18})[ \t]*")
+MAX_ERRORS = 100  # reading stops after this many: a binary file must not make millions
+
+
+class _TooManyErrors(Exception):
+    pass
+
+
 class _Reader:
     def __init__(self, text: str, filename: str):
         self.file = filename
@@ -201,13 +211,30 @@ class _Reader:
         self.size_line = 0
         self.marks: list[tuple[int, int, int]] = []  # (state, line, col)
         self.all_marked = False
-        self.triples: list[tuple[int, int, int, int, tuple[int, ...]]] = []  # src, label, dst, line, columns
+        self.triples: list[int] = []  # src, label, dst, line, four numbers a transition
         self.section: str | None = None
-        for number, raw in enumerate(text.splitlines(), 1):
-            self.line(number, raw.split("#", 1)[0].rstrip(), len(raw) - len(raw.lstrip()) + 1)
+        self.lines = text.splitlines()
+        try:
+            for number, raw in enumerate(self.lines, 1):
+                plain = _TRIPLE.fullmatch(raw) if self.section == "trans" else None
+                if plain is not None:
+                    self.triples += (int(plain[1]), int(plain[2]), int(plain[3]), number)
+                else:
+                    self.line(number, raw.split("#", 1)[0].rstrip(), len(raw) - len(raw.lstrip()) + 1)
+        except _TooManyErrors:
+            pass
 
     def error(self, code: str, message: str, line: int, col: int, width: int, hint: str) -> None:
         self.errors.append(Diagnostic(code, message, Span(self.file, line, col, line, col + width), hint))
+        if len(self.errors) == MAX_ERRORS:
+            last = self.errors[-1]
+            self.errors[-1] = Diagnostic(last.code, last.message, last.span, f"{last.hint} (reading stopped "
+                                         f"after {MAX_ERRORS} errors)")
+            raise _TooManyErrors
+
+    def columns(self, line: int) -> list[int]:
+        """The columns of the numbers on ``line`` (for a diagnostic)."""
+        return [col for _, col in _tokens(self.lines[line - 1].split("#", 1)[0])]
 
     def line(self, number: int, text: str, indent: int) -> None:
         body = text.strip()
@@ -279,8 +306,7 @@ class _Reader:
     def read_trans(self, number: int, tokens) -> None:
         values = self.ints(number, tokens, 3, "a transition `source label target`", "0 11 1")
         if values is not None:
-            src, label, dst = values
-            self.triples.append((src, label, dst, number, tuple(col for _, col in tokens)))
+            self.triples += (*values, number)
 
 
 def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
@@ -288,24 +314,16 @@ def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
     E902-E907) with every problem found."""
     r = _Reader(text, filename)
     if r.size is None and not r.errors:
-        r.error("E902", "no state size", max(1, len(text.splitlines())), 1, 1,
+        r.error("E902", "no state size", max(1, len(r.lines)), 1, 1,
                 "add `State size (State set will be (0,1....,size-1)):` and the number on the next line")
     size = r.size or 0
     if r.errors:
         raise DiagnosticError(r.errors)
-    for state, line, col in r.marks:
-        _check_state(r, state, size, line, col)
-    delta: list[dict[int, int]] = [{} for _ in range(size)]
-    for src, label, dst, line, cols in r.triples:
-        if not 0 <= label <= MAX_TCT_LABEL:
-            r.error("E906", f"event label {label} out of range", line, cols[1], len(str(label)),
-                    f"TCT labels are 0 to {MAX_TCT_LABEL}")
-        ok_src = _check_state(r, src, size, line, cols[0])
-        if _check_state(r, dst, size, line, cols[2]) and ok_src:
-            old = delta[src].setdefault(label, dst)
-            if old != dst:
-                r.error("E905", f"state {src} has event {label} to both {old} and {dst}", line, cols[0],
-                        len(str(src)), "ADS automata are deterministic: keep one of the two transitions")
+    delta: list[dict[int, int]] = []
+    try:
+        delta = _delta(r, size)
+    except _TooManyErrors:
+        pass
     if r.errors:
         raise DiagnosticError(r.errors)
     name = r.name or Path(filename).stem
@@ -314,6 +332,30 @@ def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
     labels = sorted({label for row in delta for label in row})
     marked = range(size) if r.all_marked else [m for m, _, _ in r.marks]
     return Automaton(name, {label: Event.tct(label) for label in labels}, delta, 0, marked)
+
+
+def _delta(r: _Reader, size: int) -> list[dict[int, int]]:
+    """The transitions of ``r`` as one ``label -> target`` dict a state;
+    E903/E905/E906 (in ``r.errors``) for those that do not fit."""
+    for state, line, col in r.marks:
+        _check_state(r, state, size, line, col)
+    delta: list[dict[int, int]] = [{} for _ in range(size)]
+    t = r.triples
+    for i in range(0, len(t), 4):
+        src, label, dst, line = t[i], t[i + 1], t[i + 2], t[i + 3]
+        if 0 <= src < size and 0 <= dst < size and 0 <= label <= MAX_TCT_LABEL:
+            old = delta[src].setdefault(label, dst)
+            if old == dst:
+                continue
+        cols = r.columns(line)
+        if not 0 <= label <= MAX_TCT_LABEL:
+            r.error("E906", f"event label {label} out of range", line, cols[1], len(str(label)),
+                    f"TCT labels are 0 to {MAX_TCT_LABEL}")
+        ok_src = _check_state(r, src, size, line, cols[0])
+        if _check_state(r, dst, size, line, cols[2]) and ok_src and 0 <= label <= MAX_TCT_LABEL:
+            r.error("E905", f"state {src} has event {label} to both {delta[src][label]} and {dst}", line,
+                    cols[0], len(str(src)), "ADS automata are deterministic: keep one of the two transitions")
+    return delta
 
 
 def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool:
