@@ -85,13 +85,16 @@ class Diagnostic:
 
 def shown(text: str, width: int = MAX_QUOTED) -> str:
     """``text`` fit to quote in a message: control characters escaped
-    (``\\x1b``), cut to ``width`` characters with ``…``.
+    (``\\x1b``); longer than ``width`` characters, its start and its end
+    around a ``…`` (a path keeps its file name), ``width`` characters in all.
 
-    >>> print(shown("a\\x1bb"), shown("x" * 100))
-    a\\x1bb xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx…
+    >>> print(shown("a\\x1bb"), shown("x" * 60 + "y" * 60))
+    a\\x1bb xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx…yyyyyyyyyyyyyyyyyyyyyyyyyy
     """
-    cut = _escaped(text[:width])
-    return cut + "…" if len(text) > width else cut
+    if len(text) <= width:
+        return _escaped(text)
+    tail = (width - 1) // 3
+    return _escaped(text[: width - 1 - tail]) + "…" + _escaped(text[-tail:])
 
 
 def _escaped(text: str) -> str:

@@ -12,7 +12,11 @@ from .model import Rack, Warehouse
 from .report import Report
 from .values import Values
 
-MAX_CELLS = 1_000_000
+# The largest grid: `lookahead check` builds every robot's model, and a task
+# whose paths cross a grid this size is checked within seconds and a few
+# hundred MB (docs/language.md gives the figures); 1000 x 1000 took minutes
+# and gigabytes.
+MAX_CELLS = 65_536
 
 
 def warehouse(block: Block, values: Values, report: Report) -> Warehouse | None:
@@ -48,7 +52,8 @@ def _grid(item: Item | None, at: Span, values: Values, report: Report) -> tuple[
         report.error("E305", f"a {rows} x {cols} grid has no cells", item.span, "rows and columns start at 1")
         return None
     if rows * cols > MAX_CELLS:
-        report.error("E305", f"a {rows} x {cols} grid has more than {MAX_CELLS:,} cells", item.span)
+        report.error("E305", f"a {rows} x {cols} grid has {rows * cols:,} cells, more than the {MAX_CELLS:,} "
+                     "a warehouse may have", item.span, "256 x 256 is the largest square grid")
         return None
     return rows, cols
 

@@ -21,8 +21,11 @@ import networkx as nx
 from ..semantics.model import OPPOSITE
 from .grid import distances_to, shortest_path_dag
 
-# Past this many nodes a slack exploration gives up (it grows fast with K).
+# Past this many nodes a slack exploration gives up (it grows fast with K);
+# from slack 4 on each node also holds the cells its path visited, and past
+# this many such cells in all it gives up too (long paths on a large grid).
 SLACK_NODE_LIMIT = 200_000
+SLACK_VISITED_LIMIT = 4_000_000
 
 
 class NoPath(Exception):
@@ -93,6 +96,7 @@ def _explore(graph, dist, source, target, budget, heading, track_visited):
     edges: dict = {}
     cells = {start: source, "T": target}
     stack = [start]
+    held = 0  # cells in the visited sets of the nodes made
     while stack:
         node = stack.pop()
         if node in edges:
@@ -108,6 +112,9 @@ def _explore(graph, dist, source, target, budget, heading, track_visited):
                 out.append((direction, "T"))
                 continue
             seen = visited | {nxt} if visited is not None else None
+            held += len(seen) if seen is not None else 0
+            if held > SLACK_VISITED_LIMIT:
+                raise NoPath(source, target, f"more than {SLACK_VISITED_LIMIT} cells in path states")
             child = (nxt, left - 1, direction, seen)
             cells[child] = nxt
             out.append((direction, child))
