@@ -15,16 +15,14 @@ from __future__ import annotations
 import json
 import os
 import re
-import signal
-import subprocess
 import sys
-import tempfile
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
+from child_usage import Child, measured
 from conftest import ROOT
+from limit_specs import ads, consts, crossing_robot, doubling
 
 SPEC = ROOT / "specs" / "paper_case_study.des"
 TRACE = ROOT / "tests" / "cases" / "online" / "paper_smallest.trace.json"
@@ -32,49 +30,6 @@ POSITIONED = re.compile(r"^(\S+):(\d+):(\d+): error\[(E\d{3})\]: ", re.M)
 UNPOSITIONED = re.compile(r"^error\[(E\d{3})\]: ", re.M)
 CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 MB = 1024  # ru_maxrss is in KiB on Linux
-
-
-@dataclass
-class Child:
-    returncode: int
-    stdout: str
-    stderr: str
-    peak_kib: int
-
-
-# The child is started by a small go-between that reports the child's own
-# accounting: Linux carries a parent's peak into a child started from it, so
-# a child of the test process would show the test process's peak.
-_GO_BETWEEN = """
-import os, subprocess, sys
-child = subprocess.Popen(sys.argv[2:], stdin=subprocess.DEVNULL)
-_, status, usage = os.wait4(child.pid, 0)
-child.returncode = os.waitstatus_to_exitcode(status)
-with open(sys.argv[1], "w") as f:
-    f.write(f"{child.returncode} {usage.ru_maxrss}")
-"""
-
-
-def measured(argv: list[str], cwd: Path = ROOT, timeout: float = 600) -> Child:
-    """Run ``argv``; its exit code, output and peak resident memory (KiB)."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    with tempfile.TemporaryDirectory() as where:
-        report = Path(where) / "usage"
-        with open(Path(where) / "out", "w+b") as out, open(Path(where) / "err", "w+b") as err:
-            go = subprocess.Popen([sys.executable, "-S", "-c", _GO_BETWEEN, str(report), *argv], cwd=cwd,
-                                  stdout=out, stderr=err, stdin=subprocess.DEVNULL, env=env,
-                                  start_new_session=True)
-            try:
-                go.wait(timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(go.pid, signal.SIGKILL)
-                go.wait()
-                pytest.fail(f"{argv[2:]} still ran after {timeout} s", pytrace=False)
-            out.seek(0)
-            err.seek(0)
-            stdout, stderr = out.read().decode(errors="replace"), err.read().decode(errors="replace")
-        code, peak = map(int, report.read_text().split())
-    return Child(code, stdout, stderr, peak)
 
 
 def lookahead(*args, cwd: Path = ROOT, timeout: float = 600) -> Child:
@@ -185,8 +140,7 @@ def test_an_include_loop_through_a_symbolic_link_is_a_cycle(tmp_path):
 
 
 def test_constants_that_double_40_times_are_refused_small(tmp_path):
-    lines = ["const L0 = 1 2"] + [f"const L{k} = L{k - 1} L{k - 1}" for k in range(1, 41)]
-    spec = spec_with(tmp_path, "\n".join(lines) + "\nwarehouse { grid 7 x 10  blocked L40 }\n")
+    spec = spec_with(tmp_path, doubling(40))
     child = lookahead("check", spec)
     found = refused(child, "E116", 250)
     assert found.group(2) == "20"  # L19 = 2^20 cells: the first over 1,000,000
@@ -227,7 +181,7 @@ def test_a_50_mb_identifier_through_the_api_gives_a_small_diagnostic():
 
 
 def test_200000_consts_are_refused_past_the_token_limit(tmp_path):
-    spec = spec_with(tmp_path, "".join(f"const C{i} = {i}\n" for i in range(200_000)))
+    spec = spec_with(tmp_path, consts(200_000))
     found = refused(lookahead("check", spec), "E007", 250)
     assert found.group(2) == "25001"  # 4 tokens a line: the 100,001st token
 
@@ -238,7 +192,7 @@ def test_many_diagnostics_split_their_source_once():
     from lookahead_dsl.semantics import check_text
     from lookahead_dsl.diagnostics import _lines
 
-    text = "".join(f"const X = {i}\n" for i in range(20_000))
+    text = consts(20_000, "X")
     _, diagnostics = check_text(text, "dup.des")
     _lines.cache_clear()
     rendered = [d.render(text) for d in diagnostics]
@@ -264,48 +218,30 @@ def test_unknown_names_ask_for_a_bounded_number_of_suggestions():
 # --- the grid -----------------------------------------------------------------------------------
 
 
-def _crossing_robot(rows: int, cols: int) -> str:
-    """A robot whose two legs each cross the whole grid (the largest model one task gives)."""
-    rack = (rows - 2) * cols + cols  # the last column, one row above the bottom
-    return (f"warehouse {{ grid {rows} x {cols}  storage {rack} }}\n"
-            f"robot 1 {{ start 1  item {rack}  goal 1 }}\n")
-
-
 def test_a_grid_at_the_limit_is_checked_within_1_gib(tmp_path):
-    child = lookahead("check", spec_with(tmp_path, _crossing_robot(256, 256)))
+    child = lookahead("check", spec_with(tmp_path, crossing_robot(256, 256)))
     assert child.returncode == 0, child.stderr[-2000:]
     assert "256x256 grid" in child.stdout
     assert child.peak_kib < 1024 * MB
 
 
 def test_a_grid_just_over_the_limit_is_refused(tmp_path):
-    child = lookahead("check", spec_with(tmp_path, _crossing_robot(257, 256)))
+    child = lookahead("check", spec_with(tmp_path, crossing_robot(257, 256)))
     found = refused(child, "E305", 120)
     assert "65,792 cells" in found.group(0) + child.stderr
 
 
 def test_a_slack_search_with_long_paths_stays_small(tmp_path):
-    spec = spec_with(tmp_path, _crossing_robot(256, 256) + "lookahead 3 slack 4\n")
+    spec = spec_with(tmp_path, crossing_robot(256, 256) + "lookahead 3 slack 4\n")
     refused(lookahead("check", spec), "E452", 700)
 
 
 # --- tct ------------------------------------------------------------------------------------------
 
 
-def _ads(name: str, states: int, labels: list[int], seed: int) -> str:
-    import random
-
-    rnd = random.Random(seed)
-    lines = [name, "State size:", str(states), "Marker states:", "0", "Transitions:"]
-    for s in range(states):
-        lines.append(f"{s} {labels[0]} {(s + 1) % states}")
-        lines += [f"{s} {label} {rnd.randrange(states)}" for label in labels[1:]]
-    return "\n".join(lines) + "\n"
-
-
 def test_a_huge_tct_sync_is_refused_before_it_is_built(tmp_path):
-    (tmp_path / "A.ADS").write_text(_ads("A", 2000, [11, 13, 15], 1))
-    (tmp_path / "B.ADS").write_text(_ads("B", 2000, [21, 23, 25], 2))
+    (tmp_path / "A.ADS").write_text(ads("A", 2000, [11, 13, 15], 1))
+    (tmp_path / "B.ADS").write_text(ads("B", 2000, [21, 23, 25], 2))
     assert 60_000 < (tmp_path / "A.ADS").stat().st_size < 80_000  # the 72 KB files of the report
     child = lookahead("tct", "sync", tmp_path / "OUT.ADS", tmp_path / "A.ADS", tmp_path / "B.ADS")
     assert child.returncode == 1 and "error[E910]" in child.stderr and "Traceback" not in child.stderr
