@@ -149,3 +149,26 @@ def test_supcon_uses_the_plants_controllability():
     spec = Automaton.build("E", [Event(2, False)], 1, [], marked=[0])
     sup = supcon(plant, spec)  # 2 is controllable in the plant: just disable it
     assert sup.num_states == 1 and sup.events[2].controllable
+
+
+def test_product_size_counts_what_sync_and_meet_build():
+    """The count that lets `tct sync` refuse a product before building it."""
+    import random
+
+    from lookahead_dsl.automata import BudgetExceeded, product_size
+
+    rnd = random.Random(11)
+    for _ in range(300):
+        autos = []
+        for i in range(rnd.randint(1, 3)):
+            labels = rnd.sample([10, 11, 12, 13, 20, 21], rnd.randint(1, 4))
+            n = rnd.randint(1, 6)
+            moves = [(s, lab, rnd.randrange(n)) for s in range(n) for lab in labels if rnd.random() < 0.7]
+            autos.append(Automaton.build(f"A{i}", [Event.tct(lab) for lab in labels], n, moves, 0, [0]))
+        size, whole = sync(*autos).num_states, meet(*autos).num_states
+        assert product_size(*autos, limit=size) == size
+        assert product_size(*autos, shared_only=False, limit=whole) == whole
+        if size > 1:
+            with pytest.raises(BudgetExceeded):
+                product_size(*autos, limit=size - 1)
+    assert product_size(Automaton.empty("E", {}), autos[0], limit=5) == 0

@@ -97,21 +97,15 @@ def product_size(*automata: Automaton, shared_only: bool = True, limit: int) -> 
     moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
     deltas = [g.delta for g in automata]
     sizes = [g.num_states for g in automata]
-    code0 = sum(g.initial * k for g, k in zip(automata, strides))
+    code0 = sum((g.initial or 0) * k for g, k in zip(automata, strides))  # none is empty
     seen, todo = {code0}, [code0]
     while todo:
         code = todo.pop()
         t = [code // k % n for k, n in zip(strides, sizes)]
         for c, s in enumerate(t):
             for label, _, step, _, partners in moves[c][s]:
-                nxt = code + step
-                if partners:
-                    moved = _partners(deltas, t, label, partners)
-                    if moved is None:
-                        continue
-                    for o, d, stride in moved:
-                        nxt += (d - t[o]) * stride
-                if nxt not in seen:
+                nxt = _next_code(deltas, t, code + step, label, partners)
+                if nxt is not None and nxt not in seen:
                     seen.add(nxt)
                     if len(seen) > limit:
                         raise BudgetExceeded(limit)
@@ -198,6 +192,15 @@ def _leaders_in_label_order(moves) -> bool:
                 return False
             last = max(labels)
     return True
+
+
+def _next_code(deltas, t, moved_alone: int, label: int, partners) -> int | None:
+    """The code after an event given the code when its leader alone moves
+    (None when a partner blocks it)."""
+    if not partners:
+        return moved_alone
+    moved = _partners(deltas, t, label, partners)
+    return None if moved is None else moved_alone + sum((d - t[o]) * stride for o, d, stride in moved)
 
 
 def _partners(deltas, t, label, partners):

@@ -26,7 +26,7 @@ MAX_STEPS = 100_000
 OUTCOMES = ("delivered", "blocked", "stopped")
 HINT = "give the trace that `lookahead run --trace FILE` wrote for this spec"
 
-Path = tuple[Any, ...]  # keys and indexes from the top of the trace to a value
+Where = tuple[Any, ...]  # keys and indexes from the top of the trace to a value
 
 
 def read_trace(path: str, model: Model | None = None) -> dict[str, Any]:
@@ -69,7 +69,7 @@ def parse_trace(text: str, name: str = "<trace>") -> dict[str, Any]:
     return trace
 
 
-def fit_problem(model: Model, trace: dict[str, Any]) -> tuple[Path, str] | None:
+def fit_problem(model: Model, trace: dict[str, Any]) -> tuple[Where, str] | None:
     """Where a checked trace does not fit ``model`` (a robot it does not know,
     a cell outside its warehouse), or None."""
     w = model.warehouse
@@ -78,7 +78,7 @@ def fit_problem(model: Model, trace: dict[str, Any]) -> tuple[Path, str] | None:
     ids = {r.id for r in model.robots}
     ids |= {c.robot.id for c in model.changes if c.kind == "arrive" and c.robot is not None}
     size = w.rows * w.cols
-    places = [(("steps", i), step) for i, step in enumerate(trace["steps"])]
+    places: list[tuple[Where, dict[str, Any]]] = [(("steps", i), step) for i, step in enumerate(trace["steps"])]
     places.append(((), {"robots": trace["robots"], "state": trace["final_state"]}))
     for at, step in places:
         state_key = "state" if at else "final_state"
@@ -124,7 +124,7 @@ WHAT = {
 }
 
 
-def trace_problem(trace: Any) -> tuple[Path, str] | None:
+def trace_problem(trace: Any) -> tuple[Where, str] | None:
     """The first field of ``trace`` that is not what ``lookahead run`` writes:
     (where, what is wrong), or None for a good trace."""
     if not isinstance(trace, dict):
@@ -146,7 +146,7 @@ def trace_problem(trace: Any) -> tuple[Path, str] | None:
     return None
 
 
-def _fields(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Path) -> tuple[Path, str] | None:
+def _fields(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Where) -> tuple[Where, str] | None:
     where = f"step {at[1]}" if at else "the trace"
     for key, (required, kind) in shape.items():
         if key not in data:
@@ -159,7 +159,7 @@ def _fields(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Path) 
     return None
 
 
-def _bad(value: Any, kind: str) -> Path | None:
+def _bad(value: Any, kind: str) -> Where | None:
     """None when ``value`` is of ``kind``, else where inside it the fault is (() itself)."""
     if kind in ("count", "robot"):
         return None if _whole(value, 1 if kind == "robot" else 0) else ()
