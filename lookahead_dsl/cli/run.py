@@ -13,9 +13,8 @@ import sys
 from pathlib import Path
 
 from .. import api
-from ..online.policy import POLICIES
 from ..online.run import run_json_text
-from ..online.settings import GUARDS
+from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
 from .progress import ProgressBar
 from . import _output
 
@@ -33,14 +32,14 @@ def register(subparsers) -> None:
     p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
     p.add_argument("--lookahead", type=_output.positive_number("the lookahead"), metavar="N",
                    help="lookahead N (default: the spec's)")
-    p.add_argument("--attitude", choices=("optimistic", "conservative"))
-    p.add_argument("--reading", choices=("window", "horizon"))
+    p.add_argument("--attitude", choices=ATTITUDES)
+    p.add_argument("--reading", choices=READINGS)
     p.add_argument("--at", metavar="CELLS", help="start with the robots at these cells: one entry "
                    "per robot, a cell (0 waiting, 71 delivered) or cell:n, e.g. 7,4,1")
     p.add_argument("--steps", type=_output.positive_number("the number of steps", 0), metavar="K",
                    help="stop after K events")
     p.add_argument("--seed", type=int, metavar="S", help="seed of the random choice policy")
-    p.add_argument("--choice", choices=POLICIES, help="which enabled event fires (default: the spec's)")
+    p.add_argument("--choice", choices=CHOICES, help="which enabled event fires (default: the spec's)")
     p.add_argument("--decompose", action=argparse.BooleanOptionalAction, default=None,
                    help="synthesize independent groups of robots alone (less halting)")
     p.add_argument("--grow", type=_output.positive_number("the lookahead bound", 0), metavar="M",
@@ -49,6 +48,8 @@ def register(subparsers) -> None:
                    help="blocking answer: filter = never enter a state without a completion "
                    "order (banker's test); rescue = also move the first robot of such an order "
                    "when nothing else may move")
+    p.add_argument("--budget", type=_output.positive_number("the budget"), metavar="STATES",
+                   help="the largest window product explored at one state (default: 2,000,000)")
     p.set_defaults(func=run)
 
 
@@ -60,8 +61,9 @@ def run(args) -> int:
     model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to run")
-    overrides = dict(lookahead=args.lookahead, attitude=args.attitude, reading=args.reading,
-                     choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard)
+    overrides = dict(n=args.lookahead, attitude=args.attitude, reading=args.reading,
+                     choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard,
+                     budget=args.budget)
     try:
         sup = api.OnlineSupervisor(model, seed=args.seed, **overrides)
         start = sup.state_at(args.at.split(",")) if args.at else None
@@ -83,8 +85,9 @@ def run(args) -> int:
 
         try:
             result = api.run_supervisor(sup, start, args.steps, on_step)
-        except MemoryError as exc:
-            print(f"lookahead run: {exc}", file=sys.stderr)
+        except api.BudgetExceeded as exc:
+            print(f"lookahead run: {exc}\nhelp: read the lookahead as a horizon (--reading horizon), "
+                  "synthesize groups alone (--decompose) or raise --budget", file=sys.stderr)
             return 1
     text = run_json_text(result.to_json(timing))
     if args.trace:

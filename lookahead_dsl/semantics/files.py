@@ -20,7 +20,7 @@ from typing import Iterator
 
 from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
 from ..syntax import MAX_TOKENS, parse
-from ..syntax.tree import Statement
+from ..syntax.nodes import IncludeStmt, Statement
 from .report import Report
 
 MAX_INCLUDE_DEPTH = 64
@@ -74,12 +74,12 @@ class _Walk:
         self.seen.add(real)
         self.stack.append((real, name, iter(tree.statements)))
 
-    def include(self, statement: Statement) -> None:
+    def include(self, statement: IncludeStmt) -> None:
         """Follow an include of the innermost file (or report why not)."""
-        at: Span = statement.fields["path_span"]
+        at = statement.path_span
         path = self.stack[-1][1]
         base = os.path.dirname(path) if not path.startswith("<") else ""
-        target = os.path.normpath(os.path.join(base, statement.fields["path"]))
+        target = os.path.normpath(os.path.join(base, statement.path))
         real = _real(target)
         reals = [r for r, _, _ in self.stack]
         if real in reals:
@@ -119,7 +119,7 @@ def gather(path: str, text: str, report: Report) -> list[Statement]:
         statement = next(walk.stack[-1][2], None)
         if statement is None:
             walk.stack.pop()
-        elif statement.kind == "include":
+        elif isinstance(statement, IncludeStmt):
             walk.include(statement)
         else:
             out.append(statement)

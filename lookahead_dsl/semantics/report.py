@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Callable, Iterable
 
 from ..diagnostics import Diagnostic, Span, did_you_mean
-from .codes import CODES
+from ..diagnostics.codes import FAMILY
 
 # Did-you-mean hints per check: each looks through a list of names, so a file
 # of 100,000 unknown names must not make a quadratic search of them.
@@ -13,7 +13,7 @@ MAX_SUGGESTIONS = 100
 
 
 class Report:
-    """A list of diagnostics in the making; every code must be in the catalogue."""
+    """A list of diagnostics in the making; every code must be one of the language's."""
 
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
@@ -37,8 +37,8 @@ class Report:
         self._add(Diagnostic(code, message, span, hint, "warning", tuple(notes)))
 
     def _add(self, diagnostic: Diagnostic) -> None:
-        if diagnostic.code not in CODES:
-            raise KeyError(f"diagnostic code {diagnostic.code} is not in semantics/codes.py")
+        if FAMILY[diagnostic.code] != "language":
+            raise KeyError(f"diagnostic code {diagnostic.code} is not one of the language's (diagnostics/codes.py)")
         self.diagnostics.append(diagnostic)
 
     @property

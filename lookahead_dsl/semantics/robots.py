@@ -1,13 +1,13 @@
-"""Robots and their tasks, mutual-exclusion rules and changes during a run."""
+"""Robots and their tasks: ``robot N { ... }`` and the checks of each task."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 from ..diagnostics import Span
-from ..syntax.tree import Block, Item, Num, Statement
+from ..syntax.nodes import CalibrationBlock, RobotItem, RobotStmt, RobotToken, SchemeBlock, TaskBlock, TaskPart
 from . import grid, settings
-from .model import Calibration, Change, EventScheme, Mutex, Robot, Task, Warehouse
+from .model import Calibration, EventScheme, Robot, Task, Warehouse
 from .report import Report
 from .values import Values
 
@@ -26,9 +26,9 @@ class Fleet:
     arrived: set[int] = field(default_factory=set)  # arrivals checked so far
 
 
-def robot(statement: Statement, fleet: Fleet) -> Robot | None:
+def robot(statement: RobotStmt, fleet: Fleet) -> Robot | None:
     """A ``robot N { ... }`` statement."""
-    rid: Num = statement.fields["id"]
+    rid = statement.id
     report = fleet.report
     if rid.literal < 1:
         report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
@@ -39,21 +39,23 @@ def robot(statement: Statement, fleet: Fleet) -> Robot | None:
                      notes=((fleet.known[rid.literal], "first declared here"),))
         return None
     fleet.known[rid.literal] = rid.span
-    return _robot_body(rid.literal, statement.fields["block"], statement.span, fleet)
+    return robot_body(rid.literal, statement.items, statement.span, statement.span, fleet)
 
 
-def _robot_body(rid: int, block: Block, span: Span, fleet: Fleet) -> Robot:
-    tasks = _tasks(rid, block, fleet)
+def robot_body(rid: int, items: tuple[RobotItem, ...], body: Span, span: Span, fleet: Fleet) -> Robot:
+    """The robot a ``robot N { ... }`` body declares (a statement or an arrival);
+    ``body`` is where the body is written, ``span`` the whole statement."""
+    tasks = _tasks(rid, items, body, fleet)
     scheme, calibration, token = None, fleet.calibration, None
-    for item in block.items:
-        if isinstance(item, Block) and item.kind == "events":
+    for item in items:
+        if isinstance(item, SchemeBlock):
             scheme = settings.scheme(item, fleet.values, fleet.report, fleet.scheme)
-        elif isinstance(item, Block) and item.kind == "calibration":
+        elif isinstance(item, CalibrationBlock):
             values = settings.read_settings(item, fleet.report)
             settings.calibration_pairs({**_calibration_dict(fleet.calibration), **values}, item.span, fleet.report)
             calibration = settings.calibration(values, fleet.calibration)
-        elif isinstance(item, Item) and item.key == "token":
-            token = item.args[0]
+        elif isinstance(item, RobotToken):
+            token = item.value
     return Robot(rid, tasks, calibration, token, scheme, span)
 
 
@@ -62,40 +64,41 @@ def _calibration_dict(c: Calibration) -> dict:
             "left_sensor": c.left_sensor, "right_sensor": c.right_sensor}
 
 
-def _tasks(rid: int, block: Block, fleet: Fleet) -> tuple[Task, ...]:
-    loose = [i for i in block.items if isinstance(i, Item) and i.key in ("start", "item", "goal")]
-    blocks = [i for i in block.items if isinstance(i, Block) and i.kind == "task"]
+def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, fleet: Fleet) -> tuple[Task, ...]:
+    loose = [i for i in items if isinstance(i, TaskPart)]
+    blocks = [i for i in items if isinstance(i, TaskBlock)]
     report = fleet.report
     if loose and blocks:
         report.error("E206", f"robot {rid} has both `start/item/goal` and `task` blocks", loose[0].span,
                      "put every task in its own `task { start .. item .. goal .. }`")
         return ()
     if not loose and not blocks:
-        report.error("E205", f"robot {rid} has no task", block.span,
+        report.error("E205", f"robot {rid} has no task", span,
                      "add `start CELL item CELL goal CELL`")
         return ()
-    groups = [(loose, block.span)] if loose else [(b.items, b.span) for b in blocks]
-    tasks = [_task(rid, items, span, fleet) for items, span in groups]
+    groups = [(tuple(loose), span)] if loose else [(b.items, b.span) for b in blocks]
+    tasks = [_task(rid, parts, at, fleet) for parts, at in groups]
     return tuple(t for t in tasks if t is not None)
 
 
-def _task(rid: int, items: list[Item], span: Span, fleet: Fleet) -> Task | None:
+def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, fleet: Fleet) -> Task | None:
     found: dict[str, tuple[int | None, Span]] = {}
     first: dict[str, Span] = {}
-    for item in items:
-        if item.key in found:
-            fleet.report.error("E110", f"`{item.key}` is given twice", item.span,
-                               notes=((first[item.key], "first given here"),))
+    for part in parts:
+        if part.key in found:
+            fleet.report.error("E110", f"`{part.key}` is given twice", part.span,
+                               notes=((first[part.key], "first given here"),))
             continue
-        found[item.key] = (fleet.values.number(item.args[0]), item.args[0].span)
-        first[item.key] = item.span
-    missing = [k for k in ("start", "item", "goal") if k not in found]
+        found[part.key] = (fleet.values.number(part.cell), part.cell.span)
+        first[part.key] = part.span
+    missing = [k for k in ("start", "goal") if k not in found]
     if missing:
         fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
-                           "a task is `start CELL item CELL goal CELL`")
+                           "a task is `start CELL goal CELL`, with `item CELL` between to fetch an item")
         return None
-    start, rack, goal = (found[k][0] for k in ("start", "item", "goal"))
-    if start is None or rack is None or goal is None:  # a bad constant, already reported
+    start, goal = found["start"][0], found["goal"][0]
+    rack = found["item"][0] if "item" in found else None
+    if start is None or goal is None or ("item" in found and rack is None):  # a bad constant, already reported
         return None
     task = Task(start, rack, goal, span)
     if fleet.warehouse is not None:
@@ -104,9 +107,10 @@ def _task(rid: int, items: list[Item], span: Span, fleet: Fleet) -> Task | None:
 
 
 def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
-    """Cells in the grid, the item a rack, start and goal free, everything reachable."""
+    """Cells in the grid, the item (when there is one) a rack, start and goal
+    free, everything reachable."""
     size = w.rows * w.cols
-    ok = all(grid.in_grid(getattr(task, k), size, at[k], report, k) for k in ("start", "item", "goal"))
+    ok = all(grid.in_grid(cell, size, at[key], report, key) for key, cell in task.stops)
     if not ok:
         return
     for key in ("start", "goal"):
@@ -116,31 +120,38 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
             report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key],
                          "robots start and end on free cells")
             ok = False
-    if task.item not in w.rack_cells:
+    item = task.item
+    if item is None:
+        if ok and not w.connected(task.start, task.goal):
+            report.error("E303", f"robot {rid} cannot get from its start {task.start} to its goal {task.goal}",
+                         at["goal"], "racks and blocked cells wall it in")
+        return
+    if item not in w.rack_cells:
         racks = sorted(w.rack_cells)
-        near = min(racks, key=lambda r: (abs(r - task.item), r)) if racks else None
-        report.error("E302", f"robot {rid}'s item {task.item} is not a storage cell", at["item"],
+        near = min(racks, key=lambda r: (abs(r - item), r)) if racks else None
+        report.error("E302", f"robot {rid}'s item {item} is not a storage cell", at["item"],
                      f"the nearest storage cell is {near}" if near is not None else "add `storage CELLS` to the warehouse")
         return
     if ok:
-        _paths(rid, task, at, w, report)
+        _paths(rid, task.start, item, task.goal, at, w, report)
 
 
-def _paths(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: Report) -> None:
-    entry, _, leave = w.rack_passage(task.item)
-    rack = w.rack(task.item)
-    assert rack is not None, f"check_task found {task.item} among the racks"
+def _paths(rid: int, start: int, item: int, goal: int, at: dict[str, Span], w: Warehouse, report: Report) -> None:
+    """The robot can reach rack ``item`` on its entry side and its goal from the other side."""
+    entry, _, leave = w.rack_passage(item)
+    rack = w.rack(item)
+    assert rack is not None, f"check_task found {item} among the racks"
     side = rack.entry
     for cell, what in ((entry, f"entered from the {side}"), (leave, "left on the other side")):
         if cell is None or not w.is_free(cell):
             reason = "the grid ends there" if cell is None else f"cell {cell} is not free"
-            report.error("E307", f"rack {task.item} cannot be {what}: {reason}", at["item"],
+            report.error("E307", f"rack {item} cannot be {what}: {reason}", at["item"],
                          "change the rack's side with `storage CELL from SIDE`")
             return
     assert entry is not None and leave is not None, "the loop above returns when either is off the grid"
-    if not w.connected(task.start, entry):
-        report.error("E303", f"robot {rid} cannot get from its start {task.start} to cell {entry}, "
-                     f"where it enters rack {task.item}", at["item"], "racks and blocked cells wall it in")
-    elif not w.connected(leave, task.goal):
-        report.error("E303", f"robot {rid} cannot get from rack {task.item} (leaving at {leave}) to its "
-                     f"goal {task.goal}", at["goal"], "racks and blocked cells wall it in")
+    if not w.connected(start, entry):
+        report.error("E303", f"robot {rid} cannot get from its start {start} to cell {entry}, "
+                     f"where it enters rack {item}", at["item"], "racks and blocked cells wall it in")
+    elif not w.connected(leave, goal):
+        report.error("E303", f"robot {rid} cannot get from rack {item} (leaving at {leave}) to its "
+                     f"goal {goal}", at["goal"], "racks and blocked cells wall it in")

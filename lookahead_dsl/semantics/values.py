@@ -12,7 +12,7 @@ from typing import Sequence
 
 from ..diagnostics import Span
 from ..syntax.grammar import keywords
-from ..syntax.tree import Area, Num, Range, Statement
+from ..syntax.nodes import Area, ConstStmt, MutexCell, Num, Range, Statement
 from .report import Report
 
 # Expanding a range larger than this is surely a typo (and would eat memory).
@@ -37,7 +37,7 @@ def reserve(report: Report, count: int, at: Span) -> bool:
     return True
 
 
-def list_span(items: list) -> Span:
+def list_span(items: Sequence) -> Span:
     """From the first item of a list to the end of its last."""
     first, last = items[0].span, items[-1].span
     return Span(first.file, first.line, first.col, last.end_line, last.end_col)
@@ -54,17 +54,15 @@ class Values:
 
     def declare_all(self, statements: list[Statement]) -> None:
         """Define every ``const`` in order; a constant may use earlier ones."""
-        later = {s.fields["name"].text: s.fields["name"].span for s in statements if s.kind == "const"}
-        for s in statements:
-            if s.kind != "const":
-                continue
-            name = s.fields["name"]
-            later.pop(name.text, None)
+        consts = [s for s in statements if isinstance(s, ConstStmt)]
+        later = {s.name.text: s.name.span for s in consts}
+        for s in consts:
+            later.pop(s.name.text, None)
             self.pending = later
-            self._define(name.text, name.span, s.fields["cells"])
+            self._define(s.name.text, s.name.span, s.cells)
         self.pending = {}
 
-    def _define(self, name: str, span: Span, cells: list) -> None:
+    def _define(self, name: str, span: Span, cells: Sequence[MutexCell]) -> None:
         if name in keywords():
             self.report.error("E106", f"`{name}` is a reserved word and cannot name a constant", span,
                               "choose another name, e.g. `" + name.upper() + "`")
@@ -99,7 +97,7 @@ class Values:
             return None
         return values[0] if values else None
 
-    def _lookup(self, num: Num):
+    def _lookup(self, num: Num) -> tuple[list[int], bool, Span] | None:
         assert num.name is not None
         if num.name in self.constants:
             return self.constants[num.name]
@@ -114,12 +112,12 @@ class Values:
                           hint or "define it first: `const " + num.name + " = 12`")
         return None
 
-    def cells(self, items: list, areas: dict[str, int] | None = None) -> list[tuple[int, Span]]:
+    def cells(self, items: Sequence[MutexCell], areas: dict[str, int] | None = None) -> list[tuple[int, Span]]:
         """Expand numbers, ranges and list constants to (value, where) pairs."""
         chunks = self._chunks(items, areas)
         return [(v, span) for chunk, span in chunks for v in chunk] if chunks is not None else []
 
-    def _size(self, items: list) -> int:
+    def _size(self, items: Sequence[MutexCell]) -> int:
         """How many cells ``items`` expand to, found without expanding (or reporting)."""
         size = 0
         for item in items:
@@ -140,7 +138,7 @@ class Values:
         found = self.constants.get(num.name)
         return found[0][0] if found is not None and not found[1] and found[0] else None
 
-    def _chunks(self, items: list, areas: dict[str, int] | None = None) -> list[tuple[Sequence[int], Span]] | None:
+    def _chunks(self, items: Sequence[MutexCell], areas: dict[str, int] | None = None) -> list[tuple[Sequence[int], Span]] | None:
         """Each item's values and where it is, or None when the list is too large (E116)."""
         if items and not reserve(self.report, self._size(items), list_span(items)):
             return None
@@ -156,7 +154,7 @@ class Values:
                 if found is not None:
                     out.append((found[0], item.span))
             else:
-                out.append(((item.value,), item.span))
+                out.append(((item.literal,), item.span))
         return out
 
     def _range(self, item: Range) -> Sequence[int]:

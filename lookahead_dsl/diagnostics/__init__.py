@@ -8,8 +8,9 @@ Rendered the way compilers print them::
     help: did you mean robot 1?
 
 Stages never print; they return or raise :class:`Diagnostic` objects and the
-command line renders them.  The catalogue of codes lives in
-:mod:`lookahead_dsl.semantics.codes` (language) and beside the file readers.
+command line renders them.  Every code is in the one catalogue,
+:mod:`lookahead_dsl.diagnostics.codes`; a diagnostic with any other code is
+refused where it is made.
 
 Whatever a diagnostic quotes may come from a hostile file: control
 characters are escaped and a quoted word is cut to :data:`MAX_QUOTED`
@@ -26,6 +27,8 @@ import stat
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Collection, Iterable, Sequence
+
+from .codes import CODES
 
 MAX_FILE_BYTES = 16 * 1024 * 1024  # 16 MiB, every file a reader opens
 MAX_QUOTED = 80  # characters of a word quoted in a message
@@ -57,6 +60,8 @@ class Diagnostic:
     notes: tuple[tuple[Span, str], ...] = field(default=())
 
     def __post_init__(self) -> None:
+        if self.code not in CODES:
+            raise KeyError(f"diagnostic code {self.code} is not in the catalogue (diagnostics/codes.py)")
         # frozen: the cleaned texts replace the given ones once, here
         object.__setattr__(self, "message", _clean(self.message))
         if self.hint is not None:
