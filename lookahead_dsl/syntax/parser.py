@@ -111,6 +111,7 @@ def _run(text: str, file: str, max_tokens: int = MAX_TOKENS):
             found.append(token)
             if len(found) + len(COMMENTS.comments) > max_tokens:
                 raise TooManyTokens(token)
+            COMMENTS.limit = max_tokens - len(found)  # what comments may still take
         raw = interactive.feed_eof(found[-1] if found else None)
     except UnexpectedInput as exc:
         COMMENTS.limit = None  # the diagnostic replays the parse up to the error
@@ -145,7 +146,7 @@ def _too_many(token: Token, file: str) -> Diagnostic:
     at = token_span(file, token)
     return Diagnostic("E007", f"more than {MAX_TOKENS:,} words, numbers and comments: a spec and its "
                       "includes hold at most that many", at,
-                      "split the spec, or use ranges (`12..40`) and constants for long lists")
+                      "write long lists as ranges (`12..40`) and name them once with `const`")
 
 
 _DIGITS = re.compile(r"[0-9]+")
