@@ -26,6 +26,7 @@ from .automata import (  # noqa: E402
     meet,
     nonconflict,
     parity_renumbering,
+    product_size,
     reachable,
     relabel,
     selfloop,
@@ -48,6 +49,7 @@ __all__ += [
     "meet",
     "nonconflict",
     "parity_renumbering",
+    "product_size",
     "reachable",
     "relabel",
     "selfloop",
@@ -182,8 +184,9 @@ from .export.render import RenderError, render_automaton, render_grid  # noqa: E
 __all__ += ["RenderError", "grid_dot", "render_automaton", "render_grid"]
 
 from .export.replay import render_replay  # noqa: E402
+from .export.replay_trace import read_trace  # noqa: E402
 
-__all__ += ["render_replay"]
+__all__ += ["render_replay", "read_trace"]
 
 
 # --- firmware ----------------------------------------------------------------

@@ -433,3 +433,15 @@ def test_an_import_of_the_whole_map_loads_back(tmp_path):
     assert done.returncode == 0, done.stderr
     grid = read_map(str(MAP))
     _same_model(api.load(str(out)), movingai_model(grid, read_scenario(str(SCEN), grid), robots=200).model)
+
+
+def test_a_map_larger_than_a_warehouse_must_be_cropped():
+    from lookahead_dsl.semantics.grid import MAX_CELLS as LIMIT
+
+    rows = ["." * 300] * 300
+    grid = parse_map(f"type octile\nheight 300\nwidth 300\nmap\n" + "\n".join(rows) + "\n", "big.map")
+    agents = parse_scenario("version 1\n0\tbig.map\t300\t300\t0\t0\t9\t9\t18\n", "big.scen", grid)
+    with pytest.raises(ImportOptionError, match=f"more than the {LIMIT:,} a warehouse may have"):
+        movingai_model(grid, agents)
+    done = movingai_model(grid, agents, crop=Crop(0, 0, 99, 99))
+    assert done.model.warehouse.rows * done.model.warehouse.cols == 10_000 <= LIMIT

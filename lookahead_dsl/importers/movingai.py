@@ -7,8 +7,10 @@ A ``.map`` is four header lines (``type octile``, ``height H``, ``width W``,
 map file, map width, map height, start x, start y, goal x, goal y, optimal
 length (x the column, y the row, both from 0 at the top left).
 
-Files are read bounded (a regular file of at most :data:`MAX_BYTES`, at most
-:data:`MAX_CELLS` cells); every problem is a positioned diagnostic
+Files are read bounded: a regular file of at most :data:`MAX_BYTES`
+(:func:`~lookahead_dsl.diagnostics.read_limited`), a map of at most
+:data:`MAX_CELLS` cells (more than a warehouse holds, so that a part of a
+larger map can be cropped).  Every problem is a positioned diagnostic
 (E930-E935), all of them collected, at most :data:`MAX_ERRORS` per file.
 
 >>> grid = parse_map("type octile\\nheight 2\\nwidth 3\\nmap\\n..@\\n.T.\\n", "tiny.map")
@@ -23,12 +25,11 @@ from __future__ import annotations
 
 import math
 import os
-import stat
 from dataclasses import dataclass
 
-from ..diagnostics import Diagnostic, DiagnosticError, Span
+from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
 
-MAX_BYTES = 16 * 1024 * 1024  # the largest published maps and scenarios are a few MB
+MAX_BYTES = MAX_FILE_BYTES  # 16 MiB; the largest published maps and scenarios are a few MB
 MAX_CELLS = 4096 * 4096
 MAX_ERRORS = 20
 FREE = frozenset(".GS")
@@ -83,26 +84,16 @@ class _Report:
 def read_text(path: str, what: str) -> str:
     """A regular file of at most MAX_BYTES as text; E930 when it is not."""
     try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        data = read_limited(path, MAX_BYTES)
+    except FileRefused as exc:
+        raise _unreadable(path, what, f"it {exc}") from None
     except OSError as exc:
         raise _unreadable(path, what, exc.strerror or str(exc)) from None
-    try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise _unreadable(path, what, "not a regular file")
-        with os.fdopen(fd, "rb", closefd=False) as handle:
-            data = handle.read(MAX_BYTES + 1)
-    except OSError as exc:
-        raise _unreadable(path, what, exc.strerror or str(exc)) from None
-    finally:
-        os.close(fd)
-    if len(data) > MAX_BYTES:
-        raise _unreadable(path, what, f"larger than {MAX_BYTES // (1024 * 1024)} MiB")
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        before = data[: exc.start].decode("utf-8", errors="replace")
-        line = before.count("\n") + 1
-        col = len(before) - (before.rfind("\n") + 1) + 1
+        before = data[: exc.start].decode("utf-8", errors="replace").split("\n")
+        line, col = len(before), len(before[-1]) + 1
         raise DiagnosticError(Diagnostic(
             "E930", f"`{path}` is not text (byte 0x{data[exc.start]:02x})",
             Span(path, line, col, line, col + 1), f"a MovingAI {what} file is plain ASCII text")) from None

@@ -9,7 +9,8 @@ goal for the delivery.
 
 ``crop`` keeps a rectangle of the map (both corners included) and the
 agents whose start and goal lie in it and are still connected inside it;
-``robots`` then takes the first N of them.
+``robots`` then takes the first N of them.  A warehouse holds at most
+``semantics.grid.MAX_CELLS`` cells: a larger map must be cropped.
 
 >>> from lookahead_dsl.importers.movingai import parse_map, parse_scenario
 >>> grid = parse_map("type octile\\nheight 2\\nwidth 3\\nmap\\n..@\\n...\\n", "tiny.map")
@@ -24,6 +25,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from ..semantics.grid import MAX_CELLS as MAX_GRID_CELLS
 from ..semantics.model import Lookahead, Model, Mutex, Robot, Task, Warehouse
 from .movingai import Agent, GridMap
 
@@ -125,6 +127,10 @@ def _check_crop(area: Crop, grid: GridMap) -> None:
         raise ImportOptionError(
             f"--crop {area.x0},{area.y0},{area.x1},{area.y1} is not a rectangle of the map "
             f"(x 0..{grid.width - 1}, y 0..{grid.height - 1}, X0 <= X1, Y0 <= Y1)")
+    if area.width * area.height > MAX_GRID_CELLS:
+        raise ImportOptionError(
+            f"{area.width} x {area.height} = {area.width * area.height:,} cells are more than the "
+            f"{MAX_GRID_CELLS:,} a warehouse may have: --crop X0,Y0,X1,Y1 a part of the map")
 
 
 def _obstacles(grid: GridMap, area: Crop) -> list[int]:

@@ -122,7 +122,7 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
             ok = False
     item = task.item
     if item is None:
-        if ok and task.goal not in w.reachable(task.start):
+        if ok and not w.connected(task.start, task.goal):
             report.error("E303", f"robot {rid} cannot get from its start {task.start} to its goal {task.goal}",
                          at["goal"], "racks and blocked cells wall it in")
         return
@@ -149,9 +149,9 @@ def _paths(rid: int, start: int, item: int, goal: int, at: dict[str, Span], w: W
                          "change the rack's side with `storage CELL from SIDE`")
             return
     assert entry is not None and leave is not None, "the loop above returns when either is off the grid"
-    if entry not in w.reachable(start):
+    if not w.connected(start, entry):
         report.error("E303", f"robot {rid} cannot get from its start {start} to cell {entry}, "
                      f"where it enters rack {item}", at["item"], "racks and blocked cells wall it in")
-    elif goal not in w.reachable(leave):
+    elif not w.connected(leave, goal):
         report.error("E303", f"robot {rid} cannot get from rack {item} (leaving at {leave}) to its "
                      f"goal {goal}", at["goal"], "racks and blocked cells wall it in")
