@@ -425,14 +425,13 @@ def test_the_golden_crop_runs_safely_along_shortest_paths():
     assert run["events_fired"] == moves
 
 
-def test_an_import_of_the_whole_map_loads_back(tmp_path):
+def test_the_import_of_the_whole_map_loads_back(tmp_path, full):
     from lookahead_dsl import api
 
-    out = tmp_path / "w200.des"
-    done = _import(str(MAP), str(SCEN), "--robots", "200", "-o", str(out))
+    out = tmp_path / "w.des"
+    done = _import(str(MAP), str(SCEN), "-o", str(out))
     assert done.returncode == 0, done.stderr
-    grid = read_map(str(MAP))
-    _same_model(api.load(str(out)), movingai_model(grid, read_scenario(str(SCEN), grid), robots=200).model)
+    _same_model(api.load(str(out)), full.model)
 
 
 def test_a_map_larger_than_a_warehouse_must_be_cropped():
