@@ -140,7 +140,7 @@ def check_log(records: list[dict], model) -> dict:
     fired = []
     most_moving = 0
     for rec in records:
-        kind = rec.get("kind")
+        kind = rec.kind
         if kind == "permit":
             key = (rec["robot"], rec["seq"])
             if key in seen_permits:
@@ -164,7 +164,7 @@ def check_log(records: list[dict], model) -> dict:
             assert len(cells) == len(set(cells)), f"two robots in one cell after {rec}"
         elif kind == "fault":
             flight.pop(rec["robot"], None)
-    ends = [r for r in records if r.get("kind") == "end"]
+    ends = [r for r in records if r.kind == "end"]
     return {"fired": fired, "at": at, "most_moving": most_moving,
             "outcome": ends[-1]["outcome"] if ends else None,
             "delivered": sorted(r for r, c in at.items() if c == wh.delivery_cell)}

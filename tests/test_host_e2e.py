@@ -85,9 +85,9 @@ def _outstanding_acked(log: Path, rid: int):
     """The seq of robot ``rid``'s permit that is acknowledged but not done, if any."""
     acked, done = set(), set()
     for rec in read_log(log):
-        if rec.get("robot") == rid and rec.get("kind") == "ack":
+        if rec.get("robot") == rid and rec.kind == "ack":
             acked.add(rec["seq"])
-        if rec.get("robot") == rid and rec.get("kind") == "done":
+        if rec.get("robot") == rid and rec.kind == "done":
             done.add(rec["seq"])
     pending = acked - done
     return max(pending) if pending and len(done) >= 3 else None
@@ -95,8 +95,8 @@ def _outstanding_acked(log: Path, rid: int):
 
 def _host_record(log: Path, rid: int) -> tuple[int, str]:
     """(cell, heading) of ``rid`` after its last done, per the log."""
-    permits = {r["seq"]: r for r in read_log(log) if r.get("kind") == "permit" and r["robot"] == rid}
-    dones = [r for r in read_log(log) if r.get("kind") == "done" and r["robot"] == rid]
+    permits = {r["seq"]: r for r in read_log(log) if r.kind == "permit" and r["robot"] == rid}
+    dones = [r for r in read_log(log) if r.kind == "done" and r["robot"] == rid]
     if not dones:
         return 0, "south"
     last = dones[-1]
@@ -114,7 +114,7 @@ def test_robot_killed_mid_move_and_restarted(tmp_path):
         procs[2].kill()
         procs[2].wait()
         # The operator puts the robot back where the host last saw it stand.
-        _wait_for(lambda: any(r.get("kind") == "silent" and r["robot"] == 2 for r in read_log(log)),
+        _wait_for(lambda: any(r.kind == "silent" and r["robot"] == 2 for r in read_log(log)),
                   20, "the server to notice the silence")
         cell, heading = _host_record(log, 2)
         procs[2] = start_fake_robot(fw / "robot2" / "main.py", robot_pose(model, 2, cell, heading),
@@ -126,7 +126,7 @@ def test_robot_killed_mid_move_and_restarted(tmp_path):
     records = read_log(log)
     figures = _assert_delivered(model, tmp_path, records)
     assert len(figures["fired"]) == 53
-    permits = [r for r in records if r.get("kind") == "permit" and r["robot"] == 2 and r["seq"] == seq]
+    permits = [r for r in records if r.kind == "permit" and r["robot"] == 2 and r["seq"] == seq]
     assert len(permits) == 1  # the interrupted move kept its seq: re-sent, never re-issued
     print(f"\nrobot 2 killed during seq {seq}, restarted at {cell} facing {heading}; delivered")
 
@@ -139,10 +139,10 @@ def test_server_killed_mid_run_and_resumed(tmp_path):
     fw = firmware(model, tmp_path / "fw", port)
     procs = _start_robots(model, tmp_path, fw)
     try:
-        _wait_for(lambda: sum(r.get("kind") == "done" for r in read_log(log)) >= 20, 60, "20 events")
+        _wait_for(lambda: sum(r.kind == "done" for r in read_log(log)) >= 20, 60, "20 events")
         server.kill()
         before = read_log(log)
-        fired_before = sum(r.get("kind") == "done" for r in before)
+        fired_before = sum(r.kind == "done" for r in before)
         time.sleep(0.5)
         resumed = Server(tmp_path, "--resume", str(log), "--port", str(port),
                          "--heartbeat", str(SERVER_HEARTBEAT), name="resumed")

@@ -13,6 +13,7 @@ from hypothesis import given, settings, strategies as st
 from host_support import load_model
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.host.fleet import Fleet, pair_safe
+from lookahead_dsl.host.journal import Record
 from lookahead_dsl.online.policy import ChoicePolicy
 from lookahead_dsl.semantics.model import Change, Robot, Task
 from lookahead_dsl.warehouse.robots import resume_model
@@ -33,12 +34,17 @@ def held_ok(fleet: Fleet) -> None:
     assert not {p.dst for p in fleet.outstanding()} & set(fleet.sup.obstacles)
 
 
+def done_record(fleet: Fleet, p) -> Record:
+    """The log's record of permit ``p``'s done, as the server writes it."""
+    return Record.make("done", robot=p.robot, seq=p.seq, cell=p.dst, event=p.event, count=fleet.fired + 1)
+
+
 def drive(fleet: Fleet, rng: random.Random, ready=None, limit: int = 2000):
     """Complete outstanding moves in a random order; returns (outcome, records, most moving)."""
     records, most = [], 0
     for _ in range(limit):
         while fleet.change_ready():
-            records.append({"kind": "change"})
+            records.append(Record.make("change", count=fleet.fired))
             fleet.apply_changes()
         ids = set(fleet.state) if ready is None else ready(fleet)
         for p in fleet.propose(ids):
@@ -53,7 +59,7 @@ def drive(fleet: Fleet, rng: random.Random, ready=None, limit: int = 2000):
         assert flying, "nothing under way and no outcome: the run is stranded"
         p = rng.choice(flying)
         assert fleet.check_done(p.robot, p.seq, p.dst) is None
-        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
+        records.append(done_record(fleet, p))
         fleet.apply_done(p.robot, p.seq)
         held_ok(fleet)
     raise AssertionError("no outcome")
@@ -69,7 +75,7 @@ def test_any_report_order_delivers_the_case_study_safely(seed):
     assert most >= 2
     again = Fleet(case_study())
     for rec in records:
-        again.replay(rec)
+        assert again.replay(rec) is None, rec
     assert again.state == fleet.state and again.fired == fleet.fired
 
 
@@ -168,8 +174,9 @@ def test_the_others_are_replanned_around_a_removed_robot():
         rng = random.Random(seed)
         fleet, victim = Fleet(case_study()), 1 + seed % 3
         records = step_randomly(fleet, rng, rng.randint(3, 25))
-        fleet.remove(victim)
-        records.append({"kind": "remove", "robot": victim})
+        cells = sorted(c for c in fleet.held_by(victim) if not fleet.exempt(c))
+        fleet.remove(victim, cells)
+        records.append(Record.make("remove", robot=victim, cells=cells))
         assert cut_off(fleet) == []
         while fleet.outcome() is None:
             records += step_randomly(fleet, rng, 1)
@@ -178,12 +185,12 @@ def test_the_others_are_replanned_around_a_removed_robot():
         outcomes.append(fleet.outcome())
         again = Fleet(case_study())
         for rec in records:
-            again.replay(rec)
+            assert again.replay(rec) is None, rec
         assert again.state == fleet.state and again.sup.obstacles == fleet.sup.obstacles
     assert outcomes.count("delivered") >= 15, outcomes
 
 
-def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[dict]:
+def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[Record]:
     """Permit what may go, then finish one move at random, ``count`` times."""
     records = []
     for _ in range(count):
@@ -191,8 +198,8 @@ def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[dict]:
             fleet.issue(p)
             records.append(p.record())
         p = rng.choice(fleet.outstanding())
+        records.append(done_record(fleet, p))
         fleet.apply_done(p.robot, p.seq)
-        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
     return records
 
 
@@ -206,7 +213,7 @@ def test_changes_during_a_run_robot_arrives_and_one_fails():
     assert fleet.slots[4].status == "active"
     assert fleet.slots[3].status == "removed"
     assert outcome in ("delivered", "blocked")
-    assert sum(r["kind"] == "change" for r in records) >= 1
+    assert sum(r.kind == "change" for r in records) >= 1
     if outcome == "delivered":
         assert fleet.state[4] in fleet.sup.robot_model(4).automaton.marked
 
@@ -220,11 +227,11 @@ def test_the_changes_spec_delivers_in_any_report_order_and_new_tasks_start_where
         fleet = Fleet(model)
         outcome, records, most = drive(fleet, random.Random(seed))
         assert outcome == "delivered", (seed, fleet.last_reason)
-        permits = [r for r in records if r["kind"] == "permit"]
+        permits = [r for r in records if r.kind == "permit"]
         from_parking = [r for r in permits if r["robot"] == 1 and r["from"] == 0]
         assert len(from_parking) == 1, from_parking  # only the very first move
-        changes = [i for i, r in enumerate(records) if r["kind"] == "change"]
-        assert not any(r["kind"] == "permit" and r["to"] == 54 for r in records[changes[-1]:])
+        changes = [i for i, r in enumerate(records) if r.kind == "change"]
+        assert not any(r.kind == "permit" and r["to"] == 54 for r in records[changes[-1]:])
         assert most >= 2
 
 

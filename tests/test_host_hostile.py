@@ -90,12 +90,12 @@ def test_hostile_flood_during_a_run(tmp_path):
                               tmp_path / f"trace{k}.jsonl") for k in (1, 2, 3)]
     try:
         deadline = time.monotonic() + 30
-        while sum(r.get("kind") == "done" for r in read_log(log)) < 3 and time.monotonic() < deadline:
+        while sum(r.kind == "done" for r in read_log(log)) < 3 and time.monotonic() < deadline:
             time.sleep(0.05)
         before = rss_kib(server.proc.pid)
         replay = [json.dumps({"type": "permit", "seq": r["seq"], "event": r["event"], "dir": r["dir"],
                               "from": r["from"], "to": r["to"]}).encode()
-                  for r in read_log(log) if r.get("kind") == "permit"]
+                  for r in read_log(log) if r.kind == "permit"]
         rng = random.Random(7)
         payloads = hostile_payloads(rng, HOSTILE - BIG_LINES, replay)
         sent: list[int] = []
@@ -112,7 +112,7 @@ def test_hostile_flood_during_a_run(tmp_path):
             time.sleep(0.05)
         flood_s = time.monotonic() - t0
         after = rss_kib(server.proc.pid) if server.proc.poll() is None else None
-        done_during = sum(r.get("kind") == "done" for r in read_log(log))
+        done_during = sum(r.kind == "done" for r in read_log(log))
         rc = server.wait(120)
     finally:
         stop_all(procs)
@@ -121,7 +121,7 @@ def test_hostile_flood_during_a_run(tmp_path):
     figures = check_log(records, model)
     assert figures["outcome"] == "delivered" and figures["delivered"] == [1, 2, 3]
     assert len(figures["fired"]) == 53  # nothing lost, nothing fired twice
-    rejected = [r for r in records if r.get("kind") == "rejected"]
+    rejected = [r for r in records if r.kind == "rejected"]
     assert sum(sent) == HOSTILE
     assert len(rejected) >= HOSTILE * 0.99, len(rejected)
     assert done_during < 53, "the flood ended after the run: it was not during the run"

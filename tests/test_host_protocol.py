@@ -11,7 +11,7 @@ import socket
 import pytest
 
 from lookahead_dsl.host import protocol
-from lookahead_dsl.host.journal import Journal, read_journal
+from lookahead_dsl.host.journal import FORMAT, Journal, Record, RecordError, chain_hash, read_journal
 from lookahead_dsl.host.mailbox import (
     MAX_FRAME, FrameReader, bluetooth_available, decode_frame, decode_text, encode_frame,
     encode_text, rfcomm_listener,
@@ -110,17 +110,50 @@ def test_rfcomm_needs_bluetooth():
         rfcomm_listener("00:00:00:00:00:00")
 
 
-def test_journal_syncs_appends_and_survives_a_torn_last_line(tmp_path):
+def test_journal_chains_appends_and_survives_a_torn_last_line(tmp_path):
     path = tmp_path / "run.jsonl"
     j = Journal(path)
-    j.append({"kind": "start", "robots": [1]})
-    j.append({"kind": "permit", "robot": 1, "seq": 1})
+    j.append(Record.make("start", format=FORMAT, spec="x.des", spec_hash="0" * 64, robots=[1], settings={}))
+    j.append(Record.make("permit", robot=1, seq=1, event=15, dir="south", **{"from": 0, "to": 7}))
     j.close()
     with open(path, "ab") as f:
-        f.write(b'{"kind": "done", "rob')  # the crash came mid-write
-    assert [r["kind"] for r in read_journal(path)] == ["start", "permit"]
-    j = Journal(path, fresh=False)
-    j.append({"kind": "done", "robot": 1, "seq": 1})
+        f.write(b'{"i": 3, "kind": "done", "rob')  # the crash came mid-write
+    recs = read_journal(path)
+    assert [(r.index, r.kind) for r in recs] == [(1, "start"), (2, "permit")]
+    assert recs[1]["to"] == 7 and recs[1].durable
+    j = Journal(path, fresh=False, after=recs[-1])
+    j.append(Record.make("done", robot=1, seq=1, cell=7, event=15, count=1))
     j.close()
-    assert [r["kind"] for r in read_journal(path)] == ["start", "permit", "done"]
+    recs = read_journal(path)
+    assert [r.kind for r in recs] == ["start", "permit", "done"]
     assert path.read_bytes().endswith(b"\n")
+    lines = path.read_bytes().split(b"\n")
+    assert lines[1].startswith(b'{"i": 2, "kind": "permit", ') and b', "h": "' in lines[1]
+    # The chain: each hash covers the previous hash and the line's own bytes.
+    prev = ""
+    for raw, rec in zip(lines, recs):
+        body = raw[: raw.index(b', "h": ')] + b"}"
+        assert rec.chain == chain_hash(prev, body)
+        prev = rec.chain
+
+
+def test_a_record_is_checked_against_its_kind():
+    with pytest.raises(RecordError):
+        Record.make("permit", robot=1, seq=1)  # fields missing
+    with pytest.raises(RecordError):
+        Record.make("done", robot="1", seq=1, cell=7, event=15, count=1)
+    with pytest.raises(RecordError):
+        Record.make("teleport", robot=1)
+
+
+@pytest.mark.parametrize("raw,reason", [
+    (b"[" * 2000 + b"\n", "nested too deep"),
+    (b'{"type": "fault", "seq": 1, "reason": ' + b"[" * 1500 + b"\n", "nested too deep"),
+])
+def test_deeply_nested_json_is_a_protocol_error(raw, reason):
+    with pytest.raises(ProtocolError) as exc:
+        decode_line(raw[:MAX_LINE])
+    assert exc.value.reason == reason
+    with pytest.raises(ProtocolError) as exc:
+        decode_text(raw[:MAX_LINE].rstrip(b"\n") + b"\0")
+    assert exc.value.reason == reason

@@ -115,12 +115,17 @@ def test_duplicate_stale_and_out_of_order_reports_are_rejected_without_harm(tmp_
         assert (p2["seq"], p2["from"]) == (2, 7)
         await asyncio.sleep(0.2)
         task.cancel()
+        await asyncio.gather(task, return_exceptions=True)  # the server closes its log
         recs = read_journal(tmp_path / "run.jsonl")
-        assert [r["seq"] for r in recs if r["kind"] == "done"] == [1]
-        reasons = [r["reason"] for r in recs if r["kind"] == "rejected"]
-        assert len(reasons) == 7, reasons
+        assert [r["seq"] for r in recs if r.kind == "done"] == [1]
+        # The first five rejections of a peer are logged one by one, the rest summed up.
+        reasons = [r["reason"] for r in recs if r.kind == "rejected"]
+        summed = [r for r in recs if r.kind == "rejections"]
+        assert len(reasons) == 5 and len(summed) == 1, (reasons, summed)
+        assert summed[0]["robot"] == 1 and summed[0]["peer"] == "127.0.0.1"
+        assert summed[0]["counts"] == {"message type not for the host": 1, "duplicate fault N": 1}
         assert any("never issued" in r for r in reasons) and any("duplicate done" in r for r in reasons)
-        assert any("goes to 7" in r for r in reasons) and any("not for the host" in r for r in reasons)
+        assert any("goes to 7" in r for r in reasons)
     run(main())
 
 
@@ -187,11 +192,11 @@ def test_a_silent_robot_is_stopped_then_waited_for_or_removed(tmp_path, on_silen
 
     result, p = run(main())
     recs = read_journal(tmp_path / "run.jsonl")
-    assert any(r["kind"] == "silent" and r["robot"] == 2 for r in recs)
+    assert any(r.kind == "silent" and r["robot"] == 2 for r in recs)
     assert result.outcome == "delivered"
     if on_silence == "remove":
         assert result.removed == (2,)
-        removed = next(r for r in recs if r["kind"] == "remove")
+        removed = next(r for r in recs if r.kind == "remove")
         assert removed["cells"] == sorted({p["to"]} - {0})
         assert result.events_fired == 37  # robots 1 and 3: 21 + 16 moves
     else:
@@ -247,15 +252,15 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
     assert result.outcome == "delivered"
     # A change takes effect once its step is reached and the moves under way
     # (at most one per robot) have finished.
-    counts = [r["count"] for r in recs if r["kind"] == "change"]
+    counts = [r["count"] for r in recs if r.kind == "change"]
     assert len(counts) == 4 and counts == sorted(counts)
     assert all(step <= n < step + len(tokens) for step, n in zip((20, 30, 45, 50), counts)), counts
     assert result.removed == (3,)  # it failed
     assert robots[4].moves and robots[4].delivered  # the late robot did its task
-    first4 = next(r for r in recs if r["kind"] == "permit" and r["robot"] == 4)
-    assert sum(r["kind"] == "done" for r in recs[:recs.index(first4)]) >= 20
-    after_block = recs[[i for i, r in enumerate(recs) if r["kind"] == "change"][-1]:]
-    assert not any(r["kind"] == "permit" and r["to"] == 54 for r in after_block)
+    first4 = next(r for r in recs if r.kind == "permit" and r["robot"] == 4)
+    assert sum(r.kind == "done" for r in recs[:recs.index(first4)]) >= 20
+    after_block = recs[[i for i, r in enumerate(recs) if r.kind == "change"][-1]:]
+    assert not any(r.kind == "permit" and r["to"] == 54 for r in after_block)
 
 
 @pytest.mark.parametrize("which", ["--port", "--view-port"])

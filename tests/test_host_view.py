@@ -75,7 +75,7 @@ def test_live_page_shows_each_robot_where_the_server_says(tmp_path):
     driver.start()
     try:
         deadline = time.monotonic() + 30
-        while sum(r.get("kind") == "done" for r in read_log(log)) < sum(HOLD.values()):
+        while sum(r.kind == "done" for r in read_log(log)) < sum(HOLD.values()):
             assert time.monotonic() < deadline, "the robots did not make their moves"
             time.sleep(0.05)
         url = f"http://127.0.0.1:{server.view_port}/"

@@ -1,7 +1,9 @@
 """``lookahead serve FILE``: the permit server for the spec's robots.
 
 Prints one line per permit and report as the run goes, and exits 0 when every
-robot is delivered, 1 when the run blocks (docs/host.md, docs/protocol.md).
+robot is delivered, 1 when the run blocks or the log cannot be written
+(docs/host.md, docs/protocol.md).  Every string a client sent is printed
+escaped (:func:`shown`): a robot cannot steer the operator's terminal.
 """
 
 from __future__ import annotations
@@ -10,11 +12,15 @@ import argparse
 import asyncio
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from .. import api
 from ..diagnostics import Diagnostic, DiagnosticError
-from ..semantics.model import Model
+from ..semantics.model import Model, fleet
+
+if TYPE_CHECKING:  # the host is imported when `serve` runs, not for every command
+    from ..host import ServeResult
+    from ..host.journal import Record
 from . import _output
 
 
@@ -44,6 +50,9 @@ def register(subparsers) -> None:
     p.add_argument("--guard", choices=("off", "filter", "rescue"), default=None,
                    help="the blocking answer of the online supervisor (default: the spec's "
                    "`guard`, or rescue when its lookahead line names none)")
+    p.add_argument("--max-clients", type=_output.positive_number("--max-clients"), default=None,
+                   metavar="N", help="connections open at once (default: the spec's robots + 64; "
+                   "at least its robots)")
     p.add_argument("--quiet", action="store_true", help="print only the outcome")
     p.set_defaults(func=run)
 
@@ -58,9 +67,26 @@ def _seconds(text: str) -> float:
     return value
 
 
-def line(rec: dict[str, Any]) -> str | None:
+def shown(text: str, limit: int = 200) -> str:
+    """``text`` safe for a terminal: anything but printable ASCII is escaped
+    (``\\x1b``, ``\\ud800``), and it is cut to ``limit`` characters."""
+    out = []
+    for ch in text[:limit]:
+        code = ord(ch)
+        if ch == "\\":
+            out.append("\\\\")
+        elif 0x20 <= code < 0x7F:
+            out.append(ch)
+        elif code < 0x100:
+            out.append(f"\\x{code:02x}")
+        else:
+            out.append(f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}")
+    return "".join(out) + ("..." if len(text) > limit else "")
+
+
+def line(rec: Record) -> str | None:
     """The printed line for a log record, or None for records not printed."""
-    kind = rec.get("kind")
+    kind = rec.kind
     if kind == "permit":
         return (f"permit  robot {rec['robot']} seq {rec['seq']}: event {rec['event']}, "
                 f"{rec['dir']} {rec['from']} -> {rec['to']}")
@@ -68,7 +94,7 @@ def line(rec: dict[str, Any]) -> str | None:
         return (f"done    robot {rec['robot']} seq {rec['seq']} at {rec['cell']}: "
                 f"event {rec['event']} fired ({rec['count']} so far)")
     if kind == "fault":
-        return f"fault   robot {rec['robot']} seq {rec['seq']}: {rec['reason']}"
+        return f"fault   robot {rec['robot']} seq {rec['seq']}: {shown(rec['reason'])}"
     if kind == "silent":
         return f"silent  robot {rec['robot']} at {rec['cell']}: stopped, then {rec['then']}"
     if kind == "remove":
@@ -78,10 +104,22 @@ def line(rec: dict[str, Any]) -> str | None:
     return None
 
 
+def rejection_line(rec: Record) -> str | None:
+    """The standard error line for a rejection or a summary of rejections."""
+    if rec.kind == "rejected":
+        return f"rejected {shown(rec['peer'])}: {shown(rec['reason'])}"
+    if rec.kind == "rejections":
+        who = shown(rec["peer"]) + (f" (robot {rec['robot']})" if rec["robot"] is not None else "")
+        counts = ", ".join(f"{shown(k, 80)} {n}" for k, n in rec["counts"].items())
+        return f"rejected {who}: {sum(rec['counts'].values())} more in {rec['seconds']:.1f} s ({counts})"
+    return None
+
+
 def _printer(quiet: bool):
-    def report(rec: dict[str, Any]) -> None:
-        if rec.get("kind") == "rejected":
-            print(f"rejected {rec.get('peer')}: {rec.get('reason')}", file=sys.stderr, flush=True)
+    def report(rec: Record) -> None:
+        text = rejection_line(rec)
+        if text:
+            print(text, file=sys.stderr, flush=True)
             return
         text = None if quiet else line(rec)
         if text:
@@ -100,6 +138,7 @@ def server_options(model: Model, args: argparse.Namespace):
         heartbeat=args.heartbeat if args.heartbeat is not None else h.heartbeat,
         on_silence=args.on_silence or h.on_silence,
         transport=args.transport or h.transport,
+        max_clients=args.max_clients,
     )
 
 
@@ -114,12 +153,22 @@ def run(args: argparse.Namespace) -> int:
         raise DiagnosticError(Diagnostic("E853", f"cannot resume: no run log at `{args.resume}`", None,
                                          "give the --log file of the interrupted run"))
     options = server_options(model, args)
+    robots = [r.id for r in fleet(model)]
+    if args.max_clients is not None and args.max_clients < len(robots):
+        return _output.usage_error("serve", f"--max-clients {args.max_clients} is below the spec's "
+                                   f"{len(robots)} robots")
 
     def started(port: int, view_port: int | None) -> None:
         where = f"listening on {options.host}:{port} ({options.transport})"
         if view_port is not None:
             where += f", live view on http://{options.host}:{view_port}/"
         print(where, flush=True)
+        open_robots = [r.id for r in fleet(model) if not r.token]
+        if open_robots:
+            print(f"warning: robot{'s' * (len(open_robots) > 1)} {', '.join(map(str, open_robots))} "
+                  f"{'have' if len(open_robots) > 1 else 'has'} no token: any client that can reach "
+                  f"{options.host}:{port} can claim {'them' if len(open_robots) > 1 else 'it'} "
+                  "(give each robot a `token` in the spec)", file=sys.stderr, flush=True)
 
     try:
         result = asyncio.run(serve(model, options, log=args.log, resume=args.resume,
@@ -132,12 +181,9 @@ def run(args: argparse.Namespace) -> int:
         where = "" if why is not exc else f" on {options.host}:{options.port}"
         print(f"error: cannot serve{where}: {why}", file=sys.stderr)
         return 2
-    med, mx = result.latency()
-    summary = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
-               f"median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
-    if result.removed:
-        summary += f"; removed robots {', '.join(map(str, result.removed))}"
-    print(summary, flush=True)
+    if result.log_failure is not None:
+        raise DiagnosticError(log_failure(result, args))
+    print(summary(result), flush=True)
     if result.outcome == "blocked":
         print(f"blocked: {result.reason or 'no move is possible'}", file=sys.stderr)
         return 1
@@ -145,3 +191,28 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {result.reason}", file=sys.stderr)
         return 1
     return 0
+
+
+def summary(result: ServeResult) -> str:
+    """The last line: the outcome and the server's figures."""
+    med, mx = result.latency()
+    text = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
+            f"median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+    if result.removed:
+        text += f"; removed robots {', '.join(map(str, result.removed))}"
+    st = result.stats
+    if st.rejected:
+        text += (f"; {st.rejected:,} rejected of {st.connections:,} connections"
+                 + (f" ({st.refused_busy:,} closed as server busy)" if st.refused_busy else ""))
+    return text
+
+
+def log_failure(result: ServeResult, args: argparse.Namespace) -> Diagnostic:
+    """E856: the run stopped because its log could not be written."""
+    exc = result.log_failure
+    log = args.log or args.resume
+    return Diagnostic(
+        "E856", f"cannot write the run log `{log}`: {exc.strerror or exc}; the run stopped after "
+        f"{result.events_fired} events, every robot was told to stop, and nothing was sent that "
+        "the log does not hold", None,
+        f"make room, then continue the run: lookahead serve {args.file} --resume {log}")

@@ -26,6 +26,7 @@ docs/host.md explains why this keeps the fleet safe and unstranded.
 
 from __future__ import annotations
 
+import hmac
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 
@@ -36,9 +37,13 @@ from ..online.supervisor import Decision, OnlineSupervisor
 from ..semantics.model import Lookahead, Model, Robot
 from ..warehouse.robots import robot_models
 from . import protocol
+from .journal import Record
 
-# Faults after which the robot never carries out a permit again.
-FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
+# The fault after which a move may be permitted again (the robot did not take it).
+RETRY_FAULTS = frozenset({"busy"})
+# Faults of a robot that refused a permit standing on its cell; after any other
+# reason (``lost line``, or one this host does not know) it may be between cells.
+REFUSED_FAULTS = frozenset({"wrong cell", "bad permit"})
 # The host's blocking guard when the spec's lookahead line names none.
 SERVE_GUARD = "rescue"
 
@@ -73,12 +78,12 @@ class Permit:
     def message(self) -> dict[str, Any]:
         return protocol.permit(self.seq, self.event, self.direction, self.src, self.dst)
 
-    def record(self) -> dict[str, Any]:
-        return {"kind": "permit", "robot": self.robot, "seq": self.seq, "event": self.event,
-                "dir": self.direction, "from": self.src, "to": self.dst}
+    def record(self) -> Record:
+        return Record.make("permit", robot=self.robot, seq=self.seq, event=self.event,
+                           dir=self.direction, **{"from": self.src, "to": self.dst})
 
     @classmethod
-    def of_record(cls, rec: dict[str, Any]) -> "Permit":
+    def of_record(cls, rec: Record) -> "Permit":
         return cls(rec["robot"], rec["seq"], rec["event"], rec["dir"], rec["from"], rec["to"])
 
 
@@ -135,7 +140,9 @@ class Fleet:
 
     def token_ok(self, rid: int, token: str) -> bool:
         want = self.slots[rid].token
-        return want is None or want == "" or token == want
+        if want is None or want == "":
+            return True
+        return hmac.compare_digest(token.encode("utf-8", "surrogatepass"), want.encode("utf-8"))
 
     def _cell_of(self, rid: int, s: int) -> int:
         return self.sup.robot_model(rid).cells[s]
@@ -324,15 +331,16 @@ class Fleet:
         return None
 
     def apply_fault(self, rid: int, seq: int, reason: str) -> str:
-        """Record a fault; returns "retry" (the move may be permitted again) or "failed"."""
+        """Record a fault; returns "retry" (the move may be permitted again) or "failed"
+        (the robot is removed: its cell, or both cells unless it refused the permit)."""
         slot = self.slots[rid]
         p = slot.outstanding
         assert p is not None and p.seq == seq
         slot.outstanding = None
         slot.finished = seq
-        if reason not in FAILING_FAULTS:
+        if reason in RETRY_FAULTS:
             return "retry"
-        cells = (p.src, p.dst) if reason == "lost line" else (p.src,)
+        cells = (p.src,) if reason in REFUSED_FAULTS else (p.src, p.dst)
         self.remove(rid, cells)
         return "failed"
 
@@ -409,9 +417,13 @@ class Fleet:
 
     # -- replay -------------------------------------------------------------------
 
-    def replay(self, rec: dict[str, Any]) -> None:
-        """Apply one durable log record (``--resume``)."""
-        kind, rid = rec.get("kind"), int(rec.get("robot") or 0)
+    def replay(self, rec: Record) -> str | None:
+        """Apply one durable log record (``--resume``); if it does not fit the run
+        as replayed so far, nothing is applied and the answer says why."""
+        why = self.misfit(rec)
+        if why is not None:
+            return why
+        kind, rid = rec.kind, int(rec.get("robot") or 0)
         if kind == "permit":
             self.issue(Permit.of_record(rec))
         elif kind == "ack":
@@ -427,3 +439,39 @@ class Fleet:
                 self.apply_changes()
             except DiagnosticError:
                 pass  # as when it was first applied: the change is used up
+        return None
+
+    def misfit(self, rec: Record) -> str | None:
+        """Why the durable record ``rec`` cannot have been written at this point of
+        the run, or None: the same checks the server made before logging it."""
+        kind = rec.kind
+        if "robot" in rec.fields and not self.known(rec["robot"]):
+            return f"robot {rec['robot']} is not a robot of the spec"
+        if kind == "permit":
+            return self._permit_misfit(Permit.of_record(rec))
+        if kind == "ack":
+            return self.check_ack(rec["robot"], rec["seq"])
+        if kind == "done":
+            p = self.slots[rec["robot"]].outstanding
+            why = self.check_done(rec["robot"], rec["seq"], rec["cell"])
+            if why is None and (rec["event"] != p.event or rec["count"] != self.fired + 1):
+                why = f"done {rec['seq']} names event {rec['event']} and count {rec['count']}"
+            return why
+        if kind == "fault":
+            return self.check_fault(rec["robot"], rec["seq"])
+        if kind == "change" and not self.change_ready():
+            return "a change of the spec while none is due or a move is under way"
+        return None
+
+    def _permit_misfit(self, p: Permit) -> str | None:
+        slot = self.slots[p.robot]
+        if slot.status != "active" or p.robot not in self.state:
+            return f"a permit for robot {p.robot}, which is not in the run"
+        if slot.outstanding is not None or p.seq != slot.issued + 1:
+            return f"permit {p.seq} for robot {p.robot}, whose next permit is {slot.issued + 1}"
+        rm = self.sup.robot_model(p.robot)
+        t = rm.automaton.delta[self.state[p.robot]].get(p.event)
+        if t is None or (p.src, p.dst, p.direction) != (rm.cells[self.state[p.robot]], rm.cells[t],
+                                                         rm.direction[p.event]):
+            return f"permit {p.seq} of robot {p.robot}: no move {p.src} -> {p.dst} by event {p.event} from where it stands"
+        return None

@@ -18,7 +18,7 @@ import socket
 import struct
 from typing import Any
 
-from .protocol import MAX_LINE, ProtocolError, check_message
+from .protocol import MAX_LINE, ProtocolError, check_message, parse_json
 
 SYSTEM_COMMAND_NO_REPLY = 0x81
 WRITE_MAILBOX = 0x9E
@@ -75,11 +75,7 @@ def decode_text(payload: bytes) -> dict[str, Any] | None:
     data = payload[:-1]
     if len(data) > MAX_LINE:
         raise ProtocolError("line too long")
-    try:
-        msg = json.loads(data.decode("utf-8"))
-    except (UnicodeDecodeError, ValueError):
-        raise ProtocolError("not JSON") from None
-    return check_message(msg)
+    return check_message(parse_json(data))
 
 
 class FrameReader:

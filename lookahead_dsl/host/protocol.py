@@ -14,6 +14,7 @@ import json
 from typing import Any
 
 MAX_LINE = 4096  # bytes, the newline included
+MAX_REASON = 200  # characters of a reason the host keeps (logs, sends back)
 DIRECTIONS = ("north", "east", "south", "west")
 
 # Required fields of each robot-to-host message and their kinds.
@@ -67,12 +68,18 @@ def decode_line(line: bytes) -> dict[str, Any] | None:
     """One robot message from one line (with or without its newline)."""
     if len(line) > MAX_LINE:
         raise ProtocolError("line too long")
-    text = line.rstrip(b"\n").rstrip(b"\r")
+    return check_message(parse_json(line.rstrip(b"\n").rstrip(b"\r")))
+
+
+def parse_json(data: bytes) -> Any:
+    """The JSON value of ``data``; :class:`ProtocolError` when it is not UTF-8 JSON
+    or nests deeper than the parser's stack (``[`` x 2,000 fits in a line)."""
     try:
-        msg = json.loads(text.decode("utf-8"))
+        return json.loads(data.decode("utf-8"))
+    except RecursionError:
+        raise ProtocolError("nested too deep") from None
     except (UnicodeDecodeError, ValueError):
         raise ProtocolError("not JSON") from None
-    return check_message(msg)
 
 
 def encode(msg: dict[str, Any]) -> bytes:
@@ -106,4 +113,4 @@ def heartbeat() -> dict[str, Any]:
 
 
 def error(reason: str) -> dict[str, Any]:
-    return {"type": "error", "reason": reason[:200]}
+    return {"type": "error", "reason": reason[:MAX_REASON]}

@@ -1,18 +1,23 @@
 """The permit server: asyncio, one task per connection, one fleet, one log.
 
 Every message is handled to the end without an ``await`` in between (check,
-log, apply, decide, send), so the fleet is never seen half changed, and a
-report is in the log (flushed and synced) before it takes effect; a permit
-is in the log before it is sent.  Robots are the clients (docs/protocol.md).
+log, apply, decide), so the fleet is never seen half changed.  What the
+server sends or closes waits in an outbox until the log's batch that holds
+the records it depends on is written and synced (:meth:`PermitServer._commit`,
+once per turn of the event loop: a group commit); a permit never leaves
+before its record is durable.  Robots are the clients (docs/protocol.md).
 
 Faults: a connection that breaks the protocol gets ``error`` and is closed;
 a message that is well formed but wrong (a duplicate, stale or out-of-order
-report, a replayed permit) is logged and ignored.  A robot silent for three
-heartbeat periods is sent ``stop`` and cut off; it keeps the cells it holds
-and is waited for (``on_silence wait``) or removed, its cells becoming
-obstacles (``remove``).  At most ``max_clients`` connections are open at
-once, and each holds a bounded buffer, so hostile traffic cannot make the
-server's memory grow.
+report, a replayed permit) is logged and ignored.  A connection that has not
+said a valid ``hello`` within ``hello_timeout`` is closed, and connections
+still without one share the places the robots do not need (the oldest is
+closed to make room), so anonymous clients cannot keep a robot out.  A robot
+silent for three heartbeat periods is sent ``stop`` and cut off; it keeps
+the cells it holds and is waited for (``on_silence wait``) or removed, its
+cells becoming obstacles (``remove``).  When the log cannot be written, the
+server stops permitting, sends every robot ``stop``, writes nothing more and
+ends with outcome ``error`` (:attr:`PermitServer.log_failure`).
 """
 
 from __future__ import annotations
@@ -25,11 +30,14 @@ from typing import Any, Callable
 from ..diagnostics import DiagnosticError
 from . import protocol
 from .fleet import Fleet, Permit
-from .journal import Journal
+from .journal import Journal, JournalFailed, Record
 from .links import LineLink, LinkClosed, MailboxLink
 from .protocol import MAX_LINE, ProtocolError
+from .rejections import RejectionCounter, peer_address
 
-Reporter = Callable[[dict[str, Any]], None]
+Reporter = Callable[[Record], None]
+SPARE_CLIENTS = 64  # places for connections that have not said hello yet, by default
+STALE_PERIODS = 1.5  # a robot's session silent this many periods may be replaced by a new hello
 
 
 @dataclass
@@ -41,7 +49,8 @@ class ServerOptions:
     heartbeat: float = 1.0  # seconds; silence for 3 periods stops a robot
     on_silence: str = "wait"  # or "remove"
     transport: str = "tcp"  # "tcp", "bluetooth", or "mailbox-tcp" (mailbox frames over TCP)
-    max_clients: int = 64
+    max_clients: int | None = None  # None: the fleet's robots + SPARE_CLIENTS
+    hello_timeout: float = 3.0  # seconds a connection has to say a valid hello
 
 
 @dataclass(eq=False)
@@ -49,6 +58,7 @@ class Session:
     """One open connection (a robot once its hello is accepted)."""
 
     link: Any
+    opened: float
     last_rx: float
     robot: int | None = None
     closing: bool = False
@@ -56,12 +66,12 @@ class Session:
 
 @dataclass
 class Stats:
-    """What the server counts while it runs."""
+    """What the server counts while it runs (the CLI prints them at the end)."""
 
     latencies: list[float] = field(default_factory=list)  # seconds per decision after an event
-    rejected: int = 0
+    rejected: int = 0  # messages and connections rejected, logged or summed up
     connections: int = 0
-    refused_busy: int = 0
+    refused_busy: int = 0  # connections closed to make room ("server busy")
 
 
 class PermitServer:
@@ -75,15 +85,29 @@ class PermitServer:
         self.report = report or (lambda rec: None)
         self.sessions: dict[int, Session] = {}
         self.clients: set[Session] = set()
+        self.anonymous: dict[Session, None] = {}  # without a hello yet, oldest first
         self.last_seen: dict[int, float] = {}
         self.silent: set[int] = set()
         self.stats = Stats()
+        self.rejections = RejectionCounter()
         self.outcome: str | None = None
+        self.log_failure: OSError | None = None
         self.finished = asyncio.Event()
+        self._outbox: list[Callable[[], None]] = []
+        self._commit_due = False
         self._servers: list[asyncio.AbstractServer] = []
         self._ticker: asyncio.Task | None = None
         self.port: int | None = None
         self._begun = asyncio.Event()  # set by begin(): connections wait for it
+
+    @property
+    def max_clients(self) -> int:
+        return self.options.max_clients or len(self.fleet.slots) + SPARE_CLIENTS
+
+    @property
+    def spare(self) -> int:
+        """Places for connections without a hello: what the robots do not need."""
+        return max(1, self.max_clients - len(self.fleet.slots))
 
     # -- life cycle ---------------------------------------------------------------
 
@@ -109,8 +133,15 @@ class PermitServer:
         self._servers.append(server)
         return self.port
 
-    def begin(self) -> None:
-        """Start the heartbeat and send the first permits (they are logged)."""
+    def begin(self, resumed: bool = False) -> None:
+        """Start the heartbeat and send the first permits (they are logged).
+        ``resumed``: the robots of the run were seen before, so a robot that
+        never comes back falls silent like one that went quiet."""
+        now = time.monotonic()
+        if resumed:
+            for rid, slot in self.fleet.slots.items():
+                if slot.status == "active":
+                    self.last_seen[rid] = now
         self._ticker = asyncio.get_running_loop().create_task(self._tick())
         self._begun.set()
         self._dispatch(None)
@@ -120,6 +151,9 @@ class PermitServer:
             self._ticker.cancel()
         for server in self._servers:
             server.close()
+        if self.log_failure is None:
+            self._summarise(time.monotonic(), everything=True)
+            self._commit()
         for s in list(self.clients):
             s.link.close()
         for server in self._servers:
@@ -135,11 +169,66 @@ class PermitServer:
     def _finish(self, outcome: str) -> None:
         if self.outcome is None:
             self.outcome = outcome
-            rec = {"kind": "end", "outcome": outcome, "events": self.fleet.fired}
+            self._summarise(time.monotonic(), everything=True)
+            fields: dict[str, Any] = {"outcome": outcome, "events": self.fleet.fired}
             if outcome in ("blocked", "error") and self.fleet.last_reason:
-                rec["reason"] = self.fleet.last_reason
-            self._log(rec)
-            self.finished.set()
+                fields["reason"] = self.fleet.last_reason
+            self._log(Record.make("end", **fields))
+            self._later(self.finished.set)  # once the end record is durable
+
+    # -- the log and the outbox -----------------------------------------------------
+
+    def _log(self, rec: Record) -> None:
+        self.report(self.journal.append(rec))
+        self._schedule_commit()
+
+    def _later(self, op: Callable[[], None]) -> None:
+        """Run ``op`` (a send, a close) once the records logged so far are durable."""
+        if self.log_failure is not None:
+            return
+        if self._outbox or self.journal.unsynced:
+            self._outbox.append(op)
+            self._schedule_commit()
+        else:
+            op()
+
+    def _send(self, link: Any, msg: dict[str, Any]) -> None:
+        self._later(lambda: link.send(msg))
+
+    def _close(self, link: Any) -> None:
+        self._later(link.close)
+
+    def _schedule_commit(self) -> None:
+        if not self._commit_due:
+            self._commit_due = True
+            asyncio.get_running_loop().call_soon(self._commit)
+
+    def _commit(self) -> None:
+        """Write and sync the batch, then let out what waited for it."""
+        self._commit_due = False
+        if self.log_failure is not None:
+            return
+        try:
+            self.journal.commit()
+        except JournalFailed as exc:
+            self._log_failed(exc)
+            return
+        ops, self._outbox = self._outbox, []
+        for op in ops:
+            op()
+
+    def _log_failed(self, exc: OSError) -> None:
+        """The log cannot be written: nothing waiting leaves, every robot is stopped."""
+        self.log_failure = exc
+        self._outbox.clear()
+        self.outcome = self.outcome or "error"
+        self.fleet.last_reason = f"cannot write the run log: {exc.strerror or exc}"
+        for s in list(self.clients):
+            s.link.send(protocol.stop())
+            s.link.send(protocol.error("the host cannot write its log"))
+            s.closing = True
+            s.link.close()
+        self.finished.set()
 
     # -- connections ----------------------------------------------------------------
 
@@ -157,18 +246,9 @@ class PermitServer:
 
     async def _serve(self, link: Any) -> None:
         await self._begun.wait()  # nothing is logged before the log is open
-        self.stats.connections += 1
-        if len(self.clients) >= self.options.max_clients:
-            self.stats.refused_busy += 1
-            self.stats.rejected += 1
-            self._log({"kind": "rejected", "robot": None, "reason": "server busy", "peer": link.peer})
-            link.send(protocol.error("server busy"))
-            link.close()
-            return
-        s = Session(link, time.monotonic())
-        self.clients.add(s)
+        s = self._admit(link)
         try:
-            while not s.closing and not link.closed:
+            while not s.closing and not link.closed and self.log_failure is None:
                 try:
                     msg = await link.receive()
                 except ProtocolError as exc:
@@ -179,7 +259,7 @@ class PermitServer:
                 self._received(s)
                 if msg is None:
                     self._reject(s, "message type not for the host", fatal=s.robot is None)
-                else:
+                elif self.log_failure is None:
                     try:
                         self._handle(s, msg)
                     except Exception as exc:  # a bug must end the run loudly, not a connection quietly
@@ -188,6 +268,25 @@ class PermitServer:
         finally:
             self._gone(s)
 
+    def _admit(self, link: Any) -> Session:
+        """A session for a new connection; when the places for connections without
+        a hello are taken, the oldest of them is closed to make room."""
+        self.stats.connections += 1
+        now = time.monotonic()
+        while len(self.anonymous) >= self.spare:
+            oldest = next(iter(self.anonymous))
+            self.stats.refused_busy += 1
+            self._reject(oldest, "server busy", fatal=True)
+            self.anonymous.pop(oldest, None)
+        s = Session(link, now, now)
+        self.clients.add(s)
+        self.anonymous[s] = None
+        if self.log_failure is not None:
+            s.closing = True
+            link.send(protocol.error("the host cannot write its log"))
+            link.close()
+        return s
+
     def _received(self, s: Session) -> None:
         s.last_rx = time.monotonic()
         if s.robot is not None:
@@ -195,10 +294,11 @@ class PermitServer:
 
     def _gone(self, s: Session) -> None:
         self.clients.discard(s)
+        self.anonymous.pop(s, None)
         if s.robot is not None and self.sessions.get(s.robot) is s:
             del self.sessions[s.robot]
-            self._log({"kind": "disconnect", "robot": s.robot})
-        s.link.close()
+            self._log(Record.make("disconnect", robot=s.robot))
+        self._close(s.link)
 
     # -- messages ---------------------------------------------------------------------
 
@@ -216,44 +316,68 @@ class PermitServer:
         elif kind == "fault":
             self._fault(s, s.robot, msg["seq"], msg["reason"])
 
+    def _refusal(self, s: Session, msg: dict[str, Any]) -> str | None:
+        """Why the hello ``msg`` on ``s`` is refused, or None."""
+        rid, fleet = msg["robot"], self.fleet
+        other = self.sessions.get(rid)
+        if s.robot is not None and s.robot != rid:
+            return "one robot per connection"
+        if not fleet.known(rid):
+            return "unknown robot"
+        if not fleet.token_ok(rid, msg["token"]):
+            return "bad token"
+        if other not in (None, s) and not self._stale(other):
+            return "robot already connected"
+        if fleet.slots[rid].status == "removed":
+            return "robot removed from the run"
+        if msg["last_seq"] > fleet.slots[rid].issued:
+            return "seq ahead of host"
+        return None
+
+    def _stale(self, s: Session) -> bool:
+        """A robot's session that has heard nothing for longer than the robot's
+        heartbeat allows: its link is dead though not yet seen to be."""
+        return time.monotonic() - s.last_rx > STALE_PERIODS * self.options.heartbeat
+
     def _hello(self, s: Session, msg: dict[str, Any]) -> None:
         rid, fleet = msg["robot"], self.fleet
-        why = None
-        if s.robot is not None and s.robot != rid:
-            why = "one robot per connection"
-        elif not fleet.known(rid):
-            why = "unknown robot"
-        elif not fleet.token_ok(rid, msg["token"]):
-            why = "bad token"
-        elif self.sessions.get(rid) not in (None, s):
-            why = "robot already connected"
-        elif fleet.slots[rid].status == "removed":
-            why = "robot removed from the run"
-        elif msg["last_seq"] > fleet.slots[rid].issued:
-            why = "seq ahead of host"
+        why = self._refusal(s, msg)
         if why:
             self._reject(s, why, fatal=True, robot=rid if fleet.known(rid) else None)
             return
+        old = self.sessions.get(rid)
+        if old not in (None, s):
+            self._replace(old)
         slot = fleet.slots[rid]
-        self._log({"kind": "hello", "robot": rid, "cell": msg["cell"], "last_seq": msg["last_seq"],
-                   "moving": msg["moving"]})
+        self._log(Record.make("hello", robot=rid, cell=msg["cell"], last_seq=msg["last_seq"],
+                              moving=msg["moving"]))
         s.robot = rid
         self.sessions[rid] = s
+        self.anonymous.pop(s, None)
         self._received(s)
         self.silent.discard(rid)
-        s.link.send(protocol.welcome(rid, slot.issued, fleet.cell(rid), slot.heading, slot.finished))
-        s.link.send(protocol.resume(slot.issued))
+        self._send(s.link, protocol.welcome(rid, slot.issued, fleet.cell(rid), slot.heading, slot.finished))
+        self._send(s.link, protocol.resume(slot.issued))
         p = slot.outstanding
         if p is not None and msg["last_seq"] < p.seq:
-            s.link.send(p.message())
+            self._send(s.link, p.message())
         self._dispatch(None)
+
+    def _replace(self, old: Session) -> None:
+        """A robot's stale session gives way to its new hello."""
+        assert old.robot is not None
+        del self.sessions[old.robot]
+        self._log(Record.make("disconnect", robot=old.robot, why="replaced by a new connection"))
+        self._send(old.link, protocol.error("replaced by a new connection"))
+        old.closing = True
+        self._close(old.link)
 
     def _ack(self, s: Session, rid: int, seq: int) -> None:
         why = self.fleet.check_ack(rid, seq)
         if why:
             self._reject(s, why, fatal=False)
             return
-        self._log({"kind": "ack", "robot": rid, "seq": seq})
+        self._log(Record.make("ack", robot=rid, seq=seq))
         self.fleet.apply_ack(rid, seq)
 
     def _done(self, s: Session, rid: int, seq: int, cell: int) -> None:
@@ -263,8 +387,8 @@ class PermitServer:
             return
         p = self.fleet.slots[rid].outstanding
         assert p is not None
-        self._log({"kind": "done", "robot": rid, "seq": seq, "cell": cell, "event": p.event,
-                   "count": self.fleet.fired + 1})
+        self._log(Record.make("done", robot=rid, seq=seq, cell=cell, event=p.event,
+                              count=self.fleet.fired + 1))
         self.fleet.apply_done(rid, seq)
         self._dispatch(rid)
 
@@ -273,31 +397,36 @@ class PermitServer:
         if why:
             self._reject(s, why, fatal=False)
             return
-        self._log({"kind": "fault", "robot": rid, "seq": seq, "reason": reason})
+        self._log(Record.make("fault", robot=rid, seq=seq, reason=reason[:protocol.MAX_REASON]))
         if self.fleet.apply_fault(rid, seq, reason) == "failed":
             self._cut_off(rid, "robot failed: " + reason)
         self._dispatch(rid)
 
     def _reject(self, s: Session, reason: str, fatal: bool, robot: int | None = None) -> None:
+        """Log (or count, see :mod:`.rejections`) a rejection; ``fatal`` closes the connection."""
         self.stats.rejected += 1
-        self._log({"kind": "rejected", "robot": s.robot if s.robot is not None else robot,
-                   "reason": reason[:120], "peer": s.link.peer})
+        reason = reason[:protocol.MAX_REASON]
+        if self.rejections.note((peer_address(s.link.peer), s.robot), reason, time.monotonic()):
+            self._log(Record.make("rejected", robot=s.robot if s.robot is not None else robot,
+                                  reason=reason, peer=s.link.peer))
         if fatal:
-            s.link.send(protocol.error(reason))
+            self._send(s.link, protocol.error(reason))
             s.closing = True
-            s.link.close()
+            self._close(s.link)
+
+    def _summarise(self, now: float, everything: bool = False) -> None:
+        for summary in self.rejections.due(now, everything):
+            address, robot = summary.peer
+            self._log(Record.make("rejections", peer=address, robot=robot, counts=summary.counts,
+                                  seconds=summary.seconds))
 
     def _cut_off(self, rid: int, reason: str) -> None:
         s = self.sessions.pop(rid, None)
         if s is not None:
-            s.link.send(protocol.stop())
-            s.link.send(protocol.error(reason))
+            self._send(s.link, protocol.stop())
+            self._send(s.link, protocol.error(reason))
             s.closing = True
-            s.link.close()
-
-    def _log(self, rec: dict[str, Any]) -> None:
-        self.journal.append(rec)
-        self.report(rec)
+            self._close(s.link)
 
     # -- decisions --------------------------------------------------------------------
 
@@ -313,12 +442,12 @@ class PermitServer:
         for _ in range(len(fleet.changes.todo) + 1):
             if not fleet.change_ready():
                 break
-            self._log({"kind": "change", "count": fleet.fired})
+            self._log(Record.make("change", count=fleet.fired))
             try:
                 what = fleet.apply_changes()
             except DiagnosticError as exc:
                 what = ("a change could not be applied: " + "; ".join(d.message for d in exc.diagnostics),)
-            self.report({"kind": "changed", "what": list(what)})
+            self.report(Record("changed", {"what": list(what)}))
             for rid, slot in fleet.slots.items():
                 if slot.status == "removed":
                     self._cut_off(rid, "robot removed from the run")
@@ -333,7 +462,7 @@ class PermitServer:
     def _send_permit(self, p: Permit) -> None:
         self._log(p.record())
         self.fleet.issue(p)
-        self.sessions[p.robot].link.send(p.message())
+        self._send(self.sessions[p.robot].link, p.message())
 
     # -- heartbeats and silence -------------------------------------------------------
 
@@ -346,13 +475,22 @@ class PermitServer:
             self._forgive_stall(now - last - period / 4)
             last = now
             for s in list(self.clients):
-                if now - s.last_rx > 3 * period:
-                    self._session_silent(s)
-                elif now - s.link.last_tx >= period:
-                    s.link.send(protocol.heartbeat())
+                self._check_session(s, now)
             for rid, seen in list(self.last_seen.items()):
                 if rid not in self.sessions and rid not in self.silent and now - seen > 3 * period:
                     self._robot_silent(rid)
+            self._summarise(now)
+
+    def _check_session(self, s: Session, now: float) -> None:
+        if s.closing:
+            return
+        if s.robot is None:
+            if now - s.opened > self.options.hello_timeout:
+                self._reject(s, "no hello in time", fatal=True)
+        elif now - s.last_rx > 3 * self.options.heartbeat:
+            self._session_silent(s)
+        elif now - s.link.last_tx >= self.options.heartbeat:
+            self._send(s.link, protocol.heartbeat())
 
     def _forgive_stall(self, stall: float) -> None:
         """Time the server spent not listening (a long decision) is nobody's silence."""
@@ -360,16 +498,14 @@ class PermitServer:
             return
         for s in self.clients:
             s.last_rx += stall
+            s.opened += stall
         for rid in self.last_seen:
             self.last_seen[rid] += stall
 
     def _session_silent(self, s: Session) -> None:
-        if s.robot is None:
-            self._reject(s, "silent before hello", fatal=True)
-            return
-        s.link.send(protocol.stop())
+        assert s.robot is not None
+        self._send(s.link, protocol.stop())
         s.closing = True
-        s.link.close()
         self._gone(s)
         self._robot_silent(s.robot)
 
@@ -380,10 +516,9 @@ class PermitServer:
         self.silent.add(rid)
         if rid in self.fleet.state and self.fleet.state[rid] in self.fleet.sup.robot_model(rid).automaton.marked:
             return  # delivered: nothing to stop
-        self._log({"kind": "silent", "robot": rid, "cell": self.fleet.cell(rid),
-                   "then": self.options.on_silence})
+        self._log(Record.make("silent", robot=rid, cell=self.fleet.cell(rid), then=self.options.on_silence))
         if self.options.on_silence == "remove":
             cells = sorted(c for c in self.fleet.held_by(rid) if not self.fleet.exempt(c))
-            self._log({"kind": "remove", "robot": rid, "cells": cells})
+            self._log(Record.make("remove", robot=rid, cells=cells))
             self.fleet.remove(rid, cells)
             self._dispatch(None)
