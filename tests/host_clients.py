@@ -3,14 +3,18 @@
 A :class:`SimRobot` connects, says hello, and carries out each permit by
 waiting ``move_s`` before reporting ``done``; it keeps its last seq and cell
 across reconnections, as the firmware does.  ``hold`` makes it stop after
-that many moves (it stays connected and silent about further permits).
+that many moves (it stays connected and silent about further permits) until
+``release`` (a :class:`threading.Event`) is set, if given: then it goes on
+with the permit it held back.
 """
 
 from __future__ import annotations
 
 import asyncio
 import json
+import threading
 from dataclasses import dataclass, field
+from typing import Any
 
 
 @dataclass
@@ -27,10 +31,13 @@ class SimRobot:
     moves: list = field(default_factory=list)  # (seq, from, to)
     delivered: bool = False
     delivery: int = 71
+    release: threading.Event | None = None
+    held: dict[str, Any] | None = None  # a permit held back (``hold``)
 
     async def run(self, stop: asyncio.Event) -> None:
-        """Connect (again after a loss) until ``stop`` or delivery."""
-        while not stop.is_set() and not self.delivered:
+        """Connect (again after a loss) until ``stop``; a delivered robot stays
+        connected (and comes back), as a robot whose ``done`` may have been lost."""
+        while not stop.is_set():
             try:
                 reader, writer = await asyncio.open_connection(self.host, self.port)
             except OSError:
@@ -55,9 +62,12 @@ class SimRobot:
                             "cell": self.cell, "heading": self.heading,
                             "last_seq": self.last_seq, "moving": False})
         loop = asyncio.get_running_loop()
-        while not stop.is_set() and not self.delivered:
+        while not stop.is_set():
             if loop.time() - self._last_tx >= self.beat_s:
                 self._send(writer, {"type": "heartbeat"})
+            if self.held is not None and self.release is not None and self.release.is_set():
+                msg, self.held = self.held, None
+                await self._permit(writer, msg)
             try:
                 line = await asyncio.wait_for(reader.readline(), self.beat_s)
             except asyncio.TimeoutError:
@@ -78,7 +88,9 @@ class SimRobot:
         if seq <= self.last_seq:
             self._send(writer, {"type": "ack", "seq": seq})
             return
-        if self.hold is not None and len(self.moves) >= self.hold:
+        if self.hold is not None and len(self.moves) >= self.hold and not (
+                self.release is not None and self.release.is_set()):
+            self.held = msg
             return
         self.last_seq = seq
         self._send(writer, {"type": "ack", "seq": seq})
@@ -114,3 +126,64 @@ class RobotThread:
     def close(self) -> None:
         self.stop.set()
         self.thread.join(10)
+
+
+class Raw:
+    """A hand-driven protocol client."""
+
+    def __init__(self, reader, writer):
+        self.reader, self.writer = reader, writer
+
+    @classmethod
+    async def open(cls, port):
+        return cls(*await asyncio.open_connection("127.0.0.1", port))
+
+    def send(self, **msg):
+        self.writer.write((json.dumps(msg) + "\n").encode())
+
+    async def expect(self, kind, timeout=5.0):
+        """The next message of type ``kind`` (skipping heartbeats); None at the end."""
+        while True:
+            line = await asyncio.wait_for(self.reader.readline(), timeout)
+            if not line:
+                return None
+            msg = json.loads(line)
+            if msg["type"] == kind:
+                return msg
+            if msg["type"] not in ("heartbeat", "resume") and kind != "any":
+                raise AssertionError(f"expected {kind}, got {msg}")
+
+    async def messages(self, timeout=30.0):
+        """The types of the messages until the host closes the connection (heartbeats left out)."""
+        types = []
+        while line := await asyncio.wait_for(self.reader.readline(), timeout):
+            kind = json.loads(line)["type"]
+            if kind != "heartbeat":
+                types.append(kind)
+        return types
+
+    def close(self):
+        self.writer.close()
+
+
+async def started(model, tmp_path, **opts):
+    """``serve`` in this event loop with the test heartbeat, logging to tmp_path/run.jsonl;
+    (its task, its port) once it listens."""
+    from lookahead_dsl.host import ServerOptions, serve
+
+    ready = asyncio.Event()
+    ports = {}
+
+    def on_start(port, view):
+        ports["port"] = port
+        ready.set()
+
+    options = ServerOptions(port=0, heartbeat=opts.pop("heartbeat", 0.2), **opts)
+    task = asyncio.create_task(serve(model, options, log=str(tmp_path / "run.jsonl"), started=on_start))
+    await asyncio.wait_for(ready.wait(), 10)
+    return task, ports["port"]
+
+
+def run(coro):
+    """Run ``coro`` with a guard against a hang."""
+    return asyncio.run(asyncio.wait_for(coro, 60))

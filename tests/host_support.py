@@ -43,13 +43,18 @@ def load_model(spec: str = SPEC):
 class Server:
     """`lookahead serve` in a child process, its output in files."""
 
-    def __init__(self, tmp: Path, *args: str, spec: str = SPEC, name: str = "serve") -> None:
+    def __init__(self, tmp: Path, *args: str, spec: str = SPEC, name: str = "serve",
+                 cwd: Path = ROOT, limits: dict | None = None) -> None:
+        """``cwd``: where it runs (the spec is found from the project either way);
+        ``limits``: resource limits of the child, {resource.RLIMIT_FSIZE: bytes, ...}."""
         self.out = tmp / f"{name}.out"
         self.err = tmp / f"{name}.err"
+        spec = spec if (cwd / spec).exists() else str(ROOT / spec)
         cmd = [sys.executable, "-m", "lookahead_dsl", "serve", spec, *args]
         env = dict(os.environ, PYTHONPATH=str(ROOT))
         with open(self.out, "w") as out, open(self.err, "w") as err:
-            self.proc = subprocess.Popen(cmd, stdout=out, stderr=err, cwd=ROOT, env=env)
+            self.proc = subprocess.Popen(cmd, stdout=out, stderr=err, cwd=cwd, env=env,
+                                         preexec_fn=_limiter(limits) if limits else None)
         self.port, self.view_port = self._wait_listening()
 
     def _wait_listening(self, timeout: float = 30.0) -> tuple[int, int | None]:
@@ -77,6 +82,15 @@ class Server:
         if self.proc.poll() is None:
             self.proc.kill()
             self.proc.wait()
+
+
+def _limiter(limits: dict):
+    def apply() -> None:
+        import resource
+
+        for which, value in limits.items():
+            resource.setrlimit(which, (value, value))
+    return apply
 
 
 def robot_pose(model, rid: int, cell: int, heading: str) -> dict:

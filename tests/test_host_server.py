@@ -4,69 +4,21 @@ out-of-order reports, reconnection from hello, silence (stop, then wait or remov
 from __future__ import annotations
 
 import asyncio
-import json
 import socket
 from dataclasses import replace
 
 import pytest
 
 from conftest import run_cli
-from host_clients import SimRobot
+from host_clients import Raw, SimRobot, run, started
 from host_support import load_model
-from lookahead_dsl.host import ServerOptions, read_journal, serve
+from lookahead_dsl.host import read_journal
 
 HELLO = {"type": "hello", "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
 
 
 def tokens_model():
     return load_model("specs/host_tokens.des")
-
-
-class Raw:
-    """A hand-driven protocol client."""
-
-    def __init__(self, reader, writer):
-        self.reader, self.writer = reader, writer
-
-    @classmethod
-    async def open(cls, port):
-        return cls(*await asyncio.open_connection("127.0.0.1", port))
-
-    def send(self, **msg):
-        self.writer.write((json.dumps(msg) + "\n").encode())
-
-    async def expect(self, kind, timeout=5.0):
-        """The next message of type ``kind`` (skipping heartbeats); None at the end."""
-        while True:
-            line = await asyncio.wait_for(self.reader.readline(), timeout)
-            if not line:
-                return None
-            msg = json.loads(line)
-            if msg["type"] == kind:
-                return msg
-            if msg["type"] not in ("heartbeat", "resume") and kind != "any":
-                raise AssertionError(f"expected {kind}, got {msg}")
-
-    def close(self):
-        self.writer.close()
-
-
-async def started(model, tmp_path, **opts):
-    ready = asyncio.Event()
-    ports = {}
-
-    def on_start(port, view):
-        ports["port"] = port
-        ready.set()
-
-    options = ServerOptions(port=0, heartbeat=opts.pop("heartbeat", 0.2), **opts)
-    task = asyncio.create_task(serve(model, options, log=str(tmp_path / "run.jsonl"), started=on_start))
-    await asyncio.wait_for(ready.wait(), 10)
-    return task, ports["port"]
-
-
-def run(coro):
-    return asyncio.run(asyncio.wait_for(coro, 60))
 
 
 def test_tokens_unknown_robots_and_second_connections_are_refused(tmp_path):

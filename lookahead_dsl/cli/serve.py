@@ -210,6 +210,7 @@ def summary(result: ServeResult) -> str:
 def log_failure(result: ServeResult, args: argparse.Namespace) -> Diagnostic:
     """E856: the run stopped because its log could not be written."""
     exc = result.log_failure
+    assert exc is not None
     log = args.log or args.resume
     return Diagnostic(
         "E856", f"cannot write the run log `{log}`: {exc.strerror or exc}; the run stopped after "

@@ -454,7 +454,7 @@ class Fleet:
         if kind == "done":
             p = self.slots[rec["robot"]].outstanding
             why = self.check_done(rec["robot"], rec["seq"], rec["cell"])
-            if why is None and (rec["event"] != p.event or rec["count"] != self.fired + 1):
+            if why is None and p is not None and (rec["event"] != p.event or rec["count"] != self.fired + 1):
                 why = f"done {rec['seq']} names event {rec['event']} and count {rec['count']}"
             return why
         if kind == "fault":

@@ -50,7 +50,7 @@ KINDS: dict[str, dict[str, str]] = {
     "end": {"outcome": "str", "events": "int", "reason": "str?"},
     "hello": {"robot": "int", "cell": "int", "last_seq": "int", "moving": "bool"},
     "disconnect": {"robot": "int", "why": "str?"},
-    "rejected": {"robot": "int|null", "reason": "str", "peer": "str"},
+    "rejected": {"robot": "int|null", "reason": "str", "peer": "str", "claimed": "int?"},
     "rejections": {"robot": "int|null", "peer": "str", "counts": "counts", "seconds": "number"},
     "resume": {"events": "int"},
 }
@@ -321,8 +321,8 @@ def parse_line(raw: bytes, number: int, prev: str) -> Record:
         raise LogDamage(number, _col(raw, b'"i"'), _index_problem(index, number))
     h = tail.group(1).decode()
     if chain_hash(prev, body) != h:
-        what = "the start record" if number == 1 else f"this record or the one on line {number - 1}"
-        raise LogDamage(number, tail.start() + 3, f"the hash does not match: {what} was changed")
+        also = f" (or line {number - 1} was, and its hash made again)" if number > 1 else ""
+        raise LogDamage(number, tail.start() + 9, f"the hash does not match: this record was changed{also}")
     kind = obj.pop("kind")
     del obj["i"]
     try:

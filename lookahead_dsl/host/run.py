@@ -97,12 +97,12 @@ def _check_start(start: Record, model: Model, fleet: Fleet, path: str) -> None:
     if start["robots"] != sorted(fleet.slots):
         why = f"its robots are {start['robots']}, the spec's {sorted(fleet.slots)}"
     elif start["spec_hash"] != spec_hash(model):
-        why = f"the spec differs from `{start['spec']}` as the run was started"
+        why = f"the spec differs from `{start['spec']}` as the run was started (its hash, `spec_hash`)"
     else:
         return
     col = line.find(b'"spec_hash"') + 1 or 1
     raise DiagnosticError(Diagnostic(
-        "E851", f"{path} is not a run log of this spec: {why}", Span(path, 1, col),
+        "E851", f"`{path}` is not a run log of this spec: {why}", Span(path, 1, col),
         "resume with the spec the run was started with (its host block and comments may differ)"))
 
 

@@ -256,6 +256,8 @@ class PermitServer:
                     break
                 except LinkClosed:
                     break
+                if s.closing:  # closed (made room for another) while the line was on its way
+                    break
                 self._received(s)
                 if msg is None:
                     self._reject(s, "message type not for the host", fatal=s.robot is None)
@@ -343,7 +345,7 @@ class PermitServer:
         rid, fleet = msg["robot"], self.fleet
         why = self._refusal(s, msg)
         if why:
-            self._reject(s, why, fatal=True, robot=rid if fleet.known(rid) else None)
+            self._reject(s, why, fatal=True, claimed=rid)
             return
         old = self.sessions.get(rid)
         if old not in (None, s):
@@ -402,13 +404,14 @@ class PermitServer:
             self._cut_off(rid, "robot failed: " + reason)
         self._dispatch(rid)
 
-    def _reject(self, s: Session, reason: str, fatal: bool, robot: int | None = None) -> None:
-        """Log (or count, see :mod:`.rejections`) a rejection; ``fatal`` closes the connection."""
+    def _reject(self, s: Session, reason: str, fatal: bool, claimed: int | None = None) -> None:
+        """Log (or count, see :mod:`.rejections`) a rejection; ``fatal`` closes the connection.
+        ``claimed``: the robot a refused hello named."""
         self.stats.rejected += 1
         reason = reason[:protocol.MAX_REASON]
         if self.rejections.note((peer_address(s.link.peer), s.robot), reason, time.monotonic()):
-            self._log(Record.make("rejected", robot=s.robot if s.robot is not None else robot,
-                                  reason=reason, peer=s.link.peer))
+            extra = {"claimed": claimed} if claimed is not None else {}
+            self._log(Record.make("rejected", robot=s.robot, reason=reason, peer=s.link.peer, **extra))
         if fatal:
             self._send(s.link, protocol.error(reason))
             s.closing = True
