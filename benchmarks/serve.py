@@ -8,6 +8,12 @@ sent) and the makespan.  The peer, measured in the same run, is the same
 server allowed only one move at a time: the ratio shows what concurrent
 permits buy.
 
+Then the run log: its size per event, the records and syncs per event the
+server's group commits made, and the journal alone writing the run's
+records with one ``fsync`` per record (what the host did before group
+commits) against one per batch of ``--batch`` records (robots reporting in
+one turn of the event loop), in the same folder.
+
     python benchmarks/serve.py [--move 0.1] [--spec specs/warehouse_20.des]
 """
 
@@ -57,6 +63,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spec", default=str(ROOT / "specs" / "warehouse_20.des"))
     ap.add_argument("--move", type=float, default=0.1, help="seconds per simulated move")
+    ap.add_argument("--batch", type=int, default=20, help="records per sync in the journal's peer")
     args = ap.parse_args()
     model = api.load(args.spec)
     print(f"{Path(args.spec).name}: {len(model.robots)} robots, "
@@ -69,10 +76,37 @@ def main() -> None:
             result, makespan = asyncio.run(one_run(model, args.move, cap, str(Path(tmp) / "run.jsonl")))
             lat = result.stats.latencies
             rows.append((name, result, makespan, statistics.median(lat), max(lat)))
-    for name, result, makespan, med, mx in rows:
+            log = Path(tmp) / "run.jsonl"
+            rows[-1] += (log.stat().st_size, log.read_bytes().count(b"\n"))
+        per_record, per_batch = journal_speed(Path(tmp) / "run.jsonl", args.batch)
+    for name, result, makespan, med, mx, size, lines in rows:
         print(f"{name:>14}: {result.outcome}, {result.events_fired} events, makespan {makespan:.2f} s, "
               f"decision latency per event median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+        n = result.events_fired
+        print(f"{'':>14}  log {size:,} B: {size / n:.0f} B per event, {lines / n:.1f} records and "
+              f"{result.stats.syncs / n:.2f} syncs per event")
     print(f"makespan ratio one-at-a-time / concurrent: {rows[1][2] / rows[0][2]:.2f}")
+    print(f"journal: {per_record * 1e6:.0f} us per record syncing each, {per_batch * 1e6:.0f} us per record "
+          f"in batches of {args.batch}: ratio {per_record / per_batch:.1f}")
+
+
+def journal_speed(log: Path, batch: int) -> tuple[float, float]:
+    """Seconds per record writing ``log``'s records again, syncing each / each batch."""
+    from lookahead_dsl.host.journal import Journal, read_journal
+
+    records = [r for r in read_journal(log) if r.durable][:600]
+    times = []
+    for size in (1, batch):
+        out = log.with_name(f"again-{size}.jsonl")
+        journal = Journal(out)
+        t0 = time.perf_counter()
+        for i, rec in enumerate(records, start=1):
+            journal.append(rec)
+            if i % size == 0:
+                journal.commit()
+        journal.close()
+        times.append((time.perf_counter() - t0) / len(records))
+    return times[0], times[1]
 
 
 if __name__ == "__main__":

@@ -72,6 +72,7 @@ class Stats:
     rejected: int = 0  # messages and connections rejected, logged or summed up
     connections: int = 0
     refused_busy: int = 0  # connections closed to make room ("server busy")
+    syncs: int = 0  # group commits that synced the log
 
 
 class PermitServer:
@@ -209,6 +210,7 @@ class PermitServer:
         if self.log_failure is not None:
             return
         try:
+            self.stats.syncs += self.journal.unsynced
             self.journal.commit()
         except JournalFailed as exc:
             self._log_failed(exc)
