@@ -163,12 +163,7 @@ def run(args: argparse.Namespace) -> int:
         if view_port is not None:
             where += f", live view on http://{options.host}:{view_port}/"
         print(where, flush=True)
-        open_robots = [r.id for r in fleet(model) if not r.token]
-        if open_robots:
-            print(f"warning: robot{'s' * (len(open_robots) > 1)} {', '.join(map(str, open_robots))} "
-                  f"{'have' if len(open_robots) > 1 else 'has'} no token: any client that can reach "
-                  f"{options.host}:{port} can claim {'them' if len(open_robots) > 1 else 'it'} "
-                  "(give each robot a `token` in the spec)", file=sys.stderr, flush=True)
+        warn_open_robots(model, f"{options.host}:{port}")
 
     try:
         result = asyncio.run(serve(model, options, log=args.log, resume=args.resume,
@@ -191,6 +186,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {result.reason}", file=sys.stderr)
         return 1
     return 0
+
+
+def warn_open_robots(model: Model, where: str) -> None:
+    """A warning for the robots without a token: anyone can claim them."""
+    ids = [r.id for r in fleet(model) if not r.token]
+    if ids:
+        many = len(ids) > 1
+        print(f"warning: robot{'s' * many} {', '.join(map(str, ids))} {'have' if many else 'has'} no "
+              f"token: any client that can reach {where} can claim {'them' if many else 'it'} "
+              "(give each robot a `token` in the spec)", file=sys.stderr, flush=True)
 
 
 def summary(result: ServeResult) -> str:

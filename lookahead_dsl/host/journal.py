@@ -224,11 +224,6 @@ class Journal:
         return dataclasses.replace(rec, index=self.records, chain=h)
 
     @property
-    def dirty(self) -> bool:
-        """Records wait in the batch."""
-        return bool(self._pending)
-
-    @property
     def unsynced(self) -> bool:
         """A record that changes the run waits in the batch: nothing that depends
         on it may leave before :meth:`commit`."""

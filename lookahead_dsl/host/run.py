@@ -132,11 +132,7 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
         view_bound = None
         if view_port is not None:
             view = LiveView(lambda: _snapshot(server), options.host, view_port)
-            try:
-                view_bound = await view.start()
-            except OSError as exc:
-                raise OSError(exc.errno, f"the live view on {options.host}:{view_port}: "
-                              f"{exc.strerror or exc}") from None
+            view_bound = await _start_view(view, options.host, view_port)
         # the log is opened once both ports are bound: a failed start keeps an old log
         server.journal = _open_log(model, fleet, log, resume, resumed)
         server.begin(resumed=resumed is not None)
@@ -153,6 +149,13 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
     failure = server.log_failure or server.journal.failed
     return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats,
                        failure)
+
+
+async def _start_view(view: LiveView, host: str, port: int) -> int:
+    try:
+        return await view.start()
+    except OSError as exc:
+        raise OSError(exc.errno, f"the live view on {host}:{port}: {exc.strerror or exc}") from None
 
 
 def _open_log(model: Model, fleet: Fleet, log: str | None, resume: str | None,

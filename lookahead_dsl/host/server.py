@@ -2,10 +2,10 @@
 
 Every message is handled to the end without an ``await`` in between (check,
 log, apply, decide), so the fleet is never seen half changed.  What the
-server sends or closes waits in an outbox until the log's batch that holds
-the records it depends on is written and synced (:meth:`PermitServer._commit`,
-once per turn of the event loop: a group commit); a permit never leaves
-before its record is durable.  Robots are the clients (docs/protocol.md).
+server sends or closes waits in the :class:`~.outbox.Outbox` until the log's
+batch that holds the records it depends on is written and synced (once per
+turn of the event loop: a group commit); a permit never leaves before its
+record is durable.  Robots are the clients (docs/protocol.md).
 
 Faults: a connection that breaks the protocol gets ``error`` and is closed;
 a message that is well formed but wrong (a duplicate, stale or out-of-order
@@ -30,8 +30,9 @@ from typing import Any, Callable
 from ..diagnostics import DiagnosticError
 from . import protocol
 from .fleet import Fleet, Permit
-from .journal import Journal, JournalFailed, Record
+from .journal import Journal, Record
 from .links import LineLink, LinkClosed, MailboxLink
+from .outbox import Outbox
 from .protocol import MAX_LINE, ProtocolError
 from .rejections import RejectionCounter, peer_address
 
@@ -72,7 +73,7 @@ class Stats:
     rejected: int = 0  # messages and connections rejected, logged or summed up
     connections: int = 0
     refused_busy: int = 0  # connections closed to make room ("server busy")
-    syncs: int = 0  # group commits that synced the log
+    syncs: int = 0  # commits that synced the log (set when the run ends)
 
 
 class PermitServer:
@@ -81,7 +82,7 @@ class PermitServer:
     def __init__(self, fleet: Fleet, journal: Journal, options: ServerOptions,
                  report: Reporter | None = None) -> None:
         self.fleet = fleet
-        self.journal = journal
+        self.outbox = Outbox(journal, self._log_failed)
         self.options = options
         self.report = report or (lambda rec: None)
         self.sessions: dict[int, Session] = {}
@@ -92,14 +93,24 @@ class PermitServer:
         self.stats = Stats()
         self.rejections = RejectionCounter()
         self.outcome: str | None = None
-        self.log_failure: OSError | None = None
         self.finished = asyncio.Event()
-        self._outbox: list[Callable[[], None]] = []
-        self._commit_due = False
         self._servers: list[asyncio.AbstractServer] = []
         self._ticker: asyncio.Task | None = None
         self.port: int | None = None
         self._begun = asyncio.Event()  # set by begin(): connections wait for it
+
+    @property
+    def journal(self) -> Journal:
+        return self.outbox.journal
+
+    @journal.setter
+    def journal(self, journal: Journal) -> None:
+        self.outbox.journal = journal
+
+    @property
+    def log_failure(self) -> OSError | None:
+        """Why the log could not be written (the run stopped there), or None."""
+        return self.outbox.failure
 
     @property
     def max_clients(self) -> int:
@@ -154,7 +165,8 @@ class PermitServer:
             server.close()
         if self.log_failure is None:
             self._summarise(time.monotonic(), everything=True)
-            self._commit()
+            self.outbox.commit()
+        self.stats.syncs = self.outbox.syncs
         for s in list(self.clients):
             s.link.close()
         for server in self._servers:
@@ -175,54 +187,22 @@ class PermitServer:
             if outcome in ("blocked", "error") and self.fleet.last_reason:
                 fields["reason"] = self.fleet.last_reason
             self._log(Record.make("end", **fields))
-            self._later(self.finished.set)  # once the end record is durable
+            self.outbox.later(self.finished.set)  # once the end record is durable
 
     # -- the log and the outbox -----------------------------------------------------
 
     def _log(self, rec: Record) -> None:
         self.report(self.journal.append(rec))
-        self._schedule_commit()
-
-    def _later(self, op: Callable[[], None]) -> None:
-        """Run ``op`` (a send, a close) once the records logged so far are durable."""
-        if self.log_failure is not None:
-            return
-        if self._outbox or self.journal.unsynced:
-            self._outbox.append(op)
-            self._schedule_commit()
-        else:
-            op()
+        self.outbox.schedule()
 
     def _send(self, link: Any, msg: dict[str, Any]) -> None:
-        self._later(lambda: link.send(msg))
+        self.outbox.later(lambda: link.send(msg))
 
     def _close(self, link: Any) -> None:
-        self._later(link.close)
-
-    def _schedule_commit(self) -> None:
-        if not self._commit_due:
-            self._commit_due = True
-            asyncio.get_running_loop().call_soon(self._commit)
-
-    def _commit(self) -> None:
-        """Write and sync the batch, then let out what waited for it."""
-        self._commit_due = False
-        if self.log_failure is not None:
-            return
-        try:
-            self.stats.syncs += self.journal.unsynced
-            self.journal.commit()
-        except JournalFailed as exc:
-            self._log_failed(exc)
-            return
-        ops, self._outbox = self._outbox, []
-        for op in ops:
-            op()
+        self.outbox.later(link.close)
 
     def _log_failed(self, exc: OSError) -> None:
-        """The log cannot be written: nothing waiting leaves, every robot is stopped."""
-        self.log_failure = exc
-        self._outbox.clear()
+        """The log cannot be written: nothing waiting left, every robot is stopped."""
         self.outcome = self.outcome or "error"
         self.fleet.last_reason = f"cannot write the run log: {exc.strerror or exc}"
         for s in list(self.clients):
