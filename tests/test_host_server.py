@@ -13,6 +13,7 @@ from conftest import run_cli
 from host_clients import Raw, SimRobot, run, started
 from host_support import load_model
 from lookahead_dsl.host import read_journal
+from lookahead_dsl.host.run import resumed_fleet
 
 HELLO = {"type": "hello", "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
 
@@ -213,6 +214,10 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
     assert sum(r.kind == "done" for r in recs[:recs.index(first4)]) >= 20
     after_block = recs[[i for i, r in enumerate(recs) if r.kind == "change"][-1]:]
     assert not any(r.kind == "permit" and r["to"] == 54 for r in after_block)
+    # --resume's checks accept every record of the run (changes, faults, removals included)
+    again = resumed_fleet(model, str(tmp_path / "run.jsonl"))
+    assert again.ended == "delivered" and again.fleet.fired == result.events_fired
+    assert sorted(r for r, s in again.fleet.slots.items() if s.status == "removed") == [3]
 
 
 @pytest.mark.parametrize("which", ["--port", "--view-port"])
