@@ -35,8 +35,8 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from host_attacks import (  # noqa: E402
-    TAMPERS, Holders, PeakRss, hostile_payloads, in_threads, scripted_log, send_big, send_each, slowloris,
-    storm, tampered, view_flood,
+    TAMPERS, VIEW_REQUESTS, Holders, PeakRss, ask_view, hostile_payloads, in_threads, rss_kib, scripted_log,
+    send_big, send_each, slowloris, storm, tampered, view_flood,
 )
 from host_clients import RobotThread, SimRobot  # noqa: E402
 from host_support import Server, check_log, load_model, read_log  # noqa: E402
@@ -274,6 +274,19 @@ def view(tmp: Path, quick: bool) -> list[Trial]:
     return [t]
 
 
+def view_requests(tmp: Path, quick: bool) -> list[Trial]:
+    t = Trial("view: traversal, odd methods", f"{len(VIEW_REQUESTS)} requests: ../ and %2e%2e paths, "
+              "POST, DELETE, TRACE, CONNECT, a TLS hello, 9 KB of headers, during a run")
+    got: list = []
+
+    def attack(server):
+        got.extend(ask_view(server.view_port, req) for req, _ in VIEW_REQUESTS)
+    served_run(t, tmp, attack, CASE, "--view-port", "0", hold=3)
+    t.held = t.held and got == [want for _, want in VIEW_REQUESTS]
+    t.notes.append("only / and /state.json served (404, 405 or closed otherwise)")
+    return [t]
+
+
 def silent_after_resume(tmp: Path, quick: bool) -> list[Trial]:
     t = Trial("silent robot after resume", "SIGKILL, then --resume --on-silence remove; robot 3 never "
               "comes back")
@@ -440,31 +453,36 @@ def flood(tmp: Path, quick: bool) -> list[Trial]:
 
 
 def sigkills(tmp: Path, quick: bool) -> list[Trial]:
-    kills = 10 if quick else 41
-    t = Trial(f"{kills} SIGKILLs + --resume", "SIGKILL after every event or so, then --resume")
+    target = 10 if quick else 41
+    t = Trial(f"{target} SIGKILLs + --resume", "SIGKILL once at least one more event has fired since "
+              "the last start, then --resume")
     port, log = free_port(), tmp / "kills.jsonl"
-    robots = RobotThread([SimRobot(k, port, move_s=0.1) for k in (1, 2, 3)])
-    peak = 0
+    robots = RobotThread([SimRobot(k, port, move_s=0.2) for k in (1, 2, 3)])
+    peak, kills = 0, 0
+    done = lambda: sum(r.kind == "done" for r in read_log(log))  # noqa: E731
     try:
         server = Server(tmp, "--port", str(port), "--log", str(log), "--heartbeat", "1.0", spec=CASE, name="k0")
-        for k in range(1, kills + 1):
-            wait_until(lambda: sum(r.kind == "done" for r in read_log(log)) >= k * 53 // (kills + 2))
-            peak = max(peak, PeakRss(server.proc.pid).stop())
+        while kills < target and wait_until(lambda: done() >= kills + 5 or server.proc.poll() is not None):
+            if server.proc.poll() is not None:
+                break  # the run ended first
+            peak = max(peak, rss_kib(server.proc.pid) or 0)
             os.kill(server.proc.pid, signal.SIGKILL)
             server.proc.wait()
+            kills += 1
             server = Server(tmp, "--resume", str(log), "--port", str(port), "--heartbeat", "1.0", spec=CASE,
-                            name=f"k{k}")
+                            name=f"k{kills}")
         rc = server.wait(300)
     finally:
         robots.close()
     t.rss, t.seconds = peak, time.monotonic() - t.t0
-    t.held = rc == 0 and delivered_once(log, CASE)
-    t.notes.append("53 events, each exactly once")
+    t.held = rc == 0 and delivered_once(log, CASE) and kills == target
+    t.notes.append(f"{kills} kills; 53 events, each exactly once")
     return [t]
 
 
 ATTACKS = {"anonymous": anonymous, "full-disk": full_disk, "garbage": garbage, "strings": strings,
-           "tampering": tampering, "nested": nested, "view": view, "silent": silent_after_resume,
+           "tampering": tampering, "nested": nested, "view": view, "view-requests": view_requests,
+           "silent": silent_after_resume,
            "malformed": malformed, "tricks": tricks, "big-lines": big_lines, "slowloris": loris,
            "storm": connection_storm, "flood": flood, "sigkill": sigkills}
 

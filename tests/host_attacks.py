@@ -227,6 +227,38 @@ def view_flood(port: int, count: int, stop: threading.Event) -> list[int]:
     return made
 
 
+VIEW_REQUESTS = [  # (request, the status the live view must answer; None: no answer, closed)
+    (b"GET /../../../../etc/passwd HTTP/1.1\r\n\r\n", 404),
+    (b"GET /%2e%2e/%2e%2e/etc/passwd HTTP/1.1\r\n\r\n", 404),
+    (b"GET /state.json/../../etc/passwd HTTP/1.1\r\n\r\n", 404),
+    (b"GET //etc/passwd HTTP/1.1\r\n\r\n", 404),
+    (b"GET /view.html HTTP/1.1\r\n\r\n", 404),
+    (b"GET /index.html?x=<script> HTTP/1.1\r\n\r\n", 200),
+    (b"GET /state.json HTTP/1.1\r\n\r\n", 200),
+    (b"POST /state.json HTTP/1.1\r\nContent-Length: 3\r\n\r\nabc", 405),
+    (b"DELETE / HTTP/1.1\r\n\r\n", 405),
+    (b"OPTIONS * HTTP/1.1\r\n\r\n", 405),
+    (b"TRACE / HTTP/1.1\r\n\r\n", 405),
+    (b"CONNECT 127.0.0.1:22 HTTP/1.1\r\n\r\n", 405),
+    (b"GET\r\n\r\n", 405),
+    (b"\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n", 405),  # a TLS hello
+    (b"GET / HTTP/1.1\r\nX: " + b"a" * 9000 + b"\r\n\r\n", None),  # headers over 8 KiB
+]
+
+
+def ask_view(port: int, request: bytes) -> int | None:
+    """The status the live view answers ``request`` with (None: closed without one)."""
+    with socket.create_connection(("127.0.0.1", port), timeout=CLIENT_TIMEOUT) as s:
+        try:
+            s.sendall(request)
+            s.shutdown(socket.SHUT_WR)
+            head = s.recv(64)
+        except OSError:
+            return None
+    parts = head.split(b" ")
+    return int(parts[1]) if head.startswith(b"HTTP/1.1 ") and len(parts) > 1 else None
+
+
 # -- run logs: a deterministic one, and damage done to it -----------------------------
 
 

@@ -13,7 +13,7 @@ failed before its fix, and the attacks that held before still held.
 4. (the log: tests/test_host_log.py) SIGKILL and --resume, again and again,
    fire every event exactly once;
 5. nested JSON gets an error reply; a flood of the live view does not take the
-   robots' file descriptors; a robot that never comes back after --resume
+   robots' file descriptors (and the view still answers only its two pages); a robot that never comes back after --resume
    falls silent; tokens are compared in constant time.
 
 Every attack is bounded by a count; time limits only stop a test that hangs."""
@@ -33,13 +33,14 @@ from pathlib import Path
 
 
 from conftest import ROOT, check_golden, run_cli
-from host_attacks import Holders, send_each, view_flood
+from host_attacks import VIEW_REQUESTS, Holders, ask_view, send_each, view_flood
 from host_clients import Raw, RobotThread, SimRobot, run, started
 from host_support import Server, check_log, load_model, read_log
 from lookahead_dsl.host import Fleet, PermitServer, ServerOptions
 from lookahead_dsl.host.journal import Journal, read_journal
 from lookahead_dsl.host.mailbox import encode_frame, encode_text
 from lookahead_dsl.host.run import resumed_fleet, start_record
+from lookahead_dsl.host.view import LiveView
 
 TOKENS_SPEC = "specs/host_tokens.des"
 TOKENS = {1: "r1-7f3a", 2: "r2-c41d", 3: "r3-09be"}
@@ -405,6 +406,17 @@ def test_a_view_flood_leaves_the_robots_their_file_descriptors(tmp_path):
     assert "Too many open files" not in err and "out of system resource" not in err, err[-2000:]
     assert max(fds) <= 16 + 16 + 3 + 20, f"the server held {max(fds)} descriptors"
     delivered_exactly_once(log, load_model())
+
+
+def test_the_view_answers_its_two_pages_and_nothing_else():
+    """Path traversal, odd methods, a TLS hello, headers over 8 KiB."""
+    async def main():
+        view = LiveView(lambda: {"robots": []})
+        port = await view.start()
+        got = [await asyncio.to_thread(ask_view, port, req) for req, _ in VIEW_REQUESTS]
+        await view.close()
+        return got
+    assert run(main()) == [want for _, want in VIEW_REQUESTS]
 
 
 def test_a_robot_that_never_comes_back_after_resume_falls_silent(tmp_path):
