@@ -44,7 +44,7 @@ def start_record(model: Model, fleet: Fleet) -> Record:
     s = fleet.sup.settings
     return Record.make("start", format=FORMAT, spec=PurePath(model.file).name, spec_hash=spec_hash(model),
                        robots=sorted(fleet.slots),
-                       settings={"lookahead": s.lookahead, "attitude": s.attitude, "reading": s.reading,
+                       settings={"lookahead": s.n, "attitude": s.attitude, "reading": s.reading,
                                  "choice": s.choice, "guard": s.guard})
 
 
