@@ -126,6 +126,9 @@ HOST: dict[str, str] = {
     "E851": "run log of another spec",
     "E852": "no warehouse robots to serve",
     "E853": "no run log to resume",
+    "E854": "damaged run log",
+    "E855": "run log of another format",
+    "E856": "run log could not be written",
 }
 FILES: dict[str, str] = {
     "E901": "cannot read or write a file",
