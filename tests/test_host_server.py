@@ -4,69 +4,22 @@ out-of-order reports, reconnection from hello, silence (stop, then wait or remov
 from __future__ import annotations
 
 import asyncio
-import json
 import socket
 from dataclasses import replace
 
 import pytest
 
 from conftest import run_cli
-from host_clients import SimRobot
+from host_clients import Raw, SimRobot, run, started
 from host_support import load_model
-from lookahead_dsl.host import ServerOptions, read_journal, serve
+from lookahead_dsl.host import read_journal
+from lookahead_dsl.host.run import resumed_fleet
 
 HELLO = {"type": "hello", "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
 
 
 def tokens_model():
     return load_model("specs/host_tokens.des")
-
-
-class Raw:
-    """A hand-driven protocol client."""
-
-    def __init__(self, reader, writer):
-        self.reader, self.writer = reader, writer
-
-    @classmethod
-    async def open(cls, port):
-        return cls(*await asyncio.open_connection("127.0.0.1", port))
-
-    def send(self, **msg):
-        self.writer.write((json.dumps(msg) + "\n").encode())
-
-    async def expect(self, kind, timeout=5.0):
-        """The next message of type ``kind`` (skipping heartbeats); None at the end."""
-        while True:
-            line = await asyncio.wait_for(self.reader.readline(), timeout)
-            if not line:
-                return None
-            msg = json.loads(line)
-            if msg["type"] == kind:
-                return msg
-            if msg["type"] not in ("heartbeat", "resume") and kind != "any":
-                raise AssertionError(f"expected {kind}, got {msg}")
-
-    def close(self):
-        self.writer.close()
-
-
-async def started(model, tmp_path, **opts):
-    ready = asyncio.Event()
-    ports = {}
-
-    def on_start(port, view):
-        ports["port"] = port
-        ready.set()
-
-    options = ServerOptions(port=0, heartbeat=opts.pop("heartbeat", 0.2), **opts)
-    task = asyncio.create_task(serve(model, options, log=str(tmp_path / "run.jsonl"), started=on_start))
-    await asyncio.wait_for(ready.wait(), 10)
-    return task, ports["port"]
-
-
-def run(coro):
-    return asyncio.run(asyncio.wait_for(coro, 60))
 
 
 def test_tokens_unknown_robots_and_second_connections_are_refused(tmp_path):
@@ -115,12 +68,17 @@ def test_duplicate_stale_and_out_of_order_reports_are_rejected_without_harm(tmp_
         assert (p2["seq"], p2["from"]) == (2, 7)
         await asyncio.sleep(0.2)
         task.cancel()
+        await asyncio.gather(task, return_exceptions=True)  # the server closes its log
         recs = read_journal(tmp_path / "run.jsonl")
-        assert [r["seq"] for r in recs if r["kind"] == "done"] == [1]
-        reasons = [r["reason"] for r in recs if r["kind"] == "rejected"]
-        assert len(reasons) == 7, reasons
+        assert [r["seq"] for r in recs if r.kind == "done"] == [1]
+        # The first five rejections of a peer are logged one by one, the rest summed up.
+        reasons = [r["reason"] for r in recs if r.kind == "rejected"]
+        summed = [r for r in recs if r.kind == "rejections"]
+        assert len(reasons) == 5 and len(summed) == 1, (reasons, summed)
+        assert summed[0]["robot"] == 1 and summed[0]["peer"] == "127.0.0.1"
+        assert summed[0]["counts"] == {"message type not for the host": 1, "duplicate fault N": 1}
         assert any("never issued" in r for r in reasons) and any("duplicate done" in r for r in reasons)
-        assert any("goes to 7" in r for r in reasons) and any("not for the host" in r for r in reasons)
+        assert any("goes to 7" in r for r in reasons)
     run(main())
 
 
@@ -187,11 +145,11 @@ def test_a_silent_robot_is_stopped_then_waited_for_or_removed(tmp_path, on_silen
 
     result, p = run(main())
     recs = read_journal(tmp_path / "run.jsonl")
-    assert any(r["kind"] == "silent" and r["robot"] == 2 for r in recs)
+    assert any(r.kind == "silent" and r["robot"] == 2 for r in recs)
     assert result.outcome == "delivered"
     if on_silence == "remove":
         assert result.removed == (2,)
-        removed = next(r for r in recs if r["kind"] == "remove")
+        removed = next(r for r in recs if r.kind == "remove")
         assert removed["cells"] == sorted({p["to"]} - {0})
         assert result.events_fired == 37  # robots 1 and 3: 21 + 16 moves
     else:
@@ -247,15 +205,19 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
     assert result.outcome == "delivered"
     # A change takes effect once its step is reached and the moves under way
     # (at most one per robot) have finished.
-    counts = [r["count"] for r in recs if r["kind"] == "change"]
+    counts = [r["count"] for r in recs if r.kind == "change"]
     assert len(counts) == 4 and counts == sorted(counts)
     assert all(step <= n < step + len(tokens) for step, n in zip((20, 30, 45, 50), counts)), counts
     assert result.removed == (3,)  # it failed
     assert robots[4].moves and robots[4].delivered  # the late robot did its task
-    first4 = next(r for r in recs if r["kind"] == "permit" and r["robot"] == 4)
-    assert sum(r["kind"] == "done" for r in recs[:recs.index(first4)]) >= 20
-    after_block = recs[[i for i, r in enumerate(recs) if r["kind"] == "change"][-1]:]
-    assert not any(r["kind"] == "permit" and r["to"] == 54 for r in after_block)
+    first4 = next(r for r in recs if r.kind == "permit" and r["robot"] == 4)
+    assert sum(r.kind == "done" for r in recs[:recs.index(first4)]) >= 20
+    after_block = recs[[i for i, r in enumerate(recs) if r.kind == "change"][-1]:]
+    assert not any(r.kind == "permit" and r["to"] == 54 for r in after_block)
+    # --resume's checks accept every record of the run (changes, faults, removals included)
+    again = resumed_fleet(model, str(tmp_path / "run.jsonl"))
+    assert again.ended == "delivered" and again.fleet.fired == result.events_fired
+    assert sorted(r for r, s in again.fleet.slots.items() if s.status == "removed") == [3]
 
 
 @pytest.mark.parametrize("which", ["--port", "--view-port"])
