@@ -23,7 +23,7 @@ reachable from the initial state.
 
 from __future__ import annotations
 
-from .automaton import Automaton
+from .automaton import Automaton, Event
 from .product import BudgetExceeded
 
 
@@ -34,8 +34,7 @@ def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None
     Controllability is the plant's.  ``state_labels`` are
     ``(plant label, spec label)`` pairs; the alphabet is the union of both.
     """
-    merged = {**spec.events, **plant.events}  # the plant decides controllability
-    events = {label: merged[label] for label in sorted(merged)}
+    events = _supervisor_events(plant, spec)
     if plant.is_empty() or spec.is_empty():
         return Automaton.empty(name, events)
     codes, succ, bad, upred, pred = _meet_graph(plant, spec, budget)
@@ -43,6 +42,19 @@ def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None
     marked = [i for i, c in enumerate(codes) if c // ny in plant.marked and c % ny in spec.marked]
     _fixpoint(bad, upred, pred, marked)
     return _extract(plant, spec, codes, succ, bad, events, name)
+
+
+def _supervisor_events(plant: Automaton, spec: Automaton) -> dict[int, Event]:
+    """The union of both alphabets, sorted: the plant decides controllability,
+    and an event keeps the name either of them gives it."""
+    events: dict[int, Event] = {}
+    for label in sorted(set(plant.events) | set(spec.events)):
+        ev = plant.events.get(label) or spec.events[label]
+        other = spec.events.get(label)
+        if ev.name is None and other is not None and other.name is not None:
+            ev = Event(label, ev.controllable, other.name)
+        events[label] = ev
+    return events
 
 
 def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
