@@ -18,14 +18,17 @@ from .automata import (  # noqa: E402
     BudgetExceeded,
     Truncation,
     allevents,
+    complement,
     condat,
     coreachable,
     is_controllable,
     is_nonblocking,
     isomorph,
     meet,
+    minstate,
     nonconflict,
     parity_renumbering,
+    project,
     reachable,
     relabel,
     selfloop,
@@ -40,14 +43,17 @@ __all__ += [
     "BudgetExceeded",
     "Truncation",
     "allevents",
+    "complement",
     "condat",
     "coreachable",
     "is_controllable",
     "is_nonblocking",
     "isomorph",
     "meet",
+    "minstate",
     "nonconflict",
     "parity_renumbering",
+    "project",
     "reachable",
     "relabel",
     "selfloop",
@@ -59,14 +65,27 @@ __all__ += [
 ]
 
 
-# --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+# --- files: TCT ADS, libFAUDES .gen, DOT -----------------------------------
 # read_ads(path) -> Automaton (tolerant; DiagnosticError E901-E907 on bad input);
+# read_gen(path) (E901, E921-E925); read_automaton(path) by the suffix;
 # write_ads(g, path) -> AdsExport (path, state map, event map, warnings), writes
-# NAME.json beside; write_dot(g, path); write_gen(g, path) for libFAUDES.
+# NAME.json beside; write_gen(g, path) for libFAUDES; write_dot(g, path).
 
-from .export.ads import AdsExport, ads_text, parse_ads, read_ads, write_ads  # noqa: E402
 from .export.dot import dot_text, write_dot  # noqa: E402
-from .export.gen import gen_text, write_gen  # noqa: E402
+from .formats import (  # noqa: E402
+    AdsExport,
+    ads_text,
+    gen_event_name,
+    gen_text,
+    is_gen,
+    parse_ads,
+    parse_gen,
+    read_ads,
+    read_automaton,
+    read_gen,
+    write_ads,
+    write_gen,
+)
 
 __all__ += [
     "AdsExport",
@@ -76,10 +95,14 @@ __all__ += [
     "write_ads",
     "dot_text",
     "write_dot",
+    "gen_event_name",
     "gen_text",
+    "is_gen",
+    "parse_gen",
+    "read_gen",
+    "read_automaton",
     "write_gen",
 ]
-
 
 
 # --- language: load, check, format ------------------------------------------

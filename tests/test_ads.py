@@ -12,9 +12,9 @@ from conftest import ROOT, check_golden, require_module, require_tool
 from des_strategies import automata
 from lookahead_dsl.automata import Automaton, Event, isomorph, supcon
 from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.export.ads import ads_text, parse_ads, read_ads, write_ads
+from lookahead_dsl.formats.ads import ads_text, parse_ads, read_ads, write_ads
 from lookahead_dsl.export.dot import dot_text, write_dot
-from lookahead_dsl.export.gen import write_gen
+from lookahead_dsl.formats.gen import write_gen
 from peers import Tct, faudes_size, to_faudes
 from small_factory import machine, small_factory
 
@@ -216,7 +216,7 @@ def test_state_map_restores_labels_and_events(tmp_path):
 
 
 def test_outputs_do_not_depend_on_construction_order():
-    from lookahead_dsl.export.gen import gen_text
+    from lookahead_dsl.formats.gen import gen_text
 
     fact = small_factory()["FACT"]
     triples = list(fact.transitions())

@@ -1,16 +1,17 @@
-"""The examples in the kernel's docstrings run."""
+"""The examples in the kernel's and the file readers' docstrings run."""
 
 import doctest
 import importlib
 
 import pytest
 
-MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification"]
+MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification", "minimize", "projection"]
+FORMATS = ["ads", "gen", "gen_reader", "labels", "tokens"]
 
 
-@pytest.mark.parametrize("name", MODULES)
+@pytest.mark.parametrize("name", [f"automata.{m}" for m in MODULES] + [f"formats.{m}" for m in FORMATS])
 def test_doctests(name):
-    module = importlib.import_module(f"lookahead_dsl.automata.{name}")
+    module = importlib.import_module(f"lookahead_dsl.{name}")
     result = doctest.testmod(module)
     assert result.attempted > 0
     assert result.failed == 0

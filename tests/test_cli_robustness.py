@@ -196,6 +196,9 @@ TCT_READERS = [
     ["condat", "{tmp}/OUT.TXT", "{good}", "{bad}"],
     ["selfloop", "{out}", "{bad}", "11"],
     ["allevents", "{out}", "{bad}"],
+    ["project", "{out}", "{bad}", "11"],
+    ["minstate", "{out}", "{bad}"],
+    ["complement", "{out}", "{bad}", "11"],
 ]
 
 

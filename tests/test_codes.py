@@ -2,8 +2,9 @@
 
 The language's codes live in ``semantics/codes.py`` (E0xx-E7xx, W0xx), the
 warehouse compiler's in E45x/W40x, firmware E80x, the host E85x and the
-files E9xx.  A code that two stages raise for different reasons would send a
-user to the wrong page of the docs.
+files E9xx (formats/: E90x ADS, E92x libFAUDES .gen).  A code that two
+stages raise for different reasons would send a user to the wrong page of
+the docs.
 """
 
 import re
@@ -16,7 +17,7 @@ CODE = re.compile(r'"([EW]\d{3})"')
 # Stages that share one family of codes on purpose.
 SHARED = [
     {"syntax", "semantics"},  # the language: one catalogue, semantics/codes.py
-    {"export", "cli"},  # file errors (E90x): the dispatcher reports write failures as E901
+    {"formats", "export", "cli"},  # file errors (E90x): the dispatcher reports write failures as E901
 ]
 
 

@@ -5,7 +5,7 @@ import sys
 
 from conftest import ROOT
 from lookahead_dsl.automata import isomorph
-from lookahead_dsl.export.ads import read_ads
+from lookahead_dsl.formats.ads import read_ads
 from small_factory import small_factory
 
 

@@ -9,6 +9,7 @@ PKG = Path(__file__).resolve().parent.parent / "lookahead_dsl"
 ORDER = [
     "diagnostics",
     "automata",
+    "formats",
     "syntax",
     "semantics",
     "warehouse",

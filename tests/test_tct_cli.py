@@ -8,7 +8,7 @@ import pytest
 
 from conftest import run_cli
 from lookahead_dsl.automata import condat, isomorph
-from lookahead_dsl.export.ads import read_ads, write_ads
+from lookahead_dsl.formats.ads import read_ads, write_ads
 from small_factory import small_factory, tct_automaton
 
 

@@ -17,7 +17,7 @@ import pytest
 
 from lookahead_dsl.automata import isomorph
 from lookahead_dsl.cli.build import build_automata, write_all
-from lookahead_dsl.export.ads import read_ads
+from lookahead_dsl.formats.ads import read_ads
 from lookahead_dsl.warehouse import grid_graph
 from tests.case_study import TASKS, case_study
 from tests.conftest import check_golden, require_module

@@ -3,14 +3,18 @@
 It knows nothing of the DSL and imports nothing from the rest of the
 package.  Operations carry TCT's names: ``sync``, ``meet``, ``trim``,
 ``selfloop``, ``allevents``, ``supcon``, ``condat``, ``nonconflict``,
-``isomorph``; plus the paper's truncation ``truncate`` (f^N(G, q)).
+``isomorph``, ``project``, ``minstate``, ``complement``; plus the paper's
+truncation ``truncate`` (f^N(G, q)).
 """
 
 from .automaton import Automaton, Event
+from .minimize import minstate
 from .product import BudgetExceeded, meet, sync, union_events
+from .projection import project
 from .structure import (
     MAX_TCT_LABEL,
     allevents,
+    complement,
     coreachable,
     parity_renumbering,
     predecessors,
@@ -30,16 +34,19 @@ __all__ = [
     "BudgetExceeded",
     "Truncation",
     "allevents",
+    "complement",
     "condat",
     "coreachable",
     "is_controllable",
     "is_nonblocking",
     "isomorph",
     "meet",
+    "minstate",
     "parity_renumbering",
     "MAX_TCT_LABEL",
     "nonconflict",
     "predecessors",
+    "project",
     "reachable",
     "relabel",
     "selfloop",

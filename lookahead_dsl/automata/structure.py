@@ -108,6 +108,38 @@ def allevents(g: Automaton, name: str = "ALL") -> Automaton:
     return Automaton(name, alphabet, [{label: 0 for label in alphabet}], 0, [0])
 
 
+def complement(g: Automaton, extra: Iterable[int | Event] = (), name: str | None = None) -> Automaton:
+    """TCT ``complement``: an automaton whose marked language is the
+    complement of L_m(g) over the alphabet of ``g`` plus ``extra`` (closed
+    language: every string).
+
+    The reachable part of ``g`` with the marking inverted, and a marked dump
+    state (label ``"dump"``, numbered last) that takes every missing
+    transition, added only when some transition is missing; as TCT, the
+    result is not minimised (:func:`~.minimize.minstate` does that).
+    """
+    name = g.name if name is None else name
+    alphabet = dict(g.events)
+    for ev in extra:
+        ev = _event(ev, alphabet)
+        alphabet.setdefault(ev.label, ev)
+    labels = sorted(alphabet)
+    alphabet = {label: alphabet[label] for label in labels}
+    if g.is_empty():
+        return Automaton(name, alphabet, [{label: 0 for label in labels}], 0, [0], ["dump"])
+    seen = reachable(g)
+    sub = g if len(seen) == g.num_states else subautomaton(g, seen)
+    dump = sub.num_states
+    delta = [{label: row.get(label, dump) for label in labels} for row in sub.delta]
+    marked = [s for s in range(dump) if s not in sub.marked]
+    states = [sub.label_of(s) for s in range(dump)]
+    if any(len(row) < len(labels) for row in sub.delta):
+        delta.append({label: dump for label in labels})
+        marked.append(dump)
+        states.append("dump")
+    return Automaton(name, alphabet, delta, sub.initial, marked, states)
+
+
 def relabel(g: Automaton, mapping: Mapping[int, Event | int], name: str | None = None) -> Automaton:
     """Rename events: ``mapping`` sends old labels to new labels (or Events;
     a bare label keeps the old event's controllability and name).  Labels not

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .. import api
 from ..automata.automaton import Automaton
-from ..export.ads import tct_order, write_state_map
+from ..formats.ads import tct_order, write_state_map
 from ..semantics.model import Model
 from . import _output
 from .progress import ProgressBar

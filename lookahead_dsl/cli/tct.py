@@ -1,9 +1,11 @@
-"""``lookahead tct PROC OUT IN...``: TCT's procedures on ADS files.
+"""``lookahead tct PROC OUT IN...``: TCT's procedures on ADS and libFAUDES files.
 
-As in TCT the output comes first; its name is the output file's stem.
-Every written ``.ADS`` gets its state map in ``NAME.json`` beside it, and
-an input's map, when present, is read back (product states keep their
-components' labels across files).
+As in TCT the output comes first; its name is the output file's stem.  A
+file ending in ``.gen`` is libFAUDES' (read and written as such), any other
+TCT ADS.  Every written ``.ADS`` gets its state map in ``NAME.json`` beside
+it, and an input's map, when present, is read back (product states keep
+their components' labels across files).  Event lists (``project``'s null
+events, ``complement``'s extra ones) are comma-separated labels or names.
 ``nonconflict`` and ``isomorph`` exit 0 when the answer is yes, 1 when no.
 """
 
@@ -21,29 +23,35 @@ from . import _output
 
 DEFAULT_BUDGET = 2_000_000
 
-# procedure: (help, output file kind or None, number of inputs: int or "+")
+# procedure: (help, output file kind or None, inputs: names or "+", event lists: (name, required))
 PROCEDURES = {
-    "sync": ("synchronous product of two or more automata", "OUT.ADS", "+"),
-    "meet": ("meet (product, every event synchronised) of two or more automata", "OUT.ADS", "+"),
-    "supcon": ("supervisor: supremal controllable nonblocking sublanguage", "OUT.ADS", ("PLANT.ADS", "SPEC.ADS")),
-    "trim": ("reachable and coreachable part", "OUT.ADS", ("IN.ADS",)),
-    "selfloop": ("add self-loops on the given events at every state", "OUT.ADS", ("IN.ADS",)),
-    "allevents": ("one marked state with a self-loop on every event", "OUT.ADS", ("IN.ADS",)),
+    "sync": ("synchronous product of two or more automata", "OUT.ADS", "+", ()),
+    "meet": ("meet (product, every event synchronised) of two or more automata", "OUT.ADS", "+", ()),
+    "supcon": ("supervisor: supremal controllable nonblocking sublanguage", "OUT.ADS", ("PLANT.ADS", "SPEC.ADS"), ()),
+    "trim": ("reachable and coreachable part", "OUT.ADS", ("IN.ADS",), ()),
+    "selfloop": ("add self-loops on the given events at every state", "OUT.ADS", ("IN.ADS",), ()),
+    "allevents": ("one marked state with a self-loop on every event", "OUT.ADS", ("IN.ADS",), ()),
+    "project": ("natural projection erasing the NULL events (deterministic, minimal)", "OUT.ADS", ("IN.ADS",),
+                (("NULL", True),)),
+    "minstate": ("the minimal automaton with the same closed and marked languages", "OUT.ADS", ("IN.ADS",), ()),
+    "complement": ("complement of the marked language over the alphabet plus EXTRA", "OUT.ADS", ("IN.ADS",),
+                   (("EXTRA", False),)),
     "condat": ("control data: disabled controllable events per supervisor state", "OUT.TXT",
-               ("PLANT.ADS", "SUP.ADS")),
-    "nonconflict": ("is meet(A, B) nonblocking?", None, ("A.ADS", "B.ADS")),
-    "isomorph": ("are A and B the same automaton up to state numbers?", None, ("A.ADS", "B.ADS")),
-    "dot": ("Graphviz DOT of an automaton", "OUT.dot", ("IN.ADS",)),
-    "info": ("sizes, marker states and events of an automaton", None, ("FILE.ADS",)),
+               ("PLANT.ADS", "SUP.ADS"), ()),
+    "nonconflict": ("is meet(A, B) nonblocking?", None, ("A.ADS", "B.ADS"), ()),
+    "isomorph": ("are A and B the same automaton up to state numbers?", None, ("A.ADS", "B.ADS"), ()),
+    "dot": ("Graphviz DOT of an automaton", "OUT.dot", ("IN.ADS",), ()),
+    "info": ("sizes, marker states and events of an automaton", None, ("FILE.ADS",), ()),
 }
+EVENT_LIST_HELP = "comma-separated event labels or names (e.g. 12,14 or break1_12)"
 
 
 def register(subparsers) -> None:
     """Add ``tct`` and one sub-parser per procedure."""
-    p = subparsers.add_parser("tct", help="TCT procedures on ADS files (output first)",
+    p = subparsers.add_parser("tct", help="TCT procedures on ADS and .gen files (output first)",
                               description=__doc__.splitlines()[0])
     procs = p.add_subparsers(dest="procedure", metavar="PROC")
-    for name, (text, out, inputs) in PROCEDURES.items():
+    for name, (text, out, inputs, lists) in PROCEDURES.items():
         q = procs.add_parser(name, help=text, description=text)
         if out:
             q.add_argument("output", metavar=out)
@@ -54,8 +62,11 @@ def register(subparsers) -> None:
                 q.add_argument("inputs", metavar=metavar, nargs=1, action="extend")
         if name == "selfloop":
             q.add_argument("events", metavar="EVENT", type=int, nargs="+", help="TCT event labels")
+        for list_name, required in lists:
+            q.add_argument("event_list", metavar=list_name, nargs=None if required else "?", default="",
+                           help=EVENT_LIST_HELP)
         q.add_argument("--json", action="store_true", help="print the result as JSON")
-        if name in ("sync", "meet", "supcon"):
+        if name in ("sync", "meet", "supcon", "project"):
             q.add_argument("--budget", type=_output.positive_number("the budget"), default=DEFAULT_BUDGET,
                            help=f"largest product to build (default {DEFAULT_BUDGET:,} states)")
         q.set_defaults(func=run)
@@ -86,7 +97,7 @@ def _read_all(paths) -> list:
     autos, errors = [], []
     for path in paths:
         try:
-            autos.append(api.read_ads(path, state_map=True))
+            autos.append(api.read_automaton(path, state_map=True))
         except DiagnosticError as exc:
             errors += exc.diagnostics
     if errors:
@@ -99,10 +110,15 @@ def _summary(g) -> dict:
 
 
 def _write(args, g) -> int:
+    """Write ``g`` as ``args.output`` (``.gen``: libFAUDES, else ADS) and
+    print its name and size."""
     name = Path(args.output).stem
-    result = api.write_ads(g.renamed(name), args.output)
-    if result.warnings:
-        _output.print_diagnostics(result.warnings)
+    if api.is_gen(args.output):
+        api.write_gen(g.renamed(name), args.output)
+    else:
+        result = api.write_ads(g.renamed(name), args.output)
+        if result.warnings:
+            _output.print_diagnostics(result.warnings)
     if args.json:
         _output.print_json({**_summary(g), "name": name, "file": str(args.output)})
     else:
@@ -140,6 +156,53 @@ def _selfloop(args) -> int:
 def _allevents(args) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.allevents(g))
+
+
+def _project(args) -> int:
+    (g,) = _read_all(args.inputs)
+    return _write(args, api.project(g, _events(args.event_list, g, "NULL"), budget=args.budget))
+
+
+def _minstate(args) -> int:
+    (g,) = _read_all(args.inputs)
+    return _write(args, api.minstate(g))
+
+
+def _complement(args) -> int:
+    (g,) = _read_all(args.inputs)
+    return _write(args, api.complement(g, _events(args.event_list, g, "EXTRA", known_only=False)))
+
+
+def _events(text: str, g, what: str, known_only: bool = True) -> list[int]:
+    """The labels of a comma-separated list of labels or names of ``g``'s
+    events (any label in 0..9999 when not ``known_only``)."""
+    names = {ev.name: label for label, ev in g.events.items() if ev.name}
+    names.update({api.gen_event_name(ev): label for label, ev in g.events.items()})
+    labels = []
+    for word in (w.strip() for w in text.split(",")):
+        if not word:
+            continue
+        if word.isascii() and word.isdigit() and int(word) <= MAX_TCT_LABEL:
+            if known_only and int(word) not in g.events:
+                raise _unknown_event(word, g, what)
+            labels.append(int(word))
+        elif word in names:
+            labels.append(names[word])
+        else:
+            raise _unknown_event(word, g, what)
+    return sorted(set(labels))
+
+
+def _unknown_event(word: str, g, what: str) -> DiagnosticError:
+    shown = ", ".join(str(ev) if ev.name is None else f"{ev.label} ({ev.name})" for ev in
+                      sorted(g.events.values())) or "none"
+    return DiagnosticError(Diagnostic("E919", f"{what}: `{_shown(word)}` is not an event of {g.name} (events: "
+                                      f"{_shown(shown, 200)})", None, EVENT_LIST_HELP))
+
+
+def _shown(text: str, width: int = 40) -> str:
+    text = "".join(c if c.isprintable() else "?" for c in text)
+    return text if len(text) <= width else text[: width - 3] + "..."
 
 
 def _condat(args) -> int:

@@ -1,4 +1,4 @@
-"""JSON export of automata (the state maps beside ADS files are ads.py's).
+"""JSON export of automata (the state maps beside ADS files are formats/ads.py's).
 
 An automaton as JSON (keys in this order, lists sorted)::
 
@@ -13,26 +13,10 @@ lists.  :func:`automaton_from_json` reads it back (round trip).
 from __future__ import annotations
 
 import json
-from typing import Any, Hashable
+from typing import Any
 
 from ..automata.automaton import Automaton, Event
-
-
-def label_json(label: Hashable) -> Any:
-    """A state label as JSON data: tuples become lists, recursively; a label
-    of another type becomes its text."""
-    if isinstance(label, (tuple, list)):
-        return [label_json(x) for x in label]
-    if isinstance(label, (int, str, float, bool)) or label is None:
-        return label
-    return str(label)
-
-
-def label_from_json(data: Any) -> Hashable:
-    """A state label read back from JSON data: lists become tuples, recursively."""
-    if isinstance(data, list):
-        return tuple(label_from_json(x) for x in data)
-    return data
+from ..formats.labels import label_from_json, label_json
 
 
 def automaton_data(g: Automaton) -> dict[str, Any]:

@@ -19,7 +19,7 @@ from typing import Hashable, NamedTuple
 from ..automata import Automaton, Event, parity_renumbering, relabel
 from ..automata.structure import MAX_TCT_LABEL
 from ..diagnostics import Diagnostic, DiagnosticError, Span
-from .json import label_from_json, label_json
+from .labels import label_from_json, label_json
 
 HEADER = "# CTCT ADS auto-generated"
 MAX_ADS_STATES = 2_000_000  # TCT's limit, as the state size block says

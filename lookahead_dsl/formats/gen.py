@@ -1,8 +1,9 @@
-"""libFAUDES ``.gen`` files (a ``System``: controllable events carry ``+C+``).
+"""Writing libFAUDES ``.gen`` files (a ``System``: controllable events carry ``+C+``).
 
 States are numbered from 1 (libFAUDES' first index); events are named
 ``e<label>``, or ``<name>_<label>`` when the event has a name, so that
-distinct events never share a symbol.
+distinct events never share a symbol; :func:`event_from_gen_name` reads
+such a name back (the reader is :mod:`.gen_reader`).
 """
 
 from __future__ import annotations
@@ -15,11 +16,31 @@ from ..automata import Automaton, Event
 _SYMBOL = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
+_SUFFIXED = re.compile(r"^(?P<name>.+)_(?P<label>0|[1-9][0-9]*)$")
+_NUMBERED = re.compile(r"^e(?P<label>0|[1-9][0-9]*)$")
+
+
 def gen_event_name(ev: Event) -> str:
     """The libFAUDES symbol of an event."""
     if ev.name and _SYMBOL.match(ev.name):
         return f"{ev.name}_{ev.label}"
     return f"e{ev.label}"
+
+
+def event_from_gen_name(symbol: str) -> tuple[int, str | None] | None:
+    """``(label, name)`` of a symbol :func:`gen_event_name` could have
+    written (``start1_11``, ``e11``), else None.
+
+    >>> event_from_gen_name("start1_11"), event_from_gen_name("e11"), event_from_gen_name("alpha")
+    ((11, 'start1'), (11, None), None)
+    """
+    m = _NUMBERED.match(symbol)
+    if m:
+        return int(m.group("label")), None
+    m = _SUFFIXED.match(symbol)
+    if m:
+        return int(m.group("label")), m.group("name")
+    return None
 
 
 def gen_text(g: Automaton, name: str | None = None) -> str:
