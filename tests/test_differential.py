@@ -7,6 +7,12 @@ sync (Parallel), meet (Product), trim (Trim) and supcon (SupCon) agree and
 the supervisors' marked languages are equal (``faudes.LanguageEquality``).
 Against TCT: sync and supcon give the very same numbered automata, condat
 the same control data, nonconflict and isomorph the same answers.
+
+Projection, minimisation and complement on random automata: the same closed
+and marked languages as libFAUDES' ``Project``, ``StateMin`` and
+``LanguageComplement``, as many states as libFAUDES' ``StateMin`` of the
+accessible part where the result is minimal, and TCT's own state counts
+(and isomorphic results).
 """
 
 from __future__ import annotations
@@ -20,12 +26,15 @@ from hypothesis import strategies as st
 from conftest import require_module
 from lookahead_dsl.automata import (
     Automaton,
+    complement,
     condat,
     is_controllable,
     is_nonblocking,
     isomorph,
     meet,
+    minstate,
     nonconflict,
+    project,
     reachable,
     selfloop,
     supcon,
@@ -33,7 +42,7 @@ from lookahead_dsl.automata import (
     trim,
 )
 from des_strategies import automata
-from peers import Tct, faudes_size, to_faudes
+from peers import Tct, faudes_event, faudes_size, to_faudes
 
 LABELS = [1, 2, 3, 4, 5, 6, 7, 8]  # odd controllable, even uncontrollable (TCT)
 
@@ -148,3 +157,87 @@ def test_sync_and_supcon_agree_with_tct(case, tmp_path_factory):
         tsup = tct.automaton("SUP")
         assert sorted(supcon(tplant, spec).transitions()) == sorted(tsup.transitions())
         assert condat(tplant, tsup) == tct.condat("PLANT", "SUP")
+
+
+# --- project, minstate, complement ---------------------------------------------
+
+OPERAND_LABELS = [1, 2, 3, 4, 5, 6]
+
+
+@st.composite
+def operands(draw):
+    """(automaton, null events to erase, extra events for the complement)."""
+    g = draw(automata("G", OPERAND_LABELS, 6))
+    null = draw(st.lists(st.sampled_from(sorted(g.events) or [1]), unique=True, max_size=3))
+    extra = draw(st.sampled_from([[], [7], [8], [7, 8]]))
+    return g, sorted(null), extra
+
+
+def _faudes_events(faudes, labels):
+    events = faudes.EventSet()
+    for label in labels:
+        events.Insert(faudes_event(label))
+    return events
+
+
+def _same_languages(faudes, ours: Automaton, theirs) -> bool:
+    """Equal marked and closed languages (the closed one: every accessible state marked)."""
+    mine = to_faudes(faudes, ours)
+    if not faudes.LanguageEquality(mine, theirs):
+        return False
+    closed = []
+    for gen in (mine, theirs):
+        c = faudes.Generator(gen)
+        c.Accessible()
+        c.InjectMarkedStates(c.States())
+        closed.append(c)
+    return faudes.LanguageEquality(*closed)
+
+
+def _faudes_minimal_size(faudes, gen) -> int:
+    accessible = faudes.Generator(gen)
+    accessible.Accessible()
+    smallest = faudes.Generator()
+    faudes.StateMin(accessible, smallest)
+    return smallest.Size()
+
+
+@settings(max_examples=600, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(operands())
+def test_project_minstate_complement_agree_with_libfaudes(case):
+    faudes = require_module("faudes")
+    g, null, extra = case
+    event("something erased" if null else "nothing erased")
+    fg = to_faudes(faudes, g)
+    m = minstate(g)
+    assert _same_languages(faudes, m, fg)
+    assert m.num_states == _faudes_minimal_size(faudes, fg)
+    p = project(g, null)
+    fp = faudes.Generator()
+    faudes.Project(fg, _faudes_events(faudes, [e for e in g.events if e not in null]), fp)
+    assert _same_languages(faudes, p, fp)
+    assert p.num_states == _faudes_minimal_size(faudes, fp)
+    assert sorted(p.events) == [e for e in sorted(g.events) if e not in null]
+    c = complement(g, extra)
+    fc = faudes.Generator()
+    faudes.LanguageComplement(fg, _faudes_events(faudes, sorted(set(g.events) | set(extra))), fc)
+    assert _same_languages(faudes, c, fc)
+    assert minstate(c).num_states == _faudes_minimal_size(faudes, fc)
+
+
+@pytest.mark.filterwarnings("ignore:Too many number of state")
+@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(case=operands())
+def test_project_minstate_complement_agree_with_tct(case, tmp_path_factory):
+    pitct = require_module("pitct")
+    g, null, extra = case
+    if not any(g.delta):  # TCT takes its alphabet from the transitions
+        return
+    tct = Tct(pitct, tmp_path_factory.mktemp("tct"))
+    tct.create("G", g)
+    pitct.minstate("M", "G")
+    pitct.project("P", "G", null)
+    pitct.complement("C", "G", extra)
+    for ours, theirs in ((minstate(g), "M"), (project(g, null), "P"), (complement(g, extra), "C")):
+        assert (ours.num_states, ours.num_transitions) == tct.size(theirs), theirs
+        assert isomorph(ours, tct.automaton(theirs)), theirs

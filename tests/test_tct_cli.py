@@ -97,3 +97,21 @@ def test_bad_usage_exits_2(factory):
 def test_budget(factory):
     r = run_cli("tct", "sync", "BIG.ADS", "MACH1.ADS", "MACH2.ADS", "--budget", "5", cwd=factory)
     assert r.returncode == 1 and "error[E910]" in r.stderr and "5 states" in r.stderr
+
+
+def test_project_minstate_complement(factory):
+    from lookahead_dsl.automata import complement, minstate, project
+
+    ok("sync", "FACT.ADS", "MACH1.ADS", "MACH2.ADS", cwd=factory)
+    fact = read_ads(factory / "FACT.ADS")
+    # erase the machines' breakdowns and repairs (TCT asks for the null events)
+    assert ok("project", "PFACT.ADS", "FACT.ADS", "12,13,22,23", cwd=factory) == "PFACT (4,12)\n"
+    assert isomorph(read_ads(factory / "PFACT.ADS"), project(fact, [12, 13, 22, 23]))
+    assert ok("minstate", "MFACT.ADS", "FACT.ADS", cwd=factory) == "MFACT (9,24)\n"
+    assert isomorph(read_ads(factory / "MFACT.ADS"), minstate(fact))
+    assert ok("complement", "CBUF.ADS", "BUF.ADS", cwd=factory) == "CBUF (3,6)\n"
+    assert ok("complement", "CBUF2.ADS", "BUF.ADS", "11, 13", cwd=factory) == "CBUF2 (3,12)\n"
+    assert isomorph(read_ads(factory / "CBUF2.ADS"), complement(read_ads(factory / "BUF.ADS"), [11, 13]))
+    r = run_cli("tct", "project", "X.ADS", "FACT.ADS", "12,99", cwd=factory)
+    assert r.returncode == 1 and "error[E919]: NULL: `99` is not an event of FACT" in r.stderr
+    assert "help:" in r.stderr and not (factory / "X.ADS").exists()

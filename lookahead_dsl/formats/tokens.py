@@ -73,17 +73,23 @@ def tokenize(text: str, filename: str) -> list[Token]:
         if kind == "word" or kind == "string" or kind == "end":
             append(Token(kind, m.group(kind), m.start()))
         elif kind == "bad":
-            line, col = Positions(text).line_col(m.start())
-            raise DiagnosticError(Diagnostic(
-                "E921", f"unexpected `{_shown(text[m.start():m.start() + 12])}`",
-                Span(filename, line, col, line, col + 1),
-                "a .gen file holds tags (`<States>`), names, numbers and \"quoted strings\"; close every string"))
+            raise _bad(text, m.start(), filename)
         else:
             attrs = {k: html.unescape(v) for k, v in _ATTR.findall(m.group("attrs"))}
             append(Token("begin", m.group("begin"), m.start(), attrs))
             if m.group("empty"):
                 append(Token("end", m.group("begin"), m.start()))
     return tokens
+
+
+def _bad(text: str, offset: int, filename: str) -> DiagnosticError:
+    line, col = Positions(text).line_col(offset)
+    if text[offset] == '"':
+        message, hint = "a string that is not closed on its line", 'close it: `"my event"`'
+    else:
+        message = f"`{_shown(text[offset:offset + 12])}` is not a tag"
+        hint = "a tag is `<Name>`, `</Name>` or `<Name attribute=\"value\"/>`"
+    return DiagnosticError(Diagnostic("E921", message, Span(filename, line, col, line, col + 1), hint))
 
 
 def _shown(text: str) -> str:
