@@ -16,6 +16,7 @@ from .structure import (
     allevents,
     complement,
     coreachable,
+    non_trim_states,
     parity_renumbering,
     predecessors,
     reachable,
@@ -24,7 +25,7 @@ from .structure import (
     subautomaton,
     trim,
 )
-from .synthesis import condat, is_controllable, supcon, uncontrollable_disablements
+from .synthesis import condat, is_controllable, missing_events, supcon, uncontrollable_disablements
 from .truncation import Truncation, truncate
 from .verification import is_nonblocking, isomorph, nonconflict
 
@@ -42,8 +43,10 @@ __all__ = [
     "isomorph",
     "meet",
     "minstate",
+    "missing_events",
     "parity_renumbering",
     "MAX_TCT_LABEL",
+    "non_trim_states",
     "nonconflict",
     "predecessors",
     "project",

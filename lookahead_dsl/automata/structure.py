@@ -74,6 +74,12 @@ def trim(g: Automaton, name: str | None = None) -> Automaton:
     return subautomaton(g, reachable(g) & coreachable(g), name)
 
 
+def non_trim_states(g: Automaton) -> int:
+    """How many states of ``g`` are unreachable or cannot reach a marker
+    state (0: ``g`` is trim)."""
+    return g.num_states - len(reachable(g) & coreachable(g))
+
+
 def _event(label: int | Event, known: dict[int, Event]) -> Event:
     if isinstance(label, Event):
         return label

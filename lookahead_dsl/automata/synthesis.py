@@ -44,6 +44,12 @@ def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None
     return _extract(plant, spec, codes, succ, bad, events, name)
 
 
+def missing_events(plant: Automaton, spec: Automaton) -> list[int]:
+    """The plant's events the spec's alphabet lacks, sorted: ``supcon``
+    disables them (TCT's convention), which is seldom what was meant."""
+    return sorted(set(plant.events) - set(spec.events))
+
+
 def _supervisor_events(plant: Automaton, spec: Automaton) -> dict[int, Event]:
     """The union of both alphabets, sorted: the plant decides controllability,
     and an event keeps the name either of them gives it."""

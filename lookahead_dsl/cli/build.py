@@ -84,7 +84,7 @@ def build_automata(model: Model, budget: int, bar: ProgressBar | None = None):
         for name, g in compiled.automata().items():
             named[name] = api.Automaton(name, g.events, g.delta, g.initial, g.marked, cells[name])
     if model.automata or model.compositions:
-        named.update(evaluate_named(model))
+        named.update(evaluate_named(model, warnings))
     return named, warnings
 
 

@@ -2,14 +2,16 @@
 
 Beyond the language checks, a warehouse spec's robot models are built (as
 ``lookahead run`` would build them, under the spec's path policy), so a task
-whose paths cannot be laid out (E452) shows here too.
+whose paths cannot be laid out (E452) shows here too; and the compositions
+of plain automata are evaluated (up to a budget), so what ``supcon`` finds
+suspicious in its inputs (W007, W008) shows before a synthesis.
 """
 
 from __future__ import annotations
 
 import sys
 
-from ..api import check, robot_model
+from ..api import BudgetExceeded, check, evaluate, robot_model
 from ..diagnostics import Diagnostic, DiagnosticError, summary
 from . import _output
 
@@ -28,6 +30,11 @@ def run(args) -> int:
             path_errors = robot_model_errors(model)
             if path_errors:
                 model, diagnostics = None, sorted(diagnostics + path_errors, key=Diagnostic.sort_key)
+        if model is not None and model.compositions:
+            found = composition_diagnostics(model)
+            diagnostics = sorted(diagnostics + found, key=Diagnostic.sort_key)
+            if any(d.severity == "error" for d in found):
+                model = None
         _print(diagnostics)
         if model is None:
             print(f"{path}: {summary(diagnostics)}", file=sys.stderr)
@@ -48,6 +55,22 @@ def robot_model_errors(model) -> list[Diagnostic]:
             robot_model(model, robot)
         except DiagnosticError as exc:
             found.extend(exc.diagnostics)
+    return found
+
+
+CHECK_BUDGET = 200_000  # products a check evaluates; a larger one is left to synth
+
+
+def composition_diagnostics(model) -> list[Diagnostic]:
+    """What evaluating the compositions reports: supcon's warnings, and
+    errors such as an event controllable in one operand and not in another."""
+    found: list[Diagnostic] = []
+    try:
+        evaluate(model, found, budget=CHECK_BUDGET)
+    except BudgetExceeded:
+        pass  # the warnings met before the large product stay
+    except DiagnosticError as exc:
+        found += exc.diagnostics
     return found
 
 

@@ -59,7 +59,7 @@ def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None) -
         clock = time.perf_counter()
         if progress:
             progress("automata", 0, 1)
-        named = evaluate_named(model)
+        named = evaluate_named(model, warnings)
         data["automata"] = {name: _size(g) for name, g in named.items()}
         seconds["automata"] = time.perf_counter() - clock
     if warnings:
@@ -68,9 +68,10 @@ def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None) -
     return data, warnings
 
 
-def evaluate_named(model: Model) -> dict[str, Any]:
-    """Every named automaton of a generic spec (the language's evaluator)."""
-    return dict(api.evaluate(model))
+def evaluate_named(model: Model, warnings: list[Diagnostic] | None = None) -> dict[str, Any]:
+    """Every named automaton of a generic spec (the language's evaluator);
+    ``warnings`` collects what supcon finds suspicious in its inputs."""
+    return dict(api.evaluate(model, warnings))
 
 
 def run(args) -> int:

@@ -18,7 +18,7 @@ from typing import Callable
 
 from .. import api
 from ..automata.structure import MAX_TCT_LABEL
-from ..diagnostics import Diagnostic, DiagnosticError
+from ..diagnostics import Diagnostic, DiagnosticError, Span
 from . import _output
 
 DEFAULT_BUDGET = 2_000_000
@@ -136,7 +136,28 @@ def _meet(args) -> int:
 
 def _supcon(args) -> int:
     plant, spec = _read_all(args.inputs)
+    _output.print_diagnostics(_supcon_warnings(args.inputs, plant, spec))
     return _write(args, api.supcon(plant, spec, budget=args.budget))
+
+
+def _supcon_warnings(paths, plant, spec) -> list[Diagnostic]:
+    """W902 when the spec lacks plant events (supcon disables them), W903 for
+    an input that is not trim; as the language's W007 and W008."""
+    found = []
+    missing = api.missing_events(plant, spec)
+    if missing:
+        found.append(Diagnostic(
+            "W902", f"{paths[1]} lacks the plant's events {', '.join(map(str, missing))}: the supervisor disables "
+            "them", Span(str(paths[1]), 1, 1), f"to leave them free: lookahead tct selfloop SPEC2.ADS {paths[1]} "
+            + " ".join(map(str, missing)), severity="warning"))
+    for path, g in zip(paths, (plant, spec)):
+        stuck = api.non_trim_states(g)
+        if stuck:
+            found.append(Diagnostic(
+                "W903", f"{path} is not trim ({stuck:,} of {g.num_states:,} states unreachable or unable to reach "
+                "a marker state)", Span(str(path), 1, 1), "supcon keeps only states that can reach a marker state; "
+                f"lookahead tct trim T.ADS {path} shows what remains", severity="warning"))
+    return found
 
 
 def _trim(args) -> int:

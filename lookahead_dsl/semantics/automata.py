@@ -9,7 +9,8 @@ from ..syntax.tree import Block, EventList, EventNode, Item, Range, Statement, W
 from .model import AutomatonDecl, Composition, EventDecl
 from .report import Report
 
-# op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events.
+# op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events,
+# "e?" an optional last list of events.
 OPS: dict[str, tuple[str, ...]] = {
     "sync": ("a+",),
     "meet": ("a+",),
@@ -17,10 +18,15 @@ OPS: dict[str, tuple[str, ...]] = {
     "trim": ("a",),
     "selfloop": ("a", "e"),
     "allevents": ("a",),
+    "project": ("a", "e"),
+    "minstate": ("a",),
+    "complement": ("a", "e?"),
 }
 SIGNATURES = {
     "sync": "sync(A, B, ...)", "meet": "meet(A, B, ...)", "supcon": "supcon(PLANT, SPEC)",
     "trim": "trim(A)", "selfloop": "selfloop(A, [EVENTS])", "allevents": "allevents(A)",
+    "project": "project(A, [NULL EVENTS])", "minstate": "minstate(A)",
+    "complement": "complement(A) or complement(A, [EXTRA EVENTS])",
 }
 
 
@@ -222,6 +228,9 @@ def composition(statement: Statement, defined: dict[str, Span], later: dict[str,
 def _arguments(op, call, defined, later, alphabet: Alphabet) -> list | None:
     report = alphabet.report
     kinds = OPS[op]
+    if kinds[-1] == "e?":
+        kinds = kinds if len(call.args) == len(kinds) else kinds[:-1]
+        kinds = tuple(k.rstrip("?") for k in kinds)
     wrong = len(call.args) != len(kinds) if kinds[-1] != "a+" else not call.args
     if not wrong:
         wanted = [kinds[min(i, len(kinds) - 1)] for i in range(len(call.args))]

@@ -81,6 +81,8 @@ CODES: dict[str, str] = {
     "W004": "no mutual-exclusion rule",
     "W005": "controllability against TCT parity",
     "W006": "seed without random choice",
+    "W007": "supcon spec lacks plant events",
+    "W008": "supcon input not trim",
 }
 
 

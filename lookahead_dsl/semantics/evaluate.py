@@ -47,30 +47,68 @@ def build_automaton(decl: AutomatonDecl, known: dict | None = None):
     )
 
 
-def evaluate(model: Model) -> dict:
-    """``name -> Automaton`` for every declared automaton and composition, in file order."""
+def evaluate(model: Model, warnings: list[Diagnostic] | None = None, budget: int | None = None) -> dict:
+    """``name -> Automaton`` for every declared automaton and composition, in
+    file order.  ``warnings`` collects what ``supcon`` finds suspicious in
+    its inputs (W007, W008); products and projections above ``budget``
+    states raise :class:`~lookahead_dsl.automata.BudgetExceeded`."""
     results: dict = {}
     known = file_events(model)
     for decl in model.automata:
         results[decl.name] = build_automaton(decl, known)
     for comp in model.compositions:
-        results[comp.name] = _apply(comp, results, known)
+        if comp.op == "supcon" and warnings is not None:
+            warnings += supcon_warnings(comp, results[comp.args[0]], results[comp.args[1]])
+        results[comp.name] = _apply(comp, results, known, budget)
     return results
 
 
-def _apply(comp: Composition, results: dict, known: dict):
+def _apply(comp: Composition, results: dict, known: dict, budget: int | None):
     from .. import automata as kernel
 
     # The check leaves automaton names (str) and event lists (tuple of labels).
     operands = [results[a] for a in comp.args if isinstance(a, str)]
-    events = [a for a in comp.args if isinstance(a, tuple)]
+    events = [[known.get(e, e) for e in a] for a in comp.args if isinstance(a, tuple)]
     try:
         if comp.op in ("sync", "meet"):
-            return getattr(kernel, comp.op)(*operands, name=comp.name)
+            return getattr(kernel, comp.op)(*operands, name=comp.name, budget=budget)
         if comp.op == "supcon":
-            return kernel.supcon(operands[0], operands[1], name=comp.name)
+            return kernel.supcon(operands[0], operands[1], name=comp.name, budget=budget)
         if comp.op == "selfloop":
-            return kernel.selfloop(operands[0], [known.get(e, e) for e in events[0]]).renamed(comp.name)
+            return kernel.selfloop(operands[0], events[0]).renamed(comp.name)
+        if comp.op == "project":
+            return kernel.project(operands[0], [getattr(e, "label", e) for e in events[0]], comp.name, budget)
+        if comp.op == "complement":
+            return kernel.complement(operands[0], events[0] if events else (), comp.name)
         return getattr(kernel, comp.op)(operands[0]).renamed(comp.name)
     except ValueError as exc:  # e.g. an event controllable in one operand, not in another
         raise DiagnosticError(Diagnostic("E608", f"{comp.name} = {comp.op}(...): {exc}", comp.span)) from None
+
+
+def supcon_warnings(comp: Composition, plant, spec) -> list[Diagnostic]:
+    """W007 when the spec lacks plant events (``supcon`` disables them, so a
+    missing uncontrollable one empties every state that enables it), W008
+    for an input that is not trim."""
+    from .. import automata as kernel
+
+    call = f"`{comp.name} = supcon({comp.args[0]}, {comp.args[1]})`"
+    found = []
+    missing = kernel.missing_events(plant, spec)
+    if missing:
+        shown = ", ".join(str(l) if plant.events[l].name is None else f"{l} ({plant.events[l].name})"
+                          for l in missing)
+        found.append(Diagnostic(
+            "W007", f"{call}: the spec {spec.name} lacks the plant's events {shown}, so the supervisor disables "
+            "them" + (" (an uncontrollable one removes every state where the plant enables it)"
+                      if any(not plant.events[l].controllable for l in missing) else ""),
+            comp.span, f"to leave them free, selfloop the spec: `spec {spec.name}_ALL = selfloop({spec.name}, "
+            f"[{', '.join(map(str, missing))}])`", severity="warning"))
+    for role, g in (("plant", plant), ("spec", spec)):
+        stuck = kernel.non_trim_states(g)
+        if stuck:
+            found.append(Diagnostic(
+                "W008", f"{call}: the {role} {g.name} is not trim ({stuck:,} of {g.num_states:,} states "
+                f"{'is' if stuck == 1 else 'are'} unreachable or cannot reach a marker state)", comp.span,
+                f"supcon keeps only states that can reach a marker state; check {g.name}'s marker states, or "
+                f"see what remains with `automaton {g.name}_TRIM = trim({g.name})`", severity="warning"))
+    return found
