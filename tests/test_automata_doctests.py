@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification", "minimize", "projection"]
+MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification", "minimize", "projection", "normality", "reduction", "observer"]
 FORMATS = ["ads", "gen", "gen_reader", "labels", "tokens"]
 
 

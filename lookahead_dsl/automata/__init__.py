@@ -3,14 +3,17 @@
 It knows nothing of the DSL and imports nothing from the rest of the
 package.  Operations carry TCT's names: ``sync``, ``meet``, ``trim``,
 ``selfloop``, ``allevents``, ``supcon``, ``condat``, ``nonconflict``,
-``isomorph``, ``project``, ``minstate``, ``complement``; plus the paper's
+``isomorph``, ``project``, ``minstate``, ``complement``, ``supnorm``, ``supreduce``, ``natobs``; plus the paper's
 truncation ``truncate`` (f^N(G, q)).
 """
 
 from .automaton import Automaton, Event
 from .minimize import minstate
+from .normality import supnorm
+from .observer import natobs, observer_violation
 from .product import BudgetExceeded, meet, sync, union_events
 from .projection import project
+from .reduction import supreduce
 from .structure import (
     MAX_TCT_LABEL,
     allevents,
@@ -43,6 +46,8 @@ __all__ = [
     "isomorph",
     "meet",
     "minstate",
+    "natobs",
+    "observer_violation",
     "missing_events",
     "parity_renumbering",
     "MAX_TCT_LABEL",
@@ -55,6 +60,8 @@ __all__ = [
     "selfloop",
     "subautomaton",
     "supcon",
+    "supnorm",
+    "supreduce",
     "sync",
     "trim",
     "truncate",

@@ -41,9 +41,21 @@ def observer_automaton(g: Automaton, erased: set[int], events: dict, budget: int
     minimal): subsets numbered breadth-first, events in label order."""
     assert g.initial is not None
     closure = _NullClosure(g, erased)
-    start = closure.of((g.initial,))
-    index = {start: 0}
-    subsets = [start]
+    subsets, delta = _subsets(g, erased, closure, [closure.of((g.initial,))], budget)
+    marked = [i for i, subset in enumerate(subsets) if not g.marked.isdisjoint(subset)]
+    return Automaton(g.name, events, delta, 0, marked)
+
+
+def _subsets(g: Automaton, erased: set[int], closure: "_NullClosure", starts: list[frozenset[int]],
+             budget: int | None = None) -> tuple[list[frozenset[int]], list[dict[int, int]]]:
+    """The subsets reachable from ``starts`` (numbered first, in order) by
+    the events not erased, breadth-first, and their transitions."""
+    index: dict[frozenset[int], int] = {}
+    subsets: list[frozenset[int]] = []
+    for start in starts:
+        if start not in index:
+            index[start] = len(subsets)
+            subsets.append(start)
     delta: list[dict[int, int]] = []
     for subset in subsets:  # grows while we walk it
         moves: dict[int, set[int]] = {}
@@ -62,8 +74,7 @@ def observer_automaton(g: Automaton, erased: set[int], events: dict, budget: int
                 subsets.append(target)
             row[label] = j
         delta.append(row)
-    marked = [i for i, subset in enumerate(subsets) if not g.marked.isdisjoint(subset)]
-    return Automaton(g.name, events, delta, 0, marked)
+    return subsets, delta
 
 
 class _NullClosure:
