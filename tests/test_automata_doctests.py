@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification", "minimize", "projection", "normality", "reduction", "observer"]
-FORMATS = ["ads", "gen", "gen_reader", "labels", "tokens"]
+FORMATS = ["ads", "condat", "gen", "gen_reader", "labels", "tokens"]
 
 
 @pytest.mark.parametrize("name", [f"automata.{m}" for m in MODULES] + [f"formats.{m}" for m in FORMATS])

@@ -199,6 +199,9 @@ TCT_READERS = [
     ["project", "{out}", "{bad}", "11"],
     ["minstate", "{out}", "{bad}"],
     ["complement", "{out}", "{bad}", "11"],
+    ["supnorm", "{out}", "{good}", "{bad}", "11"],
+    ["supreduce", "{out}", "{good}", "{bad}", "{tmp}/D.TXT"],
+    ["natobs", "{out}", "{tmp}/EXT.ADS", "{bad}", "11"],
 ]
 
 

@@ -12,7 +12,12 @@ Projection, minimisation and complement on random automata: the same closed
 and marked languages as libFAUDES' ``Project``, ``StateMin`` and
 ``LanguageComplement``, as many states as libFAUDES' ``StateMin`` of the
 accessible part where the result is minimal, and TCT's own state counts
-(and isomorphic results).
+(and isomorphic results).  ``supnorm``: TCT's results (isomorphic), and the
+language of its defining formula evaluated with libFAUDES' own operations.
+``supreduce``: TCT's reduced supervisors (isomorphic), and with the plant
+the supervisor's closed and marked languages (libFAUDES).  ``natobs``: our
+observer check is libFAUDES' ``IsNaturalObserver``, the widened image passes
+it, and where it is TCT's the observers are isomorphic.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ from hypothesis import strategies as st
 from conftest import require_module
 from lookahead_dsl.automata import (
     Automaton,
+    Event,
     complement,
     condat,
     is_controllable,
@@ -33,11 +39,15 @@ from lookahead_dsl.automata import (
     isomorph,
     meet,
     minstate,
+    natobs,
     nonconflict,
+    observer_violation,
     project,
     reachable,
     selfloop,
     supcon,
+    supnorm,
+    supreduce,
     sync,
     trim,
 )
@@ -241,3 +251,176 @@ def test_project_minstate_complement_agree_with_tct(case, tmp_path_factory):
     for ours, theirs in ((minstate(g), "M"), (project(g, null), "P"), (complement(g, extra), "C")):
         assert (ours.num_states, ours.num_transitions) == tct.size(theirs), theirs
         assert isomorph(ours, tct.automaton(theirs)), theirs
+
+
+# --- supnorm, supreduce, natobs -----------------------------------------------
+
+NORM_LABELS = [1, 2, 3, 4, 5]
+
+
+@st.composite
+def normality_cases(draw):
+    """(spec, plant, null events)."""
+    plant = draw(automata("G", NORM_LABELS, 5))
+    spec = draw(automata("E", NORM_LABELS, 4))
+    labels = sorted(set(plant.events) | set(spec.events))
+    null = draw(st.lists(st.sampled_from(labels or [1]), unique=True, max_size=3))
+    return spec, plant, sorted(null)
+
+
+def _over(g: Automaton, labels) -> Automaton:
+    return Automaton(g.name, {l: Event.tct(l) for l in labels}, g.delta, g.initial, g.marked)
+
+
+def _faudes_supnorm(faudes, spec, plant, null, labels):
+    """(L_m(E) ∩ L_m(G)) − P⁻¹P(L_m(G) − L_m(E)) with libFAUDES' operations."""
+    sigma = _faudes_events(faudes, labels)
+    fe, fg = to_faudes(faudes, _over(spec, labels)), to_faudes(faudes, _over(plant, labels))
+    not_e = faudes.Generator()
+    faudes.LanguageComplement(fe, sigma, not_e)
+    unwanted = faudes.Generator()
+    faudes.LanguageIntersection(fg, not_e, unwanted)
+    seen = faudes.Generator()
+    faudes.Project(unwanted, _faudes_events(faudes, [l for l in labels if l not in null]), seen)
+    faudes.InvProject(seen, sigma)
+    allowed = faudes.Generator()
+    faudes.LanguageComplement(seen, sigma, allowed)
+    both, result = faudes.Generator(), faudes.Generator()
+    faudes.LanguageIntersection(fe, fg, both)
+    faudes.LanguageIntersection(both, allowed, result)
+    result.Trim()
+    return result
+
+
+@settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(normality_cases())
+def test_supnorm_agrees_with_libfaudes(case):
+    faudes = require_module("faudes")
+    spec, plant, null = case
+    labels = sorted(set(plant.events) | set(spec.events))
+    ours = supnorm(spec, plant, null)
+    event("empty" if ours.is_empty() else "not empty")
+    theirs = _faudes_supnorm(faudes, spec, plant, null, labels)
+    assert _same_languages(faudes, _over(ours, labels), theirs)
+    assert ours.num_states == _faudes_minimal_size(faudes, theirs)
+
+
+@pytest.mark.filterwarnings("ignore:Too many number of state")
+@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(case=normality_cases())
+def test_supnorm_agrees_with_tct(case, tmp_path_factory):
+    pitct = require_module("pitct")
+    spec, plant, null = case
+    if not any(spec.delta) or not any(plant.delta):
+        return
+    tct = Tct(pitct, tmp_path_factory.mktemp("tct"))
+    tct.create("G", plant)
+    tct.create("E", spec)
+    pitct.supnorm("N", "G", "E", null)  # pitct's order: TCT's supnorm(E, G, NULL)
+    ours = supnorm(spec, plant, null)
+    theirs = tct.automaton("N") if tct.size("N")[0] else None
+    same = ours.is_empty() if theirs is None else not ours.is_empty() and isomorph(ours, theirs)
+    event("the same as TCT's" if same else "TCT's is smaller")
+    if not same:  # about 1 case in 100: TCT's is then a smaller sublanguage of ours, the supremal one (above)
+        assert theirs is not None and isomorph(minstate(trim(meet(_over(theirs, ours.events), ours))),
+                                               minstate(theirs))
+
+
+def _reduction_case(case):
+    comps, spec = case
+    plant = sync(*comps)
+    return plant, supcon(plant, spec)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(cases())
+def test_supreduce_keeps_the_control_action(case):
+    faudes = require_module("faudes")
+    plant, sup = _reduction_case(case)
+    small = supreduce(plant, sup)
+    event("reduced" if small.num_states < sup.num_states else "not reduced")
+    assert small.num_states <= sup.num_states
+    labels = sorted(plant.events)
+    closed_loop = meet(plant, small)
+    assert _same_languages(faudes, _over(closed_loop, labels), to_faudes(faudes, _over(sup, labels)))
+
+
+@pytest.mark.filterwarnings("ignore:Too many number of state")
+@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(case=cases())
+def test_supreduce_agrees_with_tct(case, tmp_path_factory):
+    pitct = require_module("pitct")
+    plant, sup = _reduction_case(case)
+    if sup.is_empty():
+        return
+    tct = Tct(pitct, tmp_path_factory.mktemp("tct"))
+    tct.create("PLANT", plant)
+    tct.create("SUP", sup)
+    pitct.condat("DAT", "PLANT", "SUP")
+    pitct.supreduce("RED", "PLANT", "SUP", "DAT")
+    small = supreduce(plant, sup, tct.condat("PLANT", "SUP"))
+    assert small.num_states == pitct.statenum("RED")
+    assert isomorph(small, tct.automaton("RED"))
+
+
+@pytest.mark.parametrize("spec, plant, sup", [("small_factory", "FACT", "SUPER"), ("transfer_line", "TL", "TLSUP")])
+def test_supreduce_of_the_example_supervisors_is_tcts(spec, plant, sup, tmp_path):
+    pitct = require_module("pitct")
+    from conftest import ROOT
+    from lookahead_dsl.api import evaluate, load
+
+    named = evaluate(load(str(ROOT / "specs" / f"{spec}.des")))
+    tct = Tct(pitct, tmp_path)
+    tct.create("PLANT", named[plant])
+    tct.create("SUP", named[sup])
+    pitct.condat("DAT", "PLANT", "SUP")
+    pitct.supreduce("RED", "PLANT", "SUP", "DAT")
+    small = supreduce(named[plant], named[sup])
+    assert small.num_states < named[sup].num_states
+    assert isomorph(small, tct.automaton("RED"))
+
+
+@st.composite
+def observer_cases(draw):
+    g = trim(draw(automata("G", [10, 11, 12, 13, 14, 15], 6)))
+    image = draw(st.lists(st.sampled_from(sorted(g.events) or [10]), unique=True, min_size=1, max_size=4))
+    return g, sorted(image)
+
+
+@settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(observer_cases())
+def test_natobs_agrees_with_libfaudes(case):
+    faudes = require_module("faudes")
+    g, image = case
+    fg = to_faudes(faudes, g)
+    is_observer = observer_violation(g, image) is None
+    event("observer" if is_observer else "not an observer")
+    assert is_observer == faudes.IsNaturalObserver(fg, _faudes_events(faudes, [e for e in image if e in g.events]))
+    observed, wider = natobs(g, image)
+    assert set(image) & set(g.events) <= set(wider) <= set(g.events)
+    assert faudes.IsNaturalObserver(fg, _faudes_events(faudes, wider))
+    fp = faudes.Generator()
+    faudes.Project(fg, _faudes_events(faudes, wider), fp)
+    assert _same_languages(faudes, observed, fp) and observed.num_states == _faudes_minimal_size(faudes, fp)
+
+
+@pytest.mark.filterwarnings("ignore:Too many number of state")
+@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(case=observer_cases())
+def test_natobs_against_tct(case, tmp_path_factory):
+    """TCT's widening is another heuristic: the image is often the same
+    (then so is the observer), sometimes smaller (counted, see the note)."""
+    pitct = require_module("pitct")
+    g, image = case
+    if g.is_empty() or not any(g.delta):
+        return
+    tct = Tct(pitct, tmp_path_factory.mktemp("tct"))
+    tct.create("G", g)
+    pitct.natobs("OBS", "EXT", "G", image)
+    theirs = sorted({e for _, e, _ in tct.automaton("EXT").transitions()})
+    observed, ours = natobs(g, image)
+    event("the same image as TCT" if ours == theirs else
+          "a larger image than TCT's" if len(ours) > len(theirs) else "another image than TCT's")
+    assert observer_violation(g, theirs) is None  # both are observers
+    if ours == theirs:
+        assert isomorph(observed, tct.automaton("OBS"))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import pytest
 
+from conftest import ROOT
 from lookahead_dsl import api
 from lookahead_dsl.automata import complement, isomorph, minstate, project
 from lookahead_dsl.diagnostics import DiagnosticError
@@ -83,3 +84,19 @@ def test_synth_and_check_print_the_warnings(tmp_path):
         r = run_cli(command, path)
         assert r.returncode == 0, r.stderr
         assert f"{path}:16:1: warning[W007]" in r.stderr and "help: to leave them free" in r.stderr
+
+
+def test_supnorm_supreduce_natobs_are_the_kernels():
+    from lookahead_dsl.automata import natobs, supnorm, supreduce
+
+    model = api.load(str(ROOT / "specs" / "small_factory.des"))
+    text = (ROOT / "specs" / "small_factory.des").read_text() + """
+supervisor SMALL = supreduce(FACT, SUPER)
+spec NORMAL = supnorm(SPEC, FACT, [break1, 22])
+automaton SEEN = natobs(FACT, [10, 20])
+"""
+    got = api.evaluate(api.load_text(text, str(ROOT / "specs" / "x.des")))
+    base = api.evaluate(model)
+    assert got["SMALL"].num_states == 3 and isomorph(got["SMALL"], supreduce(base["FACT"], base["SUPER"]))
+    assert isomorph(got["NORMAL"], supnorm(base["SPEC"], base["FACT"], [12, 22]))
+    assert isomorph(got["SEEN"], natobs(base["FACT"], [10, 20])[0]) and sorted(got["SEEN"].events) == [10, 20]

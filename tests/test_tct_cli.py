@@ -115,3 +115,29 @@ def test_project_minstate_complement(factory):
     r = run_cli("tct", "project", "X.ADS", "FACT.ADS", "12,99", cwd=factory)
     assert r.returncode == 1 and "error[E919]: NULL: `99` is not an event of FACT" in r.stderr
     assert "help:" in r.stderr and not (factory / "X.ADS").exists()
+
+
+def test_supreduce_from_condat_supnorm_natobs(factory):
+    from lookahead_dsl.automata import meet, minstate, natobs, supnorm
+
+    ok("sync", "FACT.ADS", "MACH1.ADS", "MACH2.ADS", cwd=factory)
+    ok("selfloop", "BUFSPEC.ADS", "BUF.ADS", "11", "12", "13", "20", "22", "23", cwd=factory)
+    ok("selfloop", "BRSPEC.ADS", "BR.ADS", "10", "11", "12", "20", "21", cwd=factory)
+    ok("meet", "SPEC.ADS", "BUFSPEC.ADS", "BRSPEC.ADS", cwd=factory)
+    ok("supcon", "SUPER.ADS", "FACT.ADS", "SPEC.ADS", cwd=factory)
+    ok("condat", "SUPDAT.TXT", "FACT.ADS", "SUPER.ADS", cwd=factory)
+    # Wonham's SIMSUP: three states, and with the plant the supervisor's languages
+    assert ok("supreduce", "SIMSUP.ADS", "FACT.ADS", "SUPER.ADS", "SUPDAT.TXT", cwd=factory) == "SIMSUP (3,14)\n"
+    fact, sup, small = (read_ads(factory / f"{n}.ADS") for n in ("FACT", "SUPER", "SIMSUP"))
+    assert isomorph(minstate(meet(fact, small)), minstate(sup))  # the same closed and marked languages
+    r = run_cli("tct", "supreduce", "X.ADS", "FACT.ADS", "SPEC.ADS", "SUPDAT.TXT", cwd=factory)
+    assert r.returncode == 1 and "error[E932]: SUPDAT.TXT is not the control data of SPEC.ADS" in r.stderr
+    (factory / "BAD.TXT").write_text("SUPDAT\ncontrol data:\n3:  11\n4: eleven\n")
+    r = run_cli("tct", "supreduce", "X.ADS", "FACT.ADS", "SUPER.ADS", "BAD.TXT", cwd=factory)
+    assert r.returncode == 1 and "BAD.TXT:4:4: error[E931]" in r.stderr and not (factory / "X.ADS").exists()
+    assert ok("supnorm", "NORM.ADS", "SPEC.ADS", "FACT.ADS", "12,22", cwd=factory).startswith("NORM (")
+    assert isomorph(read_ads(factory / "NORM.ADS"), supnorm(read_ads(factory / "SPEC.ADS"), fact, [12, 22]))
+    out = json.loads(ok("natobs", "OBS.ADS", "EXT.ADS", "FACT.ADS", "10", "--json", cwd=factory))
+    observed, image = natobs(fact, [10])
+    assert out["image"] == image and isomorph(read_ads(factory / "OBS.ADS"), observed)
+    assert sorted(read_ads(factory / "EXT.ADS").events) == image

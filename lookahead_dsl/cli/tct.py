@@ -36,8 +36,14 @@ PROCEDURES = {
     "minstate": ("the minimal automaton with the same closed and marked languages", "OUT.ADS", ("IN.ADS",), ()),
     "complement": ("complement of the marked language over the alphabet plus EXTRA", "OUT.ADS", ("IN.ADS",),
                    (("EXTRA", False),)),
+    "supnorm": ("supremal sublanguage of SPEC and PLANT normal w.r.t. PLANT (TCT's argument order)", "OUT.ADS",
+                ("SPEC.ADS", "PLANT.ADS"), (("NULL", True),)),
     "condat": ("control data: disabled controllable events per supervisor state", "OUT.TXT",
                ("PLANT.ADS", "SUP.ADS"), ()),
+    "supreduce": ("reduced supervisor with SUP's control action, from condat's DAT", "OUT.ADS",
+                  ("PLANT.ADS", "SUP.ADS", "DAT.TXT"), ()),
+    "natobs": ("natural observer: the projection onto IMAGE widened until it is an observer", "OUT.ADS",
+               ("IN.ADS",), (("IMAGE", True),)),
     "nonconflict": ("is meet(A, B) nonblocking?", None, ("A.ADS", "B.ADS"), ()),
     "isomorph": ("are A and B the same automaton up to state numbers?", None, ("A.ADS", "B.ADS"), ()),
     "dot": ("Graphviz DOT of an automaton", "OUT.dot", ("IN.ADS",), ()),
@@ -55,6 +61,8 @@ def register(subparsers) -> None:
         q = procs.add_parser(name, help=text, description=text)
         if out:
             q.add_argument("output", metavar=out)
+        if name == "natobs":
+            q.add_argument("extended", metavar="EXT.ADS", help="the widened image as one marked state with self-loops")
         if inputs == "+":
             q.add_argument("inputs", metavar="IN.ADS", nargs="+")
         else:
@@ -66,7 +74,7 @@ def register(subparsers) -> None:
             q.add_argument("event_list", metavar=list_name, nargs=None if required else "?", default="",
                            help=EVENT_LIST_HELP)
         q.add_argument("--json", action="store_true", help="print the result as JSON")
-        if name in ("sync", "meet", "supcon", "project"):
+        if name in ("sync", "meet", "supcon", "project", "supnorm"):
             q.add_argument("--budget", type=_output.positive_number("the budget"), default=DEFAULT_BUDGET,
                            help=f"largest product to build (default {DEFAULT_BUDGET:,} states)")
         q.set_defaults(func=run)
@@ -109,18 +117,24 @@ def _summary(g) -> dict:
     return {"name": g.name, "states": g.num_states, "transitions": g.num_transitions, "marked": len(g.marked)}
 
 
-def _write(args, g) -> int:
-    """Write ``g`` as ``args.output`` (``.gen``: libFAUDES, else ADS) and
-    print its name and size."""
-    name = Path(args.output).stem
-    if api.is_gen(args.output):
-        api.write_gen(g.renamed(name), args.output)
+def _save(path: str, g) -> None:
+    """Write ``g`` as ``path`` (``.gen``: libFAUDES, else ADS), named after its stem."""
+    name = Path(path).stem
+    if api.is_gen(path):
+        api.write_gen(g.renamed(name), path)
     else:
-        result = api.write_ads(g.renamed(name), args.output)
+        result = api.write_ads(g.renamed(name), path)
         if result.warnings:
             _output.print_diagnostics(result.warnings)
+
+
+def _write(args, g, more: dict | None = None) -> int:
+    """Write ``g`` as ``args.output`` and print its name and size (with
+    ``more`` in the JSON)."""
+    name = Path(args.output).stem
+    _save(args.output, g)
     if args.json:
-        _output.print_json({**_summary(g), "name": name, "file": str(args.output)})
+        _output.print_json({**_summary(g), "name": name, "file": str(args.output), **(more or {})})
     else:
         print(f"{name} ({g.num_states},{g.num_transitions})")
     return 0
@@ -226,19 +240,36 @@ def _shown(text: str, width: int = 40) -> str:
     return text if len(text) <= width else text[: width - 3] + "..."
 
 
+def _supnorm(args) -> int:
+    spec, plant = _read_all(args.inputs)
+    null = _events(args.event_list, api.Automaton("", {**spec.events, **plant.events}, [], None, ()), "NULL")
+    return _write(args, api.supnorm(spec, plant, null, budget=args.budget))
+
+
+def _supreduce(args) -> int:
+    plant, sup = _read_all(args.inputs[:2])
+    data = api.read_condat(args.inputs[2])
+    if data != api.condat(plant, sup):
+        raise DiagnosticError(Diagnostic(
+            "E932", f"{args.inputs[2]} is not the control data of {args.inputs[1]} w.r.t. {args.inputs[0]}", None,
+            f"write it again: lookahead tct condat {args.inputs[2]} {args.inputs[0]} {args.inputs[1]}"))
+    return _write(args, api.supreduce(plant, sup, data))
+
+
+def _natobs(args) -> int:
+    (g,) = _read_all(args.inputs)
+    observed, image = api.natobs(g, _events(args.event_list, g, "IMAGE"))
+    extended = api.Automaton("", {e: g.events[e] for e in image}, [{e: 0 for e in image}], 0, [0])
+    _save(args.extended, extended)
+    return _write(args, observed, {"image": image, "extended": str(args.extended)})
+
+
 def _condat(args) -> int:
     plant, sup = _read_all(args.inputs)
     data = api.condat(plant, sup)
     controllable = api.is_controllable(plant, sup)
     name = Path(args.output).stem
-    lines = [f"{name}    # condat of {sup.name} w.r.t. {plant.name}", "",
-             "Control data are displayed as a list of supervisor states",
-             "where disabling occurs, together with the events that must",
-             "be disabled there.", "",
-             f"{sup.name} is {'CONTROLLABLE' if controllable else 'NOT CONTROLLABLE'}", "",
-             "control data:", ""]
-    lines += [f"{state}:   " + "   ".join(str(e) for e in events) for state, events in data.items()]
-    Path(args.output).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    Path(args.output).write_text(api.condat_text(name, sup.name, plant.name, data, controllable), encoding="utf-8")
     if args.json:
         _output.print_json({"name": name, "controllable": controllable,
                             "disabled": {str(s): e for s, e in data.items()}})

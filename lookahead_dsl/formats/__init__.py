@@ -1,4 +1,4 @@
-"""Automaton files in and out: TCT ADS and libFAUDES ``.gen``.
+"""Automaton files in and out: TCT ADS, libFAUDES ``.gen``, TCT control data.
 
 A stage below the language, so that a spec may load an automaton from a
 file; it knows the kernel and the diagnostics, nothing else.
@@ -8,13 +8,14 @@ from pathlib import Path
 
 from ..automata import Automaton
 from .ads import AdsExport, ads_text, parse_ads, read_ads, tct_order, write_ads, write_state_map
+from .condat import condat_text, parse_condat, read_condat
 from .gen import event_from_gen_name, gen_event_name, gen_text, write_gen
 from .gen_reader import parse_gen, read_gen
 
 __all__ = [
     "AdsExport", "ads_text", "parse_ads", "read_ads", "tct_order", "write_ads", "write_state_map",
     "event_from_gen_name", "gen_event_name", "gen_text", "write_gen", "parse_gen", "read_gen",
-    "is_gen", "read_automaton",
+    "is_gen", "read_automaton", "condat_text", "parse_condat", "read_condat",
 ]
 
 

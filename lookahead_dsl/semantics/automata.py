@@ -21,12 +21,17 @@ OPS: dict[str, tuple[str, ...]] = {
     "project": ("a", "e"),
     "minstate": ("a",),
     "complement": ("a", "e?"),
+    "supnorm": ("a", "a", "e"),
+    "supreduce": ("a", "a"),
+    "natobs": ("a", "e"),
 }
 SIGNATURES = {
     "sync": "sync(A, B, ...)", "meet": "meet(A, B, ...)", "supcon": "supcon(PLANT, SPEC)",
     "trim": "trim(A)", "selfloop": "selfloop(A, [EVENTS])", "allevents": "allevents(A)",
     "project": "project(A, [NULL EVENTS])", "minstate": "minstate(A)",
     "complement": "complement(A) or complement(A, [EXTRA EVENTS])",
+    "supnorm": "supnorm(SPEC, PLANT, [NULL EVENTS])", "supreduce": "supreduce(PLANT, SUPERVISOR)",
+    "natobs": "natobs(A, [IMAGE EVENTS])",
 }
 
 

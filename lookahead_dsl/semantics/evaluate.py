@@ -80,6 +80,13 @@ def _apply(comp: Composition, results: dict, known: dict, budget: int | None):
             return kernel.project(operands[0], [getattr(e, "label", e) for e in events[0]], comp.name, budget)
         if comp.op == "complement":
             return kernel.complement(operands[0], events[0] if events else (), comp.name)
+        if comp.op == "supnorm":
+            return kernel.supnorm(operands[0], operands[1], [getattr(e, "label", e) for e in events[0]],
+                                  comp.name, budget)
+        if comp.op == "supreduce":
+            return kernel.supreduce(operands[0], operands[1], name=comp.name)
+        if comp.op == "natobs":
+            return kernel.natobs(operands[0], [getattr(e, "label", e) for e in events[0]], comp.name)[0]
         return getattr(kernel, comp.op)(operands[0]).renamed(comp.name)
     except ValueError as exc:  # e.g. an event controllable in one operand, not in another
         raise DiagnosticError(Diagnostic("E608", f"{comp.name} = {comp.op}(...): {exc}", comp.span)) from None
