@@ -10,15 +10,30 @@ a cell other than 0 and 71, all marked), then times, in the same run,
   (converted before timing);
 - TCT through ``pitct`` (``sync``, ``supcon``; file based), if installed.
 
+Then TCT's other procedures, each on one instance from the same automata,
+ours beside libFAUDES' counterpart and TCT's:
+
+- ``minstate`` of the plant (libFAUDES ``StateMin``);
+- ``project`` of the plant erasing robot 3's moves (``Project``; ours is
+  minimal, libFAUDES' result is compared after ``StateMin``, untimed);
+- ``complement`` of the supervisor (``LanguageComplement``);
+- ``supnorm`` of the spec w.r.t. the plant, robot 3's moves north unobserved
+  (libFAUDES: the defining formula with its own operations, as the tests);
+- ``supreduce`` of the 2-robot supervisor (``SupReduce``, run in a child
+  process: it crashes on some inputs);
+- ``natobs`` of the plant onto the robots' moves south
+  (``NaturalObserverExtension``).
+
 Prints the medians of several repetitions (ours and libFAUDES run in turn in
 each repetition, so load changes hit both alike), our/peer ratios, and
 whether the sizes agree.  Run from the repository root:
-``python benchmarks/kernel.py [--repeat N] [--tct-repeat M]``.
+``python benchmarks/kernel.py [--repeat N] [--tct-repeat M] [--procedure-repeat K]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import statistics
 import sys
 import tempfile
@@ -30,8 +45,21 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from lookahead_dsl.automata import Automaton, Event, subautomaton, supcon, sync  # noqa: E402
-from peers import to_faudes  # noqa: E402
+from lookahead_dsl.automata import (  # noqa: E402
+    Automaton,
+    Event,
+    complement,
+    condat,
+    minstate,
+    natobs,
+    project,
+    subautomaton,
+    supcon,
+    supnorm,
+    supreduce,
+    sync,
+)
+from peers import faudes_events, faudes_supnorm, stdout_silenced, to_faudes  # noqa: E402
 
 ROWS, COLS = 7, 10
 RACKS = {12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59}
@@ -169,10 +197,168 @@ def report(peer, ours, theirs, size, plant, sup) -> None:
     print(f"{'':<10} sizes {'agree' if same else 'DIFFER'} with {peer}")
 
 
+# --- TCT's other procedures ----------------------------------------------------
+
+
+def procedure_instances(robots, plant, spec, sup) -> list[tuple]:
+    """``(procedure, instance, ours, inputs)``: ``ours`` runs our procedure
+    and returns (size, result); ``inputs`` names the automata the peers get."""
+    r3 = sorted(robots[2].events)
+    south = [15, 25, 35]
+    pair = sync(robots[0], robots[1], name="PAIR")
+    pair_sup = supcon(pair, mutex_spec(pair), name="PAIRSUP")
+    return [
+        ("minstate", f"plant, {plant.num_states:,} states", lambda: minstate(plant), {"G": plant}),
+        ("project", "plant, robot 3's moves erased", lambda: project(plant, r3), {"G": plant, "null": r3}),
+        ("complement", f"supervisor, {sup.num_states:,} states", lambda: complement(sup), {"G": sup}),
+        ("supnorm", "spec, plant; robot 3 north unobserved", lambda: supnorm(spec, plant, [31]),
+         {"E": spec, "G": plant, "null": [31]}),
+        ("supreduce", f"2-robot supervisor, {pair_sup.num_states:,} states", lambda: supreduce(pair, pair_sup),
+         {"G": pair, "S": pair_sup}),
+        ("natobs", "plant onto the moves south", lambda: natobs(plant, south),
+         {"G": plant, "image": south}),
+    ]
+
+
+def _size(result) -> str:
+    if isinstance(result, tuple):  # natobs: (observer, image)
+        return f"{result[0].num_states} states, image {len(result[1])} events"
+    return f"{result.num_states} states"
+
+
+def faudes_procedure(faudes, name: str, inputs: dict):
+    """``(run, size)`` for libFAUDES' counterpart on generators built now
+    (untimed): ``run()`` does the timed work, ``size(result)`` describes it."""
+    g = to_faudes(faudes, inputs["G"])
+    labels = sorted(inputs["G"].events)
+    sigma = faudes_events(faudes, labels)
+    if name == "minstate":
+        return lambda: _call(faudes, faudes.StateMin, g), lambda r: f"{r.Size()} states"
+    if name == "project":
+        kept = faudes_events(faudes, [l for l in labels if l not in inputs["null"]])
+        return lambda: _call(faudes, faudes.Project, g, kept), lambda r: f"{_minimal(faudes, r)} states (StateMin)"
+    if name == "complement":
+        return lambda: _call(faudes, faudes.LanguageComplement, g, sigma), lambda r: f"{r.Size()} states"
+    if name == "supnorm":
+        e = to_faudes(faudes, inputs["E"])
+        return (lambda: faudes_supnorm(faudes, e, g, labels, inputs["null"]),
+                lambda r: f"{_minimal(faudes, r)} states (StateMin)")
+    if name == "natobs":
+        def extend():
+            image = faudes_events(faudes, inputs["image"])
+            faudes.NaturalObserverExtension(g, image)
+            return image
+        return extend, lambda image: f"image {image.Size()} events"
+    return None
+
+
+def _call(faudes, fn, *args):
+    out = faudes.Generator()
+    fn(*args, out)
+    return out
+
+
+def _minimal(faudes, gen) -> int:
+    small = faudes.Generator()
+    faudes.StateMin(gen, small)
+    return small.Size()
+
+
+def _faudes_supreduce_child(folder: str, repeat: int, queue) -> None:
+    """libFAUDES' SupReduce on G.gen and S.gen, in a process of its own."""
+    with stdout_silenced():
+        import faudes
+    plant, sup = faudes.System(f"{folder}/G.gen"), faudes.System(f"{folder}/S.gen")
+    times, size = [], 0
+    for _ in range(repeat):
+        out = faudes.System()
+        t0 = time.perf_counter()
+        faudes.SupReduce(plant, sup, out)
+        times.append(time.perf_counter() - t0)
+        size = out.Size()
+    queue.put((statistics.median(times), f"{size} states"))
+
+
+def faudes_supreduce(inputs: dict, repeat: int):
+    """``(median seconds, size)`` of libFAUDES' SupReduce, or None when it
+    crashes (it does on some supervisors)."""
+    from lookahead_dsl.formats import write_gen
+
+    folder = tempfile.mkdtemp(prefix="supreduce-")
+    write_gen(inputs["G"], f"{folder}/G.gen")
+    write_gen(inputs["S"], f"{folder}/S.gen")
+    queue: multiprocessing.Queue = multiprocessing.Queue()
+    child = multiprocessing.Process(target=_faudes_supreduce_child, args=(folder, repeat, queue))
+    child.start()
+    child.join()
+    return queue.get() if child.exitcode == 0 else None
+
+
+def tct_procedure(pitct, name: str, inputs: dict):
+    """``run()`` for TCT's procedure through pitct (files made untimed)."""
+    folder = tempfile.mkdtemp(prefix="tct-proc-")
+    pitct.init(folder, overwrite=True)
+    for key in ("G", "E", "S"):
+        if key in inputs:
+            g = inputs[key]
+            pitct.create(key, g.num_states, list(g.transitions()), sorted(g.marked))
+    runs = {
+        "minstate": lambda: pitct.minstate("OUT", "G"),
+        "project": lambda: pitct.project("OUT", "G", inputs.get("null", [])),
+        "complement": lambda: pitct.complement("OUT", "G", []),
+        "supnorm": lambda: pitct.supnorm("OUT", "G", "E", inputs.get("null", [])),
+        "natobs": lambda: pitct.natobs("OUT", "EXT", "G", inputs.get("image", [])),
+    }
+    if name == "supreduce":
+        pitct.condat("DAT", "G", "S")
+        runs["supreduce"] = lambda: pitct.supreduce("OUT", "G", "S", "DAT")
+    run = runs[name]
+    return run, lambda _: f"{pitct.statenum('OUT')} states"
+
+
+def report_procedures(robots, plant, spec, sup, repeat: int, tct_repeat: int) -> None:
+    with stdout_silenced():
+        try:
+            import faudes
+        except ImportError:
+            faudes = None
+    try:
+        import pitct
+    except ImportError:
+        pitct = None
+    print(f"\n{'procedure':<11}{'instance':<40}{'ours ms':>10}{'libFAUDES':>11}{'ratio':>7}{'TCT ms':>10}"
+          f"{'ratio':>7}  results: ours | libFAUDES | TCT")
+    for name, instance, ours, inputs in procedure_instances(robots, plant, spec, sup):
+        fns = {"ours": ours}
+        peer = faudes_procedure(faudes, name, inputs) if faudes is not None else None
+        if peer:
+            fns["faudes"] = peer[0]
+        t = median_times(fns, repeat)
+        if name == "supreduce" and faudes is not None:
+            child = faudes_supreduce(inputs, repeat)
+            t["faudes"] = (child[0], None) if child else (None, None)
+            peer = (None, lambda _: child[1] if child else "crashed")
+        tct = tct_procedure(pitct, name, inputs) if pitct is not None else None
+        tt = median_times({"tct": tct[0]}, tct_repeat)["tct"] if tct else None
+        print(_procedure_row(name, instance, t, peer, tt, tct))
+
+
+def _procedure_row(name, instance, t, peer, tt, tct) -> str:
+    ours_s, ours_r = t["ours"]
+    cells = f"{name:<11}{instance:<40}{ours_s * 1000:>10.1f}"
+    faudes_s = t.get("faudes", (None, None))[0]
+    cells += f"{faudes_s * 1000:>11.1f}{ours_s / faudes_s:>7.2f}" if faudes_s else f"{'-':>11}{'-':>7}"
+    cells += f"{tt[0] * 1000:>10.1f}{ours_s / tt[0]:>7.2f}" if tt else f"{'-':>10}{'-':>7}"
+    theirs = peer[1](t["faudes"][1]) if peer else "-"
+    return cells + f"  {_size(ours_r)} | {theirs} | {tct[1](None) if tct else '-'}"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="repetitions for ours and libFAUDES (default 7)")
     ap.add_argument("--tct-repeat", type=int, default=3, help="repetitions for TCT, which is slow (default 3)")
+    ap.add_argument("--procedure-repeat", type=int, default=3,
+                    help="repetitions for TCT's other procedures (default 3)")
     args = ap.parse_args(argv)
     robots = [robot(k) for k in (1, 2, 3)]
     print("robots:", ", ".join(f"{g.name} {g.num_states} states" for g in robots))
@@ -199,6 +385,7 @@ def main(argv=None) -> int:
         report("TCT/pitct", ours, (tt["sync"], tt["supcon"]), tc[2], plant, sup)
     else:
         print("TCT/pitct: not installed")
+    report_procedures(robots, plant, spec, sup, args.procedure_repeat, min(args.procedure_repeat, args.tct_repeat))
     return 0
 
 

@@ -49,6 +49,35 @@ def to_faudes(faudes, g: Automaton):
     return sys_
 
 
+def faudes_events(faudes, labels):
+    """A libFAUDES event set of our labels."""
+    events = faudes.EventSet()
+    for label in labels:
+        events.Insert(faudes_event(label))
+    return events
+
+
+def faudes_supnorm(faudes, fe, fg, labels, null):
+    """TCT's supnorm(E, G, null) evaluated with libFAUDES' operations on the
+    generators ``fe``, ``fg`` (both over ``labels``):
+    (L_m(E) ∩ L_m(G)) − P⁻¹P(L_m(G) − L_m(E)), trimmed."""
+    sigma = faudes_events(faudes, labels)
+    not_e = faudes.Generator()
+    faudes.LanguageComplement(fe, sigma, not_e)
+    unwanted = faudes.Generator()
+    faudes.LanguageIntersection(fg, not_e, unwanted)
+    seen = faudes.Generator()
+    faudes.Project(unwanted, faudes_events(faudes, [l for l in labels if l not in set(null)]), seen)
+    faudes.InvProject(seen, sigma)
+    allowed = faudes.Generator()
+    faudes.LanguageComplement(seen, sigma, allowed)
+    both, result = faudes.Generator(), faudes.Generator()
+    faudes.LanguageIntersection(fe, fg, both)
+    faudes.LanguageIntersection(both, allowed, result)
+    result.Trim()
+    return result
+
+
 def faudes_size(gen) -> tuple[int, int]:
     return gen.Size(), gen.TransRelSize()
 

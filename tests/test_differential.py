@@ -52,7 +52,7 @@ from lookahead_dsl.automata import (
     trim,
 )
 from des_strategies import automata
-from peers import Tct, faudes_event, faudes_size, to_faudes
+from peers import Tct, faudes_event, faudes_events, faudes_size, faudes_supnorm, to_faudes
 
 LABELS = [1, 2, 3, 4, 5, 6, 7, 8]  # odd controllable, even uncontrollable (TCT)
 
@@ -183,13 +183,6 @@ def operands(draw):
     return g, sorted(null), extra
 
 
-def _faudes_events(faudes, labels):
-    events = faudes.EventSet()
-    for label in labels:
-        events.Insert(faudes_event(label))
-    return events
-
-
 def _same_languages(faudes, ours: Automaton, theirs) -> bool:
     """Equal marked and closed languages (the closed one: every accessible state marked)."""
     mine = to_faudes(faudes, ours)
@@ -224,13 +217,13 @@ def test_project_minstate_complement_agree_with_libfaudes(case):
     assert m.num_states == _faudes_minimal_size(faudes, fg)
     p = project(g, null)
     fp = faudes.Generator()
-    faudes.Project(fg, _faudes_events(faudes, [e for e in g.events if e not in null]), fp)
+    faudes.Project(fg, faudes_events(faudes, [e for e in g.events if e not in null]), fp)
     assert _same_languages(faudes, p, fp)
     assert p.num_states == _faudes_minimal_size(faudes, fp)
     assert sorted(p.events) == [e for e in sorted(g.events) if e not in null]
     c = complement(g, extra)
     fc = faudes.Generator()
-    faudes.LanguageComplement(fg, _faudes_events(faudes, sorted(set(g.events) | set(extra))), fc)
+    faudes.LanguageComplement(fg, faudes_events(faudes, sorted(set(g.events) | set(extra))), fc)
     assert _same_languages(faudes, c, fc)
     assert minstate(c).num_states == _faudes_minimal_size(faudes, fc)
 
@@ -272,26 +265,6 @@ def _over(g: Automaton, labels) -> Automaton:
     return Automaton(g.name, {l: Event.tct(l) for l in labels}, g.delta, g.initial, g.marked)
 
 
-def _faudes_supnorm(faudes, spec, plant, null, labels):
-    """(L_m(E) ∩ L_m(G)) − P⁻¹P(L_m(G) − L_m(E)) with libFAUDES' operations."""
-    sigma = _faudes_events(faudes, labels)
-    fe, fg = to_faudes(faudes, _over(spec, labels)), to_faudes(faudes, _over(plant, labels))
-    not_e = faudes.Generator()
-    faudes.LanguageComplement(fe, sigma, not_e)
-    unwanted = faudes.Generator()
-    faudes.LanguageIntersection(fg, not_e, unwanted)
-    seen = faudes.Generator()
-    faudes.Project(unwanted, _faudes_events(faudes, [l for l in labels if l not in null]), seen)
-    faudes.InvProject(seen, sigma)
-    allowed = faudes.Generator()
-    faudes.LanguageComplement(seen, sigma, allowed)
-    both, result = faudes.Generator(), faudes.Generator()
-    faudes.LanguageIntersection(fe, fg, both)
-    faudes.LanguageIntersection(both, allowed, result)
-    result.Trim()
-    return result
-
-
 @settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(normality_cases())
 def test_supnorm_agrees_with_libfaudes(case):
@@ -300,7 +273,8 @@ def test_supnorm_agrees_with_libfaudes(case):
     labels = sorted(set(plant.events) | set(spec.events))
     ours = supnorm(spec, plant, null)
     event("empty" if ours.is_empty() else "not empty")
-    theirs = _faudes_supnorm(faudes, spec, plant, null, labels)
+    theirs = faudes_supnorm(faudes, to_faudes(faudes, _over(spec, labels)), to_faudes(faudes, _over(plant, labels)),
+                            labels, null)
     assert _same_languages(faudes, _over(ours, labels), theirs)
     assert ours.num_states == _faudes_minimal_size(faudes, theirs)
 
@@ -395,12 +369,12 @@ def test_natobs_agrees_with_libfaudes(case):
     fg = to_faudes(faudes, g)
     is_observer = observer_violation(g, image) is None
     event("observer" if is_observer else "not an observer")
-    assert is_observer == faudes.IsNaturalObserver(fg, _faudes_events(faudes, [e for e in image if e in g.events]))
+    assert is_observer == faudes.IsNaturalObserver(fg, faudes_events(faudes, [e for e in image if e in g.events]))
     observed, wider = natobs(g, image)
     assert set(image) & set(g.events) <= set(wider) <= set(g.events)
-    assert faudes.IsNaturalObserver(fg, _faudes_events(faudes, wider))
+    assert faudes.IsNaturalObserver(fg, faudes_events(faudes, wider))
     fp = faudes.Generator()
-    faudes.Project(fg, _faudes_events(faudes, wider), fp)
+    faudes.Project(fg, faudes_events(faudes, wider), fp)
     assert _same_languages(faudes, observed, fp) and observed.num_states == _faudes_minimal_size(faudes, fp)
 
 
