@@ -49,7 +49,6 @@ from lookahead_dsl.automata import (  # noqa: E402
     Automaton,
     Event,
     complement,
-    condat,
     minstate,
     natobs,
     project,
@@ -337,7 +336,8 @@ def report_procedures(robots, plant, spec, sup, repeat: int, tct_repeat: int) ->
         if name == "supreduce" and faudes is not None:
             child = faudes_supreduce(inputs, repeat)
             t["faudes"] = (child[0], None) if child else (None, None)
-            peer = (None, lambda _: child[1] if child else "crashed")
+            shown = child[1] if child else "crashed"
+            peer = (None, lambda _, shown=shown: shown)
         tct = tct_procedure(pitct, name, inputs) if pitct is not None else None
         tt = median_times({"tct": tct[0]}, tct_repeat)["tct"] if tct else None
         print(_procedure_row(name, instance, t, peer, tt, tct))

@@ -52,7 +52,7 @@ from lookahead_dsl.automata import (
     trim,
 )
 from des_strategies import automata
-from peers import Tct, faudes_event, faudes_events, faudes_size, faudes_supnorm, to_faudes
+from peers import Tct, faudes_events, faudes_size, faudes_supnorm, to_faudes
 
 LABELS = [1, 2, 3, 4, 5, 6, 7, 8]  # odd controllable, even uncontrollable (TCT)
 

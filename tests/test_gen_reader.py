@@ -5,7 +5,6 @@ traceback; reads are bounded."""
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings

@@ -43,8 +43,8 @@ def parse_condat(text: str, filename: str = "<condat>") -> dict[int, list[int]]:
     """``{state: sorted disabled events}`` from control data text."""
     head, found, body = text.partition("control data:")
     if not found:
-        line = head.count("\n") + 1
-        raise DiagnosticError(Diagnostic("E931", "no `control data:` line", Span(filename, line, 1), _HINT))
+        last = head.count("\n") + 1
+        raise DiagnosticError(Diagnostic("E931", "no `control data:` line", Span(filename, last, 1), _HINT))
     first_line = head.count("\n") + 1
     data: dict[int, set[int]] = {}
     state = None

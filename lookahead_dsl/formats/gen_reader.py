@@ -121,7 +121,8 @@ class _GenReader:
     def body(self, tokens: list[Token], i: int) -> tuple[list[tuple[Token, int]], int]:
         """The tokens inside the tag at ``i`` with their depth (0 = directly
         inside), and the index after its end tag."""
-        open_tag, depth, body = tokens[i], 0, []
+        open_tag, depth = tokens[i], 0
+        body: list[tuple[Token, int]] = []
         for j in range(i + 1, len(tokens)):
             tok = tokens[j]
             if tok.kind == "end":
