@@ -216,8 +216,9 @@ def test_bad_ads_section(case, tmp_path):
 
 @pytest.mark.parametrize("argv", TCT_READERS, ids=[a[0] for a in TCT_READERS])
 @pytest.mark.parametrize("bad", ["missing", "folder", "binary"])
-def test_every_tct_procedure_reports_a_bad_input(argv, bad, tmp_path):
-    path = tmp_path / "BAD.ADS"
+@pytest.mark.parametrize("suffix", [".ADS", ".gen"])
+def test_every_tct_procedure_reports_a_bad_input(argv, bad, suffix, tmp_path):
+    path = tmp_path / f"BAD{suffix}"
     if bad == "folder":
         path.mkdir()
     elif bad == "binary":
