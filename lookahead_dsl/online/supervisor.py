@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from math import prod
 from typing import Any, Iterable, Mapping, Sequence
 
+from ..automata import BudgetExceeded
 from ..semantics.model import Model
 from .blocking import Completion, describe_completion, explain_empty
 from .conflicts import MutexTable, conflict_groups
@@ -59,7 +60,7 @@ class OnlineSupervisor:
 
     ``robot_models`` maps robot id to a robot model (``automaton``, ``cells``,
     ``state_of``); by default the warehouse compiler builds them.  Keyword
-    overrides are :class:`Settings` fields (``lookahead=4``, ``reading=...``).
+    overrides are :class:`Settings` fields (``n=4``, ``reading=...``).
     """
 
     def __init__(self, model: Model, robot_models: Mapping[int, Any] | Iterable[Any] | None = None,
@@ -168,16 +169,16 @@ class OnlineSupervisor:
     # -- decisions ------------------------------------------------------------
 
     def windows(self, state: Sequence[int], n: int | None = None) -> list[Window]:
-        n = n or self.settings.lookahead
+        n = n or self.settings.n
         return [self._windows[r].get(s, n) for r, s in zip(self.robot_ids, state)]
 
     def decide(self, state: Sequence[int]) -> Decision:
         """gamma(q) at ``state`` with the settings' reading, attitude, options."""
         state = tuple(state)
         s = self.settings
-        d = self._decide_at(state, s.lookahead)
-        if not d.enabled and not d.delivered and s.grow > s.lookahead:
-            for n in range(s.lookahead + 1, s.grow + 1):
+        d = self._decide_at(state, s.n)
+        if not d.enabled and not d.delivered and s.grow > s.n:
+            for n in range(s.n + 1, s.grow + 1):
                 d2 = self._decide_at(state, n)
                 if d2.enabled:
                     d = _with(d2, note=f"lookahead grown to {n}")
@@ -278,33 +279,24 @@ class OnlineSupervisor:
         """The banker's test at ``state``: an order in which robots finish one at a time."""
         return self.guard.check(self.robot_ids, tuple(state))
 
-    # -- questions the host asks ----------------------------------------------
+    # -- the question the host asks ---------------------------------------------
 
-    def concurrent_safe(self, state: Sequence[int], a: int, b: int) -> bool:
-        """May events ``a`` and ``b`` (of two robots) be under way at once?
+    def pair_safe(self, decision: Decision, a: int, b: int) -> bool:
+        """May moves ``a`` and ``b`` be under way at once at the decision's state q?
 
-        Both must be enabled at q, each must stay inside SUP(q) after the other
-        (both orders), and each must be enabled by the online decision at the
-        state the other one leads to.
+        The one rule for concurrent moves (the host permits by it, docs/host.md):
+        they are moves of two robots, both in gamma(q), and inside SUP(q) each
+        is still possible after the other, in both orders.  Moves of two
+        independent groups commute inside the product of their SUPs; a rescue
+        move, which lies outside SUP(q), never passes.
         """
-        state = tuple(state)
-        if self.robot_of(a) == self.robot_of(b):
+        if a not in decision.enabled or b not in decision.enabled:
             return False
-        d = self.decide(state)
-        if a not in d.enabled or b not in d.enabled or not self.both_in_sup(d, a, b):
+        ra, rb = self.robot_of(a), self.robot_of(b)
+        if ra is None or rb is None or ra == rb:
             return False
-        return (b in self.decide(self.step(state, a)).enabled
-                and a in self.decide(self.step(state, b)).enabled)
-
-    @staticmethod
-    def both_in_sup(d: Decision, a: int, b: int) -> bool:
-        """Inside SUP(q) of decision ``d``: a then b, and b then a, both stay in SUP.
-
-        Events of two independent groups always commute; a rescue move, which
-        lies outside SUP(q), never passes.
-        """
-        ga = [g for g in d.supervisors if a in g.enabled and g.after(a) is not None]
-        gb = [g for g in d.supervisors if b in g.enabled and g.after(b) is not None]
+        ga = [g for g in decision.supervisors if a in g.enabled and g.after(a) is not None]
+        gb = [g for g in decision.supervisors if b in g.enabled and g.after(b) is not None]
         if not ga or not gb:
             return False
         if ga[0] is not gb[0]:
@@ -328,11 +320,11 @@ def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
 
 
 def _check_budget(windows: Sequence[Window], budget: int) -> None:
-    if prod(w.size for w in windows) > budget:
-        raise MemoryError(
-            f"the window product of robots {', '.join(str(w.robot) for w in windows)} may have "
-            f"{prod(w.size for w in windows):,} states, over the budget of {budget:,}: "
-            "use the horizon reading or decomposition")
+    size = prod(w.size for w in windows)
+    if size > budget:
+        ids = ", ".join(str(w.robot) for w in windows)
+        who = f"robot {ids}" if len(windows) == 1 else f"robots {ids}"
+        raise BudgetExceeded(budget, f"the window product of {who} ({size:,} states at most)")
 
 
 def _with(d: Decision, **changes) -> Decision:

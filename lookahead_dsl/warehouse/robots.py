@@ -104,7 +104,8 @@ class RobotModel:
 def robot_events(model: Model, robot: Robot) -> tuple[list[Event], dict[int, str]]:
     """The robot's four move events (Table 1) and ``label -> direction``."""
     scheme = model.scheme_for(robot)
-    events, direction = [], {}
+    events: list[Event] = []
+    direction: dict[int, str] = {}
     for d in DIRECTIONS:
         label = scheme.label(robot.id, d)
         events.append(Event(label, d not in scheme.uncontrollable, f"{d}{robot.id}"))
@@ -209,6 +210,7 @@ class _Plan:
 
     def passage(self, task: Task) -> tuple[int, str, int]:
         """The cells in front of and behind the item, and the move through it."""
+        assert task.item is not None, "only a task with an item passes through a rack"
         entry, through, exit_ = rack_passage(self.warehouse, task.item)
         free = set(self.graph.nodes)
         for cell, side in ((entry, "in front of"), (exit_, "behind")):
