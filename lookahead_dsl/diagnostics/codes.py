@@ -54,6 +54,7 @@ LANGUAGE: dict[str, str] = {
     "E112": "bad setting value",
     "E113": "value out of range",
     "E114": "used before it is defined",
+    "E117": "automaton file cannot be loaded",
     # robots
     "E201": "unknown robot",
     "E202": "duplicate robot",

@@ -15,6 +15,7 @@ from ..syntax.nodes import (
     MutexStmt, RobotStmt, SchemeBlock, Statement, WarehouseStmt,
 )
 from . import automata, files, grid, robots, rules, settings
+from .loaded import loaded_automaton
 from .model import (
     AutomatonDecl, Calibration, Change, Composition, EventScheme, Host, Layout, Lookahead, Model, Mutex, Robot,
     Warehouse,
@@ -181,7 +182,7 @@ def _automata(statements: list[Statement], report: Report) -> tuple[list[Automat
                          notes=((defined[name.text], "first defined here"),))
             continue
         if isinstance(s, AutomatonStmt):
-            decl = automata.automaton(s, alphabet)
+            decl = loaded_automaton(s, alphabet) if s.path is not None else automata.automaton(s, alphabet)
             decls += [decl] if decl is not None else []
         else:
             comp = automata.composition(s, defined, later, alphabet)

@@ -440,12 +440,14 @@ AutomatonItem = Union[EventsBlock, StatesItem, InitialItem, MarkedItem, Transiti
 
 @dataclass(frozen=True, kw_only=True)
 class AutomatonStmt:
-    """``automaton NAME { ... }``."""
+    """``automaton NAME { ... }``, or ``automaton NAME from "FILE"`` (``path``; no items)."""
 
     kind: ClassVar[str] = "automaton"
     name: Word
     items: tuple[AutomatonItem, ...]
     span: Span
+    path: str | None = None
+    path_span: Span | None = None
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -406,6 +406,12 @@ class ToNodes(Transformer):
         found = tuple(self._transition(t) if isinstance(t, Token) else _automaton_item(t) for t in items)
         return AutomatonStmt(name=self._word(name), items=found, span=self._span(meta))
 
+    def loaded(self, meta: Meta, ch: list[object]) -> AutomatonStmt:
+        name, path = _exactly(ch, 2, "loaded")
+        tok = _as(Token, path, "loaded")
+        return AutomatonStmt(name=self._word(name), items=(), span=self._span(meta), path=_unquote(tok),
+                             path_span=self._tspan(tok))
+
     def _transition(self, tok: Token) -> Transition:
         m = _TRANSITION.fullmatch(str(tok))
         if m is None:
