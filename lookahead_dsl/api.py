@@ -33,6 +33,7 @@ from .automata import (  # noqa: E402
     observer_violation,
     parity_renumbering,
     project,
+    product_size,
     reachable,
     relabel,
     selfloop,
@@ -64,6 +65,7 @@ __all__ += [
     "observer_violation",
     "parity_renumbering",
     "project",
+    "product_size",
     "reachable",
     "relabel",
     "selfloop",
@@ -199,8 +201,9 @@ from .export.render import RenderError, render_automaton, render_grid  # noqa: E
 __all__ += ["RenderError", "grid_dot", "render_automaton", "render_grid"]
 
 from .export.replay import render_replay  # noqa: E402
+from .export.replay_trace import read_trace  # noqa: E402
 
-__all__ += ["render_replay"]
+__all__ += ["render_replay", "read_trace"]
 
 
 # --- firmware ----------------------------------------------------------------

@@ -39,6 +39,8 @@ LANGUAGE: dict[str, str] = {
     "E003": "unexpected end of file",
     "E004": "unclosed string",
     "E005": "unknown word",
+    "E006": "number too long",
+    "E007": "too many tokens",
     # files, names, constants, settings
     "E101": "cannot read file",
     "E102": "included file not found",
@@ -54,6 +56,8 @@ LANGUAGE: dict[str, str] = {
     "E112": "bad setting value",
     "E113": "value out of range",
     "E114": "used before it is defined",
+    "E115": "includes nested too deep",
+    "E116": "list too large",
     "E117": "automaton file cannot be loaded",
     # robots
     "E201": "unknown robot",
@@ -127,6 +131,9 @@ HOST: dict[str, str] = {
     "E851": "run log of another spec",
     "E852": "no warehouse robots to serve",
     "E853": "no run log to resume",
+    "E854": "damaged run log",
+    "E855": "run log of another format",
+    "E856": "run log could not be written",
 }
 FILES: dict[str, str] = {
     "E901": "cannot read or write a file",
@@ -138,6 +145,10 @@ FILES: dict[str, str] = {
     "E907": "text before the first section",
     "E908": "too many events for TCT",
     "E910": "product over the budget",
+    "E911": "trace is not JSON",
+    "E912": "trace nested too deep",
+    "E913": "bad trace field",
+    "E914": "trace of another spec",
     "E919": "unknown event in an event list",
     "E921": "malformed .gen file",
     "E922": "unknown or repeated state or event in a .gen file",

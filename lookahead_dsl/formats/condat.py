@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
-from .reading import read_limited
+from .reading import read_text
 
 _ENTRY = re.compile(r"(?P<state>[0-9]+):|(?P<event>[0-9]+)|(?P<empty>empty\.)|(?P<other>\S+)")
 
@@ -36,7 +36,7 @@ def condat_text(name: str, sup: str, plant: str, data: Mapping[int, Sequence[int
 
 def read_condat(path: str | Path) -> dict[int, list[int]]:
     """Read a control data file (E901 when unreadable, E931 when malformed)."""
-    return parse_condat(read_limited(path, hint="give the file `lookahead tct condat` wrote"), str(path))
+    return parse_condat(read_text(path, hint="give the file `lookahead tct condat` wrote"), str(path))
 
 
 def parse_condat(text: str, filename: str = "<condat>") -> dict[int, list[int]]:

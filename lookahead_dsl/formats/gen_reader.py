@@ -28,7 +28,7 @@ from typing import NamedTuple
 from ..automata import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from .gen import event_from_gen_name
-from .reading import read_limited
+from .reading import read_text
 from .tokens import Positions, Token, tokenize
 
 MAX_GEN_STATES = 2_000_000
@@ -51,7 +51,7 @@ class _Failure(Exception):
 def read_gen(path: str | Path) -> Automaton:
     """Read a libFAUDES ``.gen`` file (at most 16 MiB, a regular file); a
     missing or unreadable file is E901, bad content E921-E925."""
-    text = read_limited(path, hint="check the file name (libFAUDES files end in .gen)")
+    text = read_text(path, hint="check the file name (libFAUDES files end in .gen)")
     return parse_gen(text, str(path))
 
 
