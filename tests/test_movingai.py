@@ -380,7 +380,7 @@ def test_swapped_and_bad_files_are_diagnostics(tmp_path):
     binary = tmp_path / "bin.map"
     binary.write_bytes(bytes(range(256)) * 4)
     done = _import(str(binary), str(SCEN))
-    assert done.returncode == 1 and "error[E93" in done.stderr and "Traceback" not in done.stderr
+    assert done.returncode == 1 and "error[E94" in done.stderr and "Traceback" not in done.stderr
     assert not re.search(r"[\x00-\x08\x0b-\x1f\x7f]", done.stderr)
     done = _import(str(tmp_path), str(SCEN))
     assert done.returncode == 1 and "error[E940]" in done.stderr and "not a regular file" in done.stderr
