@@ -1,7 +1,9 @@
 """``lookahead run FILE``: the online limited-lookahead supervisor, event by event.
 
 Human output is one line per event and a summary; ``--json`` prints the run
-(DESIGN.md section 5); ``--trace F`` writes the same JSON to F.  Exit 0 when
+(docs/online.md); ``--trace F`` writes the same JSON to F; ``--events F``
+writes the typed event trace (JSON lines, one record per event with
+periodic snapshots: the form for large fleets).  Exit 0 when
 the robots are delivered or ``--steps`` stopped the run, 1 when it is
 blocked (or the spec has errors), 2 on bad usage.
 """
@@ -9,11 +11,13 @@ blocked (or the spec has errors), 2 on bad usage.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import sys
 from pathlib import Path
 
 from .. import api
 from ..online.run import run_json_text
+from ..online.trace import trace_text
 from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
 from .progress import ProgressBar
 from . import _output
@@ -30,6 +34,7 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print the run as JSON")
     p.add_argument("--no-timing", action="store_true", help="leave the times out (for golden traces)")
     p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
+    p.add_argument("--events", metavar="F", help="also write the run as an event trace (JSON lines) to F")
     p.add_argument("--lookahead", type=_output.positive_number("the lookahead"), metavar="N",
                    help="lookahead N (default: the spec's)")
     p.add_argument("--attitude", choices=ATTITUDES)
@@ -92,6 +97,9 @@ def run(args) -> int:
     text = run_json_text(result.to_json(timing))
     if args.trace:
         Path(args.trace).write_text(text, encoding="utf-8")  # OSError: E901 from the dispatcher
+    if args.events:
+        digest = "sha256:" + hashlib.sha256(Path(args.file).read_bytes()).hexdigest()
+        Path(args.events).write_text(trace_text(result.to_trace(digest, timing=timing)), encoding="utf-8")
     if args.json:
         sys.stdout.write(text)
     elif printer is not None:

@@ -2,7 +2,8 @@
 
 Public entry points: :class:`OnlineSupervisor` (``decide``, ``step``,
 ``pair_safe``, ``completion``), :func:`run_model`, :func:`closed_loop` and the records
-:class:`Decision`, :class:`Run`, :class:`Step`, :class:`Settings`.
+:class:`Decision`, :class:`Run`, :class:`Step`, :class:`Settings`; the typed
+event trace :class:`Trace` (:mod:`.trace`) with its :class:`TraceBuilder`.
 """
 
 from .baseline import ChungBaseline, reference_step
@@ -10,6 +11,7 @@ from .blocking import Completion
 from .run import Run, Step, closed_loop, run_model, run_supervisor
 from .settings import Settings
 from .supervisor import Decision, OnlineSupervisor
+from .trace import End, Event, Header, Snapshot, Trace, TraceBuilder, trace_text
 
 __all__ = [
     "ChungBaseline",
@@ -19,6 +21,13 @@ __all__ = [
     "Run",
     "Settings",
     "Step",
+    "End",
+    "Event",
+    "Header",
+    "Snapshot",
+    "Trace",
+    "TraceBuilder",
+    "trace_text",
     "closed_loop",
     "reference_step",
     "run_model",

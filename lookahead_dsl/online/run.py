@@ -5,7 +5,8 @@ state until every robot is delivered (outcome ``delivered``), gamma(q) is
 empty (``blocked``) or ``steps`` events have fired (``stopped``), applying
 the model's changes (robots arriving or failing, cells blocked) at their
 event counts.  The :class:`Run` it returns turns into the JSON of DESIGN.md
-section 5 with :meth:`Run.to_json`.
+section 5 with :meth:`Run.to_json`, and into the typed event trace of
+:mod:`.trace` with :meth:`Run.to_trace`.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from typing import Any, Callable
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
 from .supervisor import Decision, OnlineSupervisor
+from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
 
 
 @dataclass(frozen=True)
@@ -35,6 +37,7 @@ class Step:
     seconds: float
     note: str | None = None
     changes: tuple[str, ...] = ()
+    robot: int | None = None  # the robot ``fired`` belongs to (not in the JSON)
 
     def to_json(self, timing: bool = True) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -103,6 +106,35 @@ class Run:
                               "total": round(sum(s.seconds for s in self.steps), 6)}
         return out
 
+    def to_trace(self, spec_hash: str = "", snapshot_every: int = SNAPSHOT_EVERY, timing: bool = True) -> Trace:
+        """The run as a typed :class:`~.trace.Trace`: one event per step, a
+        snapshot every ``snapshot_every`` steps and wherever the cells jump
+        (a change of the spec, a robot arriving)."""
+        first = self.steps[0] if self.steps else None
+        robots, start = (first.robots, first.state) if first else (self.robots, self.final_state)
+        header = Header(robots, start, tuple(self.settings.items()), spec_hash, snapshot_every)
+        build = TraceBuilder(header)
+        after = [(s.robots, s.state) for s in self.steps[1:]] + [(self.robots, self.final_state)]
+        for step, (next_robots, next_state) in zip(self.steps, after):
+            if step.robots != build.robots or step.state != build.cells:
+                build.reset(step.robots, step.state)
+            mover = step.robot if step.robot is not None else _mover(step, next_robots, next_state)
+            target = next_state[next_robots.index(mover)] if mover in next_robots else None
+            build.event(step.fired, mover if step.fired is not None else None,
+                        target if step.fired is not None else None,
+                        seconds=step.seconds if timing else None, sizes=step.group_supervisor_states,
+                        supervisor_states=step.supervisor_states, window_states=step.window_states,
+                        enabled=step.enabled, note=step.note, changes=step.changes)
+        return build.end(self.outcome, self.reason, self.robots_involved, self.robots, self.final_state)
+
+
+def _mover(step: Step, robots: tuple[int, ...], state: tuple[int, ...]) -> int | None:
+    """The one robot whose cell differs between ``step`` and the state after it, if one."""
+    if robots != step.robots:
+        return None
+    moved = [r for r, a, b in zip(robots, step.state, state) if a != b]
+    return moved[0] if len(moved) == 1 else None
+
 
 def run_json_text(data: dict[str, Any]) -> str:
     """A run's JSON with one step per line (readable, diffable golden traces)."""
@@ -147,7 +179,7 @@ def run_supervisor(
         fired = None
         if d.enabled:
             fired = policy.choose(d.enabled, lambda lab: remaining(state, lab))
-        step = _step(d, fired, dt, applied)
+        step = _step(d, fired, dt, applied, sup.robot_of(fired) if fired is not None else None)
         record.append(step)
         if on_step:
             on_step(step)
@@ -184,9 +216,9 @@ def _remaining(sup: OnlineSupervisor) -> Callable[[tuple[int, ...], int], int]:
     return remaining
 
 
-def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...]) -> Step:
+def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...], robot: int | None) -> Step:
     return Step(d.cells, d.robot_ids, d.window_states, d.supervisor_states,
-                d.group_supervisor_states, d.enabled, fired, dt, d.note, applied)
+                d.group_supervisor_states, d.enabled, fired, dt, d.note, applied, robot)
 
 
 def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
