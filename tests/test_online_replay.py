@@ -17,6 +17,7 @@ from lookahead_dsl import api
 from lookahead_dsl.export.grid import grid_dot
 from lookahead_dsl.export.palette import colour_of_robot
 from lookahead_dsl.export.replay_frames import replay_frames
+from lookahead_dsl.online.trace_read import trace_of_run_json
 from tests.case_study import case_study
 from tests.conftest import run_cli
 
@@ -71,7 +72,7 @@ def test_disabled_moves_are_offered_and_not_enabled():
     robots = {rm.robot: rm for rm in api.robot_models(model)}
     seen = 0
     for trace in (_trace(), _trace(choice="largest"), _trace(at=(22, 27, 26), steps=8)):
-        for frame in replay_frames(list(robots.values()), trace):
+        for frame in replay_frames(list(robots.values()), trace_of_run_json(trace)):
             for rid, label, a, b in frame.disabled:
                 rm = robots[rid]
                 assert label not in frame.enabled and frame.cell_of(rid) == a
@@ -79,7 +80,7 @@ def test_disabled_moves_are_offered_and_not_enabled():
                            for s in range(rm.automaton.num_states) if label in rm.automaton.delta[s])
                 seen += 1
     assert seen
-    halt = replay_frames(list(robots.values()), _trace(choice="largest"))[-1]
+    halt = replay_frames(list(robots.values()), trace_of_run_json(_trace(choice="largest")))[-1]
     assert halt.enabled == () and {d[0] for d in halt.disabled} == {1, 2, 3}  # every robot stopped
 
 

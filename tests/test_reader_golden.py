@@ -22,7 +22,7 @@ from lookahead_dsl.cli import main
 CASES = ROOT / "tests" / "cases" / "trace"
 CASE_FILES = sorted(CASES.glob("*.json"))
 SPEC = "specs/paper_case_study.des"
-READER = ROOT / "lookahead_dsl" / "export" / "replay_trace.py"
+READERS = [ROOT / "lookahead_dsl" / "online" / name for name in ("trace_json.py", "trace_read.py")]
 POSITIONED = re.compile(r"^\S+:\d+:\d+: error\[(E9\d\d)\]", re.M)
 
 
@@ -45,7 +45,8 @@ def test_trace_case(case: Path, tmp_path, capsys, update_golden, monkeypatch):
 
 
 def test_every_reader_code_has_a_case():
-    raised = set(re.findall(r'"(E9\d\d)"', READER.read_text(encoding="utf-8"))) - {"E901"}
+    raised = {code for reader in READERS
+              for code in re.findall(r'"(E9\d\d)"', reader.read_text(encoding="utf-8"))} - {"E901"}
     covered = {_expected(c) for c in CASE_FILES}
     assert raised and raised <= covered, f"codes without a case in tests/cases/trace/: {sorted(raised - covered)}"
 

@@ -143,11 +143,10 @@ def _replay(model: Model, args, fmt: str) -> int:
     """
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to replay")
-    trace: dict[str, Any]
     if args.replay:
         trace = api.read_trace(args.replay, model)
     else:
-        trace = api.run(model).to_json(timing=False)
+        trace = api.run(model).to_trace(timing=False)
     picture = api.render_replay(model, api.robot_models(model), trace, fmt)
     Path(args.output).write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0

@@ -24,7 +24,9 @@ from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
 from .replay_frames import Frame, replay_frames, with_arrivals
-from .replay_trace import check_fits, fit_problem, parse_trace, trace_problem
+from ..online.trace import Trace
+from ..online.trace_json import fit_problem, trace_problem
+from ..online.trace_read import parse_trace, trace_of_run_json
 
 SIDE = 52
 MARGIN = 24
@@ -230,8 +232,13 @@ def _discs(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
     return out
 
 
-def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> str:
-    """The animated SVG of a run (``trace``: the JSON of ``lookahead run``)."""
+def outcome_line(trace: Trace) -> str:
+    """The run's outcome in a few words, under the picture."""
+    return f"{trace.end.outcome}: {trace.events_fired} events, largest SUP(q) {trace.max_supervisor_states}"
+
+
+def replay_svg(model: Model, robots: Sequence[Any], trace: Trace) -> str:
+    """The animated SVG of a run."""
     if model.warehouse is None:
         raise ValueError("the spec has no warehouse to replay on")
     frames = replay_frames(robots, trace)
@@ -245,30 +252,31 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> st
     parts += _legend(lay, robots)
     parts += _frames(lay, frames, total)
     parts += _discs(lay, frames, total)
-    outcome = f"{trace['outcome']}: {trace['events_fired']} events, largest SUP(q) {trace['max_supervisor_states']}"
     parts.append(f'<text x="{MARGIN}" y="{lay.delivery_y + BAND_H + 48}" font-size="13" '
-                 f'fill="#555">{html.escape(outcome)}</text>')
+                 f'fill="#555">{html.escape(outcome_line(trace))}</text>')
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
 
-def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any], fmt: str) -> bytes:
+def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any] | Trace, fmt: str) -> bytes:
     """The replay as bytes: ``fmt`` is "svg" or "html".
 
-    ``trace`` as text is checked like a file (:class:`DiagnosticError`, E911-E914,
-    positioned in ``<trace>``); as data, a field of the wrong type or a robot
-    or cell of another spec is a ``ValueError``.
+    ``trace`` as text (either form) is checked like a file
+    (:class:`DiagnosticError`, E911-E914, positioned in ``<trace>``); as the
+    run JSON's data, a field of the wrong type or a robot or cell of another
+    spec is a ``ValueError``; a :class:`Trace` is drawn as it is.
     """
     from .replay_page import replay_html  # the page embeds replay_svg
 
     if isinstance(trace, str):
-        data = parse_trace(trace)
-        check_fits(model, data, trace)
-    else:
-        data = trace
-        found = trace_problem(data) or fit_problem(model, data)
+        data = parse_trace(trace, "<trace>", model)
+    elif isinstance(trace, dict):
+        found = trace_problem(trace) or fit_problem(model, trace)
         if found is not None:
             raise ValueError(found[1])
+        data = trace_of_run_json(trace)
+    else:
+        data = trace
     robots = with_arrivals(model, robots)
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")

@@ -1,5 +1,5 @@
-"""The frames of a replay: one per step of a ``lookahead run`` trace, and the
-final state, each with the moves the supervisor disabled there.
+"""The frames of a replay: one per decision of a run's :class:`~lookahead_dsl.online.trace.Trace`,
+and the final state, each with the moves the supervisor disabled there.
 
 A trace records cells, not model states, so each robot's possible model
 states are followed along the fired events (an observer over its automaton,
@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from ..diagnostics import DiagnosticError
+from ..online.trace import Event, Trace
 from ..semantics.model import Model, fleet
 from ..warehouse.robots import robot_model
 
@@ -118,35 +119,34 @@ class _Observer:
         return out
 
 
-def _frame(obs: _Observer, step: dict[str, Any]) -> Frame:
-    robots, state = tuple(step["robots"]), tuple(step["state"])
-    if len(robots) != len(state) or not all(isinstance(x, int) for x in robots + state):
-        raise ValueError(f"a step needs one cell per robot, not robots {list(robots)} at {list(state)}")
-    enabled = tuple(step.get("enabled", ()))
+def _frame(obs: _Observer, robots: tuple[int, ...], state: tuple[int, ...], event: Event | None) -> Frame:
+    """The frame of the decision ``event`` at ``state`` (None: the final state)."""
+    enabled = event.enabled if event is not None and event.enabled is not None else ()
     disabled = []
     for rid, cell in zip(robots, state):
         states = obs.at(rid, cell)
-        if "supervisor_states" not in step or not states:
+        if event is None or event.enabled is None or not states:
             continue
         for lab, target in sorted(obs.offered(rid, states)):
             if lab not in enabled:
                 disabled.append((rid, lab, cell, target))
-    fired = step.get("fired")
+    if event is None:
+        return Frame(robots, state)
+    fired = event.label
     rid = obs.owner.get(fired) if fired is not None else None
     direction = obs.models[rid].direction.get(fired, "") if rid is not None else ""
-    return Frame(robots, state, step.get("supervisor_states"), tuple(step.get("window_states", ())),
-                 enabled, fired, rid, direction, tuple(sorted(disabled)))
+    sup = event.supervisor_states if event.supervisor_states is not None else max(event.sizes, default=0)
+    return Frame(robots, state, sup, event.window_states, enabled, fired, rid, direction, tuple(sorted(disabled)))
 
 
-def replay_frames(robots: Sequence[Any], trace: dict[str, Any]) -> list[Frame]:
-    """The frames of ``trace`` (the JSON of ``lookahead run``): every step, then
-    the final state unless the last step already shows it (a halt)."""
-    steps = list(trace["steps"])
-    if not steps or steps[-1].get("fired") is not None:
-        steps.append({"state": trace["final_state"], "robots": trace["robots"]})
+def replay_frames(robots: Sequence[Any], trace: Trace) -> list[Frame]:
+    """The frames of ``trace``: every decision, then the final state unless
+    the last decision already shows it (a halt)."""
     obs = _Observer(robots)
     out = []
-    for step in steps:
-        out.append(_frame(obs, step))
-        obs.fire(step.get("fired"))
+    for (ids, cells), event in zip(trace.states(), trace.events):
+        out.append(_frame(obs, ids, cells, event))
+        obs.fire(event.label)
+    if not trace.events or trace.events[-1].label is not None:
+        out.append(_frame(obs, trace.end.robots, trace.end.cells, None))
     return out

@@ -16,7 +16,8 @@ from typing import Any, Sequence
 
 from ..semantics.model import Model
 from .palette import DISABLED, PALETTE
-from .replay import STEP_SECONDS, replay_svg
+from ..online.trace import Trace
+from .replay import STEP_SECONDS, outcome_line, replay_svg
 from .replay_frames import replay_frames
 
 STYLE = """
@@ -96,12 +97,12 @@ setInterval(() => { if (playing) show(frameAt(svg.getCurrentTime())); }, 50);
 """
 
 
-def _page_data(robots: Sequence[Any], trace: dict[str, Any]) -> str:
+def _page_data(robots: Sequence[Any], trace: Trace) -> str:
     frames = replay_frames(robots, trace)
     owner = {str(lab): rm.robot for rm in robots for lab in sorted(rm.automaton.events)}
     data = {
         "step_seconds": STEP_SECONDS, "palette": list(PALETTE), "owner": owner,
-        "outcome": trace["outcome"], "reason": trace.get("reason"),
+        "outcome": trace.end.outcome, "reason": trace.end.reason,
         "frames": [f.as_json() for f in frames],
     }
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
@@ -109,24 +110,25 @@ def _page_data(robots: Sequence[Any], trace: dict[str, Any]) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
-def _step_table(trace: dict[str, Any]) -> str:
+def _step_table(trace: Trace) -> str:
     rows = []
-    for i, s in enumerate(trace["steps"]):
-        fired = "" if s["fired"] is None else s["fired"]
-        cells = [" ".join(map(str, s["state"])), s["supervisor_states"], " ".join(map(str, s["enabled"])), fired]
+    for i, ((_, state), e) in enumerate(zip(trace.states(), trace.events)):
+        fired = "" if e.label is None else e.label
+        sup = e.supervisor_states if e.supervisor_states is not None else max(e.sizes, default=0)
+        cells = [" ".join(map(str, state)), sup, " ".join(map(str, e.enabled or ())), fired]
         rows.append(f"<tr><td>{i}</td>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>")
     return ("<div id=\"steps\"><table><thead><tr><th>step</th><th>cells</th><th>SUP(q)</th>"
             "<th>enabled</th><th>fired</th></tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
 
 
-def replay_html(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> str:
+def replay_html(model: Model, robots: Sequence[Any], trace: Trace) -> str:
     """A self-contained page: the animated SVG with controls, the current step and the step list."""
     svg = replay_svg(model, robots, trace)
     name = html.escape(model.file.replace("\\", "/").split("/")[-1])
-    outcome = f"{trace['outcome']}: {trace['events_fired']} events, largest SUP(q) {trace['max_supervisor_states']}"
-    if trace.get("reason"):
-        outcome += f". {trace['reason']}"
-    s = trace.get("settings", {})
+    outcome = outcome_line(trace)
+    if trace.end.reason:
+        outcome += f". {trace.end.reason}"
+    s = trace.header.settings_dict()
     settings = ", ".join(f"{k} {json.dumps(s[k])}" for k in sorted(s))
     return (
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>lookahead replay</title>"

@@ -1,7 +1,7 @@
-"""Reading a trace of ``lookahead run --trace`` for a replay, as untrusted input.
+"""Checking the run JSON of ``lookahead run --trace`` (or ``--json``) as untrusted input.
 
-A trace file is read like every file (a regular file of at most 16 MiB), its
-JSON is decoded (E911; nesting deeper than Python's stack allows is E912)
+:mod:`.trace_read` reads a trace file like every file (a regular file of at
+most 16 MiB); in the run JSON form its JSON is decoded (E911; nesting deeper than Python's stack allows is E912)
 and every field the replay uses is checked for its type and range before
 anything is drawn (E913), so that no string of the file reaches the picture
 where a number is expected.  A trace of another spec (a robot the spec does
@@ -15,78 +15,72 @@ numbers), so however the file nests, nothing here recurses into it.
 from __future__ import annotations
 
 import json
+import math
 import re
 from typing import Any, Sequence
 
-from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
+from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..semantics.model import Model
+from .trace import FORMAT, OUTCOMES, VERSION
 
 MAX_NUMBER = 999_999_999  # cells, robots, events and counts: at most 9 digits
 MAX_STEPS = 100_000
-OUTCOMES = ("delivered", "blocked", "stopped")
 HINT = "give the trace that `lookahead run --trace FILE` wrote for this spec"
 
 Where = tuple[Any, ...]  # keys and indexes from the top of the trace to a value
 
 
-def read_trace(path: str, model: Model | None = None) -> dict[str, Any]:
-    """The checked trace in file ``path`` (that fits ``model``, if given);
-    :class:`DiagnosticError` (E901, E911-E914) with the position of the first
-    problem."""
-    try:
-        data = read_limited(path, MAX_FILE_BYTES)
-    except FileRefused as exc:
-        raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: it {exc}", None, HINT)) from None
-    except OSError as exc:
-        raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: {exc.strerror or exc}", None,
-                                         HINT)) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        before = data[: exc.start].decode("utf-8", errors="replace")
-        raise DiagnosticError(Diagnostic("E911", f"the trace is not UTF-8 text (byte 0x{data[exc.start]:02x})",
-                                         _span(before, path, len(before)), HINT)) from None
-    trace = parse_trace(text, path)
-    if model is not None:
-        check_fits(model, trace, text, path)
-    return trace
-
-
-def parse_trace(text: str, name: str = "<trace>") -> dict[str, Any]:
-    """The checked trace in ``text`` (the text of file ``name``)."""
+def parse_run_json(text: str, name: str = "<trace>") -> dict[str, Any]:
+    """The checked run JSON in ``text`` (the text of file ``name``)."""
     try:
         trace = json.loads(text)
     except json.JSONDecodeError as exc:
         where = Span(name, exc.lineno, exc.colno, exc.lineno, exc.colno + 1)
         raise DiagnosticError(Diagnostic("E911", f"the trace is not JSON: {exc.msg}", where, HINT)) from None
     except RecursionError:
-        offset = _too_deep(text)
+        offset = too_deep(text)
         raise DiagnosticError(Diagnostic("E912", "the trace nests lists or objects too deep to read",
-                                         _span(text, name, offset), HINT)) from None
+                                         span_at(text, name, offset), HINT)) from None
     found = trace_problem(trace)
     if found is not None:
-        raise DiagnosticError(Diagnostic("E913", found[1], _span(text, name, json_offset(text, found[0])), HINT))
+        raise DiagnosticError(Diagnostic("E913", found[1], span_at(text, name, json_offset(text, found[0])), HINT))
     return trace
+
+
+class SpecFit:
+    """The robots and cells of a spec, to check a trace against."""
+
+    def __init__(self, model: Model):
+        w = model.warehouse
+        self.ids = {r.id for r in model.robots}
+        self.ids |= {c.robot.id for c in model.changes if c.kind == "arrive" and c.robot is not None}
+        self.size = w.rows * w.cols if w is not None else None
+        self.outside = {w.waiting, w.delivery_cell} if w is not None else set()
+
+    def problem(self, robots: Sequence[int], cells: Sequence[int]) -> tuple[bool, int, str] | None:
+        """(whether the robot is wrong, else its cell; index; what is wrong)
+        of the first robot or cell not of the spec, or None."""
+        if self.size is None:
+            return None
+        for k, (rid, cell) in enumerate(zip(robots, cells)):
+            if rid not in self.ids:
+                return True, k, f"robot {rid} is not in the spec"
+            if not (1 <= cell <= self.size or cell in self.outside):
+                return False, k, f"cell {cell} of robot {rid} is not in the warehouse"
+        return None
 
 
 def fit_problem(model: Model, trace: dict[str, Any]) -> tuple[Where, str] | None:
     """Where a checked trace does not fit ``model`` (a robot it does not know,
     a cell outside its warehouse), or None."""
-    w = model.warehouse
-    if w is None:
-        return None
-    ids = {r.id for r in model.robots}
-    ids |= {c.robot.id for c in model.changes if c.kind == "arrive" and c.robot is not None}
-    size = w.rows * w.cols
+    fit = SpecFit(model)
     places: list[tuple[Where, dict[str, Any]]] = [(("steps", i), step) for i, step in enumerate(trace["steps"])]
     places.append(((), {"robots": trace["robots"], "state": trace["final_state"]}))
     for at, step in places:
-        state_key = "state" if at else "final_state"
-        for k, (rid, cell) in enumerate(zip(step["robots"], step["state"])):
-            if rid not in ids:
-                return at + ("robots", k), f"robot {rid} is not in the spec"
-            if not (1 <= cell <= size or cell in (w.waiting, w.delivery_cell)):
-                return at + (state_key, k), f"cell {cell} of robot {rid} is not in the warehouse"
+        found = fit.problem(step["robots"], step["state"])
+        if found is not None:
+            key = "robots" if found[0] else ("state" if at else "final_state")
+            return at + (key, found[1]), found[2]
     return None
 
 
@@ -94,7 +88,7 @@ def check_fits(model: Model, trace: dict[str, Any], text: str | None = None, nam
     """E914 at the value when ``trace`` (read from ``text``) does not fit ``model``."""
     found = fit_problem(model, trace)
     if found is not None:
-        where = _span(text, name, json_offset(text, found[0])) if text is not None else None
+        where = span_at(text, name, json_offset(text, found[0])) if text is not None else None
         raise DiagnosticError(Diagnostic("E914", f"a trace of another spec: {found[1]}", where, HINT))
 
 
@@ -121,6 +115,8 @@ WHAT = {
     "event?": "an event number or null", "text": "a string", "texts": "a list of strings",
     "number": "a number", "scalars": "an object of numbers, strings, booleans or nulls",
     "outcome": " or ".join(f'"{o}"' for o in OUTCOMES), "steps": f"a list of at most {MAX_STEPS:,} steps",
+    "seconds": "a number of seconds, 0 or more", "format": f'"{FORMAT}"',
+    "version": f"{VERSION} (the version this reader knows)",
 }
 
 
@@ -129,13 +125,13 @@ def trace_problem(trace: Any) -> tuple[Where, str] | None:
     (where, what is wrong), or None for a good trace."""
     if not isinstance(trace, dict):
         return (), "a trace is a JSON object with `outcome`, `robots`, `steps` and `final_state`"
-    found = _fields(trace, TOP, ())
+    found = fields_problem(trace, TOP, ())
     if found is not None:
         return found
     for i, step in enumerate(trace["steps"]):
         if not isinstance(step, dict):
             return ("steps", i), f"step {i} is not an object"
-        found = _fields(step, STEP, ("steps", i))
+        found = fields_problem(step, STEP, ("steps", i))
         if found is None and len(step["state"]) != len(step["robots"]):
             found = ("steps", i, "state"), f"step {i} has {len(step['robots'])} robots but {len(step['state'])} cells"
         if found is not None:
@@ -146,8 +142,12 @@ def trace_problem(trace: Any) -> tuple[Where, str] | None:
     return None
 
 
-def _fields(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Where) -> tuple[Where, str] | None:
-    where = f"step {at[1]}" if at else "the trace"
+def fields_problem(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Where,
+                   where: str | None = None) -> tuple[Where, str] | None:
+    """The first field of ``data`` (at ``at``, called ``where`` in messages)
+    that ``shape`` does not allow, or None."""
+    if where is None:
+        where = f"step {at[1]}" if at else "the trace"
     for key, (required, kind) in shape.items():
         if key not in data:
             if required:
@@ -185,6 +185,13 @@ def _bad(value: Any, kind: str) -> Where | None:
         return next(((k,) for k, x in value.items() if not isinstance(x, plain)), None)
     if kind == "outcome":
         return None if value in OUTCOMES else ()
+    if kind == "seconds":
+        plain = isinstance(value, (int, float)) and not isinstance(value, bool)
+        return None if plain and math.isfinite(value) and value >= 0 else ()
+    if kind == "format":
+        return None if value == FORMAT else ()
+    if kind == "version":
+        return None if type(value) is int and value == VERSION else ()
     assert kind == "steps", kind
     return None if isinstance(value, list) and len(value) <= MAX_STEPS else ()
 
@@ -229,7 +236,7 @@ def json_offset(text: str, path: Sequence[Any]) -> int:
     return 0
 
 
-def _too_deep(text: str) -> int:
+def too_deep(text: str) -> int:
     """The offset of the first bracket nested deeper than json can read."""
     depth = 0
     for m in _BRACKET.finditer(text):
@@ -243,7 +250,7 @@ def _too_deep(text: str) -> int:
     return 0
 
 
-def _span(text: str | None, name: str, offset: int) -> Span:
+def span_at(text: str | None, name: str, offset: int) -> Span:
     if text is None:
         return Span(name, 1, 1, 1, 2)
     line = text.count("\n", 0, offset) + 1
