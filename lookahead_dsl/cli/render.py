@@ -18,9 +18,9 @@ from __future__ import annotations
 import sys
 from difflib import get_close_matches
 from pathlib import Path
-from typing import Any
 
 from .. import api
+from ..export.replay_fleet import is_fleet_size
 from ..semantics.model import Model
 from . import _output
 from .synth import evaluate_named
@@ -143,10 +143,15 @@ def _replay(model: Model, args, fmt: str) -> int:
     """
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to replay")
+    if is_fleet_size(model.warehouse) and fmt != "html":
+        return _usage(f"a grid of {model.warehouse.rows} x {model.warehouse.cols} cells is replayed as .html")
     if args.replay:
         trace = api.read_trace(args.replay, model)
     else:
         trace = api.run(model).to_trace(timing=False)
-    picture = api.render_replay(model, api.robot_models(model), trace, fmt)
+    if is_fleet_size(model.warehouse):
+        picture = api.render_replay(model, [], trace, fmt)  # the canvas page needs no robot models
+    else:
+        picture = api.render_replay(model, api.robot_models(model), trace, fmt)
     Path(args.output).write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0

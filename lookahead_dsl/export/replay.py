@@ -23,6 +23,7 @@ from typing import Any, Sequence
 from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
+from .replay_fleet import fleet_replay_html, is_fleet_size
 from .replay_frames import Frame, replay_frames, with_arrivals
 from ..online.trace import Trace
 from ..online.trace_json import fit_problem, trace_problem
@@ -259,7 +260,9 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: Trace) -> str:
 
 
 def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any] | Trace, fmt: str) -> bytes:
-    """The replay as bytes: ``fmt`` is "svg" or "html".
+    """The replay as bytes: ``fmt`` is "svg" or "html" (only "html", the
+    canvas page of :mod:`.replay_fleet`, on a grid too large for numbered
+    cells; ``robots`` is not needed there).
 
     ``trace`` as text (either form) is checked like a file
     (:class:`DiagnosticError`, E911-E914, positioned in ``<trace>``); as the
@@ -277,6 +280,11 @@ def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, An
         data = trace_of_run_json(trace)
     else:
         data = trace
+    if model.warehouse is not None and is_fleet_size(model.warehouse):
+        if fmt != "html":
+            raise ValueError(f"a grid of {model.warehouse.rows} x {model.warehouse.cols} cells is replayed as "
+                             f".html (a canvas page), not .{fmt}")
+        return fleet_replay_html(model, data).encode("utf-8")
     robots = with_arrivals(model, robots)
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")

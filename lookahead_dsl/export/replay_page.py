@@ -18,6 +18,7 @@ from ..semantics.model import Model
 from .palette import DISABLED, PALETTE
 from ..online.trace import Trace
 from .replay import STEP_SECONDS, outcome_line, replay_svg
+from .replay_fleet import script_json
 from .replay_frames import replay_frames
 
 STYLE = """
@@ -105,9 +106,7 @@ def _page_data(robots: Sequence[Any], trace: Trace) -> str:
         "outcome": trace.end.outcome, "reason": trace.end.reason,
         "frames": [f.as_json() for f in frames],
     }
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-    # Inside <script> no `<` may start a tag or comment: JSON's own escapes say the same text.
-    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+    return script_json(data)
 
 
 def _step_table(trace: Trace) -> str:
