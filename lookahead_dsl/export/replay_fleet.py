@@ -4,8 +4,9 @@ The SVG replay of :mod:`.replay` keys every robot's disc at every step; at
 1,000 robots and 80,000 events that is 80 million keyframes.  This page
 draws on a ``<canvas>`` instead: the warehouse once (free cells white,
 racks dark, blocked cells grey, no cell numbers: the cell under the pointer
-is named in the panel), then each animation frame every robot as a square in
-its colour at its current cell.  The page embeds the trace as it is
+is named below the picture), every robot as a square in its colour at its
+cell, and then each animation frame only the cells the frame's events
+changed (the whole picture again after a seek).  The page embeds the trace as it is
 recorded: the snapshots (every robot's cell every few events, so a seek is
 one snapshot and at most that many moves) and one pair (robot, cell) per
 event, so its size follows the events, not robots x events.  Playing
@@ -63,11 +64,20 @@ function fillRuns(runs, colour){
 }
 fillRuns(d.blocked, d.colours.blocked); fillRuns(d.racks, d.colours.rack);
 const where = new Int32Array(N);  // each robot's cell, in d.robots order
+const occupant = new Int32Array(d.rows * d.cols + 2);  // per grid cell: robot index + 1, 0 when free
 const index = new Map(d.robots.map((r, k) => [r, k]));
-let at = 0, playing = true;
+const changed = new Set();  // grid cells to draw again
+let at = 0, playing = true, whole = true;
+function inGrid(c){ return c >= 1 && c <= d.rows * d.cols; }
 function load(s){
-  where.fill(-1);
-  s[1].forEach((r, k) => { const i = index.get(r); if (i !== undefined) where[i] = s[2][k]; });
+  where.fill(-1); occupant.fill(0); whole = true;
+  s[1].forEach((r, k) => { const i = index.get(r); if (i !== undefined) place(i, s[2][k]); });
+}
+function place(i, c){
+  const old = where[i];
+  if (inGrid(old) && occupant[old] === i + 1) { occupant[old] = 0; changed.add(old); }
+  where[i] = c;
+  if (inGrid(c)) { occupant[c] = i + 1; changed.add(c); }
 }
 function seek(e){
   let lo = 0, hi = d.snapshots.length - 1;  // the last snapshot at or before event e
@@ -78,21 +88,28 @@ function seek(e){
 }
 function apply(i){
   const r = d.moves[2 * i], c = d.moves[2 * i + 1];
-  if (r >= 0) where[r] = c;
+  if (r >= 0) place(r, c);
   const s = d.snapshotAt[i + 1];
   if (s !== undefined) load(d.snapshots[s]);
 }
-function draw(){
-  ctx.drawImage(back, 0, 0);
-  for (let k = 0; k < N; k++) {
-    const c = where[k];
-    if (c < 1 || c > d.rows * d.cols) continue;
-    const p = cellXY(c);
-    ctx.fillStyle = d.palette[(d.robots[k] - 1) % d.palette.length];
-    ctx.fillRect(p[0], p[1], S, S);
+function paint(c){
+  const p = cellXY(c), k = occupant[c];
+  if (k === 0) { ctx.drawImage(back, p[0], p[1], S, S, p[0], p[1], S, S); return; }
+  ctx.fillStyle = '#fff'; ctx.fillRect(p[0], p[1], S, S);
+  ctx.fillStyle = d.palette[(d.robots[k - 1] - 1) % d.palette.length];
+  ctx.fillRect(p[0] + 0.5, p[1] + 0.5, S - 1, S - 1);
+}
+function draw(){  // the whole picture after a seek, else only the cells that changed
+  if (whole) {
+    ctx.drawImage(back, 0, 0);
+    for (let c = 1; c <= d.rows * d.cols; c++) if (occupant[c]) paint(c);
+    whole = false;
+  } else changed.forEach(paint);
+  changed.clear();
+  if (!playing || stats.drawn % 10 === 0) {  // the slider and text cost more to draw than the cells
+    status.textContent = 'event ' + at + ' / ' + E; slider.value = at;
   }
-  status.textContent = 'event ' + at + ' / ' + E;
-  slider.value = at; stats.drawn++; stats.event = at;
+  stats.drawn++; stats.event = at;
 }
 function step(n){ const end = Math.min(E, at + n); while (at < end) apply(at++); }
 function frame(){
