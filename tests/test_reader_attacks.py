@@ -335,6 +335,48 @@ def test_a_trace_of_more_than_100000_steps_is_refused(tmp_path):
     refused(lookahead("render", SPEC, "--replay", path, "-o", tmp_path / "r.html"), "E913", 600)
 
 
+def _events(tmp_path: Path) -> list[dict]:
+    """The records of an event trace of the spec (lookahead run --events)."""
+    path = tmp_path / "good.jsonl"
+    assert lookahead("run", SPEC, "--no-timing", "--steps", "6", "--events", path).returncode == 0
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def _write_events(path: Path, records: list[dict]) -> Path:
+    path.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    return path
+
+
+def test_strings_of_an_event_trace_reach_the_page_escaped(tmp_path):
+    evil = '</script><script>alert(1)</script><img src=x onerror=alert(2)>\x1b[31m'
+    records = _events(tmp_path)
+    records[0]["settings"]["note"] = evil
+    records[2]["note"] = evil
+    records[-1].update(end="blocked", reason=evil, robots_involved=[1])
+    path = _write_events(tmp_path / "evil.jsonl", records)
+    out = tmp_path / "r.html"
+    child = lookahead("render", SPEC, "--replay", path, "-o", out)
+    assert child.returncode == 0, child.stderr[-2000:]
+    page = out.read_text(encoding="utf-8")
+    assert page.count("<script") == 2  # the page's own data and code
+    assert "<img" not in page and "alert(1)</script>" not in page and "&lt;img src=x" in page
+
+
+def test_an_event_trace_of_too_many_lines_is_refused(tmp_path):
+    records = _events(tmp_path)
+    path = tmp_path / "long.jsonl"
+    path.write_text(json.dumps(records[0]) + "\n" + "{}\n" * 2_000_001, encoding="utf-8")
+    found = refused(lookahead("render", SPEC, "--replay", path, "-o", tmp_path / "r.html"), "E913", 600)
+    assert found.group(1).endswith("long.jsonl")
+
+
+def test_an_event_trace_with_a_huge_snapshot_is_bounded(tmp_path):
+    records = _events(tmp_path)
+    records.insert(1, {"snapshot": 0, "robots": list(range(1, 1_000_001)), "cells": [0] * 1_000_000})
+    path = _write_events(tmp_path / "huge.jsonl", records)
+    refused(lookahead("render", SPEC, "--replay", path, "-o", tmp_path / "r.html"), "E914", 600)
+
+
 # --- terminal, API, packaging ------------------------------------------------------------------
 
 

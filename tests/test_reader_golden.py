@@ -1,6 +1,7 @@
 """Golden diagnostics of the trace reader (`lookahead render SPEC --replay TRACE`).
 
-Each trace in tests/cases/trace/ names the code it is about in an `"expect"`
+Each trace in tests/cases/trace/ (run JSON ``*.json``, event traces
+``*.jsonl`` with the field in their header) names the code it is about in an `"expect"`
 field (a field the reader ignores); the test checks the exact stderr against
 <case>.err, that this code is reported at a position, that the run exits 1
 and that no page is written.  Every code the reader raises has a case.
@@ -20,7 +21,7 @@ from conftest import ROOT, check_golden
 from lookahead_dsl.cli import main
 
 CASES = ROOT / "tests" / "cases" / "trace"
-CASE_FILES = sorted(CASES.glob("*.json"))
+CASE_FILES = sorted([*CASES.glob("*.json"), *CASES.glob("*.jsonl")])  # run JSON, event traces
 SPEC = "specs/paper_case_study.des"
 READERS = [ROOT / "lookahead_dsl" / "online" / name for name in ("trace_json.py", "trace_read.py")]
 POSITIONED = re.compile(r"^\S+:\d+:\d+: error\[(E9\d\d)\]", re.M)

@@ -241,5 +241,4 @@ class _EventReader:
     def _fail_at(self, k: int, col: int, message: str, code: str) -> NoReturn:
         line_no = k + 1
         span = Span(self.name, line_no, col + 1, line_no, col + 2)
-        hint = HINT if code in ("E911", "E912") else EVENT_HINT
-        raise DiagnosticError(Diagnostic(code, message, span, hint))
+        raise DiagnosticError(Diagnostic(code, message, span, EVENT_HINT))
