@@ -80,7 +80,14 @@ class Chromium:
     def open(self, url: str) -> None:
         target = self.call("Target.createTarget", url=url)["targetId"]
         self.session = self.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
-        self.call("Runtime.enable")
+        for _ in range(600):  # until the page has loaded (a bound by count, 0.1 s apart)
+            try:
+                if self.evaluate("document.readyState === 'complete' && location.href") == url:
+                    return
+            except RuntimeError:  # the context of about:blank went away
+                pass
+            time.sleep(0.1)
+        raise TimeoutError(f"{url} did not load")
 
     def evaluate(self, expression: str, timeout: float = 60) -> Any:
         """The value of ``expression`` (a promise is awaited)."""
