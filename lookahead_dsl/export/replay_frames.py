@@ -123,13 +123,13 @@ def _frame(obs: _Observer, robots: tuple[int, ...], state: tuple[int, ...], even
     """The frame of the decision ``event`` at ``state`` (None: the final state)."""
     enabled = event.enabled if event is not None and event.enabled is not None else ()
     disabled = []
-    for rid, cell in zip(robots, state):
-        states = obs.at(rid, cell)
+    for robot, cell in zip(robots, state):
+        states = obs.at(robot, cell)
         if event is None or event.enabled is None or not states:
             continue
-        for lab, target in sorted(obs.offered(rid, states)):
+        for lab, target in sorted(obs.offered(robot, states)):
             if lab not in enabled:
-                disabled.append((rid, lab, cell, target))
+                disabled.append((robot, lab, cell, target))
     if event is None:
         return Frame(robots, state)
     fired = event.label

@@ -186,8 +186,8 @@ def _bad(value: Any, kind: str) -> Where | None:
     if kind == "outcome":
         return None if value in OUTCOMES else ()
     if kind == "seconds":
-        plain = isinstance(value, (int, float)) and not isinstance(value, bool)
-        return None if plain and math.isfinite(value) and value >= 0 else ()
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        return None if number and math.isfinite(value) and value >= 0 else ()
     if kind == "format":
         return None if value == FORMAT else ()
     if kind == "version":
