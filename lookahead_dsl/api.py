@@ -200,8 +200,11 @@ from .online import (  # noqa: E402
     Run,
     Settings,
     Step,
+    Trace,
+    TraceBuilder,
     run_model,
     run_supervisor,
+    trace_text,
 )
 
 
@@ -211,7 +214,7 @@ def run(model, at=None, steps=None, seed=None, **overrides) -> Run:
 
 
 __all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run", "Settings", "Step",
-            "run", "run_model", "run_supervisor"]
+            "Trace", "TraceBuilder", "run", "run_model", "run_supervisor", "trace_text"]
 
 
 
