@@ -30,7 +30,7 @@ from ..online.trace import Trace
 from ..semantics.model import Model, Warehouse
 from .palette import BLOCKED, PALETTE, RACK
 
-MAX_CANVAS_W, MAX_CANVAS_H = 1600, 900
+MAX_CANVAS_W, MAX_CANVAS_H = 1300, 800  # 8-pixel cells on the 161 x 63 map
 PLAY_SECONDS = 60  # a whole run plays in about this long at 60 frames per second
 
 STYLE = """
