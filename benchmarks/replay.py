@@ -83,7 +83,7 @@ def main() -> None:
     print(f"event trace: {len(text) / 1e6:.1f} MB ({len(text) / events:.0f} bytes per event, "
           f"{len(trace.snapshots)} snapshots); write {t1 - t0:.2f} s, read and check {t2 - t1:.2f} s of CPU")
     print(f"the run JSON form would hold {n * events / 1e6:.0f} million cells "
-          f"(one per robot per step), the event trace {events * 2 / 1e6:.2f} million numbers per move")
+          f"(one per robot per step); its moves are {events * 2 / 1e6:.2f} million numbers")
     print(f"replay page: {len(page) / 1e6:.2f} MB (bound 20 MB), render {t3 - t2:.2f} s of CPU")
     page_fps, empty_fps = [], []
     for _ in range(args.runs):  # interleaved, so both see the same load
