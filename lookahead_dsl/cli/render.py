@@ -7,8 +7,10 @@
   region in its own colour (the paper's Fig. 6; ``--robots 1`` draws one
   robot as in Fig. 4, ``--robots none`` the bare grid of Fig. 3).
 - ``--replay [TRACE]``: a run animated over the grid, .svg or .html (a trace from
-  ``lookahead run --trace``, or a fresh run; see :mod:`lookahead_dsl.export.replay`
-  and :func:`_replay`).
+  ``lookahead run --trace`` or ``--events``, or a fresh run; see
+  :mod:`lookahead_dsl.export.replay` and :func:`_replay`); on a grid too large
+  for numbered cells, the canvas page of :mod:`lookahead_dsl.export.replay_fleet`
+  (.html only).
 
 The picture format comes from OUT's suffix: .svg, .png or .pdf.
 """
@@ -41,7 +43,8 @@ def register(subparsers) -> None:
     what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
     what.add_argument("--replay", metavar="TRACE", nargs="?", const="",
                       help="animate a run over the grid (.svg or .html): the trace from "
-                      "lookahead run --trace, or without TRACE a fresh run with the spec's settings")
+                      "lookahead run --trace or --events, or without TRACE a fresh run with the spec's "
+                      "settings")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
     p.add_argument("--robots", metavar="LIST", default=None,
                    help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)")
