@@ -37,6 +37,7 @@ def parser() -> argparse.ArgumentParser:
         description="Supervisory control of discrete-event systems and the "
         "online limited-lookahead supervisor for warehouse robots.",
     )
+    p.add_argument("--version", action=_Version, help="print the version and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         try:
@@ -47,6 +48,20 @@ def parser() -> argparse.ArgumentParser:
             raise MissingCommand(name, exc) from None
         module.register(sub)
     return p
+
+
+class _Version(argparse.Action):
+    """``--version``: the installed version, looked up only when asked for
+    (reading the distribution's metadata costs more than the rest of start-up)."""
+
+    def __init__(self, option_strings, dest, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        from .. import __version__
+
+        print(f"lookahead {__version__}")
+        parser.exit()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
