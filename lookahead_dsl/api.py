@@ -205,6 +205,12 @@ from .export.replay_trace import read_trace  # noqa: E402
 
 __all__ += ["render_replay", "read_trace"]
 
+# In Jupyter an Automaton, a RobotModel, a Compiled warehouse (its grid) and a
+# Run (its replay) show themselves as pictures; see docs/python.md.
+from .export import display as _display  # noqa: E402
+
+_display.install()
+
 
 # --- firmware ----------------------------------------------------------------
 # generate_firmware(model, out_dir, transport=None, host=None, port=None,

@@ -20,6 +20,7 @@ from __future__ import annotations
 import html
 from typing import Any, Sequence
 
+from ..online import Run
 from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
@@ -252,15 +253,19 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> st
     return "\n".join(parts) + "\n"
 
 
-def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any], fmt: str) -> bytes:
+def render_replay(model: Model, robots: Sequence[Any], trace: Run | str | dict[str, Any], fmt: str) -> bytes:
     """The replay as bytes: ``fmt`` is "svg" or "html".
 
-    ``trace`` as text is checked like a file (:class:`DiagnosticError`, E911-E914,
-    positioned in ``<trace>``); as data, a field of the wrong type or a robot
-    or cell of another spec is a ``ValueError``.
+    ``trace`` is a :class:`~lookahead_dsl.online.Run` (what ``la.run``
+    returns), its JSON (``Run.to_json()``) or that JSON as text.  Text is
+    checked like a file (:class:`DiagnosticError`, E911-E914, positioned in
+    ``<trace>``); in data, a field of the wrong type or a robot or cell of
+    another spec is a ``ValueError``.
     """
     from .replay_page import replay_html  # the page embeds replay_svg
 
+    if isinstance(trace, Run):
+        trace = trace.to_json(timing=False)
     if isinstance(trace, str):
         data = parse_trace(trace)
         check_fits(model, data, trace)

@@ -28,7 +28,7 @@ h1{font-size:22px;margin:0 0 8px}
 #controls{display:flex;gap:8px;align-items:center;margin-bottom:10px}
 #controls button{font-size:15px;padding:4px 12px;white-space:nowrap}
 #stepno{white-space:nowrap;min-width:6em}
-#slider{flex:1}
+#slider{flex:1;min-width:0}
 #info td{padding:2px 8px;vertical-align:top}
 #info td:first-child{font-weight:bold;white-space:nowrap}
 .chip{display:inline-block;padding:1px 7px;margin:1px;border-radius:9px;color:#fff;font-weight:bold}

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from statistics import median
 from typing import Any, Callable
 
+from ..semantics.model import Model
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
 from .supervisor import Decision, OnlineSupervisor
@@ -57,7 +58,7 @@ class Step:
 
 @dataclass
 class Run:
-    """The record of a run."""
+    """The record of a run; ``model`` is the spec that was run."""
 
     outcome: str  # "delivered", "blocked" or "stopped"
     steps: list[Step]
@@ -66,6 +67,12 @@ class Run:
     reason: str | None = None
     robots_involved: tuple[int, ...] = ()
     settings: dict[str, Any] = field(default_factory=dict)
+    model: Model | None = field(default=None, compare=False)
+
+    def __repr__(self) -> str:
+        robots = " ".join(map(str, self.robots))
+        return (f"Run({self.outcome} after {self.events_fired} events, robots {robots}, "
+                f"largest SUP(q) {self.max_supervisor_states})")
 
     @property
     def events_fired(self) -> int:
@@ -191,7 +198,7 @@ def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...]) -
 
 def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
     return Run(outcome, record, sup.cells(state), sup.robot_ids,
-               d.reason if d else None, d.robots_involved if d else (), sup.settings.summary())
+               d.reason if d else None, d.robots_involved if d else (), sup.settings.summary(), sup.model)
 
 
 def closed_loop(sup: OnlineSupervisor) -> tuple[set[tuple[int, ...]], list[tuple[int, ...]]]:

@@ -35,7 +35,8 @@ Progress = Callable[[str, int, int], None]
 
 @dataclass
 class Compiled:
-    """What :func:`compile_warehouse` builds; None where over the budget."""
+    """What :func:`compile_warehouse` builds; None where over the budget.
+    ``model`` is the spec it was compiled from."""
 
     robots: list[RobotModel]
     plant: Automaton | None
@@ -43,6 +44,13 @@ class Compiled:
     supervisor: Automaton | None
     diagnostics: list[Diagnostic] = field(default_factory=list)
     seconds: dict[str, float] = field(default_factory=dict)
+    model: Model | None = field(default=None, compare=False)
+
+    def __repr__(self) -> str:
+        robots = ", ".join(f"{rm.automaton.name} {rm.automaton.num_states}" for rm in self.robots)
+        sizes = ", ".join(f"{name} {'not built' if g is None else g.num_states}"
+                          for name, g in (("PLANT", self.plant), ("SPEC", self.spec), ("SUPER", self.supervisor)))
+        return f"Compiled({robots}; {sizes} states)"
 
     def automata(self) -> dict[str, Automaton]:
         """Every built automaton by file name: ROBOT1.., PLANT, SPEC, SUPER."""
@@ -150,7 +158,7 @@ def compile_warehouse(
     report = progress or (lambda stage, i, n: None)
     clock = time.perf_counter()
     models = list(robots) if robots is not None else robot_models(model)
-    out = Compiled(models, None, None, None, seconds={"robots": time.perf_counter() - clock})
+    out = Compiled(models, None, None, None, seconds={"robots": time.perf_counter() - clock}, model=model)
     bound = prod(rm.automaton.num_states for rm in models) if models else 0
     if not models:
         return out
