@@ -8,22 +8,19 @@ optimistic, window, smallest label) and prints what happened.
 """
 
 import sys
-from dataclasses import replace
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+import lookahead_dsl as la
 
-from lookahead_dsl import api  # noqa: E402
-from lookahead_dsl.semantics.model import Change, Robot, Task  # noqa: E402
+SPEC = Path(__file__).resolve().parent.parent / "specs" / "paper_case_study.des"
 
 
 def main(step: int) -> int:
-    model = api.load(str(ROOT / "specs" / "paper_case_study.des"))
-    robot4 = Robot(4, (Task(10, 35, 65),))
-    model = replace(model, changes=(Change(step=step, kind="arrive", robot=robot4, robot_id=4),))
+    # the case study with one more line of the language: robot 4 arrives after `step` events
+    late = f"\nat step {step} robot 4 {{ start 10  item 35  goal 65 }}\n"
+    model = la.load_text(SPEC.read_text(encoding="utf-8") + late, str(SPEC))
     for guard in ("off", "rescue"):
-        run = api.run(model, guard=guard)
+        run = la.run(model, guard=guard)
         joined = next(i for i, s in enumerate(run.steps) if s.changes)
         print(f"guard {guard}: robot 4 joins before event {joined + 1} at "
               f"{run.steps[joined].state}; outcome {run.outcome} after {run.events_fired} events, "

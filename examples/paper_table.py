@@ -10,10 +10,9 @@ truncations the paper shows in Figs. 8 and 9.
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+import lookahead_dsl as la
 
-import lookahead_dsl as la  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 PAPER = {
     "robot 1 states": 34,

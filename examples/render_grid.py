@@ -11,10 +11,9 @@ item (I), goal (G) and shortest-path region in its own colour.
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+import lookahead_dsl as la
 
-import lookahead_dsl as la  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def main():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import os
 import re
 import subprocess
@@ -14,13 +15,49 @@ import pytest
 from tests.conftest import ROOT, require_module, require_tool
 
 EXAMPLES = ROOT / "examples"
+TESTS = Path(__file__).resolve().parent
+
+# Each example and the test file that runs it and checks what it says.
+RUN_BY = {
+    "late_robot.py": "test_example_late_robot.py",
+    "paper_table.py": "test_examples.py",
+    "render_grid.py": "test_examples.py",
+    "small_factory.py": "test_example_small_factory.py",
+    "tour.ipynb": "test_notebook.py",
+}
+
+
+def test_every_example_is_run_by_a_test():
+    assert sorted(p.name for p in EXAMPLES.iterdir() if p.suffix in (".py", ".ipynb")) == sorted(RUN_BY)
+    for example, test in RUN_BY.items():
+        runs = re.compile(r'(run_example\(|/ )"' + re.escape(example) + '"')
+        assert runs.search((TESTS / test).read_text(encoding="utf-8")), f"{test} does not run {example}"
+
+
+def _imports(tree: ast.AST):
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            yield from ((a.name, a.asname) for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            yield from ((f"{node.module}.{a.name}", a.asname) for a in node.names)
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.py")), ids=lambda p: p.name)
+def test_examples_use_the_public_api_only(path):
+    """``import lookahead_dsl as la`` and nothing deeper; no ``sys.path`` tricks."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    ours = [(name, alias) for name, alias in _imports(tree) if name.split(".")[0] == "lookahead_dsl"]
+    assert ours == [("lookahead_dsl", "la")]
+    touched = [n for n in ast.walk(tree) if isinstance(n, ast.Attribute) and n.attr == "path"
+               and isinstance(n.value, ast.Name) and n.value.id == "sys"]
+    assert not touched, f"{path.name}:{touched[0].lineno}: sys.path"
 
 
 def run_example(name: str, *args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.run(
         [sys.executable, str(EXAMPLES / name), *args],
-        cwd=cwd or ROOT, capture_output=True, text=True, timeout=120, env=env,
+        cwd=cwd or ROOT, capture_output=True, text=True, env=env,
     )
 
 

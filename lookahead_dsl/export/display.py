@@ -38,7 +38,7 @@ MAX_STATES = 200
 MAX_CELLS = 2500
 # The replay page's panel (controls, current step, step list) beside the picture.
 PANEL_WIDTH = 480
-PANEL_HEIGHT = 640
+PANEL_HEIGHT = 620
 
 
 def automaton_svg(g: Automaton | RobotModel) -> str | None:
@@ -78,7 +78,7 @@ def run_html(run: Run) -> str | None:
     width, height = (float(size.group(1)), float(size.group(2))) if size else (800.0, 600.0)
     document = html.escape(page.decode("utf-8"), quote=True)
     return (f'<iframe srcdoc="{document}" title="replay" style="border:0;width:100%;'
-            f'max-width:{width + PANEL_WIDTH:.0f}px;height:{max(height, PANEL_HEIGHT) + 110:.0f}px"></iframe>')
+            f'max-width:{width + PANEL_WIDTH:.0f}px;height:{max(height, PANEL_HEIGHT) + 80:.0f}px"></iframe>')
 
 
 def _replay(run: Run, fmt: str) -> bytes | None:
