@@ -68,3 +68,28 @@ def test_lookahead_version_prints_it():
     done = run_cli("--version")
     assert done.returncode == 0, done.stderr
     assert done.stdout == f"lookahead {la.__version__}\n"
+
+
+DOC = ROOT / "docs" / "python.md"
+
+
+def test_the_names_the_api_page_lists_are_public():
+    rows = [line.split("|")[2] for line in DOC.read_text(encoding="utf-8").splitlines()
+            if line.startswith("| ") and line.count("|") == 4]
+    listed = {name for row in map(_outside_brackets, rows) for name in re.findall(r"`(\w+)`", row)}
+    assert len(listed) > 40 and listed <= set(la.__all__), sorted(listed - set(la.__all__))
+
+
+def _outside_brackets(text: str) -> str:
+    """``text`` without its parenthesised asides (the attributes of a result)."""
+    while (shorter := re.sub(r"\([^()]*\)", "", text)) != text:
+        text = shorter
+    return text
+
+
+def test_the_api_page_example_runs(monkeypatch):
+    (block,) = re.findall(r"^```python\n(.*?)^```$", DOC.read_text(encoding="utf-8"), re.S | re.M)
+    monkeypatch.chdir(ROOT)
+    scope: dict = {}
+    exec(compile(block, str(DOC), "exec"), scope)
+    assert scope["page"].startswith(b"<!DOCTYPE html>")
