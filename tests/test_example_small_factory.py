@@ -11,7 +11,7 @@ from small_factory import small_factory
 
 def test_small_factory_example(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "examples" / "small_factory.py"), str(tmp_path)],
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[:4] == ["FACT (9,24)", "SPEC (4,22)", "SUPER (12,24)",

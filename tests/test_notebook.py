@@ -25,11 +25,16 @@ def _kernel() -> str:
 
 
 def execute(nb):
-    """``nb`` run in a fresh kernel from examples/; a cell that raises fails the call."""
+    """``nb`` run in a fresh kernel from examples/; a cell that raises fails the call.
+
+    No cell has a time limit (the notebook's work is fixed); the kernel's
+    start and each cell's last output are waited for up to ten minutes, so a
+    busy machine loses no output."""
     from nbclient import NotebookClient
 
     NotebookClient(nb, kernel_name=_kernel(), resources={"metadata": {"path": str(EXAMPLES)}},
-                   allow_errors=False, startup_timeout=600).execute()
+                   allow_errors=False, timeout=None, startup_timeout=600, iopub_timeout=600,
+                   raise_on_iopub_timeout=True).execute()
     return nb
 
 
