@@ -14,6 +14,7 @@ TOUR = EXAMPLES / "tour.ipynb"
 def _kernel() -> str:
     """The name of a Python kernel; skip locally when there is none, fail in CI."""
     require_module("nbclient")
+    require_module("ipykernel")
     from jupyter_client.kernelspec import KernelSpecManager
 
     if "python3" in KernelSpecManager().find_kernel_specs():
