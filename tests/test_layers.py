@@ -12,6 +12,7 @@ ORDER = [
     "formats",
     "syntax",
     "semantics",
+    "importers",
     "warehouse",
     "online",
     "export",
