@@ -17,7 +17,7 @@ from lookahead_dsl import api
 from lookahead_dsl.export.grid import grid_dot
 from lookahead_dsl.export.palette import colour_of_robot
 from lookahead_dsl.export.replay_frames import replay_frames
-from lookahead_dsl.online.trace_read import trace_of_run_json
+from lookahead_dsl.export.trace_read import trace_of_run_json
 from tests.case_study import case_study
 from tests.conftest import run_cli
 

@@ -23,7 +23,7 @@ from lookahead_dsl.cli import main
 CASES = ROOT / "tests" / "cases" / "trace"
 CASE_FILES = sorted([*CASES.glob("*.json"), *CASES.glob("*.jsonl")])  # run JSON, event traces
 SPEC = "specs/paper_case_study.des"
-READERS = [ROOT / "lookahead_dsl" / "online" / name for name in ("trace_json.py", "trace_read.py")]
+READERS = [ROOT / "lookahead_dsl" / "export" / name for name in ("trace_json.py", "trace_read.py")]
 POSITIONED = re.compile(r"^\S+:\d+:\d+: error\[(E9\d\d)\]", re.M)
 
 

@@ -22,13 +22,13 @@ from typing import Any, Sequence
 
 from ..online import Run
 from ..online.trace import Trace
-from ..online.trace_json import fit_problem, trace_problem
-from ..online.trace_read import parse_trace, trace_of_run_json
 from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
 from .replay_fleet import fleet_replay_html, is_fleet_size
 from .replay_frames import Frame, replay_frames, with_arrivals
+from .trace_json import fit_problem, trace_problem
+from .trace_read import parse_trace, trace_of_run_json
 
 SIDE = 52
 MARGIN = 24

@@ -24,7 +24,9 @@ The record of a small run may also carry what the replay shows per step
 (``supervisor_states``, ``window_states``, ``enabled``, ``note``,
 ``changes``); a fleet-size run leaves them out.  The run JSON of
 ``lookahead run --json`` (:meth:`~.run.Run.to_json`) converts to the same
-type, one snapshot per step (:func:`trace_of_run_json`).
+type, one snapshot per step wherever the cells jump; the one reader of both
+file forms is :mod:`lookahead_dsl.export.trace_read` (with the file readers,
+whose diagnostics are the files family's).
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
-"""The one trace reader: a file of either form to a typed :class:`~.trace.Trace`,
+"""The one trace reader: a file of either form to a typed :class:`~lookahead_dsl.online.trace.Trace`,
 as untrusted input.
 
 Both forms are read like every file (a regular file of at most 16 MiB, E901)
 and must be UTF-8 (E911).  A file whose first line is an event-trace header
-(``{"trace": "lookahead-events", ...}``, :mod:`.trace`) is read line by line:
+(``{"trace": "lookahead-events", ...}``, :mod:`lookahead_dsl.online.trace`) is read line by line:
 each line one JSON object (E911, E912 when nested too deep), each field of
 the type and range the writer gives it (E913), and the records in an order
 the writer makes: the header first, events numbered from 0, each snapshot
@@ -22,8 +22,8 @@ from typing import Any, NoReturn
 
 from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
 from ..semantics.model import Model
-from .run import Run, Step
-from .trace import FORMAT, End, Event, Header, Snapshot, Trace
+from ..online.run import Run, Step
+from ..online.trace import FORMAT, End, Event, Header, Snapshot, Trace
 from .trace_json import HINT, SpecFit, Where, check_fits, fields_problem, json_offset, parse_run_json, span_at, too_deep
 
 MAX_RECORDS = 2_000_000  # lines of an event trace
