@@ -310,8 +310,12 @@ def test_strings_that_are_allowed_reach_the_page_escaped(tmp_path):
     trace["steps"][0]["note"] = evil
     path = tmp_path / "trace.json"
     path.write_text(json.dumps(trace), encoding="utf-8")
-    out = tmp_path / "r.html"
-    child = lookahead("render", SPEC, "--replay", path, "-o", out)
+    _page_escapes(path, tmp_path / "r.html")
+
+
+def _page_escapes(trace: Path, out: Path) -> None:
+    """The replay of ``trace`` renders with its strings escaped."""
+    child = lookahead("render", SPEC, "--replay", trace, "-o", out)
     assert child.returncode == 0, child.stderr[-2000:]
     page = out.read_text(encoding="utf-8")
     assert page.count("<script") == 2  # the page's own data and code
@@ -353,13 +357,7 @@ def test_strings_of_an_event_trace_reach_the_page_escaped(tmp_path):
     records[0]["settings"]["note"] = evil
     records[2]["note"] = evil
     records[-1].update(end="blocked", reason=evil, robots_involved=[1])
-    path = _write_events(tmp_path / "evil.jsonl", records)
-    out = tmp_path / "r.html"
-    child = lookahead("render", SPEC, "--replay", path, "-o", out)
-    assert child.returncode == 0, child.stderr[-2000:]
-    page = out.read_text(encoding="utf-8")
-    assert page.count("<script") == 2  # the page's own data and code
-    assert "<img" not in page and "alert(1)</script>" not in page and "&lt;img src=x" in page
+    _page_escapes(_write_events(tmp_path / "evil.jsonl", records), tmp_path / "r.html")
 
 
 def test_an_event_trace_of_too_many_lines_is_refused(tmp_path):
