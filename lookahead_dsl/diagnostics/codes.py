@@ -79,6 +79,7 @@ LANGUAGE: dict[str, str] = {
     "E306": "bad waiting area or delivery",
     "E307": "rack cannot be entered",
     "E308": "cell listed twice",
+    "E309": "robot path searches over the limit",
     # lookahead
     "E401": "lookahead below 1",
     "E402": "conflicting lookahead options",

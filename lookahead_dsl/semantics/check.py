@@ -14,7 +14,7 @@ from ..syntax.nodes import (
     Arrive, AutomatonStmt, CalibrationBlock, ChangeStmt, CompositionStmt, HostBlock, LayoutBlock, LookaheadStmt,
     MutexStmt, RobotStmt, SchemeBlock, Statement, WarehouseStmt,
 )
-from . import automata, files, grid, robots, rules, settings
+from . import automata, files, grid, robots, rules, settings, work
 from .loaded import loaded_automaton
 from .model import (
     AutomatonDecl, Calibration, Change, Composition, EventScheme, Host, Layout, Lookahead, Model, Mutex, Robot,
@@ -32,6 +32,8 @@ def check_text(text: str, file: str = "<string>") -> tuple[Model | None, list[Di
     except DiagnosticError as exc:
         return None, report.sorted() + list(exc.diagnostics)
     model = build(file, statements, report)
+    if not report.has_errors:  # the robot models' path work, before any command builds one
+        work.check_path_work(model, report)
     return (None if report.has_errors else model), report.sorted()
 
 

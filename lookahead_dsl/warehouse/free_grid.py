@@ -22,6 +22,7 @@ from functools import lru_cache
 from typing import Iterable
 
 from ..semantics.model import Warehouse
+from ..semantics.work import FlatMoves, depths_toward
 
 
 class FreeGrid:
@@ -32,18 +33,10 @@ class FreeGrid:
     """
 
     def __init__(self, warehouse: Warehouse, blocked: Iterable[int] = ()) -> None:
-        walls = warehouse.walls(blocked)
-        self.cols = warehouse.cols
-        size = warehouse.rows * warehouse.cols
-        self.free = bytearray(size + 1)
-        succ: list[tuple[int, ...]] = [()] * (size + 1)
-        for cell in warehouse.free_cells(walls):
-            self.free[cell] = 1
-            succ[cell] = tuple(other for _, other in warehouse.free_moves(cell, walls))
-        self.succ = succ
-        self.pred = succ  # every move can be made both ways
-        self.row_of = [(c - 1) // self.cols for c in range(size + 1)]
-        self.col_of = [(c - 1) % self.cols for c in range(size + 1)]
+        moves = FlatMoves.of(warehouse, warehouse.walls(blocked))
+        self.cols, self.free, self.succ = moves.cols, moves.free, moves.succ
+        self.pred = moves.succ  # every move can be made both ways
+        self.row_of, self.col_of = moves.row_of, moves.col_of
         # The direction of a move by its step in cell numbers; north and
         # south last, so they win on a grid one column wide.
         self.direction = {1: "east", -1: "west", self.cols: "south", -self.cols: "north"}
@@ -94,49 +87,10 @@ class FreeGrid:
 
     def _depths_toward(self, source: int, target: int) -> list[int]:
         """Moves from ``source`` (``len(self.free)``: not searched), exact for
-        every cell that can lie on a shortest path to ``target``.
-
-        A* with the Manhattan distance to the target, which is consistent on
-        a grid: a move changes it by exactly one, so ``depth + distance``
-        stays or grows by two, and two stacks replace the priority queue.
-        The search ends once the target's level of that sum is done.  A
-        depth that is not exact is too large, never too small, so
-        ``depth[a] == depth[b] - 1`` for neighbours is still exact; and a
-        searched neighbour's depth is at most one more, so one comparison
-        skips it.
-        """
-        cols, succ, row_of, col_of = self.cols, self.succ, self.row_of, self.col_of
-        goal_row, goal_col = row_of[target], col_of[target]
-        unseen = len(self.free)
-        depth = [unseen] * unseen
-        done = bytearray(unseen)
-        depth[source] = 0
-        now: list[int] = [source]
-        after: list[int] = []
-        while now:
-            while now:
-                cell = now.pop()
-                if done[cell]:
-                    continue
-                done[cell] = 1
-                reach = depth[cell] + 1
-                row, col = row_of[cell], col_of[cell]
-                for other in succ[cell]:
-                    if depth[other] <= reach:
-                        continue
-                    depth[other] = reach
-                    step = other - cell
-                    if step == cols:
-                        closer = row < goal_row
-                    elif step == -cols:
-                        closer = row > goal_row
-                    else:
-                        closer = col < goal_col if step == 1 else col > goal_col
-                    (now if closer else after).append(other)
-            if done[target]:
-                break
-            now, after = after, []
-        return depth
+        every cell that can lie on a shortest path to ``target``
+        (:func:`lookahead_dsl.semantics.work.depths_toward`, the search a
+        spec's path work is counted with)."""
+        return depths_toward(self, source, target)[0]
 
 
 @lru_cache(maxsize=8)

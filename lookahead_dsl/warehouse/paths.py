@@ -19,14 +19,15 @@ from typing import Hashable
 import networkx as nx
 
 from ..semantics.model import OPPOSITE
+from ..semantics.work import SLACK_NODE_LIMIT, SLACK_VISITED_LIMIT
 from .free_grid import FreeGrid
 from .grid import distances_to
 
-# Past this many nodes a slack exploration gives up (it grows fast with K);
-# from slack 4 on each node also holds the cells its path visited, and past
-# this many such cells in all it gives up too (long paths on a large grid).
-SLACK_NODE_LIMIT = 200_000
-SLACK_VISITED_LIMIT = 4_000_000
+# Past SLACK_NODE_LIMIT nodes a slack exploration gives up (it grows fast
+# with K); from slack 4 on each node also holds the cells its path visited,
+# and past SLACK_VISITED_LIMIT such cells in all it gives up too (long paths
+# on a large grid).  A spec's legs are counted against these before any is
+# searched (semantics.work).
 
 
 class NoPath(Exception):
