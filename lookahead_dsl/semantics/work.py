@@ -13,19 +13,18 @@ once the count passes :data:`MAX_PATH_CELLS`.
 - ``shortest`` paths: the cells the search visits, the same search the
   robot models make (:func:`depths_toward`); a model has at most one state
   per visited cell of each leg and two moves per state.
-- ``slack K`` paths: states are cells with the moves left and a heading, so
-  a leg has at most ``4 (K + 1)`` states for each cell the search visits
-  up to ``K`` moves past the shortest (at most :data:`SLACK_NODE_LIMIT`:
-  the search gives up there, E452); a slack state costs about five times a
-  shortest-path cell (networkx and the merging of equivalent states), so it
-  counts :data:`SLACK_STATE_CELLS` cells.  From ``slack 4`` on, states also
-  hold the cells their path visited, so a leg can have more states than
-  this count; its search stops at the limits of ``warehouse.paths``.
+- ``slack K`` paths: the states the search can make (:func:`slack_states`:
+  cells with the moves left and a heading; from ``slack 4`` on, the paths
+  themselves), at most :data:`SLACK_NODE_LIMIT` a leg (the search gives up
+  there, E452).  A slack state costs about five times a shortest-path cell
+  (networkx, and the merging of equivalent states), so it counts
+  :data:`SLACK_STATE_CELLS` cells.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Iterator, Protocol
 
 from ..diagnostics import Span
@@ -36,7 +35,7 @@ from .report import Report
 # leg.  At this figure `lookahead check` takes about 15 s of CPU and 400 MB
 # on the 2-core development machine (docs/language.md has the figures); a
 # thousand robots of the MovingAI warehouse benchmark search 711,722.
-MAX_PATH_CELLS = 2_000_000
+MAX_PATH_CELLS = 1_000_000
 # Past this many states one slack leg's search gives up (it grows fast with
 # K); from slack 4 on each state also holds the cells its path visited, and
 # past this many such cells in all it gives up too.
@@ -61,12 +60,16 @@ class FlatMoves:
     col_of: list[int]
 
     @staticmethod
+    @lru_cache(maxsize=8)
     def of(warehouse: Warehouse, walls: frozenset[int]) -> "FlatMoves":
+        """The moves of ``warehouse`` around ``walls``, built once for each
+        and shared (never changed: copy ``succ`` to change it)."""
         rows, cols = warehouse.rows, warehouse.cols
         size = rows * cols
-        free = bytearray(size + 1)
-        for cell in range(1, size + 1):
-            free[cell] = cell not in walls
+        free = bytearray([0]) + bytearray(b"\x01") * size
+        for cell in walls:
+            if 0 < cell <= size:
+                free[cell] = 0
         succ: list[tuple[int, ...]] = [()] * (size + 1)
         for cell in range(1, size + 1):
             if free[cell]:
@@ -88,7 +91,7 @@ class Moves(Protocol):
     col_of: list[int]
 
 
-def depths_toward(grid: Moves, source: int, target: int, beyond: int = 0) -> tuple[list[int], int]:
+def depths_toward(grid: Moves, source: int, target: int) -> tuple[list[int], int]:
     """Moves from ``source`` (``len(grid.free)``: not searched), exact for
     every cell that can lie on a shortest path to ``target``; and how many
     cells the search visited.
@@ -96,9 +99,8 @@ def depths_toward(grid: Moves, source: int, target: int, beyond: int = 0) -> tup
     A* with the Manhattan distance to the target, which is consistent on
     a grid: a move changes it by exactly one, so ``depth + distance``
     stays or grows by two, and two stacks replace the priority queue.
-    The search ends once the target's level of that sum is done (and
-    ``beyond`` levels after it: those hold the cells of paths up to
-    ``2 * beyond`` moves longer).  A depth that is not exact is too large,
+    The search ends once the target's level of that sum is done.  A depth
+    that is not exact is too large,
     never too small, so ``depth[a] == depth[b] - 1`` for neighbours is
     still exact; and a searched neighbour's depth is at most one more, so
     one comparison skips it.
@@ -134,9 +136,7 @@ def depths_toward(grid: Moves, source: int, target: int, beyond: int = 0) -> tup
                     closer = col < goal_col if step == 1 else col > goal_col
                 (now if closer else after).append(other)
         if done[target]:
-            if beyond <= 0:
-                break
-            beyond -= 1
+            break
         now, after = after, []
     return depth, visited
 
@@ -172,8 +172,50 @@ def leg_cost(grid: FlatMoves, source: int, target: int, slack: int | None) -> in
         return 1  # the robot models report it (E452)
     if slack is None:
         return depths_toward(grid, source, target)[1]
-    near = depths_toward(grid, source, target, slack // 2)[1]
-    return SLACK_STATE_CELLS * min(SLACK_NODE_LIMIT, 4 * (slack + 1) * near)
+    return SLACK_STATE_CELLS * slack_states(grid, source, target, slack)
+
+
+def slack_states(grid: Moves, source: int, target: int, slack: int) -> int:
+    """At most how many states a ``slack`` leg's search makes (up to
+    :data:`SLACK_NODE_LIMIT`, where it gives up).
+
+    Level by level of the moves left, the (cell, heading) pairs a path
+    that never reverses can reach with the target still in reach: below
+    ``slack 4`` a state is such a pair; from ``slack 4`` on a state is a
+    path (it holds the cells visited), so the paths are counted instead.
+    """
+    dist = _distances_to(grid, target)
+    if source not in dist:
+        return 1
+    paths = slack >= 4
+    level: dict[tuple[int, int], int] = {(source, 0): 1}
+    total = 1
+    for left in range(dist[source] + slack - 1, -1, -1):
+        below: dict[tuple[int, int], int] = {}
+        for (cell, heading), count in level.items():
+            for other in grid.succ[cell]:
+                step = other - cell
+                if step == -heading or other == target or dist.get(other, left + 1) > left:
+                    continue
+                below[other, step] = below.get((other, step), 0) + count
+        total += sum(below.values()) if paths else len(below)
+        if total >= SLACK_NODE_LIMIT:
+            return SLACK_NODE_LIMIT
+        level = below
+    return total
+
+
+def _distances_to(grid: Moves, target: int) -> dict[int, int]:
+    """Moves from every cell that can reach ``target`` (moves go both ways)."""
+    dist = {target: 0}
+    todo = [target]
+    for cell in todo:
+        reach = dist[cell] + 1
+        for other in grid.succ[cell]:
+            if other not in dist:
+                dist[other] = reach
+                todo.append(other)
+    return dist
 
 
 def check_path_work(model: Model, report: Report, limit: int = MAX_PATH_CELLS) -> int:

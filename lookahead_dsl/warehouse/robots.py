@@ -358,8 +358,10 @@ class _Builder:
         # Deterministic by construction (one move per direction out of a
         # state), so the transitions go straight into the table, by label.
         delta: list[dict[int, int]] = [{} for _ in self.cells]
-        for src, label, dst in sorted(self.transitions):
+        self.transitions.sort()
+        for src, label, dst in self.transitions:
             delta[src][label] = dst
+        self.transitions = []  # in the table now: the list goes before the labels are made
         automaton = Automaton(
             f"ROBOT{plan.robot.id}",
             {e.label: e for e in plan.events},
@@ -382,15 +384,22 @@ class _Builder:
 
 
 def _occurrences(cells: list[int], segments: list[int]) -> tuple[int, ...]:
-    """For each state, the rank of its segment among its cell's segments."""
+    """For each state, the rank of its segment among its cell's segments.
+
+    The builder numbers segments in the order it adds them, so they never
+    decrease along the states: a cell's rank grows when its segment changes.
+    """
     if len(set(cells)) == len(cells):
         return (1,) * len(cells)
-    seen: dict[int, list[int]] = {}
+    last: dict[int, int] = {}
+    rank: dict[int, int] = {}
+    out: list[int] = []
     for cell, seg in zip(cells, segments):
-        ranks = seen.setdefault(cell, [])
-        if seg not in ranks:
-            ranks.append(seg)
-    return tuple(seen[c].index(s) + 1 for c, s in zip(cells, segments))
+        if last.get(cell) != seg:
+            last[cell] = seg
+            rank[cell] = rank.get(cell, 0) + 1
+        out.append(rank[cell])
+    return tuple(out)
 
 
 def _state_labels(cells: list[int], occurrence: tuple[int, ...]) -> list[Hashable]:
