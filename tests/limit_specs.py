@@ -14,6 +14,49 @@ def crossing_robot(rows: int, cols: int, extra: str = "") -> str:
             f"robot 1 {{ start 1  item {rack}  goal 1 }}\n{extra}")
 
 
+def crossing_robots(rows: int, cols: int, robots: int, extra: str = "") -> str:
+    """:func:`crossing_robot` for ``robots`` robots side by side on the top row:
+    each searches the whole grid twice."""
+    rack = (rows - 2) * cols + cols
+    lines = [f"warehouse {{ grid {rows} x {cols}  storage {rack} }}"]
+    lines += [f"robot {k} {{ start {k}  item {rack}  goal {k} }}" for k in range(1, robots + 1)]
+    return "\n".join(lines) + "\nmutex cells except waiting delivery\n" + extra
+
+
+def random_fleets(seed: int, count: int):
+    """``count`` small random warehouses (racks, blocked cells) with 1 to 4
+    robots of 1 to 3 tasks each, with and without items, as checked models."""
+    from lookahead_dsl.semantics import load_text
+
+    rnd = random.Random(seed)
+    made = 0
+    while made < count:
+        rows, cols = rnd.randint(3, 9), rnd.randint(3, 9)
+        cells = list(range(1, rows * cols + 1))
+        walls = rnd.sample(cells, rnd.randint(0, len(cells) // 4))
+        racks = [c for c in walls if rnd.random() < 0.5]
+        blocked = [c for c in walls if c not in racks]
+        free = [c for c in cells if c not in walls]
+        if len(free) < 4:
+            continue
+        lines = [f"warehouse {{ grid {rows} x {cols}"
+                 + (f"  storage {' '.join(map(str, racks))}" if racks else "")
+                 + (f"  blocked {' '.join(map(str, blocked))}" if blocked else "") + " }"]
+        for k in range(1, rnd.randint(1, 4) + 1):
+            tasks = []
+            for _ in range(rnd.randint(1, 3)):
+                item = f" item {rnd.choice(racks)}" if racks and rnd.random() < 0.6 else ""
+                tasks.append(f"task {{ start {rnd.choice(free)}{item}  goal {rnd.choice(free)} }}")
+            lines.append(f"robot {k} {{ {' '.join(tasks)} }}")
+        lines.append("mutex cells except waiting delivery")
+        try:
+            model = load_text("\n".join(lines) + "\n")
+        except Exception:  # unreachable cells, racks that cannot be entered, ...: draw again
+            continue
+        made += 1
+        yield model
+
+
 def consts(n: int, name: str = "C{i}") -> str:
     """``n`` lines ``const C0 = 0``, ... (the same name each time if ``name`` has no ``{i}``)."""
     return "".join(f"const {name.format(i=i)} = {i}\n" for i in range(n))
