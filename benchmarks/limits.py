@@ -25,7 +25,9 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from child_usage import measured  # noqa: E402
-from limit_specs import ads, consts, crossing_robot, doubling  # noqa: E402
+from limit_specs import (  # noqa: E402
+    ads, consts, crossing_robot, crossing_robots, crossing_tasks, doubling, one_move_robots,
+)
 
 SPEC = ROOT / "specs" / "paper_case_study.des"
 TRACE = ROOT / "tests" / "cases" / "online" / "paper_smallest.trace.json"
@@ -52,10 +54,20 @@ def cases(where: Path) -> dict[str, list]:
     lists += "const B = A\nwarehouse { grid 7 x 10 }\n"
     return {
         "grid 256x256, one crossing task": ["check", _write(w, "g.des", crossing_robot(256, 256))],
-        "grid 256x256, slack 1": ["check", _write(w, "s1.des", crossing_robot(256, 256, "lookahead 3 slack 1\n"))],
-        "grid 181x181, slack 2": ["check", _write(w, "s2.des", crossing_robot(181, 181, "lookahead 3 slack 2\n"))],
-        "grid 256x256, slack 4 (refused)": ["check", _write(w, "s4.des",
-                                                            crossing_robot(256, 256, "lookahead 3 slack 4\n"))],
+        "256x256, 7 robots crossing (899,640 cells)": ["check", _write(w, "r7.des", crossing_robots(256, 256, 7))],
+        "256x256, 8 robots crossing (refused)": ["check", _write(w, "r8.des", crossing_robots(256, 256, 8))],
+        "256x256, 1 robot, 7 crossing tasks": ["check", _write(w, "t7.des", crossing_tasks(256, 256, 7))],
+        "256x256, 1 robot, 8 crossing tasks (refused)": ["check", _write(w, "t8.des", crossing_tasks(256, 256, 8))],
+        "MovingAI warehouse, 1,000 robots": ["check", _write(w, "fleet.des", _fleet())],
+        "12,000 robots of one move (tokens)": ["check", _write(w, "tiny.des", one_move_robots(256, 256, 12_000))],
+        "grid 128x128, slack 2 (965,050 cells)": ["check", _write(w, "s2.des",
+                                                                 crossing_robot(128, 128, "lookahead 3 slack 2\n"))],
+        "grid 128x128, slack 2, 2 robots (refused)": ["check", _write(w, "s22.des", crossing_robots(
+            128, 128, 2, "lookahead 3 slack 2\n"))],
+        "grid 256x256, slack 1 (refused)": ["check", _write(w, "s1.des",
+                                                            crossing_robot(256, 256, "lookahead 3 slack 1\n"))],
+        "grid 64x64, slack 4, one leg (E452)": ["check", _write(w, "s4.des", "warehouse { grid 64 x 64 }\n"
+                                                                "robot 1 { start 1  goal 4096 }\nlookahead 3 slack 4\n")],
         "grid 1000x1000 (refused)": ["check", _write(w, "big.des", crossing_robot(1000, 1000))],
         "100,000 tokens (25,000 consts)": ["check", _write(w, "c.des", consts(25_000))],
         "200,000 consts (refused)": ["check", _write(w, "c2.des", consts(200_000))],
@@ -71,6 +83,15 @@ def cases(where: Path) -> dict[str, list]:
         "replay of 95,000 steps": ["render", SPEC, "--replay", _write(w, "t.json", _long_trace(95_000)),
                                    "-o", w / "r.html"],
     }
+
+
+def _fleet() -> str:
+    """The spec of the 1,000 agents of the MovingAI warehouse (benchmarks/data)."""
+    from lookahead_dsl.importers import movingai_model, movingai_spec, read_map, read_scenario
+
+    data = ROOT / "benchmarks" / "data"
+    grid = read_map(str(data / "warehouse-10-20-10-2-1.map"))
+    return movingai_spec(movingai_model(grid, read_scenario(str(data / "warehouse-10-20-10-2-1-random-1.scen"), grid)))
 
 
 def _big_ads() -> str:

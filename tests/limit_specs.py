@@ -23,6 +23,20 @@ def crossing_robots(rows: int, cols: int, robots: int, extra: str = "") -> str:
     return "\n".join(lines) + "\nmutex cells except waiting delivery\n" + extra
 
 
+def crossing_tasks(rows: int, cols: int, tasks: int) -> str:
+    """One robot with ``tasks`` tasks whose legs cross the grid (one large model)."""
+    rack = (rows - 2) * cols + cols
+    body = "\n".join(f"  task {{ start 1  item {rack}  goal 1 }}" for _ in range(tasks))
+    return f"warehouse {{ grid {rows} x {cols}  storage {rack} }}\nrobot 1 {{\n{body}\n}}\n"
+
+
+def one_move_robots(rows: int, cols: int, robots: int) -> str:
+    """``robots`` robots without an item, each one move south (many small models)."""
+    lines = [f"warehouse {{ grid {rows} x {cols} }}"]
+    lines += [f"robot {k} {{ start {k}  goal {k + cols} }}" for k in range(1, robots + 1)]
+    return "\n".join(lines) + "\nmutex cells except waiting delivery\n"
+
+
 def random_fleets(seed: int, count: int):
     """``count`` small random warehouses (racks, blocked cells) with 1 to 4
     robots of 1 to 3 tasks each, with and without items, as checked models."""

@@ -84,11 +84,16 @@ class FlatMoves:
 class Moves(Protocol):
     """What the search reads: :class:`FlatMoves`, or the robot models' grid."""
 
-    cols: int
-    free: bytearray
-    succ: list[tuple[int, ...]]
-    row_of: list[int]
-    col_of: list[int]
+    @property
+    def cols(self) -> int: ...
+    @property
+    def free(self) -> bytearray: ...
+    @property
+    def succ(self) -> list[tuple[int, ...]]: ...
+    @property
+    def row_of(self) -> list[int]: ...
+    @property
+    def col_of(self) -> list[int]: ...
 
 
 def depths_toward(grid: Moves, source: int, target: int) -> tuple[list[int], int]:
