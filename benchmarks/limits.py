@@ -55,6 +55,8 @@ def cases(where: Path) -> dict[str, list]:
     return {
         "grid 256x256, one crossing task": ["check", _write(w, "g.des", crossing_robot(256, 256))],
         "256x256, 7 robots crossing (899,640 cells)": ["check", _write(w, "r7.des", crossing_robots(256, 256, 7))],
+        "the same, 30 mutex rules of 65,536 cells": ["check", _write(w, "mx.des", crossing_robots(
+            256, 256, 7, "".join(f"mutex zone{k} cells 1..65536\n" for k in range(30))))],
         "256x256, 8 robots crossing (refused)": ["check", _write(w, "r8.des", crossing_robots(256, 256, 8))],
         "256x256, 1 robot, 7 crossing tasks": ["check", _write(w, "t7.des", crossing_tasks(256, 256, 7))],
         "256x256, 1 robot, 8 crossing tasks (refused)": ["check", _write(w, "t8.des", crossing_tasks(256, 256, 8))],
@@ -111,7 +113,7 @@ def main() -> None:
     ap.add_argument("--only", help="run the cases whose name holds this text")
     args = ap.parse_args()
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (a shared machine: wall times vary)")
-    print(f"{'case':42} {'exit':>4} {'wall s':>7} {'CPU s':>6} {'peak MB':>8}")
+    print(f"{'case':46} {'exit':>4} {'wall s':>7} {'CPU s':>6} {'peak MB':>8}")
     with tempfile.TemporaryDirectory() as where:
         for name, argv in cases(Path(where)).items():
             if args.only and args.only not in name:
@@ -119,7 +121,7 @@ def main() -> None:
             start = time.perf_counter()
             child = measured([sys.executable, "-m", "lookahead_dsl", *map(str, argv)], timeout=1200)
             wall = time.perf_counter() - start
-            print(f"{name:42} {child.returncode:>4} {wall:>7.1f} {child.cpu_seconds:>6.1f} "
+            print(f"{name:46} {child.returncode:>4} {wall:>7.1f} {child.cpu_seconds:>6.1f} "
                   f"{child.peak_kib / 1024:>8.0f}", flush=True)
 
 
