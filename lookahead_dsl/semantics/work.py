@@ -4,8 +4,8 @@ Every command that loads a warehouse spec builds each robot's model from
 path searches, one per leg of its tasks (``start -> in front of the item``,
 ``behind the item -> goal``, ``goal -> next start``; a task without an item
 is one leg ``start -> goal``).  Their cost is what a spec's size does not
-show: a task across a 256 x 256 grid searches 130,000 cells, a thousand
-robots on a 161 x 63 warehouse about 700,000.  :func:`check_path_work`
+show: a task across a 256 x 256 grid searches 128,520 cells, a thousand
+robots on the 161 x 63 MovingAI warehouse 653,351.  :func:`check_path_work`
 runs the searches themselves (A* toward the target; no model is built) and
 counts the cells they visit, over every robot and leg, and stops with E309
 once the count passes :data:`MAX_PATH_CELLS`.
@@ -32,9 +32,10 @@ from .model import Model, Robot, Warehouse, fleet
 from .report import Report
 
 # The most path cells a spec's robot models may search, over every robot and
-# leg.  At this figure `lookahead check` takes about 15 s of CPU and 400 MB
-# on the 2-core development machine (docs/language.md has the figures); a
-# thousand robots of the MovingAI warehouse benchmark search 711,722.
+# leg.  Near this figure `lookahead check` takes at most about 16 s of CPU
+# and 500 MB (one robot's model that large) on the 2-core development
+# machine (docs/language.md has the figures); the thousand robots of the
+# MovingAI warehouse benchmark search 653,351.
 MAX_PATH_CELLS = 1_000_000
 # Past this many states one slack leg's search gives up (it grows fast with
 # K); from slack 4 on each state also holds the cells its path visited, and
@@ -105,10 +106,9 @@ def depths_toward(grid: Moves, source: int, target: int) -> tuple[list[int], int
     a grid: a move changes it by exactly one, so ``depth + distance``
     stays or grows by two, and two stacks replace the priority queue.
     The search ends once the target's level of that sum is done.  A depth
-    that is not exact is too large,
-    never too small, so ``depth[a] == depth[b] - 1`` for neighbours is
-    still exact; and a searched neighbour's depth is at most one more, so
-    one comparison skips it.
+    that is not exact is too large, never too small, so ``depth[a] ==
+    depth[b] - 1`` for neighbours is still exact; and a searched
+    neighbour's depth is at most one more, so one comparison skips it.
     """
     cols, succ, row_of, col_of = grid.cols, grid.succ, grid.row_of, grid.col_of
     goal_row, goal_col = row_of[target], col_of[target]
