@@ -348,3 +348,159 @@ def test_slack_states_bound_what_the_slack_search_makes(slack):
             assert len(edges) - 1 <= counted  # the search's states but the target's
             legs += 1
     assert legs > 30
+
+
+# --- tct ------------------------------------------------------------------------------------------
+
+
+def test_a_huge_tct_sync_is_refused_before_it_is_built(tmp_path):
+    (tmp_path / "A.ADS").write_text(ads("A", 2000, [11, 13, 15], 1))
+    (tmp_path / "B.ADS").write_text(ads("B", 2000, [21, 23, 25], 2))
+    assert 60_000 < (tmp_path / "A.ADS").stat().st_size < 80_000  # the 72 KB files of the report
+    child = lookahead("tct", "sync", tmp_path / "OUT.ADS", tmp_path / "A.ADS", tmp_path / "B.ADS")
+    assert child.returncode == 1 and "error[E910]" in child.stderr and "Traceback" not in child.stderr
+    assert not (tmp_path / "OUT.ADS").exists()
+    assert child.peak_kib < 400 * MB
+
+
+def test_an_ads_file_of_garbage_stops_after_100_errors(tmp_path):
+    path = tmp_path / "G.ADS"
+    path.write_text("G\nState size:\n3\nTransitions:\n" + "x y z\n" * 1_000_000)
+    child = lookahead("tct", "info", path)
+    refused(child, "E904", 300, "G.ADS")
+    assert child.stderr.count("error[E904]") == 100 and "reading stopped after 100 errors" in child.stderr
+
+
+@pytest.mark.parametrize("depth", [450, 5000])
+def test_a_deeply_nested_state_map_is_ignored(depth, tmp_path):
+    (tmp_path / "M.ADS").write_text("M\nState size:\n2\nMarker states:\n0\nTransitions:\n0 11 1\n")
+    nested = "[" * depth + "0" + "]" * depth
+    (tmp_path / "M.json").write_text('{"name": "M", "states": {"0": ' + nested + ', "1": 1}}')
+    child = lookahead("tct", "sync", tmp_path / "OUT.ADS", tmp_path / "M.ADS", tmp_path / "M.ADS")
+    assert child.returncode == 0 and "Traceback" not in child.stderr, child.stderr[-2000:]
+    labels = json.loads((tmp_path / "OUT.json").read_text())["states"]
+    assert labels["0"] == [0, 0]  # the map did not fit: the states keep their numbers
+
+
+# --- replay traces ----------------------------------------------------------------------------
+
+
+def _trace(changes: dict | None = None) -> dict:
+    trace = json.loads(TRACE.read_text())
+    for (i, key), value in (changes or {}).items():
+        (trace if i is None else trace["steps"][i])[key] = value
+    return trace
+
+
+HOSTILE = {
+    "script in supervisor_states": ({(3, "supervisor_states"): "<script>alert(1)</script>"}, "E913"),
+    "img onerror in fired": ({(5, "fired"): '<img src=x onerror="alert(1)">'}, "E913"),
+    "a cell as text": ({(2, "state"): ["<b>", 0, 0]}, "E913"),
+    "a boolean for a count": ({(None, "events_fired"): True}, "E913"),
+    "a list of lists for the robots": ({(None, "robots"): [[1], [2], [3]]}, "E913"),
+    "a huge event number": ({(4, "enabled"): [10 ** 30]}, "E913"),
+    "a robot of another spec": ({(6, "robots"): [1, 2, 7]}, "E914"),
+    "an unknown outcome": ({(None, "outcome"): "<svg onload=alert(1)>"}, "E913"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(HOSTILE))
+def test_a_hostile_trace_is_refused_at_the_bad_field(name, tmp_path):
+    changes, code = HOSTILE[name]
+    path = tmp_path / "trace.json"
+    path.write_text(json.dumps(_trace(changes), indent=1), encoding="utf-8")
+    child = lookahead("render", SPEC, "--replay", path, "-o", tmp_path / "r.html")
+    found = refused(child, code, 250, "trace.json")
+    line = path.read_text().splitlines()[int(found.group(2)) - 1]
+    key = next(iter(changes))[1]
+    assert f'"{key}"' in line or line.strip().startswith(("[", "<", '"<', "1", "7", "True", "true")), line
+    assert not (tmp_path / "r.html").exists()
+
+
+def test_strings_that_are_allowed_reach_the_page_escaped(tmp_path):
+    evil = '</script><script>alert(1)</script><img src=x onerror=alert(2)>\x1b[31m'
+    trace = _trace({(None, "outcome"): "blocked", (None, "reason"): evil})
+    trace["settings"]["note"] = evil
+    trace["steps"][0]["note"] = evil
+    path = tmp_path / "trace.json"
+    path.write_text(json.dumps(trace), encoding="utf-8")
+    out = tmp_path / "r.html"
+    child = lookahead("render", SPEC, "--replay", path, "-o", out)
+    assert child.returncode == 0, child.stderr[-2000:]
+    page = out.read_text(encoding="utf-8")
+    assert page.count("<script") == 2  # the page's own data and code
+    assert "<img" not in page and "alert(1)</script>" not in page and "&lt;img src=x" in page
+
+
+def test_a_deeply_nested_trace_is_refused(tmp_path):
+    path = tmp_path / "deep.json"
+    path.write_text('{"steps": ' + "[" * 200_000 + "]" * 200_000 + "}")
+    found = refused(lookahead("render", SPEC, "--replay", path, "-o", tmp_path / "r.html"), "E912", 250)
+    assert found.group(1).endswith("deep.json")
+
+
+def test_a_trace_of_more_than_100000_steps_is_refused(tmp_path):
+    step = {"state": [0, 0, 0], "robots": [1, 2, 3], "window_states": [], "supervisor_states": 1,
+            "enabled": [], "fired": None}
+    trace = _trace()
+    trace["steps"] = [step] * 100_001
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps(trace), encoding="utf-8")
+    refused(lookahead("render", SPEC, "--replay", path, "-o", tmp_path / "r.html"), "E913", 600)
+
+
+# --- terminal, API, packaging ------------------------------------------------------------------
+
+
+def test_terminal_escapes_in_an_include_path_are_escaped(tmp_path):
+    spec_with(tmp_path, 'include "\x1b[2J\x1b]0;owned\x07.des"\n')
+    child = lookahead("check", "attack.des", cwd=tmp_path)
+    refused(child, "E102", 120)
+    assert "\\x1b[2J" in child.stderr
+
+
+def test_automaton_build_refuses_a_bad_initial_or_marked_state():
+    from lookahead_dsl.automata import Automaton, Event
+
+    for kwargs, what in (({"initial": 5}, "initial state 5"), ({"marked": [0, 3]}, "marked state 3"),
+                         ({"initial": -1}, "initial state -1")):
+        with pytest.raises(ValueError, match=f"{what}: state out of range"):
+            Automaton.build("M", [Event(11, True)], 2, [(0, 11, 1)], **kwargs)
+
+
+def test_a_missing_command_module_fails_loudly():
+    code = ("import sys, importlib\n"
+            "real = importlib.import_module\n"
+            "def fake(name, *a):\n"
+            "    if name == 'lookahead_dsl.cli.run':\n"
+            "        raise ModuleNotFoundError(f'No module named {name!r}', name=name)\n"
+            "    return real(name, *a)\n"
+            "importlib.import_module = fake\n"
+            "from lookahead_dsl.cli import main\n"
+            "sys.exit(main(['check', sys.argv[1]]))\n")
+    child = python(code, SPEC)
+    assert child.returncode == 1 and "Traceback" not in child.stderr
+    assert "the `run` command is missing from this installation" in child.stderr
+
+
+def test_connected_agrees_with_a_search():
+    """Warehouse.connected (one pass of connected parts) answers as reachable."""
+    import random
+
+    from lookahead_dsl.semantics.model import Rack, Warehouse
+
+    rnd = random.Random(7)
+    pairs = 0
+    for _ in range(150):
+        rows, cols = rnd.randint(1, 8), rnd.randint(1, 8)
+        cells = list(range(1, rows * cols + 1))
+        racks = tuple(Rack(c) for c in rnd.sample(cells, rnd.randint(0, len(cells) // 2)))
+        blocked = frozenset(rnd.sample(cells, min(3, len(cells)))) - {r.cell for r in racks}
+        w = Warehouse(rows, cols, racks=racks, blocked=blocked)
+        free = w.free_cells()
+        for a in free:
+            reach = w.reachable(a)
+            for b in free:
+                assert w.connected(a, b) == (b in reach)
+                pairs += 1
+    assert pairs > 10_000
