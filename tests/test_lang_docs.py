@@ -39,3 +39,10 @@ def test_the_readme_example_checks_clean_and_says_what_the_spec_says():
         assert model is not None and not [d for d in diagnostics if d.severity == "error"]
         spec = load(str(ROOT / "specs" / "paper_case_study.des"))
         assert model.robots == spec.robots and model.warehouse == spec.warehouse
+
+
+def test_the_path_limit_example_is_what_check_prints():
+    """The E309 example of the limits section is the golden case's output."""
+    golden = (ROOT / "tests" / "cases" / "check" / "path_work_over_limit.err").read_text(encoding="utf-8")
+    example = "".join(golden.splitlines(True)[:4])  # the diagnostic, without the summary line
+    assert "error[E309]" in example and example in DOC.read_text(encoding="utf-8")
