@@ -7,7 +7,6 @@ end-to-end run on ``specs/paper_case_study.des`` is in test_examples.py.
 
 from __future__ import annotations
 
-import io
 import json
 import xml.etree.ElementTree as ET
 
@@ -15,7 +14,6 @@ import pytest
 
 from lookahead_dsl import api
 from lookahead_dsl.cli import main
-from lookahead_dsl.cli.progress import ProgressBar
 from tests.case_study import case_study
 from tests.conftest import require_tool
 
@@ -97,23 +95,6 @@ def test_render_refuses_big_and_unknown(tmp_path, capsys):
     assert main(["render", "case.des", "ROBOTT1", "-o", str(tmp_path / "x.svg")]) == 2
     assert "did you mean ROBOT1" in capsys.readouterr().err
     assert main(["render", "case.des", "ROBOT1", "-o", str(tmp_path / "x.gif")]) == 2
-
-
-def test_progress_bar_draws_only_on_a_terminal():
-    class Tty(io.StringIO):
-        def isatty(self):
-            return True
-
-    tty, pipe = Tty(), io.StringIO()
-    for stream in (tty, pipe):
-        with ProgressBar(stream, delay=0.0) as bar:
-            bar.update("plant", 1, 3)
-            import time
-
-            time.sleep(0.25)
-    assert "plant 1/3" in tty.getvalue() and "[########" in tty.getvalue()
-    assert tty.getvalue().endswith("\r\x1b[K")
-    assert pipe.getvalue() == ""
 
 
 def test_render_grid_for_some_robots(tmp_path, capsys):

@@ -7,7 +7,7 @@ package.  Operations carry TCT's names: ``sync``, ``meet``, ``trim``,
 """
 
 from .automaton import Automaton, Event
-from .product import BudgetExceeded, meet, sync, union_events
+from .product import PROGRESS_EVERY, BudgetExceeded, Progress, meet, sync, union_events
 from .structure import (
     MAX_TCT_LABEL,
     allevents,
@@ -28,6 +28,8 @@ __all__ = [
     "Automaton",
     "Event",
     "BudgetExceeded",
+    "PROGRESS_EVERY",
+    "Progress",
     "Truncation",
     "allevents",
     "condat",

@@ -16,9 +16,15 @@ look-up; each result state's label is the tuple of its components' labels.
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping, Sequence
+from typing import Callable, Iterable, Mapping, Sequence
 
 from .automaton import Automaton, Event
+
+# progress(phase, states): how far a long exploration has come, called every
+# PROGRESS_EVERY states with the number of states found so far (phase
+# "explore"; supcon also "prune" and "trim").  The kernel never prints.
+Progress = Callable[[str, int], None]
+PROGRESS_EVERY = 8192
 
 
 class BudgetExceeded(Exception):
@@ -53,20 +59,23 @@ def _clash(label: int, g: Automaton) -> ValueError:
     return ValueError(f"event {label} is controllable in one automaton and not in {g.name or 'another'}")
 
 
-def sync(*automata: Automaton, name: str = "", budget: int | None = None) -> Automaton:
+def sync(*automata: Automaton, name: str = "", budget: int | None = None,
+         progress: Progress | None = None) -> Automaton:
     """Synchronous product (TCT ``sync``): shared events synchronise.
 
     Only the part reachable from the initial state is built.  The alphabet
     of the result is the union of the components' alphabets (``events``);
     ``state_labels[i]`` is the tuple of the components' ``label_of`` states.
-    Raises :class:`BudgetExceeded` above ``budget`` states.
+    Raises :class:`BudgetExceeded` above ``budget`` states; ``progress``
+    hears of the states found while it explores.
     """
     events = union_events(automata)
     owners = {label: [c for c, g in enumerate(automata) if label in g.events] for label in events}
-    return _product(automata, owners, events, name, budget)
+    return _product(automata, owners, events, name, budget, progress)
 
 
-def meet(*automata: Automaton, name: str = "", budget: int | None = None) -> Automaton:
+def meet(*automata: Automaton, name: str = "", budget: int | None = None,
+         progress: Progress | None = None) -> Automaton:
     """TCT ``meet``: every event must be enabled in every component.
 
     The language is the intersection of the components' languages; the
@@ -75,7 +84,7 @@ def meet(*automata: Automaton, name: str = "", budget: int | None = None) -> Aut
     events = union_events(automata)
     everyone = list(range(len(automata)))
     owners = {label: everyone for label in events}
-    return _product(automata, owners, events, name, budget)
+    return _product(automata, owners, events, name, budget, progress)
 
 
 def _product(
@@ -84,6 +93,7 @@ def _product(
     events: dict[int, Event],
     name: str,
     budget: int | None,
+    progress: Progress | None = None,
 ) -> Automaton:
     if not automata:
         raise ValueError("a product needs at least one automaton")
@@ -91,7 +101,7 @@ def _product(
         return Automaton.empty(name, events)
     strides = _strides(automata)
     moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
-    tuples, delta = _explore(automata, moves, strides, -1 if budget is None else budget)
+    tuples, delta = _explore(automata, moves, strides, -1 if budget is None else budget, progress)
     marked: Sequence[int] = range(len(tuples))
     for c, g in enumerate(automata):  # filter component by component: marks are sparse
         m = g.marked
@@ -104,7 +114,7 @@ def _product(
     return Automaton(name, events, delta, 0, marked, labels)
 
 
-def _explore(automata, moves, strides, limit):
+def _explore(automata, moves, strides, limit, progress=None):
     """Breadth-first exploration, events in label order at each state (TCT's
     numbering); returns the state tuples and the delta."""
     deltas = [g.delta for g in automata]
@@ -116,6 +126,8 @@ def _explore(automata, moves, strides, limit):
     codes = [code0]
     delta: list[dict[int, int]] = []
     for i, t in enumerate(tuples):  # grows while we walk it
+        if progress is not None and not i % PROGRESS_EVERY:
+            progress("explore", len(tuples))
         out: dict[int, int] = {}
         code = codes[i]
         row = [m for c, s in enumerate(t) for m in moves[c][s]]
@@ -143,6 +155,8 @@ def _explore(automata, moves, strides, limit):
                 codes.append(nxt)
             out[label] = j
         delta.append(out)
+    if progress is not None:
+        progress("explore", len(tuples))
     return tuples, delta
 
 

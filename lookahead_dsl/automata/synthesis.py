@@ -24,28 +24,39 @@ reachable from the initial state.
 from __future__ import annotations
 
 from .automaton import Automaton
-from .product import BudgetExceeded
+from .product import PROGRESS_EVERY, BudgetExceeded, Progress
 
 
-def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None = None) -> Automaton:
+def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None = None,
+           progress: Progress | None = None) -> Automaton:
     """TCT ``supcon``: the trim supervisor of the supremal controllable
     nonblocking sublanguage of L_m(spec) ∩ L_m(plant) w.r.t. ``plant``.
 
     Controllability is the plant's.  ``state_labels`` are
     ``(plant label, spec label)`` pairs; the alphabet is the union of both.
+    ``progress`` hears of the states found while the meet is explored
+    ("explore"), then once as the fixpoint starts ("prune") and once as the
+    result is extracted ("trim").
     """
     merged = {**spec.events, **plant.events}  # the plant decides controllability
     events = {label: merged[label] for label in sorted(merged)}
     if plant.is_empty() or spec.is_empty():
         return Automaton.empty(name, events)
-    codes, succ, bad, upred, pred = _meet_graph(plant, spec, budget)
+    report = progress or _silent
+    codes, succ, bad, upred, pred = _meet_graph(plant, spec, budget, report)
     ny = spec.num_states
     marked = [i for i, c in enumerate(codes) if c // ny in plant.marked and c % ny in spec.marked]
+    report("prune", len(codes))
     _fixpoint(bad, upred, pred, marked)
+    report("trim", len(codes))
     return _extract(plant, spec, codes, succ, bad, events, name)
 
 
-def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
+def _silent(phase: str, states: int) -> None:
+    """The progress of a caller that does not ask for it."""
+
+
+def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None, progress: Progress = _silent):
     """Reachable meet of plant and spec as flat lists: ``codes[i]`` = x*ny+y,
     ``succ[i]`` = {label: j}, ``bad`` flags, predecessor lists (``upred``
     over uncontrollable transitions only, ``pred`` over all)."""
@@ -63,6 +74,8 @@ def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
     pred: list[list[int]] = [[]]
     limit = -1 if budget is None else budget
     for i, code in enumerate(codes):
+        if not i % PROGRESS_EVERY:
+            progress("explore", len(codes))
         x, y = divmod(code, ny)
         srow = sdelta[y]
         out = {}

@@ -78,7 +78,7 @@ def build_automata(model: Model, budget: int, bar: ProgressBar | None = None):
     named: dict[str, Automaton] = {}
     warnings = []
     if model.warehouse is not None and model.robots:
-        compiled = api.compile_warehouse(model, budget, progress=bar.update if bar else None)
+        compiled = api.compile_warehouse(model, budget, progress=bar.tick if bar else None)
         warnings += compiled.diagnostics
         cells = api.state_cells(compiled)
         for name, g in compiled.automata().items():

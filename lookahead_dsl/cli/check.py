@@ -12,6 +12,7 @@ import sys
 from ..api import check, robot_model
 from ..diagnostics import Diagnostic, DiagnosticError, summary
 from . import _output
+from .progress import ProgressBar
 
 
 def register(subparsers) -> None:
@@ -22,28 +23,38 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     status = 0
-    for path in args.files:
-        model, diagnostics = check(path)
-        if model is not None:
-            path_errors = robot_model_errors(model)
-            if path_errors:
-                model, diagnostics = None, sorted(diagnostics + path_errors, key=Diagnostic.sort_key)
-        _print(diagnostics)
-        if model is None:
-            print(f"{path}: {summary(diagnostics)}", file=sys.stderr)
-            status = 1
-            continue
-        warnings = f", {summary(diagnostics)}" if diagnostics else ""
-        print(f"{path}: ok ({describe(model)}){warnings}")
+    with ProgressBar() as bar:
+        for path in args.files:
+            status = max(status, _check_one(path, bar))
     return status
 
 
-def robot_model_errors(model) -> list[Diagnostic]:
+def _check_one(path: str, bar: ProgressBar) -> int:
+    """Check one file, print what it found; 1 when it has errors."""
+    bar.update(f"checking {path}")
+    model, diagnostics = check(path)
+    if model is not None:
+        path_errors = robot_model_errors(model, bar)
+        if path_errors:
+            model, diagnostics = None, sorted(diagnostics + path_errors, key=Diagnostic.sort_key)
+    _print(diagnostics, bar)
+    if model is None:
+        bar.say(f"{path}: {summary(diagnostics)}", sys.stderr)
+        return 1
+    warnings = f", {summary(diagnostics)}" if diagnostics else ""
+    bar.say(f"{path}: ok ({describe(model)}){warnings}")
+    return 0
+
+
+def robot_model_errors(model, bar: ProgressBar | None = None) -> list[Diagnostic]:
     """What building each robot's model reports (E452), robot by robot."""
     if model.warehouse is None:
         return []
     found: list[Diagnostic] = []
-    for robot in sorted(model.robots, key=lambda r: r.id):
+    robots = sorted(model.robots, key=lambda r: r.id)
+    for k, robot in enumerate(robots):
+        if bar is not None:
+            bar.update("robot models", k, len(robots))
         try:
             robot_model(model, robot)
         except DiagnosticError as exc:
@@ -51,10 +62,10 @@ def robot_model_errors(model) -> list[Diagnostic]:
     return found
 
 
-def _print(diagnostics: list[Diagnostic]) -> None:
+def _print(diagnostics: list[Diagnostic], bar: ProgressBar) -> None:
     for d in diagnostics:
         source = _output.source_of(d.span.file) if d.span else None
-        print(d.render(source), file=sys.stderr)
+        bar.say(d.render(source), sys.stderr)
 
 
 def describe(model) -> str:

@@ -72,13 +72,13 @@ def run(args) -> int:
     except ValueError as exc:
         return _usage(f"--at {args.at}: {exc}" if args.at else str(exc))
     timing = not args.no_timing
-    printer = _EventPrinter(sup, timing) if not args.json else None
     with ProgressBar(enabled=not args.json) as bar:
+        printer = _EventPrinter(sup, timing, bar.say) if not args.json else None
         total = _moves_left(sup, start)
         seen: list = []
 
         def on_step(step):
-            bar.update("events", len(seen), total)
+            bar.update("events", len(seen), total)  # moves made of the moves left at the start
             seen.append(step)
             if printer:
                 printer.line(step)
@@ -123,9 +123,10 @@ def _moves_left(sup, start) -> int:
 class _EventPrinter:
     """One line per decision, then the summary."""
 
-    def __init__(self, sup, timing: bool) -> None:
+    def __init__(self, sup, timing: bool, say=print) -> None:
         self.sup = sup
         self.timing = timing
+        self.say = say  # prints a line (with the progress bar out of its way)
         self.count = 0
 
     def line(self, step) -> None:
@@ -138,11 +139,11 @@ class _EventPrinter:
             fired = f"fire {step.fired} ({_move(self.sup, step.fired)})"
         extra = f"  [{step.note}]" if step.note else ""
         for change in step.changes:
-            print(f"      change: {change}")
+            self.say(f"      change: {change}")
         t = f"  {step.seconds * 1000:.2f} ms" if self.timing else ""
         num = f"{self.count:4d}" if step.fired is not None else "   -"
-        print(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
-              f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
+        self.say(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
+                 f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
 
     def summary(self, result) -> None:
         state = ",".join(map(str, result.final_state))

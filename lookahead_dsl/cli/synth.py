@@ -41,27 +41,35 @@ def _size(g) -> dict[str, int] | None:
     return None if g is None else {"states": g.num_states, "transitions": g.num_transitions}
 
 
-def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None) -> tuple[dict[str, Any], list[Diagnostic]]:
-    """The report as JSON-ready data, and the warnings met on the way."""
+STAGES = ("plant", "spec", "supervisor")
+
+
+def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None,
+                 rows: "Rows | None" = None) -> tuple[dict[str, Any], list[Diagnostic]]:
+    """The report as JSON-ready data, and the warnings met on the way;
+    ``rows`` prints each stage's line as it finishes."""
     data: dict[str, Any] = {}
     warnings: list[Diagnostic] = []
     seconds: dict[str, float] = {}
-    progress = bar.update if bar is not None else None
     if model.warehouse is not None and model.robots:
-        compiled = api.compile_warehouse(model, budget, progress=progress)
+        compiled = api.compile_warehouse(model, budget, progress=bar.tick if bar else None,
+                                         finished=rows.finished if rows else None)
         data["robots"] = {str(rm.robot): _size(rm.automaton) for rm in compiled.robots}
-        data["plant"] = _size(compiled.plant)
-        data["spec"] = _size(compiled.spec)
-        data["supervisor"] = _size(compiled.supervisor)
+        for stage in STAGES:
+            data[stage] = _size(getattr(compiled, stage))
         warnings += compiled.diagnostics
         seconds.update(compiled.seconds)
+        if rows:
+            rows.skipped(data)
     if model.automata or model.compositions:
         clock = time.perf_counter()
-        if progress:
-            progress("automata", 0, 1)
+        if bar:
+            bar.update("automata")
         named = evaluate_named(model)
         data["automata"] = {name: _size(g) for name, g in named.items()}
         seconds["automata"] = time.perf_counter() - clock
+        if rows:
+            rows.automata(data["automata"], seconds["automata"])
     if warnings:
         data["warnings"] = [d.message for d in warnings]
     data["seconds"] = {k: round(v, 4) for k, v in seconds.items()}
@@ -76,41 +84,64 @@ def evaluate_named(model: Model) -> dict[str, Any]:
 def run(args) -> int:
     model = api.load(args.file)
     with ProgressBar(enabled=not args.json) as bar:
-        data, warnings = synth_report(model, args.budget, bar=bar)
+        rows = None if args.json else Rows(model, bar, timing=not args.no_timing)
+        data, warnings = synth_report(model, args.budget, bar=bar, rows=rows)
     if args.no_timing:
         data.pop("seconds", None)
     if warnings:
         _output.print_diagnostics(warnings)
     if args.json:
         _output.print_json(data)
-    else:
-        print(human_report(data))
     return 0
 
 
-def human_report(data: dict[str, Any]) -> str:
-    """The report as aligned text lines."""
-    seconds = data.get("seconds", {})
-    rows: list[tuple[str, dict | None, float | None]] = []
-    for rid, size in data.get("robots", {}).items():
-        rows.append((f"robot {rid}", size, None))
-    for key, name in (("plant", "plant"), ("spec", "spec"), ("supervisor", "supervisor")):
-        if key in data:
-            rows.append((name, data[key], seconds.get(key)))
-    for name, size in data.get("automata", {}).items():
-        rows.append((name, size, None))
-    width = max((len(r[0]) for r in rows), default=0)
-    lines = []
-    for name, size, secs in rows:
-        if size is None:
-            lines.append(f"{name:<{width}}  skipped (over the state budget)")
-            continue
-        text = f"{name:<{width}}  {size['states']:>9,} states  {size['transitions']:>9,} transitions"
-        if secs is not None:
-            text += f"  {secs:7.3f} s"
-        lines.append(text)
-    if "robots" in seconds:
-        lines.append(f"{'robots':<{width}}  built in {seconds['robots']:.3f} s")
-    if "automata" in seconds:
-        lines.append(f"automata evaluated in {seconds['automata']:.3f} s")
-    return "\n".join(lines)
+class Rows:
+    """The human report, a line per automaton printed as its stage finishes
+    (names aligned over every line the report can have)."""
+
+    def __init__(self, model: Model, bar: ProgressBar, timing: bool = True):
+        self.bar = bar
+        self.timing = timing
+        names = [d.name for d in model.automata] + [c.name for c in model.compositions]
+        if model.warehouse is not None and model.robots:
+            names += [f"robot {r.id}" for r in model.robots] + list(STAGES)
+        self.width = max((len(n) for n in names), default=0)
+        self.printed: set[str] = set()
+
+    def finished(self, stage: str, compiled) -> None:
+        """``compile_warehouse``'s ``finished``: print the stage's lines."""
+        if stage == "robots":
+            for rm in compiled.robots:
+                self.row(f"robot {rm.robot}", _size(rm.automaton))
+            self.say(f"{'robots':<{self.width}}  built in {compiled.seconds['robots']:.3f} s", "robots")
+        else:
+            self.row(stage, _size(getattr(compiled, stage)), compiled.seconds.get(stage))
+        self.printed.add(stage)
+
+    def skipped(self, data: dict[str, Any]) -> None:
+        """The stages over the budget, after the ones built."""
+        for stage in STAGES:
+            if stage not in self.printed:
+                self.row(stage, data[stage])
+
+    def automata(self, sizes: dict[str, Any], secs: float) -> None:
+        for name, size in sizes.items():
+            self.row(name, size)
+        self.say(f"automata evaluated in {secs:.3f} s", "automata")
+
+    def row(self, name: str, size: dict | None, secs: float | None = None) -> None:
+        self.bar.say(report_line(name, size, secs if self.timing else None, self.width))
+
+    def say(self, text: str, what: str) -> None:
+        if self.timing:
+            self.bar.say(text)
+
+
+def report_line(name: str, size: dict | None, secs: float | None, width: int) -> str:
+    """One automaton's line: name, states, transitions and the stage's time."""
+    if size is None:
+        return f"{name:<{width}}  skipped (over the state budget)"
+    text = f"{name:<{width}}  {size['states']:>9,} states  {size['transitions']:>9,} transitions"
+    if secs is not None:
+        text += f"  {secs:7.3f} s"
+    return text

@@ -21,16 +21,33 @@ from dataclasses import dataclass, field
 from math import prod
 from typing import Callable, Hashable, Sequence, cast
 
-from ..automata import Automaton, BudgetExceeded, supcon, sync
+from ..automata import PROGRESS_EVERY, Automaton, BudgetExceeded, supcon, sync
+from ..automata import Progress as KernelProgress
 from ..diagnostics import Diagnostic
 from ..semantics.model import Model, Mutex
-from .robots import RobotModel, robot_models
+from .robots import RobotModel, robot_model
 
 DEFAULT_BUDGET = 2_000_000
 
-# progress(stage, index, count): called as each stage starts ("plant",
-# "spec", "supervisor"), and once more with index == count at the end.
-Progress = Callable[[str, int, int], None]
+
+@dataclass(frozen=True)
+class Tick:
+    """How far a stage of :func:`compile_warehouse` has come: ``done`` of
+    ``total`` (None when unknown) ``unit``; ``phase`` is the kernel's step
+    within the stage ("explore", "prune", "trim"; "" for the robots)."""
+
+    stage: str  # "robots", "plant", "spec" or "supervisor"
+    done: int
+    total: int | None = None
+    unit: str = "states"
+    phase: str = ""
+
+
+# progress(tick): every few thousand states of a long stage, and after each
+# robot model.  finished(stage, compiled): as each stage ends ("robots",
+# "plant", "spec", "supervisor"), with what is built so far.
+Progress = Callable[[Tick], None]
+Finished = Callable[[str, "Compiled"], None]
 
 
 @dataclass
@@ -90,10 +107,11 @@ def _cell_conflict(rules: Sequence[_Rule], grid_cells: frozenset[int]):
     return breaks
 
 
-def plant_of(robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET) -> Automaton:
+def plant_of(robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET,
+             progress: KernelProgress | None = None) -> Automaton:
     """The synchronous product of the robot automata (``BudgetExceeded``
     above ``budget``); ``state_labels`` are tuples of robot state labels."""
-    return sync(*(rm.automaton for rm in robots), name="PLANT", budget=budget)
+    return sync(*(rm.automaton for rm in robots), name="PLANT", budget=budget, progress=progress)
 
 
 def plant_cells(plant: Automaton, robots: Sequence[RobotModel]) -> list[tuple[int, ...]]:
@@ -107,9 +125,11 @@ def plant_cells(plant: Automaton, robots: Sequence[RobotModel]) -> list[tuple[in
     return [tuple(m[x] for m, x in zip(maps, t)) for t in labels]
 
 
-def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel]) -> Automaton:
+def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel],
+               progress: Callable[[int], None] | None = None) -> Automaton:
     """K: the plant without the states that break a mutex rule, trimmed to
-    its reachable part, every state marked."""
+    its reachable part, every state marked; ``progress(states)`` hears of
+    the states found every few thousand."""
     w = model.warehouse
     grid = frozenset(range(1, w.rows * w.cols + 1)) if w is not None else frozenset()
     breaks = _cell_conflict(mutex_rules(model, robots), grid)
@@ -121,7 +141,9 @@ def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel]) -> 
     index = {initial: 0}
     order = [initial]
     delta: list[dict[int, int]] = []
-    for old in order:  # grows while walked: breadth-first over allowed states
+    for k, old in enumerate(order):  # grows while walked: breadth-first over allowed states
+        if progress is not None and not k % PROGRESS_EVERY:
+            progress(len(order))
         row = {}
         for label, dst in plant.delta[old].items():
             if allowed[dst]:
@@ -141,33 +163,62 @@ def compile_warehouse(
     *,
     robots: Sequence[RobotModel] | None = None,
     progress: Progress | None = None,
+    finished: Finished | None = None,
 ) -> Compiled:
     """Robot models, plant, mutex spec and offline supervisor of ``model``.
 
     What would exceed ``budget`` states is skipped (None) with a warning
-    diagnostic ``W401``.  ``seconds`` holds the time of each stage.
+    diagnostic ``W401``.  ``seconds`` holds the time of each stage;
+    ``progress`` and ``finished`` (see :data:`Progress`) hear how far it is.
     """
-    report = progress or (lambda stage, i, n: None)
+    tick = progress or (lambda t: None)
+    done = finished or (lambda stage, c: None)
     clock = time.perf_counter()
-    models = list(robots) if robots is not None else robot_models(model)
+    models = list(robots) if robots is not None else _robot_models(model, tick)
     out = Compiled(models, None, None, None, seconds={"robots": time.perf_counter() - clock})
+    done("robots", out)
     bound = prod(rm.automaton.num_states for rm in models) if models else 0
     if not models:
         return out
+    stage = _Stages(out, tick, done).run
     try:
         if bound > budget and _disjoint(models):
             raise BudgetExceeded(budget)
-        report("plant", 0, 3)
-        out.plant = _timed(out, "plant", lambda: plant_of(models, budget))
-        report("spec", 1, 3)
-        out.spec = _timed(out, "spec", lambda: mutex_spec(model, out.plant, models))
-        report("supervisor", 2, 3)
-        out.supervisor = _timed(
-            out, "supervisor", lambda: supcon(out.plant, out.spec, name="SUPER", budget=budget)
-        )
+        plant = stage("plant", bound, lambda report: plant_of(models, budget, report))
+        spec = stage("spec", plant.num_states,
+                     lambda report: mutex_spec(model, plant, models, lambda n: report("explore", n)))
+        # The meet of plant and spec has at most one state per spec state.
+        stage("supervisor", spec.num_states,
+              lambda report: supcon(plant, spec, name="SUPER", budget=budget, progress=report))
     except BudgetExceeded:
         out.diagnostics.append(_over_budget(bound, budget, out))
-    report("done", 3, 3)
+    return out
+
+
+class _Stages:
+    """Runs the stages of one compile: ticks at the start and as the kernel
+    explores, the stage's time, its result in ``out``, ``finished`` at the end."""
+
+    def __init__(self, out: Compiled, tick: Progress, done: Finished):
+        self.out, self.tick, self.done = out, tick, done
+
+    def run(self, name: str, total: int, work: Callable[[KernelProgress], Automaton]) -> Automaton:
+        self.tick(Tick(name, 0, total))
+        clock = time.perf_counter()
+        result = work(lambda phase, states: self.tick(Tick(name, states, total, phase=phase)))
+        self.out.seconds[name] = time.perf_counter() - clock
+        setattr(self.out, name, result)
+        self.done(name, self.out)
+        return result
+
+
+def _robot_models(model: Model, tick: Progress) -> list[RobotModel]:
+    """Every robot's model, in robot order, with a tick before each."""
+    robots = sorted(model.robots, key=lambda r: r.id)
+    out = []
+    for r in robots:
+        tick(Tick("robots", len(out), len(robots), unit=""))
+        out.append(robot_model(model, r))
     return out
 
 
@@ -178,13 +229,6 @@ def _disjoint(models: Sequence[RobotModel]) -> bool:
             return False
         seen |= set(rm.automaton.events)
     return True
-
-
-def _timed(out: Compiled, stage: str, work):
-    clock = time.perf_counter()
-    result = work()
-    out.seconds[stage] = time.perf_counter() - clock
-    return result
 
 
 def _over_budget(bound: int, budget: int, out: Compiled) -> Diagnostic:
