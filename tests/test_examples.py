@@ -82,4 +82,6 @@ def test_render_grid_writes_an_svg(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "3 robots" in done.stdout
     titles = {t.text for t in ET.parse(out).iter("{http://www.w3.org/2000/svg}title")}
-    assert {"c1", "c70", "waiting", "delivery", "legend"} <= titles
+    assert {"c1", "c70", "waiting", "delivery"} <= titles
+    texts = {t.text for t in ET.parse(out).iter("{http://www.w3.org/2000/svg}text")}
+    assert {"robot 1", "start 7, item 32, goal 70"} <= texts  # the legend

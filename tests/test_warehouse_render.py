@@ -39,7 +39,7 @@ def grid_svg():
 def test_grid_has_every_cell_and_the_areas(grid_svg):
     nodes = _nodes(grid_svg)
     assert {f"c{c}" for c in range(1, 71)} <= set(nodes)
-    assert {"waiting", "delivery", "legend"} <= set(nodes)
+    assert {"waiting", "delivery"} <= set(nodes)
     for c in (1, 32, 70):
         assert str(c) in _texts(nodes[f"c{c}"])
     assert "0 – waiting area" in _texts(nodes["waiting"])
@@ -52,8 +52,9 @@ def test_grid_marks_each_robots_task(grid_svg):
         assert f"S{k}" in _texts(nodes[f"c{s}"])
         assert f"I{k}" in _texts(nodes[f"c{i}"])
         assert f"G{k}" in _texts(nodes[f"c{g}"])
-    legend = " ".join(_texts(nodes["legend"]))
-    assert "start 7, item 32, goal 70" in legend
+    graph = ET.fromstring(grid_svg).find(f"{SVG}g")  # the legend is the graph's label, below the grid
+    legend = " ".join(t.text for t in graph.findall(f"{SVG}text") if t.text)
+    assert "start 7, item 32, goal 70" in legend and "robot 3" in legend
 
 
 def test_grid_colours_path_regions():
@@ -94,3 +95,75 @@ def test_png_and_pdf():
     assert render_automaton(rm, "pdf").startswith(b"%PDF")
     with pytest.raises(RenderError):
         render_automaton(rm, "bmp")
+
+
+def _drawn(svg: bytes) -> tuple[dict[str, list[str]], set[tuple[str, str, str]], dict[str, float]]:
+    """(texts of each state, (source, shown event, target) of each edge, x and y of each state)."""
+    root = ET.fromstring(svg)
+    states, edges, where = {}, set(), {}
+    for g in root.iter(f"{SVG}g"):
+        title = g.find(f"{SVG}title").text if g.find(f"{SVG}title") is not None else ""
+        if g.get("class") == "node" and title != "__start":
+            states[title] = _texts(g)
+            shape = g.find(f"{SVG}ellipse")
+            where[title] = (float(shape.get("cx")), float(shape.get("cy")))
+        elif g.get("class") == "edge" and not title.startswith("__start"):
+            src, dst = title.split("->")
+            edges.add((src, " ".join(_texts(g)), dst))
+    return states, edges, where
+
+
+@pytest.fixture(scope="module")
+def factory(tmp_path_factory):
+    from lookahead_dsl import api
+    from tests.conftest import ROOT
+
+    named = api.evaluate(api.load(str(ROOT / "specs" / "small_factory.des")))
+    folder = tmp_path_factory.mktemp("factory")
+    for name in ("FACT", "SUPER"):
+        api.write_ads(named[name], folder / f"{name}.ADS")
+    return named, folder
+
+
+def test_labels_number_match_the_tct_files_and_condat(factory):
+    """With --labels number the picture's states and events are those of the
+    ADS files, so condat's "disable at 6: 11" can be read off it."""
+    require_tool("dot")
+    from lookahead_dsl import api
+
+    named, folder = factory
+    states, edges, _ = _drawn(render_automaton(named["SUPER"], "svg", labels="number"))
+    sup = api.read_ads(folder / "SUPER.ADS")
+    assert {k: v for k, v in states.items()} == {str(s): [str(s)] for s in range(sup.num_states)}
+    assert edges == {(str(a), str(e), str(b)) for a, e, b in sup.transitions()}
+    fact = api.read_ads(folder / "FACT.ADS")
+    plant_events = {e for _, e, _ in fact.transitions()}
+    for state, disabled in api.condat(fact, sup).items():  # each disabled event leaves no edge there
+        shown = {e for a, e, _ in edges if a == str(state)}
+        assert not {str(e) for e in disabled} & shown and set(disabled) <= plant_events
+
+
+def test_labels_name_and_both(factory):
+    require_tool("dot")
+    sup = factory[0]["SUPER"]
+    states, edges, _ = _drawn(render_automaton(sup, "svg", labels="name"))
+    assert states["0"] == ["(idle,idle),(empty,ok)"] and ("0", "start1", "1") in edges
+    states, edges, _ = _drawn(render_automaton(sup, "svg", labels="both"))
+    assert states["0"] == ["0", "(idle,idle),(empty,ok)"] and ("0", "start1 (11)", "1") in edges
+    assert render_automaton(sup, "svg") == render_automaton(sup, "svg", labels="both")  # the default
+    rm = robot_models(case_study())[0]
+    _, moves, _ = _drawn(render_automaton(rm, "svg", labels="both"))
+    assert {e for _, e, _ in moves} <= {"N (11)", "E (13)", "S (15)", "W (17)"}
+    _, moves, _ = _drawn(render_automaton(rm, "svg", labels="number"))
+    assert {e for _, e, _ in moves} <= {"11", "13", "15", "17"}
+
+
+def test_layout_top_bottom(factory):
+    require_tool("dot")
+    sup = factory[0]["SUPER"]
+    _, _, lr = _drawn(render_automaton(sup, "svg"))
+    _, _, tb = _drawn(render_automaton(sup, "svg", layout="top-bottom"))
+    assert min(lr, key=lambda s: lr[s][0]) == "0"  # the initial state leftmost
+    assert min(tb, key=lambda s: tb[s][1]) == "0"  # the initial state on top
+    assert max(x for x, _ in tb.values()) - min(x for x, _ in tb.values()) < \
+        max(x for x, _ in lr.values()) - min(x for x, _ in lr.values())

@@ -10,7 +10,10 @@
   ``lookahead run --trace``, or a fresh run; see :mod:`lookahead_dsl.export.replay`
   and :func:`_replay`).
 
-The picture format comes from OUT's suffix: .svg, .png or .pdf.
+The picture format comes from OUT's suffix: .svg, .png or .pdf.  An
+automaton's states and events show their numbers, names or both
+(``--labels``; numbers match TCT's ``condat``: "disable at 6: 11"), laid out
+left to right or top to bottom (``--layout``, for wide products).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import api
+from ..export.dot import LABELS, RANKDIR
 from ..semantics.model import Model
 from . import _output
 from .synth import evaluate_named
@@ -48,6 +52,11 @@ def register(subparsers) -> None:
     p.add_argument("--max-states", type=_output.positive_number("the number of states"), default=MAX_STATES,
                    metavar="N",
                    help=f"refuse to draw more than N states (default {MAX_STATES})")
+    p.add_argument("--labels", choices=LABELS, default=None,
+                   help="with NAME: what states and events show (default both; a robot's moves by name); "
+                   "number matches the states and events of tct condat")
+    p.add_argument("--layout", choices=tuple(RANKDIR), default=None,
+                   help="with NAME: the direction of the drawing (top-bottom suits wide products)")
     p.set_defaults(func=run)
 
 
@@ -58,6 +67,8 @@ def _usage(message: str) -> int:
 def run(args) -> int:
     out = Path(args.output)
     fmt = out.suffix.lstrip(".").lower()
+    if args.name is None and (args.labels or args.layout):
+        return _usage("--labels and --layout draw an automaton (NAME), not --grid or --replay")
     if args.replay is not None and fmt in ("svg", "html"):
         return _replay(api.load(args.file), args, fmt)
     if fmt not in ("svg", "png", "pdf"):
@@ -89,7 +100,7 @@ def _draw(model: Model, args, out: Path, fmt: str) -> int:
             print(f"lookahead render: {args.name} has {states:,} states, more than "
                   f"--max-states {args.max_states:,}: not drawn", file=sys.stderr)
             return 1
-        picture = api.render_automaton(target, fmt)
+        picture = api.render_automaton(target, fmt, labels=args.labels, layout=args.layout or "left-right")
     out.write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0
 

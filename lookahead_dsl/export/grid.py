@@ -5,7 +5,7 @@ its number, racks dark, blocked cells grey, the waiting area 0 above and the
 delivery 71 below.  Robot n has its own colour (export/palette.py, shared
 with the replay): its path region is tinted (a cell on several robots' paths
 is striped), its moves are drawn as thin arrows, and badges mark its start ``S1``, item ``I1`` and goal ``G1``.  A
-legend names the tasks.  The text is deterministic (sorted, no ids).
+legend below the drawing names the tasks.  The text is deterministic (sorted, no ids).
 """
 
 from __future__ import annotations
@@ -179,18 +179,16 @@ def _path_edges(model: Model, robots: Sequence[RobotModel]) -> list[str]:
 
 
 def _legend(model: Model, robots: Sequence[RobotModel]) -> str:
-    w = _warehouse(model)
+    """The legend as the graph's label: Graphviz places it below the drawing
+    and makes room for it, so it never covers a cell however long the tasks."""
     rows = "".join(
         f'<TR><TD BGCOLOR="{colour_of_robot(rm.robot)}"><FONT COLOR="white"><B>robot {rm.robot}</B>'
         f'</FONT></TD><TD ALIGN="LEFT">{_tasks_text(rm)}</TD></TR>'
         for rm in robots
     )
-    label = (
-        '<<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="2" CELLPADDING="3">'
-        f"{rows}</TABLE>>"
-    )
-    pos = _pos(model, (w.rows - 1) / 2, w.cols + 1.6)
-    return f'  legend [shape="plain", style="", fixedsize="false", pos={pos}, label={label}];'
+    table = f'<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="2" CELLPADDING="3">{rows}</TABLE>'
+    label = f'<<TABLE BORDER="0" CELLSPACING="0" CELLPADDING="0"><TR><TD HEIGHT="14"></TD></TR><TR><TD>{table}</TD></TR></TABLE>>'
+    return f'  graph [label={label}, labelloc="b", labeljust="l", fontname="Helvetica"];'
 
 
 def _tasks_text(rm: RobotModel) -> str:

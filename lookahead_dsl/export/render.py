@@ -58,14 +58,25 @@ def reproducible(picture: bytes) -> bytes:
     return _PDF_DATE.sub(rb"\g<1>19700101000000", picture)
 
 
-def robot_dot(rm: RobotModel) -> str:
-    """DOT text of a robot model: cells as state labels, N/E/S/W moves."""
-    return dot_text(rm.automaton, event_text=lambda label: _ARROW.get(rm.direction.get(label, ""), str(label)))
+def robot_dot(rm: RobotModel, labels: str | None = None, layout: str = "left-right") -> str:
+    """DOT text of a robot model: cells as state labels, N/E/S/W moves (by
+    default the moves without their numbers)."""
+    return dot_text(rm.automaton, event_name=lambda label: _ARROW.get(rm.direction.get(label, "")),
+                    states=labels or "both", events=labels or "name", layout=layout)
 
 
-def render_automaton(g: Automaton | RobotModel, fmt: str = "svg") -> bytes:
-    """A picture of an automaton (or a robot model) in ``fmt``."""
-    source = robot_dot(g) if isinstance(g, RobotModel) else dot_text(g)
+def render_automaton(g: Automaton | RobotModel, fmt: str = "svg", *, labels: str | None = None,
+                     layout: str = "left-right") -> bytes:
+    """A picture of an automaton (or a robot model) in ``fmt``.
+
+    ``labels`` ("number", "name" or "both"; default both, and a robot's moves
+    by name) says what states and events show; ``layout`` is "left-right" or
+    "top-bottom".
+    """
+    if isinstance(g, RobotModel):
+        source = robot_dot(g, labels, layout)
+    else:
+        source = dot_text(g, states=labels or "both", events=labels or "both", layout=layout)
     return _pipe(source, fmt, "dot")
 
 

@@ -25,12 +25,18 @@ from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
 from .replay_frames import Frame, replay_frames, with_arrivals
+from .text_width import text_width
 
 SIDE = 52
 MARGIN = 24
 BAND_H = 44
 GAP = 28
-LEGEND_W = 200
+LEGEND_W = 200  # the least room beside the grid for the legend
+LEGEND_ROW = 26  # a robot's first line in the legend
+LEGEND_LINE = 17  # each further task of the robot
+LEGEND_TEXT = 72  # from the badge's left edge to the tasks
+LEGEND_SIZE = 12  # the tasks' font size
+CAPTION_SIZE = 15
 STEP_SECONDS = 0.8
 # Rest on the cell, then move quickly: the pace of each step's glide.
 SPLINE = "0.8 0 0.95 1"
@@ -39,18 +45,31 @@ SPLINE = "0.8 0 0.95 1"
 class Layout:
     """Where things go on the picture of warehouse ``w``."""
 
-    def __init__(self, w: Warehouse, ids: Sequence[int]):
+    def __init__(self, w: Warehouse, ids: Sequence[int], legend: Sequence[tuple[Any, list[str]]] = (),
+                 captions: Sequence[str] = ()):
         self.w = w
         self.ids = list(ids)
         self.top = MARGIN + BAND_H + GAP
         self.grid_w = (w.cols - 1) * PITCH + SIDE
         self.grid_h = (w.rows - 1) * PITCH + SIDE
         self.delivery_y = self.top + self.grid_h + GAP
-        self.width = 2 * MARGIN + self.grid_w + LEGEND_W
-        self.height = self.delivery_y + BAND_H + 60
+        self.legend_x = MARGIN + self.grid_w + 24
+        # Room for the widest legend line and caption, and the legend's height.
+        tasks = max((text_width(t, LEGEND_SIZE) for _, lines in legend for t in lines), default=0)
+        caption = max((text_width(c, CAPTION_SIZE) for c in captions), default=0)
+        extra = sum(len(lines) - 1 for _, lines in legend)
+        self.legend_bottom = self.legend_y(len(legend), extra) + 24  # with the "move disabled" key
+        self.width = max(2 * MARGIN + self.grid_w + LEGEND_W, self.legend_x + LEGEND_TEXT + tasks + MARGIN,
+                         MARGIN + caption + MARGIN)
+        self.height = max(self.delivery_y + BAND_H + 60, self.legend_bottom + MARGIN)
+        self.legend = list(legend)
         slots = max(len(self.ids), 1)
         self.spacing = min(40.0, (self.grid_w - 200) / slots)
         self.radius = min(16.0, self.spacing * 0.45)
+
+    def legend_y(self, row: int, extra_lines: int) -> float:
+        """The top of legend row ``row`` after ``extra_lines`` further task lines above it."""
+        return self.top + row * LEGEND_ROW + extra_lines * LEGEND_LINE
 
     def cell_box(self, cell: int) -> tuple[float, float]:
         """Top-left corner of a grid cell."""
@@ -116,17 +135,25 @@ def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
     return out
 
 
-def _legend(lay: Layout, robots: Sequence[Any]) -> list[str]:
-    x = MARGIN + lay.grid_w + 24
+def legend_lines(robots: Sequence[Any]) -> list[tuple[Any, list[str]]]:
+    """Each robot with its tasks, a line each: ``1 → 18 → 41``."""
+    return [(rm, [" → ".join(str(cell) for _, cell in t.stops) for t in rm.tasks] or [""]) for rm in robots]
+
+
+def _legend(lay: Layout) -> list[str]:
+    x = lay.legend_x
     out = []
-    for k, rm in enumerate(robots):
-        y = lay.top + k * 26
-        tasks = "; ".join(f"{t.start} → {t.item} → {t.goal}" for t in rm.tasks)
+    extra = 0
+    for k, (rm, lines) in enumerate(lay.legend):
+        y = lay.legend_y(k, extra)
         out.append(f'<rect x="{x}" y="{y}" width="66" height="20" fill="{colour_of_robot(rm.robot)}"/>')
         out.append(f'<text x="{x + 6}" y="{y + 15}" font-size="13" font-weight="bold" fill="white">'
                    f'robot {rm.robot}</text>')
-        out.append(f'<text x="{x + 72}" y="{y + 15}" font-size="12">{html.escape(tasks)}</text>')
-    y = lay.top + len(robots) * 26 + 14
+        for n, text in enumerate(lines):
+            out.append(f'<text x="{x + LEGEND_TEXT}" y="{y + 15 + n * LEGEND_LINE}" '
+                       f'font-size="{LEGEND_SIZE}">{html.escape(text)}</text>')
+        extra += len(lines) - 1
+    y = lay.legend_y(len(lay.legend), extra) + 14
     out.append(f'<path d="M{x},{y} h22" stroke="{DISABLED}" stroke-width="3"/>'
                f'<rect x="{x + 22}" y="{y - 9}" width="6" height="18" rx="2" fill="{DISABLED}"/>')
     out.append(f'<text x="{x + 36}" y="{y + 5}" font-size="12">move disabled</text>')
@@ -180,7 +207,7 @@ def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
 
 def _caption(lay: Layout, i: int, f: Frame) -> str:
     y = lay.delivery_y + BAND_H + 26
-    return (f'<text x="{MARGIN}" y="{y}" font-size="15">{html.escape(f.caption(i))}</text>')
+    return (f'<text x="{MARGIN}" y="{y}" font-size="{CAPTION_SIZE}">{html.escape(f.caption(i))}</text>')
 
 
 def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
@@ -236,13 +263,13 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> st
         raise ValueError("the spec has no warehouse to replay on")
     frames = replay_frames(robots, trace)
     ids = sorted({r for f in frames for r in f.robots})
-    lay = Layout(model.warehouse, ids)
+    lay = Layout(model.warehouse, ids, legend_lines(robots), [f.caption(i) for i, f in enumerate(frames)])
     total = len(frames) * STEP_SECONDS
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{lay.width}" height="{lay.height}" '
              f'viewBox="0 0 {lay.width} {lay.height}" font-family="Helvetica, Arial, sans-serif" '
              f'data-step-seconds="{STEP_SECONDS}" data-frames="{len(frames)}">']
     parts += _grid(lay, robots)
-    parts += _legend(lay, robots)
+    parts += _legend(lay)
     parts += _frames(lay, frames, total)
     parts += _discs(lay, frames, total)
     outcome = f"{trace['outcome']}: {trace['events_fired']} events, largest SUP(q) {trace['max_supervisor_states']}"
