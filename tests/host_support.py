@@ -99,7 +99,8 @@ def firmware(model, out: Path, port: int, transport: str | None = None) -> Path:
     from lookahead_dsl.codegen import generate_firmware
 
     model = replace(model, host=replace(model.host, heartbeat=ROBOT_HEARTBEAT))
-    generate_firmware(model, out, transport=transport, port=port)
+    address = "00:17:E9:00:00:01" if transport == "bluetooth" else None  # the fake ignores it
+    generate_firmware(model, out, transport=transport, host=address, port=port)
     return out
 
 

@@ -50,7 +50,7 @@ def test_each_family_is_raised_by_its_own_stages():
 
 def test_families_do_not_overlap_and_follow_their_numbering():
     assert sum(len(f) for f in FAMILIES.values()) == len(CODES)
-    ranges = {"language": r"[EW]0|E[1-7]", "warehouse": r"E45|W40", "firmware": r"E80",
+    ranges = {"language": r"[EW]0|E[1-7]", "warehouse": r"E45|W40", "firmware": r"[EW]80",
               "host": r"E85", "files": r"[EW]9"}
     for name, family in FAMILIES.items():
         assert all(re.match(ranges[name], code) for code in family), name

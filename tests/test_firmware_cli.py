@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, require_module, require_tool, run_cli
+from conftest import ROOT, check_golden, require_module, require_tool, run_cli
 from lookahead_dsl import api
 from lookahead_dsl.codegen import STUBS
 
@@ -21,7 +22,8 @@ SPECS = sorted((ROOT / "specs").glob("*.des"))
 def test_case_study_from_the_spec_matches_the_golden_programs(tmp_path):
     done = run_cli("firmware", "specs/paper_case_study.des", "-o", tmp_path / "out")
     assert done.returncode == 0, done.stderr
-    assert done.stderr.strip() == f"3 robot programs written to {tmp_path / 'out'}"
+    assert done.stderr.splitlines()[-1] == f"3 robot programs written to {tmp_path / 'out'}"
+    assert "warning[W801]" in done.stderr  # no host block: 127.0.0.1
     for k in (1, 2, 3):
         written = (tmp_path / "out" / f"robot{k}" / "main.py").read_text(encoding="utf-8")
         assert written == (GOLDEN / f"robot{k}" / "main.py").read_text(encoding="utf-8")
@@ -66,6 +68,31 @@ def test_bad_usage_exits_2_without_a_traceback(args, tmp_path):
     done = run_cli(*args, cwd=ROOT)
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
     assert not Path(ROOT / "x").exists()
+
+
+CASES = ROOT / "tests" / "cases" / "firmware"
+HOST_CASES = {  # golden stderr: what firmware says about the host address it is given
+    "no_host_block": (["-o", "out"], 0),
+    "bluetooth_ip_address": (["-o", "out", "--transport", "bluetooth", "--host", "192.168.1.5"], 2),
+    "bluetooth_default_address": (["-o", "out", "--transport", "bluetooth"], 1),
+    "tcp_bluetooth_address": (["-o", "out", "--host", "00:1A:7D:DA:71:13"], 2),
+    "bluetooth_address": (["-o", "out", "--transport", "bluetooth", "--host", "00:1a:7d:da:71:13"], 0),
+    "host_given": (["-o", "out", "--host", "192.168.1.5"], 0),
+}
+
+
+@pytest.mark.parametrize("case", sorted(HOST_CASES))
+def test_host_address_messages(case, tmp_path, update_golden):
+    args, code = HOST_CASES[case]
+    done = run_cli("firmware", ROOT / "specs" / "paper_case_study.des", *args, cwd=tmp_path)
+    assert done.returncode == code, done.stderr
+    check_golden(CASES / f"{case}.err", done.stderr, update_golden)
+    written = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("main.py"))
+    assert written == ([f"out/robot{k}/main.py" for k in (1, 2, 3)] if code == 0 else [])
+    if code == 0:  # the program connects where the command said
+        program = (tmp_path / "out" / "robot1" / "main.py").read_text(encoding="utf-8")
+        want = dict(zip(args[2::2], args[3::2])).get("--host", "127.0.0.1")
+        assert f"HOST = {json.dumps(want)}" in program
 
 
 def test_a_spec_without_robots_is_an_error_not_a_traceback(tmp_path):

@@ -248,11 +248,33 @@ def test_no_task_and_unknown_sides_are_diagnostics(tmp_path):
     assert [d.code for d in err.value.diagnostics] == ["E808"]
 
 
+def test_the_host_address_must_suit_the_transport(tmp_path):
+    model = case_study_model()
+    warnings: list = []
+    generate_firmware(model, tmp_path / "a", warnings=warnings)  # no host block: 127.0.0.1
+    assert [d.code for d in warnings] == ["W801"]
+    for host in ("192.168.0.10", "robots-host.local"):
+        warnings = []
+        generate_firmware(model, tmp_path / "b", host=host, warnings=warnings)
+        assert warnings == []
+    for host in ("localhost", "::1", "127.0.1.1"):
+        warnings = []
+        generate_firmware(model, tmp_path / "c", host=host, warnings=warnings)
+        assert [d.code for d in warnings] == ["W801"], host
+    for host in ("192.168.1.5", "00:1A:7D:DA:71", "00:1A:7D:DA:71:1G", "001A7DDA7113"):
+        with pytest.raises(DiagnosticError) as err:
+            generate_firmware(model, tmp_path / "d", transport="bluetooth", host=host)
+        assert [d.code for d in err.value.diagnostics] == ["E809"], host
+    warnings = []
+    generate_firmware(model, tmp_path / "e", transport="bluetooth", host="00:1a:7D:DA:71:13", warnings=warnings)
+    assert warnings == []
+
+
 def test_every_firmware_code_is_catalogued_and_tested():
     from lookahead_dsl.diagnostics.codes import FIRMWARE as CODES
 
     source = (ROOT / "lookahead_dsl" / "codegen" / "firmware.py").read_text(encoding="utf-8")
-    used = set(re.findall(r'Diagnostic\(\s*"(E8\d\d)"', source))
+    used = set(re.findall(r'Diagnostic\(\s*"([EW]8\d\d)"', source))
     assert used == set(CODES)
     tests = "".join(p.read_text(encoding="utf-8") for p in (ROOT / "tests").glob("test_firmware_*.py"))
     assert {c for c in CODES if f'"{c}"' in tests or f"[{c}]" in tests} == set(CODES)

@@ -16,6 +16,7 @@ from tests.firmware_sim import (
 from tests.firmware_support import case_study_model, route
 
 SPEEDUP = 25.0
+BT_ADDRESS = "00:17:E9:00:00:01"  # the fake brick reaches its host over loopback whatever the address
 # Long heartbeats, so that a busy machine never looks like a silent link.
 QUIET = Host(heartbeat=10.0)
 
@@ -27,7 +28,8 @@ def run(model: Model, robot_id: int, script: Script, tmp: Path, world=None,
     robot = model.robot(robot_id)
     host = ScriptedHost(script, mailbox=transport == "bluetooth")
     try:
-        generate_firmware(model, tmp / "fw", transport=transport, port=host.port, token=token)
+        address = BT_ADDRESS if transport == "bluetooth" else None
+        generate_firmware(model, tmp / "fw", transport=transport, host=address, port=host.port, token=token)
         wh, task, layout = model.warehouse, robot.tasks[0], model.layout
         x, y = cell_xy(wh, task, wh.waiting, layout.cell_mm, layout.parking_side, layout.delivery_side)
         heading = HEADING_DEG[OPPOSITE[layout.parking_side]]

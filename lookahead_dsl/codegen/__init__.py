@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .firmware import generate_firmware, render_robot
+from .firmware import BLUETOOTH_FORM, generate_firmware, is_bluetooth_address, render_robot
 
 STUBS = Path(__file__).resolve().parent / "stubs"
 
-__all__ = ["generate_firmware", "render_robot", "STUBS"]
+__all__ = ["BLUETOOTH_FORM", "generate_firmware", "is_bluetooth_address", "render_robot", "STUBS"]

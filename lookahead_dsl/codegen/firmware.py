@@ -9,7 +9,9 @@ version or absolute path reaches a file.
 
 from __future__ import annotations
 
+import ipaddress
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path, PurePath
 
@@ -29,6 +31,27 @@ class Connection:
     port: int
     heartbeat_ms: int
     token: str | None = None  # one token for every robot, overriding the spec
+
+
+# A Bluetooth address: six hex pairs, as the brick's `connect` takes it.
+BLUETOOTH_ADDRESS = re.compile(r"[0-9A-Fa-f]{2}(?::[0-9A-Fa-f]{2}){5}")
+BLUETOOTH_FORM = "six hex pairs separated by colons, e.g. 00:1A:7D:DA:71:13"
+
+
+def is_bluetooth_address(text: str) -> bool:
+    """Whether ``text`` is a Bluetooth address (``00:1A:7D:DA:71:13``)."""
+    return BLUETOOTH_ADDRESS.fullmatch(text) is not None
+
+
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` names the machine it is used on (``127.0.0.1``,
+    ``localhost``, ``::1``): from a brick, the brick itself."""
+    if host.lower() in ("localhost", "localhost.localdomain"):
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
 
 
 def _environment() -> jinja2.Environment:
@@ -78,13 +101,29 @@ def connection(model: Model, transport=None, host=None, port=None, token=None) -
     if not 0 < int(chosen_port) < 65536:
         raise DiagnosticError(Diagnostic(
             "E803", f"port {chosen_port} is out of range", None, "use a port in 1..65535"))
+    address = host if host is not None else model.host.address
+    if chosen == "bluetooth" and not is_bluetooth_address(address):
+        raise DiagnosticError(Diagnostic(
+            "E809", f"the host address `{address}` is not a Bluetooth address", None,
+            f"give the host's Bluetooth adapter address, {BLUETOOTH_FORM} "
+            "(`host { address \"...\" }` in the spec, or --host)"))
     return Connection(
         transport=chosen,
-        host=host if host is not None else model.host.address,
+        host=address,
         port=int(chosen_port),
         heartbeat_ms=max(1, round(model.host.heartbeat * 1000)),
         token=token,
     )
+
+
+def connection_warnings(conn: Connection) -> list[Diagnostic]:
+    """W801 when the robots would connect to an address of their own brick."""
+    if conn.transport != "tcp" or not is_loopback(conn.host):
+        return []
+    return [Diagnostic(
+        "W801", f"the programs connect to the host at {conn.host}, which on a brick is the brick itself",
+        None, "give the address of the machine that runs `lookahead serve`: "
+        "`host { address \"192.168.0.10\" }` in the spec, or --host", severity="warning")]
 
 
 def _check_calibration(robot: Robot) -> list[Diagnostic]:
@@ -211,14 +250,17 @@ def render_robot(model: Model, robot: Robot, conn: Connection) -> dict[str, str]
 
 
 def generate_firmware(model: Model, out_dir, transport=None, host=None, port=None,
-                      token=None) -> list[Path]:
+                      token=None, warnings: list[Diagnostic] | None = None) -> list[Path]:
     """Write ``out_dir/robotK/main.py`` and ``README.md`` for every robot.
 
     ``transport`` ("tcp" or "bluetooth"), ``host``, ``port`` and ``token``
-    override the spec's host settings.  Returns the written paths, sorted.
+    override the spec's host settings.  Returns the written paths, sorted;
+    ``warnings`` (if given) receives what deserves a look (W801).
     """
     check_model(model)
     conn = connection(model, transport, host, port, token)
+    if warnings is not None:
+        warnings.extend(connection_warnings(conn))
     out = Path(out_dir)
     written = []
     for robot in fleet(model):

@@ -10,7 +10,7 @@ raised by its own stages only and that every code is raised somewhere.
   run, E6xx automata, E7xx compositions, W0xx warnings (they do not fail
   ``check``); each has a golden case in ``tests/cases/check/``;
 - ``warehouse`` (the robot models and the plant): E45x, W40x;
-- ``firmware`` (codegen/): E80x;
+- ``firmware`` (codegen/): E80x, W80x;
 - ``host`` (host/ and ``lookahead serve``): E85x;
 - ``files`` (export/ and the command line's readers and writers): E9xx, W9xx.
 """
@@ -117,6 +117,8 @@ FIRMWARE: dict[str, str] = {
     "E806": "two devices share a port",
     "E807": "robot without a task",
     "E808": "unknown parking or delivery side",
+    "E809": "not a Bluetooth address",
+    "W801": "host address the brick cannot reach",
 }
 HOST: dict[str, str] = {
     "E851": "run log of another spec",
