@@ -39,7 +39,8 @@ def _run_check(case: Path, capsys) -> tuple[int, str, str]:
     finally:
         os.chdir(cwd)
     out = capsys.readouterr()
-    return status, out.out, out.err
+    # An absolute path (a missing include's) names the checkout as <ROOT>.
+    return status, out.out, out.err.replace(str(ROOT), "<ROOT>")
 
 
 @pytest.mark.parametrize("case", CASE_FILES, ids=[c.stem for c in CASE_FILES])

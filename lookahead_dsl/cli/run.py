@@ -70,7 +70,7 @@ def run(args) -> int:
         if start is not None:
             _no_shared_cell(sup, start)
     except ValueError as exc:
-        return _usage(f"--at {args.at}: {exc}" if args.at else str(exc))
+        return _usage(_placement_problems(args.at, exc) if args.at else str(exc))
     timing = not args.no_timing
     with ProgressBar(enabled=not args.json) as bar:
         printer = _EventPrinter(sup, timing, bar.say) if not args.json else None
@@ -97,6 +97,14 @@ def run(args) -> int:
     elif printer is not None:
         printer.summary(result)
     return 1 if result.outcome == "blocked" else 0
+
+
+def _placement_problems(at: str, exc: ValueError) -> str:
+    """``--at``'s problems: on one line, or one a line when there are several."""
+    problems = getattr(exc, "problems", (str(exc),))
+    if len(problems) == 1:
+        return f"--at {at}: {problems[0]}"
+    return f"--at {at}: {len(problems)} problems\n" + "\n".join(f"  {p}" for p in problems)
 
 
 def _no_shared_cell(sup, state) -> None:

@@ -125,6 +125,23 @@ def _names(robots: Sequence[int]) -> str:
     return "robot " + rs[0] if len(rs) == 1 else "robots " + ", ".join(rs[:-1]) + " and " + rs[-1]
 
 
+def explain_empties(sups: Sequence[GroupSupervisor], n: int, reading: str,
+                    attitude: str) -> tuple[tuple[int, ...], str]:
+    """(robots involved, why) for the groups whose SUP(q) is empty: the
+    conservative attitude's reason is said once for all the groups it stops."""
+    stopped = [g for g in sups if not g.any_marked and attitude == "conservative"]
+    found = [explain_empty(g, n, reading, attitude) for g in sups if g not in stopped]
+    if len(stopped) == 1:
+        found.insert(0, explain_empty(stopped[0], n, reading, attitude))
+    elif stopped:
+        robots = tuple(sorted(r for g in stopped for r in g.robots))
+        sets = ["{" + ", ".join(map(str, sorted(g.robots))) + "}" for g in stopped]
+        groups = ", ".join(sets[:-1]) + " and " + sets[-1]
+        found.insert(0, (robots, f"{_names(robots)}: with the conservative attitude only delivery counts as "
+                                 f"marked, and none of the groups {groups} can deliver within {n} steps"))
+    return tuple(sorted({r for inv, _ in found for r in inv})), "; ".join(w for _, w in found)
+
+
 def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> tuple[tuple[int, ...], str]:
     """(robots involved, why) for a group whose SUP(q) is empty."""
     p = sup

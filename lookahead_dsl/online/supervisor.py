@@ -19,7 +19,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from ..automata import BudgetExceeded
 from ..semantics.model import Model
-from .blocking import Completion, describe_completion, explain_empty
+from .blocking import Completion, describe_completion, explain_empties
 from .conflicts import MutexTable, conflict_groups
 from .guard import CompletionGuard
 from .product import horizon_product, window_product
@@ -128,20 +128,23 @@ class OnlineSupervisor:
         An entry is a cell (0 waiting, the delivery cell delivered), ``"cell:n"``
         or ``(cell, n)`` for the n-th occurrence along the robot's tasks.
         Raises ``ValueError`` naming the robot for a wrong count, a cell off
-        the robot's paths or a bare cell that occurs more than once.
+        the robot's paths or a bare cell that occurs more than once; every
+        problem of ``entries`` at once (:class:`PlacementError`, a ``ValueError``).
         """
         ids = self.robot_ids
+        problems = []
         if len(entries) != len(ids):
-            raise ValueError(f"expected {len(ids)} cells (robots {', '.join(map(str, ids))}), "
-                             f"got {len(entries)}")
+            problems.append(f"expected {len(ids)} cells (robots {', '.join(map(str, ids))}), got {len(entries)}")
         out = []
         for rid, entry in zip(ids, entries):
-            cell, occ = _entry(entry)
             try:
+                cell, occ = _entry(entry)
                 out.append(self._models[rid].state_of(cell, occ))
             except ValueError as exc:
                 msg = str(exc)
-                raise ValueError(msg if f"robot {rid}" in msg else f"robot {rid}: {msg}") from None
+                problems.append(msg if f"robot {rid}" in msg else f"robot {rid}: {msg}")
+        if problems:
+            raise PlacementError(problems)
         return tuple(out)
 
     def cells(self, state: Sequence[int]) -> tuple[int, ...]:
@@ -248,8 +251,7 @@ class OnlineSupervisor:
         s = self.settings
         empty = [g for g in sups if g.size == 0]
         if empty:
-            found = [explain_empty(g, n, s.reading, s.attitude) for g in empty]
-            return (tuple(sorted({r for inv, _ in found for r in inv})), "; ".join(w for _, w in found))
+            return explain_empties(empty, n, s.reading, s.attitude)
         stuck = tuple(r for g in sups for r in g.robots)
         return stuck, "no robot has a move inside its window (every robot is at a dead end)"
 
@@ -302,6 +304,14 @@ class OnlineSupervisor:
         if ga[0] is not gb[0]:
             return True  # independent groups: the moves commute
         return ga[0].both_orders(a, b)
+
+
+class PlacementError(ValueError):
+    """What is wrong with the cells given for the robots, every problem."""
+
+    def __init__(self, problems: Sequence[str]):
+        self.problems = tuple(problems)
+        super().__init__("; ".join(self.problems))
 
 
 def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:

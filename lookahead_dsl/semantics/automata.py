@@ -234,7 +234,9 @@ def _arguments(op: str, call: Call, defined: dict[str, Span], later: dict[str, S
         wanted = [kinds[min(i, len(kinds) - 1)] for i in range(len(call.args))]
         wrong = any((k == "e") != isinstance(a, EventList) for k, a in zip(wanted, call.args))
     if wrong:
-        report.error("E703", f"`{op}` takes {SIGNATURES[op]}", call.span)
+        report.error("E703", f"`{op}` takes {SIGNATURES[op]}", call.span,
+                     f"it was given {_given(call.args)}; an automaton is named (`MACH1`), "
+                     "a list of events is bracketed (`[11, 13]`)")
         return None
     out: list[str | tuple[int, ...]] = []
     failed = False
@@ -245,6 +247,15 @@ def _arguments(op: str, call: Call, defined: dict[str, Span], later: dict[str, S
         else:
             out.append(found)
     return None if failed else out
+
+
+def _given(args) -> str:
+    """What a call was given, in words: ``2 automata and 1 event list``."""
+    lists = sum(isinstance(a, EventList) for a in args)
+    names = len(args) - lists
+    parts = [f"{names} automat{'on' if names == 1 else 'a'}"] if names else []
+    parts += [f"{lists} event list{'s' if lists != 1 else ''}"] if lists else []
+    return " and ".join(parts) or "nothing"
 
 
 def _automaton_ref(word: Word, defined: dict[str, Span], later: dict[str, Span], report: Report) -> str | None:

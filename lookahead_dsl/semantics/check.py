@@ -30,8 +30,14 @@ def check_text(text: str, file: str = "<string>") -> tuple[Model | None, list[Di
         statements = files.gather(file, text, report)
     except DiagnosticError as exc:
         return None, report.sorted() + list(exc.diagnostics)
+    if any(d.code in UNREAD for d in report.diagnostics):
+        return None, report.sorted()  # what follows would report what the missing file defines
     model = build(file, statements, report)
     return (None if report.has_errors else model), report.sorted()
+
+
+# Includes that could not be read: the checks stop after them.
+UNREAD = ("E101", "E102")
 
 
 def check_file(path: str) -> tuple[Model | None, list[Diagnostic]]:

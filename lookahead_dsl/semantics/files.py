@@ -17,13 +17,18 @@ from ..syntax.nodes import IncludeStmt, Statement
 from .report import Report
 
 
-def read_source(path: str, at: Span | None = None) -> str:
-    """The text of ``path``; :class:`DiagnosticError` (E101/E102) if unreadable."""
+def read_source(path: str, at: Span | None = None, written: str | None = None) -> str:
+    """The text of ``path``; :class:`DiagnosticError` (E101/E102) if unreadable.
+    ``at`` and ``written`` are the include that names it, and how."""
     try:
         data = open(path, "rb").read()
     except FileNotFoundError:
-        code = "E102" if at is not None else "E101"
-        raise DiagnosticError(Diagnostic(code, f"cannot find `{path}`", at)) from None
+        if at is None:
+            raise DiagnosticError(Diagnostic("E101", f"cannot find `{path}`", at)) from None
+        raise DiagnosticError(Diagnostic(
+            "E102", f"cannot find `{written or path}`: there is no {os.path.abspath(path)}", at,
+            "an include is relative to the folder of the file that includes it; "
+            "the checks stop here, as what it would define is missing")) from None
     except OSError as exc:
         raise DiagnosticError(Diagnostic("E101", f"cannot read `{path}`: {exc.strerror}", at)) from None
     if data.startswith(codecs.BOM_UTF8):  # a byte order mark (Windows editors) is not part of the text
@@ -70,7 +75,7 @@ def _include(path: str, statement: IncludeStmt, report: Report, stack: list[str]
         return []
     seen.add(target)
     try:
-        text = read_source(target, at)
+        text = read_source(target, at, statement.path)
     except DiagnosticError as exc:
         for d in exc.diagnostics:
             report.error(d.code, d.message, d.span, d.hint)

@@ -111,6 +111,8 @@ def in_grid(cell: int, size: int, span: Span, report: Report, what: str = "cell"
     """True for a grid cell; E301 otherwise."""
     if 1 <= cell <= size:
         return True
-    report.error("E301", f"{what} {cell} is outside the grid (cells are 1..{size})", span)
+    report.error("E301", f"{what} {cell} is outside the grid (cells are 1..{size})", span,
+                 f"grid cells are numbered 1..{size} row by row from the top left; the waiting area and "
+                 "the delivery are not grid cells (`waiting N` and `delivery N` name them)")
     return False
 

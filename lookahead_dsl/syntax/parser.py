@@ -96,7 +96,7 @@ def _run(text: str, file: str):
             found.append(token)
         raw = interactive.feed_eof(found[-1] if found else None)
     except UnexpectedInput as exc:
-        raise DiagnosticError(syntax_diagnostic(exc, text, file)) from None
+        raise DiagnosticError(syntax_diagnostic(exc, text, file, found)) from None
     return raw, found, list(COMMENTS.comments)
 
 
@@ -121,13 +121,17 @@ def _glued_word(token: Token, text: str, file: str, interactive) -> Diagnostic:
     return Diagnostic("E005", f"unknown word `{word}`: expected {_expected(expected)}", span, hint)
 
 
-def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
-    """The user-facing diagnostic for a lark syntax error."""
+def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str, found: list[Token] | None = None) -> Diagnostic:
+    """The user-facing diagnostic for a lark syntax error (``found``: the
+    tokens before it, to tell a block left open)."""
     if isinstance(exc, UnexpectedCharacters):
         return _bad_character(exc, text, file)
     assert isinstance(exc, UnexpectedToken)
     token = exc.token
     names = _acceptable(text, token_offsets(token)[0] if token.type != "$END" else None) or exc.expected
+    unclosed = _unclosed(found or [], token, names, text, file)
+    if unclosed is not None:
+        return unclosed
     expected = _expected(names)
     mistake = _mistake(exc)
     if token.type == "$END":
@@ -141,6 +145,75 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
     if token.type == "NAME":
         hint = did_you_mean(str(token), _keywords(names))
     return Diagnostic("E001", f"unexpected {_describe(token)}: expected {expected}", span, hint)
+
+
+def _unclosed(found: list[Token], token: Token, names, text: str, file: str) -> Diagnostic | None:
+    """A new statement (or the end of the file) where a `}` would close a
+    block still open: the error names the block and points at both places."""
+    if "RBRACE" not in names or not (token.type == "$END" or _fits_after_brace(text, token)):
+        return None
+    opened = _open_block(found)
+    if opened is None:
+        return None
+    brace, what = opened
+    note = ((_opener_span(found, brace, file), "the block opened here is not closed"),)
+    if token.type == "$END":
+        return Diagnostic("E003", f"the file ends inside the `{what}` block: it is not closed",
+                          _end_span(text, file), f"add `}}` at the end to close the `{what}` block", notes=note)
+    at = token_span(file, token)
+    return Diagnostic("E001", f"unexpected `{token}`: the `{what}` block before it is not closed", at,
+                      f"add `}}` to close the `{what}` block before line {at.line}", notes=note)
+
+
+def _fits_after_brace(text: str, token: Token) -> bool:
+    """Whether ``token`` would be accepted had a `}` come before it: the
+    parse replayed up to it, a `}` fed in, and the parser asked."""
+    interactive = lark_parser().parse_interactive(text)
+    pos = token_offsets(token)[0]
+    try:
+        for tok in interactive.iter_parse():
+            if token_offsets(tok)[0] >= pos:
+                break
+    except UnexpectedInput:  # the lexer refused the token: the parse stands just before it
+        pass
+    try:
+        interactive.feed_token(Token("RBRACE", "}"))
+        return token.type in interactive.accepts()
+    except UnexpectedInput:
+        return False
+
+
+def _open_block(found: list[Token]) -> tuple[int, str] | None:
+    """The index of the innermost `{` of ``found`` left open, and its opener
+    in words (``robot 1``, ``warehouse``, ``automaton A``)."""
+    stack: list[int] = []
+    for k, tok in enumerate(found):
+        if tok.type == "LBRACE":
+            stack.append(k)
+        elif tok.type == "RBRACE" and stack:
+            stack.pop()
+    if not stack:
+        return None
+    k = stack[-1]
+    start = _opener_start(found, k)
+    return k, " ".join(str(t) for t in found[start:k])
+
+
+def _opener_start(found: list[Token], brace: int) -> int:
+    """Where the words that open the block at ``brace`` begin: its keyword
+    (at most three words back), else the word just before it."""
+    for j in range(brace - 1, max(brace - 4, -1), -1):
+        if _keyword(found[j].type) is not None:
+            return j
+    return max(brace - 1, 0)
+
+
+def _opener_span(found: list[Token], brace: int, file: str) -> Span:
+    """From the block's first word to its `{` when they share a line, else the `{`."""
+    first, last = token_span(file, found[_opener_start(found, brace)]), token_span(file, found[brace])
+    if first.line != last.line:
+        return last
+    return Span(file, first.line, first.col, last.end_line, last.end_col)
 
 
 def _bad_character(exc: UnexpectedCharacters, text: str, file: str) -> Diagnostic:
