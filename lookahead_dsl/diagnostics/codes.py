@@ -37,6 +37,8 @@ LANGUAGE: dict[str, str] = {
     "E003": "unexpected end of file",
     "E004": "unclosed string",
     "E005": "unknown word",
+    "E006": "number too long",
+    "E007": "too many tokens",
     # files, names, constants, settings
     "E101": "cannot read file",
     "E102": "included file not found",
@@ -52,6 +54,8 @@ LANGUAGE: dict[str, str] = {
     "E112": "bad setting value",
     "E113": "value out of range",
     "E114": "used before it is defined",
+    "E115": "includes nested too deep",
+    "E116": "list too large",
     # robots
     "E201": "unknown robot",
     "E202": "duplicate robot",
@@ -135,6 +139,10 @@ FILES: dict[str, str] = {
     "E907": "text before the first section",
     "E908": "too many events for TCT",
     "E910": "product over the budget",
+    "E911": "trace is not JSON",
+    "E912": "trace nested too deep",
+    "E913": "bad trace field",
+    "E914": "trace of another spec",
     "W901": "events renumbered for TCT",
 }
 FAMILIES: dict[Family, dict[str, str]] = {

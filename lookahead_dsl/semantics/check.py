@@ -37,7 +37,7 @@ def check_text(text: str, file: str = "<string>") -> tuple[Model | None, list[Di
 
 
 # Includes that could not be read: the checks stop after them.
-UNREAD = ("E101", "E102")
+UNREAD = ("E101", "E102", "E115")
 
 
 def check_file(path: str) -> tuple[Model | None, list[Diagnostic]]:
