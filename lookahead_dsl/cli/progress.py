@@ -36,7 +36,8 @@ class ProgressBar:
         self.out = out or sys.stdout
         self.delay = DELAY if delay is None else delay
         self.enabled = enabled and _isatty(self.stream) and _isatty(self.out)
-        self.stage, self.done, self.total, self.unit, self.phase = "", 0, None, "", ""
+        self.stage, self.done, self.unit, self.phase = "", 0, "", ""
+        self.total: int | None = None
         self._start = time.perf_counter()
         self._last = float("-inf")
         self._stop = threading.Event()

@@ -215,7 +215,7 @@ class _Stages:
 def _robot_models(model: Model, tick: Progress) -> list[RobotModel]:
     """Every robot's model, in robot order, with a tick before each."""
     robots = sorted(model.robots, key=lambda r: r.id)
-    out = []
+    out: list[RobotModel] = []
     for r in robots:
         tick(Tick("robots", len(out), len(robots), unit=""))
         out.append(robot_model(model, r))
