@@ -18,20 +18,29 @@ from .automata import (  # noqa: E402
     BudgetExceeded,
     Truncation,
     allevents,
+    complement,
     condat,
     coreachable,
     is_controllable,
     is_nonblocking,
     isomorph,
     meet,
+    minstate,
+    missing_events,
+    natobs,
+    non_trim_states,
     nonconflict,
+    observer_violation,
     parity_renumbering,
+    project,
     product_size,
     reachable,
     relabel,
     selfloop,
     subautomaton,
     supcon,
+    supnorm,
+    supreduce,
     sync,
     trim,
     truncate,
@@ -41,34 +50,58 @@ __all__ += [
     "BudgetExceeded",
     "Truncation",
     "allevents",
+    "complement",
     "condat",
     "coreachable",
     "is_controllable",
     "is_nonblocking",
     "isomorph",
     "meet",
+    "minstate",
+    "missing_events",
+    "natobs",
+    "non_trim_states",
     "nonconflict",
+    "observer_violation",
     "parity_renumbering",
+    "project",
     "product_size",
     "reachable",
     "relabel",
     "selfloop",
     "subautomaton",
     "supcon",
+    "supnorm",
+    "supreduce",
     "sync",
     "trim",
     "truncate",
 ]
 
 
-# --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+# --- files: TCT ADS, libFAUDES .gen, DOT -----------------------------------
 # read_ads(path) -> Automaton (tolerant; DiagnosticError E901-E907 on bad input);
+# read_gen(path) (E901, E921-E925); read_automaton(path) by the suffix;
 # write_ads(g, path) -> AdsExport (path, state map, event map, warnings), writes
-# NAME.json beside; write_dot(g, path); write_gen(g, path) for libFAUDES.
+# NAME.json beside; write_gen(g, path) for libFAUDES; write_dot(g, path).
 
-from .export.ads import AdsExport, ads_text, parse_ads, read_ads, write_ads  # noqa: E402
 from .export.dot import dot_text, write_dot  # noqa: E402
-from .export.gen import gen_text, write_gen  # noqa: E402
+from .formats import (  # noqa: E402
+    AdsExport,
+    ads_text,
+    condat_text,
+    gen_event_name,
+    gen_text,
+    is_gen,
+    parse_ads,
+    parse_gen,
+    read_ads,
+    read_automaton,
+    read_condat,
+    read_gen,
+    write_ads,
+    write_gen,
+)
 
 __all__ += [
     "AdsExport",
@@ -78,10 +111,16 @@ __all__ += [
     "write_ads",
     "dot_text",
     "write_dot",
+    "gen_event_name",
     "gen_text",
+    "is_gen",
+    "parse_gen",
+    "read_gen",
+    "read_automaton",
+    "read_condat",
+    "condat_text",
     "write_gen",
 ]
-
 
 
 # --- language: load, check, format ------------------------------------------

@@ -196,6 +196,12 @@ TCT_READERS = [
     ["condat", "{tmp}/OUT.TXT", "{good}", "{bad}"],
     ["selfloop", "{out}", "{bad}", "11"],
     ["allevents", "{out}", "{bad}"],
+    ["project", "{out}", "{bad}", "11"],
+    ["minstate", "{out}", "{bad}"],
+    ["complement", "{out}", "{bad}", "11"],
+    ["supnorm", "{out}", "{good}", "{bad}", "11"],
+    ["supreduce", "{out}", "{good}", "{bad}", "{tmp}/D.TXT"],
+    ["natobs", "{out}", "{tmp}/EXT.ADS", "{bad}", "11"],
 ]
 
 
@@ -210,8 +216,9 @@ def test_bad_ads_section(case, tmp_path):
 
 @pytest.mark.parametrize("argv", TCT_READERS, ids=[a[0] for a in TCT_READERS])
 @pytest.mark.parametrize("bad", ["missing", "folder", "binary"])
-def test_every_tct_procedure_reports_a_bad_input(argv, bad, tmp_path):
-    path = tmp_path / "BAD.ADS"
+@pytest.mark.parametrize("suffix", [".ADS", ".gen"])
+def test_every_tct_procedure_reports_a_bad_input(argv, bad, suffix, tmp_path):
+    path = tmp_path / f"BAD{suffix}"
     if bad == "folder":
         path.mkdir()
     elif bad == "binary":

@@ -65,7 +65,7 @@ def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None,
         clock = time.perf_counter()
         if bar:
             bar.update("automata")
-        named = evaluate_named(model)
+        named = evaluate_named(model, warnings)
         data["automata"] = {name: _size(g) for name, g in named.items()}
         seconds["automata"] = time.perf_counter() - clock
         if rows:
@@ -76,9 +76,10 @@ def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None,
     return data, warnings
 
 
-def evaluate_named(model: Model) -> dict[str, Any]:
-    """Every named automaton of a generic spec (the language's evaluator)."""
-    return dict(api.evaluate(model))
+def evaluate_named(model: Model, warnings: list[Diagnostic] | None = None) -> dict[str, Any]:
+    """Every named automaton of a generic spec (the language's evaluator);
+    ``warnings`` collects what supcon finds suspicious in its inputs."""
+    return dict(api.evaluate(model, warnings))
 
 
 def run(args) -> int:

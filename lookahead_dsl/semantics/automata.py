@@ -15,7 +15,8 @@ from .options import ROLES, spelled
 from .report import Report
 from .values import MAX_RANGE, list_span, reserve
 
-# op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events.
+# op -> argument kinds: "a" an automaton, "a+" one or more, "e" a list of events,
+# "e?" an optional last list of events.
 OPS: dict[str, tuple[str, ...]] = {
     "sync": ("a+",),
     "meet": ("a+",),
@@ -23,10 +24,20 @@ OPS: dict[str, tuple[str, ...]] = {
     "trim": ("a",),
     "selfloop": ("a", "e"),
     "allevents": ("a",),
+    "project": ("a", "e"),
+    "minstate": ("a",),
+    "complement": ("a", "e?"),
+    "supnorm": ("a", "a", "e"),
+    "supreduce": ("a", "a"),
+    "natobs": ("a", "e"),
 }
 SIGNATURES = {
     "sync": "sync(A, B, ...)", "meet": "meet(A, B, ...)", "supcon": "supcon(PLANT, SPEC)",
     "trim": "trim(A)", "selfloop": "selfloop(A, [EVENTS])", "allevents": "allevents(A)",
+    "project": "project(A, [NULL EVENTS])", "minstate": "minstate(A)",
+    "complement": "complement(A) or complement(A, [EXTRA EVENTS])",
+    "supnorm": "supnorm(SPEC, PLANT, [NULL EVENTS])", "supreduce": "supreduce(PLANT, SUPERVISOR)",
+    "natobs": "natobs(A, [IMAGE EVENTS])",
 }
 
 
@@ -235,6 +246,9 @@ def _arguments(op: str, call: Call, defined: dict[str, Span], later: dict[str, S
                alphabet: Alphabet) -> list[str | tuple[int, ...]] | None:
     report = alphabet.report
     kinds = OPS[op]
+    if kinds[-1] == "e?":
+        kinds = kinds if len(call.args) == len(kinds) else kinds[:-1]
+        kinds = tuple(k.rstrip("?") for k in kinds)
     wrong = len(call.args) != len(kinds) if kinds[-1] != "a+" else not call.args
     if not wrong:
         wanted = [kinds[min(i, len(kinds) - 1)] for i in range(len(call.args))]
