@@ -108,13 +108,18 @@ def _placement_problems(at: str, exc: ValueError) -> str:
 
 
 def _no_shared_cell(sup, state) -> None:
-    """``ValueError`` when ``--at`` puts two robots in one cell they may not share."""
-    ids = sup.robot_ids
-    cells = sup.cells(state)
-    for i, (a, cell) in enumerate(zip(ids, cells)):
-        for b, other in zip(ids[i + 1:], cells[i + 1:]):
-            if cell == other and sup.mutex.clash(a, b, cell):
-                raise ValueError(f"robots {a} and {b} are both at cell {cell}")
+    """``ValueError`` when ``--at`` puts two robots in one cell they may not
+    share, or more robots in a zone than it holds."""
+    placed = list(zip(sup.robot_ids, sup.cells(state)))
+    for k, (a, cell) in enumerate(placed):
+        crowd = sup.mutex.crowds(a, cell, placed[:k])
+        if not crowd:
+            continue
+        same = [b for b, other in placed[:k] if other == cell and b in crowd]
+        if same:
+            raise ValueError(f"robots {same[0]} and {a} are both at cell {cell}")
+        ids = ", ".join(str(b) for b in crowd)
+        raise ValueError(f"robots {ids} and {a} are in one zone at once, more than its capacity")
 
 
 def _moves_left(sup, start) -> int:

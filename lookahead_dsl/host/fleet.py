@@ -14,8 +14,10 @@ choice order, at the state q of the events fired so far:
 
 1. the event is in gamma(q) of the online supervisor with its blocking guard;
 2. its robot is connected and has no permit outstanding;
-3. its target cell is held by no other robot (every robot holds its cell; a
-   robot with a permit outstanding holds its target too) and is no obstacle;
+3. its target cell is no obstacle, and the robot there breaks no mutex rule
+   with the cells the others hold (every robot holds its cell; a robot with a
+   permit outstanding holds its target too: in a zone, a move in counts from
+   its permit, a move out until its done);
 4. with every move under way, the pair passes the supervisor's
    :meth:`~lookahead_dsl.online.OnlineSupervisor.pair_safe` (both in gamma(q),
    each still in SUP(q) after the other, in both orders);
@@ -154,14 +156,11 @@ class Fleet:
     def exempt(self, cell: int) -> bool:
         return cell in self.sup.mutex.exempt
 
-    def held(self) -> dict[int, int]:
-        """Cell -> robot for every cell a robot stands on or is moving into."""
-        out: dict[int, int] = {}
-        for rid in self.state:
-            out[self.cell(rid)] = rid
-        for p in self.outstanding():
-            out[p.dst] = p.robot
-        return {c: r for c, r in out.items() if not self.exempt(c)}
+    def held(self) -> list[tuple[int, int]]:
+        """(robot, cell) for every cell a robot stands on or is moving into."""
+        out = [(rid, self.cell(rid)) for rid in self.state]
+        out += [(p.robot, p.dst) for p in self.outstanding()]
+        return [(r, c) for r, c in out if not self.exempt(c)]
 
     def held_by(self, rid: int) -> set[int]:
         """The cells robot ``rid`` holds: where it stands, and its target while moving."""
@@ -216,7 +215,7 @@ class Fleet:
                                  sup.robot_model(rid).direction[ev], src, dst))
             moving.append(ev)
             if not self.exempt(dst):
-                held[dst] = rid
+                held.append((rid, dst))
             if not projected_ok:
                 break
         return chosen
@@ -229,7 +228,7 @@ class Fleet:
         return after
 
     def _candidate(self, ev: int, ready: set[int], chosen: list[Permit],
-                   held: dict[int, int]) -> tuple[int, int, int, int] | None:
+                   held: list[tuple[int, int]]) -> tuple[int, int, int, int] | None:
         """(robot, next state, from, to) when rules 2 and 3 let event ``ev`` go."""
         rid = self.sup.robot_of(ev)
         if (rid is None or rid not in ready or self.slots[rid].outstanding is not None
@@ -242,13 +241,12 @@ class Fleet:
         src, dst = rm.cells[self.state[rid]], rm.cells[t]
         return (rid, t, src, dst) if self._free(rid, dst, held) else None
 
-    def _free(self, rid: int, cell: int, held: dict[int, int]) -> bool:
+    def _free(self, rid: int, cell: int, held: list[tuple[int, int]]) -> bool:
         if self.exempt(cell):
             return True
         if cell in self.sup.obstacles:
             return False
-        other = held.get(cell)
-        return other is None or other == rid or not self.sup.mutex.clash(rid, other, cell)
+        return not self.sup.mutex.crowds(rid, cell, held)
 
     def _ordered(self, enabled: Iterable[int]) -> list[int]:
         def left(lab: int) -> int:

@@ -39,13 +39,7 @@ def _marked_copy(g: Automaton, marked) -> Automaton:
 
 
 def _clashes(cells: Sequence[int], ids: Sequence[int], mutex: MutexTable, obstacles) -> bool:
-    for i, a in enumerate(cells):
-        if a in obstacles:
-            return True
-        for j in range(i + 1, len(cells)):
-            if cells[j] == a and mutex.clash(ids[i], ids[j], a):
-                return True
-    return False
+    return any(c in obstacles for c in cells) or not mutex.respects(zip(ids, cells))
 
 
 def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:

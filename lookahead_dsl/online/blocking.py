@@ -69,9 +69,10 @@ def completion_order(
     first: tuple[int, int] | None = None
     while pending:
         for k, (rid, g, cells, s) in enumerate(pending):
-            held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
-            path = free_path(g, cells, s, lambda c: c in obstacles or (
-                c in held and mutex.clash(rid, held[c], c)))
+            others = [(r[0], r[2][r[3]]) for r in pending if r[0] != rid]
+            reach = cells.values() if isinstance(cells, Mapping) else cells
+            blocked = mutex.blocked(rid, set(reach), others) | obstacles
+            path = free_path(g, cells, s, blocked.__contains__)
             if path is not None:
                 order.append(rid)
                 if first is None and path:
@@ -88,7 +89,7 @@ def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int],
     """For each stuck robot, the first cell on its model that another robot or an obstacle holds."""
     out = []
     for rid, g, cells, s in pending:
-        held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
+        others = [(r[0], r[2][r[3]]) for r in pending if r[0] != rid]
         seen = {s}
         todo = deque([s])
         found = None
@@ -100,8 +101,9 @@ def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int],
                 if c in obstacles:
                     found = (rid, c, 0)
                     break
-                if c in held and mutex.clash(rid, held[c], c):
-                    found = (rid, c, held[c])
+                crowd = mutex.crowds(rid, c, others)
+                if crowd:
+                    found = (rid, c, next((r for r, at in others if at == c and r in crowd), crowd[0]))
                     break
                 if t not in seen:
                     seen.add(t)

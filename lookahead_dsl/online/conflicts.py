@@ -1,10 +1,13 @@
-"""Who may not share which cell: the mutex rules, and the conflict graph over windows.
+"""Who may be where: the mutex rules' zones, and the conflict graph over windows.
 
-:class:`MutexTable` answers "may robots a and b be in cell c together?" from
-the model's ``mutex`` rules (waiting and delivery are exempt unless a rule
-lists them).  :func:`conflict_groups` splits robots into independent groups:
-two robots are joined when their windows share a cell at which they clash;
-the groups are the connected components of that graph (networkx).
+:class:`MutexTable` is the model's zones (:mod:`..warehouse.zones`: a
+``cells`` rule makes each cell a zone of capacity 1, a ``zone`` rule one zone
+of capacity K; waiting and delivery are exempt unless a rule lists them), the
+one answer to "may these robots be at these cells at once?" for the product,
+the banker's test and the host.  :func:`conflict_groups` splits robots into
+independent groups: robots are joined when their windows enter one zone and
+there are more of them than the zone holds; the groups are the connected
+components of that graph (networkx).
 """
 
 from __future__ import annotations
@@ -14,22 +17,23 @@ from typing import Iterable, Sequence
 import networkx as nx
 
 from ..semantics.model import Model, Mutex
+from ..warehouse.zones import Zones
 from .window import Window
 
 
-class MutexTable:
-    """The collision relation of a model's mutex rules.
+class MutexTable(Zones):
+    """The zones of a model's mutex rules, with what the product needs fast.
 
-    ``uniform`` is true for the common case (one rule set covering all robots
-    and every cell except the exempt ones); the product then needs only
-    ``cell not in exempt`` per move.
+    ``uniform`` is true for the common case (one rule covering all robots
+    and every cell except the exempt ones, one robot a cell, no zone rule);
+    the product then needs only ``cell not in exempt`` per move.
     """
 
     def __init__(self, rules: Sequence[Mutex], exempt: Iterable[int], cells: Iterable[int] = ()) -> None:
-        self.rules = tuple(rules)
+        super().__init__(rules, cells)
         self.exempt = frozenset(exempt)
-        self.uniform = any(r.cells is None and r.robots is None for r in self.rules)
-        self._grid = frozenset(cells)
+        self.uniform = (any(r.cells is None and r.robots is None and not r.zone for r in rules)
+                        and not any(r.zone for r in rules))
 
     @classmethod
     def of_model(cls, model: Model) -> "MutexTable":
@@ -41,50 +45,33 @@ class MutexTable:
         return cls(model.mutex or (Mutex(),), exempt, grid)
 
     def clash(self, a: int, b: int, cell: int) -> bool:
-        """True when robots ``a`` and ``b`` (ids) may not share ``cell``."""
-        if a == b:
-            return False
-        for r in self.rules:
-            if r.robots is not None and (a not in r.robots or b not in r.robots):
-                continue
-            if r.cells is None:
-                if cell not in self.exempt:
-                    return True
-            elif cell in r.cells:
-                return True
-        return False
+        """True when robots ``a`` and ``b`` (ids) may not both stand on ``cell``."""
+        return a != b and bool(self.crowds(a, cell, ((b, cell),)))
 
     def guarded(self, robot: int) -> bool:
         """True when some rule constrains ``robot`` at all."""
-        return any(r.robots is None or robot in r.robots for r in self.rules)
+        return any(r.applies(robot) for r in self.rules)
 
     def cells_of(self, robot: int, cells: Iterable[int]) -> frozenset[int]:
-        """The cells among ``cells`` where ``robot`` can clash with some robot."""
-        out = set()
-        for c in cells:
-            for r in self.rules:
-                if r.robots is not None and robot not in r.robots:
-                    continue
-                if (r.cells is None and c not in self.exempt) or (r.cells is not None and c in r.cells):
-                    out.add(c)
-                    break
-        return frozenset(out)
+        """The cells among ``cells`` that lie in a zone of a rule on ``robot``."""
+        rules = [r for r in self.rules if r.applies(robot)]
+        return frozenset(c for c in cells if any(c in r.scope for r in rules))
 
 
 def conflict_graph(windows: Sequence[Window], mutex: MutexTable) -> nx.Graph:
-    """Robots as nodes, an edge where two windows share a cell they clash at."""
+    """Robots as nodes; the robots whose windows enter one zone are joined
+    (a path through them) when there are more of them than the zone holds."""
     g = nx.Graph()
     g.add_nodes_from(w.robot for w in windows)
-    seen: dict[int, list[int]] = {}
+    entering: dict[tuple[int, int], list[int]] = {}
     for w in windows:
         a = w.robot
         cells = w.guarded if w.guarded is not None else mutex.cells_of(a, w.cells)
-        for c in cells:
-            others = seen.setdefault(c, [])
-            for b in others:
-                if b != a and mutex.clash(a, b, c):
-                    g.add_edge(a, b)
-            others.append(a)
+        for zone in mutex.zones_of(a, cells):
+            entering.setdefault(zone, []).append(a)
+    for zone, robots in entering.items():
+        if len(robots) > mutex.capacity(zone):
+            g.add_edges_from(zip(robots, robots[1:]))
     return g
 
 

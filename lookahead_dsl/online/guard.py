@@ -61,14 +61,10 @@ class CompletionGuard:
         return got
 
     def free(self, rid: int, s: int, held: dict[int, int]) -> tuple[bool, int | None]:
-        """Can ``rid`` reach delivery from ``s`` avoiding ``held`` (cell -> robot)?"""
+        """Can ``rid`` reach delivery from ``s`` while the robots of ``held``
+        (robot -> cell) stay where they are?"""
         reach = self.reach_cells(rid, s)
-        mx = self.mutex
-        if len(held) < len(reach):
-            blockers = frozenset(c for c, o in held.items() if c in reach and mx.clash(rid, o, c))
-        else:
-            blockers = frozenset(c for c in reach if c in held and mx.clash(rid, held[c], c))
-        blockers |= self.obstacles & reach
+        blockers = self.mutex.blocked(rid, reach, held.items()) | (self.obstacles & reach)
         key = (rid, s, blockers)
         got = self._free.get(key)
         if got is None:
@@ -96,17 +92,13 @@ class CompletionGuard:
         return got
 
     def _held(self, pending: dict[int, int]) -> dict[int, int]:
-        held = {}
-        for r, s in pending.items():
-            c = self._models[r].cells[s]
-            held[c] = r
-        return held
+        return {r: self._models[r].cells[s] for r, s in pending.items()}
 
     def _try_order(self, order: Sequence[int], pending: dict[int, int]) -> Completion | None:
         held = self._held(pending)
         first = None
         for r in order:
-            held.pop(self._models[r].cells[pending[r]], None)
+            held.pop(r, None)
             ok, lab = self.free(r, pending[r], held)
             if not ok:
                 return None
@@ -121,8 +113,7 @@ class CompletionGuard:
         first = None
         while left:
             for r in sorted(left):
-                c = self._models[r].cells[left[r]]
-                held.pop(c, None)
+                c = held.pop(r)
                 ok, lab = self.free(r, left[r], held)
                 if ok:
                     order.append(r)
@@ -130,7 +121,7 @@ class CompletionGuard:
                     if first is None and lab is not None:
                         first = (r, lab)
                     break
-                held[c] = r
+                held[r] = c
             else:
                 stuck = [(r, self._models[r].automaton, self._models[r].cells, s) for r, s in sorted(left.items())]
                 return Completion(None, None, tuple(sorted(left)), _needs(stuck, self.mutex, self.obstacles))

@@ -2,7 +2,8 @@
 
 Product states are tuples of window-local states (one per robot of the
 group).  Exploration starts at q (all locals 0) and never expands a state
-where two robots clash or a robot stands on an obstacle: those are the states
+where the robots overfill a zone of the mutex rules (two robots in one cell,
+or more than a zone's capacity) or a robot stands on an obstacle: those are the states
 K(q) removes, so only the edges into them matter (an uncontrollable edge into
 one makes its source bad at once; a controllable one is simply disabled).
 
@@ -94,8 +95,9 @@ class _Explorer:
                 return False
             others = [i for i, c in enumerate(cells) if c == cell and i != k]
         else:
-            others = [i for i, c in enumerate(cells) if c == cell and i != k
-                      and mx.clash(self.robots[k], self.robots[i], cell)]
+            crowd = set(mx.crowds(self.robots[k], cell, ((r, c) for i, (r, c) in enumerate(zip(self.robots, cells))
+                                                          if i != k and c >= 0)))
+            others = [i for i, r in enumerate(self.robots) if r in crowd]
         if not others:
             return False
         pairs = self.collisions.setdefault(cell, set())

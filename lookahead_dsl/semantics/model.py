@@ -229,14 +229,18 @@ class Robot:
 
 @dataclass(frozen=True)
 class Mutex:
-    """No two robots of ``robots`` (None: all) in one cell of ``cells``
-    (None: every grid cell; waiting and delivery are always exempt unless
-    listed explicitly)."""
+    """At most ``capacity`` robots of ``robots`` (None: all) in one zone of
+    ``cells`` (None: every grid cell; waiting and delivery are always exempt
+    unless listed explicitly).  ``zone``: the cells are one zone (``mutex
+    zone CELLS capacity K``); otherwise each cell is a zone of its own with
+    capacity 1 (``mutex cells CELLS``: no two robots in one cell)."""
 
     cells: frozenset[int] | None = None
     robots: frozenset[int] | None = None
     name: str | None = None
     span: Span | None = _pos()
+    capacity: int = 1
+    zone: bool = False
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,9 @@ def unknown_robot(rid: Num, fleet: Fleet) -> None:
 
 
 def mutex(statement: MutexStmt, fleet: Fleet, names: dict[str, Span]) -> Mutex | None:
-    """``mutex [NAME] cells [except] CELLS [robots IDS]``."""
+    """``mutex [NAME] cells [except] CELLS [robots IDS]``, or ``zone`` in
+    place of ``cells`` and ``capacity K``: one mechanism, a cells rule being
+    a zone per cell of capacity 1."""
     w, report = fleet.warehouse, fleet.report
     name = statement.name.text if statement.name is not None else None
     if statement.name is not None and name is not None:
@@ -48,7 +50,22 @@ def mutex(statement: MutexStmt, fleet: Fleet, names: dict[str, Span]) -> Mutex |
         cells = frozenset(range(1, size + 1)) - rest if rest else None
     else:
         cells = frozenset(listed) if listed else None
-    return Mutex(cells, rids, name, statement.span)
+    capacity = _capacity(statement, fleet)
+    if capacity is None:
+        return None
+    return Mutex(cells, rids, name, statement.span, capacity, statement.capacity is not None)
+
+
+def _capacity(statement: MutexStmt, fleet: Fleet) -> int | None:
+    """A zone's ``capacity K`` (1 for a cells rule); None when it is bad."""
+    if statement.capacity is None:
+        return 1
+    k = fleet.values.number(statement.capacity)
+    if k is not None and k < 1:
+        fleet.report.error("E113", f"a zone's capacity must be at least 1, not {k}", statement.capacity.span,
+                           "`capacity 1` lets one robot into the zone at a time")
+        return None
+    return k
 
 
 def change(statement: ChangeStmt, fleet: Fleet, failed: dict[int, int]) -> list[Change]:

@@ -226,7 +226,8 @@ class RobotStmt:
 
 @dataclass(frozen=True, kw_only=True)
 class MutexStmt:
-    """``mutex [NAME] cells [except] CELLS [robots IDS]``."""
+    """``mutex [NAME] cells [except] CELLS [robots IDS]`` (``capacity`` None),
+    or ``mutex [NAME] zone [except] CELLS capacity K [robots IDS]``."""
 
     kind: ClassVar[str] = "mutex"
     name: Word | None
@@ -234,6 +235,7 @@ class MutexStmt:
     cells: tuple[MutexCell, ...]
     robots: tuple[Num, ...] | None
     span: Span
+    capacity: Num | None = None
 
 
 # -- the lookahead line -----------------------------------------------------------------

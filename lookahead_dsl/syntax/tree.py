@@ -11,7 +11,7 @@ a child raises :class:`GrammarMismatch` instead of building a wrong node.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Sequence, TypeVar
 
 from lark import Token, Transformer, v_args
@@ -348,6 +348,15 @@ class ToNodes(Transformer):
         return MutexStmt(name=None if name is None else self._word(name), exclude=listed.exclude,
                          cells=listed.cells, robots=None if robots is None else _as(_Robots, robots, "mutex").ids,
                          span=self._span(meta))
+
+    def mutex_zone(self, meta: Meta, ch: list[object]) -> MutexStmt:
+        name, cells, capacity, robots = _exactly(ch, 4, "mutex")
+        stmt = self.mutex(meta, [name, cells, robots])
+        return replace(stmt, capacity=_as(Num, capacity, "mutex"))
+
+    def mutex_capacity(self, meta: Meta, ch: list[object]) -> Num:
+        (k,) = _exactly(ch, 1, "capacity")
+        return self._num(k)
 
     def _mutex_cells(self, ch: Sequence[object]) -> tuple[MutexCell, ...]:
         return tuple(self._cell(c) if not isinstance(c, Area) else _mutex_area(c) for c in ch)

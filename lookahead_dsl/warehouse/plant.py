@@ -4,7 +4,8 @@
   alphabets: every combination of robot states is reachable, the paper's
   34 x 25 x 25 = 21,250).
 - The spec K is the plant minus the states that break a ``mutex`` rule (by
-  default: no two robots in one grid cell; the waiting area and the delivery
+  default: no two robots in one grid cell; a zone holds at most its capacity;
+  the waiting area and the delivery
   hold any number), restricted to what stays reachable; every state of K is
   marked.
 - The offline supervisor is TCT's ``supcon(plant, K)``, trim (18,715 states
@@ -26,6 +27,7 @@ from ..automata import Progress as KernelProgress
 from ..diagnostics import Diagnostic
 from ..semantics.model import Model, Mutex
 from .robots import RobotModel, robot_model
+from .zones import Zones
 
 DEFAULT_BUDGET = 2_000_000
 
@@ -70,41 +72,12 @@ class Compiled:
         return out
 
 
-@dataclass(frozen=True)
-class _Rule:
-    """A mutex rule resolved against the robots: robot indices and cells."""
-
-    robots: tuple[int, ...]
-    cells: frozenset[int] | None  # None: every grid cell
-
-
-def mutex_rules(model: Model, robots: Sequence[RobotModel]) -> list[_Rule]:
-    """The model's mutex rules (default: all robots, every grid cell)."""
-    rules = model.mutex or (Mutex(),)
-    ids = [rm.robot for rm in robots]
-    out = []
-    for rule in rules:
-        members = tuple(i for i, r in enumerate(ids) if rule.robots is None or r in rule.robots)
-        out.append(_Rule(members, rule.cells))
-    return out
-
-
-def _cell_conflict(rules: Sequence[_Rule], grid_cells: frozenset[int]):
-    """A function telling whether a tuple of robot cells breaks a rule."""
-
-    def breaks(cells: Sequence[int]) -> bool:
-        for rule in rules:
-            scope = rule.cells if rule.cells is not None else grid_cells
-            seen = set()
-            for i in rule.robots:
-                c = cells[i]
-                if c in scope:
-                    if c in seen:
-                        return True
-                    seen.add(c)
-        return False
-
-    return breaks
+def mutex_zones(model: Model) -> Zones:
+    """The zones of the model's mutex rules (default: no two robots in one
+    grid cell)."""
+    w = model.warehouse
+    grid = range(1, w.rows * w.cols + 1) if w is not None else range(0)
+    return Zones(model.mutex or (Mutex(),), grid)
 
 
 def plant_of(robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET,
@@ -130,11 +103,8 @@ def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel],
     """K: the plant without the states that break a mutex rule, trimmed to
     its reachable part, every state marked; ``progress(states)`` hears of
     the states found every few thousand."""
-    w = model.warehouse
-    grid = frozenset(range(1, w.rows * w.cols + 1)) if w is not None else frozenset()
-    breaks = _cell_conflict(mutex_rules(model, robots), grid)
-    cells = plant_cells(plant, robots)
-    allowed = [not breaks(c) for c in cells]
+    respects = mutex_zones(model).judge([rm.robot for rm in robots])
+    allowed = [respects(c) for c in plant_cells(plant, robots)]
     initial = plant.initial
     if plant.is_empty() or initial is None or not allowed[initial]:
         return Automaton.empty("SPEC", plant.events)
