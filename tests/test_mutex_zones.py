@@ -174,3 +174,12 @@ def test_host_counts_a_move_from_its_permit_to_its_done():
             fleet.apply_done(p.robot, p.seq)
             assert holding(fleet, zone) <= zone.capacity, seed
     assert delivered >= 15
+
+
+def test_a_halt_before_a_full_zone_says_so():
+    model, rms, zone, _ = zoned(1)
+    run = run_supervisor(OnlineSupervisor(model, rms, n=2))
+    assert run.outcome == "blocked"
+    assert ("every way to reach the ends of their 2-step windows puts more robots in a zone than it holds "
+            "(entering cells 7, 8, 10)") in run.reason
+    assert {7, 8, 10} <= zone.cells  # the cells named are the zone's

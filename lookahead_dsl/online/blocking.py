@@ -153,14 +153,20 @@ def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> 
                    f"marked, and they cannot all deliver within {n} steps")
             return p.robots, why
     involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
-                      | {r for rs in p.obstacle_hits.values() for r in rs}) or list(p.robots)
+                      | {r for rs in p.obstacle_hits.values() for r in rs}
+                      | {r for rs in p.crowded.values() for r in rs}) or list(p.robots)
     cells = sorted(p.collisions)
     where = "cell " + str(cells[0]) if len(cells) == 1 else "cells " + ", ".join(map(str, cells))
     scope = (f"the ends of their {n}-step windows" if reading == "window"
              else f"{n} events ahead")
     bits = []
-    if cells:
-        bits.append(f"every way to reach {scope} puts two robots in one cell ({where})")
+    breaches = [f"two robots in one cell ({where})"] if cells else []
+    if p.crowded:
+        entries = sorted(p.crowded)
+        into = "cell " + str(entries[0]) if len(entries) == 1 else "cells " + ", ".join(map(str, entries))
+        breaches.append(f"more robots in a zone than it holds (entering {into})")
+    if breaches:
+        bits.append(f"every way to reach {scope} puts " + " or ".join(breaches))
     if p.obstacle_hits:
         bits.append("blocked cells " + ", ".join(map(str, sorted(p.obstacle_hits))) + " are in the way")
     return tuple(involved), f"{_names(involved)}: " + "; ".join(bits or ["no marked state is reachable"])

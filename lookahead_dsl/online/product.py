@@ -42,6 +42,7 @@ class Product:
     collisions: dict[int, set[tuple[int, int]]] = field(default_factory=dict)
     obstacle_hits: dict[int, set[int]] = field(default_factory=dict)
     topological: bool = True  # every edge goes to a later index
+    crowded: dict[int, set[int]] = field(default_factory=dict)  # entry cell -> robots over a zone's capacity
 
     @property
     def size(self) -> int:
@@ -63,6 +64,7 @@ class _Explorer:
         self.bad: set[int] = set()
         self.collisions: dict[int, set[tuple[int, int]]] = {}
         self.obstacle_hits: dict[int, set[int]] = {}
+        self.crowded: dict[int, set[int]] = {}
 
     def root(self) -> bool:
         """Add q; False (and q marked bad) when q itself is outside K(q)."""
@@ -100,10 +102,14 @@ class _Explorer:
             others = [i for i, r in enumerate(self.robots) if r in crowd]
         if not others:
             return False
-        pairs = self.collisions.setdefault(cell, set())
-        for i in others:
-            a, b = sorted((self.robots[k], self.robots[i]))
-            pairs.add((a, b))
+        same = [i for i in others if cells[i] == cell]
+        if len(same) < len(others):  # a zone over its capacity, not only a shared cell
+            self.crowded.setdefault(cell, set()).update(self.robots[i] for i in others + [k])
+        if same:
+            pairs = self.collisions.setdefault(cell, set())
+            for i in same:
+                a, b = sorted((self.robots[k], self.robots[i]))
+                pairs.add((a, b))
         return True
 
     def expand(self, i: int, allow) -> list[int]:
@@ -131,7 +137,7 @@ class _Explorer:
 
     def product(self, marked: list[bool], topological: bool) -> Product:
         return Product(self.robots, self.windows, self.states, self.succ, marked, self.bad,
-                       self.collisions, self.obstacle_hits, topological)
+                       self.collisions, self.obstacle_hits, topological, self.crowded)
 
 
 def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
@@ -224,7 +230,7 @@ def _drop_pending(ex: _Explorer, exact: list[bool], true_mark):
         if k:
             remap[i] = len(remap)
     new = _Explorer(ex.windows, ex.mutex, ex.unc, ex.obstacles)
-    new.collisions, new.obstacle_hits = ex.collisions, ex.obstacle_hits
+    new.collisions, new.obstacle_hits, new.crowded = ex.collisions, ex.obstacle_hits, ex.crowded
     for i, k in enumerate(keep):
         if k:
             new.add(ex.states[i])

@@ -12,7 +12,7 @@ drives out" until nothing changes.  SUP(q) is what remains reachable from q.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .product import Product
 
@@ -31,6 +31,7 @@ class GroupSupervisor:
     any_marked: bool  # whether the group product had a marked state at all
     collisions: dict[int, set[tuple[int, int]]]
     obstacle_hits: dict[int, set[int]]
+    crowded: dict[int, set[int]] = field(default_factory=dict)  # entry cell -> robots over a zone's capacity
 
     def after(self, label: int, state: int = 0) -> int | None:
         """The surviving product state that ``label`` leads to from ``state``."""
@@ -129,7 +130,7 @@ def supervise(p: Product, uncontrollable: frozenset[int] = frozenset()) -> Group
         enabled.update(_uncontrollable_out(p, uncontrollable))
     edges = {i: tuple(row) for i, row in enumerate(p.succ) if alive[i]}
     return GroupSupervisor(p.robots, edges, size, tuple(sorted(enabled)), any(p.marked),
-                           p.collisions, p.obstacle_hits)
+                           p.collisions, p.obstacle_hits, p.crowded)
 
 
 def _uncontrollable_out(p: Product, unc: frozenset[int]) -> set[int]:
