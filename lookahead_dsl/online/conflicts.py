@@ -44,6 +44,14 @@ class MutexTable(Zones):
         grid = range(1, w.rows * w.cols + 1) if w is not None else ()
         return cls(model.mutex or (Mutex(),), exempt, grid)
 
+    def blocked(self, robot: int, cells: Iterable[int], others: Iterable[tuple[int, int]]) -> frozenset[int]:
+        """:meth:`Zones.blocked`, with the uniform case's shortcut: the cells
+        the others stand on."""
+        if not self.uniform:
+            return super().blocked(robot, cells, others)
+        cells = cells if isinstance(cells, (set, frozenset)) else set(cells)
+        return frozenset(c for r, c in others if r != robot and c in cells and c not in self.exempt)
+
     def clash(self, a: int, b: int, cell: int) -> bool:
         """True when robots ``a`` and ``b`` (ids) may not both stand on ``cell``."""
         return a != b and bool(self.crowds(a, cell, ((b, cell),)))

@@ -127,13 +127,15 @@ class Zones:
         ``others`` stay where they are (:meth:`crowds` for many cells)."""
         out: set[int] = set()
         others = [(r, c) for r, c in others if r != robot]
-        cells = list(cells)
+        cells = cells if isinstance(cells, (set, frozenset)) else set(cells)
         for rule in self.rules:
             if not rule.applies(robot):
                 continue
             full = {key for key, rs in rule.inside(others).items() if len(rs) + 1 > rule.capacity}
-            if full:
-                out.update(c for c in cells if rule.zone(c) in full)
+            if rule.whole:  # one zone: all of its cells or none
+                out.update(rule.scope & cells if full else ())
+            else:  # a zone per cell: the full zones are the cells themselves
+                out.update(full & cells)
         return frozenset(out)
 
     def zones_of(self, robot: int, cells: Iterable[int]) -> set[tuple[int, int]]:
