@@ -140,7 +140,7 @@ class Zones:
 
     def zones_of(self, robot: int, cells: Iterable[int]) -> set[tuple[int, int]]:
         """The zones (rule index, zone) ``robot`` may enter through ``cells``."""
-        out = set()
+        out: set[tuple[int, int]] = set()
         for k, rule in enumerate(self.rules):
             if rule.applies(robot):
                 out.update((k, key) for key in map(rule.zone, cells) if key is not None)
