@@ -16,7 +16,7 @@ from dataclasses import replace
 
 from lookahead_dsl import api
 from lookahead_dsl.host.fleet import Fleet
-from lookahead_dsl.online import OnlineSupervisor, run_supervisor
+from lookahead_dsl.online import OnlineSupervisor, reference_step, run_supervisor
 from lookahead_dsl.semantics.check import check_text
 from lookahead_dsl.semantics.model import Mutex
 from lookahead_dsl.syntax.formatter import format_text
@@ -145,6 +145,29 @@ def test_decomposition_agrees_with_the_whole_product():
                 split += len(d.groups) > 1
             state = deco.step(state, rng.choice(d.enabled))
     assert compared > 200 and split > 20
+
+
+def test_the_product_agrees_with_the_kernel_on_zones():
+    """The online product (a robot's move checked against the zones) against
+    truncate + sync + supcon with K the states whose zones hold no more than
+    their capacity (every robot checked at once)."""
+    compared = 0
+    for seed in range(50):
+        model, rms, _, _ = zoned(seed, robots=3)
+        rng = random.Random(seed)
+        n, reading = rng.choice([1, 2, 3]), rng.choice(["window", "horizon"])
+        attitude = rng.choice(["optimistic", "conservative"])
+        sup = OnlineSupervisor(model, rms, n=n, reading=reading, attitude=attitude, factor=False)
+        state = sup.initial_state()
+        for _ in range(10):
+            d = sup.decide(state)
+            ref = reference_step(rms, state, n, reading, attitude, sup.mutex)
+            assert (d.supervisor_states, d.enabled) == (ref.supervisor_states, ref.enabled), (seed, state)
+            compared += 1
+            if not d.enabled:
+                break
+            state = sup.step(state, rng.choice(d.enabled))
+    assert compared > 120
 
 
 def holding(fleet: Fleet, zone: Mutex) -> int:
