@@ -12,9 +12,10 @@ raised by its own stages only and that every code is raised somewhere.
 - ``warehouse`` (the robot models and the plant): E45x, W40x;
 - ``firmware`` (codegen/): E80x, W80x;
 - ``host`` (host/ and ``lookahead serve``): E85x;
-- ``files`` (formats/, export/ and the command line's readers and writers):
-  E90x TCT ADS, E919 the command line's event lists, E92x libFAUDES
-  ``.gen``, E93x control data; W9xx.
+- ``files`` (formats/, export/, importers/ and the command line's readers
+  and writers): E90x TCT ADS, E919 the command line's event lists, E92x
+  libFAUDES ``.gen``, E93x control data, E94x MovingAI maps and scenarios;
+  W9xx.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ STAGES: dict[Family, frozenset[str]] = {
     "warehouse": frozenset({"warehouse"}),
     "firmware": frozenset({"codegen"}),
     "host": frozenset({"host", "cli"}),
-    "files": frozenset({"formats", "export", "cli"}),
+    "files": frozenset({"formats", "export", "cli", "importers"}),
 }
 
 LANGUAGE: dict[str, str] = {
@@ -159,6 +160,13 @@ FILES: dict[str, str] = {
     "E925": "too many states in a .gen file",
     "E931": "malformed control data",
     "E932": "control data of another supervisor",
+    # MovingAI maps and scenarios (importers/)
+    "E940": "cannot read a MovingAI file",
+    "E941": "bad map header",
+    "E942": "bad map row",
+    "E943": "bad scenario header",
+    "E944": "bad scenario line",
+    "E945": "scenario does not fit the map",
     "W901": "events renumbered for TCT",
     "W902": "supcon spec lacks plant events",
     "W903": "supcon input not trim",
