@@ -70,9 +70,6 @@ class ZoneRule:
         """Some zone holds more of the rule's robots than its capacity."""
         return any(len(rs) > self.capacity for rs in self.inside(placed).values())
 
-    def cells_of(self, key: int) -> frozenset[int]:
-        return self.scope if key == -1 else frozenset((key,))
-
 
 class Zones:
     """The zones of a model's mutex rules."""
@@ -89,7 +86,9 @@ class Zones:
 
     def judge(self, ids: Sequence[int]) -> Callable[[Sequence[int]], bool]:
         """:meth:`respects` for robots ``ids`` (distinct), each at the cell of
-        its index in the tuple the function is given: the plant's states."""
+        its index in the tuple the function is given: the plant's states,
+        counted without building the zones' sets (the same count, resolved
+        to robot indices once)."""
         rules = [(tuple(i for i, r in enumerate(ids) if rule.applies(r)), rule) for rule in self.rules]
 
         def respects(cells: Sequence[int]) -> bool:
@@ -141,6 +140,7 @@ class Zones:
     def zones_of(self, robot: int, cells: Iterable[int]) -> set[tuple[int, int]]:
         """The zones (rule index, zone) ``robot`` may enter through ``cells``."""
         out: set[tuple[int, int]] = set()
+        cells = tuple(cells)
         for k, rule in enumerate(self.rules):
             if rule.applies(robot):
                 out.update((k, key) for key in map(rule.zone, cells) if key is not None)
