@@ -13,7 +13,7 @@ from .normality import supnorm
 from .observer import natobs, observer_violation
 from .projection import project
 from .reduction import supreduce
-from .product import BudgetExceeded, meet, product_size, sync, union_events
+from .product import PROGRESS_EVERY, BudgetExceeded, Progress, meet, product_size, sync, union_events
 from .structure import (
     MAX_TCT_LABEL,
     allevents,
@@ -36,6 +36,8 @@ __all__ = [
     "Automaton",
     "Event",
     "BudgetExceeded",
+    "PROGRESS_EVERY",
+    "Progress",
     "Truncation",
     "allevents",
     "complement",
