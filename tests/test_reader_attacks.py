@@ -22,7 +22,7 @@ import pytest
 
 from child_usage import Child, measured
 from conftest import ROOT
-from limit_specs import ads, consts, crossing_robot, doubling
+from limit_specs import ads, consts, crossing_robot, crossing_robots, doubling, random_fleets
 
 SPEC = ROOT / "specs" / "paper_case_study.des"
 TRACE = ROOT / "tests" / "cases" / "online" / "paper_smallest.trace.json"
@@ -232,8 +232,122 @@ def test_a_grid_just_over_the_limit_is_refused(tmp_path):
 
 
 def test_a_slack_search_with_long_paths_stays_small(tmp_path):
-    spec = spec_with(tmp_path, crossing_robot(256, 256) + "lookahead 3 slack 4\n")
+    """One slack-4 leg across a 64 x 64 grid is inside the path limit (one
+    leg at the search's 200,000 states); its search stops at its own limit."""
+    spec = spec_with(tmp_path, "warehouse { grid 64 x 64 }\nrobot 1 { start 1  goal 4096 }\nlookahead 3 slack 4\n")
     refused(lookahead("check", spec), "E452", 700)
+
+
+# --- the robots' path work ------------------------------------------------------------------------
+
+
+def test_a_fleet_past_the_path_limit_is_refused_before_any_model_is_built(tmp_path, monkeypatch, capsys):
+    """Eight robots that cross a 256 x 256 grid search 1,028,160 cells: E309 at
+    the eighth, and no robot model is built (one alone takes 150 MB)."""
+    spec = spec_with(tmp_path, crossing_robots(256, 256, 8))
+    child = lookahead("check", spec)
+    found = refused(child, "E309", 140)
+    assert found and "more than 1,000,000 cells (1,028,160 by robot 8, of 8 robots)" in child.stderr
+    assert "help: a spec may search at most 1,000,000 cells" in child.stderr
+    built: list[int] = []
+    monkeypatch.setattr("lookahead_dsl.cli.check.robot_model", lambda model, robot: built.append(robot.id))
+    from lookahead_dsl.cli import main
+
+    assert main(["check", str(spec)]) == 1 and built == []
+    assert "error[E309]" in capsys.readouterr().err
+
+
+def test_every_command_that_loads_a_spec_refuses_it(tmp_path):
+    from lookahead_dsl.diagnostics import DiagnosticError
+    from lookahead_dsl.semantics import load
+
+    spec = spec_with(tmp_path, crossing_robots(256, 256, 8))
+    with pytest.raises(DiagnosticError) as exc:
+        load(str(spec))
+    assert [d.code for d in exc.value.diagnostics] == ["E309"]
+
+
+def test_seven_robots_just_inside_the_path_limit_are_checked(tmp_path):
+    child = lookahead("check", spec_with(tmp_path, crossing_robots(256, 256, 7)))
+    assert child.returncode == 0, child.stderr[-2000:]
+    assert child.peak_kib < 1024 * MB
+
+
+def test_the_movingai_fleet_is_inside_the_path_limit():
+    """The 1,000 agents of the MovingAI warehouse (fleet size) load, with room."""
+    from lookahead_dsl.importers import movingai_model, read_map, read_scenario
+    from lookahead_dsl.semantics.report import Report
+    from lookahead_dsl.semantics.work import MAX_PATH_CELLS, check_path_work
+
+    data = ROOT / "benchmarks" / "data"
+    grid = read_map(str(data / "warehouse-10-20-10-2-1.map"))
+    fleet = movingai_model(grid, read_scenario(str(data / "warehouse-10-20-10-2-1-random-1.scen"), grid)).model
+    report = Report()
+    count = check_path_work(fleet, report)
+    assert len(fleet.robots) == 1000 and not report.sorted()
+    assert 500_000 < count < 0.7 * MAX_PATH_CELLS
+
+
+def test_the_path_count_follows_the_searches_the_models_make(monkeypatch):
+    """On random warehouses (tasks with and without items, several a robot):
+    the legs counted are the searches the robot models make, in order; the
+    count holds every cell of every shortest-path DAG (two breadth-first
+    searches in networkx, independently) and every state of the models."""
+    from lookahead_dsl.semantics.report import Report
+    from lookahead_dsl.semantics.work import check_path_work, depths_toward
+    from lookahead_dsl.warehouse import free_grid, robot_models
+    from lookahead_dsl.warehouse.grid import grid_graph, shortest_path_dag
+
+    searched: list[tuple[int, int]] = []
+    real = free_grid.FreeGrid.shortest_paths
+    monkeypatch.setattr(free_grid.FreeGrid, "shortest_paths",
+                        lambda self, s, t: searched.append((s, t)) or real(self, s, t))
+    counted: list[tuple[int, int]] = []
+    monkeypatch.setattr("lookahead_dsl.semantics.work.depths_toward",
+                        lambda grid, s, t: counted.append((s, t)) or depths_toward(grid, s, t))
+    specs = 0
+    for model in random_fleets(seed=11, count=40):
+        searched.clear(), counted.clear()
+        count = check_path_work(model, Report())
+        models = robot_models(model)
+        assert counted == searched and counted
+        graph = grid_graph(model.warehouse)
+        dag_cells = 0
+        for s, t in counted:
+            dag = shortest_path_dag(graph, s, t)
+            assert dag is not None
+            dag_cells += dag.number_of_nodes()
+        assert dag_cells <= count
+        assert sum(len(m.cells) for m in models) <= count + sum(3 * len(r.tasks) + 2 for r in model.robots)
+        specs += 1
+    assert specs == 40
+
+
+@pytest.mark.parametrize("slack", [0, 2, 3, 4, 5])
+def test_slack_states_bound_what_the_slack_search_makes(slack):
+    """The count of a slack leg is at least the states its search explores
+    (or the search's limit, where the search gives up)."""
+    from lookahead_dsl.semantics.work import SLACK_NODE_LIMIT, FlatMoves, slack_states
+    from lookahead_dsl.warehouse.grid import distances_to, grid_graph
+    from lookahead_dsl.warehouse.paths import NoPath, _explore
+
+    legs = 0
+    for model in random_fleets(seed=slack, count=25):
+        w = model.warehouse
+        graph, moves = grid_graph(w), FlatMoves.of(w, w.walls())
+        for task in (r.tasks[0] for r in model.robots):
+            if task.start == task.goal:
+                continue
+            counted = slack_states(moves, task.start, task.goal, slack)
+            dist = distances_to(graph, task.goal)
+            try:
+                _, edges, _ = _explore(graph, dist, task.start, task.goal, dist[task.start] + slack, None, slack >= 4)
+            except NoPath:
+                assert counted == SLACK_NODE_LIMIT
+                continue
+            assert len(edges) - 1 <= counted  # the search's states but the target's
+            legs += 1
+    assert legs > 30
 
 
 # --- tct ------------------------------------------------------------------------------------------

@@ -75,15 +75,15 @@ def run(args) -> int:
         if start is not None:
             _no_shared_cell(sup, start)
     except ValueError as exc:
-        return _usage(f"--at {args.at}: {exc}" if args.at else str(exc))
+        return _usage(_placement_problems(args.at, exc) if args.at else str(exc))
     timing = not args.no_timing
-    printer = _EventPrinter(sup, timing) if not args.json else None
     with ProgressBar(enabled=not args.json) as bar:
+        printer = _EventPrinter(sup, timing, bar.say) if not args.json else None
         total = _moves_left(sup, start)
         seen: list = []
 
         def on_step(step):
-            bar.update("events", len(seen), total)
+            bar.update("events", len(seen), total)  # moves made of the moves left at the start
             seen.append(step)
             if printer:
                 printer.line(step)
@@ -107,14 +107,27 @@ def run(args) -> int:
     return 1 if result.outcome == "blocked" else 0
 
 
+def _placement_problems(at: str, exc: ValueError) -> str:
+    """``--at``'s problems: on one line, or one a line when there are several."""
+    problems = getattr(exc, "problems", (str(exc),))
+    if len(problems) == 1:
+        return f"--at {at}: {problems[0]}"
+    return f"--at {at}: {len(problems)} problems\n" + "\n".join(f"  {p}" for p in problems)
+
+
 def _no_shared_cell(sup, state) -> None:
-    """``ValueError`` when ``--at`` puts two robots in one cell they may not share."""
-    ids = sup.robot_ids
-    cells = sup.cells(state)
-    for i, (a, cell) in enumerate(zip(ids, cells)):
-        for b, other in zip(ids[i + 1:], cells[i + 1:]):
-            if cell == other and sup.mutex.clash(a, b, cell):
-                raise ValueError(f"robots {a} and {b} are both at cell {cell}")
+    """``ValueError`` when ``--at`` puts two robots in one cell they may not
+    share, or more robots in a zone than it holds."""
+    placed = list(zip(sup.robot_ids, sup.cells(state)))
+    for k, (a, cell) in enumerate(placed):
+        crowd = sup.mutex.crowds(a, cell, placed[:k])
+        if not crowd:
+            continue
+        same = [b for b, other in placed[:k] if other == cell and b in crowd]
+        if same:
+            raise ValueError(f"robots {same[0]} and {a} are both at cell {cell}")
+        ids = ", ".join(str(b) for b in crowd)
+        raise ValueError(f"robots {ids} and {a} are in one zone at once, more than its capacity")
 
 
 def _moves_left(sup, start) -> int:
@@ -131,9 +144,10 @@ def _moves_left(sup, start) -> int:
 class _EventPrinter:
     """One line per decision, then the summary."""
 
-    def __init__(self, sup, timing: bool) -> None:
+    def __init__(self, sup, timing: bool, say=print) -> None:
         self.sup = sup
         self.timing = timing
+        self.say = say  # prints a line (with the progress bar out of its way)
         self.count = 0
 
     def line(self, step) -> None:
@@ -146,11 +160,11 @@ class _EventPrinter:
             fired = f"fire {step.fired} ({_move(self.sup, step.fired)})"
         extra = f"  [{step.note}]" if step.note else ""
         for change in step.changes:
-            print(f"      change: {change}")
+            self.say(f"      change: {change}")
         t = f"  {step.seconds * 1000:.2f} ms" if self.timing else ""
         num = f"{self.count:4d}" if step.fired is not None else "   -"
-        print(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
-              f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
+        self.say(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
+                 f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
 
     def summary(self, result) -> None:
         state = ",".join(map(str, result.final_state))

@@ -69,9 +69,10 @@ def completion_order(
     first: tuple[int, int] | None = None
     while pending:
         for k, (rid, g, cells, s) in enumerate(pending):
-            held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
-            path = free_path(g, cells, s, lambda c: c in obstacles or (
-                c in held and mutex.clash(rid, held[c], c)))
+            others = [(r[0], r[2][r[3]]) for r in pending if r[0] != rid]
+            reach = cells.values() if isinstance(cells, Mapping) else cells
+            blocked = mutex.blocked(rid, set(reach), others) | obstacles
+            path = free_path(g, cells, s, blocked.__contains__)
             if path is not None:
                 order.append(rid)
                 if first is None and path:
@@ -88,7 +89,7 @@ def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int],
     """For each stuck robot, the first cell on its model that another robot or an obstacle holds."""
     out = []
     for rid, g, cells, s in pending:
-        held = {r[2][r[3]]: r[0] for r in pending if r[0] != rid}
+        others = [(r[0], r[2][r[3]]) for r in pending if r[0] != rid]
         seen = {s}
         todo = deque([s])
         found = None
@@ -100,8 +101,9 @@ def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int],
                 if c in obstacles:
                     found = (rid, c, 0)
                     break
-                if c in held and mutex.clash(rid, held[c], c):
-                    found = (rid, c, held[c])
+                crowd = mutex.crowds(rid, c, others)
+                if crowd:
+                    found = (rid, c, next((r for r, at in others if at == c and r in crowd), crowd[0]))
                     break
                 if t not in seen:
                     seen.add(t)
@@ -125,6 +127,23 @@ def _names(robots: Sequence[int]) -> str:
     return "robot " + rs[0] if len(rs) == 1 else "robots " + ", ".join(rs[:-1]) + " and " + rs[-1]
 
 
+def explain_empties(sups: Sequence[GroupSupervisor], n: int, reading: str,
+                    attitude: str) -> tuple[tuple[int, ...], str]:
+    """(robots involved, why) for the groups whose SUP(q) is empty: the
+    conservative attitude's reason is said once for all the groups it stops."""
+    stopped = [g for g in sups if not g.any_marked and attitude == "conservative"]
+    found = [explain_empty(g, n, reading, attitude) for g in sups if g not in stopped]
+    if len(stopped) == 1:
+        found.insert(0, explain_empty(stopped[0], n, reading, attitude))
+    elif stopped:
+        robots = tuple(sorted(r for g in stopped for r in g.robots))
+        sets = ["{" + ", ".join(map(str, sorted(g.robots))) + "}" for g in stopped]
+        groups = ", ".join(sets[:-1]) + " and " + sets[-1]
+        found.insert(0, (robots, f"{_names(robots)}: with the conservative attitude only delivery counts as "
+                                 f"marked, and none of the groups {groups} can deliver within {n} steps"))
+    return tuple(sorted({r for inv, _ in found for r in inv})), "; ".join(w for _, w in found)
+
+
 def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> tuple[tuple[int, ...], str]:
     """(robots involved, why) for a group whose SUP(q) is empty."""
     p = sup
@@ -134,14 +153,20 @@ def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> 
                    f"marked, and they cannot all deliver within {n} steps")
             return p.robots, why
     involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
-                      | {r for rs in p.obstacle_hits.values() for r in rs}) or list(p.robots)
+                      | {r for rs in p.obstacle_hits.values() for r in rs}
+                      | {r for rs in p.crowded.values() for r in rs}) or list(p.robots)
     cells = sorted(p.collisions)
     where = "cell " + str(cells[0]) if len(cells) == 1 else "cells " + ", ".join(map(str, cells))
     scope = (f"the ends of their {n}-step windows" if reading == "window"
              else f"{n} events ahead")
     bits = []
-    if cells:
-        bits.append(f"every way to reach {scope} puts two robots in one cell ({where})")
+    breaches = [f"two robots in one cell ({where})"] if cells else []
+    if p.crowded:
+        entries = sorted(p.crowded)
+        into = "cell " + str(entries[0]) if len(entries) == 1 else "cells " + ", ".join(map(str, entries))
+        breaches.append(f"more robots in a zone than it holds (entering {into})")
+    if breaches:
+        bits.append(f"every way to reach {scope} puts " + " or ".join(breaches))
     if p.obstacle_hits:
         bits.append("blocked cells " + ", ".join(map(str, sorted(p.obstacle_hits))) + " are in the way")
     return tuple(involved), f"{_names(involved)}: " + "; ".join(bits or ["no marked state is reachable"])

@@ -14,7 +14,7 @@ from ..syntax.nodes import (
     Arrive, AutomatonStmt, CalibrationBlock, ChangeStmt, CompositionStmt, HostBlock, LayoutBlock, LookaheadStmt,
     MutexStmt, RobotStmt, SchemeBlock, Statement, WarehouseStmt,
 )
-from . import automata, files, grid, robots, rules, settings
+from . import automata, files, grid, robots, rules, settings, work
 from .loaded import loaded_automaton
 from .model import (
     AutomatonDecl, Calibration, Change, Composition, EventScheme, Host, Layout, Lookahead, Model, Mutex, Robot,
@@ -31,8 +31,16 @@ def check_text(text: str, file: str = "<string>") -> tuple[Model | None, list[Di
         statements = files.gather(file, text, report)
     except DiagnosticError as exc:
         return None, report.sorted() + list(exc.diagnostics)
+    if any(d.code in UNREAD for d in report.diagnostics):
+        return None, report.sorted()  # what follows would report what the missing file defines
     model = build(file, statements, report)
+    if not report.has_errors:  # the robot models' path work, before any command builds one
+        work.check_path_work(model, report)
     return (None if report.has_errors else model), report.sorted()
+
+
+# Includes that could not be read: the checks stop after them.
+UNREAD = ("E101", "E102", "E115")
 
 
 def check_file(path: str) -> tuple[Model | None, list[Diagnostic]]:
