@@ -209,7 +209,8 @@ def test_the_replay_of_an_itemless_run_names_the_tasks():
     run = api.run(model)
     trace = run.to_json(timing=False)
     svg = render_replay(model, robot_models(model), trace, "svg").decode()
-    assert "1 → 35" in svg and "4 → 18 → 32; 32 → 14" in svg
+    # One task per legend line (robot 3 fetches from 18, then drives on to 14).
+    assert ">1 → 35<" in svg and ">4 → 18 → 32<" in svg and ">32 → 14<" in svg
     html = render_replay(model, robot_models(model), trace, "html").decode()
     assert html.count("<svg") >= 1 and "7 → 29" in html
 
