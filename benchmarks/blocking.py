@@ -28,7 +28,7 @@ sys.path.insert(0, str(ROOT))
 from lookahead_dsl import api  # noqa: E402
 from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor  # noqa: E402
 
-from tests.online_instances import some_model  # noqa: E402
+from lookahead_dsl.warehouse.instances import some_model  # noqa: E402
 
 OPTIONS = [
     ("none", {}),

@@ -16,6 +16,7 @@ ORDER = [
     "export",
     "codegen",
     "host",
+    "sweep",
     "api",
     "cli",
     "__main__",
@@ -23,7 +24,8 @@ ORDER = [
 # Stages that must not import one another even though the order allows it.
 INDEPENDENT = {("automata", "diagnostics")}
 # Each third-party library has one home.
-HOMES = {"lark": "syntax", "jinja2": "codegen", "graphviz": "export"}
+HOMES = {"lark": "syntax", "jinja2": "codegen", "graphviz": "export", "dask": "sweep", "distributed": "sweep",
+         "matplotlib": "sweep"}
 
 
 def _stage(path: Path) -> str:

@@ -7,7 +7,7 @@ import random
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
 from tests.case_study import case_study
-from tests.online_instances import some_model
+from lookahead_dsl.warehouse.instances import some_model
 
 
 def test_same_gamma_as_monolithic_on_200_runs():

@@ -16,7 +16,7 @@ from lookahead_dsl.automata import is_controllable, is_nonblocking
 from lookahead_dsl.online import ChungBaseline, OnlineSupervisor, reference_step
 from lookahead_dsl.online.conflicts import MutexTable
 from tests.case_study import case_study
-from tests.online_instances import some_model
+from lookahead_dsl.warehouse.instances import some_model
 
 DIRS = ["north", "east", "south", "west"]
 

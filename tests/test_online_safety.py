@@ -13,7 +13,7 @@ import random
 import pytest
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
-from tests.online_instances import first_model
+from lookahead_dsl.warehouse.instances import first_model
 
 CASES = 1200
 BLOCKS = 12

@@ -17,7 +17,7 @@ from ..diagnostics import DiagnosticError
 from . import _output
 
 # Sub-command modules, in the order ``--help`` lists them.
-COMMANDS = ("check", "fmt", "build", "synth", "run", "render", "firmware", "serve", "tct")
+COMMANDS = ("check", "fmt", "build", "synth", "run", "sweep", "render", "firmware", "serve", "tct")
 
 
 class MissingCommand(ImportError):

@@ -1,16 +1,27 @@
-"""Random small warehouses for the online supervisor's tests and benchmarks."""
+"""Random small warehouses: seeded instances for sweeps, tests and benchmarks.
+
+:func:`instance` is the sweeps' generator (``lookahead sweep --instances K``):
+instance ``i`` with ``robots`` robots on a ``rows`` x ``cols`` grid is the
+first possible draw of ``random.Random(10_000 * robots + i)``, so the same
+arguments give the same warehouse on every machine.  Racks sit in rows
+2 .. rows-1, item racks have a free cell above and below, robots start on
+the top row and end on the bottom row.
+"""
 
 from __future__ import annotations
 
 import random
 
-from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.semantics.model import EventScheme, Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse
-from lookahead_dsl.warehouse.robots import robot_models
+from ..diagnostics import DiagnosticError
+from ..semantics.model import EventScheme, Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse
+from .robots import robot_models
+
+__all__ = ["first_model", "instance", "instance_name", "random_model", "some_model"]
 
 
 def random_model(rng: random.Random, robots: int, rows: int, cols: int, *, racks: int | None = None,
-                 uncontrollable: frozenset[str] = frozenset(), lookahead: Lookahead | None = None):
+                 uncontrollable: frozenset[str] = frozenset(), lookahead: Lookahead | None = None,
+                 name: str = "random.des"):
     """A warehouse with ``robots`` random tasks, or None when a task is impossible.
 
     Racks sit in rows 2 .. rows-1 so that every rack has cells above and below.
@@ -30,7 +41,7 @@ def random_model(rng: random.Random, robots: int, rows: int, cols: int, *, racks
     starts = rng.sample(top, robots)
     goals = rng.sample(bottom, robots)
     model = Model(
-        "random.des",
+        name,
         warehouse=Warehouse(rows, cols, racks=tuple(Rack(c) for c in rack_cells)),
         scheme=EventScheme(uncontrollable=uncontrollable),
         robots=tuple(Robot(k + 1, (Task(starts[k], items[k], goals[k]),)) for k in range(robots)),
@@ -56,3 +67,16 @@ def first_model(rng: random.Random, robots: int, rows: int, cols: int, **kw):
         if got is not None:
             return got
     raise ValueError(f"no possible {robots}-robot task set on a {rows} x {cols} grid")
+
+
+def instance_name(robots: int, rows: int, cols: int, index: int | None = None) -> str:
+    """``random 6x8 #17`` (one instance) or ``random 6x8`` (the family)."""
+    family = f"random {rows}x{cols}"
+    return family if index is None else f"{family} #{index}"
+
+
+def instance(index: int, robots: int, rows: int = 6, cols: int = 8, lookahead: Lookahead | None = None) -> Model:
+    """Instance ``index`` of the seeded ``robots``-robot family (see the module)."""
+    model, _ = some_model(10_000 * robots + index, robots, rows, cols, lookahead=lookahead,
+                          name=instance_name(robots, rows, cols, index))
+    return model
