@@ -13,9 +13,10 @@ In one run, on the same states:
    with the window reading (same options) where its products fit;
    libFAUDES repeats the window step for the states our window run visits
    while a group product stays under 20,000 states;
-3. events and makespan (robots moving at once, one tick per move, from the
-   run's event order) against a sum-of-costs optimal plan from CBS
-   (benchmarks/cbs.py) on the same path models, and the 1.5 s / n budget.
+3. events and makespan (grid moves only, robots moving at once, one tick per
+   move, from the run's event order: lookahead_dsl.online.metrics) against a
+   sum-of-costs optimal plan from CBS (benchmarks/cbs.py) on the same path
+   models, counted the same way, and the 1.5 s / n budget.
 
 Run from the repository root: ``python benchmarks/online.py [--quick]``.
 """
@@ -38,6 +39,7 @@ from cbs import cbs  # noqa: E402
 from lookahead_dsl import api  # noqa: E402
 from lookahead_dsl.automata import sync, truncate  # noqa: E402
 from lookahead_dsl.online import ChungBaseline, OnlineSupervisor, run_supervisor  # noqa: E402
+from lookahead_dsl.online.metrics import makespan_lower_bound, schedule  # noqa: E402
 from lookahead_dsl.semantics.model import Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse  # noqa: E402
 from lookahead_dsl.warehouse.robots import robot_models  # noqa: E402
 
@@ -61,32 +63,18 @@ def med_max(ts):
 # -- makespan -----------------------------------------------------------------
 
 
-def makespan(sup: OnlineSupervisor, start, fired) -> int:
-    """Ticks when each event starts as early as its robot and its cells allow.
+def cbs_grid_makespan(rms, paths, outside) -> int:
+    """A CBS plan's makespan over grid moves only, as the package counts a run's.
 
-    An event waits for the robot's previous move and for every earlier event
-    that touched one of its two cells (source and target), in run order.
+    CBS spends a tick on the move in from the waiting area (every robot's
+    first move); the package's count does not, so every time shifts by one.
     """
-    exempt = sup.mutex.exempt
-    state = list(start)
-    ids = sup.robot_ids
-    robot_done = {r: 0 for r in ids}
-    cell_free = {}
-    end = 0
-    for lab in fired:
-        r = sup.robot_of(lab)
-        k = ids.index(r)
-        rm = sup.robot_model(r)
-        a = rm.cells[state[k]]
-        state[k] = rm.automaton.delta[state[k]][lab]
-        b = rm.cells[state[k]]
-        cells = [c for c in (a, b) if c not in exempt]
-        t = max([robot_done[r]] + [cell_free.get(c, 0) for c in cells]) + 1
-        robot_done[r] = t
-        for c in cells:
-            cell_free[c] = t
-        end = max(end, t)
-    return end
+    last = 0
+    for rm, path in zip(rms, paths):
+        moves = [t for t in range(1, len(path)) if path[t] != path[t - 1]
+                 and rm.cells[path[t]] not in outside and rm.cells[path[t - 1]] not in outside]
+        last = max(last, max(moves, default=1) - 1)
+    return last
 
 
 # -- libFAUDES ----------------------------------------------------------------
@@ -199,7 +187,7 @@ def fleet_row(model, rms, n, kw, faudes=None):
     except api.BudgetExceeded:
         return None
     med, mx = run.step_seconds()
-    span = makespan(sup, sup.initial_state(), run.fired)
+    span = schedule(run, sup.mutex.exempt).makespan
     rescues = sum(1 for s in run.steps if s.note and "rescue" in s.note)
     fa = None
     if faudes is not None and kw.get("reading") == "window":
@@ -222,8 +210,9 @@ def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
             bound *= rm.automaton.num_states
         print(f"   {n_robots:6d} -  Chung baseline: the full plant has up to {bound:.2e} states "
               f"(budget 2e6): {'skipped' if bound > 2_000_000 else 'fits'}")
-        plan = cbs(rms, frozenset({0, model.warehouse.delivery_cell}), node_limit=cbs_limit)
-        lower = max(len(_path_len(rm)) for rm in rms)
+        outside = frozenset({0, model.warehouse.delivery_cell})
+        plan = cbs(rms, outside, node_limit=cbs_limit)
+        lower = makespan_lower_bound(rms, outside)
         for n in depths:
             for label, kw in (("horizon+decomp+rescue", FLEET),
                               ("window+decomp+rescue", dict(FLEET, reading="window"))):
@@ -243,20 +232,14 @@ def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
                 print(f"   {n_robots:6d} {n}  {label:22s} {run.outcome:10s} {run.events_fired:6d} "
                       f"{span:8d} {ms(med)} {ms(mx)} {rescues:8d}  {ok:9s} {fas}")
         if plan is not None:
-            paths, span, nodes = plan
+            paths, _, nodes = plan
+            span = cbs_grid_makespan(rms, paths, outside)
             events = sum(sum(1 for a, b in zip(p, p[1:]) if a != b) for p in paths)
             print(f"   {n_robots:6d} -  CBS (sum-of-costs optimal)        {events:6d} {span:8d}   "
                   f"(lower bound {lower}, {nodes} CT nodes)")
         else:
             print(f"   {n_robots:6d} -  CBS gave up after {cbs_limit} constraint-tree nodes "
                   f"(lower bound on makespan {lower})")
-
-
-def _path_len(rm):
-    from lookahead_dsl.online.policy import moves_to_marker
-
-    d = moves_to_marker(rm.automaton.delta, rm.automaton.marked)[rm.automaton.initial]
-    return range(d)
 
 
 def main() -> None:

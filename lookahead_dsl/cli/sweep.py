@@ -11,6 +11,7 @@ folder).
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 from pathlib import Path
@@ -113,7 +114,7 @@ def run(args) -> int:
     if args.scheduler and args.workers:
         return _usage("--workers is for the local cluster; an existing one (--scheduler) has its own")
     try:
-        from .. import sweep
+        sweep = importlib.import_module("lookahead_dsl.sweep")
     except ModuleNotFoundError as exc:
         if (exc.name or "").split(".")[0] not in SWEEP_LIBRARIES:
             raise

@@ -26,7 +26,7 @@ from typing import Any, Iterable
 
 from .run import Run
 
-__all__ = ["Schedule", "grid_moves_to_delivery", "makespan_lower_bound", "schedule"]
+__all__ = ["Schedule", "grid_moves_to_delivery", "makespan_lower_bound", "moves", "schedule"]
 
 
 @dataclass(frozen=True)
@@ -34,6 +34,7 @@ class Schedule:
     """When each robot's last grid move of a run ends, in ticks."""
 
     finish: dict[int, int]  # robot id -> tick of its last grid move (0: none)
+    ends: tuple[int, ...] = ()  # the tick each fired event ends (moves in and out take none)
 
     @property
     def makespan(self) -> int:
@@ -54,20 +55,22 @@ def schedule(run: Run, outside: Iterable[int]) -> Schedule:
     robot_done: dict[int, int] = {}
     cell_free: dict[int, int] = {}
     finish = {r: 0 for r in run.robots}
-    for source, target, robot in _moves(run):
+    ends = []
+    for source, target, robot in moves(run):
         finish.setdefault(robot, 0)
         cells = [c for c in (source, target) if c not in off]
         grid_move = source not in off and target not in off
         t = max([robot_done.get(robot, 0)] + [cell_free.get(c, 0) for c in cells]) + grid_move
         robot_done[robot] = t
+        ends.append(t)
         for c in cells:
             cell_free[c] = t
         if grid_move:
             finish[robot] = t
-    return Schedule(finish)
+    return Schedule(finish, tuple(ends))
 
 
-def _moves(run: Run):
+def moves(run: Run):
     """(source cell, target cell, robot) of every fired event, in order."""
     steps = run.steps
     for k, step in enumerate(steps):
