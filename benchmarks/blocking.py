@@ -1,22 +1,29 @@
 """How often the online supervisor halts, and how many halts each blocking answer resolves.
 
-1. The case study's full closed loop (window, N = 3, optimistic): every
+Prints the blocking table of docs/online.md:
+
+1. the case study's full closed loop (window, N = 3, optimistic): every
    state reachable when any event of gamma(q) may fire; states with an empty
    gamma(q) before delivery are halts.  Each halt is also checked against the
    offline supervisor (18,715 states): is a delivery still possible at all?
-2. Random-choice runs of the case study (seeded), per option.
-3. Random instances (3 and 4 robots on 6 x 8 warehouses), smallest-label
-   policy, per option.
+   This column is not made of runs, so it is computed here.
+2. random-choice runs of the case study (200 seeds), per option, and
+3. random instances (200 with 3 and 200 with 4 robots on 6 x 8 warehouses,
+   the package's seeded generator), smallest-label policy, per option:
+   these columns come from the ``lookahead sweep`` commands in
+   :data:`SWEEPS`, run into ``--out`` (resumable: a second call reads them).
 
-Options: none; variable lookahead (grow to N = 4, 6); slack 1 paths;
+Options: none; variable lookahead (grow to N = 4, 6); slack 2 paths;
 decomposition; the banker's-test guard ``filter``; and ``rescue``.
 
-Run from the repository root: ``python benchmarks/blocking.py [--quick]``.
+Run from the repository root: ``python benchmarks/blocking.py [--quick] [--workers W]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+import shlex
 import sys
 import time
 from dataclasses import replace
@@ -25,20 +32,32 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from lookahead_dsl import api  # noqa: E402
-from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor  # noqa: E402
+from lookahead_dsl import api, cli  # noqa: E402
+from lookahead_dsl.online import OnlineSupervisor, closed_loop  # noqa: E402
 
-from lookahead_dsl.warehouse.instances import some_model  # noqa: E402
-
+# (row, closed-loop settings, the sweep flags of that row)
 OPTIONS = [
-    ("none", {}),
-    ("grow to N=4", {"grow": 4}),
-    ("grow to N=6", {"grow": 6}),
-    ("slack 2 paths", {"_slack": 2}),
-    ("decompose", {"decompose": True}),
-    ("guard filter", {"guard": "filter"}),
-    ("guard rescue", {"guard": "rescue"}),
+    ("`window`, no option", {}, ("grow", "0")),
+    ("`--grow 4`", {"grow": 4}, ("grow", "4")),
+    ("`--grow 6`", {"grow": 6}, ("grow", "6")),
+    ("`slack 2` paths", {"_slack": 2}, ("slack", "2")),
+    ("`--decompose`", {"decompose": True}, ("decompose", "on")),
+    ("`--guard filter`", {"guard": "filter"}, ("guard", "filter")),
+    ("`--guard rescue`", {"guard": "rescue"}, ("guard", "rescue")),
 ]
+CASE = "specs/paper_case_study.des --choice random --seeds {count}"
+INSTANCES = "--instances {count} --robots 3,4"
+# One sweep per option family and source; the table's rows pick their combination.
+SWEEPS = {
+    "case-grow": CASE + " --grow 0,4,6",
+    "case-slack": CASE + " --slack 2",
+    "case-decompose": CASE + " --decompose on",
+    "case-guard": CASE + " --guard filter,rescue",
+    "instances-grow": INSTANCES + " --grow 0,4,6",
+    "instances-slack": INSTANCES + " --slack 2",
+    "instances-decompose": INSTANCES + " --decompose on",
+    "instances-guard": INSTANCES + " --guard filter,rescue",
+}
 
 
 def _supervisor(model, kw, **extra):
@@ -62,7 +81,8 @@ def offline_states(model):
     return out, sup.num_states
 
 
-def case_study_loop(model) -> None:
+def case_study_loop(model) -> dict[str, str]:
+    """The closed-loop column: halting states of reachable states, per option."""
     print("== case study, full closed loop (window, N = 3, optimistic, every choice in gamma)")
     try:
         alive, size = offline_states(model)
@@ -70,69 +90,79 @@ def case_study_loop(model) -> None:
     except Exception as exc:  # the offline comparison is a bonus
         alive, size = None, None
         print(f"   (offline supervisor unavailable: {exc})")
-    for label, kw in OPTIONS:
+    column = {}
+    for label, kw, _ in OPTIONS + [("`horizon`, no option", {"reading": "horizon"}, None)]:
         t0 = time.perf_counter()
         sup = _supervisor(model, kw)
         seen, halts = closed_loop(sup)
-        reach = len(seen)
-        dead = ""
-        if alive is not None and label == "none":
-            spurious = sum(1 for q in halts if sup.cells(q) in alive)
-            dead = f"; {spurious} of them still admit a delivery (inside the offline supervisor)"
-        print(f"   {label:14s} reachable {reach:6d}  halting states {len(halts):4d}{dead}"
-              f"  ({time.perf_counter() - t0:.1f} s)")
-    for reading in ("horizon",):
-        sup = OnlineSupervisor(model, reading=reading)
-        seen, halts = closed_loop(sup)
-        reach = len(seen)
         extra = ""
-        if alive is not None:
+        if alive is not None and label.startswith("`window`"):
+            spurious = sum(1 for q in halts if sup.cells(q) in alive)
+            extra = f"; {spurious} of them still admit a delivery (inside the offline supervisor)"
+        if alive is not None and label.startswith("`horizon`"):
             outside = sum(1 for q in halts if sup.cells(q) not in alive)
             extra = f"; {outside} of them outside the offline supervisor (true deadlocks)"
-        print(f"   {reading:14s} reachable {reach:6d}  halting states {len(halts):4d}{extra}")
+        print(f"   {label:22s} reachable {len(seen):6d}  halting states {len(halts):4d}{extra}"
+              f"  ({time.perf_counter() - t0:.1f} s)")
+        column[label] = f"{len(halts):,} of {len(seen):,}" + (" reachable" if not column else "")
+    return column
 
 
-def random_runs(model, seeds: int) -> None:
-    print(f"\n== case study, random-choice runs ({seeds} seeds): delivered / blocked")
-    for label, kw in OPTIONS:
-        done = 0
-        for seed in range(seeds):
-            run = run_supervisor(_supervisor(model, kw, choice="random", seed=seed))
-            done += run.outcome == "delivered"
-        print(f"   {label:14s} {done:4d} / {seeds - done:4d}")
+def sweep_columns(out: Path, count: int, workers: int | None) -> dict[str, dict[str, int]]:
+    """Runs not delivered (delivered for the case study) per row, from the sweeps' summaries."""
+    cells: dict[str, dict[str, int]] = {"case": {}, "3": {}, "4": {}}
+    for name, flags in SWEEPS.items():
+        argv = shlex.split(flags.format(count=count)) + ["-o", str(out / name)]
+        argv += ["--workers", str(workers)] if workers else []
+        print(f"\n$ lookahead sweep {' '.join(argv)}", flush=True)
+        t0 = time.perf_counter()
+        if cli.main(["sweep", *argv]) != 0:
+            raise SystemExit(f"the sweep {name} failed")
+        print(f"   ({time.perf_counter() - t0:.1f} s)")
+        with open(out / name / "summary.csv", encoding="utf-8", newline="") as f:
+            for row in csv.DictReader(f):
+                label = _row_of(name, row)
+                if name.startswith("case"):
+                    cells["case"][label] = int(row["delivered"])
+                else:
+                    cells[row["robots"]][label] = int(row["runs"]) - int(row["delivered"])
+    return cells
 
 
-def random_instances(count: int) -> None:
-    print(f"\n== random instances ({count} per size, 6 x 8, N = 3, smallest label): blocked runs")
-    for robots in (3, 4):
-        cases = [some_model(10_000 * robots + i, robots, 6, 8) for i in range(count)]
-        base_blocked = None
-        for label, kw in OPTIONS:
-            blocked = 0
-            for model, rms in cases:
-                try:
-                    sup = _supervisor(model, kw) if "_slack" in kw else OnlineSupervisor(model, rms, **kw)
-                    run = run_supervisor(sup)
-                except (api.BudgetExceeded, api.DiagnosticError):
-                    blocked += 1
-                    continue
-                blocked += run.outcome == "blocked"
-            if base_blocked is None:
-                base_blocked = blocked
-            resolved = base_blocked - blocked
-            print(f"   {robots} robots  {label:14s} blocked {blocked:4d} / {count}"
-                  f"   (resolves {resolved} of {base_blocked})")
+def _row_of(sweep: str, row: dict[str, str]) -> str:
+    """The table row a summary row belongs to."""
+    axis = sweep.split("-", 1)[1]
+    value = {"grow": row["grow"], "slack": "2", "decompose": "on", "guard": row["guard"]}[axis]
+    return next(label for label, _, flag in OPTIONS if flag == (axis, value))
+
+
+def table(loop: dict[str, str], cells: dict[str, dict[str, int]], count: int) -> str:
+    lines = [f"| | case study: halting states of the full closed loop (every choice in gamma) | case study: "
+             f"random-choice runs delivered ({count} seeds) | random 3-robot instances blocked ({count}) | "
+             f"random 4-robot instances blocked ({count}) |", "| --- | --- | --- | --- | --- |"]
+    for label in [o[0] for o in OPTIONS] + ["`horizon`, no option"]:
+        figures = [cells[c].get(label) for c in ("case", "3", "4")]
+        shown = ["" if f is None else str(f) for f in figures]
+        if label == "`--guard rescue`":
+            shown = [f"**{x}**" if x else x for x in shown]
+            lines.append(f"| {label} | **{loop[label].split(' of ')[0]}** of {loop[label].split(' of ')[1]} | "
+                         + " | ".join(shown) + " |")
+            continue
+        lines.append(f"| {label} | {loop[label]} | " + " | ".join(shown) + " |")
+    return "\n".join(lines)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="50 seeds and instances instead of 200")
+    ap.add_argument("--workers", type=int, help="the sweeps' local workers (default: one per CPU)")
+    ap.add_argument("--out", type=Path, default=ROOT / "out" / "blocking", help="the sweeps' folders")
     args = ap.parse_args()
+    count = 50 if args.quick else 200
     model = api.load(str(ROOT / "specs" / "paper_case_study.des"))
-    case_study_loop(model)
-    random_runs(model, 50 if args.quick else 200)
-    random_instances(50 if args.quick else 200)
-
+    loop = case_study_loop(model)
+    cells = sweep_columns(args.out / str(count), count, args.workers)
+    print("\n" + table(loop, cells, count))
 
 
 if __name__ == "__main__":

@@ -67,7 +67,8 @@ class SweepArgs:
         known = {f.name for f in fields(cls)}
         if not isinstance(data, dict) or set(data) != known:
             raise ValueError("not the arguments of a sweep")
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+        values: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items()}
+        return cls(**values)
 
 
 def differences(old: SweepArgs, new: SweepArgs) -> list[str]:

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections import defaultdict
 from pathlib import Path
 from statistics import median
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import matplotlib
 from matplotlib.figure import Figure
@@ -26,7 +26,7 @@ from matplotlib.figure import Figure
 __all__ = ["PLOTS", "write_plots"]
 
 PLOTS = ("delivered_rate", "decision_time", "makespan")
-STYLE = {"svg.hashsalt": "lookahead-sweep", "svg.fonttype": "path", "font.family": "DejaVu Sans",
+STYLE: Any = {"svg.hashsalt": "lookahead-sweep", "svg.fonttype": "path", "font.family": "DejaVu Sans",
          "font.size": 9, "axes.grid": True, "grid.alpha": 0.3}
 METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
 MAX_PANELS = 12
