@@ -132,3 +132,13 @@ def test_a_folder_of_other_arguments_is_refused(local, tmp_path):
     assert "Traceback" not in done.stderr
     assert (out / "results.csv").read_bytes() == before
     assert len(_rows(out)) == 2 and [r["seed"] for r in _rows(out)] == ["0", "1"]
+
+
+def test_a_scheduler_that_does_not_answer_is_said(tmp_path):
+    from dask_support import free_port
+
+    done = subprocess.run(sweep_argv(SPEC, "--scheduler", f"tcp://127.0.0.1:{free_port()}", "-o",
+                                     str(tmp_path / "out")), cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 1
+    assert "no Dask scheduler answers at tcp://127.0.0.1:" in done.stderr and "help: start one" in done.stderr
+    assert "Traceback" not in done.stderr

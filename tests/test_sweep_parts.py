@@ -228,6 +228,8 @@ def test_plots_are_the_same_bytes_for_the_same_rows(rows, tmp_path):
     ([SPEC, "--robots", "4"], "fewer than --robots 4"),
     ([str(ROOT / "specs" / "small_factory.des")], "has no warehouse with robots"),
     (["--instances", "3", "--grid", "2x9", "--robots", "3"], "not ROWSxCOLS"),
+    ([SPEC, "--scheduler", "127.0.0.1"], "not tcp://HOST:PORT: '127.0.0.1'"),
+    ([SPEC, "--scheduler", "tcp://127.0.0.1:99999"], "not tcp://HOST:PORT"),
 ])
 def test_bad_usage_says_why(argv, message, tmp_path, capsys):
     assert _status(["sweep", *argv, "-o", str(tmp_path / "out")]) == 2

@@ -58,7 +58,7 @@ def register(subparsers) -> None:
                    help="the largest window product explored at one state (default: 2,000,000)")
     p.add_argument("--workers", type=_output.positive_number("the number of workers"), metavar="W",
                    help="worker processes of the local cluster (default: one per CPU)")
-    p.add_argument("--scheduler", metavar="ADDRESS",
+    p.add_argument("--scheduler", type=_address, metavar="ADDRESS",
                    help="use the Dask scheduler at ADDRESS (tcp://HOST:PORT) instead of a local cluster")
     p.set_defaults(func=run)
 
@@ -104,6 +104,16 @@ def _grid(text: str) -> tuple[int, int]:
     return int(rows), int(cols)
 
 
+def _address(text: str) -> str:
+    """A scheduler's address: tcp://HOST:PORT (or tls://)."""
+    scheme, sep, rest = text.partition("://")
+    host, colon, port = rest.rpartition(":")
+    if not sep or scheme not in ("tcp", "tls") or not colon or not host or not port.isdigit() \
+            or not 0 < int(port) < 65536 or any(c.isspace() or c == "/" for c in host):
+        raise argparse.ArgumentTypeError(f"not tcp://HOST:PORT: {text!r}")
+    return text
+
+
 def _usage(message: str) -> int:
     return _output.usage_error("sweep", message)
 
@@ -136,9 +146,9 @@ def run(args) -> int:
                                      lambda done, total: bar.update("runs", done, total))
         except sweep.SweepRefused as exc:
             return _usage(f"{exc}\nhelp: give another -o DIR, or the arguments of the sweep in it")
-        except (TimeoutError, ConnectionError) as exc:
-            print(f"lookahead sweep: error: cannot reach the scheduler at {args.scheduler}: {exc}",
-                  file=sys.stderr)
+        except sweep.SchedulerUnreachable as exc:
+            print(f"lookahead sweep: error: {exc}\nhelp: start one with `dask scheduler` and "
+                  "`dask worker ADDRESS`, or leave --scheduler out for a local cluster", file=sys.stderr)
             return 1
     counts = ", ".join(f"{result.outcomes[o]} {o}" for o in sorted(result.outcomes))
     print(f"{result.runs} runs ({result.ran} run now, {result.runs - result.ran} already in "

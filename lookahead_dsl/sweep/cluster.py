@@ -19,14 +19,22 @@ from distributed import Client, LocalCluster, as_completed
 from .plan import Job, Source
 from .task import execute
 
-__all__ = ["client", "run_jobs"]
+__all__ = ["SchedulerUnreachable", "client", "run_jobs"]
+
+
+class SchedulerUnreachable(Exception):
+    """No scheduler answers at the address given (or it is no address)."""
 
 
 @contextmanager
 def client(workers: int, scheduler: str | None = None, timeout: float = 30) -> Iterator[Client]:
     """A Client of the scheduler at ``scheduler`` or of a new local cluster."""
     if scheduler is not None:
-        with Client(scheduler, timeout=timeout, set_as_default=False) as c:
+        try:
+            c = Client(scheduler, timeout=timeout, set_as_default=False)
+        except (OSError, ValueError, TypeError) as exc:
+            raise SchedulerUnreachable(f"no Dask scheduler answers at {scheduler} ({exc})") from None
+        with c:
             yield c
         return
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
