@@ -143,7 +143,7 @@ def run(args) -> int:
     with ProgressBar() as bar:
         try:
             result = sweep.run_sweep(plan, sources, Path(args.output), workers, args.scheduler,
-                                     lambda done, total: bar.update("runs", done, total))
+                                     bar.update)
         except sweep.SweepRefused as exc:
             return _usage(f"{exc}\nhelp: give another -o DIR, or the arguments of the sweep in it")
         except sweep.SchedulerUnreachable as exc:

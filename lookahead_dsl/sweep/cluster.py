@@ -37,8 +37,10 @@ def client(workers: int, scheduler: str | None = None, timeout: float = 30) -> I
         with c:
             yield c
         return
+    # No dashboard; the scheduler's small HTTP server (health, metrics) on a free loopback port.
+    quiet = {"dashboard": False, "dashboard_address": "127.0.0.1:0"}
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None, silence_logs=logging.ERROR) as cluster:
+                      dashboard_address=None, scheduler_kwargs=quiet, silence_logs=logging.ERROR) as cluster:
         with Client(cluster, set_as_default=False) as c:
             yield c
 

@@ -21,7 +21,7 @@ from .summary import summary_text
 
 __all__ = ["SweepResult", "load_sources", "run_sweep"]
 
-Progress = Callable[[int, int], None]
+Progress = Callable[[str, int, int], None]  # (stage, done, total)
 
 
 @dataclass(frozen=True)
@@ -84,20 +84,22 @@ def run_sweep(args: SweepArgs, sources: list[Source], folder: Path, workers: int
     with ResultStore(folder, args) as store:
         todo = [j for j in jobs if j.key not in store.done]
         total, done = len(jobs), len(jobs) - len(todo)
-        if progress:
-            progress(done, total)
+        report = progress or (lambda stage, done, total: None)
+        report("starting the cluster" if todo else "runs", done, total)
 
         def on_row(row: dict[str, str]) -> None:
             nonlocal done
             store.append(row)
             done += 1
-            if progress:
-                progress(done, total)
+            report("runs", done, total)
 
         if todo:
             with client(workers, scheduler) as c:
+                report("runs", done, total)
                 run_jobs(c, sources, todo, on_row)
+                report("closing the cluster", done, total)
         rows = store.finish(j.key for j in jobs)
+    report("plots", done, total)
     family = {s.spec: s.family for s in sources}
     write_atomic(folder / "summary.csv", summary_text(rows, family))
     files = [folder / "results.csv", folder / "summary.csv", *write_plots(rows, family, folder)]
