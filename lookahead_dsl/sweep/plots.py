@@ -15,7 +15,7 @@ strings in the files; the SVG ids come from a fixed salt.
 
 from __future__ import annotations
 
-from collections import defaultdict
+from collections import Counter, defaultdict
 from pathlib import Path
 from statistics import median
 from typing import Any, Mapping, Sequence
@@ -51,7 +51,7 @@ def write_plots(rows: Sequence[Row], family: Mapping[str, str], folder: Path) ->
 def _delivered_rate(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
     panels: dict[str, list[Row]] = defaultdict(list)
     for r in rows:
-        panels[f"{family.get(r['spec'], r['spec'])}, {r['robots']} robots"].append(r)
+        panels[f"{_short(family.get(r['spec'], r['spec']))}, {r['robots']} robots"].append(r)
     if len(panels) > MAX_PANELS:
         panels = {"every spec": list(rows)}
     cols = min(3, len(panels)) or 1
@@ -91,6 +91,7 @@ def _decision_time(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
             ax.plot(xs, ys, style, marker="o", color=color,
                     label=f"{label}: {'p50' if column.endswith('p50') else 'p99'}")
     ax.set_yscale("log")
+    ax.set_xticks(sorted({x for by_robots in series.values() for x in by_robots}))
     ax.set_xlabel("robots")
     ax.set_ylabel("ms per decision (median over runs)")
     ax.set_title("decision time against robots")
@@ -102,20 +103,28 @@ def _decision_time(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
 def _makespan(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
     fig = Figure(figsize=(5, 4.5), layout="constrained")
     ax = fig.subplots()
-    points: dict[str, list[tuple[int, int]]] = defaultdict(list)
+    points: dict[str, Counter[tuple[int, int]]] = defaultdict(Counter)
     for r in rows:
         if r["outcome"] == "delivered" and r["makespan"]:
-            points[f"guard {r['guard']}"].append((int(r["makespan_lower_bound"]), int(r["makespan"])))
+            points[f"guard {r['guard']}"][(int(r["makespan_lower_bound"]), int(r["makespan"]))] += 1
     top = 1
     for label in sorted(points):
-        xs, ys = zip(*points[label])
+        spots = sorted(points[label])
+        xs, ys = [x for x, _ in spots], [y for _, y in spots]
         top = max(top, *xs, *ys)
-        ax.scatter(xs, ys, s=14, alpha=0.6, label=f"{label} ({len(xs)} runs)")
+        runs = sum(points[label].values())
+        ax.scatter(xs, ys, s=[10 + 30 * points[label][p] ** 0.5 for p in spots], alpha=0.5,
+                   label=f"{label} ({runs} runs)")
     ax.plot([0, top], [0, top], color="black", linewidth=0.8, label="makespan = lower bound")
     ax.set_xlim(0, top * 1.05)
     ax.set_ylim(0, top * 1.05)
     ax.set_xlabel("lower bound (longest shortest route, grid moves)")
     ax.set_ylabel("makespan (grid moves, robots moving at once)")
-    ax.set_title("makespan of delivered runs")
+    ax.set_title("makespan of delivered runs (marker area: runs)")
     ax.legend(fontsize=7)
     return fig
+
+
+def _short(spec: str) -> str:
+    """A spec column without its folders (``specs/a.des slack 2`` -> ``a.des slack 2``)."""
+    return spec.replace("\\", "/").rsplit("/", 1)[-1]
