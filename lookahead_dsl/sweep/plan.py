@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import asdict, dataclass, fields, replace
+from functools import cached_property
 from itertools import product
 from typing import Any, Iterator, Sequence
 
@@ -110,7 +111,7 @@ class Source:
     def robots(self) -> int:
         return len(self.model.robots)
 
-    @property
+    @cached_property
     def digest(self) -> str:
         """Names the model's content (not its file's path)."""
         return hashlib.sha256(repr(replace(self.model, file="")).encode()).hexdigest()[:16]
