@@ -9,8 +9,10 @@ PKG = Path(__file__).resolve().parent.parent / "lookahead_dsl"
 ORDER = [
     "diagnostics",
     "automata",
+    "formats",
     "syntax",
     "semantics",
+    "importers",
     "warehouse",
     "online",
     "export",
