@@ -14,19 +14,21 @@ number of robots.
 - lower bound: the longest of the robots' shortest routes, counted in grid
   moves (:func:`makespan_lower_bound`).
 
-Everything is read from the :class:`~.run.Run` (its cells per step), so
-robots replanned or arriving during the run count as they moved.
+:func:`schedule` reads the :class:`~.run.Run` (its cells per step), so
+robots replanned or arriving during the run count as they moved;
+:func:`schedule_moves` times any sequence of moves the same way (a plan
+made elsewhere, or moves recorded by another front end).
 """
 
 from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 from .run import Run
 
-__all__ = ["Schedule", "grid_moves_to_delivery", "makespan_lower_bound", "moves", "schedule"]
+__all__ = ["Schedule", "grid_moves_to_delivery", "makespan_lower_bound", "moves", "schedule", "schedule_moves"]
 
 
 @dataclass(frozen=True)
@@ -51,12 +53,19 @@ def schedule(run: Run, outside: Iterable[int]) -> Schedule:
     ``outside``: the cells that are not grid cells (the waiting area and the
     delivery, e.g. ``sup.mutex.exempt``).
     """
+    return schedule_moves(moves(run), outside, run.robots)
+
+
+def schedule_moves(events: Iterable[tuple[int, int, int]], outside: Iterable[int],
+                   robots: Iterable[int] = ()) -> Schedule:
+    """The earliest timing of ``events`` ((source cell, target cell, robot),
+    in the order they fired); ``robots`` that never move cost 0."""
     off = frozenset(outside)
     robot_done: dict[int, int] = {}
     cell_free: dict[int, int] = {}
-    finish = {r: 0 for r in run.robots}
+    finish = {r: 0 for r in robots}
     ends = []
-    for source, target, robot in moves(run):
+    for source, target, robot in events:
         finish.setdefault(robot, 0)
         cells = [c for c in (source, target) if c not in off]
         grid_move = source not in off and target not in off
@@ -70,7 +79,7 @@ def schedule(run: Run, outside: Iterable[int]) -> Schedule:
     return Schedule(finish, tuple(ends))
 
 
-def moves(run: Run):
+def moves(run: Run) -> Iterator[tuple[int, int, int]]:
     """(source cell, target cell, robot) of every fired event, in order."""
     steps = run.steps
     for k, step in enumerate(steps):
