@@ -111,6 +111,45 @@ def test_robots_keeps_the_first_robots_and_slack_makes_variants():
         load_sources(replace(args, robots=(5,)))
 
 
+MAP = ROOT / "benchmarks" / "data" / "warehouse-10-20-10-2-1.map"
+SCEN = ROOT / "benchmarks" / "data" / "warehouse-10-20-10-2-1-random-1.scen"
+
+
+def _optimal_inside(x0, y0, x1, y1):
+    """The scenario's optimal lengths (its last column) of the agents whose start and goal
+    lie in the rectangle, in file order."""
+    out = []
+    for line in SCEN.read_text().splitlines()[1:]:
+        f = line.split("\t")
+        sx, sy, gx, gy = map(int, f[4:8])
+        if all(x0 <= x <= x1 for x in (sx, gx)) and all(y0 <= y <= y1 for y in (sy, gy)):
+            out.append(int(float(f[8])))
+    return out
+
+
+def test_robots_keeps_the_first_agents_of_an_imported_map(tmp_path):
+    """``--robots 2,3`` on a spec from ``lookahead import movingai``: robots 1..n with their
+    tasks; alone on their routes here, each takes its scenario's optimal length (4-connected
+    shortest path), so the lower bound is the longest and the sum of costs adds them."""
+    spec = tmp_path / "crop.des"
+    assert cli.main(["import", "movingai", str(MAP), str(SCEN), "--robots", "4", "--crop", "20,10,70,30",
+                     "-o", str(spec)]) == 0
+    full = api.load(str(spec))
+    optimal = _optimal_inside(20, 10, 70, 30)[:4]
+    assert optimal == [10, 54, 31, 14]
+    args = SweepArgs(specs=(str(spec),), robots=(2, 3))
+    sources = load_sources(args)
+    assert [s.robots for s in sources] == [2, 3]
+    for s in sources:
+        assert s.model.robots == full.robots[:s.robots]
+    rows = [execute(sources[j.source].model, sources[j.source].digest, j) for j in runs(args, sources)]
+    for row, n in zip(rows, (2, 3)):
+        assert (row["robots"], row["outcome"]) == (str(n), "delivered")
+        assert int(row["makespan_lower_bound"]) == max(optimal[:n]) == int(row["makespan"])
+        assert int(row["sum_of_costs"]) == sum(optimal[:n])
+        assert int(row["events"]) == sum(optimal[:n]) + 2 * n  # each robot's move in and out
+
+
 def test_instances_are_the_seeded_generator_s():
     args = SweepArgs(instances=3, robots=(3, 4))
     sources = load_sources(args)
