@@ -4,8 +4,8 @@
   per reading and guard (the other settings and the seeds pooled), one panel
   per spec (instances of one generator: their family) and robot count;
 - ``decision_time``: per-decision time against the number of robots (the
-  median over runs of each run's p50, and of its p99), one line per
-  reading and N, on a log scale;
+  median over runs of each run's p50, dots, and of its p99, triangles),
+  one line per reading and N, on a log scale;
 - ``makespan``: makespan against its lower bound for every delivered run,
   one colour per guard, with the line makespan = lower bound.
 
@@ -86,9 +86,9 @@ def _decision_time(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
     for k, label in enumerate(sorted(series)):
         xs = sorted(series[label])
         color = f"C{k % 10}"
-        for column, style in (("decision_ms_p50", "-"), ("decision_ms_p99", "--")):
+        for column, style, marker in (("decision_ms_p50", "-", "o"), ("decision_ms_p99", "--", "^")):
             ys = [median(float(r[column]) for r in series[label][x]) for x in xs]
-            ax.plot(xs, ys, style, marker="o", color=color,
+            ax.plot(xs, ys, style, marker=marker, color=color,
                     label=f"{label}: {'p50' if column.endswith('p50') else 'p99'}")
     ax.set_yscale("log")
     ax.set_xticks(sorted({x for by_robots in series.values() for x in by_robots}))
