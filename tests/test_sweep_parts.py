@@ -300,3 +300,20 @@ def test_a_spec_with_errors_gets_its_diagnostics(tmp_path, capsys):
     assert cli.main(["sweep", str(bad), "-o", str(tmp_path / "out")]) == 1
     err = capsys.readouterr().err
     assert "bad.des:" in err and "error[" in err and "Traceback" not in err
+
+
+def test_a_varied_setting_gets_lines_of_its_own(tmp_path):
+    """Rows of a --grow 0,6 sweep: one line per grow value (not pooled), at the rates of its rows."""
+    rows = []
+    for grow, delivered in (("0", 1), ("6", 3)):
+        for seed in range(4):
+            row = dict.fromkeys(COLUMNS, "")
+            row.update(spec="s.des", robots="3", lookahead="3", attitude="optimistic", reading="window",
+                       choice="random", guard="off", grow=grow, decompose="off", seed=str(seed),
+                       outcome="delivered" if seed < delivered else "blocked", makespan_lower_bound="19")
+            rows.append(row)
+    write_plots(rows, {}, tmp_path)
+    svg = (tmp_path / "delivered_rate.svg").read_text()
+    assert "<!-- window, guard off, grow 0 -->" in svg and "<!-- window, guard off, grow 6 -->" in svg
+    write_plots([dict(r, grow="0") for r in rows], {}, tmp_path)
+    assert "grow" not in (tmp_path / "delivered_rate.svg").read_text()

@@ -1,8 +1,9 @@
 """A sweep's plots, as .png and .svg, the same bytes for the same results.
 
 - ``delivered_rate``: the delivered rate against the lookahead N, one line
-  per reading and guard (the other settings and the seeds pooled), one panel
-  per spec (instances of one generator: their family) and robot count;
+  per reading and guard, and per value of any other setting the sweep
+  varies (the seeds pooled), one panel per spec (instances of one
+  generator: their family) and robot count;
 - ``decision_time``: per-decision time against the number of robots (the
   median over runs of each run's p50, dots, and of its p99, triangles),
   one line per reading and N, on a log scale;
@@ -30,6 +31,7 @@ STYLE: Any = {"svg.hashsalt": "lookahead-sweep", "svg.fonttype": "path", "font.f
          "font.size": 9, "axes.grid": True, "grid.alpha": 0.3}
 METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
 MAX_PANELS = 12
+SPLIT = ("attitude", "choice", "grow", "decompose")  # lines of their own where a sweep varies them
 
 Row = Mapping[str, str]
 
@@ -58,10 +60,12 @@ def _delivered_rate(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
     lines = (len(panels) + cols - 1) // cols or 1
     fig = Figure(figsize=(4.2 * cols, 3.2 * lines), layout="constrained")
     axes = fig.subplots(lines, cols, squeeze=False)
+    varying = [a for a in SPLIT if len({r[a] for r in rows}) > 1]
     for ax, (title, group) in zip(axes.flat, panels.items()):
         series: dict[str, dict[int, list[bool]]] = defaultdict(lambda: defaultdict(list))
         for r in group:
-            series[f"{r['reading']}, guard {r['guard']}"][int(r["lookahead"])].append(r["outcome"] == "delivered")
+            label = f"{r['reading']}, guard {r['guard']}" + "".join(f", {a} {r[a]}" for a in varying)
+            series[label][int(r["lookahead"])].append(r["outcome"] == "delivered")
         for label in sorted(series):
             xs = sorted(series[label])
             ax.plot(xs, [sum(series[label][x]) / len(series[label][x]) for x in xs], marker="o", label=label)
