@@ -73,6 +73,13 @@ def group_gone(pgid: int) -> bool:
 @contextmanager
 def dask_cluster(tmp: Path, workers: int = 2) -> Iterator[str]:
     """``tcp://127.0.0.1:PORT`` of a ``dask scheduler`` with ``workers`` ``dask worker``s."""
+    with dask_processes(tmp, workers) as (address, _):
+        yield address
+
+
+@contextmanager
+def dask_processes(tmp: Path, workers: int = 2) -> Iterator[tuple[str, list[subprocess.Popen]]]:
+    """The address and the processes (the scheduler first) of a cluster as :func:`dask_cluster`."""
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
     procs = [start([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
@@ -83,7 +90,7 @@ def dask_cluster(tmp: Path, workers: int = 2) -> Iterator[str]:
                                 "--no-dashboard", "--local-directory", str(tmp / f"worker{k}"),
                                 "--name", f"w{k}"], tmp / f"worker{k}.log"))
         _wait_for_workers(address, workers)
-        yield address
+        yield address, procs
     finally:
         for p in reversed(procs):
             end(p)

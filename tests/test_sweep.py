@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from conftest import ROOT
-from dask_support import POLL, POLLS, dask_cluster, end, group_gone, start, sweep_argv
+from dask_support import POLL, POLLS, dask_cluster, dask_processes, end, group_gone, start, sweep_argv
 
 from lookahead_dsl import api
 from lookahead_dsl.online.metrics import schedule
@@ -106,6 +106,25 @@ def test_a_sweep_killed_midway_resumes_to_the_same_rows(local, tmp_path):
     assert _untimed(_rows(out)) == _untimed(local)
     again = _sweep(*ISSUE_ARGS, "-o", str(out))
     assert "(0 run now, 30 already in" in again.stdout
+
+
+def test_a_scheduler_lost_midway_is_said_and_the_rows_are_kept(local, tmp_path):
+    out = tmp_path / "out"
+    with dask_processes(tmp_path) as (address, procs):
+        proc = start(sweep_argv(*ISSUE_ARGS, "--scheduler", address, "-o", str(out)), tmp_path / "lost.log")
+        try:
+            written = _wait_for_rows(out / "results.csv", proc)
+            end(procs[0], signal.SIGKILL)  # the scheduler
+            proc.wait(timeout=600)
+        finally:
+            end(proc, signal.SIGKILL)
+    log = (tmp_path / "lost.log").read_text()
+    assert proc.returncode == 1, log
+    assert "error: the connection to the cluster was lost" in log and "help: run the same command again" in log
+    assert "Traceback" not in log
+    kept = _rows(out) if (out / "results.csv").stat().st_size else []
+    assert written <= len(kept) < 30
+    assert _untimed(kept) == [r for r in _untimed(local) if r in _untimed(kept)]
 
 
 def _wait_for_rows(path: Path, proc: subprocess.Popen) -> int:

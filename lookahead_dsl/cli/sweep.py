@@ -150,6 +150,10 @@ def run(args) -> int:
             print(f"lookahead sweep: error: {exc}\nhelp: start one with `dask scheduler` and "
                   "`dask worker ADDRESS`, or leave --scheduler out for a local cluster", file=sys.stderr)
             return 1
+        except sweep.ClusterLost as exc:
+            print(f"lookahead sweep: error: {exc}; the runs finished are kept in {args.output}/results.csv\n"
+                  "help: run the same command again to run the rest", file=sys.stderr)
+            return 1
     counts = ", ".join(f"{result.outcomes[o]} {o}" for o in sorted(result.outcomes))
     print(f"{result.runs} runs ({result.ran} run now, {result.runs - result.ran} already in "
           f"{result.folder}): {counts}")

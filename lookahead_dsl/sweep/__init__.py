@@ -2,15 +2,15 @@
 run on a Dask cluster (local or existing), with tables and plots.
 
 Public entry points: :class:`SweepArgs` (what a sweep's results depend on),
-:func:`load_sources`, :func:`run_sweep`, :class:`SweepRefused` and :class:`SchedulerUnreachable`; the
+:func:`load_sources`, :func:`run_sweep`, :class:`SweepRefused`, :class:`SchedulerUnreachable` and :class:`ClusterLost`; the
 columns of results.csv are :data:`COLUMNS` (:data:`TIMING` the ones that
 depend on the machine).  docs/online.md describes the command.
 """
 
-from .cluster import SchedulerUnreachable
+from .cluster import ClusterLost, SchedulerUnreachable
 from .plan import AXES, COLUMNS, KEY, TIMING, WORDS, SweepArgs
 from .store import SweepRefused
 from .sweep import SweepResult, load_sources, run_sweep
 
-__all__ = ["AXES", "COLUMNS", "KEY", "TIMING", "WORDS", "SchedulerUnreachable", "SweepArgs", "SweepRefused", "SweepResult",
+__all__ = ["AXES", "ClusterLost", "COLUMNS", "KEY", "TIMING", "WORDS", "SchedulerUnreachable", "SweepArgs", "SweepRefused", "SweepResult",
            "load_sources", "run_sweep"]
