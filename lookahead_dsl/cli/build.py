@@ -12,14 +12,19 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from .. import api
 from ..automata.automaton import Automaton
 from ..formats.ads import tct_order, write_state_map
 from ..semantics.model import Model
 from . import _output
 from .progress import ProgressBar
 from .synth import add_budget, evaluate_named
+
+if TYPE_CHECKING:
+    from .. import api
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 # format -> file suffix (the writers: _write).
 SUFFIX = {"ads": ".ADS", "dot": ".dot", "gen": ".gen", "json": ".automaton.json"}

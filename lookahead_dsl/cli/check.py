@@ -11,8 +11,11 @@ from __future__ import annotations
 
 import sys
 
-from ..api import BudgetExceeded, check, evaluate, robot_model
+from ..automata import BudgetExceeded
 from ..diagnostics import Diagnostic, DiagnosticError, summary
+from ..semantics import check
+from ..semantics.evaluate import evaluate
+from ..warehouse.robots import robot_model
 from . import _output
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..api import format_text
 from ..semantics.files import read_source
+from ..syntax import format_text
 
 
 def register(subparsers) -> None:

@@ -18,12 +18,16 @@ from __future__ import annotations
 import sys
 from difflib import get_close_matches
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .. import api
 from ..semantics.model import Model
 from . import _output
 from .synth import evaluate_named
+
+if TYPE_CHECKING:
+    from .. import api
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 # Drawing more states than this takes Graphviz minutes and shows nothing.
 MAX_STATES = 2000

@@ -11,12 +11,16 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from .. import api
-from ..online.run import run_json_text
 from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
-from .progress import ProgressBar
 from . import _output
+from .progress import ProgressBar
+
+if TYPE_CHECKING:
+    from .. import api
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 
 def register(subparsers) -> None:
@@ -89,6 +93,8 @@ def run(args) -> int:
             print(f"lookahead run: {exc}\nhelp: read the lookahead as a horizon (--reading horizon), "
                   "synthesize groups alone (--decompose) or raise --budget", file=sys.stderr)
             return 1
+    from ..online.run import run_json_text  # the online stage loads only for `run`
+
     text = run_json_text(result.to_json(timing))
     if args.trace:
         Path(args.trace).write_text(text, encoding="utf-8")  # OSError: E901 from the dispatcher

@@ -9,20 +9,21 @@ escaped (:func:`shown`): a robot cannot steer the operator's terminal.
 from __future__ import annotations
 
 import argparse
-import asyncio
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .. import api
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import Model, fleet
 from ..semantics.options import GUARDS, ON_SILENCE, TRANSPORTS
+from . import _output
 
 if TYPE_CHECKING:  # the host is imported when `serve` runs, not for every command
+    from .. import api
     from ..host import ServeResult
     from ..host.journal import Record
-from . import _output
+else:
+    from ._api import api
 
 
 def register(subparsers) -> None:
@@ -165,6 +166,8 @@ def run(args: argparse.Namespace) -> int:
             where += f", live view on http://{options.host}:{view_port}/"
         print(where, flush=True)
         warn_open_robots(model, f"{options.host}:{port}")
+
+    import asyncio  # with the host, not for every command
 
     try:
         result = asyncio.run(serve(model, options, log=args.log, resume=args.resume,

@@ -5,13 +5,18 @@ specs), with the time each took."""
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .. import api
 from ..diagnostics import Diagnostic
 from ..semantics.model import Model
+from ..warehouse.plant import DEFAULT_BUDGET
 from . import _output
 from .progress import ProgressBar
+
+if TYPE_CHECKING:
+    from .. import api
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 
 def register(subparsers) -> None:
@@ -33,8 +38,8 @@ _positive = _output.positive_number("the budget")
 
 def add_budget(p) -> None:
     """The ``--budget N`` option of build and synth."""
-    p.add_argument("--budget", type=_positive, default=api.DEFAULT_BUDGET, metavar="N",
-                   help=f"skip a plant or supervisor above N states (default {api.DEFAULT_BUDGET:,})")
+    p.add_argument("--budget", type=_positive, default=DEFAULT_BUDGET, metavar="N",
+                   help=f"skip a plant or supervisor above N states (default {DEFAULT_BUDGET:,})")
 
 
 def _size(g) -> dict[str, int] | None:

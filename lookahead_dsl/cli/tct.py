@@ -15,12 +15,16 @@ import argparse
 import sys
 from math import prod
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
-from .. import api
 from ..automata.structure import MAX_TCT_LABEL
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from . import _output
+
+if TYPE_CHECKING:
+    from .. import api
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 DEFAULT_BUDGET = 2_000_000
 

@@ -6,10 +6,18 @@ source tree without install it is read from the repository's ``grammar/``.
 
 from __future__ import annotations
 
+import hashlib
 import importlib.resources
+import os
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
+import lark
 from lark import Lark, Token
 
 from ..diagnostics import Span
@@ -63,15 +71,15 @@ class TooManyTokens(Exception):
 
 
 class CommentSink:
-    """Collects the comments the lexer skips, for the formatter.
+    """Collects the comments the lexer skips in one parse, for the formatter.
 
     Comments count toward a parse's token limit: a file of comments alone
     must not fill the memory either (``limit``: the most it may collect).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, limit: int | None = None) -> None:
         self.comments: list[Token] = []
-        self.limit: int | None = None
+        self.limit = limit
 
     def __call__(self, token: Token) -> Token:
         self.comments.append(token)
@@ -80,20 +88,84 @@ class CommentSink:
         return token
 
 
-COMMENTS = CommentSink()
+# The sink of the parse running in this context (thread, task): the parser is
+# built once with one lexer callback, and each parse brings its own sink, so
+# parses in two threads, or one inside another, keep their comments apart.
+_SINK: ContextVar[CommentSink | None] = ContextVar("comment_sink", default=None)
+
+
+@contextmanager
+def collecting_comments(limit: int | None = None) -> Iterator[CommentSink]:
+    """Collect the comments lexed inside the ``with`` block into a new sink."""
+    sink = CommentSink(limit)
+    reset = _SINK.set(sink)
+    try:
+        yield sink
+    finally:
+        _SINK.reset(reset)
+
+
+def _comment(token: Token) -> Token:
+    """The lexer's callback for comments: into the current parse's sink."""
+    sink = _SINK.get()
+    return sink(token) if sink is not None else token
 
 
 @lru_cache(maxsize=1)
 def lark_parser() -> Lark:
-    """The LALR parser, built once per process."""
-    return Lark(
-        grammar_text(),
+    """The LALR parser, built once per process.
+
+    lark's analysis of the grammar is kept in the user's cache folder
+    (:func:`grammar_cache`), so a later process loads it rather than
+    building the tables again.
+    """
+    text = grammar_text()
+    options: dict[str, Any] = dict(
         parser="lalr",
         lexer="contextual",
         propagate_positions=True,
         maybe_placeholders=True,
-        lexer_callbacks={"COMMENT": COMMENTS},
+        lexer_callbacks={"COMMENT": _comment},
     )
+    cache = grammar_cache(text)
+    if cache is None:
+        return Lark(text, **options)
+    if cache.is_file():
+        return Lark(text, cache=str(cache), **options)
+    # Built into a file of this process's own and renamed into place, so a
+    # process reading the cache never sees a half-written one.
+    partial = cache.with_name(f"{cache.name}.{os.getpid()}.partial")
+    parser = Lark(text, cache=str(partial), **options)
+    try:
+        os.replace(partial, cache)
+    except OSError:
+        partial.unlink(missing_ok=True)
+    return parser
+
+
+def grammar_cache(text: str) -> Path | None:
+    """Where lark's tables for ``text`` are cached, or None when there is no
+    private folder for them (``LOOKAHEAD_CACHE=off`` turns the cache off).
+
+    The folder is ``$XDG_CACHE_HOME/lookahead-dsl`` (``~/.cache/lookahead-dsl``),
+    made readable by its owner only: lark's cache is a pickle, and loading one
+    that someone else could write would run their code.  The file's name
+    holds a digest of the grammar and the lark and Python versions; lark also
+    checks a digest inside it before using it.
+    """
+    if os.environ.get("LOOKAHEAD_CACHE", "").lower() in ("off", "0", "no"):
+        return None
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base) / "lookahead-dsl"
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        info = folder.stat()
+    except OSError:
+        return None
+    if info.st_uid != getattr(os, "getuid", lambda: info.st_uid)() or info.st_mode & 0o077:
+        return None
+    key = f"{text}\0{lark.__version__}\0{sys.version_info[:2]}".encode()
+    return folder / f"des-{hashlib.sha256(key).hexdigest()[:20]}.lark"
 
 
 @lru_cache(maxsize=1)

@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import re
 
+import lark
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
-from .grammar import COMMENTS, TooManyTokens, lark_parser, token_offsets, token_span
+from .grammar import TooManyTokens, collecting_comments, lark_parser, token_offsets, token_span
 from .tree import ToNodes, Tree
 
 MAX_DIGITS = 9
@@ -96,31 +97,28 @@ def tokens(text: str, file: str = "<string>") -> list[Token]:
     return sorted(found + comments, key=lambda t: t.start_pos)
 
 
-def _run(text: str, file: str, max_tokens: int = MAX_TOKENS):
+def _run(text: str, file: str, max_tokens: int = MAX_TOKENS) -> tuple[lark.Tree, list[Token], list[Token]]:
     """Parse step by step: (lark tree, tokens, comments)."""
-    COMMENTS.comments = []
-    COMMENTS.limit = max_tokens
-    interactive = lark_parser().parse_interactive(text)
-    found: list[Token] = []
-    try:
-        for token in interactive.iter_parse():
-            if _glued(token, text):
-                raise DiagnosticError(_glued_word(token, text, file, interactive))
-            if token.type in _NUMBERS:
-                _check_digits(token, file)
-            found.append(token)
-            if len(found) + len(COMMENTS.comments) > max_tokens:
-                raise TooManyTokens(token)
-            COMMENTS.limit = max_tokens - len(found)  # what comments may still take
-        raw = interactive.feed_eof(found[-1] if found else None)
-    except UnexpectedInput as exc:
-        COMMENTS.limit = None  # the diagnostic replays the parse up to the error
-        raise DiagnosticError(syntax_diagnostic(exc, text, file)) from None
-    except TooManyTokens as exc:
-        raise DiagnosticError(_too_many(exc.token, file)) from None
-    finally:
-        COMMENTS.limit = None
-    return raw, found, list(COMMENTS.comments)
+    with collecting_comments(max_tokens) as comments:
+        interactive = lark_parser().parse_interactive(text)
+        found: list[Token] = []
+        try:
+            for token in interactive.iter_parse():
+                if _glued(token, text):
+                    raise DiagnosticError(_glued_word(token, text, file, interactive))
+                if token.type in _NUMBERS:
+                    _check_digits(token, file)
+                found.append(token)
+                if len(found) + len(comments.comments) > max_tokens:
+                    raise TooManyTokens(token)
+                comments.limit = max_tokens - len(found)  # what comments may still take
+            raw = interactive.feed_eof(found[-1] if found else None)
+        except UnexpectedInput as exc:
+            comments.limit = None  # the diagnostic replays the parse up to the error
+            raise DiagnosticError(syntax_diagnostic(exc, text, file)) from None
+        except TooManyTokens as exc:
+            raise DiagnosticError(_too_many(exc.token, file)) from None
+    return raw, found, list(comments.comments)
 
 
 def _check_digits(token: Token, file: str) -> None:
