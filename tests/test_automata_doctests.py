@@ -1,4 +1,4 @@
-"""The examples in the kernel's and the file readers' docstrings run."""
+"""The examples in the kernel's, the file readers' and the grid's docstrings run."""
 
 import doctest
 import importlib
@@ -7,9 +7,11 @@ import pytest
 
 MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification", "minimize", "projection", "normality", "reduction", "observer"]
 FORMATS = ["ads", "condat", "gen", "gen_reader", "labels", "tokens"]
+WAREHOUSE = ["graph", "grid"]
 
 
-@pytest.mark.parametrize("name", [f"automata.{m}" for m in MODULES] + [f"formats.{m}" for m in FORMATS])
+@pytest.mark.parametrize("name", [f"automata.{m}" for m in MODULES] + [f"formats.{m}" for m in FORMATS]
+                         + [f"warehouse.{m}" for m in WAREHOUSE])
 def test_doctests(name):
     module = importlib.import_module(f"lookahead_dsl.{name}")
     result = doctest.testmod(module)

@@ -23,6 +23,12 @@ from tests.case_study import TASKS, case_study
 from tests.conftest import check_golden, require_module
 from tests.peers import stdout_silenced, to_faudes
 
+
+def _networkx(graph) -> nx.DiGraph:
+    """The grid as a networkx graph: paths found by networkx, not by our code."""
+    return nx.DiGraph((a, b, {"direction": d}) for a, b, d in graph.edges(data="direction"))
+
+
 CASES = Path(__file__).parent / "cases" / "warehouse"
 
 
@@ -65,7 +71,7 @@ def test_golden_robot_holds_the_papers_shortest_paths(robot):
     states = json.loads((CASES / f"ROBOT{robot}.json").read_text())["states"]
     cells = [states[str(i)] for i in range(g.num_states)]
     start, item, goal = TASKS[robot]
-    grid = grid_graph(case_study().warehouse)
+    grid = _networkx(grid_graph(case_study().warehouse))
     legs = [(start, item - 10), (item + 10, goal)]
     for a, b in legs:
         expected = sorted(tuple(p) for p in nx.all_shortest_paths(grid, a, b))

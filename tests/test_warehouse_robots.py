@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import random
 from dataclasses import replace
 
 import networkx as nx
@@ -10,7 +11,45 @@ import pytest
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.semantics.model import Model, Rack, Robot, Task, Warehouse
 from lookahead_dsl.warehouse import grid_graph, robot_model, robot_models
+from lookahead_dsl.warehouse.graph import MoveGraph
 from tests.case_study import case_study
+
+
+def _networkx(graph) -> nx.DiGraph:
+    """The grid as a networkx graph: paths found by networkx, not by our code."""
+    return nx.DiGraph((a, b, {"direction": d}) for a, b, d in graph.edges(data="direction"))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_move_graph_keeps_networkx_order(seed):
+    """The same calls on a MoveGraph and a networkx DiGraph give the same nodes,
+    edges, neighbours and distances, in the same order (the robot models'
+    state numbers follow that order)."""
+    rnd = random.Random(seed)
+    ours, theirs = MoveGraph(), nx.DiGraph()
+    for _ in range(300):
+        a, b, what = rnd.randrange(30), rnd.randrange(30), rnd.random()
+        if what < 0.15:
+            ours.add_node(a, cell=b)
+            theirs.add_node(a, cell=b)
+        elif what < 0.85:
+            ours.add_edge(a, b, direction=str(b))
+            theirs.add_edge(a, b, direction=str(b))
+        elif a in theirs:
+            edges = list(theirs.in_edges(a))[:2]
+            assert sorted(ours.in_edges(a)) == sorted(theirs.in_edges(a))
+            ours.remove_edges_from(edges)
+            theirs.remove_edges_from(edges)
+    assert list(ours.nodes) == list(theirs.nodes) and list(ours) == list(theirs)
+    assert [ours.nodes[n] for n in ours] == [theirs.nodes[n] for n in theirs]
+    assert list(ours.edges(data="direction")) == list(theirs.edges(data="direction"))
+    assert list(ours.edges) == list(theirs.edges) and len(ours.edges) == theirs.number_of_edges()
+    for n in theirs:
+        assert list(ours.successors(n)) == list(theirs.successors(n))
+        assert list(ours.predecessors(n)) == list(theirs.predecessors(n))
+        assert list(ours.in_edges(n)) == list(theirs.in_edges(n))
+        assert ours.out_edges(n, data="direction") == list(theirs.out_edges(n, data="direction"))
+        assert ours.distances_from(n) == nx.single_source_shortest_path_length(theirs, n)
 
 
 def _cell_edges(rm, states):
@@ -50,7 +89,7 @@ def test_robot1_holds_all_shortest_paths(src, dst):
     """Fig. 4/5: every shortest path 7 -> 22 and 42 -> 70, and nothing else."""
     model = case_study()
     rm = robot_model(model, model.robots[0])
-    grid = grid_graph(model.warehouse)
+    grid = _networkx(grid_graph(model.warehouse))
     expected = sorted(tuple(p) for p in nx.all_shortest_paths(grid, src, dst))
     assert _paths(rm, rm.state_of(src), rm.state_of(dst)) == expected
     on_paths = {c for p in expected for c in p}
@@ -62,7 +101,7 @@ def test_robot1_holds_all_shortest_paths(src, dst):
 def test_robot1_states_are_the_paths_plus_three():
     model = case_study()
     rm = robot_model(model, model.robots[0])
-    grid = grid_graph(model.warehouse)
+    grid = _networkx(grid_graph(model.warehouse))
     cells = {c for a, b in ((7, 22), (42, 70)) for p in nx.all_shortest_paths(grid, a, b) for c in p}
     assert sorted(rm.cells) == sorted(cells | {0, 32, 71})
     # eq. (2): the four k5 moves outside the paths
@@ -99,7 +138,7 @@ def _simple_no_reverse(grid, src, dst, limit):
 def test_slack_paths_match_enumeration(slack):
     model = case_study(path="slack", slack=slack)
     rm = robot_model(model, model.robots[0])
-    grid = grid_graph(model.warehouse)
+    grid = _networkx(grid_graph(model.warehouse))
     for src, dst in ((42, 70),):
         d = nx.shortest_path_length(grid, src, dst)
         expected = _simple_no_reverse(grid, src, dst, d + slack)

@@ -20,12 +20,11 @@ from __future__ import annotations
 from collections import deque
 from typing import Iterable
 
-import networkx as nx
-
 from ..semantics.model import Warehouse
+from .graph import MoveGraph
 
 
-def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
+def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> MoveGraph:
     """The directed graph of free cells; each edge carries its ``direction``.
 
     Both directions of every move are present (a robot may drive either way
@@ -34,7 +33,7 @@ def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
     """
     walls = warehouse.walls(blocked)
     cells = warehouse.free_cells(walls)
-    g = nx.DiGraph()
+    g = MoveGraph()
     g.add_nodes_from(cells)
     for cell in cells:
         for direction, other in warehouse.free_moves(cell, walls):
@@ -48,7 +47,7 @@ def rack_passage(warehouse: Warehouse, item: int) -> tuple[int | None, str, int 
     return warehouse.rack_passage(item)
 
 
-def distances_to(graph: nx.DiGraph, target: int) -> dict[int, int]:
+def distances_to(graph: MoveGraph, target: int) -> dict[int, int]:
     """Moves from every cell that can reach ``target`` (BFS on reversed edges)."""
     dist = {target: 0}
     queue = deque([target])
@@ -62,7 +61,7 @@ def distances_to(graph: nx.DiGraph, target: int) -> dict[int, int]:
     return dist
 
 
-def shortest_path_dag(graph: nx.DiGraph, source: int, target: int) -> nx.DiGraph | None:
+def shortest_path_dag(graph: MoveGraph, source: int, target: int) -> MoveGraph | None:
     """The union of all shortest paths ``source -> target`` as a DAG, or None.
 
     An edge ``a -> b`` lies on a shortest path exactly when
@@ -74,9 +73,9 @@ def shortest_path_dag(graph: nx.DiGraph, source: int, target: int) -> nx.DiGraph
     to_target = distances_to(graph, target)
     if source not in to_target:
         return None
-    from_source = nx.single_source_shortest_path_length(graph, source)
+    from_source = graph.distances_from(source)
     length = to_target[source]
-    dag = nx.DiGraph()
+    dag = MoveGraph()
     dag.add_node(source)
     for a, b, direction in graph.edges(data="direction"):
         if a in from_source and b in to_target and from_source[a] + 1 + to_target[b] == length:

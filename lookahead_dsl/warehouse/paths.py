@@ -16,9 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Hashable
 
-import networkx as nx
-
 from ..semantics.model import OPPOSITE
+from .graph import MoveGraph
 from .grid import distances_to, shortest_path_dag
 
 # Past this many nodes a slack exploration gives up (it grows fast with K);
@@ -40,7 +39,7 @@ class NoPath(Exception):
 class Leg:
     """A DAG of moves from node ``source`` to node ``target``."""
 
-    graph: nx.DiGraph
+    graph: MoveGraph
     source: Hashable
     target: Hashable
 
@@ -49,22 +48,23 @@ class Leg:
 
     def ordered_nodes(self) -> list[Hashable]:
         """Nodes by depth from the source, then cell, then first-seen order."""
-        depth = nx.single_source_shortest_path_length(self.graph, self.source)
+        depth = self.graph.distances_from(self.source)
         rank = {n: i for i, n in enumerate(self.graph.nodes)}
         return sorted(self.graph.nodes, key=lambda n: (depth[n], self.cell(n), rank[n]))
 
 
-def shortest_leg(graph: nx.DiGraph, source: int, target: int) -> Leg:
+def shortest_leg(graph: MoveGraph, source: int, target: int) -> Leg:
     """All shortest paths ``source -> target`` (nodes are the cells)."""
     dag = shortest_path_dag(graph, source, target)
     if dag is None:
         raise NoPath(source, target)
-    nx.set_node_attributes(dag, {n: n for n in dag.nodes}, "cell")
+    for n in dag.nodes:
+        dag.add_node(n, cell=n)
     return Leg(dag, source, target)
 
 
 def slack_leg(
-    graph: nx.DiGraph, source: int, target: int, slack: int, heading: str | None = None
+    graph: MoveGraph, source: int, target: int, slack: int, heading: str | None = None
 ) -> Leg:
     """Simple, never-reversing paths at most ``slack`` moves over the shortest.
 
@@ -77,7 +77,7 @@ def slack_leg(
     if source not in graph or source not in dist:
         raise NoPath(source, target)
     if source == target:
-        single = nx.DiGraph()
+        single = MoveGraph()
         single.add_node(0, cell=source)
         return Leg(single, 0, 0)
     tree = _explore(graph, dist, source, target, dist[source] + slack, heading, slack >= 4)
@@ -152,7 +152,7 @@ def _minimise(tree, target) -> Leg:
         signature[node] = classes.setdefault(key, len(classes))
     if signature.get(start) is None:
         raise NoPath(cells[start], target)
-    dag = nx.DiGraph()
+    dag = MoveGraph()
     for (cell, moves), cid in sorted(classes.items(), key=lambda kv: kv[1]):
         dag.add_node(cid, cell=cell)
     for (cell, moves), cid in classes.items():

@@ -25,11 +25,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Hashable, Iterable
 
-import networkx as nx
-
 from ..automata.automaton import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import DIRECTIONS, OPPOSITE, Lookahead, Model, Robot, Task, Warehouse
+from .graph import MoveGraph
 from .grid import grid_graph, rack_passage
 from .paths import Leg, NoPath, shortest_leg, slack_leg
 
@@ -182,7 +181,7 @@ class _Plan:
 
     model: Model
     robot: Robot
-    graph: nx.DiGraph
+    graph: MoveGraph
     policy: Lookahead
     events: list
     direction: dict[int, str]
