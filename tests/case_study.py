@@ -1,7 +1,7 @@
 """The paper's case study as a Model, for the warehouse tests.
 
 ``case_study()`` loads ``specs/paper_case_study.des``; ``hand_built()`` is
-the same model written out from Fig. 6 as DESIGN.md §2 reconstructs it, so a
+the same model written out from Fig. 6 as docs/design.md reads it, so a
 test can check that the spec file says what the paper says.
 """
 

@@ -1,6 +1,6 @@
 """Bad input the way users give it, to every sub-command: never a traceback.
 
-The contract (DESIGN.md section 5): a bad file gets ``file:line:col:
+The contract (docs/design.md, the command line's promises): a bad file gets ``file:line:col:
 error[CODE]: message`` (or ``error[CODE]: message`` naming the file when
 there is no position) and exit 1; bad usage gets argparse's message (or
 ``lookahead CMD: error: ...``) and exit 2.  Most cases run in-process

@@ -1,4 +1,4 @@
-"""Validation gates for every generated EV3 program (DESIGN.md §6), and the
+"""Validation gates for every generated EV3 program (docs/firmware.md), and the
 case study's golden programs."""
 
 from __future__ import annotations

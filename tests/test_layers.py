@@ -1,4 +1,4 @@
-"""Dependencies between stages point one way (STYLE.md), checked with ast."""
+"""Dependencies between stages point one way (docs/design.md, layering), checked with ast."""
 
 import ast
 from pathlib import Path

@@ -1,7 +1,7 @@
 """``lookahead run FILE``: the online limited-lookahead supervisor, event by event.
 
 Human output is one line per event and a summary; ``--json`` prints the run
-(DESIGN.md section 5); ``--trace F`` writes the same JSON to F.  Exit 0 when
+(docs/online.md, JSON); ``--trace F`` writes the same JSON to F.  Exit 0 when
 the robots are delivered or ``--steps`` stopped the run, 1 when it is
 blocked (or the spec has errors), 2 on bad usage.
 """

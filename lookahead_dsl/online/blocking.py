@@ -1,6 +1,6 @@
 """Blocking: why gamma(q) is empty, and a cheap test that a delivery is still possible.
 
-:func:`completion_order` is the banker's-style test of DESIGN.md section 3:
+:func:`completion_order` is the banker's-style test (docs/online.md, blocking):
 is there an order in which the robots can finish one at a time, each along
 its own model to delivery while every other robot waits where it stands?
 Finishing a robot only frees cells, so a greedy search decides it in

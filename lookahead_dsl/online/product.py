@@ -6,7 +6,7 @@ where two robots clash or a robot stands on an obstacle: those are the states
 K(q) removes, so only the edges into them matter (an uncontrollable edge into
 one makes its source bad at once; a controllable one is simply disabled).
 
-Marking, by reading and attitude (DESIGN.md section 3):
+Marking, by reading and attitude (docs/design.md, docs/online.md):
 
 - ``window``: G(q) is the product of the windows.  A state is pending when
   every robot is at an exact-N state, a dead end of its window or a marker

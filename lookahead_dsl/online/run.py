@@ -4,8 +4,8 @@
 state until every robot is delivered (outcome ``delivered``), gamma(q) is
 empty (``blocked``) or ``steps`` events have fired (``stopped``), applying
 the model's changes (robots arriving or failing, cells blocked) at their
-event counts.  The :class:`Run` it returns turns into the JSON of DESIGN.md
-section 5 with :meth:`Run.to_json`.
+event counts.  The :class:`Run` it returns turns into the JSON of docs/online.md
+with :meth:`Run.to_json`.
 """
 
 from __future__ import annotations

@@ -270,7 +270,7 @@ class Host:
 class Layout:
     """Physical layout: cells ``cell_mm`` apart; each robot parks one cell to
     the ``parking_side`` of its start (facing back) and delivers one cell to
-    the ``delivery_side`` of its goal (DESIGN.md section 2)."""
+    the ``delivery_side`` of its goal (docs/design.md, physical layout)."""
 
     cell_mm: float = 300.0
     parking_side: Direction = "north"

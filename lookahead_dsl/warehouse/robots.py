@@ -4,8 +4,8 @@ For robot ``k`` with task (start, item, goal) the states are the waiting area
 0, every cell on every path leg, the item and the delivery 71 (the only
 marker state); the transitions are the path moves plus
 ``0 -k5-> start``, ``above -k5-> item``, ``item -k5-> below`` and
-``goal -k5-> 71`` (DESIGN.md reads eq. (2)'s ``[below, k5, goal]`` as
-``[item, k5, below]``).  For a rack with another entry side, "above" and
+``goal -k5-> 71`` (eq. (2)'s ``[below, k5, goal]`` is read as
+``[item, k5, below]``: docs/design.md).  For a rack with another entry side, "above" and
 "below" are the cells on its entry and exit sides and the rack moves go in
 that direction.
 
