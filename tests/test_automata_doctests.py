@@ -7,7 +7,7 @@ import pytest
 
 MODULES = ["automaton", "product", "structure", "truncation", "synthesis", "verification", "minimize", "projection", "normality", "reduction", "observer"]
 FORMATS = ["ads", "condat", "gen", "gen_reader", "labels", "tokens"]
-WAREHOUSE = ["graph", "grid"]
+WAREHOUSE = ["free_grid", "grid"]
 
 
 @pytest.mark.parametrize("name", [f"automata.{m}" for m in MODULES] + [f"formats.{m}" for m in FORMATS]
