@@ -36,7 +36,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from cbs import cbs  # noqa: E402
 
 from lookahead_dsl import api  # noqa: E402
-from lookahead_dsl.automata import sync, truncate  # noqa: E402
+from lookahead_dsl.automata import truncate  # noqa: E402
 from lookahead_dsl.online import ChungBaseline, OnlineSupervisor, run_supervisor  # noqa: E402
 from lookahead_dsl.semantics.model import Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse  # noqa: E402
 from lookahead_dsl.warehouse.robots import robot_models  # noqa: E402

@@ -195,7 +195,7 @@ class ScriptedHost:
                     last_beat = time.monotonic()
                 try:
                     data = conn.recv(4096)
-                except socket.timeout:
+                except TimeoutError:
                     continue
                 if not data:
                     return

@@ -24,7 +24,9 @@ HELLO = {"type": "hello", "robot": 1, "token": "", "cell": 0, "heading": "south"
 def rss_kib(pid: int) -> int | None:
     """The resident set of process ``pid`` in KiB (None once it has exited)."""
     try:
-        for line in open(f"/proc/{pid}/status"):
+        with open(f"/proc/{pid}/status") as status:
+            lines = status.readlines()
+        for line in lines:
             if line.startswith("VmRSS:"):
                 return int(line.split()[1])
     except OSError:
@@ -156,7 +158,7 @@ class Holders:
             try:
                 if s.recv(4096) == b"":
                     return  # closed by the server
-            except socket.timeout:
+            except TimeoutError:
                 pass
 
     def stop(self) -> None:
@@ -217,7 +219,7 @@ def view_flood(port: int, count: int, stop: threading.Event) -> list[int]:
                         try:
                             if s.recv(4096) == b"":
                                 break
-                        except socket.timeout:
+                        except TimeoutError:
                             pass
             except OSError:
                 time.sleep(0.01)

@@ -70,7 +70,7 @@ class SimRobot:
                 await self._permit(writer, msg)
             try:
                 line = await asyncio.wait_for(reader.readline(), self.beat_s)
-            except asyncio.TimeoutError:
+            except TimeoutError:
                 continue
             if not line:
                 return

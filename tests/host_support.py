@@ -76,7 +76,7 @@ class Server:
             self.proc.kill()
             self.proc.wait()
             raise AssertionError(f"serve did not finish in {timeout} s; last output:\n"
-                                 + self.out.read_text()[-3000:] + self.err.read_text()[-2000:])
+                                 + self.out.read_text()[-3000:] + self.err.read_text()[-2000:]) from None
 
     def kill(self) -> None:
         if self.proc.poll() is None:
@@ -124,7 +124,7 @@ def start_fake_robot(program: Path, pose: dict, trace: Path, bt_port: int | None
     if bt_port is not None:
         cfg["bt_port"] = bt_port
     env["FAKE_EV3"] = json.dumps(cfg)
-    log = open(trace.with_suffix(".stderr"), "a")
+    log = open(trace.with_suffix(".stderr"), "a")  # noqa: SIM115 - the child writes it until it exits
     return subprocess.Popen([sys.executable, str(program)], env=env, stdout=subprocess.DEVNULL,
                             stderr=log)
 

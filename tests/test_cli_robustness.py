@@ -378,7 +378,7 @@ def test_import_in_a_real_process_prints_no_traceback(tmp_path):
 
 def test_every_command_has_cases():
     covered = {c for c in SPEC_COMMANDS} | {"tct", "import"}
-    assert COMMANDS <= covered, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
+    assert covered >= COMMANDS, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
 
 
 # A state map beside an ADS file that does not fit it is ignored, whatever it holds.

@@ -54,8 +54,8 @@ def test_named_options_are_free_names_in_the_grammar():
 
 
 def test_the_lists_are_derived_from_the_types():
-    assert options.CHOICES == typing.get_args(options.Choice)
-    assert options.GUARDS == typing.get_args(options.Guard)
+    assert typing.get_args(options.Choice) == options.CHOICES
+    assert typing.get_args(options.Guard) == options.GUARDS
     assert model.DIRECTIONS is options.DIRECTIONS
 
 

@@ -438,7 +438,7 @@ def test_a_map_larger_than_a_warehouse_must_be_cropped():
     from lookahead_dsl.semantics.grid import MAX_CELLS as LIMIT
 
     rows = ["." * 300] * 300
-    grid = parse_map(f"type octile\nheight 300\nwidth 300\nmap\n" + "\n".join(rows) + "\n", "big.map")
+    grid = parse_map("type octile\nheight 300\nwidth 300\nmap\n" + "\n".join(rows) + "\n", "big.map")
     agents = parse_scenario("version 1\n0\tbig.map\t300\t300\t0\t0\t9\t9\t18\n", "big.scen", grid)
     with pytest.raises(ImportOptionError, match=f"more than the {LIMIT:,} a warehouse may have"):
         movingai_model(grid, agents)

@@ -24,7 +24,7 @@ FLEETS = {"warehouse_15x20.des", "warehouse_20.des"}
 
 def test_every_warehouse_spec_is_covered():
     names = {p.name for p in SPECS}
-    assert FLEETS <= names and "warehouse_changes.des" in names and len(names) >= 6
+    assert names >= FLEETS and "warehouse_changes.des" in names and len(names) >= 6
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=[p.stem for p in SPECS])

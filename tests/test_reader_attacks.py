@@ -129,7 +129,7 @@ def test_a_chain_of_500_includes_stops_at_64(tmp_path):
     for i in range(500):
         spec_with(tmp_path, f'include "f{i + 1}.des"\n' if i < 499 else "const END = 1\n", f"f{i}.des")
     child = lookahead("check", tmp_path / "f0.des")
-    found = refused(child, "E115", 200, "f64.des")
+    refused(child, "E115", 200, "f64.des")
     assert "f65.des` is not read" in child.stderr and "more than 64 deep" in child.stderr
 
 

@@ -26,7 +26,7 @@ class Event:
     name: str | None = None
 
     @staticmethod
-    def tct(label: int, name: str | None = None) -> "Event":
+    def tct(label: int, name: str | None = None) -> Event:
         """An event with TCT's default: odd labels controllable, even not."""
         return Event(label, label % 2 == 1, name)
 
@@ -81,7 +81,7 @@ class Automaton:
         initial: int | None = 0,
         marked: Iterable[int] = (),
         state_labels: Sequence[Hashable] | None = None,
-    ) -> "Automaton":
+    ) -> Automaton:
         """Build from ``(source, label, target)`` triples.
 
         Raises ``ValueError`` on nondeterminism, an unknown event or a state
@@ -122,7 +122,7 @@ class Automaton:
         transitions: Iterable[tuple[Hashable, int, Hashable]],
         marked: Iterable[Hashable] = (),
         states: Iterable[Hashable] = (),
-    ) -> "Automaton":
+    ) -> Automaton:
         """Build from transitions between arbitrary hashable state labels.
 
         State numbers follow first appearance: the initial state, then
@@ -177,7 +177,7 @@ class Automaton:
         """The state's label if it has one, else its number."""
         return self.state_labels[state] if self.state_labels is not None else state
 
-    def renamed(self, name: str) -> "Automaton":
+    def renamed(self, name: str) -> Automaton:
         return Automaton(name, self.events, self.delta, self.initial, self.marked, self.state_labels)
 
     def is_empty(self) -> bool:
@@ -190,7 +190,7 @@ class Automaton:
         )
 
     @staticmethod
-    def empty(name: str, events: Mapping[int, Event]) -> "Automaton":
+    def empty(name: str, events: Mapping[int, Event]) -> Automaton:
         """The automaton with no states (TCT's EMPTY), over the given alphabet."""
         return Automaton(name, events, (), None, ())
 

@@ -74,7 +74,7 @@ def _match_rest(a: Automaton, b: Automaton, mapping: dict[int, int]) -> bool:
     import networkx as nx
     from networkx.algorithms.isomorphism import DiGraphMatcher
 
-    def graph(g: Automaton, fixed: dict[int, int] | None) -> "nx.MultiDiGraph":
+    def graph(g: Automaton, fixed: dict[int, int] | None) -> nx.MultiDiGraph:
         h = nx.DiGraph()
         for s in range(g.num_states):
             tag = ("fixed", fixed[s]) if fixed is not None and s in fixed else ("free",)

@@ -46,7 +46,7 @@ class ProgressBar:
             self._drawn = True
             self._stop.wait(0.1)
 
-    def __enter__(self) -> "ProgressBar":
+    def __enter__(self) -> ProgressBar:
         self._start = time.perf_counter()
         if self.enabled:
             self._thread = threading.Thread(target=self._run, daemon=True)

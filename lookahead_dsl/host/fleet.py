@@ -75,7 +75,7 @@ class Permit:
                            dir=self.direction, **{"from": self.src, "to": self.dst})
 
     @classmethod
-    def of_record(cls, rec: Record) -> "Permit":
+    def of_record(cls, rec: Record) -> Permit:
         return cls(rec["robot"], rec["seq"], rec["event"], rec["dir"], rec["from"], rec["to"])
 
 

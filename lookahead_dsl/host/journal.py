@@ -75,7 +75,7 @@ class Record:
     chain: str = ""
 
     @classmethod
-    def make(cls, kind: str, **fields: Any) -> "Record":
+    def make(cls, kind: str, **fields: Any) -> Record:
         """A new record (not yet in a log); its fields are checked against :data:`KINDS`."""
         check_fields(kind, fields)
         return cls(kind, dict(sorted(fields.items())))

@@ -172,7 +172,7 @@ class PermitServer:
         for server in self._servers:
             try:
                 await asyncio.wait_for(server.wait_closed(), 1.0)
-            except asyncio.TimeoutError:
+            except TimeoutError:
                 pass
 
     def _crash(self, exc: Exception) -> None:

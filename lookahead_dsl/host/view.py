@@ -88,7 +88,7 @@ class LiveView:
             self.served += 1
             try:  # the descriptor is free only once the reply has gone
                 await asyncio.wait_for(writer.wait_closed(), HEADER_S)
-            except (asyncio.TimeoutError, ConnectionError):
+            except (TimeoutError, ConnectionError):
                 writer.transport.abort()
         except OSError:
             conn.close()
@@ -110,8 +110,7 @@ class LiveView:
                 self._reply(writer, 200, "application/json", body)
             else:
                 self._reply(writer, 404, "text/plain", b"not found\n")
-        except (asyncio.TimeoutError, asyncio.IncompleteReadError, asyncio.LimitOverrunError,
-                ConnectionError):
+        except (TimeoutError, asyncio.IncompleteReadError, asyncio.LimitOverrunError, ConnectionError):
             pass
         finally:
             writer.close()

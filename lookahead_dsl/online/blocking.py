@@ -128,11 +128,10 @@ def _names(robots: Sequence[int]) -> str:
 def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> tuple[tuple[int, ...], str]:
     """(robots involved, why) for a group whose SUP(q) is empty."""
     p = sup
-    if not p.any_marked:
-        if attitude == "conservative":
-            why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
-                   f"marked, and they cannot all deliver within {n} steps")
-            return p.robots, why
+    if not p.any_marked and attitude == "conservative":
+        why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
+               f"marked, and they cannot all deliver within {n} steps")
+        return p.robots, why
     involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
                       | {r for rs in p.obstacle_hits.values() for r in rs}) or list(p.robots)
     cells = sorted(p.collisions)

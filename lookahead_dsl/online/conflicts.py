@@ -32,7 +32,7 @@ class MutexTable:
         self._grid = frozenset(cells)
 
     @classmethod
-    def of_model(cls, model: Model) -> "MutexTable":
+    def of_model(cls, model: Model) -> MutexTable:
         """The table of ``model.mutex`` (none: one rule over every robot and grid
         cell, as the warehouse compiler reads it); waiting and delivery are exempt."""
         w = model.warehouse

@@ -133,10 +133,7 @@ class _Explorer:
 
 
 def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
-    for f, x in zip(flags, t):
-        if not f[x]:
-            return False
-    return True
+    return all(f[x] for f, x in zip(flags, t))
 
 
 def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attitude,

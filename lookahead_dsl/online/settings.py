@@ -49,7 +49,7 @@ class Settings(Lookahead):
         require(self.guard, GUARDS, "guard")
 
     @classmethod
-    def of(cls, spec: Lookahead | None = None, **overrides: Any) -> "Settings":
+    def of(cls, spec: Lookahead | None = None, **overrides: Any) -> Settings:
         """Settings from a spec's lookahead line; ``None`` overrides are ignored."""
         line = spec or Lookahead()
         names = {f.name for f in fields(cls)}

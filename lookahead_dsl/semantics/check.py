@@ -7,7 +7,7 @@ all diagnostics sorted by position.
 
 from __future__ import annotations
 
-from typing import TypeVar, Union
+from typing import TypeVar
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..syntax.nodes import (
@@ -82,7 +82,7 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     )
 
 
-_Single = Union[WarehouseStmt, SchemeBlock, LookaheadStmt, HostBlock, LayoutBlock, CalibrationBlock]
+_Single = WarehouseStmt | SchemeBlock | LookaheadStmt | HostBlock | LayoutBlock | CalibrationBlock
 # Statements that may appear once per file (includes count).
 SINGLE = (WarehouseStmt, SchemeBlock, LookaheadStmt, HostBlock, LayoutBlock, CalibrationBlock)
 S = TypeVar("S", WarehouseStmt, SchemeBlock, LookaheadStmt, HostBlock, LayoutBlock, CalibrationBlock)

@@ -149,7 +149,7 @@ def _item_starts(statements: Iterable[Statement]) -> set[tuple[int, int]]:
         if not dataclasses.is_dataclass(node) or isinstance(node, type):
             return
         if starts:
-            span = getattr(node, "span")
+            span = getattr(node, "span")  # noqa: B009 - every node has one; mypy sees a bare dataclass
             found.add((span.line, span.col))
         for f in dataclasses.fields(node):
             visit(getattr(node, f.name), f.name == "items")

@@ -14,7 +14,7 @@ that diagnostics name.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar, Literal, Union
+from typing import ClassVar, Literal
 
 from ..diagnostics import Span
 
@@ -63,8 +63,8 @@ class Word:
     span: Span
 
 
-Cell = Union[Num, Range]
-MutexCell = Union[Num, Range, Area]
+Cell = Num | Range
+MutexCell = Num | Range | Area
 
 # -- the warehouse --------------------------------------------------------------
 
@@ -105,7 +105,7 @@ class Blocked:
     span: Span
 
 
-WarehouseItem = Union[Grid, Waiting, Delivery, Storage, Blocked]
+WarehouseItem = Grid | Waiting | Delivery | Storage | Blocked
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -208,7 +208,7 @@ class RobotToken:
     span: Span
 
 
-RobotItem = Union[TaskPart, TaskBlock, SchemeBlock, CalibrationBlock, RobotToken]
+RobotItem = TaskPart | TaskBlock | SchemeBlock | CalibrationBlock | RobotToken
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -327,8 +327,10 @@ class GuardOption(NameOption):
     key: ClassVar[str] = "guard"
 
 
-LookaheadOption = Union[AttitudeOption, ReadingOption, ShortestOption, SlackOption, ChoiceOption,
-                        SeedOption, DecomposeOption, GrowOption, GuardOption]
+LookaheadOption = (
+    AttitudeOption | ReadingOption | ShortestOption | SlackOption | ChoiceOption | SeedOption |
+    DecomposeOption | GrowOption | GuardOption
+)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -402,7 +404,7 @@ class EventsBlock:
     span: Span
 
 
-State = Union[Word, Range]
+State = Word | Range
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -435,7 +437,7 @@ class Transition:
     span: Span
 
 
-AutomatonItem = Union[EventsBlock, StatesItem, InitialItem, MarkedItem, Transition]
+AutomatonItem = EventsBlock | StatesItem | InitialItem | MarkedItem | Transition
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -497,5 +499,7 @@ class ConstStmt:
     span: Span
 
 
-Statement = Union[IncludeStmt, ConstStmt, WarehouseStmt, SchemeBlock, RobotStmt, MutexStmt, LookaheadStmt,
-                  CalibrationBlock, HostBlock, LayoutBlock, ChangeStmt, AutomatonStmt, CompositionStmt]
+Statement = (
+    IncludeStmt | ConstStmt | WarehouseStmt | SchemeBlock | RobotStmt | MutexStmt | LookaheadStmt |
+    CalibrationBlock | HostBlock | LayoutBlock | ChangeStmt | AutomatonStmt | CompositionStmt
+)

@@ -94,7 +94,7 @@ def tokens(text: str, file: str = "<string>") -> list[Token]:
     :func:`parse`.
     """
     _, found, comments = _run(text, file)
-    return sorted(found + comments, key=lambda t: t.start_pos)
+    return sorted(found + comments, key=lambda t: token_offsets(t)[0])
 
 
 def _run(text: str, file: str, max_tokens: int = MAX_TOKENS) -> tuple[lark.Tree, list[Token], list[Token]]:

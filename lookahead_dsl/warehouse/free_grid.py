@@ -51,7 +51,7 @@ class FreeGrid:
     def __contains__(self, cell: object) -> bool:
         return isinstance(cell, int) and 0 < cell < len(self.free) and self.free[cell] == 1
 
-    def entered_never(self, cell: int) -> "FreeGrid":
+    def entered_never(self, cell: int) -> FreeGrid:
         """A copy in which ``cell`` may be left but not entered (a cell
         blocked under a robot)."""
         copy = object.__new__(FreeGrid)

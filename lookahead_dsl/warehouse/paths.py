@@ -60,7 +60,7 @@ class Leg:
         return self.nodes
 
     @staticmethod
-    def of_graph(graph: nx.DiGraph, source: Hashable, target: Hashable) -> "Leg":
+    def of_graph(graph: nx.DiGraph, source: Hashable, target: Hashable) -> Leg:
         """The leg of a DAG whose nodes carry ``cell`` and edges ``direction``."""
         import networkx as nx  # slack legs only: shortest ones come from FreeGrid
 
@@ -171,9 +171,9 @@ def _minimise(tree, target) -> Leg:
     import networkx as nx
 
     dag = nx.DiGraph()
-    for (cell, moves), cid in sorted(classes.items(), key=lambda kv: kv[1]):
+    for (cell, _moves), cid in sorted(classes.items(), key=lambda kv: kv[1]):
         dag.add_node(cid, cell=cell)
-    for (cell, moves), cid in classes.items():
+    for (_cell, moves), cid in classes.items():
         if moves != "T":
             for direction, child in moves:
                 dag.add_edge(cid, child, direction=direction)

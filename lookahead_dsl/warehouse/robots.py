@@ -196,7 +196,7 @@ class _Plan:
     labels: dict[str, int]
 
     @staticmethod
-    def of(model, robot, blocked, lookahead, leave: int | None = None) -> "_Plan":
+    def of(model, robot, blocked, lookahead, leave: int | None = None) -> _Plan:
         """``leave``: the cell the robot stands on; when it is blocked (a cell
         blocked under a robot) the robot may still leave it, never re-enter."""
         if model.warehouse is None:
@@ -242,7 +242,7 @@ class _Plan:
             return shortest_leg(self.grid, source, target)
         except NoPath as exc:
             why = f" ({exc.reason})" if exc.reason else ""
-            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}")
+            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}") from None
 
 
 # The move from the last goal into the delivery (the spot south of the goal).

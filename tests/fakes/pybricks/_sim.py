@@ -58,7 +58,7 @@ class World:
         self.mode = "stop"
         self.resting = True
         self.rng = random.Random(c["seed"])
-        self.trace = open(c["trace"], "a", encoding="utf-8") if c["trace"] else None
+        self.trace = open(c["trace"], "a", encoding="utf-8") if c["trace"] else None  # noqa: SIM115 - open for the run
         self.log("start")
 
     # -- trace ---------------------------------------------------------------

@@ -40,7 +40,7 @@ class Mailbox:
 
 class TextMailbox(Mailbox):
     def __init__(self, name, connection):
-        super().__init__(name, connection, lambda v: "{}\0".format(v).encode(),
+        super().__init__(name, connection, lambda v: f"{v}\0".encode(),
                          lambda p: p.decode().strip("\0"))
 
 

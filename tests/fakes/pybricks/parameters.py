@@ -5,7 +5,7 @@ from enum import Enum as _Enum
 
 class _FakeEnum(_Enum):
     def __str__(self):
-        return "{}.{}".format(type(self).__name__, self.name)
+        return f"{type(self).__name__}.{self.name}"
 
     def __repr__(self):
         return str(self)
