@@ -40,8 +40,12 @@ def test_the_settings_catch_a_likely_bug(tmp_path):
 
 # The code base is formatted in one commit, once every open branch has been
 # merged (formatting first would conflict with each of them): `.ci/format`
-# runs the formatter and the import sorter, and removes this marker.
-@pytest.mark.xfail(strict=True, reason="the code is formatted by .ci/format in one commit after the open branches merge")
+# sorts the imports, runs the formatter and sets FORMATTED; until then the
+# check below is expected to fail (and must: strict).
+FORMATTED = False
+
+
+@pytest.mark.xfail(not FORMATTED, strict=True, reason="the code base is formatted by .ci/format in one commit")
 def test_the_code_is_formatted():
     require_module("ruff")
     imports = _ruff("check", "--select", "I", "--output-format", "concise")
