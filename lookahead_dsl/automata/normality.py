@@ -23,9 +23,9 @@ minimised (TCT's result is minimal too).
 
 from __future__ import annotations
 
-from typing import Iterable
+from typing import Iterable, Mapping
 
-from .automaton import Automaton
+from .automaton import Automaton, Event
 from .minimize import minstate
 from .product import meet, union_events
 from .projection import project
@@ -46,7 +46,7 @@ def supnorm(spec: Automaton, plant: Automaton, null: Iterable[int], name: str = 
     return minstate(trim(meet(spec_all, plant, allowed, budget=budget)), name)
 
 
-def _over(g: Automaton, events) -> Automaton:
+def _over(g: Automaton, events: Mapping[int, Event]) -> Automaton:
     """``g`` with the whole alphabet ``events`` (events it lacks label no
     transition)."""
     return Automaton(g.name, events, g.delta, g.initial, g.marked, g.state_labels)

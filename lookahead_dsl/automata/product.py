@@ -16,9 +16,16 @@ look-up; each result state's label is the tuple of its components' labels.
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping, Sequence
+from typing import Hashable, Iterable, Mapping, Sequence
 
 from .automaton import Automaton, Event
+
+# One automaton's transitions, and the moves of a product's component c:
+# per state, (label, c, code step, target, partners) for the events c leads;
+# partners are the other owners with their strides.
+Delta = Sequence[Mapping[int, int]]
+Partners = tuple[tuple[int, int], ...]
+MoveTable = list[tuple[tuple[int, int, int, int, Partners], ...]]
 
 
 class BudgetExceeded(Exception):
@@ -131,6 +138,7 @@ def _product(
     for c, g in enumerate(automata):  # filter component by component: marks are sparse
         m = g.marked
         marked = [i for i in marked if tuples[i][c] in m]
+    labels: Sequence[Hashable]
     if all(g.state_labels is None for g in automata):
         labels = tuples
     else:
@@ -139,12 +147,14 @@ def _product(
     return Automaton(name, events, delta, 0, marked, labels)
 
 
-def _explore(automata, moves, strides, limit):
+def _explore(automata: Sequence[Automaton], moves: Sequence[MoveTable], strides: list[int],
+             limit: int) -> tuple[list[tuple[int, ...]], list[dict[int, int]]]:
     """Breadth-first exploration, events in label order at each state (TCT's
     numbering); returns the state tuples and the delta."""
     deltas = [g.delta for g in automata]
     ordered = _leaders_in_label_order(moves)
-    start = tuple(g.initial for g in automata)
+    start = tuple(g.initial for g in automata if g.initial is not None)
+    assert len(start) == len(automata), "the caller leaves out empty automata"
     code0 = sum(s * k for s, k in zip(start, strides))
     index = {code0: 0}
     tuples = [start]
@@ -158,10 +168,12 @@ def _explore(automata, moves, strides, limit):
             row.sort()  # labels are unique in a row: only labels are compared
         for label, c, step, dst, partners in row:
             nxt = code + step
+            moved: list[tuple[int, int, int]] = []
             if partners:
-                moved = _partners(deltas, t, label, partners)
-                if moved is None:
+                found = _partners(deltas, t, label, partners)
+                if found is None:
                     continue
+                moved = found
                 for o, d, stride in moved:
                     nxt += (d - t[o]) * stride
             j = index.get(nxt)
@@ -181,7 +193,7 @@ def _explore(automata, moves, strides, limit):
     return tuples, delta
 
 
-def _leaders_in_label_order(moves) -> bool:
+def _leaders_in_label_order(moves: Sequence[MoveTable]) -> bool:
     """Whether visiting components in order already visits labels in order
     (every label led by component c is below those led by c+1)."""
     last = -1
@@ -194,7 +206,8 @@ def _leaders_in_label_order(moves) -> bool:
     return True
 
 
-def _next_code(deltas, t, moved_alone: int, label: int, partners) -> int | None:
+def _next_code(deltas: Sequence[Delta], t: Sequence[int], moved_alone: int, label: int,
+               partners: Partners) -> int | None:
     """The code after an event given the code when its leader alone moves
     (None when a partner blocks it)."""
     if not partners:
@@ -203,7 +216,8 @@ def _next_code(deltas, t, moved_alone: int, label: int, partners) -> int | None:
     return None if moved is None else moved_alone + sum((d - t[o]) * stride for o, d, stride in moved)
 
 
-def _partners(deltas, t, label, partners):
+def _partners(deltas: Sequence[Delta], t: Sequence[int], label: int,
+              partners: Partners) -> list[tuple[int, int, int]] | None:
     """The partners' targets on a shared event, or None if one blocks it."""
     moved = []
     for o, stride in partners:
@@ -222,7 +236,7 @@ def _strides(automata: Sequence[Automaton]) -> list[int]:
     return strides[::-1]
 
 
-def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[int]):
+def _moves(g: Automaton, c: int, owners: Mapping[int, list[int]], strides: list[int]) -> MoveTable:
     """Per state of component ``c``: ``(label, c, code step, target, partners)`` for the
     events that ``c`` leads (it is their first owner); ``partners`` are the
     other owners with their strides, which must also enable the event."""

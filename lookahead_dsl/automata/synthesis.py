@@ -23,6 +23,8 @@ reachable from the initial state.
 
 from __future__ import annotations
 
+from typing import Iterable, Mapping
+
 from .automaton import Automaton, Event
 from .product import BudgetExceeded
 
@@ -63,7 +65,8 @@ def _supervisor_events(plant: Automaton, spec: Automaton) -> dict[int, Event]:
     return events
 
 
-def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None):
+def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None) -> tuple[
+        list[int], list[dict[int, int]], bytearray, list[list[int]], list[list[int]]]:
     """Reachable meet of plant and spec as flat lists: ``codes[i]`` = x*ny+y,
     ``succ[i]`` = {label: j}, ``bad`` flags, predecessor lists (``upred``
     over uncontrollable transitions only, ``pred`` over all)."""
@@ -136,7 +139,8 @@ def _fixpoint(bad: bytearray, upred: list[list[int]], pred: list[list[int]], mar
             bad[i] = 1
 
 
-def _extract(plant, spec, codes, succ, bad, events, name) -> Automaton:
+def _extract(plant: Automaton, spec: Automaton, codes: list[int], succ: list[dict[int, int]], bad: bytearray,
+             events: Mapping[int, Event], name: str) -> Automaton:
     if bad[0]:
         return Automaton.empty(name, events)
     seen = bytearray(len(bad))  # good states reachable through good states
@@ -161,7 +165,7 @@ def _extract(plant, spec, codes, succ, bad, events, name) -> Automaton:
     return Automaton(name, events, delta, 0, marked, labels)
 
 
-def _pairs(plant: Automaton, sup: Automaton):
+def _pairs(plant: Automaton, sup: Automaton) -> list[tuple[int, int]]:
     """Reachable state pairs of meet(plant, sup), breadth-first."""
     if plant.initial is None or sup.initial is None:
         return []
@@ -192,7 +196,7 @@ def uncontrollable_disablements(plant: Automaton, sup: Automaton) -> dict[int, l
     return _disabled(plant, sup, plant.uncontrollable)
 
 
-def _disabled(plant: Automaton, sup: Automaton, events) -> dict[int, list[int]]:
+def _disabled(plant: Automaton, sup: Automaton, events: Iterable[int]) -> dict[int, list[int]]:
     """Per state of ``sup`` (reachable in the meet), the sorted labels of
     ``events`` that the plant enables there and ``sup`` does not."""
     found: dict[int, set[int]] = {}

@@ -5,9 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Sequence, TextIO
 
 from ..diagnostics import Diagnostic, FileRefused, read_limited, summary
+
+# What a sub-command's ``register`` adds its parser to.
+Subparsers = argparse._SubParsersAction  # the type argparse gives, without a public name
 
 WRITE_HINT = "check that the output folder exists, is a folder, and can be written"
 
@@ -25,7 +28,7 @@ def source_of(path: str) -> str | None:
     return _sources[path]
 
 
-def print_diagnostics(diags: Sequence[Diagnostic], file=None) -> None:
+def print_diagnostics(diags: Sequence[Diagnostic], file: TextIO | None = None) -> None:
     file = file or sys.stderr
     for d in sorted(diags, key=Diagnostic.sort_key):
         src = source_of(d.span.file) if d.span else None

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..automata.automaton import Automaton
+from ..diagnostics import Diagnostic
 from ..formats.ads import tct_order, write_state_map
 from ..semantics.model import Model
 from . import _output
@@ -31,7 +32,7 @@ SUFFIX = {"ads": ".ADS", "dot": ".dot", "gen": ".gen", "json": ".automaton.json"
 DEFAULT_FORMATS = "ads,dot"
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "build",
         help="write the automata as TCT ADS, DOT, libFAUDES .gen and JSON files",
@@ -74,14 +75,15 @@ def _write(fmt: str, g: Automaton, path: Path) -> list:
     return []
 
 
-def build_automata(model: Model, budget: int, bar: ProgressBar | None = None):
+def build_automata(model: Model, budget: int,
+                   bar: ProgressBar | None = None) -> tuple[dict[str, Automaton], list[Diagnostic]]:
     """``(automata, warnings)``: every automaton to write, by file name.
 
     Warehouse automata are relabelled with their cells (a cell per robot
     state, a tuple of cells per product state), so every state map and
     picture names cells."""
     named: dict[str, Automaton] = {}
-    warnings = []
+    warnings: list[Diagnostic] = []
     if model.warehouse is not None and model.robots:
         compiled = api.compile_warehouse(model, budget, progress=bar.update if bar else None)
         warnings += compiled.diagnostics
@@ -109,7 +111,7 @@ def write_all(named: dict[str, Automaton], formats: list[str], out: Path) -> tup
     return written, warnings
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     with ProgressBar() as bar:
         named, warnings = build_automata(model, args.budget, bar)

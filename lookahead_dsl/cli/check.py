@@ -9,23 +9,25 @@ suspicious in its inputs (W007, W008) shows before a synthesis.
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from ..automata import BudgetExceeded
 from ..diagnostics import Diagnostic, DiagnosticError, summary
 from ..semantics import check
 from ..semantics.evaluate import evaluate
+from ..semantics.model import Model
 from ..warehouse.robots import robot_model
 from . import _output
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser("check", help="check .des files and report every problem")
     p.add_argument("files", nargs="+", metavar="FILE", help=".des files to check")
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     status = 0
     for path in args.files:
         model, diagnostics = check(path)
@@ -48,7 +50,7 @@ def run(args) -> int:
     return status
 
 
-def robot_model_errors(model) -> list[Diagnostic]:
+def robot_model_errors(model: Model) -> list[Diagnostic]:
     """What building each robot's model reports (E452), robot by robot."""
     if model.warehouse is None:
         return []
@@ -64,7 +66,7 @@ def robot_model_errors(model) -> list[Diagnostic]:
 CHECK_BUDGET = 200_000  # products a check evaluates; a larger one is left to synth
 
 
-def composition_diagnostics(model) -> list[Diagnostic]:
+def composition_diagnostics(model: Model) -> list[Diagnostic]:
     """What evaluating the compositions reports: supcon's warnings, and
     errors such as an event controllable in one operand and not in another."""
     found: list[Diagnostic] = []
@@ -83,7 +85,7 @@ def _print(diagnostics: list[Diagnostic]) -> None:
         print(d.render(source), file=sys.stderr)
 
 
-def describe(model) -> str:
+def describe(model: Model) -> str:
     """What a file holds, in a few words: ``3 robots, 7x10 grid``."""
     parts = []
     if model.robots:

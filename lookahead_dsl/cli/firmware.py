@@ -11,7 +11,7 @@ from ..semantics.options import TRANSPORTS
 from . import _output
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "firmware",
         help="generate one EV3 MicroPython program per robot",
@@ -36,7 +36,7 @@ def _host(text: str) -> str:
     return text.strip()
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     from .. import api  # lazily: the language is loaded only when needed
 
     model = api.load(args.file)

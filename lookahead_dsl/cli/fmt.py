@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
 from ..semantics.files import read_source
 from ..syntax import format_text
+from . import _output
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser("fmt", help="format .des files canonically")
     p.add_argument("files", nargs="+", metavar="FILE", help=".des files to format")
     mode = p.add_mutually_exclusive_group()
@@ -18,7 +20,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     status = 0
     for path in args.files:
         text = read_source(path)

@@ -7,11 +7,15 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import _output
 
+if TYPE_CHECKING:
+    from ..importers import Crop
 
-def register(subparsers) -> None:
+
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "import", help="write a .des spec from another format (MovingAI benchmarks)",
         description="Write a .des spec from the files of another tool.")
@@ -33,7 +37,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=lambda args: _output.usage_error("import", "say which format: movingai"))
 
 
-def _crop(text: str):
+def _crop(text: str) -> Crop:
     from ..importers import Crop
 
     parts = text.split(",")
@@ -42,7 +46,7 @@ def _crop(text: str):
     return Crop(*(int(p) for p in parts))
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     from .. import api  # lazily
 
     grid = api.read_movingai_map(args.map)

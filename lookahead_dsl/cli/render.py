@@ -15,6 +15,7 @@ The picture format comes from OUT's suffix: .svg, .png or .pdf.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from difflib import get_close_matches
 from pathlib import Path
@@ -26,6 +27,7 @@ from .synth import evaluate_named
 
 if TYPE_CHECKING:
     from .. import api
+    from ..warehouse.robots import RobotModel
 else:  # imported on first use: building the parser stays cheap
     from ._api import api
 
@@ -33,7 +35,7 @@ else:  # imported on first use: building the parser stays cheap
 MAX_STATES = 2000
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "render",
         help="draw an automaton or the warehouse grid (svg, png, pdf)",
@@ -59,7 +61,7 @@ def _usage(message: str) -> int:
     return _output.usage_error("render", message)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     fmt = out.suffix.lstrip(".").lower()
     if args.replay is not None and fmt in ("svg", "html"):
@@ -74,7 +76,7 @@ def run(args) -> int:
         return 1
 
 
-def _draw(model: Model, args, out: Path, fmt: str) -> int:
+def _draw(model: Model, args: argparse.Namespace, out: Path, fmt: str) -> int:
     if args.replay is not None:
         return _usage("a replay is drawn as .svg or .html")
     if args.grid:
@@ -98,7 +100,7 @@ def _draw(model: Model, args, out: Path, fmt: str) -> int:
     return 0
 
 
-def _chosen_robots(robots, wanted: str | None):
+def _chosen_robots(robots: list[RobotModel], wanted: str | None) -> list[RobotModel] | str:
     """The robot models ``--robots`` names (all when not given), or an error."""
     if wanted is None:
         return robots
@@ -115,7 +117,7 @@ def _chosen_robots(robots, wanted: str | None):
     return [rm for rm in robots if rm.robot in ids]
 
 
-def _find(model: Model, name: str):
+def _find(model: Model, name: str) -> Any:
     """The robot model or automaton called ``name``, or an error message."""
     known: dict[str, object] = {}
     robots = api.robot_models(model) if model.warehouse is not None else []
@@ -139,7 +141,7 @@ def _find(model: Model, name: str):
     return f"no automaton named {name!r} (known: {', '.join(choices) or 'none'}){hint}"
 
 
-def _replay(model: Model, args, fmt: str) -> int:
+def _replay(model: Model, args: argparse.Namespace, fmt: str) -> int:
     """Animate a run's trace over the grid (a fresh run when no TRACE is given).
 
     A trace file is read as untrusted input: a file that is not a trace of

@@ -19,11 +19,12 @@ from .progress import ProgressBar
 
 if TYPE_CHECKING:
     from .. import api
+    from ..online import OnlineSupervisor, Run, Step
 else:  # imported on first use: building the parser stays cheap
     from ._api import api
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "run",
         help="run the online limited-lookahead supervisor",
@@ -61,7 +62,7 @@ def _usage(message: str) -> int:
     return _output.usage_error("run", message)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to run")
@@ -81,7 +82,7 @@ def run(args) -> int:
         total = _moves_left(sup, start)
         seen: list = []
 
-        def on_step(step):
+        def on_step(step: Step) -> None:
             bar.update("events", len(seen), total)
             seen.append(step)
             if printer:
@@ -105,7 +106,7 @@ def run(args) -> int:
     return 1 if result.outcome == "blocked" else 0
 
 
-def _no_shared_cell(sup, state) -> None:
+def _no_shared_cell(sup: OnlineSupervisor, state: tuple[int, ...]) -> None:
     """``ValueError`` when ``--at`` puts two robots in one cell they may not share."""
     ids = sup.robot_ids
     cells = sup.cells(state)
@@ -115,7 +116,7 @@ def _no_shared_cell(sup, state) -> None:
                 raise ValueError(f"robots {a} and {b} are both at cell {cell}")
 
 
-def _moves_left(sup, start) -> int:
+def _moves_left(sup: OnlineSupervisor, start: tuple[int, ...] | None) -> int:
     from ..online.policy import moves_to_marker
 
     state = start if start is not None else sup.initial_state()
@@ -129,12 +130,12 @@ def _moves_left(sup, start) -> int:
 class _EventPrinter:
     """One line per decision, then the summary."""
 
-    def __init__(self, sup, timing: bool) -> None:
+    def __init__(self, sup: OnlineSupervisor, timing: bool) -> None:
         self.sup = sup
         self.timing = timing
         self.count = 0
 
-    def line(self, step) -> None:
+    def line(self, step: Step) -> None:
         state = ",".join(map(str, step.state))
         enabled = " ".join(map(str, step.enabled)) or "-"
         if step.fired is None:
@@ -150,7 +151,7 @@ class _EventPrinter:
         print(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
               f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
 
-    def summary(self, result) -> None:
+    def summary(self, result: Run) -> None:
         state = ",".join(map(str, result.final_state))
         if result.outcome == "delivered":
             head = f"delivered: every robot reached the delivery in {result.events_fired} events"
@@ -166,7 +167,7 @@ class _EventPrinter:
                   f"over {len(result.steps)} decisions")
 
 
-def _move(sup, label: int) -> str:
+def _move(sup: OnlineSupervisor, label: int) -> str:
     rid = sup.robot_of(label)
     if rid is None:
         return "?"

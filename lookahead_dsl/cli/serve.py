@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import Model, fleet
@@ -20,13 +20,13 @@ from . import _output
 
 if TYPE_CHECKING:  # the host is imported when `serve` runs, not for every command
     from .. import api
-    from ..host import ServeResult
+    from ..host import ServeResult, ServerOptions
     from ..host.journal import Record
 else:
     from ._api import api
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "serve",
         help="serve permits to the robots (the online supervisor on the host)",
@@ -117,7 +117,7 @@ def rejection_line(rec: Record) -> str | None:
     return None
 
 
-def _printer(quiet: bool):
+def _printer(quiet: bool) -> Callable[[Record], None]:
     def report(rec: Record) -> None:
         text = rejection_line(rec)
         if text:
@@ -129,7 +129,7 @@ def _printer(quiet: bool):
     return report
 
 
-def server_options(model: Model, args: argparse.Namespace):
+def server_options(model: Model, args: argparse.Namespace) -> ServerOptions:
     """The spec's host settings with the command line's overrides."""
     from ..host import ServerOptions
 

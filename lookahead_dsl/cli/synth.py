@@ -4,9 +4,11 @@ specs), with the time each took."""
 
 from __future__ import annotations
 
+import argparse
 import time
 from typing import TYPE_CHECKING, Any
 
+from ..automata.automaton import Automaton
 from ..diagnostics import Diagnostic
 from ..semantics.model import Model
 from ..warehouse.plant import DEFAULT_BUDGET
@@ -19,7 +21,7 @@ else:  # imported on first use: building the parser stays cheap
     from ._api import api
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "synth",
         help="build the automata and the offline supervisor, and report their sizes",
@@ -36,13 +38,13 @@ def register(subparsers) -> None:
 _positive = _output.positive_number("the budget")
 
 
-def add_budget(p) -> None:
+def add_budget(p: argparse.ArgumentParser) -> None:
     """The ``--budget N`` option of build and synth."""
     p.add_argument("--budget", type=_positive, default=DEFAULT_BUDGET, metavar="N",
                    help=f"skip a plant or supervisor above N states (default {DEFAULT_BUDGET:,})")
 
 
-def _size(g) -> dict[str, int] | None:
+def _size(g: Automaton | None) -> dict[str, int] | None:
     return None if g is None else {"states": g.num_states, "transitions": g.num_transitions}
 
 
@@ -79,7 +81,7 @@ def evaluate_named(model: Model, warnings: list[Diagnostic] | None = None) -> di
     return dict(api.evaluate(model, warnings))
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     with ProgressBar(enabled=not args.json) as bar:
         data, warnings = synth_report(model, args.budget, bar=bar)

@@ -15,8 +15,9 @@ import argparse
 import sys
 from math import prod
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING, Callable, Sequence
 
+from ..automata.automaton import Automaton
 from ..automata.structure import MAX_TCT_LABEL
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from . import _output
@@ -57,7 +58,7 @@ PROCEDURES = {
 EVENT_LIST_HELP = "comma-separated event labels or names (e.g. 12,14 or break1_12)"
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     """Add ``tct`` and one sub-parser per procedure."""
     p = subparsers.add_parser("tct", help="TCT procedures on ADS and .gen files (output first)",
                               description=__doc__.splitlines()[0])
@@ -91,7 +92,7 @@ def _usage(p: argparse.ArgumentParser) -> int:
     return 2
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run one procedure; budget and write failures become diagnostics."""
     handler: Callable = globals()["_" + args.procedure]
     try:
@@ -105,7 +106,7 @@ def run(args) -> int:
         raise DiagnosticError(_output.write_error(exc, getattr(args, "output", None))) from None
 
 
-def _read_all(paths) -> list:
+def _read_all(paths: Sequence[str]) -> list[Automaton]:
     """Read every input; report all files' errors together."""
     autos, errors = [], []
     for path in paths:
@@ -118,11 +119,11 @@ def _read_all(paths) -> list:
     return autos
 
 
-def _summary(g) -> dict:
+def _summary(g: Automaton) -> dict:
     return {"name": g.name, "states": g.num_states, "transitions": g.num_transitions, "marked": len(g.marked)}
 
 
-def _save(path: str, g) -> None:
+def _save(path: str, g: Automaton) -> None:
     """Write ``g`` as ``path`` (``.gen``: libFAUDES, else ADS), named after its stem."""
     name = Path(path).stem
     if api.is_gen(path):
@@ -133,7 +134,7 @@ def _save(path: str, g) -> None:
             _output.print_diagnostics(result.warnings)
 
 
-def _write(args, g, more: dict | None = None) -> int:
+def _write(args: argparse.Namespace, g: Automaton, more: dict | None = None) -> int:
     """Write ``g`` as ``args.output`` and print its name and size (with
     ``more`` in the JSON)."""
     name = Path(args.output).stem
@@ -154,21 +155,21 @@ def _counted(autos: list, budget: int, shared_only: bool = True) -> list:
     return autos
 
 
-def _sync(args) -> int:
+def _sync(args: argparse.Namespace) -> int:
     return _write(args, api.sync(*_counted(_read_all(args.inputs), args.budget), budget=args.budget))
 
 
-def _meet(args) -> int:
+def _meet(args: argparse.Namespace) -> int:
     return _write(args, api.meet(*_counted(_read_all(args.inputs), args.budget, False), budget=args.budget))
 
 
-def _supcon(args) -> int:
+def _supcon(args: argparse.Namespace) -> int:
     plant, spec = _counted(_read_all(args.inputs), args.budget, False)
     _output.print_diagnostics(_supcon_warnings(args.inputs, plant, spec))
     return _write(args, api.supcon(plant, spec, budget=args.budget))
 
 
-def _supcon_warnings(paths, plant, spec) -> list[Diagnostic]:
+def _supcon_warnings(paths: Sequence[str], plant: Automaton, spec: Automaton) -> list[Diagnostic]:
     """W902 when the spec lacks plant events (supcon disables them), W903 for
     an input that is not trim; as the language's W007 and W008."""
     found = []
@@ -188,12 +189,12 @@ def _supcon_warnings(paths, plant, spec) -> list[Diagnostic]:
     return found
 
 
-def _trim(args) -> int:
+def _trim(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.trim(g))
 
 
-def _selfloop(args) -> int:
+def _selfloop(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     bad = [e for e in args.events if not 0 <= e <= MAX_TCT_LABEL]
     if bad:
@@ -202,27 +203,27 @@ def _selfloop(args) -> int:
     return _write(args, api.selfloop(g, args.events))
 
 
-def _allevents(args) -> int:
+def _allevents(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.allevents(g))
 
 
-def _project(args) -> int:
+def _project(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.project(g, _events(args.event_list, g, "NULL"), budget=args.budget))
 
 
-def _minstate(args) -> int:
+def _minstate(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.minstate(g))
 
 
-def _complement(args) -> int:
+def _complement(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     return _write(args, api.complement(g, _events(args.event_list, g, "EXTRA", known_only=False)))
 
 
-def _events(text: str, g, what: str, known_only: bool = True) -> list[int]:
+def _events(text: str, g: Automaton, what: str, known_only: bool = True) -> list[int]:
     """The labels of a comma-separated list of labels or names of ``g``'s
     events (any label in 0..9999 when not ``known_only``)."""
     names = {ev.name: label for label, ev in g.events.items() if ev.name}
@@ -242,7 +243,7 @@ def _events(text: str, g, what: str, known_only: bool = True) -> list[int]:
     return sorted(set(labels))
 
 
-def _unknown_event(word: str, g, what: str) -> DiagnosticError:
+def _unknown_event(word: str, g: Automaton, what: str) -> DiagnosticError:
     shown = ", ".join(str(ev) if ev.name is None else f"{ev.label} ({ev.name})" for ev in
                       sorted(g.events.values())) or "none"
     return DiagnosticError(Diagnostic("E919", f"{what}: `{_shown(word)}` is not an event of {g.name} (events: "
@@ -254,13 +255,13 @@ def _shown(text: str, width: int = 40) -> str:
     return text if len(text) <= width else text[: width - 3] + "..."
 
 
-def _supnorm(args) -> int:
+def _supnorm(args: argparse.Namespace) -> int:
     spec, plant = _read_all(args.inputs)
     null = _events(args.event_list, api.Automaton("", {**spec.events, **plant.events}, [], None, ()), "NULL")
     return _write(args, api.supnorm(spec, plant, null, budget=args.budget))
 
 
-def _supreduce(args) -> int:
+def _supreduce(args: argparse.Namespace) -> int:
     plant, sup = _read_all(args.inputs[:2])
     data = api.read_condat(args.inputs[2])
     if data != api.condat(plant, sup):
@@ -270,7 +271,7 @@ def _supreduce(args) -> int:
     return _write(args, api.supreduce(plant, sup, data))
 
 
-def _natobs(args) -> int:
+def _natobs(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     observed, image = api.natobs(g, _events(args.event_list, g, "IMAGE"))
     extended = api.Automaton("", {e: g.events[e] for e in image}, [{e: 0 for e in image}], 0, [0])
@@ -278,7 +279,7 @@ def _natobs(args) -> int:
     return _write(args, observed, {"image": image, "extended": str(args.extended)})
 
 
-def _condat(args) -> int:
+def _condat(args: argparse.Namespace) -> int:
     plant, sup = _read_all(args.inputs)
     data = api.condat(plant, sup)
     controllable = api.is_controllable(plant, sup)
@@ -293,7 +294,7 @@ def _condat(args) -> int:
     return 0
 
 
-def _answer(args, question: str, yes: bool, words: tuple[str, str]) -> int:
+def _answer(args: argparse.Namespace, question: str, yes: bool, words: tuple[str, str]) -> int:
     if args.json:
         _output.print_json({question: yes})
     else:
@@ -301,19 +302,19 @@ def _answer(args, question: str, yes: bool, words: tuple[str, str]) -> int:
     return 0 if yes else 1
 
 
-def _nonconflict(args) -> int:
+def _nonconflict(args: argparse.Namespace) -> int:
     a, b = _read_all(args.inputs)
     return _answer(args, "nonconflicting", api.nonconflict(a, b),
                    (f"{a.name} and {b.name} are nonconflicting", f"{a.name} and {b.name} are conflicting"))
 
 
-def _isomorph(args) -> int:
+def _isomorph(args: argparse.Namespace) -> int:
     a, b = _read_all(args.inputs)
     return _answer(args, "isomorphic", api.isomorph(a, b),
                    (f"{a.name} and {b.name} are isomorphic", f"{a.name} and {b.name} are not isomorphic"))
 
 
-def _dot(args) -> int:
+def _dot(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     api.write_dot(g, args.output)
     if args.json:
@@ -323,7 +324,7 @@ def _dot(args) -> int:
     return 0
 
 
-def _info(args) -> int:
+def _info(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     events = sorted(g.events)
     data = {

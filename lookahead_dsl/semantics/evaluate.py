@@ -13,8 +13,13 @@ automaton gives it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..diagnostics import Diagnostic, DiagnosticError
 from .model import AutomatonDecl, Composition, Model
+
+if TYPE_CHECKING:
+    from ..automata import Automaton
 
 
 def file_events(model: Model) -> dict:
@@ -31,7 +36,7 @@ def file_events(model: Model) -> dict:
     return events
 
 
-def build_automaton(decl: AutomatonDecl, known: dict | None = None):
+def build_automaton(decl: AutomatonDecl, known: dict | None = None) -> Automaton:
     """One declared automaton as a kernel :class:`Automaton` (events named
     from ``known``, :func:`file_events`, where the declaration leaves the
     name out)."""
@@ -63,7 +68,7 @@ def evaluate(model: Model, warnings: list[Diagnostic] | None = None, budget: int
     return results
 
 
-def _apply(comp: Composition, results: dict, known: dict, budget: int | None):
+def _apply(comp: Composition, results: dict, known: dict, budget: int | None) -> Automaton:
     from .. import automata as kernel
 
     # The check leaves automaton names (str) and event lists (tuple of labels).
@@ -92,7 +97,7 @@ def _apply(comp: Composition, results: dict, known: dict, budget: int | None):
         raise DiagnosticError(Diagnostic("E608", f"{comp.name} = {comp.op}(...): {exc}", comp.span)) from None
 
 
-def supcon_warnings(comp: Composition, plant, spec) -> list[Diagnostic]:
+def supcon_warnings(comp: Composition, plant: Automaton, spec: Automaton) -> list[Diagnostic]:
     """W007 when the spec lacks plant events (``supcon`` disables them, so a
     missing uncontrollable one empties every state that enables it), W008
     for an input that is not trim."""

@@ -13,9 +13,11 @@ most :data:`MAX_DIGITS` digits (E006) and a parse keeps at most
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 
 import lark
 from lark import Token
+from lark.parsers.lalr_interactive_parser import InteractiveParser
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
@@ -160,7 +162,7 @@ def _glued(token: Token, text: str) -> bool:
     return end < len(text) and (text[end].isalnum() or text[end] == "_")
 
 
-def _glued_word(token: Token, text: str, file: str, interactive) -> Diagnostic:
+def _glued_word(token: Token, text: str, file: str, interactive: InteractiveParser) -> Diagnostic:
     start, end = token_offsets(token)
     while end < len(text) and (text[end].isalnum() or text[end] == "_"):
         end += 1
@@ -259,7 +261,7 @@ def _keyword(name: str) -> str | None:
     return None
 
 
-def _keywords(names) -> list[str]:
+def _keywords(names: Iterable[str]) -> list[str]:
     return [k for k in (_keyword(n) for n in names) if k and k.isalpha()]
 
 
@@ -267,7 +269,7 @@ def _terminals() -> dict:
     return {t.name: t for t in lark_parser().terminals}
 
 
-def _expected(names) -> str:
+def _expected(names: Iterable[str]) -> str:
     words = set()
     starters = set()
     for name in names:
