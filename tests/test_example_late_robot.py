@@ -7,7 +7,7 @@ import re
 import subprocess
 import sys
 
-from tests.conftest import ROOT
+from conftest import ROOT
 
 
 def test_late_robot_example():

@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 
-from tests.conftest import ROOT, require_module, require_tool
+from conftest import ROOT, require_module, require_tool
 
 EXAMPLES = ROOT / "examples"
 

@@ -67,3 +67,4 @@ def test_stages_import_only_earlier_stages():
             if home and stage != home:
                 bad.append(f"{path.relative_to(PKG)}:{line}: {parts[0]} belongs in {home}/")
     assert not bad, "\n".join(bad)
+

@@ -13,7 +13,7 @@ from lookahead_dsl import api
 from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor
 from tests.case_study import case_study
 from tests.pair_check import KernelPairs, shared_cell
-from tests.conftest import run_cli
+from conftest import run_cli
 
 
 def test_case_study_closed_loop_has_255_spurious_halts():

@@ -17,7 +17,7 @@ import pytest
 
 from lookahead_dsl import api
 from lookahead_dsl.online import reference_step
-from tests.conftest import check_golden, run_cli
+from conftest import check_golden, run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ROOT / "tests" / "cases" / "online"

@@ -18,7 +18,7 @@ from lookahead_dsl.export.grid import grid_dot
 from lookahead_dsl.export.palette import colour_of_robot
 from lookahead_dsl.export.replay_frames import replay_frames
 from tests.case_study import case_study
-from tests.conftest import run_cli
+from conftest import run_cli
 
 SVG = "{http://www.w3.org/2000/svg}"
 

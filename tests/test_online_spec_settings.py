@@ -11,7 +11,7 @@ import pytest
 from lookahead_dsl import api
 from lookahead_dsl.host.fleet import Fleet, serve_guard
 from lookahead_dsl.online.settings import Settings
-from tests.conftest import ROOT, run_cli
+from conftest import ROOT, run_cli
 
 CASE = (ROOT / "specs" / "paper_case_study.des").read_text(encoding="utf-8")
 LINE = "lookahead 3 optimistic window        # N, attitude, reading"

@@ -17,7 +17,7 @@ from lookahead_dsl import api
 from lookahead_dsl.cli import main
 from lookahead_dsl.cli.progress import ProgressBar
 from tests.case_study import case_study
-from tests.conftest import require_tool
+from conftest import require_tool
 
 
 @pytest.fixture(autouse=True)

@@ -11,7 +11,7 @@ from lookahead_dsl.export.grid import grid_dot, robot_colour, tint
 from lookahead_dsl.export.render import RenderError, render_automaton, render_grid, robot_dot
 from lookahead_dsl.warehouse.robots import robot_models
 from tests.case_study import case_study
-from tests.conftest import require_tool
+from conftest import require_tool
 
 SVG = "{http://www.w3.org/2000/svg}"
 

@@ -6,7 +6,7 @@ import json
 
 from lookahead_dsl import api
 from tests.case_study import hand_built
-from tests.conftest import ROOT, run_cli
+from conftest import ROOT, run_cli
 
 CASE = ROOT / "specs" / "paper_case_study.des"
 

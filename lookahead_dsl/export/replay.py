@@ -23,7 +23,8 @@ from typing import Any, Sequence
 from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
-from .replay_frames import Frame, replay_frames, with_arrivals
+from .replay_frames import STEP_SECONDS, Frame, replay_frames, with_arrivals
+from .replay_page import replay_html
 from .replay_trace import check_fits, fit_problem, parse_trace, trace_problem
 
 SIDE = 52
@@ -31,12 +32,11 @@ MARGIN = 24
 BAND_H = 44
 GAP = 28
 LEGEND_W = 200
-STEP_SECONDS = 0.8
 # Rest on the cell, then move quickly: the pace of each step's glide.
 SPLINE = "0.8 0 0.95 1"
 
 
-class Layout:
+class ReplayLayout:
     """Where things go on the picture of warehouse ``w``."""
 
     def __init__(self, w: Warehouse, ids: Sequence[int]):
@@ -75,7 +75,7 @@ class Layout:
         return x, band_y + BAND_H / 2
 
 
-def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) -> list[str]:
+def _cell_rect(lay: ReplayLayout, cell: int, users: list[str], items: dict[int, str]) -> list[str]:
     w = lay.w
     x, y = lay.cell_box(cell)
     box = f'x="{x}" y="{y}" width="{SIDE}" height="{SIDE}" rx="2"'
@@ -98,7 +98,7 @@ def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) 
     return out
 
 
-def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
+def _grid(lay: ReplayLayout, robots: Sequence[Any]) -> list[str]:
     w = lay.w
     users = path_colours(robots)
     items = item_colours(robots)
@@ -116,7 +116,7 @@ def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
     return out
 
 
-def _legend(lay: Layout, robots: Sequence[Any]) -> list[str]:
+def _legend(lay: ReplayLayout, robots: Sequence[Any]) -> list[str]:
     x = MARGIN + lay.grid_w + 24
     out = []
     for k, rm in enumerate(robots):
@@ -148,7 +148,7 @@ def _only_at(i: int, frames: int, total: float) -> str:
             f'dur="{total:.2f}s" calcMode="discrete" repeatCount="indefinite"/>')
 
 
-def _edge_points(lay: Layout, a: int, b: int):
+def _edge_points(lay: ReplayLayout, a: int, b: int):
     """The facing edges of a move from cell ``a`` to ``b``: (start, bar centre, direction)."""
     w = lay.w
     if lay.in_grid(a) and lay.in_grid(b):
@@ -166,7 +166,7 @@ def _edge_points(lay: Layout, a: int, b: int):
     return start, (start[0] + dx * GAP * 0.7, start[1] + dy * GAP * 0.7), (dx, dy)
 
 
-def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
+def _disabled_mark(lay: ReplayLayout, rid: int, label: int, a: int, b: int) -> str:
     points = _edge_points(lay, a, b)
     if points is None:
         return ""
@@ -178,12 +178,12 @@ def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
             f'height="{hy}" rx="2" fill="{DISABLED}" stroke="white" stroke-width="1"/></g>')
 
 
-def _caption(lay: Layout, i: int, f: Frame) -> str:
+def _caption(lay: ReplayLayout, i: int, f: Frame) -> str:
     y = lay.delivery_y + BAND_H + 26
     return (f'<text x="{MARGIN}" y="{y}" font-size="15">{html.escape(f.caption(i))}</text>')
 
 
-def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
+def _frames(lay: ReplayLayout, frames: Sequence[Frame], total: float) -> list[str]:
     """Per frame: the disabled moves and the caption, shown during that frame only."""
     out = []
     for i, f in enumerate(frames):
@@ -194,7 +194,7 @@ def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
     return out
 
 
-def _discs(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
+def _discs(lay: ReplayLayout, frames: Sequence[Frame], total: float) -> list[str]:
     out = []
     n = len(frames)
     times = ";".join(f"{i / n:.6f}" for i in range(n)) + ";1"
@@ -236,7 +236,7 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> st
         raise ValueError("the spec has no warehouse to replay on")
     frames = replay_frames(robots, trace)
     ids = sorted({r for f in frames for r in f.robots})
-    lay = Layout(model.warehouse, ids)
+    lay = ReplayLayout(model.warehouse, ids)
     total = len(frames) * STEP_SECONDS
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{lay.width}" height="{lay.height}" '
              f'viewBox="0 0 {lay.width} {lay.height}" font-family="Helvetica, Arial, sans-serif" '
@@ -259,8 +259,6 @@ def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, An
     positioned in ``<trace>``); as data, a field of the wrong type or a robot
     or cell of another spec is a ``ValueError``.
     """
-    from .replay_page import replay_html  # the page embeds replay_svg
-
     if isinstance(trace, str):
         data = parse_trace(trace)
         check_fits(model, data, trace)
@@ -273,5 +271,5 @@ def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, An
     if fmt == "svg":
         return replay_svg(model, robots, data).encode("utf-8")
     if fmt == "html":
-        return replay_html(model, robots, data).encode("utf-8")
+        return replay_html(model, robots, data, replay_svg(model, robots, data)).encode("utf-8")
     raise ValueError(f"a replay is drawn as .svg or .html, not .{fmt}")

@@ -18,6 +18,9 @@ from ..diagnostics import DiagnosticError
 from ..semantics.model import Model, fleet
 from ..warehouse.robots import robot_model
 
+# How long the replay shows each step, in seconds (the picture's and the page's clock).
+STEP_SECONDS = 0.8
+
 # The SVG's one-line caption names at most this many robots and events.
 CAPTION_ROBOTS = 6
 CAPTION_EVENTS = 10

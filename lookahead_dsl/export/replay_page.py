@@ -1,5 +1,5 @@
 """The replay as one self-contained HTML page: the animated SVG of
-:mod:`.replay`, play/pause and a step slider driving its SMIL clock
+:mod:`.replay` (which calls this module), play/pause and a step slider driving its SMIL clock
 (``pauseAnimations`` / ``setCurrentTime``), and a panel showing, for the
 current step, the cells, SUP(q), the windows, the enabled events, the fired
 event and the disabled moves.  Space plays or pauses, the arrow keys step, and
@@ -16,8 +16,7 @@ from typing import Any, Sequence
 
 from ..semantics.model import Model
 from .palette import DISABLED, PALETTE
-from .replay import STEP_SECONDS, replay_svg
-from .replay_frames import replay_frames
+from .replay_frames import STEP_SECONDS, replay_frames
 
 STYLE = """
 body{font-family:Helvetica,Arial,sans-serif;margin:16px;color:#222}
@@ -119,9 +118,9 @@ def _step_table(trace: dict[str, Any]) -> str:
             "<th>enabled</th><th>fired</th></tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
 
 
-def replay_html(model: Model, robots: Sequence[Any], trace: dict[str, Any]) -> str:
-    """A self-contained page: the animated SVG with controls, the current step and the step list."""
-    svg = replay_svg(model, robots, trace)
+def replay_html(model: Model, robots: Sequence[Any], trace: dict[str, Any], svg: str) -> str:
+    """A self-contained page: the animated SVG (``svg``: :func:`.replay.replay_svg`
+    of the same trace) with controls, the current step and the step list."""
     name = html.escape(model.file.replace("\\", "/").split("/")[-1])
     outcome = f"{trace['outcome']}: {trace['events_fired']} events, largest SUP(q) {trace['max_supervisor_states']}"
     if trace.get("reason"):

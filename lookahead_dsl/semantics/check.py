@@ -53,13 +53,13 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     scheme_block = _single(singles, SchemeBlock)
     scheme = settings.scheme(scheme_block, values, report) if scheme_block is not None else EventScheme()
     calibration = _calibration(_single(singles, CalibrationBlock), report)
-    fleet = robots.Fleet(warehouse, scheme, calibration, values, report)
-    robot_list = _robots(statements, fleet, WarehouseStmt in singles)
-    changes = _changes(statements, fleet)
-    mutexes = _mutexes(statements, fleet)
-    all_robots = robot_list + [c.robot for c in changes if c.robot is not None and c.robot.id not in fleet.known]
-    rules.event_clashes(all_robots, fleet)
-    rules.shared_places(robot_list, fleet)
+    context = robots.RobotContext(warehouse, scheme, calibration, values, report)
+    robot_list = _robots(statements, context, WarehouseStmt in singles)
+    changes = _changes(statements, context)
+    mutexes = _mutexes(statements, context)
+    all_robots = robot_list + [c.robot for c in changes if c.robot is not None and c.robot.id not in context.known]
+    rules.event_clashes(all_robots, context)
+    rules.shared_places(robot_list, context)
     if len(all_robots) > 1 and not mutexes and warehouse is not None:
         report.warning("W004", "no `mutex` rule: the default applies (no two robots in one grid cell)",
                        all_robots[1].span, "write `mutex cells except waiting delivery` to say so")
@@ -130,40 +130,40 @@ def _ports(c: Calibration) -> dict:
     return {k: getattr(c, k) for k in ("left_motor", "right_motor", "left_sensor", "right_sensor")}
 
 
-def _robots(statements: list[Statement], fleet: robots.Fleet, has_warehouse: bool) -> list[Robot]:
+def _robots(statements: list[Statement], context: robots.RobotContext, has_warehouse: bool) -> list[Robot]:
     out = []
     needs_warehouse: Statement | None = None
     for s in statements:
         if isinstance(s, RobotStmt):
-            r = robots.robot(s, fleet)
+            r = robots.robot(s, context)
             if r is not None:
                 out.append(r)
             needs_warehouse = needs_warehouse or s
         elif isinstance(s, ChangeStmt) and needs_warehouse is None:
             needs_warehouse = s
     if needs_warehouse is not None and not has_warehouse:
-        fleet.report.error("E207", "robots need a `warehouse { ... }` block", _head(needs_warehouse),
+        context.report.error("E207", "robots need a `warehouse { ... }` block", _head(needs_warehouse),
                            "add `warehouse { grid 7 x 10 storage CELLS }`")
     return out
 
 
-def _changes(statements: list[Statement], fleet: robots.Fleet) -> list[Change]:
+def _changes(statements: list[Statement], context: robots.RobotContext) -> list[Change]:
     failed: dict[int, int] = {}
     out: list[Change] = []
     ordered = sorted((s for s in statements if isinstance(s, ChangeStmt)),
-                     key=lambda s: fleet.values.number(s.step) or 0)
+                     key=lambda s: context.values.number(s.step) or 0)
     for s in ordered:
         rid = s.what.id.value if isinstance(s.what, Arrive) else None
-        if rid is not None and rid not in fleet.known and rid not in fleet.arrivals:
-            fleet.arrivals[rid] = fleet.values.number(s.step) or 0
+        if rid is not None and rid not in context.known and rid not in context.arrivals:
+            context.arrivals[rid] = context.values.number(s.step) or 0
     for s in ordered:
-        out += rules.change(s, fleet, failed)
+        out += rules.change(s, context, failed)
     return out
 
 
-def _mutexes(statements: list[Statement], fleet: robots.Fleet) -> list[Mutex]:
+def _mutexes(statements: list[Statement], context: robots.RobotContext) -> list[Mutex]:
     names: dict[str, Span] = {}
-    found = [rules.mutex(s, fleet, names) for s in statements if isinstance(s, MutexStmt)]
+    found = [rules.mutex(s, context, names) for s in statements if isinstance(s, MutexStmt)]
     return [m for m in found if m is not None]
 
 

@@ -13,8 +13,9 @@ from .values import Values
 
 
 @dataclass
-class Fleet:
-    """What the robot checks need to know about the rest of the file."""
+class RobotContext:
+    """What the robot checks need to know about the rest of the file (the
+    robots declared so far, the arrivals, the grid and the event scheme)."""
 
     warehouse: Warehouse | None
     scheme: EventScheme
@@ -26,34 +27,34 @@ class Fleet:
     arrived: set[int] = field(default_factory=set)  # arrivals checked so far
 
 
-def robot(statement: RobotStmt, fleet: Fleet) -> Robot | None:
+def robot(statement: RobotStmt, context: RobotContext) -> Robot | None:
     """A ``robot N { ... }`` statement."""
     rid = statement.id
-    report = fleet.report
+    report = context.report
     if rid.literal < 1:
         report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
         return None
-    if rid.literal in fleet.known:
+    if rid.literal in context.known:
         report.error("E202", f"robot {rid.literal} is declared twice", rid.span,
                      "give each robot its own number, or put several tasks in one robot block",
-                     notes=((fleet.known[rid.literal], "first declared here"),))
+                     notes=((context.known[rid.literal], "first declared here"),))
         return None
-    fleet.known[rid.literal] = rid.span
-    return robot_body(rid.literal, statement.items, statement.span, statement.span, fleet)
+    context.known[rid.literal] = rid.span
+    return robot_body(rid.literal, statement.items, statement.span, statement.span, context)
 
 
-def robot_body(rid: int, items: tuple[RobotItem, ...], body: Span, span: Span, fleet: Fleet) -> Robot:
+def robot_body(rid: int, items: tuple[RobotItem, ...], body: Span, span: Span, context: RobotContext) -> Robot:
     """The robot a ``robot N { ... }`` body declares (a statement or an arrival);
     ``body`` is where the body is written, ``span`` the whole statement."""
-    tasks = _tasks(rid, items, body, fleet)
-    scheme, calibration, token = None, fleet.calibration, None
+    tasks = _tasks(rid, items, body, context)
+    scheme, calibration, token = None, context.calibration, None
     for item in items:
         if isinstance(item, SchemeBlock):
-            scheme = settings.scheme(item, fleet.values, fleet.report, fleet.scheme)
+            scheme = settings.scheme(item, context.values, context.report, context.scheme)
         elif isinstance(item, CalibrationBlock):
-            values = settings.read_settings(item, fleet.report)
-            settings.calibration_pairs({**_calibration_dict(fleet.calibration), **values}, item.span, fleet.report)
-            calibration = settings.calibration(values, fleet.calibration)
+            values = settings.read_settings(item, context.report)
+            settings.calibration_pairs({**_calibration_dict(context.calibration), **values}, item.span, context.report)
+            calibration = settings.calibration(values, context.calibration)
         elif isinstance(item, RobotToken):
             token = item.value
     return Robot(rid, tasks, calibration, token, scheme, span)
@@ -64,10 +65,10 @@ def _calibration_dict(c: Calibration) -> dict:
             "left_sensor": c.left_sensor, "right_sensor": c.right_sensor}
 
 
-def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, fleet: Fleet) -> tuple[Task, ...]:
+def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, context: RobotContext) -> tuple[Task, ...]:
     loose = [i for i in items if isinstance(i, TaskPart)]
     blocks = [i for i in items if isinstance(i, TaskBlock)]
-    report = fleet.report
+    report = context.report
     if loose and blocks:
         report.error("E206", f"robot {rid} has both `start/item/goal` and `task` blocks", loose[0].span,
                      "put every task in its own `task { start .. item .. goal .. }`")
@@ -77,23 +78,23 @@ def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, fleet: Fleet) -> 
                      "add `start CELL item CELL goal CELL`")
         return ()
     groups = [(tuple(loose), span)] if loose else [(b.items, b.span) for b in blocks]
-    tasks = [_task(rid, parts, at, fleet) for parts, at in groups]
+    tasks = [_task(rid, parts, at, context) for parts, at in groups]
     return tuple(t for t in tasks if t is not None)
 
 
-def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, fleet: Fleet) -> Task | None:
+def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, context: RobotContext) -> Task | None:
     found: dict[str, tuple[int | None, Span]] = {}
     first: dict[str, Span] = {}
     for part in parts:
         if part.key in found:
-            fleet.report.error("E110", f"`{part.key}` is given twice", part.span,
+            context.report.error("E110", f"`{part.key}` is given twice", part.span,
                                notes=((first[part.key], "first given here"),))
             continue
-        found[part.key] = (fleet.values.number(part.cell), part.cell.span)
+        found[part.key] = (context.values.number(part.cell), part.cell.span)
         first[part.key] = part.span
     missing = [k for k in ("start", "goal") if k not in found]
     if missing:
-        fleet.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
+        context.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
                            "a task is `start CELL goal CELL`, with `item CELL` between to fetch an item")
         return None
     start, goal = found["start"][0], found["goal"][0]
@@ -101,8 +102,8 @@ def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, fleet: Fleet) -> Ta
     if start is None or goal is None or ("item" in found and rack is None):  # a bad constant, already reported
         return None
     task = Task(start, rack, goal, span)
-    if fleet.warehouse is not None:
-        check_task(rid, task, {k: s for k, (_, s) in found.items()}, fleet.warehouse, fleet.report)
+    if context.warehouse is not None:
+        check_task(rid, task, {k: s for k, (_, s) in found.items()}, context.warehouse, context.report)
     return task
 
 

@@ -10,18 +10,18 @@ from ..syntax.nodes import (
 from . import grid, robots
 from .model import DIRECTIONS, Change, Mutex, Robot, Task
 from .options import FAIL_MODES, FailMode, spelled
-from .robots import Fleet
+from .robots import RobotContext
 
 
-def unknown_robot(rid: Num, fleet: Fleet) -> None:
-    known = ", ".join(str(r) for r in sorted(set(fleet.known) | set(fleet.arrivals))) or "none"
-    fleet.report.error("E201", f"unknown robot {rid.literal} (robots are {known})", rid.span,
+def unknown_robot(rid: Num, context: RobotContext) -> None:
+    known = ", ".join(str(r) for r in sorted(set(context.known) | set(context.arrivals))) or "none"
+    context.report.error("E201", f"unknown robot {rid.literal} (robots are {known})", rid.span,
                        f"declare it: `robot {rid.literal} {{ start CELL item CELL goal CELL }}`")
 
 
-def mutex(statement: MutexStmt, fleet: Fleet, names: dict[str, Span]) -> Mutex | None:
+def mutex(statement: MutexStmt, context: RobotContext, names: dict[str, Span]) -> Mutex | None:
     """``mutex [NAME] cells [except] CELLS [robots IDS]``."""
-    w, report = fleet.warehouse, fleet.report
+    w, report = context.warehouse, context.report
     name = statement.name.text if statement.name is not None else None
     if statement.name is not None and name is not None:
         if name in names:
@@ -31,16 +31,16 @@ def mutex(statement: MutexStmt, fleet: Fleet, names: dict[str, Span]) -> Mutex |
     rids = None
     if statement.robots is not None:
         for rid in statement.robots:
-            if rid.literal not in fleet.known and rid.literal not in fleet.arrivals:
-                unknown_robot(rid, fleet)
+            if rid.literal not in context.known and rid.literal not in context.arrivals:
+                unknown_robot(rid, context)
         rids = frozenset(r.literal for r in statement.robots)
     if w is None:
-        fleet.values.cells(statement.cells, {"waiting": 0, "delivery": 0})  # still report unknown constants
+        context.values.cells(statement.cells, {"waiting": 0, "delivery": 0})  # still report unknown constants
         return None
     size = w.rows * w.cols
     areas = {"waiting": w.waiting, "delivery": w.delivery_cell}
     listed = set()
-    for cell, span in fleet.values.cells(statement.cells, areas):
+    for cell, span in context.values.cells(statement.cells, areas):
         if cell in areas.values() or grid.in_grid(cell, size, span, report):
             listed.add(cell)
     if statement.exclude:
@@ -51,33 +51,33 @@ def mutex(statement: MutexStmt, fleet: Fleet, names: dict[str, Span]) -> Mutex |
     return Mutex(cells, rids, name, statement.span)
 
 
-def change(statement: ChangeStmt, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
+def change(statement: ChangeStmt, context: RobotContext, failed: dict[int, int]) -> list[Change]:
     """``at step K robot N {...}`` / ``fail robot N [remove|obstacle]`` / ``block CELLS``."""
-    step = fleet.values.number(statement.step)
+    step = context.values.number(statement.step)
     what = statement.what
     if step is None:
         return []
     if isinstance(what, Arrive):
-        return _arrive(step, what, statement.span, fleet)
+        return _arrive(step, what, statement.span, context)
     if isinstance(what, Fail):
-        return _fail(step, what, statement.span, fleet, failed)
-    return _block(step, what, statement.span, fleet)
+        return _fail(step, what, statement.span, context, failed)
+    return _block(step, what, statement.span, context)
 
 
-def _arrive(step: int, what: Arrive, span: Span, fleet: Fleet) -> list[Change]:
+def _arrive(step: int, what: Arrive, span: Span, context: RobotContext) -> list[Change]:
     rid = what.id
     if rid.literal < 1:
-        fleet.report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
+        context.report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
         return []
-    exists = rid.literal in fleet.known or rid.literal in fleet.arrived
-    fleet.arrived.add(rid.literal)
+    exists = rid.literal in context.known or rid.literal in context.arrived
+    context.arrived.add(rid.literal)
     if exists:
         for item in what.items:
             if not isinstance(item, (TaskBlock, TaskPart)):
-                fleet.report.error("E501", f"robot {rid.literal} already exists: its `{_word(item)}` belongs "
+                context.report.error("E501", f"robot {rid.literal} already exists: its `{_word(item)}` belongs "
                                    "where it is first declared", item.span,
                                    "an arrival for an existing robot only adds tasks")
-    robot = robots.robot_body(rid.literal, what.items, what.span, span, fleet)
+    robot = robots.robot_body(rid.literal, what.items, what.span, span, context)
     return [Change(step, "arrive", robot=robot, robot_id=rid.literal, span=span)]
 
 
@@ -86,19 +86,19 @@ def _word(item: SchemeBlock | CalibrationBlock | RobotToken) -> str:
     return "token" if isinstance(item, RobotToken) else item.kind
 
 
-def _fail(step: int, what: Fail, span: Span, fleet: Fleet, failed: dict[int, int]) -> list[Change]:
+def _fail(step: int, what: Fail, span: Span, context: RobotContext, failed: dict[int, int]) -> list[Change]:
     rid = what.id
     mode = _fail_mode(what)
-    if rid.literal not in fleet.known and rid.literal not in fleet.arrivals:
-        unknown_robot(rid, fleet)
+    if rid.literal not in context.known and rid.literal not in context.arrivals:
+        unknown_robot(rid, context)
         return []
-    arrives = fleet.arrivals.get(rid.literal)
-    if rid.literal not in fleet.known and arrives is not None and arrives > step:
-        fleet.report.error("E502", f"robot {rid.literal} cannot fail at step {step}: it arrives at step {arrives}",
+    arrives = context.arrivals.get(rid.literal)
+    if rid.literal not in context.known and arrives is not None and arrives > step:
+        context.report.error("E502", f"robot {rid.literal} cannot fail at step {step}: it arrives at step {arrives}",
                            rid.span)
         return []
     if rid.literal in failed:
-        fleet.report.error("E502", f"robot {rid.literal} has already failed at step {failed[rid.literal]}", rid.span)
+        context.report.error("E502", f"robot {rid.literal} has already failed at step {failed[rid.literal]}", rid.span)
         return []
     failed[rid.literal] = step
     return [Change(step, "fail", robot_id=rid.literal, mode=mode, span=span)]
@@ -109,27 +109,27 @@ def _fail_mode(what: Fail) -> FailMode:
     return "obstacle" if what.mode is None else spelled(what.mode.text, FAIL_MODES, what.mode.span)
 
 
-def _block(step: int, what: BlockCells, span: Span, fleet: Fleet) -> list[Change]:
-    w = fleet.warehouse
+def _block(step: int, what: BlockCells, span: Span, context: RobotContext) -> list[Change]:
+    w = context.warehouse
     if w is None:
         return []
     out = []
-    for cell, at in fleet.values.cells(what.cells):
-        if not grid.in_grid(cell, w.rows * w.cols, at, fleet.report):
+    for cell, at in context.values.cells(what.cells):
+        if not grid.in_grid(cell, w.rows * w.cols, at, context.report):
             continue
         if cell in w.rack_cells or cell in w.blocked:
             kind = "a storage rack" if cell in w.rack_cells else "blocked from the start"
-            fleet.report.error("E503", f"cell {cell} is {kind}; only a free cell can become blocked", at)
+            context.report.error("E503", f"cell {cell} is {kind}; only a free cell can become blocked", at)
             continue
         out.append(Change(step, "block", cell=cell, span=span))
     return out
 
 
-def event_clashes(all_robots: list[Robot], fleet: Fleet) -> None:
+def event_clashes(all_robots: list[Robot], context: RobotContext) -> None:
     """No two moves of different robots may share an event number."""
     owner: dict[int, int] = {}
     for r in sorted(all_robots, key=lambda r: r.id):
-        s = r.events if r.events is not None else fleet.scheme
+        s = r.events if r.events is not None else context.scheme
         shared: dict[int, list[int]] = {}
         for d in DIRECTIONS:
             label = s.label(r.id, d)
@@ -138,11 +138,11 @@ def event_clashes(all_robots: list[Robot], fleet: Fleet) -> None:
             owner.setdefault(label, r.id)
         for other, labels in sorted(shared.items()):
             shown = ", ".join(map(str, labels))
-            fleet.report.error("E208", f"robot {r.id}'s events {shown} are also robot {other}'s", r.span,
+            context.report.error("E208", f"robot {r.id}'s events {shown} are also robot {other}'s", r.span,
                                "change one robot's `events { ... }` so every move has its own number")
 
 
-def shared_places(all_robots: list[Robot], fleet: Fleet) -> None:
+def shared_places(all_robots: list[Robot], context: RobotContext) -> None:
     """Warn when two robots share a start or a goal: their parking spots coincide."""
     for key, code in (("start", "W001"), ("goal", "W002")):
         first: dict[int, tuple[int, Task]] = {}
@@ -153,6 +153,6 @@ def shared_places(all_robots: list[Robot], fleet: Fleet) -> None:
                     other, task = first[cell]
                     spot = "parking spots" if key == "start" else "delivery spots"
                     notes = ((task.span, f"robot {other}'s task"),) if task.span is not None else ()
-                    fleet.report.warning(code, f"robots {other} and {r.id} both have {key} {cell}: their "
+                    context.report.warning(code, f"robots {other} and {r.id} both have {key} {cell}: their "
                                          f"{spot} coincide", t.span, notes=notes)
                 first.setdefault(cell, (r.id, t))
