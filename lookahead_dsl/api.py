@@ -172,7 +172,7 @@ from .warehouse.plant import (  # noqa: E402
 from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
 
 # JSON automata (written by ``lookahead build --format json``).
-from .export.json import automaton_from_json, automaton_json  # noqa: E402
+from .export.automaton_json import automaton_from_json, automaton_json  # noqa: E402
 
 __all__ += [
     "automaton_from_json",
