@@ -116,6 +116,9 @@ def test_no_cache_in_a_folder_others_may_write(tmp_path, monkeypatch):
     folder.chmod(0o700)
     monkeypatch.setenv("LOOKAHEAD_CACHE", "off")
     assert grammar_cache(grammar_text()) is None
+    monkeypatch.delenv("LOOKAHEAD_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", "relative/cache")  # never a cache in the working folder
+    assert grammar_cache(grammar_text()) is None
 
 
 def test_a_damaged_cache_file_is_rebuilt(tmp_path):

@@ -156,6 +156,8 @@ def grammar_cache(text: str) -> Path | None:
     if os.environ.get("LOOKAHEAD_CACHE", "").lower() in ("off", "0", "no"):
         return None
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    if not os.path.isabs(base):  # no home folder (or a relative setting): no cache in the working folder
+        return None
     folder = Path(base) / "lookahead-dsl"
     try:
         folder.mkdir(mode=0o700, parents=True, exist_ok=True)
