@@ -51,7 +51,6 @@ class ChangeApplier:
         self.todo = sorted(changes, key=lambda c: c.step)
         self.build = builder or _default_builder
         self.blocked: set[int] = set(sup.obstacles)
-        self.failed_cells: set[int] = set()
 
     @property
     def pending(self) -> bool:
