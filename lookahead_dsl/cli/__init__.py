@@ -11,7 +11,7 @@ import argparse
 import importlib
 import os
 import sys
-from typing import Sequence
+from typing import Any, Sequence
 
 from ..diagnostics import DiagnosticError
 from . import _output
@@ -54,10 +54,11 @@ class _Version(argparse.Action):
     """``--version``: the installed version, looked up only when asked for
     (reading the distribution's metadata costs more than the rest of start-up)."""
 
-    def __init__(self, option_strings, dest, **kwargs) -> None:
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any) -> None:
         super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
 
-    def __call__(self, parser, namespace, values, option_string=None) -> None:
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
         from .. import __version__
 
         print(f"lookahead {__version__}")
