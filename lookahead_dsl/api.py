@@ -200,8 +200,11 @@ from .online import (  # noqa: E402
     Run,
     Settings,
     Step,
+    Trace,
+    TraceBuilder,
     run_model,
     run_supervisor,
+    trace_text,
 )
 
 
@@ -211,7 +214,7 @@ def run(model, at=None, steps=None, seed=None, **overrides) -> Run:
 
 
 __all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run", "Settings", "Step",
-            "run", "run_model", "run_supervisor"]
+            "Trace", "TraceBuilder", "run", "run_model", "run_supervisor", "trace_text"]
 
 
 
@@ -223,7 +226,7 @@ from .export.render import RenderError, render_automaton, render_grid  # noqa: E
 __all__ += ["RenderError", "grid_dot", "render_automaton", "render_grid"]
 
 from .export.replay import render_replay  # noqa: E402
-from .export.replay_trace import read_trace  # noqa: E402
+from .export.trace_read import read_trace  # noqa: E402
 
 __all__ += ["render_replay", "read_trace"]
 

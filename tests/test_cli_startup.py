@@ -17,8 +17,9 @@ status = main(sys.argv[1:])
 print(json.dumps([status, sorted(sys.modules)]))
 """
 
+# export/dot.py (the render command's --labels and --layout choices) is light; the pictures are not.
 HEAVY = ("networkx", "jinja2", "graphviz", "asyncio", "lookahead_dsl.host", "lookahead_dsl.codegen",
-         "lookahead_dsl.export", "lookahead_dsl.online")
+         "lookahead_dsl.export.render", "lookahead_dsl.export.replay", "lookahead_dsl.online")
 
 
 def _modules(*argv: str) -> tuple[int, list[str]]:
@@ -43,4 +44,4 @@ def test_check_of_the_case_study_loads_no_heavy_stage():
 def test_the_api_loads_when_a_command_uses_it():
     status, modules = _modules("synth", "specs/small_factory.des", "--json")
     assert status == 0
-    assert _loaded(modules, "lookahead_dsl.export")  # through lookahead_dsl.api
+    assert _loaded(modules, "lookahead_dsl.export.replay")  # through lookahead_dsl.api

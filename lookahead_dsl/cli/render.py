@@ -7,10 +7,15 @@
   region in its own colour (the paper's Fig. 6; ``--robots 1`` draws one
   robot as in Fig. 4, ``--robots none`` the bare grid of Fig. 3).
 - ``--replay [TRACE]``: a run animated over the grid, .svg or .html (a trace from
-  ``lookahead run --trace``, or a fresh run; see :mod:`lookahead_dsl.export.replay`
-  and :func:`_replay`).
+  ``lookahead run --trace`` or ``--events``, or a fresh run; see
+  :mod:`lookahead_dsl.export.replay` and :func:`_replay`); on a grid too large
+  for numbered cells, the canvas page of :mod:`lookahead_dsl.export.replay_fleet`
+  (.html only).
 
-The picture format comes from OUT's suffix: .svg, .png or .pdf.
+The picture format comes from OUT's suffix: .svg, .png or .pdf.  An
+automaton's states and events show their numbers, names or both
+(``--labels``; numbers match TCT's ``condat``: "disable at 6: 11"), laid out
+left to right or top to bottom (``--layout``, for wide products).
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ from difflib import get_close_matches
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..export.dot import LABELS, RANKDIR
 from ..semantics.model import Model
 from . import _output
 from .synth import evaluate_named
@@ -47,13 +53,19 @@ def register(subparsers: _output.Subparsers) -> None:
     what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
     what.add_argument("--replay", metavar="TRACE", nargs="?", const="",
                       help="animate a run over the grid (.svg or .html): the trace from "
-                      "lookahead run --trace, or without TRACE a fresh run with the spec's settings")
+                      "lookahead run --trace or --events, or without TRACE a fresh run with the spec's "
+                      "settings")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
     p.add_argument("--robots", metavar="LIST", default=None,
                    help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)")
     p.add_argument("--max-states", type=_output.positive_number("the number of states"), default=MAX_STATES,
                    metavar="N",
                    help=f"refuse to draw more than N states (default {MAX_STATES})")
+    p.add_argument("--labels", choices=LABELS, default=None,
+                   help="with NAME: what states and events show (default both; a robot's moves by name); "
+                   "number matches the states and events of tct condat")
+    p.add_argument("--layout", choices=tuple(RANKDIR), default=None,
+                   help="with NAME: the direction of the drawing (top-bottom suits wide products)")
     p.set_defaults(func=run)
 
 
@@ -64,6 +76,8 @@ def _usage(message: str) -> int:
 def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     fmt = out.suffix.lstrip(".").lower()
+    if args.name is None and (args.labels or args.layout):
+        return _usage("--labels and --layout draw an automaton (NAME), not --grid or --replay")
     if args.replay is not None and fmt in ("svg", "html"):
         return _replay(api.load(args.file), args, fmt)
     if fmt not in ("svg", "png", "pdf"):
@@ -95,7 +109,7 @@ def _draw(model: Model, args: argparse.Namespace, out: Path, fmt: str) -> int:
             print(f"lookahead render: {args.name} has {states:,} states, more than "
                   f"--max-states {args.max_states:,}: not drawn", file=sys.stderr)
             return 1
-        picture = api.render_automaton(target, fmt)
+        picture = api.render_automaton(target, fmt, labels=args.labels, layout=args.layout or "left-right")
     out.write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0
 
@@ -147,13 +161,19 @@ def _replay(model: Model, args: argparse.Namespace, fmt: str) -> int:
     A trace file is read as untrusted input: a file that is not a trace of
     this spec's runs is a positioned diagnostic (E901, E911-E914), exit 1.
     """
+    from ..export.replay_fleet import is_fleet_size  # with the online stage: for replays only
+
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to replay")
-    trace: dict[str, Any]
+    if is_fleet_size(model.warehouse) and fmt != "html":
+        return _usage(f"a grid of {model.warehouse.rows} x {model.warehouse.cols} cells is replayed as .html")
     if args.replay:
         trace = api.read_trace(args.replay, model)
     else:
-        trace = api.run(model).to_json(timing=False)
-    picture = api.render_replay(model, api.robot_models(model), trace, fmt)
+        trace = api.run(model).to_trace(timing=False)
+    if is_fleet_size(model.warehouse):
+        picture = api.render_replay(model, [], trace, fmt)  # the canvas page needs no robot models
+    else:
+        picture = api.render_replay(model, api.robot_models(model), trace, fmt)
     Path(args.output).write_bytes(picture)  # OSError: E901 (cli/__init__.py)
     return 0

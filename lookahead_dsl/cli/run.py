@@ -1,7 +1,9 @@
 """``lookahead run FILE``: the online limited-lookahead supervisor, event by event.
 
 Human output is one line per event and a summary; ``--json`` prints the run
-(docs/online.md, JSON); ``--trace F`` writes the same JSON to F.  Exit 0 when
+(docs/online.md); ``--trace F`` writes the same JSON to F; ``--events F``
+writes the typed event trace (JSON lines, one record per event with
+periodic snapshots: the form for large fleets).  Exit 0 when
 the robots are delivered or ``--steps`` stopped the run, 1 when it is
 blocked (or the spec has errors), 2 on bad usage.
 """
@@ -9,9 +11,10 @@ blocked (or the spec has errors), 2 on bad usage.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
 from . import _output
@@ -35,6 +38,7 @@ def register(subparsers: _output.Subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print the run as JSON")
     p.add_argument("--no-timing", action="store_true", help="leave the times out (for golden traces)")
     p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
+    p.add_argument("--events", metavar="F", help="also write the run as an event trace (JSON lines) to F")
     p.add_argument("--lookahead", type=_output.positive_number("the lookahead"), metavar="N",
                    help="lookahead N (default: the spec's)")
     p.add_argument("--attitude", choices=ATTITUDES)
@@ -75,15 +79,15 @@ def run(args: argparse.Namespace) -> int:
         if start is not None:
             _no_shared_cell(sup, start)
     except ValueError as exc:
-        return _usage(f"--at {args.at}: {exc}" if args.at else str(exc))
+        return _usage(_placement_problems(args.at, exc) if args.at else str(exc))
     timing = not args.no_timing
-    printer = _EventPrinter(sup, timing) if not args.json else None
     with ProgressBar(enabled=not args.json) as bar:
+        printer = _EventPrinter(sup, timing, bar.say) if not args.json else None
         total = _moves_left(sup, start)
         seen: list = []
 
         def on_step(step: Step) -> None:
-            bar.update("events", len(seen), total)
+            bar.update("events", len(seen), total)  # moves made of the moves left at the start
             seen.append(step)
             if printer:
                 printer.line(step)
@@ -95,10 +99,14 @@ def run(args: argparse.Namespace) -> int:
                   "synthesize groups alone (--decompose) or raise --budget", file=sys.stderr)
             return 1
     from ..online.run import run_json_text  # the online stage loads only for `run`
+    from ..online.trace import trace_text
 
     text = run_json_text(result.to_json(timing))
     if args.trace:
         Path(args.trace).write_text(text, encoding="utf-8")  # OSError: E901 from the dispatcher
+    if args.events:
+        digest = "sha256:" + hashlib.sha256(Path(args.file).read_bytes()).hexdigest()
+        Path(args.events).write_text(trace_text(result.to_trace(digest, timing=timing)), encoding="utf-8")
     if args.json:
         sys.stdout.write(text)
     elif printer is not None:
@@ -106,14 +114,27 @@ def run(args: argparse.Namespace) -> int:
     return 1 if result.outcome == "blocked" else 0
 
 
+def _placement_problems(at: str, exc: ValueError) -> str:
+    """``--at``'s problems: on one line, or one a line when there are several."""
+    problems = getattr(exc, "problems", (str(exc),))
+    if len(problems) == 1:
+        return f"--at {at}: {problems[0]}"
+    return f"--at {at}: {len(problems)} problems\n" + "\n".join(f"  {p}" for p in problems)
+
+
 def _no_shared_cell(sup: OnlineSupervisor, state: tuple[int, ...]) -> None:
-    """``ValueError`` when ``--at`` puts two robots in one cell they may not share."""
-    ids = sup.robot_ids
-    cells = sup.cells(state)
-    for i, (a, cell) in enumerate(zip(ids, cells)):
-        for b, other in zip(ids[i + 1:], cells[i + 1:]):
-            if cell == other and sup.mutex.clash(a, b, cell):
-                raise ValueError(f"robots {a} and {b} are both at cell {cell}")
+    """``ValueError`` when ``--at`` puts two robots in one cell they may not
+    share, or more robots in a zone than it holds."""
+    placed = list(zip(sup.robot_ids, sup.cells(state)))
+    for k, (a, cell) in enumerate(placed):
+        crowd = sup.mutex.crowds(a, cell, placed[:k])
+        if not crowd:
+            continue
+        same = [b for b, other in placed[:k] if other == cell and b in crowd]
+        if same:
+            raise ValueError(f"robots {same[0]} and {a} are both at cell {cell}")
+        ids = ", ".join(str(b) for b in crowd)
+        raise ValueError(f"robots {ids} and {a} are in one zone at once, more than its capacity")
 
 
 def _moves_left(sup: OnlineSupervisor, start: tuple[int, ...] | None) -> int:
@@ -130,9 +151,10 @@ def _moves_left(sup: OnlineSupervisor, start: tuple[int, ...] | None) -> int:
 class _EventPrinter:
     """One line per decision, then the summary."""
 
-    def __init__(self, sup: OnlineSupervisor, timing: bool) -> None:
+    def __init__(self, sup: OnlineSupervisor, timing: bool, say: Callable[..., None] = print) -> None:
         self.sup = sup
         self.timing = timing
+        self.say = say  # prints a line (with the progress bar out of its way)
         self.count = 0
 
     def line(self, step: Step) -> None:
@@ -145,11 +167,11 @@ class _EventPrinter:
             fired = f"fire {step.fired} ({_move(self.sup, step.fired)})"
         extra = f"  [{step.note}]" if step.note else ""
         for change in step.changes:
-            print(f"      change: {change}")
+            self.say(f"      change: {change}")
         t = f"  {step.seconds * 1000:.2f} ms" if self.timing else ""
         num = f"{self.count:4d}" if step.fired is not None else "   -"
-        print(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
-              f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
+        self.say(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
+                 f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
 
     def summary(self, result: Run) -> None:
         state = ",".join(map(str, result.final_state))

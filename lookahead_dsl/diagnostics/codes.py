@@ -10,7 +10,7 @@ raised by its own stages only and that every code is raised somewhere.
   run, E6xx automata, E7xx compositions, W0xx warnings (they do not fail
   ``check``); each has a golden case in ``tests/cases/check/``;
 - ``warehouse`` (the robot models and the plant): E45x, W40x;
-- ``firmware`` (codegen/): E80x;
+- ``firmware`` (codegen/): E80x, W80x;
 - ``host`` (host/ and ``lookahead serve``): E85x;
 - ``files`` (formats/, export/, importers/ and the command line's readers
   and writers): E90x TCT ADS, E919 the command line's event lists, E92x
@@ -79,6 +79,7 @@ LANGUAGE: dict[str, str] = {
     "E306": "bad waiting area or delivery",
     "E307": "rack cannot be entered",
     "E308": "cell listed twice",
+    "E309": "robot path searches over the limit",
     # lookahead
     "E401": "lookahead below 1",
     "E402": "conflicting lookahead options",
@@ -127,6 +128,8 @@ FIRMWARE: dict[str, str] = {
     "E806": "two devices share a port",
     "E807": "robot without a task",
     "E808": "unknown parking or delivery side",
+    "E809": "not a Bluetooth address",
+    "W801": "host address the brick cannot reach",
 }
 HOST: dict[str, str] = {
     "E851": "run log of another spec",

@@ -2,7 +2,8 @@
 
 Product states are tuples of window-local states (one per robot of the
 group).  Exploration starts at q (all locals 0) and never expands a state
-where two robots clash or a robot stands on an obstacle: those are the states
+where the robots overfill a zone of the mutex rules (two robots in one cell,
+or more than a zone's capacity) or a robot stands on an obstacle: those are the states
 K(q) removes, so only the edges into them matter (an uncontrollable edge into
 one makes its source bad at once; a controllable one is simply disabled).
 
@@ -41,6 +42,7 @@ class Product:
     collisions: dict[int, set[tuple[int, int]]] = field(default_factory=dict)
     obstacle_hits: dict[int, set[int]] = field(default_factory=dict)
     topological: bool = True  # every edge goes to a later index
+    crowded: dict[int, set[int]] = field(default_factory=dict)  # entry cell -> robots over a zone's capacity
 
     @property
     def size(self) -> int:
@@ -62,6 +64,7 @@ class _Explorer:
         self.bad: set[int] = set()
         self.collisions: dict[int, set[tuple[int, int]]] = {}
         self.obstacle_hits: dict[int, set[int]] = {}
+        self.crowded: dict[int, set[int]] = {}
 
     def root(self) -> bool:
         """Add q; False (and q marked bad) when q itself is outside K(q)."""
@@ -94,14 +97,19 @@ class _Explorer:
                 return False
             others = [i for i, c in enumerate(cells) if c == cell and i != k]
         else:
-            others = [i for i, c in enumerate(cells) if c == cell and i != k
-                      and mx.clash(self.robots[k], self.robots[i], cell)]
+            crowd = set(mx.crowds(self.robots[k], cell, ((r, c) for i, (r, c) in enumerate(zip(self.robots, cells))
+                                                          if i != k and c >= 0)))
+            others = [i for i, r in enumerate(self.robots) if r in crowd]
         if not others:
             return False
-        pairs = self.collisions.setdefault(cell, set())
-        for i in others:
-            a, b = sorted((self.robots[k], self.robots[i]))
-            pairs.add((a, b))
+        same = [i for i in others if cells[i] == cell]
+        if len(same) < len(others):  # a zone over its capacity, not only a shared cell
+            self.crowded.setdefault(cell, set()).update(self.robots[i] for i in others + [k])
+        if same:
+            pairs = self.collisions.setdefault(cell, set())
+            for i in same:
+                a, b = sorted((self.robots[k], self.robots[i]))
+                pairs.add((a, b))
         return True
 
     def expand(self, i: int, allow) -> list[int]:
@@ -129,7 +137,7 @@ class _Explorer:
 
     def product(self, marked: list[bool], topological: bool) -> Product:
         return Product(self.robots, self.windows, self.states, self.succ, marked, self.bad,
-                       self.collisions, self.obstacle_hits, topological)
+                       self.collisions, self.obstacle_hits, topological, self.crowded)
 
 
 def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
@@ -219,7 +227,7 @@ def _drop_pending(ex: _Explorer, exact: list[bool], true_mark):
         if k:
             remap[i] = len(remap)
     new = _Explorer(ex.windows, ex.mutex, ex.unc, ex.obstacles)
-    new.collisions, new.obstacle_hits = ex.collisions, ex.obstacle_hits
+    new.collisions, new.obstacle_hits, new.crowded = ex.collisions, ex.obstacle_hits, ex.crowded
     for i, k in enumerate(keep):
         if k:
             new.add(ex.states[i])

@@ -26,13 +26,18 @@ from .report import Report
 MAX_INCLUDE_DEPTH = 64
 
 
-def read_source(path: str, at: Span | None = None) -> str:
-    """The text of ``path``; :class:`DiagnosticError` (E101/E102) if unreadable."""
+def read_source(path: str, at: Span | None = None, written: str | None = None) -> str:
+    """The text of ``path``; :class:`DiagnosticError` (E101/E102) if unreadable.
+    ``at`` and ``written`` are the include that names it, and how."""
     try:
         data = read_limited(path, MAX_FILE_BYTES)
     except FileNotFoundError:
-        code = "E102" if at is not None else "E101"
-        raise DiagnosticError(Diagnostic(code, f"cannot find `{path}`", at)) from None
+        if at is None:
+            raise DiagnosticError(Diagnostic("E101", f"cannot find `{path}`", at)) from None
+        raise DiagnosticError(Diagnostic(
+            "E102", f"cannot find `{written or path}`: there is no {os.path.abspath(path)}", at,
+            "an include is relative to the folder of the file that includes it; "
+            "the checks stop here, as what it would define is missing")) from None
     except FileRefused as exc:
         raise DiagnosticError(Diagnostic("E101", f"cannot read `{path}`: it {exc}", at,
                                          "a spec is a text file of at most 16 MiB")) from None
@@ -94,7 +99,7 @@ class _Walk:
             return
         self.seen.add(real)
         try:
-            text = read_source(target, at)
+            text = read_source(target, at, statement.path)
         except DiagnosticError as exc:
             for d in exc.diagnostics:
                 self.report.error(d.code, d.message, d.span, d.hint)
