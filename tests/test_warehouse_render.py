@@ -116,7 +116,7 @@ def _drawn(svg: bytes) -> tuple[dict[str, list[str]], set[tuple[str, str, str]],
 @pytest.fixture(scope="module")
 def factory(tmp_path_factory):
     from lookahead_dsl import api
-    from tests.conftest import ROOT
+    from conftest import ROOT
 
     named = api.evaluate(api.load(str(ROOT / "specs" / "small_factory.des")))
     folder = tmp_path_factory.mktemp("factory")
