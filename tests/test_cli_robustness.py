@@ -1,6 +1,6 @@
 """Bad input the way users give it, to every sub-command: never a traceback.
 
-The contract (DESIGN.md section 5): a bad file gets ``file:line:col:
+The contract (docs/design.md, the command line's promises): a bad file gets ``file:line:col:
 error[CODE]: message`` (or ``error[CODE]: message`` naming the file when
 there is no position) and exit 1; bad usage gets argparse's message (or
 ``lookahead CMD: error: ...``) and exit 2.  Most cases run in-process
@@ -381,7 +381,7 @@ def test_import_in_a_real_process_prints_no_traceback(tmp_path):
 
 def test_every_command_has_cases():
     covered = {c for c in SPEC_COMMANDS} | {"tct", "import"}
-    assert COMMANDS <= covered, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
+    assert covered >= COMMANDS, f"sub-commands without robustness cases: {sorted(COMMANDS - covered)}"
 
 
 # A state map beside an ADS file that does not fit it is ignored, whatever it holds.

@@ -11,7 +11,7 @@ import pytest
 
 import lookahead_dsl as la
 from lookahead_dsl.export import display
-from tests.conftest import ROOT, require_module, require_tool
+from conftest import ROOT, require_module, require_tool
 
 SVG = "{http://www.w3.org/2000/svg}"
 SPEC = ROOT / "specs" / "paper_case_study.des"

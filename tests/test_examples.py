@@ -11,8 +11,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-
-from tests.conftest import ROOT, require_module, require_tool
+from conftest import ROOT, require_module, require_tool
 
 EXAMPLES = ROOT / "examples"
 TESTS = Path(__file__).resolve().parent

@@ -1,4 +1,4 @@
-"""Dependencies between stages point one way (STYLE.md), checked with ast."""
+"""Dependencies between stages point one way (docs/design.md, layering), checked with ast."""
 
 import ast
 from pathlib import Path
@@ -69,3 +69,4 @@ def test_stages_import_only_earlier_stages():
             if home and stage != home:
                 bad.append(f"{path.relative_to(PKG)}:{line}: {parts[0]} belongs in {home}/")
     assert not bad, "\n".join(bad)
+

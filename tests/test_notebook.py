@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.conftest import IN_CI, ROOT, require_module, require_tool
+from conftest import IN_CI, ROOT, require_module, require_tool
 
 EXAMPLES = ROOT / "examples"
 TOUR = EXAMPLES / "tour.ipynb"

@@ -14,7 +14,7 @@ import json
 import pytest
 
 from lookahead_dsl import api
-from tests.conftest import ROOT, run_cli
+from conftest import ROOT, run_cli
 
 SPECS = sorted(p for p in (ROOT / "specs").glob("*.des") if api.load(str(p)).warehouse is not None)
 # The 14- and 20-robot fleets are the slowest (about 0.6 s and 1.1 s of the
@@ -24,7 +24,7 @@ FLEETS = {"warehouse_15x20.des", "warehouse_20.des"}
 
 def test_every_warehouse_spec_is_covered():
     names = {p.name for p in SPECS}
-    assert FLEETS <= names and "warehouse_changes.des" in names and len(names) >= 6
+    assert names >= FLEETS and "warehouse_changes.des" in names and len(names) >= 6
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=[p.stem for p in SPECS])

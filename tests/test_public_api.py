@@ -13,7 +13,7 @@ import pytest
 
 import lookahead_dsl as la
 from lookahead_dsl import api
-from tests.conftest import ROOT, run_cli
+from conftest import ROOT, run_cli
 
 
 def test_dir_shows_the_api_and_the_version_only():

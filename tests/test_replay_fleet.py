@@ -33,7 +33,7 @@ PROBE = """new Promise(done => { let n = 0, d0 = 0, e0 = 0, a0 = 0;
     if (++n <= %d) requestAnimationFrame(tick);
     else done({drawn: replayStats.drawn - d0, events: replayStats.event - e0,
                pageFrames: replayStats.animationFrames - a0}); }
-  requestAnimationFrame(tick); })""" % FRAMES
+  requestAnimationFrame(tick); })""" % FRAMES  # noqa: UP031 - the braces are JavaScript's
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@ import pytest
 from lookahead_dsl import api
 from lookahead_dsl.cli import main
 from tests.case_study import case_study
-from tests.conftest import require_tool
+from conftest import require_tool
 
 
 @pytest.fixture(autouse=True)

@@ -11,7 +11,7 @@ from lookahead_dsl.export.grid import grid_dot, robot_colour, tint
 from lookahead_dsl.export.render import RenderError, render_automaton, render_grid, robot_dot
 from lookahead_dsl.warehouse.robots import robot_models
 from tests.case_study import case_study
-from tests.conftest import require_tool
+from conftest import require_tool
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -116,7 +116,7 @@ def _drawn(svg: bytes) -> tuple[dict[str, list[str]], set[tuple[str, str, str]],
 @pytest.fixture(scope="module")
 def factory(tmp_path_factory):
     from lookahead_dsl import api
-    from tests.conftest import ROOT
+    from conftest import ROOT
 
     named = api.evaluate(api.load(str(ROOT / "specs" / "small_factory.des")))
     folder = tmp_path_factory.mktemp("factory")

@@ -12,21 +12,27 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from .. import api
 from ..automata.automaton import Automaton
+from ..diagnostics import Diagnostic
 from ..formats.ads import tct_order, write_state_map
 from ..semantics.model import Model
 from . import _output
 from .progress import ProgressBar
 from .synth import add_budget, evaluate_named
 
+if TYPE_CHECKING:
+    from .. import api
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
+
 # format -> file suffix (the writers: _write).
 SUFFIX = {"ads": ".ADS", "dot": ".dot", "gen": ".gen", "json": ".automaton.json"}
 DEFAULT_FORMATS = "ads,dot"
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "build",
         help="write the automata as TCT ADS, DOT, libFAUDES .gen and JSON files",
@@ -69,14 +75,15 @@ def _write(fmt: str, g: Automaton, path: Path) -> list:
     return []
 
 
-def build_automata(model: Model, budget: int, bar: ProgressBar | None = None):
+def build_automata(model: Model, budget: int,
+                   bar: ProgressBar | None = None) -> tuple[dict[str, Automaton], list[Diagnostic]]:
     """``(automata, warnings)``: every automaton to write, by file name.
 
     Warehouse automata are relabelled with their cells (a cell per robot
     state, a tuple of cells per product state), so every state map and
     picture names cells."""
     named: dict[str, Automaton] = {}
-    warnings = []
+    warnings: list[Diagnostic] = []
     if model.warehouse is not None and model.robots:
         compiled = api.compile_warehouse(model, budget, progress=bar.tick if bar else None)
         warnings += compiled.diagnostics
@@ -104,7 +111,7 @@ def write_all(named: dict[str, Automaton], formats: list[str], out: Path) -> tup
     return written, warnings
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     with ProgressBar() as bar:
         named, warnings = build_automata(model, args.budget, bar)

@@ -9,21 +9,26 @@ suspicious in its inputs (W007, W008) shows before a synthesis.
 
 from __future__ import annotations
 
+import argparse
 import sys
 
-from ..api import BudgetExceeded, check, evaluate, robot_model
+from ..automata import BudgetExceeded
 from ..diagnostics import Diagnostic, DiagnosticError, summary
+from ..semantics import check
+from ..semantics.evaluate import evaluate
+from ..semantics.model import Model
+from ..warehouse.robots import robot_model
 from . import _output
 from .progress import ProgressBar
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser("check", help="check .des files and report every problem")
     p.add_argument("files", nargs="+", metavar="FILE", help=".des files to check")
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     status = 0
     with ProgressBar() as bar:
         for path in args.files:
@@ -54,7 +59,7 @@ def _check_one(path: str, bar: ProgressBar) -> int:
     return 0
 
 
-def robot_model_errors(model, bar: ProgressBar | None = None) -> list[Diagnostic]:
+def robot_model_errors(model: Model, bar: ProgressBar | None = None) -> list[Diagnostic]:
     """What building each robot's model reports (E452), robot by robot."""
     if model.warehouse is None:
         return []
@@ -73,7 +78,7 @@ def robot_model_errors(model, bar: ProgressBar | None = None) -> list[Diagnostic
 CHECK_BUDGET = 200_000  # products a check evaluates; a larger one is left to synth
 
 
-def composition_diagnostics(model) -> list[Diagnostic]:
+def composition_diagnostics(model: Model) -> list[Diagnostic]:
     """What evaluating the compositions reports: supcon's warnings, and
     errors such as an event controllable in one operand and not in another."""
     found: list[Diagnostic] = []
@@ -92,7 +97,7 @@ def _print(diagnostics: list[Diagnostic], bar: ProgressBar) -> None:
         bar.say(d.render(source), sys.stderr)
 
 
-def describe(model) -> str:
+def describe(model: Model) -> str:
     """What a file holds, in a few words: ``3 robots, 7x10 grid``."""
     parts = []
     if model.robots:

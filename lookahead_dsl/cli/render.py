@@ -20,22 +20,28 @@ left to right or top to bottom (``--layout``, for wide products).
 
 from __future__ import annotations
 
+import argparse
 import sys
 from difflib import get_close_matches
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from .. import api
 from ..export.dot import LABELS, RANKDIR
-from ..export.replay_fleet import is_fleet_size
 from ..semantics.model import Model
 from . import _output
 from .synth import evaluate_named
+
+if TYPE_CHECKING:
+    from .. import api
+    from ..warehouse.robots import RobotModel
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 # Drawing more states than this takes Graphviz minutes and shows nothing.
 MAX_STATES = 2000
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "render",
         help="draw an automaton or the warehouse grid (svg, png, pdf)",
@@ -67,7 +73,7 @@ def _usage(message: str) -> int:
     return _output.usage_error("render", message)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     fmt = out.suffix.lstrip(".").lower()
     if args.name is None and (args.labels or args.layout):
@@ -84,7 +90,7 @@ def run(args) -> int:
         return 1
 
 
-def _draw(model: Model, args, out: Path, fmt: str) -> int:
+def _draw(model: Model, args: argparse.Namespace, out: Path, fmt: str) -> int:
     if args.replay is not None:
         return _usage("a replay is drawn as .svg or .html")
     if args.grid:
@@ -108,7 +114,7 @@ def _draw(model: Model, args, out: Path, fmt: str) -> int:
     return 0
 
 
-def _chosen_robots(robots, wanted: str | None):
+def _chosen_robots(robots: list[RobotModel], wanted: str | None) -> list[RobotModel] | str:
     """The robot models ``--robots`` names (all when not given), or an error."""
     if wanted is None:
         return robots
@@ -125,7 +131,7 @@ def _chosen_robots(robots, wanted: str | None):
     return [rm for rm in robots if rm.robot in ids]
 
 
-def _find(model: Model, name: str):
+def _find(model: Model, name: str) -> Any:
     """The robot model or automaton called ``name``, or an error message."""
     known: dict[str, object] = {}
     robots = api.robot_models(model) if model.warehouse is not None else []
@@ -149,12 +155,14 @@ def _find(model: Model, name: str):
     return f"no automaton named {name!r} (known: {', '.join(choices) or 'none'}){hint}"
 
 
-def _replay(model: Model, args, fmt: str) -> int:
+def _replay(model: Model, args: argparse.Namespace, fmt: str) -> int:
     """Animate a run's trace over the grid (a fresh run when no TRACE is given).
 
     A trace file is read as untrusted input: a file that is not a trace of
     this spec's runs is a positioned diagnostic (E901, E911-E914), exit 1.
     """
+    from ..export.replay_fleet import is_fleet_size  # with the online stage: for replays only
+
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to replay")
     if is_fleet_size(model.warehouse) and fmt != "html":

@@ -14,16 +14,20 @@ import argparse
 import hashlib
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Callable
 
-from .. import api
-from ..online.run import run_json_text
-from ..online.trace import trace_text
 from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
-from .progress import ProgressBar
 from . import _output
+from .progress import ProgressBar
+
+if TYPE_CHECKING:
+    from .. import api
+    from ..online import OnlineSupervisor, Run, Step
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "run",
         help="run the online limited-lookahead supervisor",
@@ -62,7 +66,7 @@ def _usage(message: str) -> int:
     return _output.usage_error("run", message)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to run")
@@ -82,7 +86,7 @@ def run(args) -> int:
         total = _moves_left(sup, start)
         seen: list = []
 
-        def on_step(step):
+        def on_step(step: Step) -> None:
             bar.update("events", len(seen), total)  # moves made of the moves left at the start
             seen.append(step)
             if printer:
@@ -94,6 +98,9 @@ def run(args) -> int:
             print(f"lookahead run: {exc}\nhelp: read the lookahead as a horizon (--reading horizon), "
                   "synthesize groups alone (--decompose) or raise --budget", file=sys.stderr)
             return 1
+    from ..online.run import run_json_text  # the online stage loads only for `run`
+    from ..online.trace import trace_text
+
     text = run_json_text(result.to_json(timing))
     if args.trace:
         Path(args.trace).write_text(text, encoding="utf-8")  # OSError: E901 from the dispatcher
@@ -115,7 +122,7 @@ def _placement_problems(at: str, exc: ValueError) -> str:
     return f"--at {at}: {len(problems)} problems\n" + "\n".join(f"  {p}" for p in problems)
 
 
-def _no_shared_cell(sup, state) -> None:
+def _no_shared_cell(sup: OnlineSupervisor, state: tuple[int, ...]) -> None:
     """``ValueError`` when ``--at`` puts two robots in one cell they may not
     share, or more robots in a zone than it holds."""
     placed = list(zip(sup.robot_ids, sup.cells(state)))
@@ -130,7 +137,7 @@ def _no_shared_cell(sup, state) -> None:
         raise ValueError(f"robots {ids} and {a} are in one zone at once, more than its capacity")
 
 
-def _moves_left(sup, start) -> int:
+def _moves_left(sup: OnlineSupervisor, start: tuple[int, ...] | None) -> int:
     from ..online.policy import moves_to_marker
 
     state = start if start is not None else sup.initial_state()
@@ -144,13 +151,13 @@ def _moves_left(sup, start) -> int:
 class _EventPrinter:
     """One line per decision, then the summary."""
 
-    def __init__(self, sup, timing: bool, say=print) -> None:
+    def __init__(self, sup: OnlineSupervisor, timing: bool, say: Callable[..., None] = print) -> None:
         self.sup = sup
         self.timing = timing
         self.say = say  # prints a line (with the progress bar out of its way)
         self.count = 0
 
-    def line(self, step) -> None:
+    def line(self, step: Step) -> None:
         state = ",".join(map(str, step.state))
         enabled = " ".join(map(str, step.enabled)) or "-"
         if step.fired is None:
@@ -166,7 +173,7 @@ class _EventPrinter:
         self.say(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
                  f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
 
-    def summary(self, result) -> None:
+    def summary(self, result: Run) -> None:
         state = ",".join(map(str, result.final_state))
         if result.outcome == "delivered":
             head = f"delivered: every robot reached the delivery in {result.events_fired} events"
@@ -182,7 +189,7 @@ class _EventPrinter:
                   f"over {len(result.steps)} decisions")
 
 
-def _move(sup, label: int) -> str:
+def _move(sup: OnlineSupervisor, label: int) -> str:
     rid = sup.robot_of(label)
     if rid is None:
         return "?"

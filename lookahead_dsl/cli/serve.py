@@ -9,23 +9,24 @@ escaped (:func:`shown`): a robot cannot steer the operator's terminal.
 from __future__ import annotations
 
 import argparse
-import asyncio
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
-from .. import api
 from ..diagnostics import Diagnostic, DiagnosticError
 from ..semantics.model import Model, fleet
 from ..semantics.options import GUARDS, ON_SILENCE, TRANSPORTS
-
-if TYPE_CHECKING:  # the host is imported when `serve` runs, not for every command
-    from ..host import ServeResult
-    from ..host.journal import Record
 from . import _output
 
+if TYPE_CHECKING:  # the host is imported when `serve` runs, not for every command
+    from .. import api
+    from ..host import ServeResult, ServerOptions
+    from ..host.journal import Record
+else:
+    from ._api import api
 
-def register(subparsers) -> None:
+
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "serve",
         help="serve permits to the robots (the online supervisor on the host)",
@@ -116,7 +117,7 @@ def rejection_line(rec: Record) -> str | None:
     return None
 
 
-def _printer(quiet: bool):
+def _printer(quiet: bool) -> Callable[[Record], None]:
     def report(rec: Record) -> None:
         text = rejection_line(rec)
         if text:
@@ -128,7 +129,7 @@ def _printer(quiet: bool):
     return report
 
 
-def server_options(model: Model, args: argparse.Namespace):
+def server_options(model: Model, args: argparse.Namespace) -> ServerOptions:
     """The spec's host settings with the command line's overrides."""
     from ..host import ServerOptions
 
@@ -165,6 +166,8 @@ def run(args: argparse.Namespace) -> int:
             where += f", live view on http://{options.host}:{view_port}/"
         print(where, flush=True)
         warn_open_robots(model, f"{options.host}:{port}")
+
+    import asyncio  # with the host, not for every command
 
     try:
         result = asyncio.run(serve(model, options, log=args.log, resume=args.resume,

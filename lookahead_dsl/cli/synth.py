@@ -4,17 +4,25 @@ specs), with the time each took."""
 
 from __future__ import annotations
 
+import argparse
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .. import api
+from ..automata.automaton import Automaton
 from ..diagnostics import Diagnostic
 from ..semantics.model import Model
+from ..warehouse.plant import DEFAULT_BUDGET
 from . import _output
 from .progress import ProgressBar
 
+if TYPE_CHECKING:
+    from .. import api
+    from ..warehouse.plant import Compiled
+else:  # imported on first use: building the parser stays cheap
+    from ._api import api
 
-def register(subparsers) -> None:
+
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "synth",
         help="build the automata and the offline supervisor, and report their sizes",
@@ -31,13 +39,13 @@ def register(subparsers) -> None:
 _positive = _output.positive_number("the budget")
 
 
-def add_budget(p) -> None:
+def add_budget(p: argparse.ArgumentParser) -> None:
     """The ``--budget N`` option of build and synth."""
-    p.add_argument("--budget", type=_positive, default=api.DEFAULT_BUDGET, metavar="N",
-                   help=f"skip a plant or supervisor above N states (default {api.DEFAULT_BUDGET:,})")
+    p.add_argument("--budget", type=_positive, default=DEFAULT_BUDGET, metavar="N",
+                   help=f"skip a plant or supervisor above N states (default {DEFAULT_BUDGET:,})")
 
 
-def _size(g) -> dict[str, int] | None:
+def _size(g: Automaton | None) -> dict[str, int] | None:
     return None if g is None else {"states": g.num_states, "transitions": g.num_transitions}
 
 
@@ -45,7 +53,7 @@ STAGES = ("plant", "spec", "supervisor")
 
 
 def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None,
-                 rows: "Rows | None" = None) -> tuple[dict[str, Any], list[Diagnostic]]:
+                 rows: Rows | None = None) -> tuple[dict[str, Any], list[Diagnostic]]:
     """The report as JSON-ready data, and the warnings met on the way;
     ``rows`` prints each stage's line as it finishes."""
     data: dict[str, Any] = {}
@@ -82,7 +90,7 @@ def evaluate_named(model: Model, warnings: list[Diagnostic] | None = None) -> di
     return dict(api.evaluate(model, warnings))
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     with ProgressBar(enabled=not args.json) as bar:
         rows = None if args.json else Rows(model, bar, timing=not args.no_timing)
@@ -109,7 +117,7 @@ class Rows:
         self.width = max((len(n) for n in names), default=0)
         self.printed: set[str] = set()
 
-    def finished(self, stage: str, compiled) -> None:
+    def finished(self, stage: str, compiled: Compiled) -> None:
         """``compile_warehouse``'s ``finished``: print the stage's lines."""
         if stage == "robots":
             for rm in compiled.robots:

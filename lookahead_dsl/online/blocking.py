@@ -1,6 +1,6 @@
 """Blocking: why gamma(q) is empty, and a cheap test that a delivery is still possible.
 
-:func:`completion_order` is the banker's-style test of DESIGN.md section 3:
+:func:`completion_order` is the banker's-style test (docs/online.md, blocking):
 is there an order in which the robots can finish one at a time, each along
 its own model to delivery while every other robot waits where it stands?
 Finishing a robot only frees cells, so a greedy search decides it in
@@ -147,11 +147,10 @@ def explain_empties(sups: Sequence[GroupSupervisor], n: int, reading: str,
 def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> tuple[tuple[int, ...], str]:
     """(robots involved, why) for a group whose SUP(q) is empty."""
     p = sup
-    if not p.any_marked:
-        if attitude == "conservative":
-            why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
-                   f"marked, and they cannot all deliver within {n} steps")
-            return p.robots, why
+    if not p.any_marked and attitude == "conservative":
+        why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
+               f"marked, and they cannot all deliver within {n} steps")
+        return p.robots, why
     involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
                       | {r for rs in p.obstacle_hits.values() for r in rs}
                       | {r for rs in p.crowded.values() for r in rs}) or list(p.robots)

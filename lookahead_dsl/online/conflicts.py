@@ -36,7 +36,7 @@ class MutexTable(Zones):
                         and not any(r.zone for r in rules))
 
     @classmethod
-    def of_model(cls, model: Model) -> "MutexTable":
+    def of_model(cls, model: Model) -> MutexTable:
         """The table of ``model.mutex`` (none: one rule over every robot and grid
         cell, as the warehouse compiler reads it); waiting and delivery are exempt."""
         w = model.warehouse

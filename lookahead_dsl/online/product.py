@@ -7,7 +7,7 @@ or more than a zone's capacity) or a robot stands on an obstacle: those are the 
 K(q) removes, so only the edges into them matter (an uncontrollable edge into
 one makes its source bad at once; a controllable one is simply disabled).
 
-Marking, by reading and attitude (DESIGN.md section 3):
+Marking, by reading and attitude (docs/design.md, docs/online.md):
 
 - ``window``: G(q) is the product of the windows.  A state is pending when
   every robot is at an exact-N state, a dead end of its window or a marker
@@ -141,10 +141,7 @@ class _Explorer:
 
 
 def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
-    for f, x in zip(flags, t):
-        if not f[x]:
-            return False
-    return True
+    return all(f[x] for f, x in zip(flags, t))
 
 
 def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attitude,

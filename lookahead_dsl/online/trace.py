@@ -33,14 +33,14 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, replace
-from typing import Callable, Iterator, Mapping, Sequence, Union
+from typing import Callable, Iterator, Mapping, Sequence
 
 FORMAT = "lookahead-events"
 VERSION = 1
 SNAPSHOT_EVERY = 1000
 OUTCOMES = ("delivered", "blocked", "stopped")
 
-Scalar = Union[str, int, float, bool, None]
+Scalar = str | int | float | bool | None
 
 
 @dataclass(frozen=True)

@@ -269,7 +269,7 @@ def _arguments(op: str, call: Call, defined: dict[str, Span], later: dict[str, S
     return None if failed else out
 
 
-def _given(args) -> str:
+def _given(args: Sequence[object]) -> str:
     """What a call was given, in words: ``2 automata and 1 event list``."""
     lists = sum(isinstance(a, EventList) for a in args)
     names = len(args) - lists

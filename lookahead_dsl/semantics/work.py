@@ -62,7 +62,7 @@ class FlatMoves:
 
     @staticmethod
     @lru_cache(maxsize=8)
-    def of(warehouse: Warehouse, walls: frozenset[int]) -> "FlatMoves":
+    def of(warehouse: Warehouse, walls: frozenset[int]) -> FlatMoves:
         """The moves of ``warehouse`` around ``walls``, built once for each
         and shared (never changed: copy ``succ`` to change it)."""
         rows, cols = warehouse.rows, warehouse.cols

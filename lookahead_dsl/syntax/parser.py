@@ -13,12 +13,15 @@ most :data:`MAX_DIGITS` digits (E006) and a parse keeps at most
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 
+import lark
 from lark import Token
+from lark.parsers.lalr_interactive_parser import InteractiveParser
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
-from .grammar import COMMENTS, TooManyTokens, lark_parser, token_offsets, token_span
+from .grammar import TooManyTokens, collecting_comments, lark_parser, token_offsets, token_span
 from .tree import ToNodes, Tree
 
 MAX_DIGITS = 9
@@ -93,34 +96,31 @@ def tokens(text: str, file: str = "<string>") -> list[Token]:
     :func:`parse`.
     """
     _, found, comments = _run(text, file)
-    return sorted(found + comments, key=lambda t: t.start_pos)
+    return sorted(found + comments, key=lambda t: token_offsets(t)[0])
 
 
-def _run(text: str, file: str, max_tokens: int = MAX_TOKENS):
+def _run(text: str, file: str, max_tokens: int = MAX_TOKENS) -> tuple[lark.Tree, list[Token], list[Token]]:
     """Parse step by step: (lark tree, tokens, comments)."""
-    COMMENTS.comments = []
-    COMMENTS.limit = max_tokens
-    interactive = lark_parser().parse_interactive(text)
-    found: list[Token] = []
-    try:
-        for token in interactive.iter_parse():
-            if _glued(token, text):
-                raise DiagnosticError(_glued_word(token, text, file, interactive))
-            if token.type in _NUMBERS:
-                _check_digits(token, file)
-            found.append(token)
-            if len(found) + len(COMMENTS.comments) > max_tokens:
-                raise TooManyTokens(token)
-            COMMENTS.limit = max_tokens - len(found)  # what comments may still take
-        raw = interactive.feed_eof(found[-1] if found else None)
-    except UnexpectedInput as exc:
-        COMMENTS.limit = None  # the diagnostic replays the parse up to the error
-        raise DiagnosticError(syntax_diagnostic(exc, text, file, found)) from None
-    except TooManyTokens as exc:
-        raise DiagnosticError(_too_many(exc.token, file)) from None
-    finally:
-        COMMENTS.limit = None
-    return raw, found, list(COMMENTS.comments)
+    with collecting_comments(max_tokens) as comments:
+        interactive = lark_parser().parse_interactive(text)
+        found: list[Token] = []
+        try:
+            for token in interactive.iter_parse():
+                if _glued(token, text):
+                    raise DiagnosticError(_glued_word(token, text, file, interactive))
+                if token.type in _NUMBERS:
+                    _check_digits(token, file)
+                found.append(token)
+                if len(found) + len(comments.comments) > max_tokens:
+                    raise TooManyTokens(token)
+                comments.limit = max_tokens - len(found)  # what comments may still take
+            raw = interactive.feed_eof(found[-1] if found else None)
+        except UnexpectedInput as exc:
+            comments.limit = None  # the diagnostic replays the parse up to the error
+            raise DiagnosticError(syntax_diagnostic(exc, text, file, found)) from None
+        except TooManyTokens as exc:
+            raise DiagnosticError(_too_many(exc.token, file)) from None
+    return raw, found, list(comments.comments)
 
 
 def _check_digits(token: Token, file: str) -> None:
@@ -162,7 +162,7 @@ def _glued(token: Token, text: str) -> bool:
     return end < len(text) and (text[end].isalnum() or text[end] == "_")
 
 
-def _glued_word(token: Token, text: str, file: str, interactive) -> Diagnostic:
+def _glued_word(token: Token, text: str, file: str, interactive: InteractiveParser) -> Diagnostic:
     start, end = token_offsets(token)
     while end < len(text) and (text[end].isalnum() or text[end] == "_"):
         end += 1
@@ -200,7 +200,8 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str, found: list[To
     return Diagnostic("E001", f"unexpected {_describe(token)}: expected {expected}", span, hint)
 
 
-def _unclosed(found: list[Token], token: Token, names, text: str, file: str) -> Diagnostic | None:
+def _unclosed(found: list[Token], token: Token, names: Iterable[str], text: str,
+              file: str) -> Diagnostic | None:
     """A new statement (or the end of the file) where a `}` would close a
     block still open: the error names the block and points at both places."""
     if "RBRACE" not in names or not (token.type == "$END" or _fits_after_brace(text, token)):
@@ -334,7 +335,7 @@ def _keyword(name: str) -> str | None:
     return None
 
 
-def _keywords(names) -> list[str]:
+def _keywords(names: Iterable[str]) -> list[str]:
     return [k for k in (_keyword(n) for n in names) if k and k.isalpha()]
 
 
@@ -342,7 +343,7 @@ def _terminals() -> dict:
     return {t.name: t for t in lark_parser().terminals}
 
 
-def _expected(names) -> str:
+def _expected(names: Iterable[str]) -> str:
     words = set()
     starters = set()
     for name in names:

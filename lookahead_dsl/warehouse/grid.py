@@ -19,11 +19,12 @@ from __future__ import annotations
 
 from collections import deque
 from functools import lru_cache
-from typing import Iterable
-
-import networkx as nx
+from typing import TYPE_CHECKING, Iterable
 
 from ..semantics.model import Warehouse
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 
 def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
@@ -33,6 +34,8 @@ def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
     along an aisle).  Racks and blocked cells (the warehouse's and ``blocked``)
     are left out.
     """
+    import networkx as nx  # only where a graph is built: `check` of a shortest-path spec needs none
+
     walls = warehouse.walls(blocked)
     cells = warehouse.free_cells(walls)
     g = nx.DiGraph()
@@ -47,6 +50,8 @@ def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
 def free_graph(warehouse: Warehouse, blocked: frozenset[int] = frozenset()) -> nx.DiGraph:
     """:func:`grid_graph`, built once for each warehouse and set of blocked
     cells and shared: it is frozen (copy it with ``nx.DiGraph(g)`` to change it)."""
+    import networkx as nx
+
     return nx.freeze(grid_graph(warehouse, blocked))
 
 
@@ -77,6 +82,8 @@ def shortest_path_dag(graph: nx.DiGraph, source: int, target: int) -> nx.DiGraph
     ``d(source, a) + 1 + d(b, target) == d(source, target)``; two BFS runs
     find them all without enumerating paths.
     """
+    import networkx as nx
+
     if source not in graph or target not in graph:
         return None
     to_target = distances_to(graph, target)

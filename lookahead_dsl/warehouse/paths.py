@@ -14,14 +14,15 @@ on a cell (:class:`Leg`):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Hashable
-
-import networkx as nx
+from typing import TYPE_CHECKING, Hashable
 
 from ..semantics.model import OPPOSITE
 from ..semantics.work import SLACK_NODE_LIMIT, SLACK_VISITED_LIMIT
 from .free_grid import FreeGrid
 from .grid import distances_to
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 # Past SLACK_NODE_LIMIT nodes a slack exploration gives up (it grows fast
 # with K); from slack 4 on each node also holds the cells its path visited,
@@ -60,8 +61,10 @@ class Leg:
         return self.nodes
 
     @staticmethod
-    def of_graph(graph: nx.DiGraph, source: Hashable, target: Hashable) -> "Leg":
+    def of_graph(graph: nx.DiGraph, source: Hashable, target: Hashable) -> Leg:
         """The leg of a DAG whose nodes carry ``cell`` and edges ``direction``."""
+        import networkx as nx  # slack legs only: shortest ones come from FreeGrid
+
         depth = nx.single_source_shortest_path_length(graph, source)
         rank = {n: i for i, n in enumerate(graph.nodes)}
         cells = {n: graph.nodes[n]["cell"] for n in graph.nodes}
@@ -166,10 +169,12 @@ def _minimise(tree, target) -> Leg:
         signature[node] = classes.setdefault(key, len(classes))
     if signature.get(start) is None:
         raise NoPath(cells[start], target)
+    import networkx as nx
+
     dag = nx.DiGraph()
-    for (cell, moves), cid in sorted(classes.items(), key=lambda kv: kv[1]):
+    for (cell, _moves), cid in sorted(classes.items(), key=lambda kv: kv[1]):
         dag.add_node(cid, cell=cell)
-    for (cell, moves), cid in classes.items():
+    for (_cell, moves), cid in classes.items():
         if moves != "T":
             for direction, child in moves:
                 dag.add_edge(cid, child, direction=direction)

@@ -4,8 +4,8 @@ For robot ``k`` with task (start, item, goal) the states are the waiting area
 0, every cell on every path leg, the item and the delivery 71 (the only
 marker state); the transitions are the path moves plus
 ``0 -k5-> start``, ``above -k5-> item``, ``item -k5-> below`` and
-``goal -k5-> 71`` (DESIGN.md reads eq. (2)'s ``[below, k5, goal]`` as
-``[item, k5, below]``).  For a rack with another entry side, "above" and
+``goal -k5-> 71`` (eq. (2)'s ``[below, k5, goal]`` is read as
+``[item, k5, below]``: docs/design.md).  For a rack with another entry side, "above" and
 "below" are the cells on its entry and exit sides and the rack moves go in
 that direction.
 
@@ -26,9 +26,7 @@ deterministic; ``RobotModel.occurrence`` numbers them.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Hashable, Iterable
-
-import networkx as nx
+from typing import TYPE_CHECKING, Hashable, Iterable
 
 from ..automata.automaton import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError
@@ -36,6 +34,9 @@ from ..semantics.model import DIRECTIONS, OPPOSITE, Lookahead, Model, Robot, Tas
 from .free_grid import FreeGrid, free_grid
 from .grid import free_graph, rack_passage
 from .paths import Leg, NoPath, shortest_leg, slack_leg
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 
 @dataclass(frozen=True, eq=False)
@@ -195,7 +196,7 @@ class _Plan:
     labels: dict[str, int]
 
     @staticmethod
-    def of(model, robot, blocked, lookahead, leave: int | None = None) -> "_Plan":
+    def of(model, robot, blocked, lookahead, leave: int | None = None) -> _Plan:
         """``leave``: the cell the robot stands on; when it is blocked (a cell
         blocked under a robot) the robot may still leave it, never re-enter."""
         if model.warehouse is None:
@@ -211,6 +212,8 @@ class _Plan:
 
     def graph(self) -> nx.DiGraph:
         """The free grid as a networkx graph (for slack paths)."""
+        import networkx as nx  # slack paths only
+
         graph = free_graph(self.warehouse, self.blocked - {self.leave})
         if self.leave in self.blocked and self.leave in graph:
             graph = nx.DiGraph(graph)
@@ -239,7 +242,7 @@ class _Plan:
             return shortest_leg(self.grid, source, target)
         except NoPath as exc:
             why = f" ({exc.reason})" if exc.reason else ""
-            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}")
+            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}") from None
 
 
 # The move from the last goal into the delivery (the spot south of the goal).
