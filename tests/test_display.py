@@ -67,7 +67,9 @@ def test_a_compiled_warehouse_shows_its_grid(compiled):
     assert data["text/plain"] == ("Compiled(ROBOT1 34, ROBOT2 25, ROBOT3 25; "
                                   "PLANT not built, SPEC not built, SUPER not built states)")
     titles = set(_titles(data["image/svg+xml"]))
-    assert {f"c{k}" for k in range(1, 71)} | {"waiting", "delivery", "legend"} <= titles
+    assert {f"c{k}" for k in range(1, 71)} | {"waiting", "delivery"} <= titles
+    # The legend is the graph's label below the cells: one row per robot.
+    assert all(f">robot {r}<" in data["image/svg+xml"] for r in (1, 2, 3))
 
 
 def test_a_run_shows_its_replay(run):
