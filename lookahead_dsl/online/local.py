@@ -38,7 +38,7 @@ from typing import Iterable, Mapping, Sequence
 
 from ..semantics.model import Mutex
 from .conflicts import MutexTable
-from .product import window_product
+from .product import horizon_product, window_product
 from .synthesis import supervise
 from .window import Window, WindowCache
 
@@ -82,9 +82,10 @@ class LocalSupervisor:
 class Shapes:
     """Interned window shapes relative to a cell, and outcomes by shape."""
 
-    def __init__(self, attitude: str) -> None:
+    def __init__(self, attitude: str, reading: str = "window") -> None:
         self.attitude = attitude
-        self.reduce = attitude == "optimistic"
+        self.reading = reading
+        self.reduce = attitude == "optimistic" and reading == "window"
         self._ids: dict[tuple, int] = {}
         self._shapes: list[tuple] = []
         self._outcomes: dict[tuple, LocalOutcome] = {}
@@ -101,19 +102,19 @@ class Shapes:
         return got
 
     def outcome(self, shapes: tuple[int, ...], obstacle: bool,
-                clashes: tuple[tuple[int, int], ...] | None) -> LocalOutcome:
+                clashes: tuple[tuple[int, int], ...] | None, n: int) -> LocalOutcome:
         """SUP_c for robots of these shapes (in this order); ``clashes``: the
         pairs of positions that may not share the cell (None: every pair)."""
-        key = (shapes, obstacle, clashes)
+        key = (shapes, obstacle, clashes, n)
         got = self._outcomes.get(key)
         if got is None:
             if len(self._outcomes) >= _OUTCOMES:
                 self._outcomes.clear()
-            got = self._outcomes[key] = self._synthesize(shapes, obstacle, clashes)
+            got = self._outcomes[key] = self._synthesize(shapes, obstacle, clashes, n)
             self.computed += 1
         return got
 
-    def _synthesize(self, shapes, obstacle, clashes) -> LocalOutcome:
+    def _synthesize(self, shapes, obstacle, clashes, n) -> LocalOutcome:
         windows = [_synthetic_window(i, self._shapes[s]) for i, s in enumerate(shapes)]
         unc = frozenset(lab for w in windows for sc in w.succ for lab, _ in sc if lab & 1)
         if clashes is None:
@@ -121,7 +122,11 @@ class Shapes:
         else:
             mutex = MutexTable(tuple(Mutex(robots=frozenset(p)) for p in clashes) or (Mutex(robots=frozenset()),),
                                {0})
-        p = window_product(windows, mutex, self.attitude, unc, frozenset({1}) if obstacle else frozenset())
+        blocked = frozenset({1}) if obstacle else frozenset()
+        if self.reading == "horizon":
+            p = horizon_product(windows, mutex, self.attitude, n, unc, blocked)
+        else:
+            p = window_product(windows, mutex, self.attitude, unc, blocked)
         sup = supervise(p, unc)
         enabled = tuple(frozenset((lab % _LABELS) >> 1 for lab in sup.enabled
                                   if lab // _LABELS == i and not lab & 1) for i in range(len(shapes)))
@@ -288,7 +293,7 @@ class LocalTable:
         clashes = None if uniform else tuple(
             (i, j) for i in range(len(robots)) for j in range(i + 1, len(robots))
             if self.mutex.clash(robots[i], robots[j], c))
-        outcome = self.shapes.outcome(tuple(s for s, _ in entries), c in self.obstacles, clashes)
+        outcome = self.shapes.outcome(tuple(s for s, _ in entries), c in self.obstacles, clashes, self.n)
         return LocalSupervisor(c, robots, outcome)
 
     # -- answers ---------------------------------------------------------------

@@ -11,17 +11,20 @@ path around the obstacles.
 A move of robot y into cell b changes the proof in few places: y's own
 witness (unchanged when y moved along it), and the witnesses of robots
 earlier in the order that pass b (found through an index cell -> robots
-whose witness enters it).  Those are repaired by a new search each.  When a
-repair fails, y is tried just before the first robot that cannot avoid b;
-a pair that blocks each other (each needs the other's cell) is a certain
-"no"; otherwise a greedy elimination walks the order from the first robot
-concerned.  Finishing a robot only frees cells, so the greedy elimination
-decides the test exactly: the answer is the banker's test's, at a cost that
-follows the robots the move concerns rather than the fleet.
+whose witness enters it).  A witness that meets b is repaired by a detour
+around it that joins the old witness again (a short search, widened only as
+far as needed).  When a repair fails, y is tried just before the first
+robot that cannot avoid b; a pair that blocks each other (each needs the
+other's cell) is a certain "no"; otherwise a greedy elimination walks the
+order from the first robot concerned.  Finishing a robot only frees cells,
+so the greedy elimination decides the test exactly: the answer is the
+banker's test's, at a cost that follows the robots the move concerns rather
+than the fleet.
 """
 
 from __future__ import annotations
 
+import heapq
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping, Sequence
@@ -32,6 +35,41 @@ from .conflicts import MutexTable
 Blocked = Callable[[int], bool]
 
 
+class _Witness:
+    """A path of one robot's model from its state (``head``) to delivery, linked both ways."""
+
+    __slots__ = ("head", "nxt", "prv", "at")
+
+    def __init__(self, path: Sequence[int], cells: Sequence[int], guarded: frozenset[int]) -> None:
+        self.head = path[0]
+        self.nxt: dict[int, int] = dict(zip(path, path[1:]))
+        self.prv: dict[int, int] = dict(zip(path[1:], path))
+        self.at: dict[int, list[int]] = {}  # guarded cell -> the witness's states there, after its head
+        for s in path[1:]:
+            c = cells[s]
+            if c in guarded:
+                self.at.setdefault(c, []).append(s)
+
+    def states(self) -> list[int]:
+        out = [self.head]
+        while out[-1] in self.nxt:
+            out.append(self.nxt[out[-1]])
+        return out
+
+
+@dataclass(frozen=True)
+class _Edit:
+    """A new stretch of a witness: from ``start`` (the old head, a state on it, or
+    a new head) through ``states`` to ``join`` (a later state of the old witness,
+    or None: ``states`` end at delivery)."""
+
+    start: int
+    states: tuple[int, ...]
+    join: int | None
+    head: bool = False  # ``start`` becomes the head
+    full: bool = False  # ``start`` and ``states`` are the whole new witness
+
+
 @dataclass
 class _Plan:
     """A tentative move that keeps a completion order, and how to apply it."""
@@ -39,9 +77,8 @@ class _Plan:
     robot: int
     state: int
     holds: int | None  # the cell the robot holds after the move
-    paths: dict[int, list[int]] = field(default_factory=dict)  # new witnesses
+    edits: dict[int, _Edit] = field(default_factory=dict)
     keys: dict[int, float] = field(default_factory=dict)  # new places in the order
-    waits_on: frozenset[int] = frozenset()  # when it fails: the robots in the way
 
 
 class CompletionOrder:
@@ -54,7 +91,9 @@ class CompletionOrder:
         self.obstacles = obstacles
         self.state: dict[int, int] = {}
         self.valid = False
+        self.last_waits: frozenset[int] = frozenset()
         self._guarded = {r: mutex.cells_of(r, set(rm.cells)) for r, rm in models.items()}
+        self._rank = {r: _ranks(rm.automaton.delta) for r, rm in models.items()}
         self._clear()
         self.searches = 0
         self.walks = 0
@@ -65,9 +104,9 @@ class CompletionOrder:
         self.key: dict[int, float] = {}
         self.order: list[int] = []
         self.keys: list[float] = []
-        self.path: dict[int, list[int]] = {}  # witness, path[r][0] is r's state
-        self.pcount: dict[int, dict[int, int]] = {}  # cells the witness enters
-        self.uses: dict[int, set[int]] = {}
+        self.wit: dict[int, _Witness] = {}
+        self.uses: dict[int, set[int]] = {}  # cell -> holders whose witness enters it
+        self._crowded = False
 
     # -- the proof ---------------------------------------------------------------
 
@@ -83,21 +122,20 @@ class CompletionOrder:
                 self.occ.setdefault(c, []).append(r)
         holders = [r for r in pending if r in self.holds]
         order = self._greedy(holders)
-        self.valid = order is not None and all(self._free_path(r) for r in pending if r not in self.holds)
-        if not self.valid:
+        self.valid = order is not None
+        if order is None:
             return False
-        assert order is not None
+        for r in pending:
+            if r not in self.holds:
+                path = self._search(r, states[r], self._obstacle)[0]
+                if path is None:
+                    self.valid = False
+                    return False
+                self.wit[r] = self._witness(r, path)
         for k, (r, path) in enumerate(order):
             self._place(r, float(k + 1))
-            self._set_path(r, path)
-        return True
-
-    def _free_path(self, r: int) -> bool:
-        """A robot that holds no cell finishes last: a path around the obstacles."""
-        path = self._search(r, self.state[r], self._obstacle)[0]
-        if path is None:
-            return False
-        self.path[r] = path
+            self.wit[r] = self._witness(r, path)
+            self._index(r)
         return True
 
     def _greedy(self, robots: Sequence[int]) -> list[tuple[int, list[int]]] | None:
@@ -108,7 +146,7 @@ class CompletionOrder:
         todo = list(robots)
         while todo:
             r = todo.pop(0)
-            path, blockers = self._search(r, self.state[r], self._held_by(r, remaining))
+            path, blockers = self._search(r, self.state[r], self._blocked_by(r, remaining.__contains__))
             if path is None:
                 waiting[r] = blockers
                 continue
@@ -121,16 +159,24 @@ class CompletionOrder:
             todo[:0] = sorted(woken)
         return None if waiting else out
 
-    def _held_by(self, rid: int, remaining: set[int]) -> Blocked:
-        occ, clash, obstacles = self.occ, self.mutex.clash, self.obstacles
+    def _blocked_by(self, rid: int, keep: Callable[[int], bool], mover: int | None = None,
+                    a: int | None = None, b: int | None = None) -> Blocked:
+        """Cells held by robots ``keep`` accepts (``rid`` aside), with ``mover``
+        moved from cell ``a`` to cell ``b``, and obstacles."""
+        occ, obstacles = self.occ, self.obstacles
+        clash = None if self.mutex.uniform else self.mutex.clash
+        mover_blocks = mover is not None and mover != rid and keep(mover) and (
+            clash is None or b is None or clash(rid, mover, b))
 
         def blocked(c: int) -> bool:
-            if c in obstacles:
+            if c == b and mover_blocks:
                 return True
-            for h in occ.get(c, ()):
-                if h != rid and h in remaining and clash(rid, h, c):
-                    return True
-            return False
+            hs = occ.get(c)
+            if hs:
+                for h in hs:
+                    if h != rid and h != mover and keep(h) and (clash is None or clash(rid, h, c)):
+                        return True
+            return c in obstacles
 
         return blocked
 
@@ -142,162 +188,158 @@ class CompletionOrder:
     def check(self, rid: int, state: int) -> _Plan | None:
         """Does the state after robot ``rid`` moves to ``state`` pass?  A plan
         to :meth:`apply`, or None (the robots in the way: :attr:`last_waits`)."""
-        self.last_waits: frozenset[int] = frozenset()
+        self.last_waits = frozenset()
         if not self.valid:
             return None
         b = self._cell_held(rid, state)
         if b is None:
             return self._leave(rid, state)
-        if any(h != rid and self.mutex.clash(rid, h, b) for h in self.occ.get(b, ())):
-            self.last_waits = frozenset(self.occ[b])
+        hs = self.occ.get(b, ())
+        if any(h != rid and self.mutex.clash(rid, h, b) for h in hs):
+            self.last_waits = frozenset(hs)
             return None  # two robots in one cell
         plan = _Plan(rid, state, b)
+        a = self.holds.get(rid)
         ky = self.key.get(rid, self._after_last())
-        view = _View(self, rid, self.holds.get(rid), b, state)
-        own = self._own_path(rid, state, view.later_than(rid, ky))
+        key = self.key
+
+        def later(r: int, k: float) -> Blocked:
+            return self._blocked_by(r, lambda h: (ky if h == rid else key[h]) > k, rid, a, b)
+
+        own = self._own_edit(rid, state, later(rid, ky))
         failing = []
-        for x in sorted(self.uses.get(b, ()), key=self.key.__getitem__):
-            if x == rid or self.key[x] >= ky or not self.mutex.clash(x, rid, b):
-                continue
-            path = self._search(x, self.state[x], view.later_than(x, self.key[x]), self.path[x])[0]
-            if path is None:
+        users = [x for x in self.uses.get(b, ()) if x != rid and key[x] < ky
+                 and self.mutex.clash(x, rid, b)]
+        for x in sorted(users, key=key.__getitem__):
+            edit = self._detour(x, (b,), later(x, key[x]))[0]
+            if edit is None:
                 failing.append(x)
             else:
-                plan.paths[x] = path
+                plan.edits[x] = edit
         if own is not None and not failing:
-            plan.paths[rid] = own
-            if rid not in self.key:
+            plan.edits[rid] = own
+            if rid not in key:
                 plan.keys[rid] = ky
             return plan
-        return self._harder(plan, view, own, failing, ky)
+        return self._harder(plan, a, own, failing, ky)
 
-    def _harder(self, plan: _Plan, view: "_View", own, failing: list[int], ky: float) -> _Plan | None:
-        rid = plan.robot
+    def _harder(self, plan: _Plan, a: int | None, own, failing: list[int], ky: float) -> _Plan | None:
+        rid, b = plan.robot, plan.holds
+        assert b is not None
         if failing:
             first = failing[0]
             kf = self.key[first]
-            before = self._search(rid, plan.state, view.from_key(rid, kf))[0]
+            key = self.key
+            before = self._own_edit(rid, plan.state,
+                                    self._blocked_by(rid, lambda h: h != rid and key[h] >= kf, rid, a, b),
+                                    verify=True)
             if before is not None:  # y finishes just before the first robot that needs b
-                plan.paths = {x: p for x, p in plan.paths.items() if self.key[x] < kf}
-                plan.paths[rid] = before
+                plan.edits = {x: e for x, e in plan.edits.items() if key[x] < kf}
+                plan.edits[rid] = before
                 plan.keys[rid] = self._key_before(first)
                 return plan
-            if self._mutual(first, rid, view):
+            if self._mutual(first, rid, plan.state, b):
                 self.last_waits = frozenset({first})
                 return None
-        return self._walk(plan, view, ky, failing)
+        return self._walk(plan, a, ky, failing)
 
-    def _mutual(self, x: int, y: int, view: "_View") -> bool:
+    def _mutual(self, x: int, y: int, ystate: int, b: int) -> bool:
         """x cannot pass y's new cell and y cannot pass x's cell: a certain deadlock."""
-        b, cx = view.b, self.holds[x]
+        cx = self.holds[x]
         if not self.mutex.clash(x, y, cx):
             return False
-        alone_x = self._search(x, self.state[x], lambda c: c == b or c in self.obstacles)[0]
-        if alone_x is not None:
+        alone = self._search(x, self.state[x], lambda c: c == b or c in self.obstacles)[0]
+        if alone is not None:
             return False
-        return self._search(y, view.state_of(y), lambda c: c == cx or c in self.obstacles)[0] is None
+        return self._search(y, ystate, lambda c: c == cx or c in self.obstacles)[0] is None
 
-    def _walk(self, plan: _Plan, view: "_View", ky: float, failing: list[int]) -> _Plan | None:
-        """Greedy elimination in the order, from the first robot the move concerns."""
+    def _walk(self, plan: _Plan, a: int | None, ky: float, failing: list[int]) -> _Plan | None:
+        """Greedy elimination in the order from the first robot the move concerns,
+        visiting only the robots it concerns (:class:`_Walk`)."""
         self.walks += 1
-        rid = plan.robot
-        starts = [self.key[x] for x in failing] + [ky]
-        start = bisect_left(self.keys, min(starts))
-        plan.paths = {x: p for x, p in plan.paths.items() if self.key[x] < min(starts)}
-        segment = self.order[start:]
-        if rid not in self.key:
-            segment = segment + [rid]
-        remaining = set(segment)
-        deferred: dict[int, set[int]] = {}
-        done: list[tuple[int, list[int]]] = []
-        passed = False
-        for z in segment:
-            passed = passed or z == rid
-            path, blockers = self._finish(z, view, remaining, deferred, plan)
-            if path is None:
-                deferred[z] = blockers
-            else:
-                self._eliminate(z, path, view, remaining, deferred, done, plan)
-            if passed and not deferred:
-                break
-        if deferred:
-            self.last_waits = frozenset(self._owners(view, set().union(*deferred.values())) - {rid})
+        low_key = min([self.key[x] for x in failing] + [ky])
+        plan.edits = {x: e for x, e in plan.edits.items() if self.key[x] < low_key}
+        walk = _Walk(self, plan, a, ky, low_key)
+        if not walk.run():
+            cells = set().union(*walk.deferred.values()) if walk.deferred else set()
+            self.last_waits = frozenset({h for c in cells for h in walk.holders(c)} - {plan.robot})
             return None
-        low = self.keys[start - 1] if start else 0.0
-        high_i = start + len(done) - (0 if rid in self.key else 1)
-        high = self.keys[high_i] if high_i < len(self.keys) else low + len(done) + 1.0
-        step = (high - low) / (len(done) + 1)
-        for k, (z, path) in enumerate(done):
-            plan.keys[z] = low + step * (k + 1)
-            if path is not self.path.get(z):
-                plan.paths[z] = path
+        for z, k in walk.new_keys().items():
+            plan.keys[z] = k
+        for z, _, edit in walk.done:
+            if edit is not None:
+                plan.edits[z] = edit
+        if plan.robot not in self.key and plan.robot not in plan.keys:
+            plan.keys[plan.robot] = ky
         return plan
-
-    def _finish(self, z, view, remaining, deferred, plan):
-        """z's way to delivery past the robots still remaining: its witness if
-        that still holds, else a new search (path, blocking cells)."""
-        if z == plan.robot:
-            state = plan.state
-            path = self.path.get(z)
-            suffix = path[1:] if path and len(path) > 1 and path[1] == state else None
-        else:
-            state, suffix = self.state[z], self.path[z]
-        if suffix is not None and not self._crosses(z, suffix, view, remaining, deferred):
-            return suffix, set()
-        return self._search(z, state, view.among(z, remaining), suffix)
-
-    def _crosses(self, z, path, view, remaining, deferred) -> bool:
-        """Does z's old witness meet a robot that is now after it: y at b, or a deferred one?"""
-        if z == view.robot:  # its witness was checked against no one when it held no cell
-            cells = self.models[z].cells
-            counts: Mapping[int, int] | set[int] = {cells[s] for s in path[1:]}
-        else:
-            counts = self.pcount.get(z, {})
-        if view.robot != z and view.robot in remaining and view.b in counts and self.mutex.clash(z, view.robot, view.b):
-            return True
-        for d in deferred:
-            c = view.holds(d)
-            if c is not None and c in counts and self.mutex.clash(z, d, c):
-                return True
-        return False
-
-    def _eliminate(self, z, path, view, remaining, deferred, done, plan) -> None:
-        """z finishes; robots that were waiting for its cell try again, in turn."""
-        stack = [(z, path)]
-        while stack:
-            r, p = stack.pop()
-            done.append((r, p))
-            remaining.discard(r)
-            freed = view.holds(r)
-            for w in sorted(w for w, cells in deferred.items() if freed in cells):
-                got, blockers = self._search(w, view.state_of(w), view.among(w, remaining))
-                if got is None:
-                    deferred[w] = blockers
-                else:
-                    del deferred[w]
-                    stack.append((w, got))
-
-    def _owners(self, view: "_View", cells: Iterable[int]) -> set[int]:
-        return {h for c in cells for h in view.holders(c)}
 
     def _leave(self, rid: int, state: int) -> _Plan | None:
         """A move onto no held cell (the delivery): it only frees a cell."""
         plan = _Plan(rid, state, None)
-        path = self.path.get(rid)
-        if path and len(path) > 1 and path[1] == state:
-            plan.paths[rid] = path[1:]
-            return plan
-        got = self._search(rid, state, self._obstacle)[0]
-        if got is None:
+        edit = self._own_edit(rid, state, self._obstacle)
+        if edit is None:
             return None
-        plan.paths[rid] = got
+        plan.edits[rid] = edit
         return plan
 
-    def _own_path(self, rid: int, state: int, blocked: Blocked) -> list[int] | None:
-        path = self.path.get(rid)
-        if path and len(path) > 1 and path[1] == state:
-            return path[1:]
-        return self._search(rid, state, blocked, path)[0]
+    def _own_edit(self, rid: int, state: int, blocked: Blocked, verify: bool = False) -> _Edit | None:
+        """The mover's witness from its new state: the old one when it moved
+        along it, else a way from ``state`` that joins it again; ``verify``:
+        check the kept part against ``blocked`` too (a new place in the order)."""
+        w = self.wit.get(rid)
+        edit = None
+        if w is not None and w.nxt.get(w.head) == state:
+            edit = _Edit(state, (), None, head=True)  # advance along the witness
+        elif w is not None:
+            rank = self._rank[rid]
+            r0 = rank[state]
+            path = self._dfs(rid, state, blocked, lambda t: t in w.prv and rank[t] > r0, set(), set(), w.nxt)
+            if path is not None:
+                edit = _Edit(state, tuple(path[1:-1]), path[-1], head=True)
+        if edit is not None and verify:
+            cells = self.models[rid].cells
+            if any(blocked(cells[t]) for t in self._edited(rid, edit)[1:]):
+                edit = None
+        if edit is None and (w is None or verify):
+            path = self._search(rid, state, blocked)[0]
+            return None if path is None else _Edit(state, tuple(path[1:]), None, head=True, full=True)
+        return edit
+
+    def _edited(self, rid: int, e: _Edit) -> list[int]:
+        """The states of ``rid``'s witness after a head edit, from the new head."""
+        out = [e.start, *e.states]
+        if e.full:
+            return out
+        w = self.wit[rid]
+        s = e.join if e.join is not None else w.nxt.get(e.start)
+        if e.join is None:
+            s = w.nxt.get(e.start)
+        while s is not None:
+            out.append(s)
+            s = w.nxt.get(s)
+        return out
+
+    def _detour(self, rid: int, cells: Iterable[int], blocked: Blocked) -> tuple[_Edit | None, set[int]]:
+        """A repair of ``rid``'s witness around the states in ``cells``: a way
+        from the state before the first of them to a state after the last,
+        widened backwards as needed (None: no way at all; the cells met)."""
+        w = self.wit[rid]
+        bad = [s for c in cells for s in w.at.get(c, ())]
+        met: set[int] = set()
+        if not bad:
+            return _Edit(w.head, (), None), met  # nothing to repair: a no-op edit
+        rank = self._rank[rid]
+        last = max(rank[s] for s in bad)
+        p = w.prv[min(bad, key=rank.__getitem__)]
+        dead: set[int] = set()
+        target = lambda t: t in w.prv and rank[t] > last  # noqa: E731
+        while True:
+            path = self._dfs(rid, p, blocked, target, dead, met, w.nxt)
+            if path is not None:
+                return _Edit(p, tuple(path[1:-1]), path[-1]), met
+            if p == w.head:
+                return None, met
+            p = w.prv[p]
 
     def apply(self, plan: _Plan) -> None:
         """Make the plan's move the committed state."""
@@ -307,21 +349,25 @@ class CompletionOrder:
             self.occ[old].remove(rid)
             if not self.occ[old]:
                 del self.occ[old]
+        was_holder = rid in self.key
         self.state[rid] = plan.state
-        if plan.holds is None:
-            self._unplace(rid)
-            self._set_path(rid, plan.paths[rid], index=False)
-            if plan.state in self.models[rid].automaton.marked:
-                self._drop_path(rid)
-            return
-        self.holds[rid] = plan.holds
-        self.occ.setdefault(plan.holds, []).append(rid)
+        if plan.holds is not None:
+            self.holds[rid] = plan.holds
+            self.occ.setdefault(plan.holds, []).append(rid)
         for r, k in plan.keys.items():
             self._unplace(r)
             self._place(r, k)
-        for r, p in plan.paths.items():
-            self._set_path(r, p)
-        if len(self.order) > 1 and min(b - a for a, b in zip(self.keys, self.keys[1:])) < 1e-9:
+        for r, e in plan.edits.items():
+            self._apply_edit(r, e)
+        if plan.holds is None:
+            self._unplace(rid)
+            if was_holder:
+                self._unindex(rid)
+            if plan.state in self.models[rid].automaton.marked:
+                self.wit.pop(rid, None)
+        elif not was_holder:
+            self._index(rid)
+        if self._crowded:
             self._renumber()
 
     def move(self, rid: int, state: int) -> bool:
@@ -331,6 +377,129 @@ class CompletionOrder:
             return False
         self.apply(plan)
         return True
+
+    # -- witnesses ---------------------------------------------------------------
+
+    def _witness(self, rid: int, path: Sequence[int]) -> _Witness:
+        return _Witness(path, self.models[rid].cells, self._guarded[rid])
+
+    def _index(self, rid: int) -> None:
+        for c in self.wit[rid].at:
+            self.uses.setdefault(c, set()).add(rid)
+
+    def _unindex(self, rid: int) -> None:
+        w = self.wit.get(rid)
+        for c in w.at if w is not None else ():
+            users = self.uses.get(c)
+            if users is not None:
+                users.discard(rid)
+                if not users:
+                    del self.uses[c]
+
+    def _apply_edit(self, rid: int, e: _Edit) -> None:
+        w = self.wit.get(rid)
+        indexed = rid in self.key
+        if w is None or e.full:
+            if w is not None and indexed:
+                self._unindex(rid)
+            self.wit[rid] = self._witness(rid, (e.start,) + e.states)
+            if indexed:
+                self._index(rid)
+            return
+        cells, guarded = self.models[rid].cells, self._guarded[rid]
+        if e.head and e.join is None:  # advance along the witness
+            t = w.nxt.pop(w.head)
+            del w.prv[t]
+            w.head = t
+            self._uncount(rid, w, t, cells[t], guarded, indexed)
+            return
+        if not e.head and e.join is None:
+            return  # nothing to repair
+        s = w.head if e.head else e.start
+        assert e.join is not None
+        while s != e.join:  # drop the old stretch up to the join
+            t = w.nxt.pop(s)
+            del w.prv[t]
+            if t != e.join:
+                self._uncount(rid, w, t, cells[t], guarded, indexed)
+            s = t
+        if e.head:
+            w.head = e.start
+        self._link(rid, w, e.start, e.states, e.join, cells, guarded, indexed)
+
+    def _link(self, rid, w: _Witness, start: int, states: tuple[int, ...], join: int | None,
+              cells, guarded, indexed) -> None:
+        prev = start
+        for s in states + ((join,) if join is not None else ()):
+            w.nxt[prev] = s
+            w.prv[s] = prev
+            if s != join:
+                c = cells[s]
+                if c in guarded:
+                    here = w.at.get(c)
+                    if here is None:
+                        w.at[c] = [s]
+                        if indexed:
+                            self.uses.setdefault(c, set()).add(rid)
+                    else:
+                        here.append(s)
+            prev = s
+
+    def _uncount(self, rid: int, w: _Witness, s: int, c: int, guarded, indexed: bool) -> None:
+        if c not in guarded:
+            return
+        here = w.at[c]
+        here.remove(s)
+        if here:
+            return
+        del w.at[c]
+        if indexed:
+            users = self.uses.get(c)
+            if users is not None:
+                users.discard(rid)
+                if not users:
+                    del self.uses[c]
+
+    def _search(self, rid: int, start: int, blocked: Blocked) -> tuple[list[int] | None, set[int]]:
+        """A path of ``rid``'s model from ``start`` to delivery avoiding
+        ``blocked`` cells, and the blocked cells it met."""
+        marked = self.models[rid].automaton.marked
+        if start in marked:
+            return [start], set()
+        met: set[int] = set()
+        w = self.wit.get(rid)
+        return self._dfs(rid, start, blocked, marked.__contains__, set(), met,
+                         w.nxt if w is not None else None), met
+
+    def _dfs(self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], dead: set[int],
+             met: set[int], prefer: Mapping[int, int] | None) -> list[int] | None:
+        """Depth first from ``start`` to a ``target`` state, along ``prefer``
+        where it can; states found to lead nowhere go into ``dead``."""
+        self.searches += 1
+        rm = self.models[rid]
+        delta, cells = rm.automaton.delta, rm.cells
+        prefer = prefer or {}
+        path = [start]
+        options = [_successors(delta[start], prefer.get(start))]
+        while options:
+            top = options[-1]
+            if not top:
+                options.pop()
+                dead.add(path.pop())
+                continue
+            t = top.pop()
+            if t in dead:
+                continue
+            c = cells[t]
+            if blocked(c):
+                met.add(c)
+                dead.add(t)
+                continue
+            path.append(t)
+            if target(t):
+                return path
+            options.append(_successors(delta[t], prefer.get(t)))
+        return None
 
     # -- bookkeeping -------------------------------------------------------------
 
@@ -351,6 +520,8 @@ class CompletionOrder:
 
     def _place(self, rid: int, k: float) -> None:
         i = bisect_right(self.keys, k)
+        if (i and k - self.keys[i - 1] < 1e-9) or (i < len(self.keys) and self.keys[i] - k < 1e-9):
+            self._crowded = True
         self.keys.insert(i, k)
         self.order.insert(i, rid)
         self.key[rid] = k
@@ -366,79 +537,16 @@ class CompletionOrder:
         del self.order[i]
 
     def _renumber(self) -> None:
+        self._crowded = False
         self.keys = [float(k + 1) for k in range(len(self.order))]
         self.key = dict(zip(self.order, self.keys))
 
-    def _set_path(self, rid: int, path: list[int], index: bool = True) -> None:
-        self._drop_path(rid)
-        self.path[rid] = path
-        if not index:
-            return
-        rm = self.models[rid]
-        guarded = self._guarded[rid]
-        counts: dict[int, int] = {}
-        for s in path[1:]:
-            c = rm.cells[s]
-            if c in guarded:
-                counts[c] = counts.get(c, 0) + 1
-        self.pcount[rid] = counts
-        for c in counts:
-            self.uses.setdefault(c, set()).add(rid)
-
-    def _drop_path(self, rid: int) -> None:
-        self.path.pop(rid, None)
-        for c in self.pcount.pop(rid, {}):
-            users = self.uses.get(c)
-            if users is not None:
-                users.discard(rid)
-                if not users:
-                    del self.uses[c]
-
-    def _search(self, rid: int, start: int, blocked: Blocked,
-                prefer: Sequence[int] | None = None) -> tuple[list[int] | None, set[int]]:
-        """A path of ``rid``'s model from ``start`` to delivery avoiding
-        ``blocked`` cells (depth first, along ``prefer`` where it can), and the
-        blocked cells it met."""
-        self.searches += 1
-        rm = self.models[rid]
-        g = rm.automaton
-        delta, marked, cells = g.delta, g.marked, rm.cells
-        if start in marked:
-            return [start], set()
-        ahead = {s: t for s, t in zip(prefer, prefer[1:])} if prefer else {}
-        met: set[int] = set()
-        dead: set[int] = set()
-        path = [start]
-        options = [self._successors(delta[start], ahead.get(start))]
-        while options:
-            if not options[-1]:
-                options.pop()
-                dead.add(path.pop())
-                continue
-            t = options[-1].pop()
-            if t in dead:
-                continue
-            c = cells[t]
-            if blocked(c):
-                met.add(c)
-                dead.add(t)
-                continue
-            path.append(t)
-            if t in marked:
-                return path, met
-            options.append(self._successors(delta[t], ahead.get(t)))
-        return None, met
-
-    @staticmethod
-    def _successors(d: Mapping[int, int], preferred: int | None) -> list[int]:
-        """Successors to try, the preferred one last (popped first)."""
-        out = [d[lab] for lab in sorted(d, reverse=True)]
-        if preferred is not None and preferred in out:
-            out.remove(preferred)
-            out.append(preferred)
-        return out
-
     # -- answers -----------------------------------------------------------------
+
+    def witness(self, rid: int) -> list[int]:
+        """Robot ``rid``'s witness, from its state to delivery (empty once delivered)."""
+        w = self.wit.get(rid)
+        return w.states() if w is not None else []
 
     def completion(self) -> Completion:
         """The order as a :class:`~.blocking.Completion` (robots in the
@@ -448,76 +556,228 @@ class CompletionOrder:
         rest = sorted(r for r, s in self.state.items()
                       if r not in self.key and s not in self.models[r].automaton.marked)
         order = tuple(self.order) + tuple(rest)
-        first = None
         for r in order:
-            path = self.path.get(r)
-            if path and len(path) > 1:
-                first = (r, _label(self.models[r].automaton.delta[path[0]], path[1]))
-                break
-        return Completion(order, first)
+            label = self.next_move(r)
+            if label is not None:
+                return Completion(order, (r, label))
+        return Completion(order, None)
 
     def next_move(self, rid: int) -> int | None:
         """The first event of ``rid``'s witness (None at delivery)."""
-        path = self.path.get(rid)
-        if not path or len(path) < 2:
+        w = self.wit.get(rid)
+        t = w.nxt.get(w.head) if w is not None else None
+        if t is None:
             return None
-        return _label(self.models[rid].automaton.delta[path[0]], path[1])
+        for lab, u in self.models[rid].automaton.delta[w.head].items():
+            if u == t:
+                return lab
+        raise ValueError(f"robot {rid}'s witness leaves its model at state {w.head}")
 
 
-def _label(d: Mapping[int, int], target: int) -> int:
-    for lab, t in d.items():
-        if t == target:
-            return lab
-    raise ValueError(f"no event leads to state {target}")
+def _ranks(delta: Sequence[Mapping[int, int]]) -> Sequence[int] | range:
+    """A topological rank of an acyclic model's states (moves go up in rank):
+    the state numbers themselves when every move goes to a higher one."""
+    n = len(delta)
+    if all(t > s for s, d in enumerate(delta) for t in d.values()):
+        return range(n)
+    indeg = [0] * n
+    for d in delta:
+        for t in d.values():
+            indeg[t] += 1
+    todo = [s for s in range(n) if indeg[s] == 0]
+    rank = [0] * n
+    k = 0
+    while todo:
+        s = todo.pop()
+        rank[s] = k
+        k += 1
+        for t in delta[s].values():
+            indeg[t] -= 1
+            if indeg[t] == 0:
+                todo.append(t)
+    return rank
 
 
-class _View:
-    """The holdings with one robot's move applied, for a tentative check."""
+def _successors(d: Mapping[int, int], preferred: int | None) -> list[int]:
+    """Successors to try, the preferred one last (popped first)."""
+    out = list(d.values())
+    if preferred is not None and len(out) > 1:
+        out.remove(preferred)
+        out.append(preferred)
+    return out
 
-    def __init__(self, order: CompletionOrder, robot: int, a: int | None, b: int, state: int) -> None:
+
+class _Walk:
+    """The greedy elimination of :meth:`CompletionOrder._walk`.
+
+    Robots finish in the order, from key ``low`` on.  A robot nothing new is
+    in the way of finishes as before and is not even visited; the robots
+    visited, in key order, are those that may have to change: the mover, the
+    robots whose witness enters the mover's new cell or the cell of a robot
+    that had to wait (deferred), and the robots holding a cell a deferred
+    robot waits for.  A deferred robot tries again when such a cell is freed
+    and then finishes right there (a new key)."""
+
+    def __init__(self, order: CompletionOrder, plan: _Plan, a: int | None, ky: float, low: float) -> None:
         self.o = order
-        self.robot = robot
+        self.plan = plan
         self.a = a
-        self.b = b
-        self.state = state
+        self.ky = ky
+        self.current = low
+        self.deferred: dict[int, set[int]] = {}  # robot -> cells in its way
+        self.finished: set[int] = set()
+        self.done: list[tuple[int, float | None, _Edit | None]] = []  # (robot, finished after key, edit)
+        self._heap: list[tuple[float, int]] = []
+        self._queued: set[int] = set()
+
+    def run(self) -> bool:
+        p, o = self.plan, self.o
+        b = p.holds
+        assert b is not None
+        self._push(p.robot)
+        for x in o.uses.get(b, ()):
+            if x != p.robot and self.low_or_more(x) and o.key[x] < self.ky:
+                self._push(x)
+        passed = False
+        while self._heap:
+            k, z = heapq.heappop(self._heap)
+            self.current = k
+            passed = passed or z == p.robot
+            self.finish(z)
+            if passed and not self.deferred:
+                return True
+        return not self.deferred and passed
+
+    def low_or_more(self, r: int) -> bool:
+        return self.key_of(r) >= self.current
+
+    def key_of(self, r: int) -> float:
+        return self.ky if r == self.plan.robot else self.o.key[r]
+
+    def _push(self, r: int) -> None:
+        if r in self._queued or r in self.finished or r in self.deferred:
+            return
+        k = self.key_of(r)
+        if k < self.current:
+            return  # it has finished already, as before
+        self._queued.add(r)
+        heapq.heappush(self._heap, (k, r))
+
+    def remaining(self, h: int) -> bool:
+        if h in self.deferred:
+            return True
+        if h in self.finished:
+            return False
+        return self.key_of(h) > self.current or (h in self._queued and self.key_of(h) == self.current)
 
     def holders(self, c: int) -> list[int]:
-        hs = self.o.occ.get(c, [])
-        if c == self.a:
-            hs = [h for h in hs if h != self.robot]
-        if c == self.b:
-            hs = hs + [self.robot]
-        return hs
+        p = self.plan
+        hs = [h for h in self.o.occ.get(c, []) if h != p.robot]
+        return hs + [p.robot] if c == p.holds else hs
 
-    def holds(self, rid: int) -> int | None:
-        return self.b if rid == self.robot else self.o.holds.get(rid)
+    def cell_of(self, rid: int) -> int | None:
+        return self.plan.holds if rid == self.plan.robot else self.o.holds.get(rid)
 
-    def state_of(self, rid: int) -> int:
-        return self.state if rid == self.robot else self.o.state[rid]
+    def blocked(self, rid: int) -> Blocked:
+        p = self.plan
+        return self.o._blocked_by(rid, self.remaining, p.robot, self.a, p.holds)
 
-    def _blocked(self, rid: int, keep: Callable[[int], bool]) -> Blocked:
-        clash, obstacles = self.o.mutex.clash, self.o.obstacles
+    def finish(self, z: int) -> None:
+        """z's way past the robots still remaining: its witness if nothing new
+        is in its way, a repair, or z waits (deferred)."""
+        self._queued.discard(z)
+        o, p = self.o, self.plan
+        if z == p.robot:
+            edit = o._own_edit(z, p.state, self.blocked(z))
+            if edit is None or self._own_crosses(edit):
+                path, met = o._search(z, p.state, self.blocked(z))
+                if path is None:
+                    self._defer(z, met)
+                    return
+                edit = _Edit(p.state, tuple(path[1:]), None, head=True, full=True)
+            self._eliminate(z, None, edit)
+            return
+        new = [c for c in self._new_cells(z) if c in o.wit[z].at]
+        if not new:
+            self._eliminate(z, None, None)
+            return
+        edit, met = o._detour(z, new, self.blocked(z))
+        if edit is None:
+            self._defer(z, met)
+        else:
+            self._eliminate(z, None, edit)
 
-        def blocked(c: int) -> bool:
-            if c in obstacles:
-                return True
+    def _defer(self, z: int, met: set[int]) -> None:
+        """z waits: the holders of the cells in its way are visited, and so are
+        the robots whose witness enters z's cell (z is now after them)."""
+        self.deferred[z] = met
+        for c in met:
             for h in self.holders(c):
-                if h != rid and keep(h) and clash(rid, h, c):
-                    return True
-            return False
+                self._push(h)
+        c = self.cell_of(z)
+        for x in self.o.uses.get(c, ()) if c is not None else ():
+            self._push(x)
 
-        return blocked
+    def _new_cells(self, z: int) -> list[int]:
+        """Cells that were not in z's way before and are now: the mover's new
+        cell while it remains, and the cells of deferred robots."""
+        p = self.plan
+        out = [self.cell_of(d) for d in self.deferred]
+        if p.robot != z and p.robot not in self.deferred and self.remaining(p.robot):
+            out.append(p.holds)
+        clash = self.o.mutex.clash
+        return [c for c in out if c is not None and clash(z, self._holder(c), c)]
 
-    def later_than(self, rid: int, k: float) -> Blocked:
-        """Cells held by robots after key ``k`` (the moving robot at its key)."""
-        key = self.o.key
-        mover_key = key.get(self.robot, float("inf"))
-        return self._blocked(rid, lambda h: (mover_key if h == self.robot else key[h]) > k)
+    def _holder(self, c: int) -> int:
+        hs = self.holders(c)
+        return hs[-1] if hs else -1
 
-    def from_key(self, rid: int, k: float) -> Blocked:
-        """Cells held by every robot from key ``k`` on (the mover excepted)."""
-        key = self.o.key
-        return self._blocked(rid, lambda h: h != self.robot and key[h] >= k)
+    def _own_crosses(self, edit: _Edit) -> bool:
+        """The mover's witness was checked against no one when it held no cell."""
+        p, o = self.plan, self.o
+        cells = o.models[p.robot].cells
+        blocked = self.blocked(p.robot)
+        return any(blocked(cells[s]) for s in o._edited(p.robot, edit)[1:])
 
-    def among(self, rid: int, remaining: set[int]) -> Blocked:
-        return self._blocked(rid, remaining.__contains__)
+    def _eliminate(self, z: int, k: float | None, edit: _Edit | None) -> None:
+        """z finishes (at its own place, or at ``k``); robots that were waiting
+        for its cell try again, and finish right after it when they can."""
+        self.done.append((z, k, edit))
+        self.finished.add(z)
+        freed = [self.cell_of(z)]
+        while freed:
+            c = freed.pop()
+            for w in sorted(w for w, cells in self.deferred.items() if c in cells):
+                if w not in self.deferred:
+                    continue
+                state = self.plan.state if w == self.plan.robot else self.o.state[w]
+                path, met = self.o._search(w, state, self.blocked(w))
+                if path is None:
+                    self.deferred[w] = met
+                    for cell in met:
+                        for h in self.holders(cell):
+                            self._push(h)
+                    continue
+                del self.deferred[w]
+                self.done.append((w, self.current, _Edit(state, tuple(path[1:]), None, head=True, full=True)))
+                self.finished.add(w)
+                freed.append(self.cell_of(w))
+
+    def new_keys(self) -> dict[int, float]:
+        """Keys for the robots that finished after a robot of the order (woken
+        deferred ones), spread between that robot's key and the next one."""
+        keys = self.o.keys
+        after: dict[float, list[int]] = {}
+        for r, k, _ in self.done:
+            if k is not None:
+                after.setdefault(k, []).append(r)
+        out = {}
+        for k, robots in after.items():
+            i = bisect_right(keys, k)
+            high = keys[i] if i < len(keys) else k + 1.0
+            if self.plan.robot not in self.o.key and self.ky > k:
+                high = min(high, self.ky)
+            step = (high - k) / (len(robots) + 1)
+            for j, r in enumerate(robots):
+                out[r] = k + step * (j + 1)
+        return out

@@ -26,7 +26,7 @@ from typing import Sequence
 from .conflicts import MutexTable
 from .window import Window
 
-READINGS = ("window", "horizon")
+READINGS = ("window", "horizon", "local")
 ATTITUDES = ("optimistic", "conservative")
 
 

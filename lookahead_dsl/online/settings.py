@@ -41,6 +41,7 @@ class Settings:
     grow: int = 0
     guard: str = "off"
     budget: int = 2_000_000
+    local_marking: str = "window"
 
     def __post_init__(self) -> None:
         if self.lookahead < 1:

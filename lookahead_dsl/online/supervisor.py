@@ -21,6 +21,7 @@ from ..semantics.model import Model
 from .blocking import Completion, describe_completion, explain_empty
 from .conflicts import MutexTable, conflict_groups
 from .guard import CompletionGuard
+from .local import LocalTable, Shapes
 from .product import horizon_product, window_product
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
@@ -73,6 +74,8 @@ class OnlineSupervisor:
         self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
         self._unc: frozenset[int] | None = None
+        self._shapes = Shapes(self.settings.attitude, self.settings.local_marking)
+        self._tables: dict[int, LocalTable] = {}
         for rm in _as_models(model, robot_models):
             self._install(rm)
 
@@ -90,6 +93,7 @@ class OnlineSupervisor:
         self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells, self.mutex.cells_of)
         self.guard.install(rm)
         self._sups.clear()
+        self._tables.clear()
         self._unc = None
 
     def replace_robot(self, rm: Any) -> None:
@@ -101,6 +105,7 @@ class OnlineSupervisor:
         del self._windows[rid]
         self.guard.remove(rid)
         self._sups.clear()
+        self._tables.clear()
         self._unc = None
 
     def set_obstacles(self, cells: Iterable[int]) -> None:
@@ -108,6 +113,7 @@ class OnlineSupervisor:
         self.obstacles = frozenset(cells)
         self.guard.obstacles = self.obstacles
         self._sups.clear()
+        self._tables.clear()
 
     @property
     def uncontrollable(self) -> frozenset[int]:
@@ -115,6 +121,17 @@ class OnlineSupervisor:
         if self._unc is None:
             self._unc = frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
         return self._unc
+
+    def local_table(self, n: int | None = None) -> LocalTable:
+        """The local supervisors of the ``local`` reading at lookahead ``n``
+        (kept from call to call: :meth:`LocalTable.sync` moves it to a state)."""
+        n = n or self.settings.lookahead
+        table = self._tables.get(n)
+        if table is None:
+            unc = {r: rm.automaton.uncontrollable for r, rm in self._models.items()}
+            table = self._tables[n] = LocalTable(self.robot_ids, self._windows, unc, self.mutex,
+                                                 self.obstacles, self._shapes, n)
+        return table
 
     # -- states ---------------------------------------------------------------
 

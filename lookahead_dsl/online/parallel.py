@@ -1,0 +1,312 @@
+"""Robots moving at once: the ``local`` reading's decisions with moves under way.
+
+A move takes one tick; the move in from the waiting area and the move out to
+the delivery take none (the makespan counts grid moves only).  At each tick
+the moves under way end (``done``: each fires in the supervisor's state q,
+the events fired so far), then robots start new moves, most preferred first,
+while the rules allow.  A move e of robot x may start at q when
+
+1. e is enabled at q by the local supervisors (gamma(q) of the ``local``
+   reading);
+2. its target cell is not held: a moving robot holds both its cells, so
+   whatever order the moves end in, no two robots are ever in one cell;
+3. with every move m under way (robot y) the pair rule holds: the four cells
+   are distinct, and m is still enabled after e and e after m (both orders)
+   by the local supervisors that hold both robots; robots that share no
+   local supervisor at q, after e or after m, commute;
+4. the guard: the state after every move under way and e still has a
+   completion order (:class:`~.order.CompletionOrder`, the banker's test).
+
+With the ``rescue`` guard, when nothing is under way and no robot may start,
+the first robot of the completion order takes the next step of its witness
+(a move outside the local supervisors, noted in the trace).
+
+The work is incremental: after a ``done`` only the robots that hold a cell of
+the moving robot's old or new window are asked again, and a robot the guard
+refused is asked again when a robot in its way starts a move.
+
+:func:`run_parallel` runs a prepared supervisor this way; each event records
+its robot, cells, tick and the supervisor's time for it (every check of the
+move until it started, and its ``done``).
+"""
+
+from __future__ import annotations
+
+import heapq
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from .order import CompletionOrder
+from .policy import moves_to_marker
+from .supervisor import OnlineSupervisor
+
+
+@dataclass(frozen=True)
+class Move:
+    """One event: a robot's move from one state to the next."""
+
+    robot: int
+    label: int
+    source: int  # model states
+    target: int
+    src: int  # cells
+    dst: int
+    tick: int  # the tick it starts
+    note: str | None = None
+
+
+@dataclass(frozen=True)
+class FiredEvent:
+    """An event of a parallel run, in the order the moves started."""
+
+    move: Move
+    seconds: float
+    sizes: tuple[int, ...]  # |SUP_c| of the local supervisors that held the robot
+
+
+class Dispatcher:
+    """Which moves may start now, with moves under way (see the module docstring)."""
+
+    def __init__(self, sup: OnlineSupervisor, start: tuple[int, ...] | None = None) -> None:
+        self.sup = sup
+        self.ids = sup.robot_ids
+        self.models = {r: sup.robot_model(r) for r in self.ids}
+        self.table = sup.local_table()
+        self.state = dict(zip(self.ids, start if start is not None else sup.initial_state()))
+        self.table.reset(tuple(self.state[r] for r in self.ids))
+        self.exempt = sup.mutex.exempt
+        guard = sup.settings.guard
+        self.order: CompletionOrder | None = None
+        if guard != "off":
+            self.order = CompletionOrder(self.models, sup.mutex, sup.obstacles)
+            self.order.reset(self.state)
+        self.under_way: dict[int, Move] = {}
+        self.held: dict[int, int] = {}  # cell -> robot moving through it
+        self.ahead: dict[int, set[int]] = {}  # cell -> moving robots whose window after the move has it
+        self.guard_waits: dict[int, set[int]] = {}  # robot -> robots refused because of it
+        self.pair_waits: dict[int, set[int]] = {}
+        self.woken: set[int] = set()  # robots to ask again after the last start
+
+    # -- questions ---------------------------------------------------------------
+
+    def idle(self, rid: int) -> bool:
+        return rid not in self.under_way and not self.delivered(rid)
+
+    def delivered(self, rid: int) -> bool:
+        return self.state[rid] in self.models[rid].automaton.marked
+
+    def all_delivered(self) -> bool:
+        return all(self.delivered(r) for r in self.ids)
+
+    def instant(self, move: Move) -> bool:
+        """Moves in from the waiting area and out to the delivery take no tick."""
+        return move.src in self.exempt or move.dst in self.exempt
+
+    def candidates(self, rid: int) -> list[int]:
+        """Robot ``rid``'s enabled events, its witness's next move first."""
+        labels = sorted(self.table.allowed[rid])
+        first = self.order.next_move(rid) if self.order is not None else None
+        if first in labels:
+            labels.remove(first)
+            labels.insert(0, first)
+        return labels
+
+    def may_start(self, rid: int, label: int, tick: int) -> Move | None:
+        """The move if rules 1-3 allow it now (rule 4 is :meth:`start`'s)."""
+        rm = self.models[rid]
+        s = self.state[rid]
+        t = rm.automaton.delta[s].get(label)
+        if t is None or label not in self.table.allowed[rid]:
+            return None
+        src, dst = rm.cells[s], rm.cells[t]
+        if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
+            return None
+        move = Move(rid, label, s, t, src, dst, tick)
+        for y in self._interacting(rid, t):
+            if not self.pair_safe(move, self.under_way[y]):
+                self.pair_waits.setdefault(y, set()).add(rid)
+                return None
+        return move
+
+    def _interacting(self, rid: int, target: int) -> set[int]:
+        """Moving robots that may share a local supervisor with ``rid`` at q,
+        after its move, or after theirs."""
+        after = self.sup._windows[rid].get(target, self.table.n)
+        cells = self.table.cells_of[rid] | (after.guarded or frozenset())
+        out: set[int] = set()
+        for c in cells:
+            for y in self.table.holders.get(c, ()):
+                if y in self.under_way:
+                    out.add(y)
+            out |= self.ahead.get(c, set())
+        out.discard(rid)
+        return out
+
+    def pair_safe(self, a: Move, b: Move) -> bool:
+        """The pair rule of the ``local`` reading for two moves at the state q
+        (see the module docstring, rules 2 and 3)."""
+        if a.robot == b.robot:
+            return False
+        cells_a = {c for c in (a.src, a.dst) if c not in self.exempt}
+        cells_b = {c for c in (b.src, b.dst) if c not in self.exempt}
+        if cells_a & cells_b:
+            return False
+        table = self.table
+        if a.label not in table.allowed[a.robot] or b.label not in table.allowed[b.robot]:
+            return False
+        return (a.label in table.allowed_after(a.robot, {b.robot: b.target})
+                and b.label in table.allowed_after(b.robot, {a.robot: a.target}))
+
+    # -- changes -----------------------------------------------------------------
+
+    def start(self, move: Move) -> bool:
+        """Rule 4 and, when it holds, the move is under way (or done, when instant)."""
+        if self.order is not None and not self._commit(move):
+            return False
+        for y in self.guard_waits.pop(move.robot, set()):
+            self.woken.add(y)
+        if self.instant(move):
+            self.woken |= self._fire(move)
+            return True
+        self.under_way[move.robot] = move
+        for c in (move.src, move.dst):
+            if c not in self.exempt:
+                self.held[c] = move.robot
+        after = self.sup._windows[move.robot].get(move.target, self.table.n)
+        for c in after.guarded or ():
+            self.ahead.setdefault(c, set()).add(move.robot)
+        return True
+
+    def _commit(self, move: Move) -> bool:
+        assert self.order is not None
+        plan = self.order.check(move.robot, move.target)
+        if plan is None:
+            for y in self.order.last_waits:
+                self.guard_waits.setdefault(y, set()).add(move.robot)
+            return False
+        self.order.apply(plan)
+        return True
+
+    def done(self, rid: int) -> set[int]:
+        """The move of ``rid`` under way has ended: it fires at q."""
+        move = self.under_way.pop(rid)
+        for c in (move.src, move.dst):
+            if self.held.get(c) == rid:
+                del self.held[c]
+        after = self.sup._windows[rid].get(move.target, self.table.n)
+        for c in after.guarded or ():
+            got = self.ahead.get(c)
+            if got is not None:
+                got.discard(rid)
+                if not got:
+                    del self.ahead[c]
+        woken = self._fire(move)
+        woken |= self.pair_waits.pop(rid, set())
+        return woken
+
+    def _fire(self, move: Move) -> set[int]:
+        self.state[move.robot] = move.target
+        return self.table.move(move.robot, move.target)
+
+
+def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
+                 on_event: Callable[[FiredEvent], None] | None = None,
+                 max_ticks: int | None = None):
+    """Run ``sup`` with robots moving at once (see the module docstring).
+
+    Returns ``(outcome, events, ticks, final state)``; outcome is
+    ``delivered``, ``blocked`` or ``stopped`` (after ``max_ticks``)."""
+    d = Dispatcher(sup, start)
+    dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
+
+    def priority(r: int) -> tuple[int, int]:
+        return (-dist[r][d.state[r]], r)
+
+    spent: dict[int, float] = {r: 0.0 for r in d.ids}
+    events: list[FiredEvent] = []
+    started: list[tuple[Move, float]] = []
+    tick = 0
+    woken = {r for r in d.ids if d.idle(r)}
+    while True:
+        _decide(d, woken, tick, priority, spent, started, events, on_event)
+        if not d.under_way:
+            if d.all_delivered():
+                return "delivered", events, tick, d.state
+            _decide(d, {r for r in d.ids if d.idle(r)}, tick, priority, spent, started, events, on_event)
+            if not d.under_way and not _rescue(d, tick, spent, started, events, on_event):
+                return ("delivered" if d.all_delivered() else "blocked"), events, tick, d.state
+        if max_ticks is not None and tick >= max_ticks:
+            return "stopped", events, tick, d.state
+        tick += 1
+        woken = set()
+        for move, sizes, dt in started:
+            if move.robot in d.under_way:
+                t1 = time.perf_counter()
+                woken |= d.done(move.robot)
+                _record(move, sizes, spent, dt + time.perf_counter() - t1, events, on_event)
+        started.clear()
+
+
+def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started, events, on_event) -> None:
+    heap = [(priority(r), r) for r in woken if d.idle(r)]
+    heapq.heapify(heap)
+    queued = {r for _, r in heap}
+    while heap:
+        _, r = heapq.heappop(heap)
+        queued.discard(r)
+        if not d.idle(r):
+            continue
+        t0 = time.perf_counter()
+        d.woken = set()
+        move = None
+        sizes = tuple(s.size for s in d.table.supervisors_of(r))
+        for label in d.candidates(r):
+            m = d.may_start(r, label, tick)
+            if m is not None and d.start(m):
+                move = m
+                break
+        dt = time.perf_counter() - t0
+        if move is None:
+            spent[r] += dt
+        elif d.instant(move):
+            _record(move, sizes, spent, dt, events, on_event)
+        else:
+            started.append((move, sizes, dt))
+        for y in d.woken:
+            if y not in queued and d.idle(y):
+                heapq.heappush(heap, (priority(y), y))
+                queued.add(y)
+
+
+def _record(move: Move, sizes: tuple[int, ...], spent, dt: float, events, on_event) -> None:
+    seconds = spent[move.robot] + dt
+    spent[move.robot] = 0.0
+    ev = FiredEvent(move, seconds, sizes)
+    events.append(ev)
+    if on_event:
+        on_event(ev)
+
+
+def _rescue(d: Dispatcher, tick: int, spent, started, events, on_event) -> bool:
+    """Nothing may start: the first robot of the completion order takes a step."""
+    if d.order is None or d.sup.settings.guard != "rescue":
+        return False
+    c = d.order.completion()
+    if not c.possible or c.first_move is None:
+        return False
+    rid, label = c.first_move
+    rm = d.models[rid]
+    s = d.state[rid]
+    t = rm.automaton.delta[s][label]
+    move = Move(rid, label, s, t, rm.cells[s], rm.cells[t], tick,
+                note=f"rescue: robot {rid} moves on toward delivery")
+    t0 = time.perf_counter()
+    d.woken = set()
+    sizes = tuple(s.size for s in d.table.supervisors_of(rid))
+    ok = d.start(move)
+    if ok and not d.instant(move):
+        started.append((move, sizes, time.perf_counter() - t0))
+    elif ok:
+        _record(move, sizes, spent, time.perf_counter() - t0, events, on_event)
+    return ok
