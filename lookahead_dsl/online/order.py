@@ -33,6 +33,9 @@ from .blocking import Completion
 from .conflicts import MutexTable
 
 Blocked = Callable[[int], bool]
+# A detour search that has looked at this many states gives up: the move
+# waits (the test errs on the safe side) instead of taking long.
+DETOUR_STATES = 400
 
 
 class _Witness:
@@ -85,8 +88,9 @@ class CompletionOrder:
     """A completion order for the committed state of every robot (see the module docstring)."""
 
     def __init__(self, models: Mapping[int, Any], mutex: MutexTable,
-                 obstacles: frozenset[int] = frozenset()) -> None:
+                 obstacles: frozenset[int] = frozenset(), walk_limit: int | None = None) -> None:
         self.models = models
+        self.walk_limit = walk_limit if walk_limit is not None else len(models) + 1
         self.mutex = mutex
         self.obstacles = obstacles
         self.state: dict[int, int] = {}
@@ -94,9 +98,12 @@ class CompletionOrder:
         self.last_waits: frozenset[int] = frozenset()
         self._guarded = {r: mutex.cells_of(r, set(rm.cells)) for r, rm in models.items()}
         self._rank = {r: _ranks(rm.automaton.delta) for r, rm in models.items()}
+        self._cuts = {r: _cuts(rm.automaton) for r, rm in models.items()}
+        self._at: dict[int, dict[int, list[int]]] = {}
         self._clear()
         self.searches = 0
         self.walks = 0
+        self.walk_sizes: list[tuple[int, bool]] = []
 
     def _clear(self) -> None:
         self.holds: dict[int, int] = {}  # robot -> the cell it holds
@@ -208,9 +215,17 @@ class CompletionOrder:
 
         own = self._own_edit(rid, state, later(rid, ky))
         failing = []
-        users = [x for x in self.uses.get(b, ()) if x != rid and key[x] < ky
-                 and self.mutex.clash(x, rid, b)]
-        for x in sorted(users, key=key.__getitem__):
+        users = sorted((x for x in self.uses.get(b, ()) if x != rid and key[x] < ky
+                        and self.mutex.clash(x, rid, b)), key=key.__getitem__)
+        if users and own is not None:
+            # cheapest first: the robots that would pass b finish after y instead
+            after = self._after(rid, plan, own, users, ky)
+            if after is not None:
+                return after
+            ahead = self._ahead_of(rid, plan, own, key[users[0]], a)
+            if ahead is not None:
+                return ahead
+        for x in users:
             edit = self._detour(x, (b,), later(x, key[x]))[0]
             if edit is None:
                 failing.append(x)
@@ -222,6 +237,58 @@ class CompletionOrder:
                 plan.keys[rid] = ky
             return plan
         return self._harder(plan, a, own, failing, ky)
+
+    def _after(self, rid: int, plan: _Plan, own: _Edit, users: list[int], ky: float) -> _Plan | None:
+        """Move the robots that must now follow y (the users of its new cell,
+        and every robot before y that must finish after one of them) to just
+        after y, keeping their order; None when that would put y after one of
+        them (its witness enters one of their cells)."""
+        key, uses, holds = self.key, self.uses, self.holds
+        clash = None if self.mutex.uniform else self.mutex.clash
+        group = set(users)
+        todo = list(users)
+        while todo:
+            f = todo.pop()
+            c = holds[f]
+            for z in uses.get(c, ()):
+                if z != rid and z not in group and key[z] < ky and (clash is None or clash(z, f, c)):
+                    group.add(z)
+                    todo.append(z)
+        ahead = self._edited(rid, own)
+        cells = self.models[rid].cells
+        mine = {cells[t] for t in ahead[1:]}
+        if any(holds[f] in mine and (clash is None or clash(rid, f, holds[f])) for f in group):
+            return None
+        i = bisect_right(self.keys, ky)
+        while i < len(self.keys) and self.order[i] in group:
+            i += 1
+        high = self.keys[i] if i < len(self.keys) else ky + len(group) + 1.0
+        step = (high - ky) / (len(group) + 1)
+        for j, f in enumerate(sorted(group, key=key.__getitem__)):
+            plan.keys[f] = ky + step * (j + 1)
+        plan.edits[rid] = own
+        if rid not in key:
+            plan.keys[rid] = ky
+        return plan
+
+    def _ahead_of(self, rid: int, plan: _Plan, own: _Edit, k: float, a: int | None) -> _Plan | None:
+        """The plan with y placed just before key ``k`` when its witness after
+        the move enters no cell held from ``k`` on (else None)."""
+        key, occ, clash = self.key, self.occ, self.mutex.clash
+        cells = self.models[rid].cells
+        uniform = self.mutex.uniform
+        for t in self._edited(rid, own)[1:]:
+            c = cells[t]
+            for h in occ.get(c, ()):
+                if h != rid and key[h] >= k and (uniform or clash(rid, h, c)):
+                    return None
+            if c in self.obstacles:
+                return None
+        i = bisect_left(self.keys, k)
+        low = self.keys[i - 1] if i else k - 1.0
+        plan.edits[rid] = own
+        plan.keys[rid] = (low + k) / 2
+        return plan
 
     def _harder(self, plan: _Plan, a: int | None, own, failing: list[int], ky: float) -> _Plan | None:
         rid, b = plan.robot, plan.holds
@@ -248,10 +315,30 @@ class CompletionOrder:
         cx = self.holds[x]
         if not self.mutex.clash(x, y, cx):
             return False
-        alone = self._search(x, self.state[x], lambda c: c == b or c in self.obstacles)[0]
-        if alone is not None:
-            return False
+        if not self._must_pass(x, self.state[x], b):
+            alone = self._search(x, self.state[x], lambda c: c == b or c in self.obstacles)[0]
+            if alone is not None:
+                return False
+        if self._must_pass(y, ystate, cx):
+            return True
         return self._search(y, ystate, lambda c: c == cx or c in self.obstacles)[0] is None
+
+    def _must_pass(self, rid: int, state: int, cell: int) -> bool:
+        """Every way of ``rid`` from ``state`` to delivery enters ``cell``."""
+        cuts = self._cuts[rid]
+        if not cuts:
+            return False
+        rm = self.models[rid]
+        rank = self._rank[rid]
+        return any(s in cuts and rank[s] > rank[state] for s in self._states_at(rid, cell))
+
+    def _states_at(self, rid: int, cell: int) -> list[int]:
+        got = self._at.get(rid)
+        if got is None:
+            got = self._at[rid] = {}
+            for s, c in enumerate(self.models[rid].cells):
+                got.setdefault(c, []).append(s)
+        return got.get(cell, [])
 
     def _walk(self, plan: _Plan, a: int | None, ky: float, failing: list[int]) -> _Plan | None:
         """Greedy elimination in the order from the first robot the move concerns,
@@ -260,9 +347,14 @@ class CompletionOrder:
         low_key = min([self.key[x] for x in failing] + [ky])
         plan.edits = {x: e for x, e in plan.edits.items() if self.key[x] < low_key}
         walk = _Walk(self, plan, a, ky, low_key)
-        if not walk.run():
-            cells = set().union(*walk.deferred.values()) if walk.deferred else set()
-            self.last_waits = frozenset({h for c in cells for h in walk.holders(c)} - {plan.robot})
+        ok = walk.run()
+        self.walk_sizes.append((walk.visited, ok))
+        if not ok:
+            if failing:
+                self.last_waits = frozenset(failing[:1])
+            else:
+                cells = walk.deferred.get(plan.robot, set())
+                self.last_waits = frozenset({h for c in cells for h in walk.holders(c)} - {plan.robot})
             return None
         for z, k in walk.new_keys().items():
             plan.keys[z] = k
@@ -293,7 +385,7 @@ class CompletionOrder:
         elif w is not None:
             rank = self._rank[rid]
             r0 = rank[state]
-            path = self._dfs(rid, state, blocked, lambda t: t in w.prv and rank[t] > r0, set(), set(), w.nxt)
+            path = self._bfs(rid, state, blocked, lambda t: t in w.prv and rank[t] > r0, set(), set())
             if path is not None:
                 edit = _Edit(state, tuple(path[1:-1]), path[-1], head=True)
         if edit is not None and verify:
@@ -328,13 +420,18 @@ class CompletionOrder:
         met: set[int] = set()
         if not bad:
             return _Edit(w.head, (), None), met  # nothing to repair: a no-op edit
+        cuts = self._cuts[rid]
+        for s in bad:
+            if s in cuts:  # every way to delivery passes it
+                met.add(self.models[rid].cells[s])
+                return None, met
         rank = self._rank[rid]
         last = max(rank[s] for s in bad)
         p = w.prv[min(bad, key=rank.__getitem__)]
         dead: set[int] = set()
         target = lambda t: t in w.prv and rank[t] > last  # noqa: E731
         while True:
-            path = self._dfs(rid, p, blocked, target, dead, met, w.nxt)
+            path = self._bfs(rid, p, blocked, target, dead, met)
             if path is not None:
                 return _Edit(p, tuple(path[1:-1]), path[-1]), met
             if p == w.head:
@@ -471,6 +568,40 @@ class CompletionOrder:
         return self._dfs(rid, start, blocked, marked.__contains__, set(), met,
                          w.nxt if w is not None else None), met
 
+    def _bfs(self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], seen: set[int],
+             met: set[int]) -> list[int] | None:
+        """Breadth first from ``start`` to the nearest ``target`` state (a
+        detour joins the witness again as soon as it can); states already in
+        ``seen`` lead nowhere.  Gives up (None) past :data:`DETOUR_STATES`."""
+        self.searches += 1
+        rm = self.models[rid]
+        delta, cells = rm.automaton.delta, rm.cells
+        parent = {start: start}
+        frontier = [start]
+        seen.add(start)
+        while frontier:
+            nxt = []
+            for u in frontier:
+                for t in delta[u].values():
+                    if t in seen:
+                        continue
+                    seen.add(t)
+                    c = cells[t]
+                    if blocked(c):
+                        met.add(c)
+                        continue
+                    parent[t] = u
+                    if target(t):
+                        path = [t]
+                        while path[-1] != start:
+                            path.append(parent[path[-1]])
+                        return path[::-1]
+                    nxt.append(t)
+            if len(parent) > DETOUR_STATES:
+                return None
+            frontier = nxt
+        return None
+
     def _dfs(self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], dead: set[int],
              met: set[int], prefer: Mapping[int, int] | None) -> list[int] | None:
         """Depth first from ``start`` to a ``target`` state, along ``prefer``
@@ -598,6 +729,27 @@ def _ranks(delta: Sequence[Mapping[int, int]]) -> Sequence[int] | range:
     return rank
 
 
+def _cuts(g: Any) -> frozenset[int]:
+    """States every way from the initial state to delivery passes: in a
+    model whose moves all go one level deeper, the states alone at their level."""
+    if g.initial is None:
+        return frozenset()
+    depth = {g.initial: 0}
+    todo = [g.initial]
+    for s in todo:
+        for t in g.delta[s].values():
+            if t not in depth:
+                depth[t] = depth[s] + 1
+                todo.append(t)
+    count: dict[int, int] = {}
+    for s, d in depth.items():
+        for t in g.delta[s].values():
+            if depth[t] != d + 1:
+                return frozenset()
+        count[d] = count.get(d, 0) + 1
+    return frozenset(s for s, d in depth.items() if count[d] == 1)
+
+
 def _successors(d: Mapping[int, int], preferred: int | None) -> list[int]:
     """Successors to try, the preferred one last (popped first)."""
     out = list(d.values())
@@ -629,6 +781,7 @@ class _Walk:
         self.done: list[tuple[int, float | None, _Edit | None]] = []  # (robot, finished after key, edit)
         self._heap: list[tuple[float, int]] = []
         self._queued: set[int] = set()
+        self.visited = 0
 
     def run(self) -> bool:
         p, o = self.plan, self.o
@@ -641,6 +794,9 @@ class _Walk:
         passed = False
         while self._heap:
             k, z = heapq.heappop(self._heap)
+            self.visited += 1
+            if self.visited > self.o.walk_limit:
+                return False
             self.current = k
             passed = passed or z == p.robot
             self.finish(z)

@@ -41,6 +41,8 @@ from .order import CompletionOrder
 from .policy import moves_to_marker
 from .supervisor import OnlineSupervisor
 
+WALK_LIMIT = 8
+
 
 @dataclass(frozen=True)
 class Move:
@@ -79,7 +81,7 @@ class Dispatcher:
         guard = sup.settings.guard
         self.order: CompletionOrder | None = None
         if guard != "off":
-            self.order = CompletionOrder(self.models, sup.mutex, sup.obstacles)
+            self.order = CompletionOrder(self.models, sup.mutex, sup.obstacles, WALK_LIMIT)
             self.order.reset(self.state)
         self.under_way: dict[int, Move] = {}
         self.held: dict[int, int] = {}  # cell -> robot moving through it
