@@ -18,19 +18,29 @@ from .automata import (  # noqa: E402
     BudgetExceeded,
     Truncation,
     allevents,
+    complement,
     condat,
     coreachable,
     is_controllable,
     is_nonblocking,
     isomorph,
     meet,
+    minstate,
+    missing_events,
+    natobs,
+    non_trim_states,
     nonconflict,
+    observer_violation,
     parity_renumbering,
+    project,
+    product_size,
     reachable,
     relabel,
     selfloop,
     subautomaton,
     supcon,
+    supnorm,
+    supreduce,
     sync,
     trim,
     truncate,
@@ -40,33 +50,58 @@ __all__ += [
     "BudgetExceeded",
     "Truncation",
     "allevents",
+    "complement",
     "condat",
     "coreachable",
     "is_controllable",
     "is_nonblocking",
     "isomorph",
     "meet",
+    "minstate",
+    "missing_events",
+    "natobs",
+    "non_trim_states",
     "nonconflict",
+    "observer_violation",
     "parity_renumbering",
+    "project",
+    "product_size",
     "reachable",
     "relabel",
     "selfloop",
     "subautomaton",
     "supcon",
+    "supnorm",
+    "supreduce",
     "sync",
     "trim",
     "truncate",
 ]
 
 
-# --- files: TCT ADS, DOT, libFAUDES .gen ------------------------------------
+# --- files: TCT ADS, libFAUDES .gen, DOT -----------------------------------
 # read_ads(path) -> Automaton (tolerant; DiagnosticError E901-E907 on bad input);
+# read_gen(path) (E901, E921-E925); read_automaton(path) by the suffix;
 # write_ads(g, path) -> AdsExport (path, state map, event map, warnings), writes
-# NAME.json beside; write_dot(g, path); write_gen(g, path) for libFAUDES.
+# NAME.json beside; write_gen(g, path) for libFAUDES; write_dot(g, path).
 
-from .export.ads import AdsExport, ads_text, parse_ads, read_ads, write_ads  # noqa: E402
 from .export.dot import dot_text, write_dot  # noqa: E402
-from .export.gen import gen_text, write_gen  # noqa: E402
+from .formats import (  # noqa: E402
+    AdsExport,
+    ads_text,
+    condat_text,
+    gen_event_name,
+    gen_text,
+    is_gen,
+    parse_ads,
+    parse_gen,
+    read_ads,
+    read_automaton,
+    read_condat,
+    read_gen,
+    write_ads,
+    write_gen,
+)
 
 __all__ += [
     "AdsExport",
@@ -76,10 +111,16 @@ __all__ += [
     "write_ads",
     "dot_text",
     "write_dot",
+    "gen_event_name",
     "gen_text",
+    "is_gen",
+    "parse_gen",
+    "read_gen",
+    "read_automaton",
+    "read_condat",
+    "condat_text",
     "write_gen",
 ]
-
 
 
 # --- language: load, check, format ------------------------------------------
@@ -94,6 +135,28 @@ from .semantics.model import Model  # noqa: E402
 from .syntax import format_text  # noqa: E402
 
 __all__ += ["Model", "check", "load", "load_text", "format_text", "evaluate"]
+
+
+# --- other formats: MovingAI grid benchmarks ---------------------------------
+# import_movingai(map, scen, robots=None, crop=None) -> Imported (.model, the
+# agents kept, ...); movingai_spec(imported) -> the .des text. See docs/movingai.md.
+
+from .importers import Crop, Imported, ImportOptionError, movingai_model, movingai_spec  # noqa: E402
+from .importers import read_map as read_movingai_map  # noqa: E402
+from .importers import read_scenario as read_movingai_scenario  # noqa: E402
+
+
+def import_movingai(map_path: str, scen_path: str, robots: int | None = None,
+                    crop: Crop | None = None) -> Imported:
+    """The warehouse model of a MovingAI map and scenario (DiagnosticError for
+    a bad file, ImportOptionError for options that do not fit it)."""
+    grid = read_movingai_map(map_path)
+    agents = read_movingai_scenario(scen_path, grid)
+    return movingai_model(grid, agents, robots=robots, crop=crop, scenario=scen_path)
+
+
+__all__ += ["Crop", "Imported", "ImportOptionError", "import_movingai", "movingai_model", "movingai_spec",
+            "read_movingai_map", "read_movingai_scenario"]
 
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
@@ -155,13 +218,14 @@ __all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run"
 # --- pictures: render automata, the grid, replays ---------------------------
 
 from .export.grid import grid_dot  # noqa: E402
-from .export.render import RenderError, automaton_dot, render_automaton, render_grid  # noqa: E402
+from .export.render import RenderError, render_automaton, render_grid  # noqa: E402
 
-__all__ += ["RenderError", "automaton_dot", "grid_dot", "render_automaton", "render_grid"]
+__all__ += ["RenderError", "grid_dot", "render_automaton", "render_grid"]
 
 from .export.replay import render_replay  # noqa: E402
+from .export.replay_trace import read_trace  # noqa: E402
 
-__all__ += ["render_replay"]
+__all__ += ["render_replay", "read_trace"]
 
 
 # --- firmware ----------------------------------------------------------------

@@ -12,10 +12,12 @@ from hypothesis import given, settings, strategies as st
 
 from host_support import load_model
 from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.host.fleet import Fleet, pair_safe
+from lookahead_dsl.host.fleet import Fleet
+from lookahead_dsl.host.journal import Record
 from lookahead_dsl.online.policy import ChoicePolicy
 from lookahead_dsl.semantics.model import Change, Robot, Task
 from lookahead_dsl.warehouse.robots import resume_model
+from pair_check import KernelPairs, shared_cell
 
 SPEC = "specs/paper_case_study.des"
 
@@ -33,12 +35,17 @@ def held_ok(fleet: Fleet) -> None:
     assert not {p.dst for p in fleet.outstanding()} & set(fleet.sup.obstacles)
 
 
+def done_record(fleet: Fleet, p) -> Record:
+    """The log's record of permit ``p``'s done, as the server writes it."""
+    return Record.make("done", robot=p.robot, seq=p.seq, cell=p.dst, event=p.event, count=fleet.fired + 1)
+
+
 def drive(fleet: Fleet, rng: random.Random, ready=None, limit: int = 2000):
     """Complete outstanding moves in a random order; returns (outcome, records, most moving)."""
     records, most = [], 0
     for _ in range(limit):
         while fleet.change_ready():
-            records.append({"kind": "change"})
+            records.append(Record.make("change", count=fleet.fired))
             fleet.apply_changes()
         ids = set(fleet.state) if ready is None else ready(fleet)
         for p in fleet.propose(ids):
@@ -53,7 +60,7 @@ def drive(fleet: Fleet, rng: random.Random, ready=None, limit: int = 2000):
         assert flying, "nothing under way and no outcome: the run is stranded"
         p = rng.choice(flying)
         assert fleet.check_done(p.robot, p.seq, p.dst) is None
-        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
+        records.append(done_record(fleet, p))
         fleet.apply_done(p.robot, p.seq)
         held_ok(fleet)
     raise AssertionError("no outcome")
@@ -69,7 +76,7 @@ def test_any_report_order_delivers_the_case_study_safely(seed):
     assert most >= 2
     again = Fleet(case_study())
     for rec in records:
-        again.replay(rec)
+        assert again.replay(rec) is None, rec
     assert again.state == fleet.state and again.fired == fleet.fired
 
 
@@ -88,21 +95,32 @@ def test_moves_are_refused_into_a_cell_held_by_a_moving_robot():
     assert not set(targets) & {7, 4, 1} - {p.src for p in nxt}
 
 
-def test_concurrent_moves_pass_the_supervisors_pair_test():
-    fleet = Fleet(case_study())
-    rng = random.Random(3)
-    for _ in range(30):
-        q = fleet.global_state()
-        moving = [p.event for p in fleet.outstanding()]
-        new = fleet.propose(set(fleet.state))
-        for p in new:
-            for a in moving:
-                assert pair_safe(fleet.sup.decide(q), a, p.event)
-                assert pair_safe(fleet.sup.decide(q), p.event, a)
-            fleet.issue(p)
-            moving.append(p.event)
-        p = rng.choice(fleet.outstanding())
-        fleet.apply_done(p.robot, p.seq)
+def test_concurrent_moves_pass_a_brute_force_pair_check():
+    """Every move permitted while others are under way, checked against the kernel's
+    SUP(q) by brute force (tests/pair_check.py), not by the rule propose() applies:
+    whole runs with reports in 20 random orders (without the rule, 8 of their
+    ~1,560 pairs fail)."""
+    checked = 0
+    for seed in range(20):
+        fleet = Fleet(case_study())
+        rng = random.Random(seed)
+        while not fleet.outcome():
+            q = fleet.global_state()
+            moving = [p.event for p in fleet.outstanding()]
+            new = fleet.propose(set(fleet.state))
+            d = fleet.sup.decide(q)
+            kernel = KernelPairs(fleet.sup, d)
+            for p in new:
+                for a in moving:
+                    assert kernel.safe(a, p.event) and kernel.safe(p.event, a), (fleet.sup.cells(q), a, p.event)
+                    assert shared_cell(fleet.sup, d, a, p.event) is None
+                    checked += 1
+                fleet.issue(p)
+                moving.append(p.event)
+            p = rng.choice(fleet.outstanding())
+            fleet.apply_done(p.robot, p.seq)
+        assert fleet.outcome() == "delivered"
+    assert checked >= 1000
 
 
 def test_reports_that_do_not_fit_are_named_and_change_nothing():
@@ -168,8 +186,9 @@ def test_the_others_are_replanned_around_a_removed_robot():
         rng = random.Random(seed)
         fleet, victim = Fleet(case_study()), 1 + seed % 3
         records = step_randomly(fleet, rng, rng.randint(3, 25))
-        fleet.remove(victim)
-        records.append({"kind": "remove", "robot": victim})
+        cells = sorted(c for c in fleet.held_by(victim) if not fleet.exempt(c))
+        fleet.remove(victim, cells)
+        records.append(Record.make("remove", robot=victim, cells=cells))
         assert cut_off(fleet) == []
         while fleet.outcome() is None:
             records += step_randomly(fleet, rng, 1)
@@ -178,12 +197,12 @@ def test_the_others_are_replanned_around_a_removed_robot():
         outcomes.append(fleet.outcome())
         again = Fleet(case_study())
         for rec in records:
-            again.replay(rec)
+            assert again.replay(rec) is None, rec
         assert again.state == fleet.state and again.sup.obstacles == fleet.sup.obstacles
     assert outcomes.count("delivered") >= 15, outcomes
 
 
-def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[dict]:
+def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[Record]:
     """Permit what may go, then finish one move at random, ``count`` times."""
     records = []
     for _ in range(count):
@@ -191,8 +210,8 @@ def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[dict]:
             fleet.issue(p)
             records.append(p.record())
         p = rng.choice(fleet.outstanding())
+        records.append(done_record(fleet, p))
         fleet.apply_done(p.robot, p.seq)
-        records.append({"kind": "done", "robot": p.robot, "seq": p.seq})
     return records
 
 
@@ -206,7 +225,7 @@ def test_changes_during_a_run_robot_arrives_and_one_fails():
     assert fleet.slots[4].status == "active"
     assert fleet.slots[3].status == "removed"
     assert outcome in ("delivered", "blocked")
-    assert sum(r["kind"] == "change" for r in records) >= 1
+    assert sum(r.kind == "change" for r in records) >= 1
     if outcome == "delivered":
         assert fleet.state[4] in fleet.sup.robot_model(4).automaton.marked
 
@@ -220,11 +239,11 @@ def test_the_changes_spec_delivers_in_any_report_order_and_new_tasks_start_where
         fleet = Fleet(model)
         outcome, records, most = drive(fleet, random.Random(seed))
         assert outcome == "delivered", (seed, fleet.last_reason)
-        permits = [r for r in records if r["kind"] == "permit"]
+        permits = [r for r in records if r.kind == "permit"]
         from_parking = [r for r in permits if r["robot"] == 1 and r["from"] == 0]
         assert len(from_parking) == 1, from_parking  # only the very first move
-        changes = [i for i, r in enumerate(records) if r["kind"] == "change"]
-        assert not any(r["kind"] == "permit" and r["to"] == 54 for r in records[changes[-1]:])
+        changes = [i for i, r in enumerate(records) if r.kind == "change"]
+        assert not any(r.kind == "permit" and r["to"] == 54 for r in records[changes[-1]:])
         assert most >= 2
 
 

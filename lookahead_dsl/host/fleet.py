@@ -16,8 +16,9 @@ choice order, at the state q of the events fired so far:
 2. its robot is connected and has no permit outstanding;
 3. its target cell is held by no other robot (every robot holds its cell; a
    robot with a permit outstanding holds its target too) and is no obstacle;
-4. with every move under way, the pair passes :func:`pair_safe` (both in
-   gamma(q), each still in SUP(q) after the other, in both orders);
+4. with every move under way, the pair passes the supervisor's
+   :meth:`~lookahead_dsl.online.OnlineSupervisor.pair_safe` (both in gamma(q),
+   each still in SUP(q) after the other, in both orders);
 5. the state after all moves under way and this one still passes the
    banker's test (an order in which the robots finish one at a time).
 
@@ -26,37 +27,33 @@ docs/host.md explains why this keeps the fleet safe and unstranded.
 
 from __future__ import annotations
 
+import hmac
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 
 from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
 from ..online.policy import ChoicePolicy, moves_to_marker
-from ..online.supervisor import Decision, OnlineSupervisor
+from ..online.supervisor import OnlineSupervisor
 from ..semantics.model import Lookahead, Model, Robot
+from ..semantics.options import Guard
 from ..warehouse.robots import robot_models
 from . import protocol
+from .journal import Record
 
-# Faults after which the robot never carries out a permit again.
-FAILING_FAULTS = frozenset({"lost line", "reversal", "wrong cell", "bad permit"})
+# The fault after which a move may be permitted again (the robot did not take it).
+RETRY_FAULTS = frozenset({"busy"})
+# Faults of a robot that refused a permit standing on its cell; after any other
+# reason (``lost line``, or one this host does not know) it may be between cells.
+REFUSED_FAULTS = frozenset({"wrong cell", "bad permit"})
 # The host's blocking guard when the spec's lookahead line names none.
-SERVE_GUARD = "rescue"
+SERVE_GUARD: Guard = "rescue"
 
 
-def serve_guard(lookahead: Lookahead) -> str:
+def serve_guard(lookahead: Lookahead) -> Guard:
     """The guard the host uses by default: the spec's when its lookahead line
     names one (``guard off`` included), else ``rescue``."""
     return lookahead.guard if "guard" in lookahead.written else SERVE_GUARD
-
-
-def pair_safe(decision: Decision, a: int, b: int) -> bool:
-    """DESIGN.md section 6's rule for two moves under way at once at q: both are in
-    gamma(q), and inside SUP(q) each is still possible after the other, in both
-    orders.  Moves of independent groups commute inside the product of their SUPs."""
-    if a not in decision.enabled or b not in decision.enabled:
-        return False
-    return all(g.both_orders(a, b) for g in decision.supervisors
-               if a in g.enabled and b in g.enabled)
 
 
 @dataclass(frozen=True)
@@ -73,12 +70,12 @@ class Permit:
     def message(self) -> dict[str, Any]:
         return protocol.permit(self.seq, self.event, self.direction, self.src, self.dst)
 
-    def record(self) -> dict[str, Any]:
-        return {"kind": "permit", "robot": self.robot, "seq": self.seq, "event": self.event,
-                "dir": self.direction, "from": self.src, "to": self.dst}
+    def record(self) -> Record:
+        return Record.make("permit", robot=self.robot, seq=self.seq, event=self.event,
+                           dir=self.direction, **{"from": self.src, "to": self.dst})
 
     @classmethod
-    def of_record(cls, rec: dict[str, Any]) -> "Permit":
+    def of_record(cls, rec: Record) -> "Permit":
         return cls(rec["robot"], rec["seq"], rec["event"], rec["dir"], rec["from"], rec["to"])
 
 
@@ -135,7 +132,9 @@ class Fleet:
 
     def token_ok(self, rid: int, token: str) -> bool:
         want = self.slots[rid].token
-        return want is None or want == "" or token == want
+        if want is None or want == "":
+            return True
+        return hmac.compare_digest(token.encode("utf-8", "surrogatepass"), want.encode("utf-8"))
 
     def _cell_of(self, rid: int, s: int) -> int:
         return self.sup.robot_model(rid).cells[s]
@@ -207,7 +206,7 @@ class Fleet:
             rid, t, src, dst = move
             if projected_ok:
                 trial = {**after, rid: t}
-                if (any(not pair_safe(decision, a, ev) for a in moving)
+                if (any(not sup.pair_safe(decision, a, ev) for a in moving)
                         or not sup.completion(tuple(trial[r] for r in ids)).possible):
                     continue
                 after = trial
@@ -324,15 +323,16 @@ class Fleet:
         return None
 
     def apply_fault(self, rid: int, seq: int, reason: str) -> str:
-        """Record a fault; returns "retry" (the move may be permitted again) or "failed"."""
+        """Record a fault; returns "retry" (the move may be permitted again) or "failed"
+        (the robot is removed: its cell, or both cells unless it refused the permit)."""
         slot = self.slots[rid]
         p = slot.outstanding
         assert p is not None and p.seq == seq
         slot.outstanding = None
         slot.finished = seq
-        if reason not in FAILING_FAULTS:
+        if reason in RETRY_FAULTS:
             return "retry"
-        cells = (p.src, p.dst) if reason == "lost line" else (p.src,)
+        cells = (p.src,) if reason in REFUSED_FAULTS else (p.src, p.dst)
         self.remove(rid, cells)
         return "failed"
 
@@ -409,9 +409,13 @@ class Fleet:
 
     # -- replay -------------------------------------------------------------------
 
-    def replay(self, rec: dict[str, Any]) -> None:
-        """Apply one durable log record (``--resume``)."""
-        kind, rid = rec.get("kind"), int(rec.get("robot") or 0)
+    def replay(self, rec: Record) -> str | None:
+        """Apply one durable log record (``--resume``); if it does not fit the run
+        as replayed so far, nothing is applied and the answer says why."""
+        why = self.misfit(rec)
+        if why is not None:
+            return why
+        kind, rid = rec.kind, int(rec.get("robot") or 0)
         if kind == "permit":
             self.issue(Permit.of_record(rec))
         elif kind == "ack":
@@ -427,3 +431,39 @@ class Fleet:
                 self.apply_changes()
             except DiagnosticError:
                 pass  # as when it was first applied: the change is used up
+        return None
+
+    def misfit(self, rec: Record) -> str | None:
+        """Why the durable record ``rec`` cannot have been written at this point of
+        the run, or None: the same checks the server made before logging it."""
+        kind = rec.kind
+        if "robot" in rec.fields and not self.known(rec["robot"]):
+            return f"robot {rec['robot']} is not a robot of the spec"
+        if kind == "permit":
+            return self._permit_misfit(Permit.of_record(rec))
+        if kind == "ack":
+            return self.check_ack(rec["robot"], rec["seq"])
+        if kind == "done":
+            p = self.slots[rec["robot"]].outstanding
+            why = self.check_done(rec["robot"], rec["seq"], rec["cell"])
+            if why is None and p is not None and (rec["event"] != p.event or rec["count"] != self.fired + 1):
+                why = f"done {rec['seq']} names event {rec['event']} and count {rec['count']}"
+            return why
+        if kind == "fault":
+            return self.check_fault(rec["robot"], rec["seq"])
+        if kind == "change" and not self.change_ready():
+            return "a change of the spec while none is due or a move is under way"
+        return None
+
+    def _permit_misfit(self, p: Permit) -> str | None:
+        slot = self.slots[p.robot]
+        if slot.status != "active" or p.robot not in self.state:
+            return f"a permit for robot {p.robot}, which is not in the run"
+        if slot.outstanding is not None or p.seq != slot.issued + 1:
+            return f"permit {p.seq} for robot {p.robot}, whose next permit is {slot.issued + 1}"
+        rm = self.sup.robot_model(p.robot)
+        t = rm.automaton.delta[self.state[p.robot]].get(p.event)
+        if t is None or (p.src, p.dst, p.direction) != (rm.cells[self.state[p.robot]], rm.cells[t],
+                                                         rm.direction[p.event]):
+            return f"permit {p.seq} of robot {p.robot}: no move {p.src} -> {p.dst} by event {p.event} from where it stands"
+        return None

@@ -15,14 +15,18 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Iterable, Iterator
 
 from ..diagnostics import Span
+from .options import (
+    DIRECTIONS, Attitude, Choice, Direction, FailMode, Guard, LineColor, MotorPort, OnSilence, PathMode, Reading,
+    Role, SensorPort, Transport,
+)
 
-DIRECTIONS = ("north", "east", "south", "west")
 # Unit moves (drow, dcol) for each direction.
-MOVES = {"north": (-1, 0), "east": (0, 1), "south": (1, 0), "west": (0, -1)}
-OPPOSITE = {"north": "south", "south": "north", "east": "west", "west": "east"}
+MOVES: dict[str, tuple[int, int]] = {"north": (-1, 0), "east": (0, 1), "south": (1, 0), "west": (0, -1)}
+OPPOSITE: dict[str, Direction] = {"north": "south", "south": "north", "east": "west", "west": "east"}
 
 
 def _pos() -> Span | None:
@@ -35,7 +39,7 @@ class Rack:
     "north" = from above, the paper's rule) and left by the opposite side."""
 
     cell: int
-    entry: str = "north"
+    entry: Direction = "north"
 
 
 @dataclass(frozen=True)
@@ -52,15 +56,22 @@ class Warehouse:
     def delivery_cell(self) -> int:
         return self.delivery if self.delivery is not None else self.rows * self.cols + 1
 
-    @property
+    # The warehouse never changes: what is derived from its racks is worked
+    # out once (cached_property writes the instance's __dict__, frozen or not).
+    @cached_property
     def rack_cells(self) -> frozenset[int]:
         return frozenset(r.cell for r in self.racks)
 
+    @cached_property
+    def _rack_at(self) -> dict[int, Rack]:
+        return {r.cell: r for r in self.racks}
+
+    @cached_property
+    def _walls(self) -> frozenset[int]:
+        return self.rack_cells | self.blocked
+
     def rack(self, cell: int) -> Rack | None:
-        for r in self.racks:
-            if r.cell == cell:
-                return r
-        return None
+        return self._rack_at.get(cell)
 
     def coords(self, cell: int) -> tuple[int, int]:
         """0-based (row, col) of a grid cell 1..rows*cols."""
@@ -78,7 +89,8 @@ class Warehouse:
 
     def walls(self, blocked: Iterable[int] = ()) -> frozenset[int]:
         """The grid cells no robot may drive through: racks, blocked cells and ``blocked``."""
-        return self.rack_cells | self.blocked | frozenset(blocked)
+        extra = frozenset(blocked)
+        return self._walls | extra if extra else self._walls
 
     def is_free(self, cell: int, blocked: Iterable[int] = ()) -> bool:
         """A cell a robot may drive through: in the grid, not a rack, not blocked."""
@@ -107,6 +119,33 @@ class Warehouse:
                     seen.add(other)
                     todo.append(other)
         return seen
+
+    def connected(self, a: int, b: int) -> bool:
+        """Whether a robot can drive between free cells ``a`` and ``b`` (moves go
+        both ways, so this is :meth:`reachable` without a search each time)."""
+        parts = self._parts
+        return a in parts and parts.get(b) == parts[a]
+
+    @cached_property
+    def _parts(self) -> dict[int, int]:
+        """Free cell -> the number of its connected part (one breadth-first pass)."""
+        walls, cols, size = self._walls, self.cols, self.rows * self.cols
+        parts: dict[int, int] = {}
+        count = 0
+        for first in range(1, size + 1):
+            if first in parts or first in walls:
+                continue
+            part = parts[first] = count
+            count += 1
+            todo = [first]
+            while todo:
+                cell = todo.pop()
+                col = (cell - 1) % cols
+                for other in (cell - cols, cell + cols, cell - 1 if col else 0, cell + 1 if col + 1 < cols else 0):
+                    if 0 < other <= size and other not in walls and other not in parts:
+                        parts[other] = part
+                        todo.append(other)
+        return parts
 
     def rack_passage(self, item: int) -> tuple[int | None, str, int | None]:
         """``(entry_cell, direction, exit_cell)`` for passing through rack ``item``.
@@ -144,10 +183,20 @@ class EventScheme:
 
 @dataclass(frozen=True)
 class Task:
+    """Drive from ``start`` through rack ``item`` to ``goal``; with no item
+    (``None``) straight from ``start`` to ``goal``."""
+
     start: int
-    item: int
+    item: int | None
     goal: int
     span: Span | None = _pos()
+
+    @property
+    def stops(self) -> tuple[tuple[str, int], ...]:
+        """``("start", cell), ("item", cell), ("goal", cell)``, the item left
+        out when there is none."""
+        item = (("item", self.item),) if self.item is not None else ()
+        return (("start", self.start), *item, ("goal", self.goal))
 
 
 @dataclass(frozen=True)
@@ -160,11 +209,11 @@ class Calibration:
     turn_rate: float = 90.0
     kp: float = 1.2
     line_threshold: float = 30.0  # reflection below this = on a line
-    line_color: str = "black"  # "black" (reflection) or "blue" (rgb)
-    left_motor: str = "B"
-    right_motor: str = "C"
-    left_sensor: str = "S1"
-    right_sensor: str = "S4"
+    line_color: LineColor = "black"  # "black" (reflection) or "blue" (rgb)
+    left_motor: MotorPort = "B"
+    right_motor: MotorPort = "C"
+    left_sensor: SensorPort = "S1"
+    right_sensor: SensorPort = "S4"
     sensor_offset: float = 60.0  # from the wheel axle forward to the sensors
 
 
@@ -193,15 +242,15 @@ class Mutex:
 @dataclass(frozen=True)
 class Lookahead:
     n: int = 3
-    attitude: str = "optimistic"  # or "conservative"
-    reading: str = "window"  # or "horizon"
-    path: str = "shortest"  # or "slack"
+    attitude: Attitude = "optimistic"
+    reading: Reading = "window"
+    path: PathMode = "shortest"
     slack: int = 0
-    choice: str = "smallest"  # "smallest", "largest", "random", "progress"
+    choice: Choice = "smallest"
     seed: int = 0
     decompose: bool = False
     grow: int = 0  # variable lookahead: retry with N+1 .. grow when stuck (0: off)
-    guard: str = "off"  # the blocking answer: "off", "filter" or "rescue"
+    guard: Guard = "off"  # the blocking answer
     # The kinds of option the line names ("guard", "reading", ...), like a span
     # a fact about the text, not the settings: ignored by ==.
     written: tuple[str, ...] = field(default=(), compare=False, repr=False)
@@ -212,9 +261,9 @@ class Lookahead:
 class Host:
     address: str = "127.0.0.1"
     port: int = 5050
-    transport: str = "tcp"  # or "bluetooth"
+    transport: Transport = "tcp"
     heartbeat: float = 1.0
-    on_silence: str = "wait"  # or "remove"
+    on_silence: OnSilence = "wait"
 
 
 @dataclass(frozen=True)
@@ -224,8 +273,8 @@ class Layout:
     the ``delivery_side`` of its goal (DESIGN.md section 2)."""
 
     cell_mm: float = 300.0
-    parking_side: str = "north"
-    delivery_side: str = "south"
+    parking_side: Direction = "north"
+    delivery_side: Direction = "south"
 
 
 @dataclass(frozen=True)
@@ -241,7 +290,7 @@ class Change:
     robot: Robot | None = None
     robot_id: int | None = None
     cell: int | None = None
-    mode: str = "obstacle"
+    mode: FailMode = "obstacle"
     span: Span | None = _pos()
 
 
@@ -269,7 +318,7 @@ class AutomatonDecl:
 class Composition:
     """``kind NAME = op(args...)``, e.g. ``plant FACT = sync(MACH1, MACH2)``."""
 
-    kind: str  # "plant", "spec", "supervisor", "automaton"
+    kind: Role
     name: str
     op: str  # "sync", "meet", "supcon", "trim", "selfloop", ...
     args: tuple[str | int | tuple[int, ...], ...]
