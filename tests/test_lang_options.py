@@ -81,3 +81,16 @@ def test_the_checks_and_the_command_line_use_the_same_lists():
         assert ChoicePolicy(name).name == name
     with pytest.raises(ValueError, match="choose from smallest, largest, random, progress"):
         ChoicePolicy("fastest")
+
+
+def test_every_reading_is_one_the_supervisor_decides_by():
+    """A reading the grammar spells is one ``Settings`` takes and ``decide`` answers
+    (``local`` included: local supervisors, online/modular.py)."""
+    from lookahead_dsl.online import OnlineSupervisor, Settings
+    from tests.case_study import case_study
+
+    assert "local" in options.READINGS
+    for reading in options.READINGS:
+        assert Settings.of(reading=reading).reading == reading
+        sup = OnlineSupervisor(case_study(), reading=reading)
+        assert sup.decide(sup.initial_state()).enabled == (15, 25, 35)

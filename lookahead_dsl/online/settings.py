@@ -39,7 +39,6 @@ class Settings(Lookahead):
 
     factor: bool = True
     budget: int = 2_000_000
-    local_marking: str = "window"
 
     def __post_init__(self) -> None:
         if self.n < 1:

@@ -23,6 +23,7 @@ from .blocking import Completion, describe_completion, explain_empty
 from .conflicts import MutexTable, conflict_groups
 from .guard import CompletionGuard
 from .local import LocalTable, Shapes
+from .modular import local_decision, local_pair_safe
 from .product import horizon_product, window_product
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
@@ -75,7 +76,7 @@ class OnlineSupervisor:
         self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
         self._unc: frozenset[int] | None = None
-        self._shapes = Shapes(self.settings.attitude, self.settings.local_marking)
+        self._shapes = Shapes(self.settings.attitude)
         self._tables: dict[int, LocalTable] = {}
         for rm in _as_models(model, robot_models):
             self._install(rm)
@@ -219,6 +220,8 @@ class OnlineSupervisor:
 
     def _decide_at(self, state: tuple[int, ...], n: int) -> Decision:
         s = self.settings
+        if s.reading == "local":
+            return local_decision(self, state, n)
         windows = self.windows(state, n)
         ids = self.robot_ids
         split = s.decompose or (s.reading == "window" and s.factor)
@@ -307,6 +310,8 @@ class OnlineSupervisor:
         independent groups commute inside the product of their SUPs; a rescue
         move, which lies outside SUP(q), never passes.
         """
+        if self.settings.reading == "local":
+            return local_pair_safe(self, decision, a, b)  # the local reading's rule (.modular)
         if a not in decision.enabled or b not in decision.enabled:
             return False
         ra, rb = self.robot_of(a), self.robot_of(b)

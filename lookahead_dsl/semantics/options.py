@@ -15,7 +15,7 @@ T = TypeVar("T", bound=str)
 
 # The lookahead line.
 Attitude = Literal["optimistic", "conservative"]
-Reading = Literal["window", "horizon"]
+Reading = Literal["window", "horizon", "local"]
 PathMode = Literal["shortest", "slack"]
 Choice = Literal["smallest", "largest", "random", "progress"]
 Guard = Literal["off", "filter", "rescue"]
