@@ -160,6 +160,25 @@ class Dispatcher:
         return (a.label in table.allowed_after(a.robot, {b.robot: b.target})
                 and b.label in table.allowed_after(b.robot, {a.robot: a.target}))
 
+    def local_rescue(self, rid: int, tick: int) -> Move | None:
+        """With the ``rescue`` guard, a robot whose local supervisors enable none
+        of its moves takes the next step of its witness, when that step's cells
+        are not held and the banker's test passes after it (rule 4); started,
+        or None."""
+        if self.order is None or self.sup.settings.guard != "rescue" or self.table.allowed[rid]:
+            return None
+        label = self.order.next_move(rid)
+        if label is None:
+            return None
+        rm = self.models[rid]
+        s = self.state[rid]
+        t = rm.automaton.delta[s][label]
+        src, dst = rm.cells[s], rm.cells[t]
+        if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
+            return None
+        move = Move(rid, label, s, t, src, dst, tick, note=f"rescue: robot {rid} moves on toward delivery")
+        return move if self.start(move) else None
+
     # -- changes -----------------------------------------------------------------
 
     def start(self, move: Move) -> bool:
@@ -268,6 +287,8 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
             if m is not None and d.start(m):
                 move = m
                 break
+        if move is None:
+            move = d.local_rescue(r, tick)
         dt = time.perf_counter() - t0
         if move is None:
             spent[r] += dt

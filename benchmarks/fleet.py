@@ -1,0 +1,145 @@
+"""The supervisor at fleet size: the MovingAI warehouse, 100 to 1,000 robots.
+
+For each n, the first n agents of random-1 on warehouse-10-20-10-2-1
+(benchmarks/data/, imported with ``lookahead_dsl.importers`` as
+``lookahead import movingai`` does) run with the ``local`` reading, robots
+moving at once (``lookahead_dsl.online.parallel``):
+
+- outcome, events (grid moves plus the moves in and out);
+- seconds of supervisor work per decision (every check of a move until it
+  started, and its ``done``): p50, p99 and max against the budget 1.5 s / n;
+- makespan: ticks until the last grid move ends, one tick per grid move,
+  robots moving at once, a moving robot holding both its cells, the moves
+  in from the waiting area and out to the delivery taking no tick; sum of
+  costs: per robot the tick its last grid move ends (waiting included);
+  against the lower bound (the longest shortest path, in grid moves) and
+  LaCAM3's figures;
+- peak memory of the run (tracemalloc, Python objects) and the process's
+  peak resident size; setup time: reading the files and the model
+  (import), every robot's model, and the supervisor.
+
+LaCAM3 (C++, offline, first solution, 2 cores; figures of its authors'
+public build on the same instances, quoted here) plans with agents parked at
+their goals and lets an agent follow another into a cell it leaves in the
+same step; we do neither (a robot leaves for the delivery, a moving robot
+holds both cells), so its makespans are under a looser rule.  Its makespan
+counts steps from all agents at their starts to all at their goals.
+
+    python benchmarks/fleet.py [--robots 100,250,500,1000] [--lookahead 3] [--max-ticks 3000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from lookahead_dsl.importers import movingai_model, read_map, read_scenario  # noqa: E402
+from lookahead_dsl.online import OnlineSupervisor  # noqa: E402
+from lookahead_dsl.online.parallel import run_parallel  # noqa: E402
+from lookahead_dsl.online.policy import moves_to_marker  # noqa: E402
+from lookahead_dsl.semantics.model import Lookahead  # noqa: E402
+from lookahead_dsl.warehouse import robot_models  # noqa: E402
+
+DATA = ROOT / "benchmarks" / "data"
+MAP = DATA / "warehouse-10-20-10-2-1.map"
+SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
+# LaCAM3 on the first n agents of random-1 (see the module docstring):
+# n -> (seconds to plan, makespan); its lower bound is 198 at every n.
+LACAM3 = {100: (0.9, 198), 500: (2.3, 212), 1000: (6.7, 348)}
+
+
+def setup(n: int, lookahead: Lookahead):
+    """The model, the robot models and the supervisor, and the seconds each took."""
+    t0 = time.perf_counter()
+    grid = read_map(str(MAP))
+    agents = read_scenario(str(SCEN), grid)
+    model = movingai_model(grid, agents, robots=n, lookahead=lookahead).model
+    t1 = time.perf_counter()
+    rms = robot_models(model)
+    t2 = time.perf_counter()
+    sup = OnlineSupervisor(model, rms)
+    t3 = time.perf_counter()
+    return sup, (t1 - t0, t2 - t1, t3 - t2)
+
+
+def lower_bound(sup: OnlineSupervisor) -> int:
+    """The longest shortest path in grid moves (the moves in and out aside)."""
+    out = 0
+    for r in sup.robot_ids:
+        g = sup.robot_model(r).automaton
+        out = max(out, moves_to_marker(g.delta, g.marked)[g.initial] - 2)
+    return out
+
+
+def schedule_figures(sup: OnlineSupervisor, events) -> tuple[int, int]:
+    """Makespan and sum of costs of a parallel run (see the module docstring)."""
+    exempt = sup.mutex.exempt
+    last: dict[int, int] = {}
+    for ev in events:
+        m = ev.move
+        if m.src not in exempt and m.dst not in exempt:
+            last[m.robot] = max(last.get(m.robot, 0), m.tick + 1)
+    return max(last.values(), default=0), sum(last.values())
+
+
+def percentile(sorted_values: list[float], q: float) -> float:
+    if not sorted_values:
+        return 0.0
+    return sorted_values[min(len(sorted_values) - 1, int(q * len(sorted_values)))]
+
+
+def ms(x: float) -> str:
+    return f"{x * 1000:.2f}"
+
+
+def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
+    tracemalloc.start()
+    sup, (load, models, build) = setup(n, lookahead)
+    t0 = time.perf_counter()
+    outcome, events, ticks, _ = run_parallel(sup, max_ticks=max_ticks)
+    wall = time.perf_counter() - t0
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    secs = sorted(ev.seconds for ev in events)
+    span, soc = schedule_figures(sup, events)
+    rescues = sum(1 for ev in events if ev.move.note)
+    return {"n": n, "outcome": outcome, "events": len(events), "rescues": rescues,
+            "p50": percentile(secs, 0.5), "p99": percentile(secs, 0.99), "max": secs[-1] if secs else 0.0,
+            "budget": 1.5 / n, "makespan": span, "soc": soc, "lower": lower_bound(sup), "wall": wall,
+            "peak": peak, "load": load, "models": models, "build": build}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--robots", default="100,250,500,1000")
+    ap.add_argument("--lookahead", type=int, default=3)
+    ap.add_argument("--max-ticks", type=int, default=3000)
+    args = ap.parse_args()
+    line = Lookahead(args.lookahead, "optimistic", "local", guard="rescue", choice="progress")
+    print(f"warehouse-10-20-10-2-1, random-1, lookahead {args.lookahead} optimistic local guard rescue; "
+          "robots moving at once; the machine is shared (2 cores), times are wall seconds")
+    print("    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
+          "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)")
+    for n in (int(x) for x in args.robots.split(",")):
+        r = row(n, line, args.max_ticks)
+        lacam = LACAM3.get(n)
+        ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
+        ok = "ok" if r["p99"] <= r["budget"] else "over"
+        print(f"{n:5} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+              f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
+              f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
+              f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
+              f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f})", flush=True)
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"peak resident size of the process: {rss:.0f} MiB")
+
+
+if __name__ == "__main__":
+    main()
