@@ -14,8 +14,8 @@ moving at once (``lookahead_dsl.online.parallel``):
   costs: per robot the tick its last grid move ends (waiting included);
   against the lower bound (the longest shortest path, in grid moves) and
   LaCAM3's figures;
-- peak memory of the run (tracemalloc, Python objects) and the process's
-  peak resident size; setup time: reading the files and the model
+- peak memory: the peak resident size of the process that ran that n
+  (each n runs in a child process of its own); setup time: reading the files and the model
   (import), every robot's model, and the supervisor.
 
 LaCAM3 (C++, offline, first solution, 2 cores; figures of its authors'
@@ -31,10 +31,11 @@ counts steps from all agents at their starts to all at their goals.
 from __future__ import annotations
 
 import argparse
+import json
 import resource
+import subprocess
 import sys
 import time
-import tracemalloc
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -79,13 +80,13 @@ def lower_bound(sup: OnlineSupervisor) -> int:
 
 
 def schedule_figures(sup: OnlineSupervisor, events) -> tuple[int, int]:
-    """Makespan and sum of costs of a parallel run (see the module docstring)."""
+    """Makespan and sum of costs of a parallel run's trace events (see the
+    module docstring)."""
     exempt = sup.mutex.exempt
     last: dict[int, int] = {}
-    for ev in events:
-        m = ev.move
-        if m.src not in exempt and m.dst not in exempt:
-            last[m.robot] = max(last.get(m.robot, 0), m.tick + 1)
+    for e in events:
+        if e.source not in exempt and e.target not in exempt:
+            last[e.robot] = max(last.get(e.robot, 0), e.tick + 1)
     return max(last.values(), default=0), sum(last.values())
 
 
@@ -100,20 +101,38 @@ def ms(x: float) -> str:
 
 
 def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
-    tracemalloc.start()
     sup, (load, models, build) = setup(n, lookahead)
     t0 = time.perf_counter()
-    outcome, events, ticks, _ = run_parallel(sup, max_ticks=max_ticks)
+    run = run_parallel(sup, max_ticks=max_ticks)
     wall = time.perf_counter() - t0
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
-    secs = sorted(ev.seconds for ev in events)
+    events = run.trace.events
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    secs = sorted(e.seconds or 0.0 for e in events)
     span, soc = schedule_figures(sup, events)
-    rescues = sum(1 for ev in events if ev.move.note)
-    return {"n": n, "outcome": outcome, "events": len(events), "rescues": rescues,
+    rescues = sum(1 for e in events if e.note)
+    sizes = [s for e in events for s in e.sizes]
+    return {"n": n, "outcome": run.outcome, "largest_local": max(sizes, default=0),
+            "locals_per_event": len(sizes) / max(1, len(events)), "events": len(events), "rescues": rescues,
             "p50": percentile(secs, 0.5), "p99": percentile(secs, 0.99), "max": secs[-1] if secs else 0.0,
             "budget": 1.5 / n, "makespan": span, "soc": soc, "lower": lower_bound(sup), "wall": wall,
             "peak": peak, "load": load, "models": models, "build": build}
+
+
+def one(n: int, lookahead: int, max_ticks: int) -> None:
+    """One n, in this process: its row as JSON on stdout."""
+    line = Lookahead(lookahead, "optimistic", "local", guard="rescue", choice="progress")
+    print(json.dumps(row(n, line, max_ticks)))
+
+
+def show(r: dict) -> None:
+    lacam = LACAM3.get(r["n"])
+    ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
+    ok = "ok" if r["p99"] <= r["budget"] else "over"
+    print(f"{r['n']:5} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+          f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
+          f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
+          f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
+          f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f})", flush=True)
 
 
 def main() -> None:
@@ -121,24 +140,19 @@ def main() -> None:
     ap.add_argument("--robots", default="100,250,500,1000")
     ap.add_argument("--lookahead", type=int, default=3)
     ap.add_argument("--max-ticks", type=int, default=3000)
+    ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # run one n here (a child)
     args = ap.parse_args()
-    line = Lookahead(args.lookahead, "optimistic", "local", guard="rescue", choice="progress")
-    print(f"warehouse-10-20-10-2-1, random-1, lookahead {args.lookahead} optimistic local guard rescue; "
-          "robots moving at once; the machine is shared (2 cores), times are wall seconds")
+    if args.one:
+        one(args.one, args.lookahead, args.max_ticks)
+        return
+    print(f"warehouse-10-20-10-2-1, random-1, lookahead {args.lookahead} optimistic local guard rescue "
+          "choice progress; robots moving at once; the machine is shared (2 cores), times are wall seconds")
     print("    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
           "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)")
     for n in (int(x) for x in args.robots.split(",")):
-        r = row(n, line, args.max_ticks)
-        lacam = LACAM3.get(n)
-        ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
-        ok = "ok" if r["p99"] <= r["budget"] else "over"
-        print(f"{n:5} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
-              f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
-              f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
-              f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
-              f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f})", flush=True)
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"peak resident size of the process: {rss:.0f} MiB")
+        out = subprocess.run([sys.executable, __file__, "--one", str(n), "--lookahead", str(args.lookahead),
+                              "--max-ticks", str(args.max_ticks)], capture_output=True, text=True, check=True)
+        show(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
 if __name__ == "__main__":

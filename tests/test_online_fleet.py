@@ -3,7 +3,7 @@
 Random rectangles of warehouse-10-20-10-2-1 with random scenarios (distinct
 free starts and goals, drawn here), imported with the importer's model
 functions, run by ``online.parallel.run_parallel``; the run's events are
-replayed independently, tick by tick: every move is one of its robot's
+replayed from the run's trace independently, tick by tick: every move is one of its robot's
 model, each robot's moves chain, every robot is delivered, and at no tick do
 two robots hold one cell (a robot moving between two grid cells holds both).
 """
@@ -39,42 +39,40 @@ def _random_instance(seed: int):
     return model, robot_models(model)
 
 
-def _replay(sup: OnlineSupervisor, events, ticks: int) -> int:
-    """Check the run tick by tick (see the module docstring); the moves checked."""
+def _replay(sup: OnlineSupervisor, trace, ticks: int) -> int:
+    """Check the run's trace tick by tick (see the module docstring); the moves checked."""
     exempt = sup.mutex.exempt
-    ordered = sorted(events, key=lambda ev: ev.move.tick)  # stable: a tick's instant moves first
-    at = {r: sup.robot_model(r).automaton.initial for r in sup.robot_ids}
-    held: dict[int, dict[int, int]] = {}  # tick -> cell -> robot
-    moving_at: dict[int, set[int]] = {}
-    for ev in ordered:
-        m = ev.move
-        g, cells = sup.robot_model(m.robot).automaton, sup.robot_model(m.robot).cells
-        assert at[m.robot] == m.source and g.delta[m.source].get(m.label) == m.target, m
-        assert (cells[m.source], cells[m.target]) == (m.src, m.dst), m
-        at[m.robot] = m.target
-        if m.src not in exempt and m.dst not in exempt:
-            moving_at.setdefault(m.tick, set()).add(m.robot)
-            for c in (m.src, m.dst):
-                other = held.setdefault(m.tick, {}).setdefault(c, m.robot)
-                assert other == m.robot, f"tick {m.tick}: robots {other} and {m.robot} both hold cell {c}"
-    assert all(s in sup.robot_model(r).automaton.marked for r, s in at.items())
-    # robots standing still hold their cell too
-    position = {r: None for r in sup.robot_ids}
+    ordered = sorted(trace.events, key=lambda e: e.tick)  # stable: a tick's instant moves first
+    state = {r: sup.robot_model(r).automaton.initial for r in sup.robot_ids}
     by_tick: dict[int, list] = {}
-    for ev in ordered:
-        by_tick.setdefault(ev.move.tick, []).append(ev.move)
-    for t in range(ticks + 1):
-        for m in by_tick.get(t, []):
-            if m.src in exempt or m.dst in exempt:
-                position[m.robot] = None if m.dst in exempt else m.dst
-        cells: dict[int, int] = dict(held.get(t, {}))
-        for r, c in position.items():
-            if c is not None and r not in moving_at.get(t, ()):
-                assert cells.setdefault(c, r) == r, f"tick {t}: robots {cells[c]} and {r} in cell {c}"
-        for m in by_tick.get(t, []):
-            if m.src not in exempt and m.dst not in exempt:
-                position[m.robot] = m.dst
+    for e in ordered:
+        rm = sup.robot_model(e.robot)
+        target = rm.automaton.delta[state[e.robot]].get(e.label)
+        assert target is not None and (rm.cells[state[e.robot]], rm.cells[target]) == (e.source, e.target), e
+        state[e.robot] = target
+        by_tick.setdefault(e.tick, []).append(e)
+    assert all(s in sup.robot_model(r).automaton.marked for r, s in state.items())
+    _occupancy(sup, by_tick, ticks)
     return len(ordered)
+
+
+def _occupancy(sup: OnlineSupervisor, by_tick: dict, ticks: int) -> None:
+    """At no tick two robots in one cell (moving robots hold both cells)."""
+    exempt = sup.mutex.exempt
+    position: dict[int, int | None] = {r: None for r in sup.robot_ids}
+    for t in range(ticks + 1):
+        moving: dict[int, tuple[int, int]] = {}
+        for e in by_tick.get(t, []):
+            if e.source in exempt or e.target in exempt:
+                position[e.robot] = None if e.target in exempt else e.target
+            else:
+                moving[e.robot] = (e.source, e.target)  # holds both cells during tick t
+        cells: dict[int, int] = {}
+        for r, c in position.items():
+            for cell in moving.get(r, (c,) if c is not None else ()):
+                assert cells.setdefault(cell, r) == r, f"tick {t}: robots {cells[cell]} and {r} in cell {cell}"
+        for r, (_, dst) in moving.items():
+            position[r] = dst
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -82,6 +80,26 @@ def test_parallel_local_runs_on_random_crops_are_safe_and_deliver(seed):
     model, rms = _random_instance(seed)
     sup = OnlineSupervisor(model, rms)
     assert sup.settings.reading == "local"
-    outcome, events, ticks, _ = run_parallel(sup, max_ticks=2000)
-    assert outcome == "delivered"
-    assert _replay(sup, events, ticks) == len(events) >= 2 * len(model.robots)
+    run = run_parallel(sup, max_ticks=2000)
+    assert run.outcome == "delivered" and run.trace.end.outcome == "delivered"
+    assert _replay(sup, run.trace, run.ticks) == len(run.trace.events) >= 2 * len(model.robots)
+
+
+def test_the_replay_finds_two_robots_in_one_cell():
+    """The check above can fail: the same run with one robot's grid move
+    sent into the cell another robot leaves in the same tick."""
+    from dataclasses import replace
+
+    model, rms = _random_instance(0)
+    sup = OnlineSupervisor(model, rms)
+    run = run_parallel(sup, max_ticks=2000)
+    exempt = sup.mutex.exempt
+    by_tick: dict[int, list] = {}
+    for e in sorted(run.trace.events, key=lambda e: e.tick):
+        by_tick.setdefault(e.tick, []).append(e)
+    _occupancy(sup, by_tick, run.ticks)  # the run itself passes
+    t, a, b = next((t, a, b) for t, es in by_tick.items() for a in es for b in es if a.robot != b.robot
+                   and not {a.source, a.target, b.source, b.target} & exempt)
+    by_tick[t] = [replace(e, target=a.source) if e is b else e for e in by_tick[t]]  # b into a's cell
+    with pytest.raises(AssertionError, match="in cell"):
+        _occupancy(sup, by_tick, run.ticks)

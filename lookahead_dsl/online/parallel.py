@@ -25,9 +25,12 @@ The work is incremental: after a ``done`` only the robots that hold a cell of
 the moving robot's old or new window are asked again, and a robot the guard
 refused is asked again when a robot in its way starts a move.
 
-:func:`run_parallel` runs a prepared supervisor this way; each event records
-its robot, cells, tick and the supervisor's time for it (every check of the
-move until it started, and its ``done``).
+:func:`run_parallel` runs a prepared supervisor this way and writes the typed
+trace of :mod:`.trace`: each event records its robot, cells, tick, the
+supervisor's time for it (every check of the move until it started, and its
+``done``) and the sizes of the local supervisors that held the robot, one
+number each (never their product); snapshots of every robot's cell come
+every ``snapshot_every`` events.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from typing import Callable
 from .order import CompletionOrder
 from .policy import moves_to_marker
 from .supervisor import OnlineSupervisor
+from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
 
 WALK_LIMIT = 8
 
@@ -231,45 +235,73 @@ class Dispatcher:
         return self.table.move(move.robot, move.target)
 
 
+@dataclass(frozen=True)
+class ParallelRun:
+    """How a parallel run ended: ``outcome`` (``delivered``, ``blocked`` or
+    ``stopped``), the ticks it took, every robot's final model state, and the
+    typed trace (one record per event, in the order the moves ended, with
+    its tick, seconds and local supervisor sizes; snapshots of every robot's
+    cell every ``snapshot_every`` events)."""
+
+    outcome: str
+    ticks: int
+    state: dict[int, int]
+    trace: Trace
+
+
 def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
                  on_event: Callable[[FiredEvent], None] | None = None,
-                 max_ticks: int | None = None):
+                 max_ticks: int | None = None, sink: Callable[[str], None] | None = None,
+                 keep: bool = True, snapshot_every: int = SNAPSHOT_EVERY) -> ParallelRun:
     """Run ``sup`` with robots moving at once (see the module docstring).
 
-    Returns ``(outcome, events, ticks, final state)``; outcome is
-    ``delivered``, ``blocked`` or ``stopped`` (after ``max_ticks``)."""
+    The run keeps no global state per event: its trace records each event
+    (:class:`~.trace.TraceBuilder`; ``sink`` gets each JSON line as it is
+    made, ``keep=False`` keeps no records in memory)."""
     d = Dispatcher(sup, start)
     dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
+    header = Header(d.ids, sup.cells(tuple(d.state[r] for r in d.ids)), tuple(sup.settings.summary().items()),
+                    snapshot_every=snapshot_every)
+    trace = TraceBuilder(header, sink, keep)
 
     def priority(r: int) -> tuple[int, int]:
         return (-dist[r][d.state[r]], r)
 
+    def record(ev: FiredEvent) -> None:
+        m = ev.move
+        trace.event(m.label, m.robot, m.dst, tick=m.tick, seconds=ev.seconds, sizes=ev.sizes, note=m.note)
+        if on_event:
+            on_event(ev)
+
     spent: dict[int, float] = {r: 0.0 for r in d.ids}
-    events: list[FiredEvent] = []
-    started: list[tuple[Move, float]] = []
+    started: list[tuple[Move, tuple[int, ...], float]] = []
     tick = 0
     woken = {r for r in d.ids if d.idle(r)}
+
+    def ended(outcome: str) -> ParallelRun:
+        return ParallelRun(outcome, tick, dict(d.state), trace.end(outcome))
+
     while True:
-        _decide(d, woken, tick, priority, spent, started, events, on_event)
+        _decide(d, woken, tick, priority, spent, started, record)
         if not d.under_way:
             if d.all_delivered():
-                return "delivered", events, tick, d.state
-            _decide(d, {r for r in d.ids if d.idle(r)}, tick, priority, spent, started, events, on_event)
-            if not d.under_way and not _rescue(d, tick, spent, started, events, on_event):
-                return ("delivered" if d.all_delivered() else "blocked"), events, tick, d.state
+                return ended("delivered")
+            _decide(d, {r for r in d.ids if d.idle(r)}, tick, priority, spent, started, record)
+            if not d.under_way and not _rescue(d, tick, spent, started, record):
+                return ended("delivered" if d.all_delivered() else "blocked")
         if max_ticks is not None and tick >= max_ticks:
-            return "stopped", events, tick, d.state
+            return ended("stopped")
         tick += 1
         woken = set()
         for move, sizes, dt in started:
             if move.robot in d.under_way:
                 t1 = time.perf_counter()
                 woken |= d.done(move.robot)
-                _record(move, sizes, spent, dt + time.perf_counter() - t1, events, on_event)
+                _record(move, sizes, spent, dt + time.perf_counter() - t1, record)
         started.clear()
 
 
-def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started, events, on_event) -> None:
+def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started, record) -> None:
     heap = [(priority(r), r) for r in woken if d.idle(r)]
     heapq.heapify(heap)
     queued = {r for _, r in heap}
@@ -293,7 +325,7 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
         if move is None:
             spent[r] += dt
         elif d.instant(move):
-            _record(move, sizes, spent, dt, events, on_event)
+            _record(move, sizes, spent, dt, record)
         else:
             started.append((move, sizes, dt))
         for y in d.woken:
@@ -302,16 +334,13 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
                 queued.add(y)
 
 
-def _record(move: Move, sizes: tuple[int, ...], spent, dt: float, events, on_event) -> None:
+def _record(move: Move, sizes: tuple[int, ...], spent, dt: float, record) -> None:
     seconds = spent[move.robot] + dt
     spent[move.robot] = 0.0
-    ev = FiredEvent(move, seconds, sizes)
-    events.append(ev)
-    if on_event:
-        on_event(ev)
+    record(FiredEvent(move, seconds, sizes))
 
 
-def _rescue(d: Dispatcher, tick: int, spent, started, events, on_event) -> bool:
+def _rescue(d: Dispatcher, tick: int, spent, started, record) -> bool:
     """Nothing may start: the first robot of the completion order takes a step."""
     if d.order is None or d.sup.settings.guard != "rescue":
         return False
@@ -331,5 +360,5 @@ def _rescue(d: Dispatcher, tick: int, spent, started, events, on_event) -> bool:
     if ok and not d.instant(move):
         started.append((move, sizes, time.perf_counter() - t0))
     elif ok:
-        _record(move, sizes, spent, time.perf_counter() - t0, events, on_event)
+        _record(move, sizes, spent, time.perf_counter() - t0, record)
     return ok
