@@ -2,7 +2,8 @@
 
 For each n, the first n agents of random-1 on warehouse-10-20-10-2-1
 (benchmarks/data/, imported with ``lookahead_dsl.importers`` as
-``lookahead import movingai`` does) run with the ``local`` reading, robots
+``lookahead import movingai`` does) run with the imported spec's own
+lookahead line (the ``local`` reading, ``guard rescue``), robots
 moving at once (``lookahead_dsl.online.parallel``):
 
 - outcome, events (grid moves plus the moves in and out);
@@ -31,6 +32,7 @@ counts steps from all agents at their starts to all at their goals.
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 import json
 import resource
 import subprocess
@@ -41,7 +43,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from lookahead_dsl.importers import movingai_model, read_map, read_scenario  # noqa: E402
+from lookahead_dsl.importers import IMPORT_LOOKAHEAD, lookahead_line, movingai_model, read_map, read_scenario  # noqa: E402
 from lookahead_dsl.online import OnlineSupervisor  # noqa: E402
 from lookahead_dsl.online.parallel import run_parallel  # noqa: E402
 from lookahead_dsl.online.policy import moves_to_marker  # noqa: E402
@@ -56,7 +58,7 @@ SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
 LACAM3 = {100: (0.9, 198), 500: (2.3, 212), 1000: (6.7, 348)}
 
 
-def setup(n: int, lookahead: Lookahead):
+def setup(n: int, lookahead: Lookahead = IMPORT_LOOKAHEAD):
     """The model, the robot models and the supervisor, and the seconds each took."""
     t0 = time.perf_counter()
     grid = read_map(str(MAP))
@@ -120,8 +122,7 @@ def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
 
 def one(n: int, lookahead: int, max_ticks: int) -> None:
     """One n, in this process: its row as JSON on stdout."""
-    line = Lookahead(lookahead, "optimistic", "local", guard="rescue", choice="progress")
-    print(json.dumps(row(n, line, max_ticks)))
+    print(json.dumps(row(n, replace(IMPORT_LOOKAHEAD, n=lookahead), max_ticks)))
 
 
 def show(r: dict) -> None:
@@ -145,8 +146,9 @@ def main() -> None:
     if args.one:
         one(args.one, args.lookahead, args.max_ticks)
         return
-    print(f"warehouse-10-20-10-2-1, random-1, lookahead {args.lookahead} optimistic local guard rescue "
-          "choice progress; robots moving at once; the machine is shared (2 cores), times are wall seconds")
+    line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
+    print(f"warehouse-10-20-10-2-1, random-1, the imported spec's line `{line}`; robots moving at once; "
+          "the machine is shared (2 cores), times are wall seconds")
     print("    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
           "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)")
     for n in (int(x) for x in args.robots.split(",")):

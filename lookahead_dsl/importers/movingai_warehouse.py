@@ -30,8 +30,8 @@ from ..semantics.model import Lookahead, Model, Mutex, Robot, Task, Warehouse
 from .movingai import Agent, GridMap
 
 # The lookahead line an imported spec ends with.
-IMPORT_LOOKAHEAD = Lookahead(3, "optimistic", "horizon", decompose=True, guard="rescue",
-                             written=("attitude", "decompose", "guard", "reading"))
+IMPORT_LOOKAHEAD = Lookahead(3, "optimistic", "local", choice="progress", guard="rescue",
+                             written=("attitude", "choice", "guard", "reading"))
 _WIDTH = 96  # wrap blocked-cell lines after this many characters
 
 
