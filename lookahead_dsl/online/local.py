@@ -37,6 +37,7 @@ from dataclasses import dataclass
 from typing import Iterable, Mapping, Sequence
 
 from ..semantics.model import Mutex
+from ..semantics.options import Attitude
 from .conflicts import MutexTable
 from .product import horizon_product, window_product
 from .synthesis import supervise
@@ -82,7 +83,7 @@ class LocalSupervisor:
 class Shapes:
     """Interned window shapes relative to a cell, and outcomes by shape."""
 
-    def __init__(self, attitude: str, reading: str = "window") -> None:
+    def __init__(self, attitude: Attitude, reading: str = "window") -> None:
         self.attitude = attitude
         self.reading = reading
         self.reduce = attitude == "optimistic" and reading == "window"

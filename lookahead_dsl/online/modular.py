@@ -45,7 +45,8 @@ def local_decision(sup: "OnlineSupervisor", state: tuple[int, ...], n: int) -> "
     local = [table.local[c] for c in sorted(table.local)]
     sizes = tuple(ls.size for ls in local)
     delivered = sup.delivered(state)
-    reason, involved = None, ()
+    reason: str | None = None
+    involved: tuple[int, ...] = ()
     if not enabled and not delivered:
         involved, reason = _why_empty(table, ids)
     windows = tuple(table.windows[r].size for r in ids)

@@ -489,7 +489,9 @@ class CompletionOrder(WitnessBook):
     def next_move(self, rid: int) -> int | None:
         """The first event of ``rid``'s witness (None at delivery)."""
         w = self.wit.get(rid)
-        t = w.nxt.get(w.head) if w is not None else None
+        if w is None:
+            return None
+        t = w.nxt.get(w.head)
         if t is None:
             return None
         for lab, u in self.models[rid].automaton.delta[w.head].items():

@@ -122,8 +122,8 @@ class _Walk:
         for c in met:
             for h in self.holders(c):
                 self._push(h)
-        c = self.cell_of(z)
-        for x in self.o.uses.get(c, ()) if c is not None else ():
+        held = self.cell_of(z)
+        for x in self.o.uses.get(held, ()) if held is not None else ():
             self._push(x)
 
     def _new_cells(self, z: int) -> list[int]:

@@ -43,7 +43,7 @@ from typing import Callable
 from .order import CompletionOrder
 from .policy import moves_to_marker
 from .supervisor import OnlineSupervisor
-from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
+from .trace import SNAPSHOT_EVERY, Header, Scalar, Trace, TraceBuilder
 
 WALK_LIMIT = 8
 
@@ -260,7 +260,7 @@ def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
     made, ``keep=False`` keeps no records in memory)."""
     d = Dispatcher(sup, start)
     dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
-    header = Header(d.ids, sup.cells(tuple(d.state[r] for r in d.ids)), tuple(sup.settings.summary().items()),
+    header = Header(d.ids, sup.cells(tuple(d.state[r] for r in d.ids)), _plain(sup.settings.summary()),
                     snapshot_every=snapshot_every)
     trace = TraceBuilder(header, sink, keep)
 
@@ -362,3 +362,11 @@ def _rescue(d: Dispatcher, tick: int, spent, started, record) -> bool:
     elif ok:
         _record(move, sizes, spent, time.perf_counter() - t0, record)
     return ok
+
+
+def _plain(settings: dict[str, object]) -> tuple[tuple[str, Scalar], ...]:
+    """The settings a trace header holds (plain values)."""
+    out: list[tuple[str, Scalar]] = []
+    for k, v in settings.items():
+        out.append((k, v if v is None or isinstance(v, (str, int, float, bool)) else str(v)))
+    return tuple(out)
