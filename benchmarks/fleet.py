@@ -8,7 +8,9 @@ moving at once (``lookahead_dsl.online.parallel``):
 
 - outcome, events (grid moves plus the moves in and out);
 - seconds of supervisor work per decision (every check of a move until it
-  started, and its ``done``): p50, p99 and max against the budget 1.5 s / n;
+  started, and its ``done``), CPU seconds of the process (``process_time``:
+  on a shared machine wall time mostly measures the other work): p50, p99
+  and max against the budget 1.5 s / n;
 - makespan: ticks until the last grid move ends, one tick per grid move,
   robots moving at once, a moving robot holding both its cells, the moves
   in from the waiting area and out to the delivery taking no tick; sum of
@@ -105,7 +107,7 @@ def ms(x: float) -> str:
 def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
     sup, (load, models, build) = setup(n, lookahead)
     t0 = time.perf_counter()
-    run = run_parallel(sup, max_ticks=max_ticks)
+    run = run_parallel(sup, max_ticks=max_ticks, clock=time.process_time)
     wall = time.perf_counter() - t0
     events = run.trace.events
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
@@ -148,7 +150,7 @@ def main() -> None:
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
     print(f"warehouse-10-20-10-2-1, random-1, the imported spec's line `{line}`; robots moving at once; "
-          "the machine is shared (2 cores), times are wall seconds")
+          "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds")
     print("    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
           "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)")
     for n in (int(x) for x in args.robots.split(",")):

@@ -74,8 +74,10 @@ class FiredEvent:
 class Dispatcher:
     """Which moves may start now, with moves under way (see the module docstring)."""
 
-    def __init__(self, sup: OnlineSupervisor, start: tuple[int, ...] | None = None) -> None:
+    def __init__(self, sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
+                 clock: Callable[[], float] = time.perf_counter) -> None:
         self.sup = sup
+        self.clock = clock  # what a decision's seconds are measured with
         self.ids = sup.robot_ids
         self.models = {r: sup.robot_model(r) for r in self.ids}
         self.table = sup.local_table()
@@ -252,13 +254,16 @@ class ParallelRun:
 def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
                  on_event: Callable[[FiredEvent], None] | None = None,
                  max_ticks: int | None = None, sink: Callable[[str], None] | None = None,
-                 keep: bool = True, snapshot_every: int = SNAPSHOT_EVERY) -> ParallelRun:
+                 keep: bool = True, snapshot_every: int = SNAPSHOT_EVERY,
+                 clock: Callable[[], float] = time.perf_counter) -> ParallelRun:
     """Run ``sup`` with robots moving at once (see the module docstring).
 
     The run keeps no global state per event: its trace records each event
     (:class:`~.trace.TraceBuilder`; ``sink`` gets each JSON line as it is
-    made, ``keep=False`` keeps no records in memory)."""
-    d = Dispatcher(sup, start)
+    made, ``keep=False`` keeps no records in memory); ``clock`` measures each
+    decision's seconds (wall time by default; ``time.process_time`` for the
+    CPU seconds of this process on a loaded machine)."""
+    d = Dispatcher(sup, start, clock)
     dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
     header = Header(d.ids, sup.cells(tuple(d.state[r] for r in d.ids)), _plain(sup.settings.summary()),
                     snapshot_every=snapshot_every)
@@ -295,9 +300,9 @@ def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
         woken = set()
         for move, sizes, dt in started:
             if move.robot in d.under_way:
-                t1 = time.perf_counter()
+                t1 = d.clock()
                 woken |= d.done(move.robot)
-                _record(move, sizes, spent, dt + time.perf_counter() - t1, record)
+                _record(move, sizes, spent, dt + d.clock() - t1, record)
         started.clear()
 
 
@@ -310,7 +315,7 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
         queued.discard(r)
         if not d.idle(r):
             continue
-        t0 = time.perf_counter()
+        t0 = d.clock()
         d.woken = set()
         move = None
         sizes = tuple(s.size for s in d.table.supervisors_of(r))
@@ -321,7 +326,7 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
                 break
         if move is None:
             move = d.local_rescue(r, tick)
-        dt = time.perf_counter() - t0
+        dt = d.clock() - t0
         if move is None:
             spent[r] += dt
         elif d.instant(move):
@@ -353,14 +358,14 @@ def _rescue(d: Dispatcher, tick: int, spent, started, record) -> bool:
     t = rm.automaton.delta[s][label]
     move = Move(rid, label, s, t, rm.cells[s], rm.cells[t], tick,
                 note=f"rescue: robot {rid} moves on toward delivery")
-    t0 = time.perf_counter()
+    t0 = d.clock()
     d.woken = set()
     sizes = tuple(s.size for s in d.table.supervisors_of(rid))
     ok = d.start(move)
     if ok and not d.instant(move):
-        started.append((move, sizes, time.perf_counter() - t0))
+        started.append((move, sizes, d.clock() - t0))
     elif ok:
-        _record(move, sizes, spent, time.perf_counter() - t0, record)
+        _record(move, sizes, spent, d.clock() - t0, record)
     return ok
 
 
