@@ -38,7 +38,7 @@ def local_decision(sup: "OnlineSupervisor", state: tuple[int, ...], n: int) -> "
     since the product of many local sizes is not a number anyone reads."""
     from .supervisor import Decision
 
-    if any(rule.zone for rule in sup.mutex.rules):
+    if any(rule.whole or rule.capacity > 1 for rule in sup.mutex.rules):
         raise ValueError("the local reading has one local supervisor per cell: a zone rule (capacity K "
                          "over several cells) needs the window or horizon reading")
     table = sup.local_table(n)
