@@ -1,6 +1,6 @@
 """The ``local`` reading against the monolithic ``window`` answer and the kernel.
 
-A differential test on random small warehouses (tests/online_instances.py):
+A differential test on random small warehouses (lookahead_dsl/warehouse/instances.py):
 at every state of random walks the local gamma(q) equals the conjunction of
 the kernel's local supervisors (tests/local_check.py), contains the
 ``window`` reading's gamma(q), and equals it wherever the kernel finds the
@@ -19,7 +19,7 @@ import pytest
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
 from tests.local_check import KernelLocal, kernel_local_pair_safe
-from tests.online_instances import some_model
+from lookahead_dsl.warehouse.instances import some_model
 
 
 def _walk_states(sup: OnlineSupervisor, rng: random.Random, steps: int):

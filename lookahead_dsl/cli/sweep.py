@@ -25,7 +25,7 @@ EXTRA_HINT = "install the sweep extra: pip install 'lookahead-dsl[sweep]'"
 SWEEP_LIBRARIES = ("dask", "distributed", "matplotlib")
 
 
-def register(subparsers) -> None:
+def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
         "sweep",
         help="run every combination of settings over specs and seeds (Dask), with tables and plots",
@@ -118,7 +118,7 @@ def _usage(message: str) -> int:
     return _output.usage_error("sweep", message)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     if not args.specs and not args.instances:
         return _usage("give a SPEC or --instances K")
     if args.scheduler and args.workers:
