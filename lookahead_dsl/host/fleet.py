@@ -9,18 +9,10 @@ touches the network or the log: the server asks it to *check* a report
 ...); replaying a log through the same ``apply_*`` methods rebuilds the same
 fleet.
 
-Which moves are permitted at once (:meth:`Fleet.propose`), in the spec's
-choice order, at the state q of the events fired so far:
-
-1. the event is in gamma(q) of the online supervisor with its blocking guard;
-2. its robot is connected and has no permit outstanding;
-3. its target cell is held by no other robot (every robot holds its cell; a
-   robot with a permit outstanding holds its target too) and is no obstacle;
-4. with every move under way, the pair passes the supervisor's
-   :meth:`~lookahead_dsl.online.OnlineSupervisor.pair_safe` (both in gamma(q),
-   each still in SUP(q) after the other, in both orders);
-5. the state after all moves under way and this one still passes the
-   banker's test (an order in which the robots finish one at a time).
+Which moves are permitted at once (:meth:`Fleet.propose`) is the rule of
+the spec's reading, in :mod:`.moves`.  What a report costs the host itself
+does not grow with the fleet: the fleet keeps the permits under way, the
+cells held and the robots still to deliver as the reports come in.
 
 docs/host.md explains why this keeps the fleet safe and unstranded.
 """
@@ -29,7 +21,7 @@ from __future__ import annotations
 
 import hmac
 from dataclasses import dataclass, field
-from typing import Any, Iterable
+from typing import Any, Container, Iterable, Mapping
 
 from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
@@ -40,6 +32,7 @@ from ..semantics.options import Guard
 from ..warehouse.robots import robot_models
 from . import protocol
 from .journal import Record
+from .moves import moves_rule
 
 # The fault after which a move may be permitted again (the robot did not take it).
 RETRY_FAULTS = frozenset({"busy"})
@@ -96,7 +89,12 @@ class Slot:
 
 
 class Fleet:
-    """The run's state and the host's decisions (see the module docstring)."""
+    """The run's state, kept so that one report costs the host the same whatever
+    the fleet's size: the permits under way (:attr:`moving`), the cells held
+    (:attr:`holders`), the robots not yet delivered and the robot of each event
+    are kept up to date as reports come in, and rebuilt only when the spec
+    changes or a robot is removed.  Which moves to permit is the
+    :attr:`rule`'s (:mod:`.moves`): the one for the spec's reading."""
 
     def __init__(self, model: Model, supervisor: OnlineSupervisor | None = None,
                  guard: str | None = None, max_moving: int | None = None) -> None:
@@ -119,11 +117,42 @@ class Fleet:
         self.replan_after_move: set[int] = set()  # moving when a robot was removed
         self.policy = ChoicePolicy(self.sup.settings.choice, self.sup.settings.seed)
         self.last_reason: str | None = None
+        self.moving: dict[int, Permit] = {}  # robot -> its permit outstanding
+        self.holders: dict[int, int] = {}  # cell -> the robot holding it (exempt cells left out)
+        self.undelivered: set[int] = set()
+        self.version = 0  # bumped whenever the state q or the robot models change
+        self._owner: dict[int, int] = {}  # event -> robot
+        self._left: dict[int, list[int]] = {}  # robot -> moves to delivery, by state
+        self._reindex()
+        self.rule = moves_rule(self)
 
     def _add_slot(self, robot: Robot, status: str) -> None:
         wh = self.model.warehouse
         self.slots[robot.id] = Slot(robot.id, robot.token, status=status,
                                     cell=wh.waiting if wh is not None else 0)
+
+    def _reindex(self) -> None:
+        """Rebuild what the reports keep up to date (after a change of the spec or
+        a removal: the states, the models or the obstacles changed)."""
+        self.version += 1
+        sup = self.sup
+        self._owner = {lab: rid for rid in sup.robot_ids for lab in sup.robot_model(rid).automaton.events}
+        self._left.clear()
+        self.holders = {}
+        for rid in self.state:
+            self._hold(self.cell(rid), rid)
+        for p in self.moving.values():
+            self._hold(p.dst, p.robot)
+        self.undelivered = {rid for rid, s in self.state.items()
+                            if s not in sup.robot_model(rid).automaton.marked}
+
+    def _hold(self, cell: int, rid: int) -> None:
+        if not self.exempt(cell):
+            self.holders[cell] = rid
+
+    def _release(self, cell: int, rid: int) -> None:
+        if self.holders.get(cell) == rid:
+            del self.holders[cell]
 
     # -- questions ------------------------------------------------------------
 
@@ -149,27 +178,33 @@ class Fleet:
         return tuple(self.state[r] for r in self.sup.robot_ids)
 
     def outstanding(self) -> list[Permit]:
-        return [s.outstanding for s in self.slots.values() if s.outstanding is not None]
+        return list(self.moving.values())
 
     def exempt(self, cell: int) -> bool:
         return cell in self.sup.mutex.exempt
 
     def held(self) -> dict[int, int]:
         """Cell -> robot for every cell a robot stands on or is moving into."""
-        out: dict[int, int] = {}
-        for rid in self.state:
-            out[self.cell(rid)] = rid
-        for p in self.outstanding():
-            out[p.dst] = p.robot
-        return {c: r for c, r in out.items() if not self.exempt(c)}
+        return dict(self.holders)
 
     def held_by(self, rid: int) -> set[int]:
         """The cells robot ``rid`` holds: where it stands, and its target while moving."""
         p = self.slots[rid].outstanding
         return {self.cell(rid)} | ({p.dst} if p is not None else set())
 
+    def robot_of(self, label: int) -> int | None:
+        return self._owner.get(label)
+
+    def moves_left(self, rid: int) -> int:
+        """The fewest moves robot ``rid`` still has to make to be delivered."""
+        left = self._left.get(rid)
+        if left is None:
+            a = self.sup.robot_model(rid).automaton
+            left = self._left[rid] = moves_to_marker(a.delta, a.marked)
+        return left[self.state[rid]]
+
     def delivered(self) -> bool:
-        return bool(self.state) and self.sup.delivered(self.global_state())
+        return bool(self.state) and not self.undelivered
 
     def changes_due(self) -> bool:
         todo = self.changes.todo
@@ -178,97 +213,49 @@ class Fleet:
     def change_ready(self) -> bool:
         """A change of the spec should be applied now: due (or everything else is
         delivered), and no move is under way (changes apply between moves)."""
-        if not self.changes.pending or self.outstanding():
+        if not self.changes.pending or self.moving:
             return False
         return self.changes_due() or self.delivered() or not self.state
 
     # -- decisions --------------------------------------------------------------
 
-    def propose(self, ready: Iterable[int]) -> list[Permit]:
+    def propose(self, ready: Container[int]) -> list[Permit]:
         """The permits to send now to robots in ``ready`` (not yet issued)."""
-        ready = set(ready)
         if self.changes_due() or not self.state:
             return []
-        sup, ids = self.sup, self.sup.robot_ids
-        q = self.global_state()
-        decision = sup.decide(q)
-        moving = [p.event for p in self.outstanding()]
-        after = self._projected()
-        projected_ok = sup.completion(tuple(after[r] for r in ids)).possible
-        held = self.held()
-        chosen: list[Permit] = []
-        for ev in self._ordered(decision.enabled):
-            if self.max_moving is not None and len(moving) >= self.max_moving:
-                break
-            move = self._candidate(ev, ready, chosen, held)
-            if move is None:
-                continue
-            rid, t, src, dst = move
-            if projected_ok:
-                trial = {**after, rid: t}
-                if (any(not sup.pair_safe(decision, a, ev) for a in moving)
-                        or not sup.completion(tuple(trial[r] for r in ids)).possible):
-                    continue
-                after = trial
-            elif moving:
-                continue  # no projected completion: one move at a time, as the supervisor says
-            chosen.append(Permit(rid, self.slots[rid].issued + 1, ev,
-                                 sup.robot_model(rid).direction[ev], src, dst))
-            moving.append(ev)
-            if not self.exempt(dst):
-                held[dst] = rid
-            if not projected_ok:
-                break
-        return chosen
+        return self.rule.propose(ready)
 
-    def _projected(self) -> dict[int, int]:
-        """Every robot's state once the moves under way have fired (they commute)."""
-        after = dict(self.state)
-        for p in self.outstanding():
-            after[p.robot] = self.sup.robot_model(p.robot).automaton.delta[after[p.robot]][p.event]
-        return after
+    def wake(self, rid: int) -> None:
+        """Robot ``rid`` can take permits again (it said hello): ask about it."""
+        self.rule.wake(rid)
 
-    def _candidate(self, ev: int, ready: set[int], chosen: list[Permit],
-                   held: dict[int, int]) -> tuple[int, int, int, int] | None:
-        """(robot, next state, from, to) when rules 2 and 3 let event ``ev`` go."""
-        rid = self.sup.robot_of(ev)
-        if (rid is None or rid not in ready or self.slots[rid].outstanding is not None
-                or any(p.robot == rid for p in chosen)):
-            return None
-        rm = self.sup.robot_model(rid)
-        t = rm.automaton.delta[self.state[rid]].get(ev)
-        if t is None:
-            return None
-        src, dst = rm.cells[self.state[rid]], rm.cells[t]
-        return (rid, t, src, dst) if self._free(rid, dst, held) else None
-
-    def _free(self, rid: int, cell: int, held: dict[int, int]) -> bool:
+    def free(self, rid: int, cell: int, taken: Mapping[int, int] = {}) -> bool:
+        """Rule 3: robot ``rid`` may be permitted into ``cell`` (``taken``: cells
+        of permits chosen but not yet issued)."""
         if self.exempt(cell):
             return True
         if cell in self.sup.obstacles:
             return False
-        other = held.get(cell)
-        return other is None or other == rid or not self.sup.mutex.clash(rid, other, cell)
+        for other in (self.holders.get(cell), taken.get(cell)):
+            if other is not None and other != rid and self.sup.mutex.clash(rid, other, cell):
+                return False
+        return True
 
-    def _ordered(self, enabled: Iterable[int]) -> list[int]:
-        def left(lab: int) -> int:
-            rid = self.sup.robot_of(lab)
-            if rid is None:
-                return 0
-            a = self.sup.robot_model(rid).automaton
-            return moves_to_marker(a.delta, a.marked)[self.state[rid]]
-        return self.policy.order(list(enabled), left)
+    def permit(self, rid: int, event: int, src: int, dst: int) -> Permit:
+        """The next permit of robot ``rid`` for ``event``."""
+        return Permit(rid, self.slots[rid].issued + 1, event,
+                      self.sup.robot_model(rid).direction[event], src, dst)
 
     def outcome(self) -> str | None:
         """"delivered", "blocked", or None while the run goes on."""
-        if self.outstanding() or self.changes_due():
+        if self.moving or self.changes_due():
             return None
         if self.delivered() or not self.state:
             return None if self.changes.pending else "delivered"
-        d = self.sup.decide(self.global_state())
-        if d.enabled:
+        why = self.rule.blocked()
+        if why is None:
             return None
-        self.last_reason = d.reason
+        self.last_reason = why
         return "blocked"
 
     # -- reports: check (before logging), apply (after) ---------------------------
@@ -301,14 +288,21 @@ class Fleet:
         slot = self.slots[rid]
         p = slot.outstanding
         assert p is not None and p.seq == seq
-        self.state[rid] = self.sup.robot_model(rid).automaton.delta[self.state[rid]][p.event]
+        automaton = self.sup.robot_model(rid).automaton
+        self.state[rid] = t = automaton.delta[self.state[rid]][p.event]
         slot.outstanding = None
+        del self.moving[rid]
+        self._release(p.src, rid)
+        if t in automaton.marked:
+            self.undelivered.discard(rid)
+        self.version += 1
         slot.finished = seq
         slot.acked = max(slot.acked, seq)
         slot.heading = p.direction
         slot.cell = p.dst
         slot.history.append(p.event)
         self.fired += 1
+        self.rule.fired(p)
         if rid in self.replan_after_move:
             self.replan_after_move.discard(rid)
             self._replan(self.changes.blocked, keep=set(self.state) - {rid})
@@ -329,8 +323,12 @@ class Fleet:
         p = slot.outstanding
         assert p is not None and p.seq == seq
         slot.outstanding = None
+        del self.moving[rid]
         slot.finished = seq
         if reason in RETRY_FAULTS:
+            if p.dst != p.src:
+                self._release(p.dst, rid)
+            self.rule.refused(p)
             return "retry"
         cells = (p.src,) if reason in REFUSED_FAULTS else (p.src, p.dst)
         self.remove(rid, cells)
@@ -341,6 +339,9 @@ class Fleet:
         assert p.seq == slot.issued + 1 and slot.outstanding is None
         slot.issued = p.seq
         slot.outstanding = p
+        self.moving[p.robot] = p
+        self._hold(p.dst, p.robot)
+        self.rule.issued(p)
 
     def remove(self, rid: int, cells: Iterable[int] | None = None) -> None:
         """Take ``rid`` out of the run; ``cells`` (default: the cells it holds) become obstacles."""
@@ -352,11 +353,12 @@ class Fleet:
             cells = [self.cell(rid)] + ([slot.outstanding.dst] if slot.outstanding else [])
         slot.cell = self.cell(rid)
         slot.outstanding = None
+        self.moving.pop(rid, None)
         slot.status = "removed"
         del self.state[rid]
         self.sup.remove_robot(rid)
         self.replan_after_move.discard(rid)
-        moving = {p.robot for p in self.outstanding()}
+        moving = set(self.moving)
         self._replan({c for c in cells if not self.exempt(c)}, keep=moving)
         self.replan_after_move |= moving
 
@@ -366,6 +368,8 @@ class Fleet:
         is kept: its permit's event must still fire in its model."""
         q = self.changes.block(cells, self.global_state(), keep)
         self.state = dict(zip(self.sup.robot_ids, q))
+        self._reindex()
+        self.rule.reset()
 
     def apply_changes(self) -> tuple[str, ...]:
         """Apply the spec's changes that are due (or the next one when all are delivered)."""
@@ -381,6 +385,8 @@ class Fleet:
                 slot.status = "active"
             elif rid not in self.state and slot.status == "active":
                 slot.status = "removed"
+        self._reindex()
+        self.rule.reset()
         return what
 
     # -- views ------------------------------------------------------------------

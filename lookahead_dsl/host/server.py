@@ -70,10 +70,24 @@ class Stats:
     """What the server counts while it runs (the CLI prints them at the end)."""
 
     latencies: list[float] = field(default_factory=list)  # seconds per decision after an event
+    supervisor: list[float] = field(default_factory=list)  # of which in the supervisor, per decision
+    handling: list[float] = field(default_factory=list)  # seconds per done: check, log, apply, decide
+    to_permit: list[float] = field(default_factory=list)  # seconds from a done to a permit it let go
+    moving: list[int] = field(default_factory=list)  # permits under way after each decision
     rejected: int = 0  # messages and connections rejected, logged or summed up
     connections: int = 0
     refused_busy: int = 0  # connections closed to make room ("server busy")
     syncs: int = 0  # commits that synced the log (set when the run ends)
+
+
+class Ready:
+    """The robots connected and not silent, asked one at a time (no set is built)."""
+
+    def __init__(self, sessions: dict[int, Session], silent: set[int]) -> None:
+        self.sessions, self.silent = sessions, silent
+
+    def __contains__(self, rid: object) -> bool:
+        return rid in self.sessions and rid not in self.silent
 
 
 class PermitServer:
@@ -340,6 +354,7 @@ class PermitServer:
         self.anonymous.pop(s, None)
         self._received(s)
         self.silent.discard(rid)
+        fleet.wake(rid)
         self._send(s.link, protocol.welcome(rid, slot.issued, fleet.cell(rid), slot.heading, slot.finished))
         self._send(s.link, protocol.resume(slot.issued))
         p = slot.outstanding
@@ -365,6 +380,7 @@ class PermitServer:
         self.fleet.apply_ack(rid, seq)
 
     def _done(self, s: Session, rid: int, seq: int, cell: int) -> None:
+        t0 = time.perf_counter()
         why = self.fleet.check_done(rid, seq, cell)
         if why:
             self._reject(s, why, fatal=False)
@@ -374,7 +390,8 @@ class PermitServer:
         self._log(Record.make("done", robot=rid, seq=seq, cell=cell, event=p.event,
                               count=self.fleet.fired + 1))
         self.fleet.apply_done(rid, seq)
-        self._dispatch(rid)
+        self._dispatch(rid, t0)
+        self.stats.handling.append(time.perf_counter() - t0)
 
     def _fault(self, s: Session, rid: int, seq: int, reason: str) -> None:
         why = self.fleet.check_fault(rid, seq)
@@ -415,15 +432,18 @@ class PermitServer:
 
     # -- decisions --------------------------------------------------------------------
 
-    def ready(self) -> set[int]:
-        return {rid for rid in self.sessions if rid not in self.silent}
+    def ready(self) -> "Ready":
+        """The robots that may be sent a permit: connected and not silent."""
+        return Ready(self.sessions, self.silent)
 
-    def _dispatch(self, after: int | None) -> None:
-        """Apply due changes, send every permit that may go now, detect the end."""
+    def _dispatch(self, after: int | None, received: float | None = None) -> None:
+        """Apply due changes, send every permit that may go now, detect the end.
+        ``after``: the robot whose ``done`` (read at ``received``) led here."""
         if self.outcome is not None:
             return
         t0 = time.perf_counter()
         fleet = self.fleet
+        in_supervisor = fleet.rule.supervisor_seconds
         for _ in range(len(fleet.changes.todo) + 1):
             if not fleet.change_ready():
                 break
@@ -437,17 +457,27 @@ class PermitServer:
                 if slot.status == "removed":
                     self._cut_off(rid, "robot removed from the run")
         for p in fleet.propose(self.ready()):
-            self._send_permit(p)
+            self._send_permit(p, received)
         if after is not None:
             self.stats.latencies.append(time.perf_counter() - t0)
+            self.stats.supervisor.append(fleet.rule.supervisor_seconds - in_supervisor)
+            self.stats.moving.append(len(fleet.moving))
         outcome = fleet.outcome()
         if outcome is not None:
             self._finish(outcome)
 
-    def _send_permit(self, p: Permit) -> None:
+    def _send_permit(self, p: Permit, received: float | None) -> None:
         self._log(p.record())
         self.fleet.issue(p)
-        self._send(self.sessions[p.robot].link, p.message())
+        link, msg = self.sessions[p.robot].link, p.message()
+        if received is None:
+            self._send(link, msg)
+            return
+
+        def send() -> None:
+            link.send(msg)
+            self.stats.to_permit.append(time.perf_counter() - received)
+        self.outbox.later(send)
 
     # -- heartbeats and silence -------------------------------------------------------
 

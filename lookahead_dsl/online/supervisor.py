@@ -74,6 +74,8 @@ class OnlineSupervisor:
         self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
         self._unc: frozenset[int] | None = None
+        self._owner: dict[int, int] | None = None  # event -> robot, built when first asked
+        self._pair_groups: tuple[Decision, dict[int, GroupSupervisor]] | None = None
         for rm in _as_models(model, robot_models):
             self._install(rm)
 
@@ -92,6 +94,7 @@ class OnlineSupervisor:
         self.guard.install(rm)
         self._sups.clear()
         self._unc = None
+        self._owner = None
 
     def replace_robot(self, rm: Any) -> None:
         """Add a robot model, or replace the one with the same robot id."""
@@ -103,6 +106,7 @@ class OnlineSupervisor:
         self.guard.remove(rid)
         self._sups.clear()
         self._unc = None
+        self._owner = None
 
     def set_obstacles(self, cells: Iterable[int]) -> None:
         """Cells no robot may enter (failed robots left standing, blocked cells)."""
@@ -161,10 +165,9 @@ class OnlineSupervisor:
         return all(s in self._models[r].automaton.marked for r, s in zip(self.robot_ids, state))
 
     def robot_of(self, label: int) -> int | None:
-        for r in self.robot_ids:
-            if label in self._models[r].automaton.events:
-                return r
-        return None
+        if self._owner is None:
+            self._owner = {lab: r for r in self.robot_ids for lab in self._models[r].automaton.events}
+        return self._owner.get(label)
 
     # -- decisions ------------------------------------------------------------
 
@@ -295,13 +298,25 @@ class OnlineSupervisor:
         ra, rb = self.robot_of(a), self.robot_of(b)
         if ra is None or rb is None or ra == rb:
             return False
-        ga = [g for g in decision.supervisors if a in g.enabled and g.after(a) is not None]
-        gb = [g for g in decision.supervisors if b in g.enabled and g.after(b) is not None]
-        if not ga or not gb:
+        groups = self._groups_of(decision)
+        ga, gb = groups.get(a), groups.get(b)
+        if ga is None or gb is None:
             return False
-        if ga[0] is not gb[0]:
+        if ga is not gb:
             return True  # independent groups: the moves commute
-        return ga[0].both_orders(a, b)
+        return ga.both_orders(a, b)
+
+    def _groups_of(self, decision: Decision) -> dict[int, GroupSupervisor]:
+        """Event -> the first group supervisor of ``decision`` in which it is
+        enabled and possible (kept for the last decision asked about)."""
+        if self._pair_groups is None or self._pair_groups[0] is not decision:
+            groups: dict[int, GroupSupervisor] = {}
+            for g in decision.supervisors:
+                for lab in g.enabled:
+                    if lab not in groups and g.after(lab) is not None:
+                        groups[lab] = g
+            self._pair_groups = (decision, groups)
+        return self._pair_groups[1]
 
 
 def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
