@@ -197,6 +197,12 @@ TCT_READERS = [
     ["condat", "{tmp}/OUT.TXT", "{good}", "{bad}"],
     ["selfloop", "{out}", "{bad}", "11"],
     ["allevents", "{out}", "{bad}"],
+    ["project", "{out}", "{bad}", "11"],
+    ["minstate", "{out}", "{bad}"],
+    ["complement", "{out}", "{bad}", "11"],
+    ["supnorm", "{out}", "{good}", "{bad}", "11"],
+    ["supreduce", "{out}", "{good}", "{bad}", "{tmp}/D.TXT"],
+    ["natobs", "{out}", "{tmp}/EXT.ADS", "{bad}", "11"],
 ]
 
 
@@ -211,8 +217,9 @@ def test_bad_ads_section(case, tmp_path):
 
 @pytest.mark.parametrize("argv", TCT_READERS, ids=[a[0] for a in TCT_READERS])
 @pytest.mark.parametrize("bad", ["missing", "folder", "binary"])
-def test_every_tct_procedure_reports_a_bad_input(argv, bad, tmp_path):
-    path = tmp_path / "BAD.ADS"
+@pytest.mark.parametrize("suffix", [".ADS", ".gen"])
+def test_every_tct_procedure_reports_a_bad_input(argv, bad, suffix, tmp_path):
+    path = tmp_path / f"BAD{suffix}"
     if bad == "folder":
         path.mkdir()
     elif bad == "binary":
@@ -332,12 +339,12 @@ MAP = MOVINGAI / "warehouse-10-20-10-2-1.map"
 SCEN = MOVINGAI / "warehouse-10-20-10-2-1-random-1.scen"
 # name -> (contents or None for "does not exist" or "dir" for a folder, code as map, as scen, positioned)
 BAD_MOVINGAI = {
-    "missing": (None, "E930", "E930", False),
-    "folder": ("dir", "E930", "E930", False),
-    "binary": (bytes(range(256)) * 4, "E930", "E930", True),
-    "latin1": ("type octile caf\xe9\n".encode("latin-1"), "E930", "E930", True),
-    "controls": (b"type octile\nheight 1\nwidth 3\nmap\n\x00\x1b[\n", "E932", "E933", True),
-    "scen-fields": (b"version 1\n0\tm.map\t161\x1b[2J\n", "E931", "E934", True),
+    "missing": (None, "E940", "E940", False),
+    "folder": ("dir", "E940", "E940", False),
+    "binary": (bytes(range(256)) * 4, "E940", "E940", True),
+    "latin1": ("type octile caf\xe9\n".encode("latin-1"), "E940", "E940", True),
+    "controls": (b"type octile\nheight 1\nwidth 3\nmap\n\x00\x1b[\n", "E942", "E943", True),
+    "scen-fields": (b"version 1\n0\tm.map\t161\x1b[2J\n", "E941", "E944", True),
 }
 
 
@@ -366,7 +373,7 @@ def test_import_in_a_real_process_prints_no_traceback(tmp_path):
     binary.write_bytes(bytes(range(256)) * 4)
     done = run_cli("import", "movingai", binary, SCEN, timeout=60)
     assert "Traceback" not in done.stderr
-    assert done.returncode == 1 and "error[E930]" in done.stderr, done.stderr
+    assert done.returncode == 1 and "error[E940]" in done.stderr, done.stderr
 
 
 def test_every_command_has_cases():

@@ -34,7 +34,7 @@ def _users() -> dict[str, set[str]]:
 
 def test_every_code_in_the_source_is_in_the_catalogue():
     users = _users()
-    assert {"semantics", "warehouse", "codegen", "host", "export"} <= {s for st in users.values() for s in st}
+    assert {"semantics", "warehouse", "codegen", "host", "formats"} <= {s for st in users.values() for s in st}
     assert not set(users) - set(CODES), sorted(set(users) - set(CODES))
 
 

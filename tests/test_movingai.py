@@ -249,15 +249,15 @@ HEADER = "type octile\nheight 2\nwidth 3\nmap\n"
 
 
 @pytest.mark.parametrize("text, code, line, col, words", [
-    ("type hex\nheight 2\nwidth 3\nmap\n...\n...\n", "E931", 1, 1, "expected `type octile`"),
-    ("type octile\nheight two\nwidth 3\nmap\n...\n...\n", "E931", 2, 8, "not a whole number"),
-    ("type octile\nwidth 3\nwidth 3\nmap\n...\n...\n", "E931", 3, 1, "expected `height N`"),
-    ("type octile\nheight 2\nwidth 3\nmaps\n...\n...\n", "E931", 4, 1, "expected `map`"),
-    ("type octile\nheight 5000\nwidth 5000\nmap\n", "E931", 2, 1, "larger than"),
-    (HEADER + "...\n.x.\n", "E932", 6, 2, "unknown map character `x`"),
-    (HEADER + "...\n....\n", "E932", 6, 4, "has 4 characters"),
-    (HEADER + "...\n", "E932", 5, 1, "has 1 rows"),
-    (HEADER + "...\n...\nmore\n", "E932", 7, 1, "text after the last row"),
+    ("type hex\nheight 2\nwidth 3\nmap\n...\n...\n", "E941", 1, 1, "expected `type octile`"),
+    ("type octile\nheight two\nwidth 3\nmap\n...\n...\n", "E941", 2, 8, "not a whole number"),
+    ("type octile\nwidth 3\nwidth 3\nmap\n...\n...\n", "E941", 3, 1, "expected `height N`"),
+    ("type octile\nheight 2\nwidth 3\nmaps\n...\n...\n", "E941", 4, 1, "expected `map`"),
+    ("type octile\nheight 5000\nwidth 5000\nmap\n", "E941", 2, 1, "larger than"),
+    (HEADER + "...\n.x.\n", "E942", 6, 2, "unknown map character `x`"),
+    (HEADER + "...\n....\n", "E942", 6, 4, "has 4 characters"),
+    (HEADER + "...\n", "E942", 5, 1, "has 1 rows"),
+    (HEADER + "...\n...\nmore\n", "E942", 7, 1, "text after the last row"),
 ])
 def test_bad_maps_are_positioned_diagnostics(text, code, line, col, words):
     with pytest.raises(DiagnosticError) as err:
@@ -271,13 +271,13 @@ GRID = parse_map(HEADER + "..@\n...\n", "tiny.map")
 
 
 @pytest.mark.parametrize("text, code, line, col, words", [
-    ("version one\n", "E933", 1, 1, "expected `version 1`"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\n", "E934", 2, 1, "9 tab-separated fields, this one 7"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\tz\t2\t1\t3\n", "E934", 2, 18, "start y `z`"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\t1\tlong\n", "E934", 2, 24, "optimal length `long`"),
-    ("version 1\n0\ttiny.map\t4\t2\t0\t0\t2\t1\t3\n", "E935", 2, 12, "map width 4"),
-    ("version 1\n0\ttiny.map\t3\t2\t2\t0\t0\t1\t3\n", "E935", 2, 16, "the start (2, 0) is an obstacle"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t3\t1\t3\n", "E935", 2, 20, "the goal (3, 1) is outside the map"),
+    ("version one\n", "E943", 1, 1, "expected `version 1`"),
+    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\n", "E944", 2, 1, "9 tab-separated fields, this one 7"),
+    ("version 1\n0\ttiny.map\t3\t2\t0\tz\t2\t1\t3\n", "E944", 2, 18, "start y `z`"),
+    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\t1\tlong\n", "E944", 2, 24, "optimal length `long`"),
+    ("version 1\n0\ttiny.map\t4\t2\t0\t0\t2\t1\t3\n", "E945", 2, 12, "map width 4"),
+    ("version 1\n0\ttiny.map\t3\t2\t2\t0\t0\t1\t3\n", "E945", 2, 16, "the start (2, 0) is an obstacle"),
+    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t3\t1\t3\n", "E945", 2, 20, "the goal (3, 1) is outside the map"),
 ])
 def test_bad_scenarios_are_positioned_diagnostics(text, code, line, col, words):
     with pytest.raises(DiagnosticError) as err:
@@ -313,7 +313,7 @@ def test_files_are_read_bounded(tmp_path):
     with pytest.raises(DiagnosticError) as err:
         read_map(str(binary))
     d = err.value.diagnostics[0]
-    assert (d.code, d.span.line, d.span.col) == ("E930", 3, 1) and "not text" in d.message
+    assert (d.code, d.span.line, d.span.col) == ("E940", 3, 1) and "not text" in d.message
 
 
 def test_crlf_and_free_letters_are_read():
@@ -371,19 +371,19 @@ def test_options_that_do_not_fit_are_usage_errors(args, words):
 def test_swapped_and_bad_files_are_diagnostics(tmp_path):
     done = _import(str(SCEN), str(MAP))
     assert done.returncode == 1 and "Traceback" not in done.stderr
-    assert f"{SCEN}:1:1: error[E931]" in done.stderr and "give the .map file first" in done.stderr
+    assert f"{SCEN}:1:1: error[E941]" in done.stderr and "give the .map file first" in done.stderr
     bad = tmp_path / "bad.scen"
     bad.write_text("version 1\n0\tw.map\t161\t63\t0\t0\t5\t5\t3\n")
     done = _import(str(MAP), str(bad))
-    assert done.returncode == 1 and f"{bad}:2:16: error[E935]: the start (0, 0) is an obstacle" in done.stderr
+    assert done.returncode == 1 and f"{bad}:2:16: error[E945]: the start (0, 0) is an obstacle" in done.stderr
     assert "   2 | 0\tw.map" not in done.stderr and "^~~" in done.stderr
     binary = tmp_path / "bin.map"
     binary.write_bytes(bytes(range(256)) * 4)
     done = _import(str(binary), str(SCEN))
-    assert done.returncode == 1 and "error[E93" in done.stderr and "Traceback" not in done.stderr
+    assert done.returncode == 1 and "error[E94" in done.stderr and "Traceback" not in done.stderr
     assert not re.search(r"[\x00-\x08\x0b-\x1f\x7f]", done.stderr)
     done = _import(str(tmp_path), str(SCEN))
-    assert done.returncode == 1 and "error[E930]" in done.stderr and "not a regular file" in done.stderr
+    assert done.returncode == 1 and "error[E940]" in done.stderr and "not a regular file" in done.stderr
 
 
 # --- the spec text read back by the language ----------------------------------

@@ -12,8 +12,10 @@ raised by its own stages only and that every code is raised somewhere.
 - ``warehouse`` (the robot models and the plant): E45x, W40x;
 - ``firmware`` (codegen/): E80x;
 - ``host`` (host/ and ``lookahead serve``): E85x;
-- ``files`` (export/, importers/ and the command line's readers and
-  writers): E9xx, W9xx (E93x the MovingAI reader).
+- ``files`` (formats/, export/, importers/ and the command line's readers
+  and writers): E90x TCT ADS, E919 the command line's event lists, E92x
+  libFAUDES ``.gen``, E93x control data, E94x MovingAI maps and scenarios;
+  W9xx.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ STAGES: dict[Family, frozenset[str]] = {
     "warehouse": frozenset({"warehouse"}),
     "firmware": frozenset({"codegen"}),
     "host": frozenset({"host", "cli"}),
-    "files": frozenset({"export", "cli", "importers"}),
+    "files": frozenset({"formats", "export", "cli", "importers"}),
 }
 
 LANGUAGE: dict[str, str] = {
@@ -57,6 +59,7 @@ LANGUAGE: dict[str, str] = {
     "E114": "used before it is defined",
     "E115": "includes nested too deep",
     "E116": "list too large",
+    "E117": "automaton file cannot be loaded",
     # robots
     "E201": "unknown robot",
     "E202": "duplicate robot",
@@ -107,6 +110,8 @@ LANGUAGE: dict[str, str] = {
     "W004": "no mutual-exclusion rule",
     "W005": "controllability against TCT parity",
     "W006": "seed without random choice",
+    "W007": "supcon spec lacks plant events",
+    "W008": "supcon input not trim",
 }
 WAREHOUSE: dict[str, str] = {
     "E451": "no warehouse to build robot models for",
@@ -145,14 +150,24 @@ FILES: dict[str, str] = {
     "E912": "trace nested too deep",
     "E913": "bad trace field",
     "E914": "trace of another spec",
+    "E919": "unknown event in an event list",
+    "E921": "malformed .gen file",
+    "E922": "unknown or repeated state or event in a .gen file",
+    "E923": "nondeterministic .gen file",
+    "E924": "two .gen events with one number",
+    "E925": "too many states in a .gen file",
+    "E931": "malformed control data",
+    "E932": "control data of another supervisor",
     # MovingAI maps and scenarios (importers/)
-    "E930": "cannot read a MovingAI file",
-    "E931": "bad map header",
-    "E932": "bad map row",
-    "E933": "bad scenario header",
-    "E934": "bad scenario line",
-    "E935": "scenario does not fit the map",
+    "E940": "cannot read a MovingAI file",
+    "E941": "bad map header",
+    "E942": "bad map row",
+    "E943": "bad scenario header",
+    "E944": "bad scenario line",
+    "E945": "scenario does not fit the map",
     "W901": "events renumbered for TCT",
+    "W902": "supcon spec lacks plant events",
+    "W903": "supcon input not trim",
 }
 FAMILIES: dict[Family, dict[str, str]] = {
     "language": LANGUAGE, "warehouse": WAREHOUSE, "firmware": FIRMWARE, "host": HOST, "files": FILES,

@@ -1,7 +1,7 @@
 """Other formats read into a warehouse model: the MovingAI grid benchmarks.
 
 :func:`read_map` and :func:`read_scenario` read ``.map`` and ``.scen`` files
-(bounded, with positioned diagnostics E930-E935); :func:`movingai_model`
+(bounded, with positioned diagnostics E940-E945); :func:`movingai_model`
 makes the model, :func:`movingai_spec` its ``.des`` text.
 """
 
