@@ -201,9 +201,15 @@ def warn_open_robots(model: Model, where: str) -> None:
 
 def summary(result: ServeResult) -> str:
     """The last line: the outcome and the server's figures."""
+    from ..host.run import percentile
+
     med, mx = result.latency()
     text = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
-            f"median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+            f"median {med * 1000:.2f} ms, p99 {result.latency_p99() * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+    own = result.host_share()
+    if own:
+        text += (f" (outside the supervisor: p99 {percentile(own, 0.99) * 1000:.2f} ms, "
+                 f"max {max(own) * 1000:.2f} ms)")
     if result.removed:
         text += f"; removed robots {', '.join(map(str, result.removed))}"
     st = result.stats

@@ -10,6 +10,7 @@ the run replayed so far) and refuses a damaged one naming the line.
 from __future__ import annotations
 
 import asyncio
+import math
 from dataclasses import dataclass, field
 from pathlib import Path, PurePath
 from statistics import median
@@ -38,6 +39,25 @@ class ServeResult:
         """(median, max) decision seconds after an event; (0, 0) when none."""
         xs = self.stats.latencies
         return (median(xs), max(xs)) if xs else (0.0, 0.0)
+
+    def latency_p99(self) -> float:
+        """The 99th percentile of the decision seconds after an event (nearest
+        rank); 0 when none."""
+        return percentile(self.stats.latencies, 0.99)
+
+    def host_share(self) -> list[float]:
+        """The decision seconds after each event spent outside the supervisor:
+        what the host itself adds (checks, the log, choosing whom to tell)."""
+        st = self.stats
+        return [max(0.0, a - b) for a, b in zip(st.latencies, st.supervisor)]
+
+
+def percentile(xs: list[float], q: float) -> float:
+    """The ``q`` quantile of ``xs`` by nearest rank (0 for no values)."""
+    if not xs:
+        return 0.0
+    ordered = sorted(xs)
+    return ordered[min(len(ordered) - 1, max(0, math.ceil(q * len(ordered)) - 1))]
 
 
 def start_record(model: Model, fleet: Fleet) -> Record:

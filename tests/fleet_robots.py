@@ -1,0 +1,116 @@
+"""Many simulated robots in one asyncio loop, speaking docs/protocol.md over loopback TCP.
+
+Unlike :class:`host_clients.SimRobot` (one task polling its socket per robot),
+a :class:`SimFleet` costs nothing while a robot waits: each connection has one
+reader task blocked on its socket, a move is a timer (``loop.call_later``)
+that reports ``done`` after ``move_s``, and one task sends the heartbeats of
+every robot that has sent nothing for a period.  So a thousand robots fit in
+one process beside the host on a small machine.
+
+Each robot connects, says ``hello``, acknowledges a permit and reports it
+``done`` at its ``to`` after ``move_s``; a permit it has already accepted is
+acknowledged again, never run twice.  What each robot saw is kept in
+:class:`RobotState` (its moves, and the ``error`` that ended its connection).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import resource
+from dataclasses import dataclass, field
+
+
+def raise_descriptor_limit(needed: int) -> int:
+    """Raise this process's soft limit of open files towards ``needed`` (up to the
+    hard limit; children inherit it); returns the soft limit now in force."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    want = needed if hard == resource.RLIM_INFINITY else min(needed, hard)
+    if soft != resource.RLIM_INFINITY and soft < want:
+        resource.setrlimit(resource.RLIMIT_NOFILE, (want, hard))
+        soft = want
+    return soft
+
+
+@dataclass
+class RobotState:
+    robot: int
+    cell: int = 0
+    heading: str = "south"
+    last_seq: int = 0
+    moves: list = field(default_factory=list)  # (seq, from, to)
+    error: str | None = None
+    delivered: bool = False
+    writer: asyncio.StreamWriter | None = None
+    last_tx: float = 0.0
+
+
+class SimFleet:
+    """``robots`` simulated robots for the host at ``port`` (see the module docstring)."""
+
+    def __init__(self, robots: list[int], port: int, delivery: int, move_s: float = 0.05,
+                 heartbeat: float = 1.0, host: str = "127.0.0.1") -> None:
+        self.robots = {r: RobotState(r) for r in robots}
+        self.port, self.host, self.delivery = port, host, delivery
+        self.move_s, self.heartbeat = move_s, heartbeat
+        self.closed = asyncio.Event()
+
+    async def run(self, stop: asyncio.Event) -> None:
+        """Connect every robot and serve its permits until ``stop`` or every connection ends."""
+        readers = [asyncio.create_task(self._robot(s)) for s in self.robots.values()]
+        beats = asyncio.create_task(self._beat(stop))
+        done = asyncio.ensure_future(asyncio.gather(*readers, return_exceptions=True))
+        stopped = asyncio.create_task(stop.wait())
+        await asyncio.wait([done, stopped], return_when=asyncio.FIRST_COMPLETED)
+        beats.cancel()
+        for s in self.robots.values():
+            if s.writer is not None:
+                s.writer.close()
+        await done
+        stopped.cancel()
+
+    def _send(self, s: RobotState, msg: dict) -> None:
+        assert s.writer is not None
+        if not s.writer.is_closing():
+            s.writer.write((json.dumps(msg) + "\n").encode())
+            s.last_tx = asyncio.get_running_loop().time()
+
+    async def _robot(self, s: RobotState) -> None:
+        reader, s.writer = await asyncio.open_connection(self.host, self.port, limit=8192)
+        self._send(s, {"type": "hello", "robot": s.robot, "token": "", "cell": s.cell,
+                       "heading": s.heading, "last_seq": s.last_seq, "moving": False})
+        try:
+            async for line in reader:
+                msg = json.loads(line)
+                if msg["type"] == "error":
+                    s.error = msg["reason"]
+                    break
+                if msg["type"] == "permit":
+                    self._permit(s, msg)
+        except (ConnectionError, OSError):
+            s.error = s.error or "connection lost"
+        finally:
+            s.writer.close()
+
+    def _permit(self, s: RobotState, msg: dict) -> None:
+        seq = msg["seq"]
+        self._send(s, {"type": "ack", "seq": seq})
+        if seq <= s.last_seq:
+            return
+        s.last_seq = seq
+        asyncio.get_running_loop().call_later(self.move_s, self._arrive, s, msg)
+
+    def _arrive(self, s: RobotState, msg: dict) -> None:
+        s.cell, s.heading = msg["to"], msg["dir"]
+        s.moves.append((msg["seq"], msg["from"], msg["to"]))
+        s.delivered = s.cell == self.delivery
+        self._send(s, {"type": "done", "seq": msg["seq"], "cell": s.cell})
+
+    async def _beat(self, stop: asyncio.Event) -> None:
+        loop = asyncio.get_running_loop()
+        while not stop.is_set():
+            await asyncio.sleep(self.heartbeat / 4)
+            now = loop.time()
+            for s in self.robots.values():
+                if s.writer is not None and now - s.last_tx >= self.heartbeat / 2:
+                    self._send(s, {"type": "heartbeat"})
