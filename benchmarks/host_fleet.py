@@ -26,40 +26,21 @@ from __future__ import annotations
 import argparse
 import asyncio
 import os
-import re
 import sys
 import tempfile
-import time
-from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from fleet_log_check import LogCheck, check_log  # noqa: E402
-from fleet_robots import SimFleet, raise_descriptor_limit  # noqa: E402
+from fleet_robots import FleetRun, serve_fleet  # noqa: E402
 from lookahead_dsl import api  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
 MAP = DATA / "warehouse-10-20-10-2-1.map"
 SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
 MOVE_BUDGET = 1.5  # seconds per move of a real robot; the decision budget is this / n
-_SUMMARY = re.compile(r"^(\w+): (\d+) events fired; decision latency median ([\d.]+) ms, "
-                      r"p99 ([\d.]+) ms, max ([\d.]+) ms(?: \(outside the supervisor: "
-                      r"p99 ([\d.]+) ms, max ([\d.]+) ms\))?")
-
-
-@dataclass
-class Outcome:
-    robots: int
-    summary: str
-    figures: tuple[float, ...]  # p50, p99, max, host p99, host max (ms)
-    log: LogCheck
-    delivered: int
-    setup_s: float
-    wall_s: float
-    peak_rss: int  # bytes
 
 
 def import_spec(robots: int, crop, out: Path):
@@ -71,59 +52,15 @@ def import_spec(robots: int, crop, out: Path):
     return done.model
 
 
-def peak_rss(pid: int) -> int | None:
-    """The peak resident size of process ``pid`` so far (Linux), or None."""
-    try:
-        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) * 1024
-    except OSError:
-        return None
-    return None
-
-
 async def one_run(robots: int, crop, move_s: float, heartbeat: float, timeout: float, tmp: Path,
-                  profile: Path | None = None) -> Outcome:
+                  profile: Path | None = None) -> FleetRun:
     spec, log = tmp / f"fleet-{robots}.des", tmp / f"fleet-{robots}.jsonl"
     model = import_spec(robots, crop, spec)
-    wh = model.warehouse
-    ids = [r.id for r in model.robots]
-    raise_descriptor_limit(2 * len(ids) + 256)
-    t0 = time.perf_counter()
-    proc = await asyncio.create_subprocess_exec(
-        sys.executable, *(("-m", "cProfile", "-o", str(profile / f"serve-{robots}.prof")) if profile else ()),
-        "-m", "lookahead_dsl", "serve", str(spec), "--port", "0", "--log", str(log),
-        "--quiet", "--heartbeat", str(heartbeat), stdout=asyncio.subprocess.PIPE,
-        stderr=asyncio.subprocess.DEVNULL, cwd=tmp)
-    assert proc.stdout is not None
-    first = (await proc.stdout.readline()).decode()
-    port = int(re.search(r":(\d+) \(", first).group(1))  # type: ignore[union-attr]
-    setup = time.perf_counter() - t0
-    stop = asyncio.Event()
-    sim = SimFleet(ids, port, wh.delivery_cell, move_s=move_s, heartbeat=heartbeat)
-    robots_task = asyncio.create_task(sim.run(stop))
-    rss = 0
-    t1 = time.perf_counter()
-    rest = asyncio.create_task(proc.stdout.read())
-    while not rest.done() and time.perf_counter() - t1 < timeout:
-        rss = max(rss, peak_rss(proc.pid) or 0)
-        await asyncio.wait([rest], timeout=0.2)
-    if not rest.done():
-        proc.kill()
-    out = (await rest).decode()
-    wall = time.perf_counter() - t1
-    await proc.wait()
-    stop.set()
-    await robots_task
-    summary = out.strip().splitlines()[-1] if out.strip() else f"timed out after {timeout:.0f} s"
-    m = _SUMMARY.match(summary)
-    figures = tuple(float(g) for g in m.groups()[2:] if g is not None) if m else ()
-    checked = check_log(log, wh.cols, wh.waiting, wh.delivery_cell)
-    delivered = sum(1 for s in sim.robots.values() if s.delivered)
-    return Outcome(len(ids), summary, figures, checked, delivered, setup, wall, rss)
+    prof = profile / f"serve-{robots}.prof" if profile else None
+    return await serve_fleet(spec, model, log, move_s, heartbeat, timeout, prof)
 
 
-def show(o: Outcome, move_s: float) -> None:
+def show(o: FleetRun, move_s: float) -> None:
     budget = MOVE_BUDGET / o.robots * 1000
     c = o.log
     print(f"n = {o.robots}: {o.summary.split(';')[0]}; {o.delivered} of {o.robots} robots delivered "

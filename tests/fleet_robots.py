@@ -5,7 +5,8 @@ a :class:`SimFleet` costs nothing while a robot waits: each connection has one
 reader task blocked on its socket, a move is a timer (``loop.call_later``)
 that reports ``done`` after ``move_s``, and one task sends the heartbeats of
 every robot that has sent nothing for a period.  So a thousand robots fit in
-one process beside the host on a small machine.
+one process beside the host on a small machine.  :func:`serve_fleet` runs
+`lookahead serve` as a child process with such a fleet and checks its log.
 
 Each robot connects, says ``hello``, acknowledges a permit and reports it
 ``done`` at its ``to`` after ``move_s``; a permit it has already accepted is
@@ -17,8 +18,14 @@ from __future__ import annotations
 
 import asyncio
 import json
+import re
 import resource
+import sys
+import time
 from dataclasses import dataclass, field
+from pathlib import Path
+
+from fleet_log_check import LogCheck, check_log
 
 
 def raise_descriptor_limit(needed: int) -> int:
@@ -114,3 +121,79 @@ class SimFleet:
             for s in self.robots.values():
                 if s.writer is not None and now - s.last_tx >= self.heartbeat / 2:
                     self._send(s, {"type": "heartbeat"})
+
+
+# -- a whole run: `lookahead serve` as a child process and a simulated fleet -----------
+
+SUMMARY = re.compile(r"^(\w+): (\d+) events fired; decision latency median ([\d.]+) ms, "
+                     r"p99 ([\d.]+) ms, max ([\d.]+) ms(?: \(outside the supervisor: "
+                     r"p99 ([\d.]+) ms, max ([\d.]+) ms\))?")
+
+
+@dataclass
+class FleetRun:
+    """What :func:`serve_fleet` saw: the server's last line and its figures, the
+    log checked (:mod:`fleet_log_check`), the robots that reached the delivery."""
+
+    robots: int
+    summary: str
+    figures: tuple[float, ...]  # ms: p50, p99, max, and outside the supervisor p99, max
+    log: LogCheck
+    delivered: int
+    setup_s: float  # from starting the server until it listens
+    wall_s: float  # from then until it exits
+    peak_rss: int  # bytes, the server's
+
+
+def peak_rss(pid: int) -> int | None:
+    """The peak resident size of process ``pid`` so far (Linux), or None."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        return None
+    return None
+
+
+async def serve_fleet(spec: Path, model, log: Path, move_s: float = 0.05, heartbeat: float = 1.0,
+                      timeout: float = 600.0, profile: Path | None = None) -> FleetRun:
+    """`lookahead serve SPEC` on loopback (port 0, logging to ``log``) with one simulated
+    robot per robot of ``model`` (its loaded spec), until the server exits or ``timeout``."""
+    wh = model.warehouse
+    ids = [r.id for r in model.robots]
+    raise_descriptor_limit(2 * len(ids) + 256)
+    t0 = time.perf_counter()
+    proc = await asyncio.create_subprocess_exec(
+        sys.executable, *(("-m", "cProfile", "-o", str(profile)) if profile else ()),
+        "-m", "lookahead_dsl", "serve", str(spec), "--port", "0", "--log", str(log),
+        "--quiet", "--heartbeat", str(heartbeat), stdout=asyncio.subprocess.PIPE,
+        stderr=asyncio.subprocess.DEVNULL, cwd=spec.parent)
+    assert proc.stdout is not None
+    first = (await proc.stdout.readline()).decode()
+    port = re.search(r":(\d+) \(", first)
+    if port is None:
+        await proc.wait()
+        raise RuntimeError(f"the server did not start: {first!r}")
+    setup = time.perf_counter() - t0
+    stop = asyncio.Event()
+    sim = SimFleet(ids, int(port.group(1)), wh.delivery_cell, move_s=move_s, heartbeat=heartbeat)
+    robots = asyncio.create_task(sim.run(stop))
+    rss, t1 = 0, time.perf_counter()
+    rest = asyncio.create_task(proc.stdout.read())
+    while not rest.done() and time.perf_counter() - t1 < timeout:
+        rss = max(rss, peak_rss(proc.pid) or 0)
+        await asyncio.wait([rest], timeout=0.2)
+    if not rest.done():
+        proc.kill()
+    out = (await rest).decode().strip()
+    wall = time.perf_counter() - t1
+    await proc.wait()
+    stop.set()
+    await robots
+    summary = out.splitlines()[-1] if out else f"stopped after {timeout:.0f} s"
+    m = SUMMARY.match(summary)
+    figures = tuple(float(g) for g in m.groups()[2:] if g is not None) if m else ()
+    checked = check_log(log, wh.cols, wh.waiting, wh.delivery_cell)
+    delivered = sum(1 for s in sim.robots.values() if s.delivered)
+    return FleetRun(len(ids), summary, figures, checked, delivered, setup, wall, rss)
