@@ -22,6 +22,8 @@ from ..semantics.model import Model
 from .blocking import Completion, describe_completion, explain_empty
 from .conflicts import MutexTable, conflict_groups
 from .guard import CompletionGuard
+from .local import LocalTable, Shapes
+from .modular import local_decision, local_pair_safe
 from .product import horizon_product, window_product
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
@@ -76,6 +78,8 @@ class OnlineSupervisor:
         self._unc: frozenset[int] | None = None
         self._owner: dict[int, int] | None = None  # event -> robot, built when first asked
         self._pair_groups: tuple[Decision, dict[int, GroupSupervisor]] | None = None
+        self._shapes = Shapes(self.settings.attitude)
+        self._tables: dict[int, LocalTable] = {}
         for rm in _as_models(model, robot_models):
             self._install(rm)
 
@@ -93,6 +97,7 @@ class OnlineSupervisor:
         self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells, self.mutex.cells_of)
         self.guard.install(rm)
         self._sups.clear()
+        self._tables.clear()
         self._unc = None
         self._owner = None
 
@@ -105,6 +110,7 @@ class OnlineSupervisor:
         del self._windows[rid]
         self.guard.remove(rid)
         self._sups.clear()
+        self._tables.clear()
         self._unc = None
         self._owner = None
 
@@ -113,6 +119,7 @@ class OnlineSupervisor:
         self.obstacles = frozenset(cells)
         self.guard.obstacles = self.obstacles
         self._sups.clear()
+        self._tables.clear()
 
     @property
     def uncontrollable(self) -> frozenset[int]:
@@ -120,6 +127,17 @@ class OnlineSupervisor:
         if self._unc is None:
             self._unc = frozenset(lab for rm in self._models.values() for lab in rm.automaton.uncontrollable)
         return self._unc
+
+    def local_table(self, n: int | None = None) -> LocalTable:
+        """The local supervisors of the ``local`` reading at lookahead ``n``
+        (kept from call to call: :meth:`LocalTable.sync` moves it to a state)."""
+        n = n or self.settings.n
+        table = self._tables.get(n)
+        if table is None:
+            unc = {r: rm.automaton.uncontrollable for r, rm in self._models.items()}
+            table = self._tables[n] = LocalTable(self.robot_ids, self._windows, unc, self.mutex,
+                                                 self.obstacles, self._shapes, n)
+        return table
 
     # -- states ---------------------------------------------------------------
 
@@ -205,6 +223,8 @@ class OnlineSupervisor:
 
     def _decide_at(self, state: tuple[int, ...], n: int) -> Decision:
         s = self.settings
+        if s.reading == "local":
+            return local_decision(self, state, n)
         windows = self.windows(state, n)
         ids = self.robot_ids
         split = s.decompose or (s.reading == "window" and s.factor)
@@ -293,6 +313,8 @@ class OnlineSupervisor:
         independent groups commute inside the product of their SUPs; a rescue
         move, which lies outside SUP(q), never passes.
         """
+        if self.settings.reading == "local":
+            return local_pair_safe(self, decision, a, b)  # the local reading's rule (.modular)
         if a not in decision.enabled or b not in decision.enabled:
             return False
         ra, rb = self.robot_of(a), self.robot_of(b)
