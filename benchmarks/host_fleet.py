@@ -36,6 +36,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from fleet_robots import FleetRun, serve_fleet  # noqa: E402
 from lookahead_dsl import api  # noqa: E402
+from lookahead_dsl.importers.movingai_warehouse import IMPORT_LOOKAHEAD, lookahead_line as spec_line  # noqa: E402
+from lookahead_dsl.semantics.model import Lookahead  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
 MAP = DATA / "warehouse-10-20-10-2-1.map"
@@ -43,19 +45,28 @@ SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
 MOVE_BUDGET = 1.5  # seconds per move of a real robot; the decision budget is this / n
 
 
-def import_spec(robots: int, crop, out: Path):
+def lookahead_line(reading: str) -> Lookahead:
+    """The importer's lookahead line, or the ``local`` reading's for fleets."""
+    if reading == "local":
+        return Lookahead(3, "optimistic", "local", guard="rescue", choice="progress",
+                         written=("attitude", "reading", "choice", "guard"))
+    return IMPORT_LOOKAHEAD
+
+
+def import_spec(robots: int, crop, out: Path, reading: str = "local"):
     """The spec of the first ``robots`` agents (of the crop), written to ``out``."""
     grid = api.read_movingai_map(str(MAP))
     agents = api.read_movingai_scenario(str(SCEN), grid)
-    done = api.movingai_model(grid, agents, robots=robots, crop=crop, scenario=str(SCEN), file=str(out))
+    done = api.movingai_model(grid, agents, robots=robots, crop=crop, scenario=str(SCEN), file=str(out),
+                              lookahead=lookahead_line(reading))
     out.write_text(api.movingai_spec(done), encoding="utf-8", newline="\n")
     return done.model
 
 
 async def one_run(robots: int, crop, move_s: float, heartbeat: float, timeout: float, tmp: Path,
-                  profile: Path | None = None) -> FleetRun:
+                  profile: Path | None = None, reading: str = "local") -> FleetRun:
     spec, log = tmp / f"fleet-{robots}.des", tmp / f"fleet-{robots}.jsonl"
-    model = import_spec(robots, crop, spec)
+    model = import_spec(robots, crop, spec, reading)
     prof = profile / f"serve-{robots}.prof" if profile else None
     return await serve_fleet(spec, model, log, move_s, heartbeat, timeout, prof)
 
@@ -86,6 +97,8 @@ def main() -> None:
     ap.add_argument("--move", type=float, default=0.05, help="seconds per simulated move")
     ap.add_argument("--heartbeat", type=float, default=1.0, help="heartbeat period (s) of server and robots")
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds a run may take")
+    ap.add_argument("--reading", choices=("local", "horizon"), default="local",
+                    help="local: the scalable reading; horizon: the importer's line (decompose)")
     ap.add_argument("--profile", type=Path, default=None, metavar="DIR",
                     help="run the server under cProfile, writing DIR/serve-N.prof")
     args = ap.parse_args()
@@ -93,12 +106,12 @@ def main() -> None:
     if args.crop:
         from lookahead_dsl.importers import Crop
         crop = Crop(*(int(p) for p in args.crop.split(",")))
-    print(f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}; {os.cpu_count()} cores "
-          "(timings on a shared machine)")
+    print(f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}, "
+          f"`{spec_line(lookahead_line(args.reading))}`; {os.cpu_count()} cores (timings on a shared machine)")
     with tempfile.TemporaryDirectory() as tmp:
         for n in (int(x) for x in args.robots.split(",")):
             show(asyncio.run(one_run(n, crop, args.move, args.heartbeat, args.timeout, Path(tmp),
-                                     args.profile)), args.move)
+                                     args.profile, args.reading)), args.move)
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ import asyncio
 import json
 import re
 import resource
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -184,8 +185,11 @@ async def serve_fleet(spec: Path, model, log: Path, move_s: float = 0.05, heartb
     while not rest.done() and time.perf_counter() - t1 < timeout:
         rss = max(rss, peak_rss(proc.pid) or 0)
         await asyncio.wait([rest], timeout=0.2)
-    if not rest.done():
-        proc.kill()
+    if not rest.done():  # interrupted (a profile is still written), then killed
+        proc.send_signal(signal.SIGINT)
+        await asyncio.wait([rest], timeout=10)
+        if not rest.done():
+            proc.kill()
     out = (await rest).decode().strip()
     wall = time.perf_counter() - t1
     await proc.wait()

@@ -51,6 +51,10 @@ class MovesRule(Protocol):
 
 def moves_rule(fleet: "Fleet") -> MovesRule:
     """The rule for the reading of ``fleet``'s supervisor."""
+    if fleet.sup.settings.reading == "local":
+        from .local_moves import LocalMoves
+
+        return LocalMoves(fleet)
     return WholeFleetMoves(fleet)
 
 
