@@ -78,8 +78,9 @@ def show(o: FleetRun, move_s: float) -> None:
           f"(log: {len(c.delivered)}), {c.events:,} events")
     if len(o.figures) >= 3:
         p50, p99, mx = o.figures[:3]
-        own = f"; outside the supervisor p99 {o.figures[3]:.2f} ms, max {o.figures[4]:.2f} ms" \
-            if len(o.figures) == 5 else ""
+        own = (f"\n  outside the supervisor p99 {o.figures[3]:.2f} ms, max {o.figures[4]:.2f} ms; CPU time "
+               f"per decision p50 {o.figures[5]:.2f} ms, p99 {o.figures[6]:.2f} ms "
+               f"({'within' if o.figures[6] <= budget else 'OVER'} the budget)") if len(o.figures) == 7 else ""
         print(f"  decision latency p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {mx:.2f} ms; budget 1.5 s / n = "
               f"{budget:.2f} ms: p99 {'within' if p99 <= budget else 'OVER'} ({p99 / budget:.2f}x){own}")
     rule = "kept" if not c.violations else f"BROKEN {len(c.violations)} times, first: {c.violations[0]}"

@@ -128,7 +128,7 @@ class SimFleet:
 
 SUMMARY = re.compile(r"^(\w+): (\d+) events fired; decision latency median ([\d.]+) ms, "
                      r"p99 ([\d.]+) ms, max ([\d.]+) ms(?: \(outside the supervisor: "
-                     r"p99 ([\d.]+) ms, max ([\d.]+) ms\))?")
+                     r"p99 ([\d.]+) ms, max ([\d.]+) ms; CPU time p50 ([\d.]+) ms, p99 ([\d.]+) ms\))?")
 
 
 @dataclass
@@ -138,7 +138,7 @@ class FleetRun:
 
     robots: int
     summary: str
-    figures: tuple[float, ...]  # ms: p50, p99, max, and outside the supervisor p99, max
+    figures: tuple[float, ...]  # ms: p50, p99, max; outside the supervisor p99, max; CPU p50, p99
     log: LogCheck
     delivered: int
     setup_s: float  # from starting the server until it listens

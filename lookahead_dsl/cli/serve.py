@@ -206,10 +206,11 @@ def summary(result: ServeResult) -> str:
     med, mx = result.latency()
     text = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
             f"median {med * 1000:.2f} ms, p99 {result.latency_p99() * 1000:.2f} ms, max {mx * 1000:.2f} ms")
-    own = result.host_share()
+    own, cpu = result.host_share(), result.stats.cpu
     if own:
         text += (f" (outside the supervisor: p99 {percentile(own, 0.99) * 1000:.2f} ms, "
-                 f"max {max(own) * 1000:.2f} ms)")
+                 f"max {max(own) * 1000:.2f} ms; CPU time p50 {percentile(cpu, 0.5) * 1000:.2f} ms, "
+                 f"p99 {percentile(cpu, 0.99) * 1000:.2f} ms)")
     if result.removed:
         text += f"; removed robots {', '.join(map(str, result.removed))}"
     st = result.stats

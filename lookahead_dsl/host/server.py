@@ -71,6 +71,8 @@ class Stats:
 
     latencies: list[float] = field(default_factory=list)  # seconds per decision after an event
     supervisor: list[float] = field(default_factory=list)  # of which in the supervisor, per decision
+    cpu: list[float] = field(default_factory=list)  # the CPU time of each decision (a loaded machine's
+    # wall clock also counts the time other processes had the core)
     handling: list[float] = field(default_factory=list)  # seconds per done: check, log, apply, decide
     to_permit: list[float] = field(default_factory=list)  # seconds from a done to a permit it let go
     moving: list[int] = field(default_factory=list)  # permits under way after each decision
@@ -441,7 +443,7 @@ class PermitServer:
         ``after``: the robot whose ``done`` (read at ``received``) led here."""
         if self.outcome is not None:
             return
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         fleet = self.fleet
         in_supervisor = fleet.rule.supervisor_seconds
         for _ in range(len(fleet.changes.todo) + 1):
@@ -460,6 +462,7 @@ class PermitServer:
             self._send_permit(p, received)
         if after is not None:
             self.stats.latencies.append(time.perf_counter() - t0)
+            self.stats.cpu.append(time.thread_time() - c0)
             self.stats.supervisor.append(fleet.rule.supervisor_seconds - in_supervisor)
             self.stats.moving.append(len(fleet.moving))
         outcome = fleet.outcome()
