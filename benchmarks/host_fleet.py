@@ -83,6 +83,8 @@ def show(o: FleetRun, move_s: float) -> None:
                f"({'within' if o.figures[6] <= budget else 'OVER'} the budget)") if len(o.figures) == 7 else ""
         print(f"  decision latency p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {mx:.2f} ms; budget 1.5 s / n = "
               f"{budget:.2f} ms: p99 {'within' if p99 <= budget else 'OVER'} ({p99 / budget:.2f}x){own}")
+    if o.errors:
+        print("  errors sent to robots (each came back): " + ", ".join(f"{k} {v}" for k, v in sorted(o.errors.items())))
     rule = "kept" if not c.violations else f"BROKEN {len(c.violations)} times, first: {c.violations[0]}"
     print(f"  moves in flight: rule {rule}; at most {c.most_moving} robots moving at once")
     per = c.bytes_per_event

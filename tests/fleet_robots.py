@@ -10,8 +10,10 @@ one process beside the host on a small machine.  :func:`serve_fleet` runs
 
 Each robot connects, says ``hello``, acknowledges a permit and reports it
 ``done`` at its ``to`` after ``move_s``; a permit it has already accepted is
-acknowledged again, never run twice.  What each robot saw is kept in
-:class:`RobotState` (its moves, and the ``error`` that ended its connection).
+acknowledged again, never run twice.  After a lost connection or an ``error``
+(a fleet connecting at once may be told ``server busy``) it comes back as
+docs/protocol.md §5 says: ``hello`` with its last seq, then ``done`` again.
+What each robot saw is kept in :class:`RobotState` (its moves, the errors).
 """
 
 from __future__ import annotations
@@ -47,7 +49,9 @@ class RobotState:
     heading: str = "south"
     last_seq: int = 0
     moves: list = field(default_factory=list)  # (seq, from, to)
-    error: str | None = None
+    error: str | None = None  # the error that ended the last connection
+    errors: list = field(default_factory=list)  # every error the host sent
+    moving: bool = False
     delivered: bool = False
     writer: asyncio.StreamWriter | None = None
     last_tx: float = 0.0
@@ -57,25 +61,26 @@ class SimFleet:
     """``robots`` simulated robots for the host at ``port`` (see the module docstring)."""
 
     def __init__(self, robots: list[int], port: int, delivery: int, move_s: float = 0.05,
-                 heartbeat: float = 1.0, host: str = "127.0.0.1") -> None:
+                 heartbeat: float = 1.0, host: str = "127.0.0.1", reconnect_s: float = 5.0) -> None:
         self.robots = {r: RobotState(r) for r in robots}
         self.port, self.host, self.delivery = port, host, delivery
         self.move_s, self.heartbeat = move_s, heartbeat
-        self.closed = asyncio.Event()
+        self.reconnect_s = reconnect_s
+        self.stopping = asyncio.Event()
 
     async def run(self, stop: asyncio.Event) -> None:
-        """Connect every robot and serve its permits until ``stop`` or every connection ends."""
+        """Connect every robot and serve its permits until ``stop``."""
+        self.stopping = stop
         readers = [asyncio.create_task(self._robot(s)) for s in self.robots.values()]
         beats = asyncio.create_task(self._beat(stop))
-        done = asyncio.ensure_future(asyncio.gather(*readers, return_exceptions=True))
-        stopped = asyncio.create_task(stop.wait())
-        await asyncio.wait([done, stopped], return_when=asyncio.FIRST_COMPLETED)
+        await stop.wait()
         beats.cancel()
         for s in self.robots.values():
             if s.writer is not None:
                 s.writer.close()
-        await done
-        stopped.cancel()
+        for task in readers:
+            task.cancel()
+        await asyncio.gather(*readers, beats, return_exceptions=True)
 
     def _send(self, s: RobotState, msg: dict) -> None:
         assert s.writer is not None
@@ -84,19 +89,36 @@ class SimFleet:
             s.last_tx = asyncio.get_running_loop().time()
 
     async def _robot(self, s: RobotState) -> None:
-        reader, s.writer = await asyncio.open_connection(self.host, self.port, limit=8192)
+        """Robot ``s``'s connections: after a loss or an ``error`` it comes back
+        (protocol §5: no sooner than ``reconnect_s`` after an error)."""
+        while not self.stopping.is_set():
+            try:
+                reader, s.writer = await asyncio.open_connection(self.host, self.port, limit=8192)
+            except OSError:
+                await asyncio.sleep(1.0)
+                continue
+            await self._talk(s, reader)
+            if not self.stopping.is_set():
+                await asyncio.sleep(self.reconnect_s if s.error else 1.0)
+
+    async def _talk(self, s: RobotState, reader: asyncio.StreamReader) -> None:
+        assert s.writer is not None
+        s.error = None
         self._send(s, {"type": "hello", "robot": s.robot, "token": "", "cell": s.cell,
-                       "heading": s.heading, "last_seq": s.last_seq, "moving": False})
+                       "heading": s.heading, "last_seq": s.last_seq, "moving": s.moving})
         try:
             async for line in reader:
                 msg = json.loads(line)
                 if msg["type"] == "error":
                     s.error = msg["reason"]
+                    s.errors.append(s.error)
                     break
-                if msg["type"] == "permit":
+                if msg["type"] == "welcome" and s.last_seq and not s.moving:
+                    self._send(s, {"type": "done", "seq": s.last_seq, "cell": s.cell})
+                elif msg["type"] == "permit":
                     self._permit(s, msg)
         except (ConnectionError, OSError):
-            s.error = s.error or "connection lost"
+            pass
         finally:
             s.writer.close()
 
@@ -105,11 +127,11 @@ class SimFleet:
         self._send(s, {"type": "ack", "seq": seq})
         if seq <= s.last_seq:
             return
-        s.last_seq = seq
+        s.last_seq, s.moving = seq, True
         asyncio.get_running_loop().call_later(self.move_s, self._arrive, s, msg)
 
     def _arrive(self, s: RobotState, msg: dict) -> None:
-        s.cell, s.heading = msg["to"], msg["dir"]
+        s.cell, s.heading, s.moving = msg["to"], msg["dir"], False
         s.moves.append((msg["seq"], msg["from"], msg["to"]))
         s.delivered = s.cell == self.delivery
         self._send(s, {"type": "done", "seq": msg["seq"], "cell": s.cell})
@@ -144,6 +166,7 @@ class FleetRun:
     setup_s: float  # from starting the server until it listens
     wall_s: float  # from then until it exits
     peak_rss: int  # bytes, the server's
+    errors: dict  # reason -> how many times the host sent a robot that error
 
 
 def peak_rss(pid: int) -> int | None:
@@ -200,4 +223,8 @@ async def serve_fleet(spec: Path, model, log: Path, move_s: float = 0.05, heartb
     figures = tuple(float(g) for g in m.groups()[2:] if g is not None) if m else ()
     checked = check_log(log, wh.cols, wh.waiting, wh.delivery_cell)
     delivered = sum(1 for s in sim.robots.values() if s.delivered)
-    return FleetRun(len(ids), summary, figures, checked, delivered, setup, wall, rss)
+    errors: dict = {}
+    for s in sim.robots.values():
+        for why in s.errors:
+            errors[why] = errors.get(why, 0) + 1
+    return FleetRun(len(ids), summary, figures, checked, delivered, setup, wall, rss, errors)
