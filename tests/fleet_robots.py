@@ -208,9 +208,9 @@ async def serve_fleet(spec: Path, model, log: Path, move_s: float = 0.05, heartb
     while not rest.done() and time.perf_counter() - t1 < timeout:
         rss = max(rss, peak_rss(proc.pid) or 0)
         await asyncio.wait([rest], timeout=0.2)
-    if not rest.done():  # interrupted (a profile is still written), then killed
+    if not rest.done():  # interrupted: it prints its figures (and writes its profile)
         proc.send_signal(signal.SIGINT)
-        await asyncio.wait([rest], timeout=10)
+        await asyncio.wait([rest], timeout=120)
         if not rest.done():
             proc.kill()
     out = (await rest).decode().strip()

@@ -75,3 +75,23 @@ def test_log_check_sees_two_robots_in_one_cell_and_a_moving_robots_two_cells(tmp
     assert any("not a move to a neighbour" in v for v in jump.violations)
     wrong = check_log(_log(tmp_path, [permit(1, 1, 0, 5), done(1, 1, 4, 1)]), cols=10, waiting=0, delivery=101)
     assert any("not its move under way" in v for v in wrong.violations)
+
+
+def test_an_interrupt_stops_the_run_with_its_figures_and_a_resumable_log(tmp_path):
+    import signal
+    import subprocess
+    import sys
+
+    spec, model = imported(tmp_path, Crop(0, 0, 30, 20))
+    log = tmp_path / "run.jsonl"
+    proc = subprocess.Popen([sys.executable, "-m", "lookahead_dsl", "serve", str(spec), "--port", "0",
+                             "--log", str(log), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    assert proc.stdout is not None and "listening on" in proc.stdout.readline()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1, err
+    assert out.strip().splitlines()[-1].startswith("stopped: 0 events fired"), out
+    assert f"--resume {log}" in err and "Traceback" not in err
+    from lookahead_dsl.host.journal import read_journal
+    assert [r.kind for r in read_journal(log)] == ["start"]  # no end: the run goes on when resumed

@@ -186,6 +186,11 @@ def run(args: argparse.Namespace) -> int:
     if result.outcome == "error":
         print(f"error: {result.reason}", file=sys.stderr)
         return 1
+    if result.outcome == "stopped":
+        log = args.log or args.resume
+        then = f"; continue the run: lookahead serve {args.file} --resume {log}" if log else ""
+        print("stopped: interrupted" + then, file=sys.stderr)
+        return 1
     return 0
 
 

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import asyncio
 import math
+import signal
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path, PurePath
 from statistics import median
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..semantics.model import Model
@@ -158,7 +160,8 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
         server.begin(resumed=resumed is not None)
         if started:
             started(port, view_bound)
-        await server.finished.wait()
+        with _interrupt_stops(server):
+            await server.finished.wait()
         await asyncio.sleep(0.2)  # let the last replies reach the robots
     finally:
         await server.close()
@@ -169,6 +172,26 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
     failure = server.log_failure or server.journal.failed
     return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats,
                        failure)
+
+
+@contextmanager
+def _interrupt_stops(server: PermitServer) -> Iterator[None]:
+    """While the run goes on, SIGINT and SIGTERM end it with outcome ``stopped``:
+    no ``end`` record is written, so ``--resume`` continues the run from its log.
+    (Only where the loop can take signals: the main thread on POSIX.)"""
+    loop = asyncio.get_running_loop()
+    taken = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        try:
+            loop.add_signal_handler(sig, server.finished.set)
+            taken.append(sig)
+        except (ValueError, RuntimeError, NotImplementedError):
+            pass
+    try:
+        yield
+    finally:
+        for sig in taken:
+            loop.remove_signal_handler(sig)
 
 
 async def _start_view(view: LiveView, host: str, port: int) -> int:
