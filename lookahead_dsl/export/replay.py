@@ -20,6 +20,7 @@ from __future__ import annotations
 import html
 from typing import Any, Sequence
 
+from ..online import Run
 from ..semantics.model import Model, Warehouse
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
@@ -259,18 +260,23 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: Trace) -> str:
     return "\n".join(parts) + "\n"
 
 
-def render_replay(model: Model, robots: Sequence[Any], trace: str | dict[str, Any] | Trace, fmt: str) -> bytes:
+def render_replay(model: Model, robots: Sequence[Any], trace: Run | str | dict[str, Any] | Trace,
+                  fmt: str) -> bytes:
     """The replay as bytes: ``fmt`` is "svg" or "html" (only "html", the
     canvas page of :mod:`.replay_fleet`, on a grid too large for numbered
     cells; ``robots`` is not needed there).
 
-    ``trace`` as text (either form) is checked like a file
-    (:class:`DiagnosticError`, E911-E914, positioned in ``<trace>``); as the
-    run JSON's data, a field of the wrong type or a robot or cell of another
-    spec is a ``ValueError``; a :class:`Trace` is drawn as it is.
+    ``trace`` is a :class:`~lookahead_dsl.online.Run` (what ``la.run``
+    returns), its JSON (``Run.to_json()``), that JSON as text, or a
+    :class:`Trace` (drawn as it is).  Text is checked like a file
+    (:class:`DiagnosticError`, E911-E914, positioned in ``<trace>``); in
+    data, a field of the wrong type or a robot or cell of another spec is a
+    ``ValueError``.
     """
     from .replay_page import replay_html  # the page embeds replay_svg
 
+    if isinstance(trace, Run):
+        trace = trace.to_json(timing=False)
     if isinstance(trace, str):
         data = parse_trace(trace, "<trace>", model)
     elif isinstance(trace, dict):
