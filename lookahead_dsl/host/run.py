@@ -157,10 +157,10 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
             view_bound = await _start_view(view, options.host, view_port)
         # the log is opened once both ports are bound: a failed start keeps an old log
         server.journal = _open_log(model, fleet, log, resume, resumed)
-        server.begin(resumed=resumed is not None)
-        if started:
-            started(port, view_bound)
-        with _interrupt_stops(server):
+        with _interrupt_stops(server):  # from before the port is announced
+            server.begin(resumed=resumed is not None)
+            if started:
+                started(port, view_bound)
             await server.finished.wait()
         await asyncio.sleep(0.2)  # let the last replies reach the robots
     finally:
