@@ -10,7 +10,8 @@ touches the network or the log: the server asks it to *check* a report
 fleet.
 
 Which moves are permitted at once (:meth:`Fleet.propose`) is the rule of
-the spec's reading, in :mod:`.moves`.  What a report costs the host itself
+the spec's reading, in :mod:`.moves`; rule 3 (no obstacle, no mutex rule
+broken with the cells the others hold, a zone's included) is :meth:`Fleet.free`.  What a report costs the host itself
 does not grow with the fleet: the fleet keeps the permits under way, the
 cells held and the robots still to deliver as the reports come in.
 
@@ -183,9 +184,9 @@ class Fleet:
     def exempt(self, cell: int) -> bool:
         return cell in self.sup.mutex.exempt
 
-    def held(self) -> dict[int, int]:
-        """Cell -> robot for every cell a robot stands on or is moving into."""
-        return dict(self.holders)
+    def held(self) -> list[tuple[int, int]]:
+        """(robot, cell) for every cell a robot stands on or is moving into."""
+        return [(r, c) for c, r in self.holders.items()]
 
     def held_by(self, rid: int) -> set[int]:
         """The cells robot ``rid`` holds: where it stands, and its target while moving."""
@@ -236,10 +237,10 @@ class Fleet:
             return True
         if cell in self.sup.obstacles:
             return False
-        for other in (self.holders.get(cell), taken.get(cell)):
-            if other is not None and other != rid and self.sup.mutex.clash(rid, other, cell):
-                return False
-        return True
+        if self.sup.mutex.uniform:  # one robot a cell: only the cell's holders count
+            return all(other in (None, rid) for other in (self.holders.get(cell), taken.get(cell)))
+        taken_too = [(r, c) for c, r in taken.items() if not self.exempt(c)]
+        return not self.sup.mutex.crowds(rid, cell, self.held() + taken_too)
 
     def permit(self, rid: int, event: int, src: int, dst: int) -> Permit:
         """The next permit of robot ``rid`` for ``event``."""

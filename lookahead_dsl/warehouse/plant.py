@@ -4,7 +4,8 @@
   alphabets: every combination of robot states is reachable, the paper's
   34 x 25 x 25 = 21,250).
 - The spec K is the plant minus the states that break a ``mutex`` rule (by
-  default: no two robots in one grid cell; the waiting area and the delivery
+  default: no two robots in one grid cell; a zone holds at most its capacity;
+  the waiting area and the delivery
   hold any number), restricted to what stays reachable; every state of K is
   marked.
 - The offline supervisor is TCT's ``supcon(plant, K)``, trim (18,715 states
@@ -21,16 +22,34 @@ from dataclasses import dataclass, field
 from math import prod
 from typing import Callable, Hashable, Sequence, cast
 
-from ..automata import Automaton, BudgetExceeded, supcon, sync
+from ..automata import PROGRESS_EVERY, Automaton, BudgetExceeded, supcon, sync
+from ..automata import Progress as KernelProgress
 from ..diagnostics import Diagnostic
 from ..semantics.model import Model, Mutex
-from .robots import RobotModel, robot_models
+from .robots import RobotModel, robot_model
+from .zones import Zones
 
 DEFAULT_BUDGET = 2_000_000
 
-# progress(stage, index, count): called as each stage starts ("plant",
-# "spec", "supervisor"), and once more with index == count at the end.
-Progress = Callable[[str, int, int], None]
+
+@dataclass(frozen=True)
+class Tick:
+    """How far a stage of :func:`compile_warehouse` has come: ``done`` of
+    ``total`` (None when unknown) ``unit``; ``phase`` is the kernel's step
+    within the stage ("explore", "prune", "trim"; "" for the robots)."""
+
+    stage: str  # "robots", "plant", "spec" or "supervisor"
+    done: int
+    total: int | None = None
+    unit: str = "states"
+    phase: str = ""
+
+
+# progress(tick): every few thousand states of a long stage, and after each
+# robot model.  finished(stage, compiled): as each stage ends ("robots",
+# "plant", "spec", "supervisor"), with what is built so far.
+Progress = Callable[[Tick], None]
+Finished = Callable[[str, "Compiled"], None]
 
 
 @dataclass
@@ -61,47 +80,19 @@ class Compiled:
         return out
 
 
-@dataclass(frozen=True)
-class _Rule:
-    """A mutex rule resolved against the robots: robot indices and cells."""
-
-    robots: tuple[int, ...]
-    cells: frozenset[int] | None  # None: every grid cell
-
-
-def mutex_rules(model: Model, robots: Sequence[RobotModel]) -> list[_Rule]:
-    """The model's mutex rules (default: all robots, every grid cell)."""
-    rules = model.mutex or (Mutex(),)
-    ids = [rm.robot for rm in robots]
-    out = []
-    for rule in rules:
-        members = tuple(i for i, r in enumerate(ids) if rule.robots is None or r in rule.robots)
-        out.append(_Rule(members, rule.cells))
-    return out
+def mutex_zones(model: Model) -> Zones:
+    """The zones of the model's mutex rules (default: no two robots in one
+    grid cell)."""
+    w = model.warehouse
+    grid = range(1, w.rows * w.cols + 1) if w is not None else range(0)
+    return Zones(model.mutex or (Mutex(),), grid)
 
 
-def _cell_conflict(rules: Sequence[_Rule], grid_cells: frozenset[int]):
-    """A function telling whether a tuple of robot cells breaks a rule."""
-
-    def breaks(cells: Sequence[int]) -> bool:
-        for rule in rules:
-            scope = rule.cells if rule.cells is not None else grid_cells
-            seen = set()
-            for i in rule.robots:
-                c = cells[i]
-                if c in scope:
-                    if c in seen:
-                        return True
-                    seen.add(c)
-        return False
-
-    return breaks
-
-
-def plant_of(robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET) -> Automaton:
+def plant_of(robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET,
+             progress: KernelProgress | None = None) -> Automaton:
     """The synchronous product of the robot automata (``BudgetExceeded``
     above ``budget``); ``state_labels`` are tuples of robot state labels."""
-    return sync(*(rm.automaton for rm in robots), name="PLANT", budget=budget)
+    return sync(*(rm.automaton for rm in robots), name="PLANT", budget=budget, progress=progress)
 
 
 def plant_cells(plant: Automaton, robots: Sequence[RobotModel]) -> list[tuple[int, ...]]:
@@ -115,21 +106,22 @@ def plant_cells(plant: Automaton, robots: Sequence[RobotModel]) -> list[tuple[in
     return [tuple(m[x] for m, x in zip(maps, t)) for t in labels]
 
 
-def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel]) -> Automaton:
+def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel],
+               progress: Callable[[int], None] | None = None) -> Automaton:
     """K: the plant without the states that break a mutex rule, trimmed to
-    its reachable part, every state marked."""
-    w = model.warehouse
-    grid = frozenset(range(1, w.rows * w.cols + 1)) if w is not None else frozenset()
-    breaks = _cell_conflict(mutex_rules(model, robots), grid)
-    cells = plant_cells(plant, robots)
-    allowed = [not breaks(c) for c in cells]
+    its reachable part, every state marked; ``progress(states)`` hears of
+    the states found every few thousand."""
+    respects = mutex_zones(model).judge([rm.robot for rm in robots])
+    allowed = [respects(c) for c in plant_cells(plant, robots)]
     initial = plant.initial
     if plant.is_empty() or initial is None or not allowed[initial]:
         return Automaton.empty("SPEC", plant.events)
     index = {initial: 0}
     order = [initial]
     delta: list[dict[int, int]] = []
-    for old in order:  # grows while walked: breadth-first over allowed states
+    for k, old in enumerate(order):  # grows while walked: breadth-first over allowed states
+        if progress is not None and not k % PROGRESS_EVERY:
+            progress(len(order))
         row = {}
         for label, dst in plant.delta[old].items():
             if allowed[dst]:
@@ -149,33 +141,62 @@ def compile_warehouse(
     *,
     robots: Sequence[RobotModel] | None = None,
     progress: Progress | None = None,
+    finished: Finished | None = None,
 ) -> Compiled:
     """Robot models, plant, mutex spec and offline supervisor of ``model``.
 
     What would exceed ``budget`` states is skipped (None) with a warning
-    diagnostic ``W401``.  ``seconds`` holds the time of each stage.
+    diagnostic ``W401``.  ``seconds`` holds the time of each stage;
+    ``progress`` and ``finished`` (see :data:`Progress`) hear how far it is.
     """
-    report = progress or (lambda stage, i, n: None)
+    tick = progress or (lambda t: None)
+    done = finished or (lambda stage, c: None)
     clock = time.perf_counter()
-    models = list(robots) if robots is not None else robot_models(model)
+    models = list(robots) if robots is not None else _robot_models(model, tick)
     out = Compiled(models, None, None, None, seconds={"robots": time.perf_counter() - clock}, model=model)
+    done("robots", out)
     bound = prod(rm.automaton.num_states for rm in models) if models else 0
     if not models:
         return out
+    stage = _Stages(out, tick, done).run
     try:
         if bound > budget and _disjoint(models):
             raise BudgetExceeded(budget)
-        report("plant", 0, 3)
-        out.plant = _timed(out, "plant", lambda: plant_of(models, budget))
-        report("spec", 1, 3)
-        out.spec = _timed(out, "spec", lambda: mutex_spec(model, out.plant, models))
-        report("supervisor", 2, 3)
-        out.supervisor = _timed(
-            out, "supervisor", lambda: supcon(out.plant, out.spec, name="SUPER", budget=budget)
-        )
+        plant = stage("plant", bound, lambda report: plant_of(models, budget, report))
+        spec = stage("spec", plant.num_states,
+                     lambda report: mutex_spec(model, plant, models, lambda n: report("explore", n)))
+        # The meet of plant and spec has at most one state per spec state.
+        stage("supervisor", spec.num_states,
+              lambda report: supcon(plant, spec, name="SUPER", budget=budget, progress=report))
     except BudgetExceeded:
         out.diagnostics.append(_over_budget(bound, budget, out))
-    report("done", 3, 3)
+    return out
+
+
+class _Stages:
+    """Runs the stages of one compile: ticks at the start and as the kernel
+    explores, the stage's time, its result in ``out``, ``finished`` at the end."""
+
+    def __init__(self, out: Compiled, tick: Progress, done: Finished):
+        self.out, self.tick, self.done = out, tick, done
+
+    def run(self, name: str, total: int, work: Callable[[KernelProgress], Automaton]) -> Automaton:
+        self.tick(Tick(name, 0, total))
+        clock = time.perf_counter()
+        result = work(lambda phase, states: self.tick(Tick(name, states, total, phase=phase)))
+        self.out.seconds[name] = time.perf_counter() - clock
+        setattr(self.out, name, result)
+        self.done(name, self.out)
+        return result
+
+
+def _robot_models(model: Model, tick: Progress) -> list[RobotModel]:
+    """Every robot's model, in robot order, with a tick before each."""
+    robots = sorted(model.robots, key=lambda r: r.id)
+    out: list[RobotModel] = []
+    for r in robots:
+        tick(Tick("robots", len(out), len(robots), unit=""))
+        out.append(robot_model(model, r))
     return out
 
 
@@ -186,13 +207,6 @@ def _disjoint(models: Sequence[RobotModel]) -> bool:
             return False
         seen |= set(rm.automaton.events)
     return True
-
-
-def _timed(out: Compiled, stage: str, work):
-    clock = time.perf_counter()
-    result = work()
-    out.seconds[stage] = time.perf_counter() - clock
-    return result
 
 
 def _over_budget(bound: int, budget: int, out: Compiled) -> Diagnostic:
