@@ -189,6 +189,11 @@ def run(args: argparse.Namespace) -> int:
     if result.outcome == "error":
         print(f"error: {result.reason}", file=sys.stderr)
         return 1
+    if result.outcome == "stopped":
+        log = args.log or args.resume
+        then = f"; continue the run: lookahead serve {args.file} --resume {log}" if log else ""
+        print("stopped: interrupted" + then, file=sys.stderr)
+        return 1
     return 0
 
 
@@ -204,9 +209,16 @@ def warn_open_robots(model: Model, where: str) -> None:
 
 def summary(result: ServeResult) -> str:
     """The last line: the outcome and the server's figures."""
+    from ..host.run import percentile
+
     med, mx = result.latency()
     text = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
-            f"median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+            f"median {med * 1000:.2f} ms, p99 {result.latency_p99() * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+    own, cpu = result.host_share(), result.stats.cpu
+    if own:
+        text += (f" (outside the supervisor: p99 {percentile(own, 0.99) * 1000:.2f} ms, "
+                 f"max {max(own) * 1000:.2f} ms; CPU time p50 {percentile(cpu, 0.5) * 1000:.2f} ms, "
+                 f"p99 {percentile(cpu, 0.99) * 1000:.2f} ms)")
     if result.removed:
         text += f"; removed robots {', '.join(map(str, result.removed))}"
     st = result.stats

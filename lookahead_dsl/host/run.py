@@ -10,10 +10,13 @@ the run replayed so far) and refuses a damaged one naming the line.
 from __future__ import annotations
 
 import asyncio
+import math
+import signal
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path, PurePath
 from statistics import median
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..semantics.model import Model
@@ -38,6 +41,25 @@ class ServeResult:
         """(median, max) decision seconds after an event; (0, 0) when none."""
         xs = self.stats.latencies
         return (median(xs), max(xs)) if xs else (0.0, 0.0)
+
+    def latency_p99(self) -> float:
+        """The 99th percentile of the decision seconds after an event (nearest
+        rank); 0 when none."""
+        return percentile(self.stats.latencies, 0.99)
+
+    def host_share(self) -> list[float]:
+        """The decision seconds after each event spent outside the supervisor:
+        what the host itself adds (checks, the log, choosing whom to tell)."""
+        st = self.stats
+        return [max(0.0, a - b) for a, b in zip(st.latencies, st.supervisor)]
+
+
+def percentile(xs: list[float], q: float) -> float:
+    """The ``q`` quantile of ``xs`` by nearest rank (0 for no values)."""
+    if not xs:
+        return 0.0
+    ordered = sorted(xs)
+    return ordered[min(len(ordered) - 1, max(0, math.ceil(q * len(ordered)) - 1))]
 
 
 def start_record(model: Model, fleet: Fleet) -> Record:
@@ -135,10 +157,11 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
             view_bound = await _start_view(view, options.host, view_port)
         # the log is opened once both ports are bound: a failed start keeps an old log
         server.journal = _open_log(model, fleet, log, resume, resumed)
-        server.begin(resumed=resumed is not None)
-        if started:
-            started(port, view_bound)
-        await server.finished.wait()
+        with _interrupt_stops(server):  # from before the port is announced
+            server.begin(resumed=resumed is not None)
+            if started:
+                started(port, view_bound)
+            await server.finished.wait()
         await asyncio.sleep(0.2)  # let the last replies reach the robots
     finally:
         await server.close()
@@ -149,6 +172,26 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
     failure = server.log_failure or server.journal.failed
     return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats,
                        failure)
+
+
+@contextmanager
+def _interrupt_stops(server: PermitServer) -> Iterator[None]:
+    """While the run goes on, SIGINT and SIGTERM end it with outcome ``stopped``:
+    no ``end`` record is written, so ``--resume`` continues the run from its log.
+    (Only where the loop can take signals: the main thread on POSIX.)"""
+    loop = asyncio.get_running_loop()
+    taken = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        try:
+            loop.add_signal_handler(sig, server.finished.set)
+            taken.append(sig)
+        except (ValueError, RuntimeError, NotImplementedError):
+            pass
+    try:
+        yield
+    finally:
+        for sig in taken:
+            loop.remove_signal_handler(sig)
 
 
 async def _start_view(view: LiveView, host: str, port: int) -> int:
