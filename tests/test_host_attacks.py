@@ -93,13 +93,13 @@ def delivered_exactly_once(log: Path, model) -> list:
 
 
 def test_connections_that_never_say_hello_cannot_keep_the_robots_out(tmp_path):
-    """64 connections (the old fixed limit) that send heartbeats and never a hello,
-    each opened again as soon as it is closed, while the robots run."""
+    """80 connections (more than the 3 + 64 places) that send heartbeats and never
+    a hello, each opened again as soon as it is closed, while the robots run."""
     log = tmp_path / "run.jsonl"
     server = Server(tmp_path, "--port", "0", "--log", str(log), "--heartbeat", "0.5", spec=TOKENS_SPEC)
-    holders = Holders(server.port, 64, heartbeat=True)
+    holders = Holders(server.port, 80, heartbeat=True)
     try:
-        wait_until(lambda: holders.opened >= 64, "64 connections")
+        wait_until(lambda: holders.opened >= 80, "80 connections")
         robots = RobotThread(sim_robots(server.port))
         try:
             rc = server.wait(180)
@@ -145,9 +145,41 @@ def test_a_robot_whose_link_died_replaces_its_stale_session(tmp_path):
 def test_the_connection_limit_follows_the_fleet(tmp_path):
     fleet = Fleet(tokens_model())
     assert PermitServer(fleet, Journal(None), ServerOptions()).max_clients == 3 + 64
-    assert PermitServer(fleet, Journal(None), ServerOptions(max_clients=5)).spare == 2
+    assert PermitServer(fleet, Journal(None), ServerOptions(max_clients=5)).spare == 5
     done = run_cli("serve", TOKENS_SPEC, "--max-clients", "2", "--port", "0")
     assert done.returncode == 2 and "--max-clients 2 is below the spec's 3 robots" in done.stderr
+
+
+class _QuietLink:
+    """A link that says nothing: what a robot is before its hello."""
+
+    peer = "127.0.0.1:40000"
+
+    def __init__(self) -> None:
+        self.closed = False
+
+    def send(self, message: object) -> None:
+        pass
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_fleet_connecting_at_once_is_not_told_busy():
+    """Every robot is anonymous until its hello: while no robot is connected,
+    all ``max_clients`` places take connections without a hello (a fleet's
+    start burst is not told "server busy"); the one past them closes the oldest."""
+    server = PermitServer(Fleet(tokens_model()), Journal(None), ServerOptions(max_clients=164))
+    links = [_QuietLink() for _ in range(164)]
+
+    async def main() -> None:  # the server closes links from its event loop
+        for link in links:
+            server._admit(link)
+        assert server.stats.refused_busy == 0 and len(server.anonymous) == 164
+        server._admit(_QuietLink())
+        assert server.stats.refused_busy == 1 and len(server.anonymous) == 164
+        assert links[0] not in {s.link for s in server.anonymous}
+    run(main())
 
 
 # -- 2. a full disk, and garbage ---------------------------------------------------------

@@ -11,8 +11,8 @@ Faults: a connection that breaks the protocol gets ``error`` and is closed;
 a message that is well formed but wrong (a duplicate, stale or out-of-order
 report, a replayed permit) is logged and ignored.  A connection that has not
 said a valid ``hello`` within ``hello_timeout`` is closed, and connections
-still without one share the places the robots do not need (the oldest is
-closed to make room), so anonymous clients cannot keep a robot out.  A robot
+still without one share the places the connected robots do not hold (the
+oldest is closed to make room), so anonymous clients cannot keep a robot out.  A robot
 silent for three heartbeat periods is sent ``stop`` and cut off; it keeps
 the cells it holds and is waited for (``on_silence wait``) or removed, its
 cells becoming obstacles (``remove``).  When the log cannot be written, the
@@ -134,8 +134,10 @@ class PermitServer:
 
     @property
     def spare(self) -> int:
-        """Places for connections without a hello: what the robots do not need."""
-        return max(1, self.max_clients - len(self.fleet.slots))
+        """Places for connections without a hello: what the connected robots do
+        not hold.  A fleet connecting at once fits (each robot is anonymous until
+        its hello), and the total stays within ``max_clients``."""
+        return max(1, self.max_clients - len(self.sessions))
 
     # -- life cycle ---------------------------------------------------------------
 
