@@ -35,11 +35,25 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from host_attacks import (  # noqa: E402
-    TAMPERS, VIEW_REQUESTS, Holders, PeakRss, ask_view, hostile_payloads, in_threads, rss_kib, scripted_log,
-    send_big, send_each, slowloris, storm, tampered, view_flood,
+    TAMPERS,
+    VIEW_REQUESTS,
+    Holders,
+    PeakRss,
+    ask_view,
+    hostile_payloads,
+    in_threads,
+    rss_kib,
+    scripted_log,
+    send_big,
+    send_each,
+    slowloris,
+    storm,
+    tampered,
+    view_flood,
 )
 from host_clients import RobotThread, SimRobot  # noqa: E402
 from host_support import Server, check_log, load_model, read_log  # noqa: E402
+
 from lookahead_dsl.host.mailbox import encode_frame, encode_text  # noqa: E402
 
 TOKENS_SPEC = "specs/host_tokens.des"

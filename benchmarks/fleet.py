@@ -34,12 +34,12 @@ counts steps from all agents at their starts to all at their goals.
 from __future__ import annotations
 
 import argparse
-from dataclasses import replace
 import json
 import resource
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent

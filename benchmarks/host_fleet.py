@@ -35,8 +35,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from fleet_robots import FleetRun, serve_fleet  # noqa: E402
+
 from lookahead_dsl import api  # noqa: E402
-from lookahead_dsl.importers.movingai_warehouse import IMPORT_LOOKAHEAD, lookahead_line as spec_line  # noqa: E402
+from lookahead_dsl.importers.movingai_warehouse import IMPORT_LOOKAHEAD  # noqa: E402
+from lookahead_dsl.importers.movingai_warehouse import lookahead_line as spec_line  # noqa: E402
 from lookahead_dsl.semantics.model import Lookahead  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"

@@ -45,6 +45,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from peers import faudes_events, faudes_supnorm, stdout_silenced, to_faudes  # noqa: E402
+
 from lookahead_dsl.automata import (  # noqa: E402
     Automaton,
     Event,
@@ -58,7 +60,6 @@ from lookahead_dsl.automata import (  # noqa: E402
     supreduce,
     sync,
 )
-from peers import faudes_events, faudes_supnorm, stdout_silenced, to_faudes  # noqa: E402
 
 ROWS, COLS = 7, 10
 RACKS = {12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59}

@@ -26,7 +26,13 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from child_usage import measured  # noqa: E402
 from limit_specs import (  # noqa: E402
-    ads, consts, crossing_robot, crossing_robots, crossing_tasks, doubling, one_move_robots,
+    ads,
+    consts,
+    crossing_robot,
+    crossing_robots,
+    crossing_tasks,
+    doubling,
+    one_move_robots,
 )
 
 SPEC = ROOT / "specs" / "paper_case_study.des"

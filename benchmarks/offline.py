@@ -26,11 +26,12 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from peers import stdout_silenced, to_faudes  # noqa: E402
+
 from lookahead_dsl.api import load  # noqa: E402
 from lookahead_dsl.formats.ads import write_ads  # noqa: E402
 from lookahead_dsl.warehouse.plant import compile_warehouse  # noqa: E402
 from lookahead_dsl.warehouse.robots import robot_models  # noqa: E402
-from peers import stdout_silenced, to_faudes  # noqa: E402
 
 
 def _quiet_import_faudes():

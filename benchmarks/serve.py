@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from host_clients import SimRobot  # noqa: E402
+
 from lookahead_dsl import api  # noqa: E402
 from lookahead_dsl.host import ServerOptions, serve  # noqa: E402
 

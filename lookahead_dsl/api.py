@@ -32,8 +32,8 @@ from .automata import (  # noqa: E402
     nonconflict,
     observer_violation,
     parity_renumbering,
-    project,
     product_size,
+    project,
     reachable,
     relabel,
     selfloop,
@@ -161,6 +161,8 @@ __all__ += ["Crop", "Imported", "ImportOptionError", "import_movingai", "movinga
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
 
+# JSON automata (written by ``lookahead build --format json``).
+from .export.automaton_json import automaton_from_json, automaton_json  # noqa: E402
 from .warehouse.plant import (  # noqa: E402
     DEFAULT_BUDGET,
     Compiled,
@@ -170,9 +172,6 @@ from .warehouse.plant import (  # noqa: E402
     state_cells,
 )
 from .warehouse.robots import RobotModel, resume_model, robot_model, robot_models  # noqa: E402
-
-# JSON automata (written by ``lookahead build --format json``).
-from .export.automaton_json import automaton_from_json, automaton_json  # noqa: E402
 
 __all__ += [
     "automaton_from_json",

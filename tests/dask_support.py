@@ -36,12 +36,9 @@ def child_env() -> dict[str, str]:
 
 
 def start(argv: list[str], log: Path) -> subprocess.Popen:
-    out = open(log, "wb")
-    try:
+    with open(log, "wb") as out:  # the child keeps its own descriptor
         return subprocess.Popen(argv, cwd=ROOT, env=child_env(), stdout=out, stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL, start_new_session=True)
-    finally:
-        out.close()
 
 
 def end(proc: subprocess.Popen, sig: int = signal.SIGTERM) -> None:

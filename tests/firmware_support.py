@@ -5,7 +5,16 @@ from __future__ import annotations
 from collections import deque
 
 from lookahead_dsl.semantics.model import (
-    DIRECTIONS, MOVES, OPPOSITE, Host, Layout, Model, Rack, Robot, Task, Warehouse,
+    DIRECTIONS,
+    MOVES,
+    OPPOSITE,
+    Host,
+    Layout,
+    Model,
+    Rack,
+    Robot,
+    Task,
+    Warehouse,
 )
 
 CASE_STUDY_RACKS = (12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59)

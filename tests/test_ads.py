@@ -6,17 +6,17 @@ import json
 import re
 
 import pytest
-from hypothesis import HealthCheck, given, settings
-
 from conftest import ROOT, check_golden, require_module, require_tool
 from des_strategies import automata
-from lookahead_dsl.automata import Automaton, Event, isomorph, supcon
-from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.formats.ads import ads_text, parse_ads, read_ads, write_ads
-from lookahead_dsl.export.dot import dot_text, write_dot
-from lookahead_dsl.formats.gen import write_gen
+from hypothesis import HealthCheck, given, settings
 from peers import Tct, faudes_size, to_faudes
 from small_factory import machine, small_factory
+
+from lookahead_dsl.automata import Automaton, Event, isomorph, supcon
+from lookahead_dsl.diagnostics import DiagnosticError
+from lookahead_dsl.export.dot import dot_text, write_dot
+from lookahead_dsl.formats.ads import ads_text, parse_ads, read_ads, write_ads
+from lookahead_dsl.formats.gen import write_gen
 
 CASES = ROOT / "tests" / "cases" / "ads"
 MACH1_ADS = CASES / "MACH1.ADS"  # written by CTCT (Wonham's MACH1)

@@ -1,6 +1,7 @@
 """Unit tests of the kernel operations on small hand-made automata."""
 
 import pytest
+from small_factory import machine, small_factory, tct_automaton
 
 from lookahead_dsl.automata import (
     Automaton,
@@ -21,7 +22,6 @@ from lookahead_dsl.automata import (
     sync,
     trim,
 )
-from small_factory import machine, small_factory, tct_automaton
 
 
 def test_small_factory_reproduces_tct_log():

@@ -3,10 +3,10 @@
 from itertools import product as cartesian
 
 import pytest
+from des_strategies import automata
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from des_strategies import automata
 from lookahead_dsl.automata import Automaton, Event, truncate
 
 EVENTS = [Event(1, True), Event(3, True), Event(2, False), Event(5, True)]

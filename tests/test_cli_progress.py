@@ -16,6 +16,7 @@ import subprocess
 import sys
 
 from conftest import ROOT
+
 from lookahead_dsl import api
 from lookahead_dsl.automata import PROGRESS_EVERY, isomorph, supcon, sync
 from lookahead_dsl.cli import progress

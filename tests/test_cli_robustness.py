@@ -17,10 +17,10 @@ import shutil
 from pathlib import Path
 
 import pytest
+from conftest import ROOT, run_cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import ROOT, run_cli
 from lookahead_dsl.cli import main, parser
 
 SPEC = ROOT / "specs" / "paper_case_study.des"

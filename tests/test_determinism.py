@@ -22,7 +22,6 @@ import tomllib
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, require_tool
 
 # Small enough that the 14-robot warehouse skips its plant, large enough that

@@ -25,10 +25,12 @@ from __future__ import annotations
 import itertools
 
 import pytest
+from conftest import require_module
+from des_strategies import automata
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from peers import Tct, faudes_events, faudes_size, faudes_supnorm, to_faudes
 
-from conftest import require_module
 from lookahead_dsl.automata import (
     Automaton,
     Event,
@@ -51,8 +53,6 @@ from lookahead_dsl.automata import (
     sync,
     trim,
 )
-from des_strategies import automata
-from peers import Tct, faudes_events, faudes_size, faudes_supnorm, to_faudes
 
 LABELS = [1, 2, 3, 4, 5, 6, 7, 8]  # odd controllable, even uncontrollable (TCT)
 
@@ -341,6 +341,7 @@ def test_supreduce_agrees_with_tct(case, tmp_path_factory):
 def test_supreduce_of_the_example_supervisors_is_tcts(spec, plant, sup, tmp_path):
     pitct = require_module("pitct")
     from conftest import ROOT
+
     from lookahead_dsl.api import evaluate, load
 
     named = evaluate(load(str(ROOT / "specs" / f"{spec}.des")))

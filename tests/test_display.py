@@ -8,10 +8,10 @@ import re
 import xml.etree.ElementTree as ET
 
 import pytest
+from conftest import ROOT, require_module, require_tool
 
 import lookahead_dsl as la
 from lookahead_dsl.export import display
-from conftest import ROOT, require_module, require_tool
 
 SVG = "{http://www.w3.org/2000/svg}"
 SPEC = ROOT / "specs" / "paper_case_study.des"

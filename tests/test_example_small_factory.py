@@ -4,9 +4,10 @@ import subprocess
 import sys
 
 from conftest import ROOT
+from small_factory import small_factory
+
 from lookahead_dsl.automata import isomorph
 from lookahead_dsl.formats.ads import read_ads
-from small_factory import small_factory
 
 
 def test_small_factory_example(tmp_path):

@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, check_golden, require_module, require_tool, run_cli
+
 from lookahead_dsl import api
 from lookahead_dsl.codegen import STUBS
 

@@ -13,7 +13,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import require_module
 
 FAKE = Path(__file__).resolve().parent / "fakes" / "pybricks"

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import jinja2
 import pytest
-
 from conftest import ROOT, check_golden, require_module, require_tool
+
 from lookahead_dsl.codegen import STUBS, generate_firmware, render_robot
 from lookahead_dsl.codegen.firmware import _environment, connection
 from lookahead_dsl.diagnostics import DiagnosticError

@@ -11,7 +11,14 @@ import pytest
 from lookahead_dsl.codegen import generate_firmware
 from lookahead_dsl.semantics.model import OPPOSITE, Calibration, Host, Layout, Model, Robot, Task, Warehouse
 from tests.firmware_sim import (
-    HEADING_DEG, ScriptedHost, Script, cell_xy, check_trace, read_trace, start_robot, stop_robot,
+    HEADING_DEG,
+    Script,
+    ScriptedHost,
+    cell_xy,
+    check_trace,
+    read_trace,
+    start_robot,
+    stop_robot,
 )
 from tests.firmware_support import case_study_model, route
 

@@ -14,8 +14,8 @@ import os
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, require_module
+
 from lookahead_dsl import api
 from lookahead_dsl.cli.build import build_automata, write_all
 from lookahead_dsl.formats.gen import gen_event_name

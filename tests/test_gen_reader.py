@@ -7,17 +7,17 @@ from __future__ import annotations
 import os
 
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
-
 from conftest import ROOT, require_module
 from des_strategies import automata
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from peers import stdout_silenced, to_faudes
+
 from lookahead_dsl import api
 from lookahead_dsl.automata import Automaton, Event, isomorph
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.formats import gen_text, parse_gen, read_gen
 from lookahead_dsl.formats.reading import MAX_FILE_BYTES
-from peers import stdout_silenced, to_faudes
 
 LABELS = [1, 2, 3, 4, 10, 11]
 

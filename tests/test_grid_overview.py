@@ -8,8 +8,8 @@ import re
 import xml.etree.ElementTree as ET
 
 import pytest
-
 from conftest import ROOT, require_tool
+
 from lookahead_dsl import api
 from lookahead_dsl.export.grid import PITCH, grid_dot
 from lookahead_dsl.export.grid_overview import ShadeScale, cell_pitch, path_load, text_width

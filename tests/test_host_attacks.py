@@ -31,11 +31,11 @@ import threading
 import time
 from pathlib import Path
 
-
 from conftest import ROOT, check_golden, run_cli
 from host_attacks import VIEW_REQUESTS, Holders, ask_view, send_each, view_flood
 from host_clients import Raw, RobotThread, SimRobot, run, started
 from host_support import Server, check_log, load_model, read_log
+
 from lookahead_dsl.host import Fleet, PermitServer, ServerOptions
 from lookahead_dsl.host.journal import Journal, read_journal
 from lookahead_dsl.host.mailbox import encode_frame, encode_text

@@ -9,11 +9,19 @@ import time
 from pathlib import Path
 
 import pytest
-
 from host_support import (
-    SERVER_HEARTBEAT, Server, check_log, fakes_dir, firmware, load_model, read_log, robot_pose,
-    start_fake_robot, stop_all,
+    SERVER_HEARTBEAT,
+    Server,
+    check_log,
+    fakes_dir,
+    firmware,
+    load_model,
+    read_log,
+    robot_pose,
+    start_fake_robot,
+    stop_all,
 )
+
 from lookahead_dsl.codegen import generate_firmware  # noqa: F401  (the firmware stage is present)
 
 ROBOTS = (1, 2, 3)

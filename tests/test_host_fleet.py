@@ -8,16 +8,17 @@ import random
 from dataclasses import replace
 
 import pytest
-from hypothesis import given, settings, strategies as st
-
 from host_support import load_model
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from pair_check import KernelPairs, shared_cell
+
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.host.fleet import Fleet
 from lookahead_dsl.host.journal import Record
 from lookahead_dsl.online.policy import ChoicePolicy
 from lookahead_dsl.semantics.model import Change, Robot, Task
 from lookahead_dsl.warehouse.robots import resume_model
-from pair_check import KernelPairs, shared_cell
 
 SPEC = "specs/paper_case_study.des"
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from fleet_log_check import check_log
 from fleet_robots import serve_fleet
+
 from lookahead_dsl import api
 from lookahead_dsl.host.journal import Journal, Record
 from lookahead_dsl.importers import Crop

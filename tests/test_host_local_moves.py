@@ -9,13 +9,13 @@ import random
 from dataclasses import replace
 
 import pytest
+from test_host_fleet_sim import DATA
 
 from lookahead_dsl import api
 from lookahead_dsl.host.fleet import Fleet
 from lookahead_dsl.host.journal import Record
 from lookahead_dsl.host.local_moves import LocalMoves
 from lookahead_dsl.importers import Crop
-from test_host_fleet_sim import DATA
 
 LOCAL = dict(reading="local", decompose=False, choice="progress", guard="rescue")
 

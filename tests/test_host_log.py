@@ -19,10 +19,10 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, check_golden
 from host_attacks import TAMPERS, scripted_log, tampered
 from host_support import load_model
+
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.host.journal import read_journal
 from lookahead_dsl.host.run import resumed_fleet

@@ -13,8 +13,14 @@ import pytest
 from lookahead_dsl.host import protocol
 from lookahead_dsl.host.journal import FORMAT, Journal, Record, RecordError, chain_hash, read_journal
 from lookahead_dsl.host.mailbox import (
-    MAX_FRAME, FrameReader, bluetooth_available, decode_frame, decode_text, encode_frame,
-    encode_text, rfcomm_listener,
+    MAX_FRAME,
+    FrameReader,
+    bluetooth_available,
+    decode_frame,
+    decode_text,
+    encode_frame,
+    encode_text,
+    rfcomm_listener,
 )
 from lookahead_dsl.host.protocol import MAX_LINE, ProtocolError, decode_line
 

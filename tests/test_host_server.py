@@ -8,10 +8,10 @@ import socket
 from dataclasses import replace
 
 import pytest
-
 from conftest import run_cli
 from host_clients import Raw, SimRobot, run, started
 from host_support import load_model
+
 from lookahead_dsl.host import read_journal
 from lookahead_dsl.host.run import resumed_fleet
 

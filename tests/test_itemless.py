@@ -16,9 +16,9 @@ from dataclasses import replace
 
 import networkx as nx
 import pytest
-
 from conftest import ROOT, require_module, require_tool, run_cli
 from itemless_instances import random_grid, random_itemless, small_model
+
 from lookahead_dsl import api
 from lookahead_dsl.automata import is_controllable, is_nonblocking
 from lookahead_dsl.codegen import generate_firmware
@@ -277,8 +277,16 @@ def test_the_host_delivers_itemless_robots_in_any_report_order(seed):
 
 def test_generated_itemless_programs_complete_a_run_against_lookahead_serve(tmp_path):
     """The programs under the fake pybricks, `lookahead serve` of the spec text."""
-    from host_support import (SERVER_HEARTBEAT, Server, check_log, firmware, read_log, robot_pose,
-                              start_fake_robot, stop_all)
+    from host_support import (
+        SERVER_HEARTBEAT,
+        Server,
+        check_log,
+        firmware,
+        read_log,
+        robot_pose,
+        start_fake_robot,
+        stop_all,
+    )
 
     model = api.load(str(SPEC))
     server = Server(tmp_path, "--port", "0", "--log", str(tmp_path / "run.jsonl"),

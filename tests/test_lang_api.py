@@ -5,8 +5,8 @@ from __future__ import annotations
 import logging
 
 import pytest
-
 from conftest import ROOT
+
 from lookahead_dsl.api import DiagnosticError, check, format_text, load, load_text
 from lookahead_dsl.syntax.grammar import grammar_text, keywords
 

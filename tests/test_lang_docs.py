@@ -5,8 +5,8 @@ from __future__ import annotations
 import re
 
 import pytest
-
 from conftest import ROOT
+
 from lookahead_dsl.api import format_text
 from lookahead_dsl.semantics import check_text
 

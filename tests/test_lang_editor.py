@@ -6,6 +6,7 @@ import json
 import re
 
 from conftest import ROOT
+
 from lookahead_dsl.syntax.grammar import keywords
 
 EDITOR = ROOT / "editors" / "vscode"

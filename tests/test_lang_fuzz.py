@@ -13,10 +13,10 @@ import re
 from pathlib import Path
 
 import pytest
+from conftest import ROOT
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import ROOT
 from lookahead_dsl.diagnostics import DiagnosticError, Span
 from lookahead_dsl.semantics import check_text, load_text
 from lookahead_dsl.syntax import format_text

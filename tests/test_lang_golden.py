@@ -15,8 +15,8 @@ import re
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, check_golden
+
 from lookahead_dsl.api import load, robot_models
 from lookahead_dsl.cli import main
 from lookahead_dsl.diagnostics import DiagnosticError

@@ -6,8 +6,8 @@ from __future__ import annotations
 import shutil
 
 import pytest
-
 from conftest import ROOT, run_cli
+
 from lookahead_dsl import api
 from lookahead_dsl.automata import isomorph
 from lookahead_dsl.cli.build import build_automata, write_all

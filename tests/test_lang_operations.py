@@ -6,8 +6,8 @@ or inputs that are not trim."""
 from __future__ import annotations
 
 import pytest
-
 from conftest import ROOT
+
 from lookahead_dsl import api
 from lookahead_dsl.automata import complement, isomorph, minstate, project
 from lookahead_dsl.diagnostics import DiagnosticError

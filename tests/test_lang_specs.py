@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, run_cli
+
 from lookahead_dsl.api import check, evaluate, format_text, load, load_text
 from lookahead_dsl.automata import is_controllable, is_nonblocking, isomorph
 

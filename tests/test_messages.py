@@ -14,8 +14,8 @@ import os
 import re
 
 import pytest
-
 from conftest import ROOT, check_golden
+
 from lookahead_dsl import api
 from lookahead_dsl.cli import main
 from lookahead_dsl.diagnostics import DiagnosticError

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import networkx as nx
 import pytest
-
 from conftest import ROOT
+
 from lookahead_dsl.diagnostics import DiagnosticError
 from lookahead_dsl.importers import (
     MAX_BYTES,
@@ -21,12 +21,12 @@ from lookahead_dsl.importers import (
     lookahead_line,
     movingai_model,
     movingai_spec,
+    movingai_warehouse,
     parse_map,
     parse_scenario,
     read_map,
     read_scenario,
 )
-from lookahead_dsl.importers import movingai_warehouse
 from lookahead_dsl.semantics.model import Lookahead
 from lookahead_dsl.warehouse import robot_models
 from lookahead_dsl.warehouse.free_grid import FreeGrid

@@ -20,8 +20,8 @@ from lookahead_dsl.online import OnlineSupervisor, reference_step, run_superviso
 from lookahead_dsl.semantics.check import check_text
 from lookahead_dsl.semantics.model import Mutex
 from lookahead_dsl.syntax.formatter import format_text
-from lookahead_dsl.warehouse.plant import mutex_spec, plant_cells, plant_of
 from lookahead_dsl.warehouse.instances import first_model
+from lookahead_dsl.warehouse.plant import mutex_spec, plant_cells, plant_of
 
 ZONE_SPEC = """\
 warehouse { grid 7 x 10  storage 32 38 }

@@ -4,7 +4,6 @@ the grid and a replay; it is stored without outputs."""
 from __future__ import annotations
 
 import pytest
-
 from conftest import IN_CI, ROOT, require_module, require_tool
 
 EXAMPLES = ROOT / "examples"

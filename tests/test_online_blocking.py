@@ -9,11 +9,12 @@ import xml.etree.ElementTree as ET
 from collections import Counter
 from itertools import permutations
 
+from conftest import run_cli
+
 from lookahead_dsl import api
 from lookahead_dsl.online import OnlineSupervisor, closed_loop, run_supervisor
 from tests.case_study import case_study
 from tests.pair_check import KernelPairs, shared_cell
-from conftest import run_cli
 
 
 def test_case_study_closed_loop_has_255_spurious_halts():

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from lookahead_dsl import api
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
 from lookahead_dsl.online.changes import ChangeApplier
 from lookahead_dsl.semantics.model import Change, Robot, Task
-from dataclasses import replace
 from tests.case_study import case_study
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -14,10 +14,10 @@ import re
 from pathlib import Path
 
 import pytest
+from conftest import check_golden, run_cli
 
 from lookahead_dsl import api
 from lookahead_dsl.online import reference_step
-from conftest import check_golden, run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ROOT / "tests" / "cases" / "online"

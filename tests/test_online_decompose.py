@@ -6,8 +6,8 @@ from __future__ import annotations
 import random
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
-from tests.case_study import case_study
 from lookahead_dsl.warehouse.instances import some_model
+from tests.case_study import case_study
 
 
 def test_same_gamma_as_monolithic_on_200_runs():

@@ -41,7 +41,6 @@ def _random_instance(seed: int):
 
 def _replay(sup: OnlineSupervisor, trace, ticks: int) -> int:
     """Check the run's trace tick by tick (see the module docstring); the moves checked."""
-    exempt = sup.mutex.exempt
     ordered = sorted(trace.events, key=lambda e: e.tick)  # stable: a tick's instant moves first
     state = {r: sup.robot_model(r).automaton.initial for r in sup.robot_ids}
     by_tick: dict[int, list] = {}

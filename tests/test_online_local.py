@@ -18,8 +18,8 @@ from itertools import permutations
 import pytest
 
 from lookahead_dsl.online import OnlineSupervisor, run_supervisor
-from tests.local_check import KernelLocal, kernel_local_pair_safe
 from lookahead_dsl.warehouse.instances import some_model
+from tests.local_check import KernelLocal, kernel_local_pair_safe
 
 
 def _walk_states(sup: OnlineSupervisor, rng: random.Random, steps: int):

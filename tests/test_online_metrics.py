@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import networkx as nx
 import pytest
-
 from conftest import ROOT
 
 from lookahead_dsl import api

@@ -15,8 +15,8 @@ from hypothesis import strategies as st
 from lookahead_dsl.automata import is_controllable, is_nonblocking
 from lookahead_dsl.online import ChungBaseline, OnlineSupervisor, reference_step
 from lookahead_dsl.online.conflicts import MutexTable
-from tests.case_study import case_study
 from lookahead_dsl.warehouse.instances import some_model
+from tests.case_study import case_study
 
 DIRS = ["north", "east", "south", "west"]
 

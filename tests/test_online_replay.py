@@ -13,13 +13,14 @@ import json
 import re
 import xml.etree.ElementTree as ET
 
+from conftest import run_cli
+
 from lookahead_dsl import api
 from lookahead_dsl.export.grid import grid_dot
 from lookahead_dsl.export.palette import colour_of_robot
 from lookahead_dsl.export.replay_frames import replay_frames
 from lookahead_dsl.export.trace_read import trace_of_run_json
 from tests.case_study import case_study
-from conftest import run_cli
 
 SVG = "{http://www.w3.org/2000/svg}"
 

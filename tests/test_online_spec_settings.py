@@ -7,11 +7,11 @@ from __future__ import annotations
 import json
 
 import pytest
+from conftest import ROOT, run_cli
 
 from lookahead_dsl import api
 from lookahead_dsl.host.fleet import Fleet, serve_guard
 from lookahead_dsl.online.settings import Settings
-from conftest import ROOT, run_cli
 
 CASE = (ROOT / "specs" / "paper_case_study.des").read_text(encoding="utf-8")
 LINE = "lookahead 3 optimistic window        # N, attitude, reading"

@@ -12,9 +12,9 @@ from __future__ import annotations
 import json
 
 import pytest
+from conftest import ROOT, run_cli
 
 from lookahead_dsl import api
-from conftest import ROOT, run_cli
 
 SPECS = sorted(p for p in (ROOT / "specs").glob("*.des") if api.load(str(p)).warehouse is not None)
 # The 14- and 20-robot fleets are the slowest (about 0.6 s and 1.1 s of the

@@ -11,10 +11,10 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import pytest
-
 from conftest import require_tool
-from lookahead_dsl import api
 from picture_boxes import SVG, GraphvizPicture, browser_text_boxes, inside, overlaps, text_box, union, viewbox
+
+from lookahead_dsl import api
 
 MULTI_TASK = """
 warehouse { grid 6 x 8  waiting 0  delivery 49  storage 18..19 22..23 34..35 }

@@ -10,10 +10,10 @@ import types
 from importlib.metadata import version
 
 import pytest
+from conftest import ROOT, run_cli
 
 import lookahead_dsl as la
 from lookahead_dsl import api
-from conftest import ROOT, run_cli
 
 
 def test_dir_shows_the_api_and_the_version_only():

@@ -19,7 +19,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from child_usage import Child, measured
 from conftest import ROOT
 from limit_specs import ads, consts, crossing_robot, crossing_robots, doubling, random_fleets
@@ -189,8 +188,8 @@ def test_200000_consts_are_refused_past_the_token_limit(tmp_path):
 def test_many_diagnostics_split_their_source_once():
     """20,000 duplicate constants (inside the token limit): every diagnostic
     quotes the file, which is split into lines once, not once each."""
-    from lookahead_dsl.semantics import check_text
     from lookahead_dsl.diagnostics import _lines
+    from lookahead_dsl.semantics import check_text
 
     text = consts(20_000, "X")
     _, diagnostics = check_text(text, "dup.des")

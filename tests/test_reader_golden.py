@@ -16,8 +16,8 @@ import re
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, check_golden
+
 from lookahead_dsl.cli import main
 
 CASES = ROOT / "tests" / "cases" / "trace"

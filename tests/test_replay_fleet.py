@@ -14,10 +14,10 @@ from __future__ import annotations
 import base64
 
 import pytest
-
 from chromium_pipe import Chromium
 from conftest import ROOT, require_tool
 from fleet_trace import cells_are_exclusive, fleet_trace
+
 from lookahead_dsl import api
 from lookahead_dsl.cli import main
 from lookahead_dsl.online.trace import trace_text

@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 from dask_support import POLL, POLLS, dask_cluster, dask_processes, end, group_gone, start, sweep_argv
 

@@ -10,7 +10,6 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 
 from lookahead_dsl import api, cli
@@ -198,16 +197,14 @@ def test_the_folder_keeps_whole_rows_and_rewrites_them_in_plan_order(tmp_path):
     text = (tmp_path / "results.csv").read_text()
     assert text.splitlines()[0] == ",".join(COLUMNS) and len(text.splitlines()) == 4
     assert "deliv\n" not in text and "deliv," not in text.replace("delivered,", "")
-    with pytest.raises(SweepRefused, match="--seeds: 3 before, 4 now"):
-        with ResultStore(tmp_path, replace(args, seeds=4)):
-            pass
+    with pytest.raises(SweepRefused, match="--seeds: 3 before, 4 now"), ResultStore(tmp_path, replace(args, seeds=4)):
+        pass
 
 
 def test_a_folder_with_results_of_no_sweep_is_refused(tmp_path):
     (tmp_path / "results.csv").write_text("a,b\n")
-    with pytest.raises(SweepRefused, match="not a sweep's folder"):
-        with ResultStore(tmp_path, SweepArgs()):
-            pass
+    with pytest.raises(SweepRefused, match="not a sweep's folder"), ResultStore(tmp_path, SweepArgs()):
+        pass
 
 
 # -- one run, the summary and the plots -------------------------------------------

@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 
 import pytest
-
 from conftest import run_cli
+from small_factory import small_factory, tct_automaton
+
 from lookahead_dsl.automata import condat, isomorph
 from lookahead_dsl.formats.ads import read_ads, write_ads
-from small_factory import small_factory, tct_automaton
 
 
 @pytest.fixture(scope="module")

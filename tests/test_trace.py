@@ -8,12 +8,12 @@ import json
 from dataclasses import replace
 
 import pytest
-
 from conftest import ROOT
+
 from lookahead_dsl import api
 from lookahead_dsl.cli import main
-from lookahead_dsl.online.trace import Header, TraceBuilder, trace_text, with_timing
 from lookahead_dsl.export.trace_read import parse_trace, read_trace
+from lookahead_dsl.online.trace import Header, TraceBuilder, trace_text, with_timing
 
 SPEC = ROOT / "specs" / "paper_case_study.des"
 CHANGES = ROOT / "specs" / "warehouse_changes.des"

@@ -11,11 +11,11 @@ import json
 import xml.etree.ElementTree as ET
 
 import pytest
+from conftest import require_tool
 
 from lookahead_dsl import api
 from lookahead_dsl.cli import main
 from tests.case_study import case_study
-from conftest import require_tool
 
 
 @pytest.fixture(autouse=True)

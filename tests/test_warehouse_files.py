@@ -14,13 +14,13 @@ from pathlib import Path
 
 import networkx as nx
 import pytest
+from conftest import check_golden, require_module
 
 from lookahead_dsl.automata import isomorph
 from lookahead_dsl.cli.build import build_automata, write_all
 from lookahead_dsl.formats.ads import read_ads
 from lookahead_dsl.warehouse import grid_graph
 from tests.case_study import TASKS, case_study
-from conftest import check_golden, require_module
 from tests.peers import stdout_silenced, to_faudes
 
 CASES = Path(__file__).parent / "cases" / "warehouse"

@@ -5,13 +5,13 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import pytest
+from conftest import require_tool
 
 from lookahead_dsl.export.dot import dot_text
 from lookahead_dsl.export.grid import grid_dot, robot_colour, tint
 from lookahead_dsl.export.render import RenderError, render_automaton, render_grid, robot_dot
 from lookahead_dsl.warehouse.robots import robot_models
 from tests.case_study import case_study
-from conftest import require_tool
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -115,8 +115,9 @@ def _drawn(svg: bytes) -> tuple[dict[str, list[str]], set[tuple[str, str, str]],
 
 @pytest.fixture(scope="module")
 def factory(tmp_path_factory):
-    from lookahead_dsl import api
     from conftest import ROOT
+
+    from lookahead_dsl import api
 
     named = api.evaluate(api.load(str(ROOT / "specs" / "small_factory.des")))
     folder = tmp_path_factory.mktemp("factory")

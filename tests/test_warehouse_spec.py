@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 
+from conftest import ROOT, run_cli
+
 from lookahead_dsl import api
 from tests.case_study import hand_built
-from conftest import ROOT, run_cli
 
 CASE = ROOT / "specs" / "paper_case_study.des"
 

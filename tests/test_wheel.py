@@ -21,7 +21,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 
 SPEC = ROOT / "specs" / "paper_case_study.des"

@@ -11,9 +11,9 @@ from .automaton import Automaton, Event
 from .minimize import minstate
 from .normality import supnorm
 from .observer import natobs, observer_violation
+from .product import PROGRESS_EVERY, BudgetExceeded, Progress, meet, product_size, sync, union_events
 from .projection import project
 from .reduction import supreduce
-from .product import PROGRESS_EVERY, BudgetExceeded, Progress, meet, product_size, sync, union_events
 from .structure import (
     MAX_TCT_LABEL,
     allevents,

@@ -14,9 +14,9 @@ import html
 import json
 from typing import Any, Sequence
 
+from ..online.trace import Trace
 from ..semantics.model import Model
 from .palette import DISABLED, PALETTE
-from ..online.trace import Trace
 from .replay import STEP_SECONDS, outcome_line, replay_svg
 from .replay_fleet import script_json
 from .replay_frames import replay_frames

@@ -20,8 +20,8 @@ import re
 from typing import Any, Sequence
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
-from ..semantics.model import Model
 from ..online.trace import FORMAT, OUTCOMES, VERSION
+from ..semantics.model import Model
 
 MAX_NUMBER = 999_999_999  # cells, robots, events and counts: at most 9 digits
 MAX_STEPS = 100_000

@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 from typing import Any, NoReturn
 
 from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
-from ..semantics.model import Model
 from ..online.run import Run, Step
 from ..online.trace import End, Event, Header, Snapshot, Trace
+from ..semantics.model import Model
 from .trace_json import HINT, SpecFit, Where, check_fits, fields_problem, json_offset, parse_run_json, span_at, too_deep
 
 MAX_RECORDS = 2_000_000  # lines of an event trace

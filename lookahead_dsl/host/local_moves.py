@@ -46,7 +46,7 @@ class _TimedDispatcher(Dispatcher):
 class LocalMoves:
     """The moves rule of the ``local`` reading (see the module docstring)."""
 
-    def __init__(self, fleet: "Fleet") -> None:
+    def __init__(self, fleet: Fleet) -> None:
         self.fleet = fleet
         self.supervisor_seconds = 0.0
         self.why_blocked: str | None = None
@@ -69,7 +69,7 @@ class LocalMoves:
         self.why_blocked = None
         self.stale = False
 
-    def _move(self, p: "Permit") -> Move:
+    def _move(self, p: Permit) -> Move:
         rm = self.fleet.sup.robot_model(p.robot)
         s = self.fleet.state[p.robot]
         return Move(p.robot, p.event, s, rm.automaton.delta[s][p.event], p.src, p.dst, 0)
@@ -82,7 +82,7 @@ class LocalMoves:
 
     # -- decisions ------------------------------------------------------------------
 
-    def propose(self, ready: Container[int]) -> list["Permit"]:
+    def propose(self, ready: Container[int]) -> list[Permit]:
         f = self.fleet
         if self.stale:
             self.reset()
@@ -162,12 +162,12 @@ class LocalMoves:
         self.woken.add(rid)
         self.why_blocked = None
 
-    def issued(self, p: "Permit") -> None:
+    def issued(self, p: Permit) -> None:
         m = self.d.under_way.get(p.robot)
         if m is None or m.label != p.event:
             self.stale = True  # a permit this rule did not choose (a log replayed): rebuilt when asked
 
-    def fired(self, p: "Permit") -> None:
+    def fired(self, p: Permit) -> None:
         if self.stale or p.robot not in self.d.under_way:
             self.stale = True
             return
@@ -176,5 +176,5 @@ class LocalMoves:
         self.woken.add(p.robot)
         self.supervisor_seconds += time.perf_counter() - t0
 
-    def refused(self, p: "Permit") -> None:
+    def refused(self, p: Permit) -> None:
         self.stale = True  # the move was not taken: the dispatcher forgets it when rebuilt

@@ -40,16 +40,16 @@ if TYPE_CHECKING:
 class MovesRule(Protocol):
     supervisor_seconds: float
 
-    def propose(self, ready: Container[int]) -> list["Permit"]: ...
+    def propose(self, ready: Container[int]) -> list[Permit]: ...
     def blocked(self) -> str | None: ...
     def wake(self, rid: int) -> None: ...
-    def issued(self, p: "Permit") -> None: ...
-    def fired(self, p: "Permit") -> None: ...
-    def refused(self, p: "Permit") -> None: ...
+    def issued(self, p: Permit) -> None: ...
+    def fired(self, p: Permit) -> None: ...
+    def refused(self, p: Permit) -> None: ...
     def reset(self) -> None: ...
 
 
-def moves_rule(fleet: "Fleet") -> MovesRule:
+def moves_rule(fleet: Fleet) -> MovesRule:
     """The rule for the reading of ``fleet``'s supervisor."""
     if fleet.sup.settings.reading == "local":
         from .local_moves import LocalMoves
@@ -61,7 +61,7 @@ def moves_rule(fleet: "Fleet") -> MovesRule:
 class WholeFleetMoves:
     """Rules 1-5 at q (see the module docstring)."""
 
-    def __init__(self, fleet: "Fleet") -> None:
+    def __init__(self, fleet: Fleet) -> None:
         self.fleet = fleet
         self.supervisor_seconds = 0.0
         self._decision: tuple[int, Decision] | None = None
@@ -76,7 +76,7 @@ class WholeFleetMoves:
             self._decision = (f.version, d)
         return self._decision[1]
 
-    def propose(self, ready: Container[int]) -> list["Permit"]:
+    def propose(self, ready: Container[int]) -> list[Permit]:
         f = self.fleet
         decision = self.decision()
         moving = [p.event for p in f.moving.values()]
@@ -161,13 +161,13 @@ class WholeFleetMoves:
     def wake(self, rid: int) -> None:
         pass  # every robot is asked at every decision
 
-    def issued(self, p: "Permit") -> None:
+    def issued(self, p: Permit) -> None:
         pass
 
-    def fired(self, p: "Permit") -> None:
+    def fired(self, p: Permit) -> None:
         pass  # the fleet's version moved on: the next decision is made afresh
 
-    def refused(self, p: "Permit") -> None:
+    def refused(self, p: Permit) -> None:
         pass
 
     def reset(self) -> None:

@@ -436,7 +436,7 @@ class PermitServer:
 
     # -- decisions --------------------------------------------------------------------
 
-    def ready(self) -> "Ready":
+    def ready(self) -> Ready:
         """The robots that may be sent a permit: connected and not silent."""
         return Ready(self.sessions, self.silent)
 

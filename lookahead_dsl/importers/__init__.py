@@ -9,8 +9,8 @@ from .movingai import MAX_BYTES, Agent, GridMap, parse_map, parse_scenario, read
 from .movingai_warehouse import (
     IMPORT_LOOKAHEAD,
     Crop,
-    ImportOptionError,
     Imported,
+    ImportOptionError,
     lookahead_line,
     movingai_model,
     movingai_spec,

@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from .supervisor import Decision, OnlineSupervisor
 
 
-def local_decision(sup: "OnlineSupervisor", state: tuple[int, ...], n: int) -> "Decision":
+def local_decision(sup: OnlineSupervisor, state: tuple[int, ...], n: int) -> Decision:
     """gamma(q) of the ``local`` reading at ``state`` (before the guard).
 
     ``group_supervisor_states`` and ``groups`` list the local supervisors by
@@ -68,7 +68,7 @@ def _why_empty(table: LocalTable, ids: Sequence[int]) -> tuple[tuple[int, ...], 
     return stuck, "no robot has a move that all its local supervisors enable"
 
 
-def local_pair_safe(sup: "OnlineSupervisor", decision: "Decision", a: int, b: int) -> bool:
+def local_pair_safe(sup: OnlineSupervisor, decision: Decision, a: int, b: int) -> bool:
     """The pair rule of the ``local`` reading at the decision's state (see the
     module docstring)."""
     ra, rb = sup.robot_of(a), sup.robot_of(b)

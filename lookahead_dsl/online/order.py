@@ -34,7 +34,6 @@ from .order_witness import WitnessBook
 from .witness import Blocked, _cuts, _Edit, _Plan, _ranks, _Witness
 
 
-
 class CompletionOrder(WitnessBook):
     """A completion order for the committed state of every robot (see the module docstring)."""
 

@@ -29,7 +29,6 @@ from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
 from .window import Window, WindowCache
 
-
 # Group supervisors kept for reuse: consecutive states share all groups but
 # the moving robot's, so a few hundred suffice; a large cache of products
 # only feeds the garbage collector.

@@ -7,8 +7,19 @@ from typing import Sequence
 
 from ..diagnostics import Span, did_you_mean
 from ..syntax.nodes import (
-    AutomatonStmt, Call, CompositionStmt, EventList, EventNode, EventsBlock, InitialItem, MarkedItem, Range, State,
-    StatesItem, Transition, Word,
+    AutomatonStmt,
+    Call,
+    CompositionStmt,
+    EventList,
+    EventNode,
+    EventsBlock,
+    InitialItem,
+    MarkedItem,
+    Range,
+    State,
+    StatesItem,
+    Transition,
+    Word,
 )
 from .model import AutomatonDecl, Composition, EventDecl
 from .options import ROLES, spelled

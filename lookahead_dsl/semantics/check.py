@@ -11,13 +11,34 @@ from typing import TypeVar
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..syntax.nodes import (
-    Arrive, AutomatonStmt, CalibrationBlock, ChangeStmt, CompositionStmt, HostBlock, LayoutBlock, LookaheadStmt,
-    MutexStmt, RobotStmt, SchemeBlock, Statement, WarehouseStmt,
+    Arrive,
+    AutomatonStmt,
+    CalibrationBlock,
+    ChangeStmt,
+    CompositionStmt,
+    HostBlock,
+    LayoutBlock,
+    LookaheadStmt,
+    MutexStmt,
+    RobotStmt,
+    SchemeBlock,
+    Statement,
+    WarehouseStmt,
 )
 from . import automata, files, grid, robots, rules, settings, work
 from .loaded import loaded_automaton
 from .model import (
-    AutomatonDecl, Calibration, Change, Composition, EventScheme, Host, Layout, Lookahead, Model, Mutex, Robot,
+    AutomatonDecl,
+    Calibration,
+    Change,
+    Composition,
+    EventScheme,
+    Host,
+    Layout,
+    Lookahead,
+    Model,
+    Mutex,
+    Robot,
     Warehouse,
 )
 from .report import Report

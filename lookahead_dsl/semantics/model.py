@@ -20,8 +20,20 @@ from typing import Iterable, Iterator
 
 from ..diagnostics import Span
 from .options import (
-    DIRECTIONS, Attitude, Choice, Direction, FailMode, Guard, LineColor, MotorPort, OnSilence, PathMode, Reading,
-    Role, SensorPort, Transport,
+    DIRECTIONS,
+    Attitude,
+    Choice,
+    Direction,
+    FailMode,
+    Guard,
+    LineColor,
+    MotorPort,
+    OnSilence,
+    PathMode,
+    Reading,
+    Role,
+    SensorPort,
+    Transport,
 )
 
 # Unit moves (drow, dcol) for each direction.

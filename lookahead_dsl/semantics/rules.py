@@ -4,7 +4,16 @@ from __future__ import annotations
 
 from ..diagnostics import Span
 from ..syntax.nodes import (
-    Arrive, BlockCells, CalibrationBlock, ChangeStmt, Fail, MutexStmt, Num, RobotToken, SchemeBlock, TaskBlock,
+    Arrive,
+    BlockCells,
+    CalibrationBlock,
+    ChangeStmt,
+    Fail,
+    MutexStmt,
+    Num,
+    RobotToken,
+    SchemeBlock,
+    TaskBlock,
     TaskPart,
 )
 from . import grid, robots

@@ -6,13 +6,37 @@ from dataclasses import dataclass, replace
 
 from ..diagnostics import Span, did_you_mean
 from ..syntax.nodes import (
-    AttitudeOption, ChoiceOption, DecomposeOption, GuardOption, LookaheadOption, LookaheadStmt, Offset,
-    ReadingOption, SchemeBlock, Setting, SettingsBlock, ShortestOption, SlackOption, SeedOption, Word,
+    AttitudeOption,
+    ChoiceOption,
+    DecomposeOption,
+    GuardOption,
+    LookaheadOption,
+    LookaheadStmt,
+    Offset,
+    ReadingOption,
+    SchemeBlock,
+    SeedOption,
+    Setting,
+    SettingsBlock,
+    ShortestOption,
+    SlackOption,
+    Word,
 )
 from .model import Calibration, EventScheme, Host, Layout, Lookahead
 from .options import (
-    ATTITUDES, CHOICES, DIRECTIONS, GUARDS, LINE_COLORS, MOTOR_PORTS, ON_SILENCE, READINGS, SENSOR_PORTS,
-    TRANSPORTS, T, member, spelled,
+    ATTITUDES,
+    CHOICES,
+    DIRECTIONS,
+    GUARDS,
+    LINE_COLORS,
+    MOTOR_PORTS,
+    ON_SILENCE,
+    READINGS,
+    SENSOR_PORTS,
+    TRANSPORTS,
+    T,
+    member,
+    spelled,
 )
 from .report import Report
 from .values import Values

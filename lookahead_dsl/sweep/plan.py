@@ -64,7 +64,7 @@ class SweepArgs:
         return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> "SweepArgs":
+    def from_json(cls, data: dict[str, Any]) -> SweepArgs:
         known = {f.name for f in fields(cls)}
         if not isinstance(data, dict) or set(data) != known:
             raise ValueError("not the arguments of a sweep")

@@ -41,7 +41,7 @@ class ResultStore:
         self.done: dict[tuple[str, ...], dict[str, str]] = {}
         self._file: io.TextIOWrapper | None = None
 
-    def __enter__(self) -> "ResultStore":
+    def __enter__(self) -> ResultStore:
         self.folder.mkdir(parents=True, exist_ok=True)
         self._claim()
         self.done = self._read()

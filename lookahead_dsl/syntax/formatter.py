@@ -26,8 +26,8 @@ from typing import AbstractSet, Iterable
 from lark import Token
 
 from .grammar import token_line
-from .parser import parse, tokens
 from .nodes import Statement
+from .parser import parse, tokens
 
 _NO_SPACE_AFTER = {"(", "[", ".."}
 _NO_SPACE_BEFORE = {")", "]", ",", ".."}

@@ -17,8 +17,8 @@ from collections.abc import Iterable
 
 import lark
 from lark import Token
-from lark.parsers.lalr_interactive_parser import InteractiveParser
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
+from lark.parsers.lalr_interactive_parser import InteractiveParser
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span, did_you_mean
 from .grammar import TooManyTokens, collecting_comments, lark_parser, token_offsets, token_span

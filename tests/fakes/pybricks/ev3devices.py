@@ -1,8 +1,8 @@
 """Fake pybricks.ev3devices: the colour sensor looks at the simulated floor."""
 
 from . import _sim
-from .parameters import Color as _Color
 from ._common import Motor as _Motor
+from .parameters import Color as _Color
 
 
 class Motor(_Motor):

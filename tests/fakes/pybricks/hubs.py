@@ -1,6 +1,7 @@
 """Fake pybricks.hubs."""
 
-from ._common import ColorLight as _ColorLight, Speaker as _Speaker
+from ._common import ColorLight as _ColorLight
+from ._common import Speaker as _Speaker
 
 
 class EV3Brick:
