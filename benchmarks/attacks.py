@@ -108,13 +108,25 @@ def robots_for(spec: str, port: int, **kw) -> RobotThread:
     return RobotThread([SimRobot(k, port, token=tokens[k], **kw) for k in (1, 2, 3)])
 
 
-def served_run(trial: Trial, tmp: Path, attack, spec: str = TOKENS_SPEC, *args: str, limits=None,
-               hold: int | None = None) -> tuple[Server, Path]:
+def served_run(
+    trial: Trial, tmp: Path, attack, spec: str = TOKENS_SPEC, *args: str, limits=None, hold: int | None = None
+) -> tuple[Server, Path]:
     """A run with ``attack(server)`` going on (robots held after ``hold`` moves
     until it returns); the trial holds when the run delivers 53 events once."""
     log = tmp / f"{trial.name.split()[0]}.jsonl"
-    server = Server(tmp, "--port", "0", "--log", str(log), "--heartbeat", "1.0", *args, spec=spec,
-                    limits=limits, name=f"serve-{len(list(tmp.iterdir()))}")
+    server = Server(
+        tmp,
+        "--port",
+        "0",
+        "--log",
+        str(log),
+        "--heartbeat",
+        "1.0",
+        *args,
+        spec=spec,
+        limits=limits,
+        name=f"serve-{len(list(tmp.iterdir()))}",
+    )
     rss = PeakRss(server.proc.pid)
     release = threading.Event()
     robots = robots_for(spec, server.port, hold=hold, release=release)
@@ -136,8 +148,9 @@ def served_run(trial: Trial, tmp: Path, attack, spec: str = TOKENS_SPEC, *args: 
 def run_measured(cmd: list[str], cwd: Path) -> tuple[int, str, float, int]:
     """(exit status, stderr, seconds, peak RSS KiB) of a command."""
     t0 = time.monotonic()
-    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    proc = subprocess.Popen(
+        cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=dict(os.environ, PYTHONPATH=str(ROOT))
+    )
     err = proc.stderr.read().decode("utf-8", "replace")
     _, status, usage = os.wait4(proc.pid, 0)
     return os.waitstatus_to_exitcode(status), err, time.monotonic() - t0, usage.ru_maxrss
@@ -147,13 +160,16 @@ def run_measured(cmd: list[str], cwd: Path) -> tuple[int, str, float, int]:
 
 
 def anonymous(tmp: Path, quick: bool) -> list[Trial]:
-    t = Trial("64 anonymous connections", "64 connections that send heartbeats and never hello, "
-              "reopened at once when closed, during the whole run")
+    t = Trial(
+        "64 anonymous connections",
+        "64 connections that send heartbeats and never hello, reopened at once when closed, during the whole run",
+    )
     holders: list[Holders] = []
 
     def attack(server):
         holders.append(Holders(server.port, 64, heartbeat=True))
         wait_until(lambda: holders[0].opened >= 64)
+
     try:
         served_run(t, tmp, attack)
     finally:
@@ -168,22 +184,42 @@ def full_disk(tmp: Path, quick: bool) -> list[Trial]:
     port, log = free_port(), tmp / "disk.jsonl"
     robots = robots_for(TOKENS_SPEC, port)
     try:
-        full = Server(tmp, "--port", str(port), "--log", log.name, "--heartbeat", "1.0", spec=TOKENS_SPEC,
-                      cwd=tmp, limits={resource.RLIMIT_FSIZE: 6000}, name="disk-full")
+        full = Server(
+            tmp,
+            "--port",
+            str(port),
+            "--log",
+            log.name,
+            "--heartbeat",
+            "1.0",
+            spec=TOKENS_SPEC,
+            cwd=tmp,
+            limits={resource.RLIMIT_FSIZE: 6000},
+            name="disk-full",
+        )
         rss = PeakRss(full.proc.pid)
         rc1 = full.wait(300)
         stopped = time.monotonic() - t.t0
         err = full.err.read_text()
         ok1 = rc1 == 1 and "error[E856]" in err and f"`{log.name}`" in err and "Traceback" not in err
-        resumed = Server(tmp, "--resume", log.name, "--port", str(port), "--heartbeat", "1.0",
-                         spec=TOKENS_SPEC, cwd=tmp, name="disk-resumed")
+        resumed = Server(
+            tmp,
+            "--resume",
+            log.name,
+            "--port",
+            str(port),
+            "--heartbeat",
+            "1.0",
+            spec=TOKENS_SPEC,
+            cwd=tmp,
+            name="disk-resumed",
+        )
         rc2 = resumed.wait(300)
     finally:
         robots.close()
     t.rss, t.seconds = rss.stop(), time.monotonic() - t.t0
     t.held = ok1 and rc2 == 0 and delivered_once(log, TOKENS_SPEC)
-    t.notes.append(f"exit {rc1} with E856 naming the log after {stopped:.1f} s; resumed: exit {rc2}, "
-                   "53 events once")
+    t.notes.append(f"exit {rc1} with E856 naming the log after {stopped:.1f} s; resumed: exit {rc2}, 53 events once")
     return [t]
 
 
@@ -192,16 +228,20 @@ def garbage(tmp: Path, quick: bool) -> list[Trial]:
 
     def attack(server):
         send_each(server.port, [b"garbage %d \x00\xff{\n" % i for i in range(600)], [])
+
     _, log = served_run(t, tmp, attack, hold=3)
     about = [x for x in log.read_bytes().split(b"\n") if b'"kind": "rejected' in x]
-    t.notes.append(f"log: {len(about)} lines, {sum(map(len, about)):,} B about rejections "
-                   f"(the whole log {log.stat().st_size:,} B)")
+    t.notes.append(
+        f"log: {len(about)} lines, {sum(map(len, about)):,} B about rejections (the whole log {log.stat().st_size:,} B)"
+    )
     return [t]
 
 
 def strings(tmp: Path, quick: bool) -> list[Trial]:
-    t = Trial("lone surrogates, terminal escapes", "a fault reason `\\ud800` + ESC [2J + OSC title; "
-              "a mailbox name with ESC [31m")
+    t = Trial(
+        "lone surrogates, terminal escapes",
+        "a fault reason `\\ud800` + ESC [2J + OSC title; a mailbox name with ESC [31m",
+    )
     log = tmp / "strings.jsonl"
     server = Server(tmp, "--port", "0", "--log", str(log), "--heartbeat", "1.0", name="strings")
     rss = PeakRss(server.proc.pid)
@@ -216,6 +256,7 @@ def strings(tmp: Path, quick: bool) -> list[Trial]:
             s.sendall(json.dumps({"type": "fault", "seq": msg["seq"], "reason": reason}).encode() + b"\n")
             while f.readline():
                 pass
+
     faulty()
     robots = RobotThread([SimRobot(k, server.port) for k in (2, 3)])
     try:
@@ -231,8 +272,7 @@ def strings(tmp: Path, quick: bool) -> list[Trial]:
     shown = server.out.read_bytes() + server.err.read_bytes() + mail.err.read_bytes()
     t.rss, t.seconds = rss.stop(), time.monotonic() - t.t0
     t.held = rc == 0 and b"\x1b" not in shown and b"\x07" not in shown
-    t.notes.append(f"exit {rc} (robot 1 failed and removed, 2 and 3 delivered); no control byte on "
-                   "the terminal")
+    t.notes.append(f"exit {rc} (robot 1 failed and removed, 2 and 3 delivered); no control byte on the terminal")
     return [t]
 
 
@@ -250,8 +290,8 @@ def tampering(tmp: Path, quick: bool) -> list[Trial]:
             line = tampered(base, name, log)
             spec, code = CASE, TAMPERS[name][1]
         rc, err, t.seconds, t.rss = run_measured(
-            [sys.executable, "-m", "lookahead_dsl", "serve", str(ROOT / spec), "--resume", log.name,
-             "--port", "0"], tmp)
+            [sys.executable, "-m", "lookahead_dsl", "serve", str(ROOT / spec), "--resume", log.name, "--port", "0"], tmp
+        )
         t.held = rc == 1 and f"{log.name}:{line}:" in err and f"error[{code}]" in err and "Traceback" not in err
         t.notes.append(f"exit {rc}, {code} at line {line}")
         trials.append(t)
@@ -265,6 +305,7 @@ def nested(tmp: Path, quick: bool) -> list[Trial]:
     def attack(server):
         deep = [b"[" * 2000 + b"\n", b"[" * 2000 + b"]" * 2000 + b"\n"] * 100
         send_each(server.port, deep, answers)
+
     served_run(t, tmp, attack, hold=3)
     ok = sum(a == b'{"type": "error", "reason": "nested too deep"}' for a in answers)
     t.held = t.held and ok == len(answers)
@@ -280,6 +321,7 @@ def view(tmp: Path, quick: bool) -> list[Trial]:
     def attack(server):
         made.append(view_flood(server.view_port, 200, stop))
         wait_until(lambda: made[0][0] >= 200)
+
     try:
         served_run(t, tmp, attack, CASE, "--view-port", "0", limits={resource.RLIMIT_NOFILE: 160}, hold=3)
     finally:
@@ -289,12 +331,16 @@ def view(tmp: Path, quick: bool) -> list[Trial]:
 
 
 def view_requests(tmp: Path, quick: bool) -> list[Trial]:
-    t = Trial("view: traversal, odd methods", f"{len(VIEW_REQUESTS)} requests: ../ and %2e%2e paths, "
-              "POST, DELETE, TRACE, CONNECT, a TLS hello, 9 KB of headers, during a run")
+    t = Trial(
+        "view: traversal, odd methods",
+        f"{len(VIEW_REQUESTS)} requests: ../ and %2e%2e paths, "
+        "POST, DELETE, TRACE, CONNECT, a TLS hello, 9 KB of headers, during a run",
+    )
     got: list = []
 
     def attack(server):
         got.extend(ask_view(server.view_port, req) for req, _ in VIEW_REQUESTS)
+
     served_run(t, tmp, attack, CASE, "--view-port", "0", hold=3)
     t.held = t.held and got == [want for _, want in VIEW_REQUESTS]
     t.notes.append("only / and /state.json served (404, 405 or closed otherwise)")
@@ -302,19 +348,30 @@ def view_requests(tmp: Path, quick: bool) -> list[Trial]:
 
 
 def silent_after_resume(tmp: Path, quick: bool) -> list[Trial]:
-    t = Trial("silent robot after resume", "SIGKILL, then --resume --on-silence remove; robot 3 never "
-              "comes back")
+    t = Trial("silent robot after resume", "SIGKILL, then --resume --on-silence remove; robot 3 never comes back")
     port, log = free_port(), tmp / "silent.jsonl"
     others = RobotThread([SimRobot(k, port, token=TOKENS[k]) for k in (1, 2)])
     lost = RobotThread([SimRobot(3, port, token=TOKENS[3], hold=2)])
     try:
-        first = Server(tmp, "--port", str(port), "--log", str(log), "--heartbeat", "1.0", spec=TOKENS_SPEC,
-                       name="silent-1")
+        first = Server(
+            tmp, "--port", str(port), "--log", str(log), "--heartbeat", "1.0", spec=TOKENS_SPEC, name="silent-1"
+        )
         wait_until(lambda: sum(r.kind == "done" for r in read_log(log)) >= 10)
         first.kill()
         lost.close()
-        resumed = Server(tmp, "--resume", str(log), "--port", str(port), "--heartbeat", "1.0",
-                         "--on-silence", "remove", spec=TOKENS_SPEC, name="silent-2")
+        resumed = Server(
+            tmp,
+            "--resume",
+            str(log),
+            "--port",
+            str(port),
+            "--heartbeat",
+            "1.0",
+            "--on-silence",
+            "remove",
+            spec=TOKENS_SPEC,
+            name="silent-2",
+        )
         rss = PeakRss(resumed.proc.pid)
         rc = resumed.wait(300)
     finally:
@@ -327,21 +384,43 @@ def silent_after_resume(tmp: Path, quick: bool) -> list[Trial]:
     return [t]
 
 
-MALFORMED_FIELDS = {"hello": HELLO | {"robot": 1}, "ack": {"seq": 1}, "done": {"seq": 1, "cell": 7},
-                    "fault": {"seq": 1, "reason": "busy"}}
+MALFORMED_FIELDS = {
+    "hello": HELLO | {"robot": 1},
+    "ack": {"seq": 1},
+    "done": {"seq": 1, "cell": 7},
+    "fault": {"seq": 1, "reason": "busy"},
+}
 
 
 def malformed_lines() -> list[bytes]:
     """Lines the protocol forbids: not JSON, not objects, no type, every required
     field missing or mistyped in turn, too long, not UTF-8."""
-    out = [b"not json\n", b"\xff\xfe\n", b"{\n", b'{"type": "hello",}\n', b"\n", b"\x00\x00\n",
-           b"[1, 2]\n", b"7\n", b'"hello"\n', b"null\n", b"true\n", b'{"robot": 1}\n',
-           b'{"type": 7}\n', b'{"type": null}\n', b'{"type": ["hello"]}\n',
-           b'{"type": "heartbeat", "pad": "' + b"x" * 5000 + b'"}\n', b"   \r\n",
-           b'\xef\xbb\xbf{"type": "heartbeat"}\n', b'{"type": "heartbeat"} trailing\n',
-           b'{"type": "ack", "seq": NaN}\n', b'{"type": "ack", "seq": 1e400}\n',
-           b'{"type": "ack", "seq": 1.0}\n', '{"type": "heartbeat"}\n'.encode("utf-16"),
-           b'{"type": "\\ud800"}\n']
+    out = [
+        b"not json\n",
+        b"\xff\xfe\n",
+        b"{\n",
+        b'{"type": "hello",}\n',
+        b"\n",
+        b"\x00\x00\n",
+        b"[1, 2]\n",
+        b"7\n",
+        b'"hello"\n',
+        b"null\n",
+        b"true\n",
+        b'{"robot": 1}\n',
+        b'{"type": 7}\n',
+        b'{"type": null}\n',
+        b'{"type": ["hello"]}\n',
+        b'{"type": "heartbeat", "pad": "' + b"x" * 5000 + b'"}\n',
+        b"   \r\n",
+        b'\xef\xbb\xbf{"type": "heartbeat"}\n',
+        b'{"type": "heartbeat"} trailing\n',
+        b'{"type": "ack", "seq": NaN}\n',
+        b'{"type": "ack", "seq": 1e400}\n',
+        b'{"type": "ack", "seq": 1.0}\n',
+        '{"type": "heartbeat"}\n'.encode("utf-16"),
+        b'{"type": "\\ud800"}\n',
+    ]
     for kind, fields in MALFORMED_FIELDS.items():
         msg = dict(fields, type=kind) if kind != "hello" else dict(fields)
         for name in fields:
@@ -365,18 +444,22 @@ def malformed(tmp: Path, quick: bool) -> list[Trial]:
 
 
 def tricks(tmp: Path, quick: bool) -> list[Trial]:
-    t = Trial("protocol tricks", "forged, stale, replayed done/ack/fault/permit by a robot; wrong and "
-              "other robots' tokens, a second live claim, seq ahead, two robots on one connection, "
-              "reports before hello")
+    t = Trial(
+        "protocol tricks",
+        "forged, stale, replayed done/ack/fault/permit by a robot; wrong and "
+        "other robots' tokens, a second live claim, seq ahead, two robots on one connection, "
+        "reports before hello",
+    )
     log = tmp / "tricks.jsonl"
     server = Server(tmp, "--port", "0", "--log", str(log), "--heartbeat", "1.0", spec=TOKENS_SPEC, name="tricks")
     rss = PeakRss(server.proc.pid)
     robots = None
     try:
         tried, first = asyncio.run(_tricks(server.port))
-        robots = RobotThread([SimRobot(1, server.port, token=TOKENS[1], cell=first["to"], last_seq=1,
-                                       heading=first["dir"])]
-                             + [SimRobot(k, server.port, token=TOKENS[k]) for k in (2, 3)])
+        robots = RobotThread(
+            [SimRobot(1, server.port, token=TOKENS[1], cell=first["to"], last_seq=1, heading=first["dir"])]
+            + [SimRobot(k, server.port, token=TOKENS[k]) for k in (2, 3)]
+        )
         rc = server.wait(300)
     finally:
         if robots:
@@ -398,21 +481,33 @@ async def _tricks(port: int) -> tuple[int, dict]:
     c.send(**dict(HELLO, robot=1, token=TOKENS[1]))
     await c.expect("welcome")
     p = await c.expect("permit")
-    moves = [{"type": "ack", "seq": 5}, {"type": "done", "seq": 2, "cell": 6},
-             {"type": "done", "seq": 1, "cell": 8}, {"type": "ack", "seq": -1},
-             {"type": "fault", "seq": 9, "reason": "busy"}, {"type": "done", "seq": 0, "cell": 0}]
-    after = [{"type": "ack", "seq": 1}, {"type": "done", "seq": 1, "cell": p["to"]},
-             {"type": "fault", "seq": 1, "reason": "busy"}, dict(p), {"type": "welcome", "robot": 1, "seq": 0},
-             {"type": "stop"}]
+    moves = [
+        {"type": "ack", "seq": 5},
+        {"type": "done", "seq": 2, "cell": 6},
+        {"type": "done", "seq": 1, "cell": 8},
+        {"type": "ack", "seq": -1},
+        {"type": "fault", "seq": 9, "reason": "busy"},
+        {"type": "done", "seq": 0, "cell": 0},
+    ]
+    after = [
+        {"type": "ack", "seq": 1},
+        {"type": "done", "seq": 1, "cell": p["to"]},
+        {"type": "fault", "seq": 1, "reason": "busy"},
+        dict(p),
+        {"type": "welcome", "robot": 1, "seq": 0},
+        {"type": "stop"},
+    ]
     for msg in moves + [{"type": "ack", "seq": 1}, {"type": "done", "seq": 1, "cell": p["to"]}] + after:
         c.send(**msg)
     await c.expect("permit")  # the next one: the tricks did no harm
     tried = len(moves) + len(after)
-    for reason, hello in (("bad token", {"robot": 2, "token": "wrong"}),
-                          ("bad token", {"robot": 2, "token": TOKENS[3]}),  # another robot's token
-                          ("unknown robot", {"robot": 9}),
-                          ("robot already connected", {"robot": 1, "token": TOKENS[1]}),  # robot 1 is live
-                          ("seq ahead of host", {"robot": 3, "token": TOKENS[3], "last_seq": 99})):
+    for reason, hello in (
+        ("bad token", {"robot": 2, "token": "wrong"}),
+        ("bad token", {"robot": 2, "token": TOKENS[3]}),  # another robot's token
+        ("unknown robot", {"robot": 9}),
+        ("robot already connected", {"robot": 1, "token": TOKENS[1]}),  # robot 1 is live
+        ("seq ahead of host", {"robot": 3, "token": TOKENS[3], "last_seq": 99}),
+    ):
         d = await Raw.open(port)
         d.send(**dict(HELLO, **hello))
         assert (await d.expect("error"))["reason"] == reason, reason
@@ -461,6 +556,7 @@ def flood(tmp: Path, quick: bool) -> list[Trial]:
     def attack(server):
         payloads = hostile_payloads(random.Random(7), n, [b'{"type": "permit", "seq": 1}'])
         spent[0] = in_threads([lambda i=i: send_each(server.port, payloads[i::4], answers) for i in range(4)])
+
     served_run(t, tmp, attack, hold=3)
     t.notes.append(f"{n / spent[0]:,.0f} messages/s ({spent[0]:.1f} s); {len(answers):,} answered")
     return [t]
@@ -468,8 +564,10 @@ def flood(tmp: Path, quick: bool) -> list[Trial]:
 
 def sigkills(tmp: Path, quick: bool) -> list[Trial]:
     target = 10 if quick else 41
-    t = Trial(f"{target} SIGKILLs + --resume", "SIGKILL once at least one more event has fired since "
-              "the last start, then --resume")
+    t = Trial(
+        f"{target} SIGKILLs + --resume",
+        "SIGKILL once at least one more event has fired since the last start, then --resume",
+    )
     port, log = free_port(), tmp / "kills.jsonl"
     robots = RobotThread([SimRobot(k, port, move_s=0.2) for k in (1, 2, 3)])
     peak, kills = 0, 0
@@ -483,8 +581,9 @@ def sigkills(tmp: Path, quick: bool) -> list[Trial]:
             os.kill(server.proc.pid, signal.SIGKILL)
             server.proc.wait()
             kills += 1
-            server = Server(tmp, "--resume", str(log), "--port", str(port), "--heartbeat", "1.0", spec=CASE,
-                            name=f"k{kills}")
+            server = Server(
+                tmp, "--resume", str(log), "--port", str(port), "--heartbeat", "1.0", spec=CASE, name=f"k{kills}"
+            )
         rc = server.wait(300)
     finally:
         robots.close()
@@ -494,11 +593,24 @@ def sigkills(tmp: Path, quick: bool) -> list[Trial]:
     return [t]
 
 
-ATTACKS = {"anonymous": anonymous, "full-disk": full_disk, "garbage": garbage, "strings": strings,
-           "tampering": tampering, "nested": nested, "view": view, "view-requests": view_requests,
-           "silent": silent_after_resume,
-           "malformed": malformed, "tricks": tricks, "big-lines": big_lines, "slowloris": loris,
-           "storm": connection_storm, "flood": flood, "sigkill": sigkills}
+ATTACKS = {
+    "anonymous": anonymous,
+    "full-disk": full_disk,
+    "garbage": garbage,
+    "strings": strings,
+    "tampering": tampering,
+    "nested": nested,
+    "view": view,
+    "view-requests": view_requests,
+    "silent": silent_after_resume,
+    "malformed": malformed,
+    "tricks": tricks,
+    "big-lines": big_lines,
+    "slowloris": loris,
+    "storm": connection_storm,
+    "flood": flood,
+    "sigkill": sigkills,
+}
 
 
 def main() -> None:
@@ -517,8 +629,7 @@ def main() -> None:
     print("\n| attack | tried | held | figure (RSS, time) |\n|---|---|---|---|")
     for trial in rows:
         print(trial.row())
-    print(f"\n{sum(bool(t.held) for t in rows)} of {len(rows)} held; load average "
-          f"{os.getloadavg()[0]:.1f} at the end")
+    print(f"\n{sum(bool(t.held) for t in rows)} of {len(rows)} held; load average {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":

@@ -102,8 +102,10 @@ def case_study_loop(model) -> dict[str, str]:
         if alive is not None and label.startswith("`horizon`"):
             outside = sum(1 for q in halts if sup.cells(q) not in alive)
             extra = f"; {outside} of them outside the offline supervisor (true deadlocks)"
-        print(f"   {label:22s} reachable {len(seen):6d}  halting states {len(halts):4d}{extra}"
-              f"  ({time.perf_counter() - t0:.1f} s)")
+        print(
+            f"   {label:22s} reachable {len(seen):6d}  halting states {len(halts):4d}{extra}"
+            f"  ({time.perf_counter() - t0:.1f} s)"
+        )
         column[label] = f"{len(halts):,} of {len(seen):,}" + (" reachable" if not column else "")
     return column
 
@@ -137,16 +139,22 @@ def _row_of(sweep: str, row: dict[str, str]) -> str:
 
 
 def table(loop: dict[str, str], cells: dict[str, dict[str, int]], count: int) -> str:
-    lines = [f"| | case study: halting states of the full closed loop (every choice in gamma) | case study: "
-             f"random-choice runs delivered ({count} seeds) | random 3-robot instances blocked ({count}) | "
-             f"random 4-robot instances blocked ({count}) |", "| --- | --- | --- | --- | --- |"]
+    lines = [
+        f"| | case study: halting states of the full closed loop (every choice in gamma) | case study: "
+        f"random-choice runs delivered ({count} seeds) | random 3-robot instances blocked ({count}) | "
+        f"random 4-robot instances blocked ({count}) |",
+        "| --- | --- | --- | --- | --- |",
+    ]
     for label in [o[0] for o in OPTIONS] + ["`horizon`, no option"]:
         figures = [cells[c].get(label) for c in ("case", "3", "4")]
         shown = ["" if f is None else str(f) for f in figures]
         if label == "`--guard rescue`":
             shown = [f"**{x}**" if x else x for x in shown]
-            lines.append(f"| {label} | **{loop[label].split(' of ')[0]}** of {loop[label].split(' of ')[1]} | "
-                         + " | ".join(shown) + " |")
+            lines.append(
+                f"| {label} | **{loop[label].split(' of ')[0]}** of {loop[label].split(' of ')[1]} | "
+                + " | ".join(shown)
+                + " |"
+            )
             continue
         lines.append(f"| {label} | {loop[label]} | " + " | ".join(shown) + " |")
     return "\n".join(lines)

@@ -115,11 +115,26 @@ def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
     span, soc = schedule_figures(sup, events)
     rescues = sum(1 for e in events if e.note)
     sizes = [s for e in events for s in e.sizes]
-    return {"n": n, "outcome": run.outcome, "largest_local": max(sizes, default=0),
-            "locals_per_event": len(sizes) / max(1, len(events)), "events": len(events), "rescues": rescues,
-            "p50": percentile(secs, 0.5), "p99": percentile(secs, 0.99), "max": secs[-1] if secs else 0.0,
-            "budget": 1.5 / n, "makespan": span, "soc": soc, "lower": lower_bound(sup), "wall": wall,
-            "peak": peak, "load": load, "models": models, "build": build}
+    return {
+        "n": n,
+        "outcome": run.outcome,
+        "largest_local": max(sizes, default=0),
+        "locals_per_event": len(sizes) / max(1, len(events)),
+        "events": len(events),
+        "rescues": rescues,
+        "p50": percentile(secs, 0.5),
+        "p99": percentile(secs, 0.99),
+        "max": secs[-1] if secs else 0.0,
+        "budget": 1.5 / n,
+        "makespan": span,
+        "soc": soc,
+        "lower": lower_bound(sup),
+        "wall": wall,
+        "peak": peak,
+        "load": load,
+        "models": models,
+        "build": build,
+    }
 
 
 def one(n: int, lookahead: int, max_ticks: int) -> None:
@@ -131,11 +146,14 @@ def show(r: dict) -> None:
     lacam = LACAM3.get(r["n"])
     ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
     ok = "ok" if r["p99"] <= r["budget"] else "over"
-    print(f"{r['n']:5} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
-          f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
-          f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
-          f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
-          f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f})", flush=True)
+    print(
+        f"{r['n']:5} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+        f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
+        f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
+        f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
+        f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f})",
+        flush=True,
+    )
 
 
 def main() -> None:
@@ -149,13 +167,30 @@ def main() -> None:
         one(args.one, args.lookahead, args.max_ticks)
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
-    print(f"warehouse-10-20-10-2-1, random-1, the imported spec's line `{line}`; robots moving at once; "
-          "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds")
-    print("    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
-          "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)")
+    print(
+        f"warehouse-10-20-10-2-1, random-1, the imported spec's line `{line}`; robots moving at once; "
+        "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds"
+    )
+    print(
+        "    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
+        "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)"
+    )
     for n in (int(x) for x in args.robots.split(",")):
-        out = subprocess.run([sys.executable, __file__, "--one", str(n), "--lookahead", str(args.lookahead),
-                              "--max-ticks", str(args.max_ticks)], capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [
+                sys.executable,
+                __file__,
+                "--one",
+                str(n),
+                "--lookahead",
+                str(args.lookahead),
+                "--max-ticks",
+                str(args.max_ticks),
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         show(json.loads(out.stdout.strip().splitlines()[-1]))
 
 

@@ -50,8 +50,14 @@ MOVE_BUDGET = 1.5  # seconds per move of a real robot; the decision budget is th
 def lookahead_line(reading: str) -> Lookahead:
     """The importer's lookahead line, or the ``local`` reading's for fleets."""
     if reading == "local":
-        return Lookahead(3, "optimistic", "local", guard="rescue", choice="progress",
-                         written=("attitude", "reading", "choice", "guard"))
+        return Lookahead(
+            3,
+            "optimistic",
+            "local",
+            guard="rescue",
+            choice="progress",
+            written=("attitude", "reading", "choice", "guard"),
+        )
     return IMPORT_LOOKAHEAD
 
 
@@ -59,14 +65,23 @@ def import_spec(robots: int, crop, out: Path, reading: str = "local"):
     """The spec of the first ``robots`` agents (of the crop), written to ``out``."""
     grid = api.read_movingai_map(str(MAP))
     agents = api.read_movingai_scenario(str(SCEN), grid)
-    done = api.movingai_model(grid, agents, robots=robots, crop=crop, scenario=str(SCEN), file=str(out),
-                              lookahead=lookahead_line(reading))
+    done = api.movingai_model(
+        grid, agents, robots=robots, crop=crop, scenario=str(SCEN), file=str(out), lookahead=lookahead_line(reading)
+    )
     out.write_text(api.movingai_spec(done), encoding="utf-8", newline="\n")
     return done.model
 
 
-async def one_run(robots: int, crop, move_s: float, heartbeat: float, timeout: float, tmp: Path,
-                  profile: Path | None = None, reading: str = "local") -> FleetRun:
+async def one_run(
+    robots: int,
+    crop,
+    move_s: float,
+    heartbeat: float,
+    timeout: float,
+    tmp: Path,
+    profile: Path | None = None,
+    reading: str = "local",
+) -> FleetRun:
     spec, log = tmp / f"fleet-{robots}.des", tmp / f"fleet-{robots}.jsonl"
     model = import_spec(robots, crop, spec, reading)
     prof = profile / f"serve-{robots}.prof" if profile else None
@@ -76,23 +91,35 @@ async def one_run(robots: int, crop, move_s: float, heartbeat: float, timeout: f
 def show(o: FleetRun, move_s: float) -> None:
     budget = MOVE_BUDGET / o.robots * 1000
     c = o.log
-    print(f"n = {o.robots}: {o.summary.split(';')[0]}; {o.delivered} of {o.robots} robots delivered "
-          f"(log: {len(c.delivered)}), {c.events:,} events")
+    print(
+        f"n = {o.robots}: {o.summary.split(';')[0]}; {o.delivered} of {o.robots} robots delivered "
+        f"(log: {len(c.delivered)}), {c.events:,} events"
+    )
     if len(o.figures) >= 3:
         p50, p99, mx = o.figures[:3]
-        own = (f"\n  outside the supervisor p99 {o.figures[3]:.2f} ms, max {o.figures[4]:.2f} ms; CPU time "
-               f"per decision p50 {o.figures[5]:.2f} ms, p99 {o.figures[6]:.2f} ms "
-               f"({'within' if o.figures[6] <= budget else 'OVER'} the budget)") if len(o.figures) == 7 else ""
-        print(f"  decision latency p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {mx:.2f} ms; budget 1.5 s / n = "
-              f"{budget:.2f} ms: p99 {'within' if p99 <= budget else 'OVER'} ({p99 / budget:.2f}x){own}")
+        own = (
+            (
+                f"\n  outside the supervisor p99 {o.figures[3]:.2f} ms, max {o.figures[4]:.2f} ms; CPU time "
+                f"per decision p50 {o.figures[5]:.2f} ms, p99 {o.figures[6]:.2f} ms "
+                f"({'within' if o.figures[6] <= budget else 'OVER'} the budget)"
+            )
+            if len(o.figures) == 7
+            else ""
+        )
+        print(
+            f"  decision latency p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {mx:.2f} ms; budget 1.5 s / n = "
+            f"{budget:.2f} ms: p99 {'within' if p99 <= budget else 'OVER'} ({p99 / budget:.2f}x){own}"
+        )
     if o.errors:
         print("  errors sent to robots (each came back): " + ", ".join(f"{k} {v}" for k, v in sorted(o.errors.items())))
     rule = "kept" if not c.violations else f"BROKEN {len(c.violations)} times, first: {c.violations[0]}"
     print(f"  moves in flight: rule {rule}; at most {c.most_moving} robots moving at once")
     per = c.bytes_per_event
-    print(f"  log {c.bytes:,} B: {per:.0f} B and {c.records / max(1, c.events):.1f} records per event; "
-          f"setup {o.setup_s:.1f} s, run {o.wall_s:.1f} s wall ({move_s * 1000:.0f} ms per move, "
-          f"{MOVE_BUDGET / move_s:.0f}x faster than 1.5 s), server peak RSS {o.peak_rss / 2**20:.0f} MiB")
+    print(
+        f"  log {c.bytes:,} B: {per:.0f} B and {c.records / max(1, c.events):.1f} records per event; "
+        f"setup {o.setup_s:.1f} s, run {o.wall_s:.1f} s wall ({move_s * 1000:.0f} ms per move, "
+        f"{MOVE_BUDGET / move_s:.0f}x faster than 1.5 s), server peak RSS {o.peak_rss / 2**20:.0f} MiB"
+    )
 
 
 def main() -> None:
@@ -102,21 +129,37 @@ def main() -> None:
     ap.add_argument("--move", type=float, default=0.05, help="seconds per simulated move")
     ap.add_argument("--heartbeat", type=float, default=1.0, help="heartbeat period (s) of server and robots")
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds a run may take")
-    ap.add_argument("--reading", choices=("local", "horizon"), default="local",
-                    help="local: the scalable reading; horizon: the importer's line (decompose)")
-    ap.add_argument("--profile", type=Path, default=None, metavar="DIR",
-                    help="run the server under cProfile, writing DIR/serve-N.prof")
+    ap.add_argument(
+        "--reading",
+        choices=("local", "horizon"),
+        default="local",
+        help="local: the scalable reading; horizon: the importer's line (decompose)",
+    )
+    ap.add_argument(
+        "--profile",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="run the server under cProfile, writing DIR/serve-N.prof",
+    )
     args = ap.parse_args()
     crop = None
     if args.crop:
         from lookahead_dsl.importers import Crop
+
         crop = Crop(*(int(p) for p in args.crop.split(",")))
-    print(f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}, "
-          f"`{spec_line(lookahead_line(args.reading))}`; {os.cpu_count()} cores (timings on a shared machine)")
+    print(
+        f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}, "
+        f"`{spec_line(lookahead_line(args.reading))}`; {os.cpu_count()} cores (timings on a shared machine)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         for n in (int(x) for x in args.robots.split(",")):
-            show(asyncio.run(one_run(n, crop, args.move, args.heartbeat, args.timeout, Path(tmp),
-                                     args.profile, args.reading)), args.move)
+            show(
+                asyncio.run(
+                    one_run(n, crop, args.move, args.heartbeat, args.timeout, Path(tmp), args.profile, args.reading)
+                ),
+                args.move,
+            )
 
 
 if __name__ == "__main__":

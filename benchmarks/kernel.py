@@ -182,16 +182,21 @@ def tct_contenders(robots, spec):
     def size(name):
         return pitct.statenum(name), pitct.transnum(name)
 
-    return (lambda: pitct.sync("PLANT", *names) or "PLANT",
-            lambda: pitct.supcon("SUPER", "PLANT", "SPEC") or "SUPER", size)
+    return (
+        lambda: pitct.sync("PLANT", *names) or "PLANT",
+        lambda: pitct.supcon("SUPER", "PLANT", "SPEC") or "SUPER",
+        size,
+    )
 
 
 def report(peer, ours, theirs, size, plant, sup) -> None:
     (t_sync, _), (t_sup, _) = ours
     (p_sync, p_plant), (p_sup, p_result) = theirs
     p_plant, p_result = size(p_plant), size(p_result)
-    print(f"{peer:<10} sync {p_sync * 1000:8.1f} ms   supcon {p_sup * 1000:8.1f} ms   "
-          f"(plant {p_plant[0]}/{p_plant[1]}, supervisor {p_result[0]}/{p_result[1]})")
+    print(
+        f"{peer:<10} sync {p_sync * 1000:8.1f} ms   supcon {p_sup * 1000:8.1f} ms   "
+        f"(plant {p_plant[0]}/{p_plant[1]}, supervisor {p_result[0]}/{p_result[1]})"
+    )
     print(f"{'ratio':<10} sync {t_sync / p_sync:8.2f} x    supcon {t_sup / p_sup:8.2f} x   (ours / {peer})")
     same = p_plant == (plant.num_states, plant.num_transitions) and p_result == (sup.num_states, sup.num_transitions)
     print(f"{'':<10} sizes {'agree' if same else 'DIFFER'} with {peer}")
@@ -211,12 +216,19 @@ def procedure_instances(robots, plant, spec, sup) -> list[tuple]:
         ("minstate", f"plant, {plant.num_states:,} states", lambda: minstate(plant), {"G": plant}),
         ("project", "plant, robot 3's moves erased", lambda: project(plant, r3), {"G": plant, "null": r3}),
         ("complement", f"supervisor, {sup.num_states:,} states", lambda: complement(sup), {"G": sup}),
-        ("supnorm", "spec, plant; robot 3 north unobserved", lambda: supnorm(spec, plant, [31]),
-         {"E": spec, "G": plant, "null": [31]}),
-        ("supreduce", f"2-robot supervisor, {pair_sup.num_states:,} states", lambda: supreduce(pair, pair_sup),
-         {"G": pair, "S": pair_sup}),
-        ("natobs", "plant onto the moves south", lambda: natobs(plant, south),
-         {"G": plant, "image": south}),
+        (
+            "supnorm",
+            "spec, plant; robot 3 north unobserved",
+            lambda: supnorm(spec, plant, [31]),
+            {"E": spec, "G": plant, "null": [31]},
+        ),
+        (
+            "supreduce",
+            f"2-robot supervisor, {pair_sup.num_states:,} states",
+            lambda: supreduce(pair, pair_sup),
+            {"G": pair, "S": pair_sup},
+        ),
+        ("natobs", "plant onto the moves south", lambda: natobs(plant, south), {"G": plant, "image": south}),
     ]
 
 
@@ -241,13 +253,17 @@ def faudes_procedure(faudes, name: str, inputs: dict):
         return lambda: _call(faudes, faudes.LanguageComplement, g, sigma), lambda r: f"{r.Size()} states"
     if name == "supnorm":
         e = to_faudes(faudes, inputs["E"])
-        return (lambda: faudes_supnorm(faudes, e, g, labels, inputs["null"]),
-                lambda r: f"{_minimal(faudes, r)} states (StateMin)")
+        return (
+            lambda: faudes_supnorm(faudes, e, g, labels, inputs["null"]),
+            lambda r: f"{_minimal(faudes, r)} states (StateMin)",
+        )
     if name == "natobs":
+
         def extend():
             image = faudes_events(faudes, inputs["image"])
             faudes.NaturalObserverExtension(g, image)
             return image
+
         return extend, lambda image: f"image {image.Size()} events"
     return None
 
@@ -326,8 +342,10 @@ def report_procedures(robots, plant, spec, sup, repeat: int, tct_repeat: int) ->
         import pitct
     except ImportError:
         pitct = None
-    print(f"\n{'procedure':<11}{'instance':<40}{'ours ms':>10}{'libFAUDES':>11}{'ratio':>7}{'TCT ms':>10}"
-          f"{'ratio':>7}  results: ours | libFAUDES | TCT")
+    print(
+        f"\n{'procedure':<11}{'instance':<40}{'ours ms':>10}{'libFAUDES':>11}{'ratio':>7}{'TCT ms':>10}"
+        f"{'ratio':>7}  results: ours | libFAUDES | TCT"
+    )
     for name, instance, ours, inputs in procedure_instances(robots, plant, spec, sup):
         fns = {"ours": ours}
         peer = faudes_procedure(faudes, name, inputs) if faudes is not None else None
@@ -358,8 +376,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="repetitions for ours and libFAUDES (default 7)")
     ap.add_argument("--tct-repeat", type=int, default=3, help="repetitions for TCT, which is slow (default 3)")
-    ap.add_argument("--procedure-repeat", type=int, default=3,
-                    help="repetitions for TCT's other procedures (default 3)")
+    ap.add_argument(
+        "--procedure-repeat", type=int, default=3, help="repetitions for TCT's other procedures (default 3)"
+    )
     args = ap.parse_args(argv)
     robots = [robot(k) for k in (1, 2, 3)]
     print("robots:", ", ".join(f"{g.name} {g.num_states} states" for g in robots))
@@ -371,10 +390,14 @@ def main(argv=None) -> int:
         fns.update({"faudes sync": fa[0], "faudes supcon": fa[1]})
     t = median_times(fns, args.repeat)
     sup = t["supcon"][1]
-    print(f"plant {plant.num_states} states {plant.num_transitions} transitions; "
-          f"spec {spec.num_states} states; supervisor {sup.num_states} states {sup.num_transitions} transitions")
-    print(f"ours       sync {t['sync'][0] * 1000:8.1f} ms   supcon {t['supcon'][0] * 1000:8.1f} ms   "
-          f"(medians of {args.repeat})")
+    print(
+        f"plant {plant.num_states} states {plant.num_transitions} transitions; "
+        f"spec {spec.num_states} states; supervisor {sup.num_states} states {sup.num_transitions} transitions"
+    )
+    print(
+        f"ours       sync {t['sync'][0] * 1000:8.1f} ms   supcon {t['supcon'][0] * 1000:8.1f} ms   "
+        f"(medians of {args.repeat})"
+    )
     ours = (t["sync"], t["supcon"])
     if fa:
         report("libFAUDES", ours, (t["faudes sync"], t["faudes supcon"]), fa[2], plant, sup)

@@ -48,8 +48,9 @@ def _write(where: Path, name: str, text: str) -> Path:
 def _long_trace(steps: int) -> str:
     trace = json.loads(TRACE.read_text())
     real = trace["steps"][:-1]
-    trace["steps"] = [{k: v for k, v in real[i % len(real)].items() if k != "group_supervisor_states"}
-                      for i in range(steps)]
+    trace["steps"] = [
+        {k: v for k, v in real[i % len(real)].items() if k != "group_supervisor_states"} for i in range(steps)
+    ]
     return json.dumps(trace, separators=(",", ":"))
 
 
@@ -61,21 +62,33 @@ def cases(where: Path) -> dict[str, list]:
     return {
         "grid 256x256, one crossing task": ["check", _write(w, "g.des", crossing_robot(256, 256))],
         "256x256, 7 robots crossing (899,640 cells)": ["check", _write(w, "r7.des", crossing_robots(256, 256, 7))],
-        "the same, 30 mutex rules of 65,536 cells": ["check", _write(w, "mx.des", crossing_robots(
-            256, 256, 7, "".join(f"mutex zone{k} cells 1..65536\n" for k in range(30))))],
+        "the same, 30 mutex rules of 65,536 cells": [
+            "check",
+            _write(
+                w, "mx.des", crossing_robots(256, 256, 7, "".join(f"mutex zone{k} cells 1..65536\n" for k in range(30)))
+            ),
+        ],
         "256x256, 8 robots crossing (refused)": ["check", _write(w, "r8.des", crossing_robots(256, 256, 8))],
         "256x256, 1 robot, 7 crossing tasks": ["check", _write(w, "t7.des", crossing_tasks(256, 256, 7))],
         "256x256, 1 robot, 8 crossing tasks (refused)": ["check", _write(w, "t8.des", crossing_tasks(256, 256, 8))],
         "MovingAI warehouse, 1,000 robots": ["check", _write(w, "fleet.des", _fleet())],
         "12,000 robots of one move (tokens)": ["check", _write(w, "tiny.des", one_move_robots(256, 256, 12_000))],
-        "grid 128x128, slack 2 (965,050 cells)": ["check", _write(w, "s2.des",
-                                                                 crossing_robot(128, 128, "lookahead 3 slack 2\n"))],
-        "grid 128x128, slack 2, 2 robots (refused)": ["check", _write(w, "s22.des", crossing_robots(
-            128, 128, 2, "lookahead 3 slack 2\n"))],
-        "grid 256x256, slack 1 (refused)": ["check", _write(w, "s1.des",
-                                                            crossing_robot(256, 256, "lookahead 3 slack 1\n"))],
-        "grid 64x64, slack 4, one leg (E452)": ["check", _write(w, "s4.des", "warehouse { grid 64 x 64 }\n"
-                                                                "robot 1 { start 1  goal 4096 }\nlookahead 3 slack 4\n")],
+        "grid 128x128, slack 2 (965,050 cells)": [
+            "check",
+            _write(w, "s2.des", crossing_robot(128, 128, "lookahead 3 slack 2\n")),
+        ],
+        "grid 128x128, slack 2, 2 robots (refused)": [
+            "check",
+            _write(w, "s22.des", crossing_robots(128, 128, 2, "lookahead 3 slack 2\n")),
+        ],
+        "grid 256x256, slack 1 (refused)": [
+            "check",
+            _write(w, "s1.des", crossing_robot(256, 256, "lookahead 3 slack 1\n")),
+        ],
+        "grid 64x64, slack 4, one leg (E452)": [
+            "check",
+            _write(w, "s4.des", "warehouse { grid 64 x 64 }\nrobot 1 { start 1  goal 4096 }\nlookahead 3 slack 4\n"),
+        ],
         "grid 1000x1000 (refused)": ["check", _write(w, "big.des", crossing_robot(1000, 1000))],
         "100,000 tokens (25,000 consts)": ["check", _write(w, "c.des", consts(25_000))],
         "200,000 consts (refused)": ["check", _write(w, "c2.des", consts(200_000))],
@@ -84,12 +97,22 @@ def cases(where: Path) -> dict[str, list]:
         "doubling constants x40 (refused)": ["check", _write(w, "x.des", doubling(40))],
         "a 16 MiB spec": ["check", _write(w, "m.des", "# " + "x" * (16 * 1024 * 1024 - 3) + "\n")],
         "include /dev/zero (refused)": ["check", _write(w, "z.des", 'include "/dev/zero"\n')],
-        "tct sync of two 72 KB files (refused)": ["tct", "sync", w / "OUT.ADS",
-                                                  _write(w, "A.ADS", ads("A", 2000, [11, 13, 15], 1)),
-                                                  _write(w, "B.ADS", ads("B", 2000, [21, 23, 25], 2))],
+        "tct sync of two 72 KB files (refused)": [
+            "tct",
+            "sync",
+            w / "OUT.ADS",
+            _write(w, "A.ADS", ads("A", 2000, [11, 13, 15], 1)),
+            _write(w, "B.ADS", ads("B", 2000, [21, 23, 25], 2)),
+        ],
         "tct info of a 16 MiB ADS": ["tct", "info", _write(w, "BIG.ADS", _big_ads())],
-        "replay of 95,000 steps": ["render", SPEC, "--replay", _write(w, "t.json", _long_trace(95_000)),
-                                   "-o", w / "r.html"],
+        "replay of 95,000 steps": [
+            "render",
+            SPEC,
+            "--replay",
+            _write(w, "t.json", _long_trace(95_000)),
+            "-o",
+            w / "r.html",
+        ],
     }
 
 
@@ -127,8 +150,10 @@ def main() -> None:
             start = time.perf_counter()
             child = measured([sys.executable, "-m", "lookahead_dsl", *map(str, argv)], timeout=1200)
             wall = time.perf_counter() - start
-            print(f"{name:46} {child.returncode:>4} {wall:>7.1f} {child.cpu_seconds:>6.1f} "
-                  f"{child.peak_kib / 1024:>8.0f}", flush=True)
+            print(
+                f"{name:46} {child.returncode:>4} {wall:>7.1f} {child.cpu_seconds:>6.1f} {child.peak_kib / 1024:>8.0f}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -85,18 +85,24 @@ def main() -> int:
     peer = networkx_peer(done.model, min(args.sample, args.robots))
     n, states = len(models), sum(rm.automaton.num_states for rm in models)
     print(f"map {MAP.name}: {grid.width} x {grid.height}, {grid.free_count:,} free cells; {n:,} robots")
-    print(f"read map + scenario {read * 1000:.0f} ms; model {make * 1000:.0f} ms; spec text {write * 1000:.0f} ms "
-          f"({len(text):,} bytes, {len(text.splitlines()):,} lines); load the spec: {load_back(text)}")
-    print(f"robot models: {build:.2f} s for {n:,} robots ({build / n * 1000:.2f} ms each, "
-          f"{states / n:.0f} states each, {states:,} in all)")
+    print(
+        f"read map + scenario {read * 1000:.0f} ms; model {make * 1000:.0f} ms; spec text {write * 1000:.0f} ms "
+        f"({len(text):,} bytes, {len(text.splitlines()):,} lines); load the spec: {load_back(text)}"
+    )
+    print(
+        f"robot models: {build:.2f} s for {n:,} robots ({build / n * 1000:.2f} ms each, "
+        f"{states / n:.0f} states each, {states:,} in all)"
+    )
     print(f"  networkx peer ({min(args.sample, n)} robots): {peer * 1000:.1f} ms each; ratio {peer / (build / n):.0f}x")
     dot_s, dot = median(lambda: grid_dot(done.model, models), args.runs)
     svg_s, svg = median(lambda: render_grid(done.model, models, "svg"), args.runs, time.perf_counter)
     print(f"render --grid: DOT {dot_s:.2f} s ({len(dot):,} bytes); SVG {svg_s:.2f} s wall ({len(svg):,} bytes)")
     few = models[: args.peer_robots]
     numbered_s, numbered = median(lambda: numbered_dot(done.model, few), 1)
-    print(f"  numbered drawing of {len(few)} robots (peer): DOT {numbered_s:.2f} s ({len(numbered):,} bytes); "
-          f"ratio of DOT sizes {len(numbered) / len(dot):.0f}x with {n // max(1, len(few))}x fewer robots")
+    print(
+        f"  numbered drawing of {len(few)} robots (peer): DOT {numbered_s:.2f} s ({len(numbered):,} bytes); "
+        f"ratio of DOT sizes {len(numbered) / len(dot):.0f}x with {n // max(1, len(few))}x fewer robots"
+    )
     calibrate, _ = median(lambda: sum(range(10_000_000)), args.runs)
     print(f"machine: sum(range(10**7)) takes {calibrate:.2f} s CPU here")
     return 0

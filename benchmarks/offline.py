@@ -60,8 +60,11 @@ def median_times(works: dict, runs: int) -> tuple[dict[str, float], dict[str, ob
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--runs", type=int, default=7)
-    p.add_argument("--spec", default=str(ROOT / "specs" / "paper_case_study.des"),
-                   help="a warehouse spec (default: the paper's case study)")
+    p.add_argument(
+        "--spec",
+        default=str(ROOT / "specs" / "paper_case_study.des"),
+        help="a warehouse spec (default: the paper's case study)",
+    )
     args = p.parse_args()
     faudes = _quiet_import_faudes()
     model = load(args.spec)
@@ -92,11 +95,14 @@ def main() -> int:
         for k, g in enumerate(gens, 1):
             g.Write(str(folder / f"ROBOT{k}.gen"))
 
-    t, results = median_times({
-        "ours": lambda: compile_warehouse(model, robots=robots),
-        "ours_all": lambda: compile_warehouse(model),
-        "theirs": theirs,
-    }, args.runs)
+    t, results = median_times(
+        {
+            "ours": lambda: compile_warehouse(model, robots=robots),
+            "ours_all": lambda: compile_warehouse(model),
+            "theirs": theirs,
+        },
+        args.runs,
+    )
     ours_synth, ours_all, their_time = t["ours"], t["ours_all"], t["theirs"]
     plant, sup = results["theirs"]
     files, _ = median_times({"ours": ours_files, "theirs": their_files}, max(1, args.runs // 2))
@@ -105,15 +111,21 @@ def main() -> int:
     assert plant.Size() == compiled.plant.num_states
     assert sup.Size() == compiled.supervisor.num_states
     assert faudes.LanguageEquality(sup, to_faudes(faudes, compiled.supervisor))
-    print(f"{Path(args.spec).name}: plant {plant.Size():,} states, supervisor {sup.Size():,} states "
-          f"(both tools), median of {args.runs} runs")
+    print(
+        f"{Path(args.spec).name}: plant {plant.Size():,} states, supervisor {sup.Size():,} states "
+        f"(both tools), median of {args.runs} runs"
+    )
     print(f"  ours  sync + spec + supcon         {ours_synth * 1000:8.1f} ms")
     print(f"  ours  from the model (all stages)  {ours_all * 1000:8.1f} ms")
     print(f"  libFAUDES Parallel + SupCon        {their_time * 1000:8.1f} ms")
-    print(f"  ratio ours / libFAUDES: {ours_synth / their_time:.2f}x "
-          f"(whole pipeline {ours_all / their_time:.2f}x; target <= 1.0x)")
-    print(f"  build with files: ours (ADS) {ours_build * 1000:.1f} ms, "
-          f"libFAUDES (.gen) {their_build * 1000:.1f} ms, ratio {ours_build / their_build:.2f}x")
+    print(
+        f"  ratio ours / libFAUDES: {ours_synth / their_time:.2f}x "
+        f"(whole pipeline {ours_all / their_time:.2f}x; target <= 1.0x)"
+    )
+    print(
+        f"  build with files: ours (ADS) {ours_build * 1000:.1f} ms, "
+        f"libFAUDES (.gen) {their_build * 1000:.1f} ms, ratio {ours_build / their_build:.2f}x"
+    )
     return 0
 
 

@@ -71,8 +71,11 @@ def cbs_grid_makespan(rms, paths, outside) -> int:
     """
     last = 0
     for rm, path in zip(rms, paths):
-        moves = [t for t in range(1, len(path)) if path[t] != path[t - 1]
-                 and rm.cells[path[t]] not in outside and rm.cells[path[t - 1]] not in outside]
+        moves = [
+            t
+            for t in range(1, len(path))
+            if path[t] != path[t - 1] and rm.cells[path[t]] not in outside and rm.cells[path[t - 1]] not in outside
+        ]
         last = max(last, max(moves, default=1) - 1)
     return last
 
@@ -103,8 +106,11 @@ def faudes_window_step(faudes, sup: OnlineSupervisor, state, cap=20000):
         for rm, s in zip(rms, sub):
             tr = truncate(rm.automaton, s, sup.settings.n)
             g = tr.automaton
-            terminal = [i for i in range(g.num_states)
-                        if i in tr.exact or not g.delta[i] or tr.original[i] in rm.automaton.marked]
+            terminal = [
+                i
+                for i in range(g.num_states)
+                if i in tr.exact or not g.delta[i] or tr.original[i] in rm.automaton.marked
+            ]
             windows.append(to_faudes(faudes, api.Automaton(g.name, g.events, g.delta, 0, terminal)))
         spec = _spec(faudes, ref, to_faudes)
         t0 = time.perf_counter()
@@ -132,32 +138,40 @@ def _spec(faudes, ref, to_faudes):
 
 def paper_case(faudes, repeat: int) -> None:
     model = api.load(str(ROOT / "specs" / "paper_case_study.des"))
-    print("== paper case study: 3 robots, N = 3, optimistic (per-step ms: median / max over the run's "
-          "states; ours: best of --repeat fresh runs per state)")
+    print(
+        "== paper case study: 3 robots, N = 3, optimistic (per-step ms: median / max over the run's "
+        "states; ours: best of --repeat fresh runs per state)"
+    )
     run = api.run(model)
     states = [OnlineSupervisor(model).state_at(s.state) for s in run.steps]
     print(f"   run: {run.outcome}, {run.events_fired} events, largest SUP {run.max_supervisor_states}")
     rows = []
-    for label, kw in (("ours window (groups)", {}), ("ours window (one product)", {"factor": False}),
-                      ("ours horizon", {"reading": "horizon"})):
+    for label, kw in (
+        ("ours window (groups)", {}),
+        ("ours window (one product)", {"factor": False}),
+        ("ours horizon", {"reading": "horizon"}),
+    ):
         reps = []
         for _ in range(repeat):
             sup = OnlineSupervisor(model, **kw)  # fresh caches each repetition
             reps.append([timed(sup.decide, q)[1] for q in states])
         rows.append((label, [min(r) for r in zip(*reps)]))  # per step: best of the repetitions
-    (base, build) = timed(lambda: ChungBaseline([OnlineSupervisor(model).robot_model(r) for r in (1, 2, 3)],
-                                                OnlineSupervisor(model).mutex))
+    (base, build) = timed(
+        lambda: ChungBaseline(
+            [OnlineSupervisor(model).robot_model(r) for r in (1, 2, 3)], OnlineSupervisor(model).mutex
+        )
+    )
     rows.append(("Chung baseline (f^N of full plant)", [timed(base.step, q, 3)[1] for q in states]))
     if faudes is not None:
         sup = OnlineSupervisor(model)
-        rows.append(("libFAUDES Parallel+SupCon (window)",
-                     [faudes_window_step(faudes, sup, q) for q in states]))
+        rows.append(("libFAUDES Parallel+SupCon (window)", [faudes_window_step(faudes, sup, q) for q in states]))
     ours = statistics.median(rows[0][1])
     for label, ts in rows:
         m, x = med_max(ts)
         print(f"   {label:38s} {ms(m)} / {ms(x)}   x{m / ours:7.1f} of ours   outcome {run.outcome}")
-    print(f"   (Chung baseline also built the full plant once: {base.plant.num_states} states "
-          f"in {build * 1000:.0f} ms)")
+    print(
+        f"   (Chung baseline also built the full plant once: {base.plant.num_states} states in {build * 1000:.0f} ms)"
+    )
 
 
 # -- fleets -------------------------------------------------------------------
@@ -170,9 +184,13 @@ def fleet_model(n: int, seed: int, rows: int = 15, cols: int = 20) -> Model:
     starts = rng.sample(range(1, cols + 1), n)
     goals = rng.sample(range((rows - 1) * cols + 1, rows * cols + 1), n)
     items = rng.sample(racks, n)
-    return Model(f"fleet{n}", Warehouse(rows, cols, racks=tuple(Rack(c) for c in racks)),
-                 robots=tuple(Robot(k + 1, (Task(starts[k], items[k], goals[k]),)) for k in range(n)),
-                 mutex=(Mutex(),), lookahead=Lookahead(choice="progress"))
+    return Model(
+        f"fleet{n}",
+        Warehouse(rows, cols, racks=tuple(Rack(c) for c in racks)),
+        robots=tuple(Robot(k + 1, (Task(starts[k], items[k], goals[k]),)) for k in range(n)),
+        mutex=(Mutex(),),
+        lookahead=Lookahead(choice="progress"),
+    )
 
 
 FLEET = dict(reading="horizon", decompose=True, guard="rescue", choice="progress")
@@ -200,46 +218,58 @@ def fleet_row(model, rms, n, kw, faudes=None):
 
 def fleets(faudes, sizes, depths, seed: int, cbs_limit: int) -> None:
     print("\n== fleets on a 15 x 20 warehouse (per-step ms: median / max; budget 1.5 s / n)")
-    print("   robots N  config                 outcome    events makespan  median      max   rescues"
-          "  budget  faudes-med")
+    print(
+        "   robots N  config                 outcome    events makespan  median      max   rescues  budget  faudes-med"
+    )
     for n_robots in sizes:
         model = fleet_model(n_robots, seed)
         rms = robot_models(model)
         bound = 1
         for rm in rms:
             bound *= rm.automaton.num_states
-        print(f"   {n_robots:6d} -  Chung baseline: the full plant has up to {bound:.2e} states "
-              f"(budget 2e6): {'skipped' if bound > 2_000_000 else 'fits'}")
+        print(
+            f"   {n_robots:6d} -  Chung baseline: the full plant has up to {bound:.2e} states "
+            f"(budget 2e6): {'skipped' if bound > 2_000_000 else 'fits'}"
+        )
         outside = frozenset({0, model.warehouse.delivery_cell})
         plan = cbs(rms, outside, node_limit=cbs_limit)
         lower = makespan_lower_bound(rms, outside)
         for n in depths:
-            for label, kw in (("horizon+decomp+rescue", FLEET),
-                              ("window+decomp+rescue", dict(FLEET, reading="window"))):
+            for label, kw in (
+                ("horizon+decomp+rescue", FLEET),
+                ("window+decomp+rescue", dict(FLEET, reading="window")),
+            ):
                 if kw["reading"] == "window" and (n_robots, n) in WINDOW_TOO_SLOW:
-                    print(f"   {n_robots:6d} {n}  {label:22s} skipped (a trial run went over the "
-                          "2,000,000-state budget or took seconds per decision)")
+                    print(
+                        f"   {n_robots:6d} {n}  {label:22s} skipped (a trial run went over the "
+                        "2,000,000-state budget or took seconds per decision)"
+                    )
                     continue
                 got = fleet_row(model, rms, n, kw, faudes if n == 3 else None)
                 if got is None:
-                    print(f"   {n_robots:6d} {n}  {label:22s} over budget (a window product above "
-                          f"2,000,000 states)")
+                    print(f"   {n_robots:6d} {n}  {label:22s} over budget (a window product above 2,000,000 states)")
                     continue
                 run, med, mx, span, rescues, fa = got
                 budget = EV3_CELL_SECONDS / n_robots
                 ok = "ok" if mx <= budget else ("median ok" if med <= budget else "over")
                 fas = f"{fa * 1000:9.3f}" if fa is not None else "        -"
-                print(f"   {n_robots:6d} {n}  {label:22s} {run.outcome:10s} {run.events_fired:6d} "
-                      f"{span:8d} {ms(med)} {ms(mx)} {rescues:8d}  {ok:9s} {fas}")
+                print(
+                    f"   {n_robots:6d} {n}  {label:22s} {run.outcome:10s} {run.events_fired:6d} "
+                    f"{span:8d} {ms(med)} {ms(mx)} {rescues:8d}  {ok:9s} {fas}"
+                )
         if plan is not None:
             paths, _, nodes = plan
             span = cbs_grid_makespan(rms, paths, outside)
             events = sum(sum(1 for a, b in zip(p, p[1:]) if a != b) for p in paths)
-            print(f"   {n_robots:6d} -  CBS (sum-of-costs optimal)        {events:6d} {span:8d}   "
-                  f"(lower bound {lower}, {nodes} CT nodes)")
+            print(
+                f"   {n_robots:6d} -  CBS (sum-of-costs optimal)        {events:6d} {span:8d}   "
+                f"(lower bound {lower}, {nodes} CT nodes)"
+            )
         else:
-            print(f"   {n_robots:6d} -  CBS gave up after {cbs_limit} constraint-tree nodes "
-                  f"(lower bound on makespan {lower})")
+            print(
+                f"   {n_robots:6d} -  CBS gave up after {cbs_limit} constraint-tree nodes "
+                f"(lower bound on makespan {lower})"
+            )
 
 
 def main() -> None:

@@ -36,9 +36,11 @@ from lookahead_dsl.export.replay import render_replay  # noqa: E402
 from lookahead_dsl.online.trace import trace_text  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
-EMPTY = ("<!DOCTYPE html><html><body><script>window.replayStats = {drawn: 0, animationFrames: 0, event: 0};"
-         "(function f(){ replayStats.drawn++; replayStats.animationFrames++; requestAnimationFrame(f); })();"
-         "</script></body></html>")
+EMPTY = (
+    "<!DOCTYPE html><html><body><script>window.replayStats = {drawn: 0, animationFrames: 0, event: 0};"
+    "(function f(){ replayStats.drawn++; replayStats.animationFrames++; requestAnimationFrame(f); })();"
+    "</script></body></html>"
+)
 PROBE = """new Promise(done => { let n = 0, t0 = 0, d0 = 0;
   function tick(t) { if (n === 0) { t0 = t; d0 = replayStats.drawn; }
     if (++n <= %d) requestAnimationFrame(tick); else done({ms: t - t0, drawn: replayStats.drawn - d0}); }
@@ -62,8 +64,9 @@ def main() -> None:
     if binary is None:
         sys.exit("chromium is not installed")
     here = Path(tempfile.mkdtemp(prefix="replay-"))
-    imported = api.import_movingai(str(DATA / "warehouse-10-20-10-2-1.map"),
-                                   str(DATA / "warehouse-10-20-10-2-1-random-1.scen"))
+    imported = api.import_movingai(
+        str(DATA / "warehouse-10-20-10-2-1.map"), str(DATA / "warehouse-10-20-10-2-1-random-1.scen")
+    )
     spec = here / "warehouse.des"
     spec.write_text(api.movingai_spec(imported), encoding="utf-8")
     model = api.load(str(spec))
@@ -81,10 +84,14 @@ def main() -> None:
     (here / "replay.html").write_bytes(page)
     (here / "empty.html").write_text(EMPTY, encoding="utf-8")
     print(f"{n:,} robots, {events:,} events ({short} robots short of their goal in the synthetic schedule)")
-    print(f"event trace: {len(text) / 1e6:.1f} MB ({len(text) / events:.0f} bytes per event, "
-          f"{len(trace.snapshots)} snapshots); write {t1 - t0:.2f} s, read and check {t2 - t1:.2f} s of CPU")
-    print(f"the run JSON form would hold {n * events / 1e6:.0f} million cells "
-          f"(one per robot per step); its moves are {events * 2 / 1e6:.2f} million numbers")
+    print(
+        f"event trace: {len(text) / 1e6:.1f} MB ({len(text) / events:.0f} bytes per event, "
+        f"{len(trace.snapshots)} snapshots); write {t1 - t0:.2f} s, read and check {t2 - t1:.2f} s of CPU"
+    )
+    print(
+        f"the run JSON form would hold {n * events / 1e6:.0f} million cells "
+        f"(one per robot per step); its moves are {events * 2 / 1e6:.2f} million numbers"
+    )
     print(f"replay page: {len(page) / 1e6:.2f} MB (bound 20 MB), render {t3 - t2:.2f} s of CPU")
     page_fps, empty_fps = [], []
     for _ in range(args.runs):  # interleaved, so both see the same load
@@ -94,8 +101,10 @@ def main() -> None:
         if drawn != args.frames:
             print(f"  the page drew {drawn} pictures in {args.frames} frames")
     p, e = statistics.median(page_fps), statistics.median(empty_fps)
-    print(f"headless Chromium, {args.frames} animation frames, median of {args.runs}: "
-          f"replay {p:.1f} fps, empty page {e:.1f} fps, ratio {p / e:.2f}")
+    print(
+        f"headless Chromium, {args.frames} animation frames, median of {args.runs}: "
+        f"replay {p:.1f} fps, empty page {e:.1f} fps, ratio {p / e:.2f}"
+    )
 
 
 if __name__ == "__main__":

@@ -45,8 +45,9 @@ async def one_run(model, move_s: float, max_moving: int | None, log: str):
         ports["port"] = port
         ready.set()
 
-    task = asyncio.create_task(serve(model, ServerOptions(port=0, heartbeat=2.0), log=log,
-                                     started=started, max_moving=max_moving))
+    task = asyncio.create_task(
+        serve(model, ServerOptions(port=0, heartbeat=2.0), log=log, started=started, max_moving=max_moving)
+    )
     await ready.wait()
     stop = asyncio.Event()
     delivery = model.warehouse.delivery_cell
@@ -67,10 +68,12 @@ def main() -> None:
     ap.add_argument("--batch", type=int, default=20, help="records per sync in the journal's peer")
     args = ap.parse_args()
     model = api.load(args.spec)
-    print(f"{Path(args.spec).name}: {len(model.robots)} robots, "
-          f"{model.warehouse.rows} x {model.warehouse.cols} grid, "
-          f"lookahead {model.lookahead.n} {model.lookahead.attitude} {model.lookahead.reading}; "
-          f"{args.move * 1000:.0f} ms per move")
+    print(
+        f"{Path(args.spec).name}: {len(model.robots)} robots, "
+        f"{model.warehouse.rows} x {model.warehouse.cols} grid, "
+        f"lookahead {model.lookahead.n} {model.lookahead.attitude} {model.lookahead.reading}; "
+        f"{args.move * 1000:.0f} ms per move"
+    )
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, cap in (("concurrent", None), ("one at a time", 1)):
@@ -81,14 +84,20 @@ def main() -> None:
             rows[-1] += (log.stat().st_size, log.read_bytes().count(b"\n"))
         per_record, per_batch = journal_speed(Path(tmp) / "run.jsonl", args.batch)
     for name, result, makespan, med, mx, size, lines in rows:
-        print(f"{name:>14}: {result.outcome}, {result.events_fired} events, makespan {makespan:.2f} s, "
-              f"decision latency per event median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+        print(
+            f"{name:>14}: {result.outcome}, {result.events_fired} events, makespan {makespan:.2f} s, "
+            f"decision latency per event median {med * 1000:.2f} ms, max {mx * 1000:.2f} ms"
+        )
         n = result.events_fired
-        print(f"{'':>14}  log {size:,} B: {size / n:.0f} B per event, {lines / n:.1f} records and "
-              f"{result.stats.syncs / n:.2f} syncs per event")
+        print(
+            f"{'':>14}  log {size:,} B: {size / n:.0f} B per event, {lines / n:.1f} records and "
+            f"{result.stats.syncs / n:.2f} syncs per event"
+        )
     print(f"makespan ratio one-at-a-time / concurrent: {rows[1][2] / rows[0][2]:.2f}")
-    print(f"journal: {per_record * 1e6:.0f} us per record syncing each, {per_batch * 1e6:.0f} us per record "
-          f"in batches of {args.batch}: ratio {per_record / per_batch:.1f}")
+    print(
+        f"journal: {per_record * 1e6:.0f} us per record syncing each, {per_batch * 1e6:.0f} us per record "
+        f"in batches of {args.batch}: ratio {per_record / per_batch:.1f}"
+    )
 
 
 def journal_speed(log: Path, batch: int) -> tuple[float, float]:

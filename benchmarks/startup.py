@@ -36,8 +36,14 @@ def child_seconds(argv: list[str]) -> tuple[float, float]:
     """(wall, CPU) seconds of one run of ``argv``."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True,
-                   env={k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"})
+    subprocess.run(
+        argv,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        check=True,
+        env={k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"},
+    )
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -59,8 +65,10 @@ def main() -> int:
             cpu[name].append(c)
     print(f"median of {args.runs} runs each, taking turns (whole process)")
     for name in COMMANDS:
-        print(f"  {name:24} cpu {statistics.median(cpu[name]) * 1000:7.1f} ms   "
-              f"wall {statistics.median(wall[name]) * 1000:7.1f} ms")
+        print(
+            f"  {name:24} cpu {statistics.median(cpu[name]) * 1000:7.1f} ms   "
+            f"wall {statistics.median(wall[name]) * 1000:7.1f} ms"
+        )
     check = statistics.median(cpu["check"])
     libs = statistics.median(cpu["import lark, networkx"])
     print(f"check / importing lark and networkx: {check / libs:.2f}x")

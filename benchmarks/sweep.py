@@ -60,8 +60,17 @@ def command(way: str, seeds: int, folder: Path) -> list[str]:
     if way == "serial":
         return [sys.executable, __file__, "--serial", str(folder), "--seeds", str(seeds)]
     workers = way.split()[1]
-    return [sys.executable, "-m", "lookahead_dsl", "sweep", *sweep_flags(seeds), "--workers", workers,
-            "-o", str(folder)]
+    return [
+        sys.executable,
+        "-m",
+        "lookahead_dsl",
+        "sweep",
+        *sweep_flags(seeds),
+        "--workers",
+        workers,
+        "-o",
+        str(folder),
+    ]
 
 
 def untimed_rows(folder: Path) -> list[tuple[str, ...]]:
@@ -90,8 +99,7 @@ def main() -> None:
             for way in ways:
                 folder = Path(tmp) / f"{way.replace(' ', '')}-{k}"
                 t0 = time.perf_counter()
-                subprocess.run(command(way, args.seeds, folder), cwd=ROOT, check=True,
-                               stdout=subprocess.DEVNULL)
+                subprocess.run(command(way, args.seeds, folder), cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
                 times[way].append(time.perf_counter() - t0)
                 rows[way] = untimed_rows(folder)
                 print(f"   round {k + 1}: {way:9s} {times[way][-1]:7.1f} s", flush=True)
@@ -101,8 +109,10 @@ def main() -> None:
     base = statistics.median(times["serial"])
     for way in ways:
         med = statistics.median(times[way])
-        print(f"   {way:9s} {med:7.1f} s  (min {min(times[way]):.1f}, max {max(times[way]):.1f})  "
-              f"serial / this: {base / med:.2f}")
+        print(
+            f"   {way:9s} {med:7.1f} s  (min {min(times[way]):.1f}, max {max(times[way]):.1f})  "
+            f"serial / this: {base / med:.2f}"
+        )
     print(f"   the same rows every way (timing columns aside): {'yes' if same else 'NO'}")
 
 

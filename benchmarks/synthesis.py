@@ -67,8 +67,13 @@ def as_automata(p: Product, unc: frozenset[int]) -> tuple[Automaton, Automaton, 
     events = [Event(lab, lab not in unc) for lab in labels] + [Event(out_label, False)]
     triples = [(u, lab, v) for u, row in enumerate(p.succ) for lab, v in row]
     sink = p.size
-    plant = Automaton.build("G", events, p.size + 1, triples + [(u, out_label, sink) for u in sorted(p.bad)],
-                            marked=[i for i in range(p.size) if p.marked[i]])
+    plant = Automaton.build(
+        "G",
+        events,
+        p.size + 1,
+        triples + [(u, out_label, sink) for u in sorted(p.bad)],
+        marked=[i for i in range(p.size) if p.marked[i]],
+    )
     spec = Automaton.build("K", events, p.size, triples, marked=range(p.size))
     return plant, spec, out_label
 
@@ -98,12 +103,16 @@ def compare(label: str, products: list[Product], unc: frozenset[int], repeat: in
         kernel_t.append(kern)
     sizes = [p.size for p in products]
     med = statistics.median
-    print(f"== {label}: {len(products)} products, {min(sizes)}..{max(sizes)} states (median {med(sizes):.0f});"
-          " |SUP(q)| and gamma(q) agree on all")
+    print(
+        f"== {label}: {len(products)} products, {min(sizes)}..{max(sizes)} states (median {med(sizes):.0f});"
+        " |SUP(q)| and gamma(q) agree on all"
+    )
     print(f"   online supervise          median {med(online_t) * 1e6:9.1f} us")
     print(f"   kernel supcon alone       median {med(kernel_t) * 1e6:9.1f} us   x{med(kernel_t) / med(online_t):6.1f}")
-    print(f"   kernel conversion+supcon  median {med([a + b for a, b in zip(convert_t, kernel_t)]) * 1e6:9.1f} us"
-          f"   x{med([a + b for a, b in zip(convert_t, kernel_t)]) / med(online_t):6.1f}")
+    print(
+        f"   kernel conversion+supcon  median {med([a + b for a, b in zip(convert_t, kernel_t)]) * 1e6:9.1f} us"
+        f"   x{med([a + b for a, b in zip(convert_t, kernel_t)]) / med(online_t):6.1f}"
+    )
 
 
 def main() -> None:
@@ -115,20 +124,20 @@ def main() -> None:
     sup = OnlineSupervisor(model)
     run = run_supervisor(OnlineSupervisor(model))
     states = [sup.state_at(step.state) for step in run.steps]
-    compare("paper case study, window, N = 3, by group", group_products(sup, states), sup.uncontrollable,
-            args.repeat)
+    compare("paper case study, window, N = 3, by group", group_products(sup, states), sup.uncontrollable, args.repeat)
     whole = OnlineSupervisor(model, factor=False)
-    compare("paper case study, window, N = 3, one product", group_products(whole, states), sup.uncontrollable,
-            args.repeat)
+    compare(
+        "paper case study, window, N = 3, one product", group_products(whole, states), sup.uncontrollable, args.repeat
+    )
     fleet = fleet_model(6, seed=1)
     rms = robot_models(fleet)
     for n in (2, 3, 4):
         big = OnlineSupervisor(fleet, rms, n=n, reading="horizon", guard="rescue", choice="progress")
-        walk = run_supervisor(OnlineSupervisor(fleet, rms, n=n, reading="horizon", guard="rescue",
-                                               choice="progress"), steps=60)
+        walk = run_supervisor(
+            OnlineSupervisor(fleet, rms, n=n, reading="horizon", guard="rescue", choice="progress"), steps=60
+        )
         states = [big.state_at(step.state) for step in walk.steps[::3]]
-        compare(f"6 robots on 15 x 20, horizon, N = {n}", group_products(big, states), big.uncontrollable,
-                args.repeat)
+        compare(f"6 robots on 15 x 20, horizon, N = {n}", group_products(big, states), big.uncontrollable, args.repeat)
 
 
 if __name__ == "__main__":

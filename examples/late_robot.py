@@ -22,9 +22,11 @@ def main(step: int) -> int:
     for guard in ("off", "rescue"):
         run = la.run(model, guard=guard)
         joined = next(i for i, s in enumerate(run.steps) if s.changes)
-        print(f"guard {guard}: robot 4 joins before event {joined + 1} at "
-              f"{run.steps[joined].state}; outcome {run.outcome} after {run.events_fired} events, "
-              f"largest SUP(q) {run.max_supervisor_states}")
+        print(
+            f"guard {guard}: robot 4 joins before event {joined + 1} at "
+            f"{run.steps[joined].state}; outcome {run.outcome} after {run.events_fired} events, "
+            f"largest SUP(q) {run.max_supervisor_states}"
+        )
         if run.reason:
             print(f"  why: {run.reason}")
     return 0

@@ -28,8 +28,7 @@ PAPER = {
 def windows(robots, cells, n=3):
     """States of f^n(G_k, q_k) for each robot at the given cells."""
     return tuple(
-        la.truncate(rm.automaton, rm.state_of(cell), n).automaton.num_states
-        for rm, cell in zip(robots, cells)
+        la.truncate(rm.automaton, rm.state_of(cell), n).automaton.num_states for rm, cell in zip(robots, cells)
     )
 
 

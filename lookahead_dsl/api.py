@@ -146,8 +146,7 @@ from .importers import read_map as read_movingai_map  # noqa: E402
 from .importers import read_scenario as read_movingai_scenario  # noqa: E402
 
 
-def import_movingai(map_path: str, scen_path: str, robots: int | None = None,
-                    crop: Crop | None = None) -> Imported:
+def import_movingai(map_path: str, scen_path: str, robots: int | None = None, crop: Crop | None = None) -> Imported:
     """The warehouse model of a MovingAI map and scenario (DiagnosticError for
     a bad file, ImportOptionError for options that do not fit it)."""
     grid = read_movingai_map(map_path)
@@ -155,8 +154,16 @@ def import_movingai(map_path: str, scen_path: str, robots: int | None = None,
     return movingai_model(grid, agents, robots=robots, crop=crop, scenario=scen_path)
 
 
-__all__ += ["Crop", "Imported", "ImportOptionError", "import_movingai", "movingai_model", "movingai_spec",
-            "read_movingai_map", "read_movingai_scenario"]
+__all__ += [
+    "Crop",
+    "Imported",
+    "ImportOptionError",
+    "import_movingai",
+    "movingai_model",
+    "movingai_spec",
+    "read_movingai_map",
+    "read_movingai_scenario",
+]
 
 
 # --- warehouse compiler: robot models, plant, spec, offline supervisor ------
@@ -212,9 +219,21 @@ def run(model, at=None, steps=None, seed=None, **overrides) -> Run:
     return run_model(model, at=at, steps=steps, seed=seed, **overrides)
 
 
-__all__ += ["ChungBaseline", "Completion", "Decision", "OnlineSupervisor", "Run", "Settings", "Step",
-            "Trace", "TraceBuilder", "run", "run_model", "run_supervisor", "trace_text"]
-
+__all__ += [
+    "ChungBaseline",
+    "Completion",
+    "Decision",
+    "OnlineSupervisor",
+    "Run",
+    "Settings",
+    "Step",
+    "Trace",
+    "TraceBuilder",
+    "run",
+    "run_model",
+    "run_supervisor",
+    "trace_text",
+]
 
 
 # --- pictures: render automata, the grid, replays ---------------------------
@@ -246,7 +265,6 @@ from .codegen import generate_firmware  # noqa: E402
 __all__ += ["generate_firmware"]
 
 
-
 # --- host --------------------------------------------------------------------
 # serve(model, options, log=, resume=, view_port=) -> ServeResult (a coroutine: the
 # permit server, docs/host.md); Fleet: the host's decisions without a network;
@@ -255,4 +273,3 @@ __all__ += ["generate_firmware"]
 from .host import Fleet, Permit, PermitServer, ServeResult, ServerOptions, read_journal, serve  # noqa: E402
 
 __all__ += ["Fleet", "Permit", "PermitServer", "ServeResult", "ServerOptions", "read_journal", "serve"]
-

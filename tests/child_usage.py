@@ -47,9 +47,15 @@ def measured(argv: list[str], cwd: Path = ROOT, timeout: float = 600) -> Child:
     with tempfile.TemporaryDirectory() as where:
         report = Path(where) / "usage"
         with open(Path(where) / "out", "w+b") as out, open(Path(where) / "err", "w+b") as err:
-            go = subprocess.Popen([sys.executable, "-S", "-c", _GO_BETWEEN, str(report), *argv], cwd=cwd,
-                                  stdout=out, stderr=err, stdin=subprocess.DEVNULL, env=env,
-                                  start_new_session=True)
+            go = subprocess.Popen(
+                [sys.executable, "-S", "-c", _GO_BETWEEN, str(report), *argv],
+                cwd=cwd,
+                stdout=out,
+                stderr=err,
+                stdin=subprocess.DEVNULL,
+                env=env,
+                start_new_session=True,
+            )
             try:
                 go.wait(timeout)
             except subprocess.TimeoutExpired:

@@ -24,11 +24,23 @@ class Chromium:
         self._to_child_r, self._to_child_w = os.pipe()
         self._from_child_r, self._from_child_w = os.pipe()
         profile = tempfile.mkdtemp(prefix="chromium-")
-        cmd = [binary, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-               "--disable-background-networking", "--disable-component-update", "--disable-sync",
-               "--disable-dev-shm-usage", "--disable-background-timer-throttling",
-               "--disable-renderer-backgrounding", f"--window-size={width},{height}",
-               f"--user-data-dir={profile}", "--remote-debugging-pipe", "about:blank"]
+        cmd = [
+            binary,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-dev-shm-usage",
+            "--disable-background-timer-throttling",
+            "--disable-renderer-backgrounding",
+            f"--window-size={width},{height}",
+            f"--user-data-dir={profile}",
+            "--remote-debugging-pipe",
+            "about:blank",
+        ]
         # the child's fd 3 reads our commands, its fd 4 writes the answers
         ends = (self._to_child_r, self._from_child_w)
 
@@ -37,8 +49,14 @@ class Chromium:
             os.dup2(high[0], 3)
             os.dup2(high[1], 4)
 
-        self.proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.DEVNULL, preexec_fn=_fds, close_fds=False)
+        self.proc = subprocess.Popen(
+            cmd,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            preexec_fn=_fds,
+            close_fds=False,
+        )
         os.close(self._to_child_r)
         os.close(self._from_child_w)
         self._buffer = b""
@@ -91,8 +109,9 @@ class Chromium:
 
     def evaluate(self, expression: str, timeout: float = 60) -> Any:
         """The value of ``expression`` (a promise is awaited)."""
-        got = self.call("Runtime.evaluate", timeout=timeout, expression=expression, awaitPromise=True,
-                        returnByValue=True)
+        got = self.call(
+            "Runtime.evaluate", timeout=timeout, expression=expression, awaitPromise=True, returnByValue=True
+        )
         if "exceptionDetails" in got:
             raise RuntimeError(f"the page's script failed: {got['exceptionDetails']}")
         return got["result"].get("value")

@@ -45,11 +45,7 @@ def check_golden(path: Path, actual: str, update: bool) -> None:
         return
     expected = path.read_text(encoding="utf-8") if path.exists() else ""
     if actual != expected:
-        diff = "".join(
-            difflib.unified_diff(
-                expected.splitlines(True), actual.splitlines(True), str(path), "actual"
-            )
-        )
+        diff = "".join(difflib.unified_diff(expected.splitlines(True), actual.splitlines(True), str(path), "actual"))
         rel = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
         pytest.fail(
             f"{rel} differs:\n{diff}\naccept with: python -m pytest --update-golden -k {path.stem}",
@@ -60,9 +56,7 @@ def check_golden(path: Path, actual: str, update: bool) -> None:
 def require_tool(name: str) -> str:
     """Path of an executable; skip locally when missing, fail in CI."""
     found = shutil.which(name) or (
-        str(Path(sys.executable).parent / name)
-        if (Path(sys.executable).parent / name).exists()
-        else None
+        str(Path(sys.executable).parent / name) if (Path(sys.executable).parent / name).exists() else None
     )
     if found:
         return found

@@ -37,8 +37,15 @@ def child_env() -> dict[str, str]:
 
 def start(argv: list[str], log: Path) -> subprocess.Popen:
     with open(log, "wb") as out:  # the child keeps its own descriptor
-        return subprocess.Popen(argv, cwd=ROOT, env=child_env(), stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, start_new_session=True)
+        return subprocess.Popen(
+            argv,
+            cwd=ROOT,
+            env=child_env(),
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
 
 
 def end(proc: subprocess.Popen, sig: int = signal.SIGTERM) -> None:
@@ -79,13 +86,33 @@ def dask_processes(tmp: Path, workers: int = 2) -> Iterator[tuple[str, list[subp
     """The address and the processes (the scheduler first) of a cluster as :func:`dask_cluster`."""
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
-    procs = [start([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-                   tmp / "scheduler.log")]
+    procs = [
+        start(
+            [str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            tmp / "scheduler.log",
+        )
+    ]
     try:
         for k in range(workers):
-            procs.append(start([str(DASK), "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
-                                "--no-dashboard", "--local-directory", str(tmp / f"worker{k}"),
-                                "--name", f"w{k}"], tmp / f"worker{k}.log"))
+            procs.append(
+                start(
+                    [
+                        str(DASK),
+                        "worker",
+                        address,
+                        "--host",
+                        "127.0.0.1",
+                        "--nthreads",
+                        "1",
+                        "--no-dashboard",
+                        "--local-directory",
+                        str(tmp / f"worker{k}"),
+                        "--name",
+                        f"w{k}",
+                    ],
+                    tmp / f"worker{k}.log",
+                )
+            )
         _wait_for_workers(address, workers)
         yield address, procs
     finally:

@@ -90,14 +90,18 @@ class ScriptedHost:
                 (size,) = struct.unpack("<H", buf[:2])
                 if len(buf) < 2 + size:
                     break
-                frame = bytes(buf[2:2 + size])
-                del buf[:2 + size]
+                frame = bytes(buf[2 : 2 + size])
+                del buf[: 2 + size]
                 counter, kind, cmd, name_len = struct.unpack("<HBBB", frame[:5])
-                name = frame[5:5 + name_len]
-                (plen,) = struct.unpack("<H", frame[5 + name_len:7 + name_len])
-                payload = frame[7 + name_len:7 + name_len + plen]
-                if (kind, cmd) != (0x81, 0x9E) or name != f"robot{self.script.robot}".encode() + b"\0" \
-                        or not payload.endswith(b"\0") or len(frame) != 7 + name_len + plen:
+                name = frame[5 : 5 + name_len]
+                (plen,) = struct.unpack("<H", frame[5 + name_len : 7 + name_len])
+                payload = frame[7 + name_len : 7 + name_len + plen]
+                if (
+                    (kind, cmd) != (0x81, 0x9E)
+                    or name != f"robot{self.script.robot}".encode() + b"\0"
+                    or not payload.endswith(b"\0")
+                    or len(frame) != 7 + name_len + plen
+                ):
                     self.errors.append(f"bad mailbox frame {frame!r}")
                 out.append(json.loads(payload[:-1].decode()))
             else:
@@ -105,7 +109,7 @@ class ScriptedHost:
                 if end < 0:
                     break
                 line = bytes(buf[:end])
-                del buf[:end + 1]
+                del buf[: end + 1]
                 if len(line) >= 4096:
                     self.errors.append("line too long")
                 out.append(json.loads(line.decode()))
@@ -219,8 +223,9 @@ def start_robot(program: Path, world: dict, trace: Path) -> subprocess.Popen:
     env = dict(os.environ)
     env["PYTHONPATH"] = str(FAKES)
     env["FAKE_EV3"] = json.dumps(dict(world, trace=str(trace)))
-    return subprocess.Popen([sys.executable, str(program)], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, str(program)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
 
 
 def read_trace(trace: Path) -> list[dict]:
@@ -257,8 +262,9 @@ def angle_error(a: float, b: float) -> float:
     return abs((a - b + 180.0) % 360.0 - 180.0)
 
 
-def check_trace(records, wh, task, moves, cell_mm=300.0, tol_mm=20.0, tol_deg=8.0,
-                parking="north", delivery="south") -> dict:
+def check_trace(
+    records, wh, task, moves, cell_mm=300.0, tol_mm=20.0, tol_deg=8.0, parking="north", delivery="south"
+) -> dict:
     """The robot stopped (and rested) on exactly the expected intersections, in order, facing
     the move's direction; it turned only on intersections; never backwards.
     Returns the worst errors seen."""
@@ -272,8 +278,7 @@ def check_trace(records, wh, task, moves, cell_mm=300.0, tol_mm=20.0, tol_deg=8.
     for rec in records:
         if rec["kind"] not in ("start", "stop", "rest", "turn"):
             continue
-        cell, dist = min(((c, math.dist(p, (rec["x"], rec["y"]))) for c, p in points.items()),
-                         key=lambda item: item[1])
+        cell, dist = min(((c, math.dist(p, (rec["x"], rec["y"]))) for c, p in points.items()), key=lambda item: item[1])
         assert dist <= tol_mm, f"{rec['kind']} {dist:.1f} mm from the nearest expected cell: {rec}"
         worst["mm"] = max(worst["mm"], dist)
         if rec["kind"] == "turn":

@@ -23,12 +23,8 @@ CASE_STUDY_TASKS = {1: (7, 32, 70), 2: (4, 18, 64), 3: (1, 38, 67)}
 
 def case_study_model(file: str = "specs/paper_case_study.des", **robot_fields) -> Model:
     """The paper's 7 x 10 warehouse with its three robots, built in Python."""
-    warehouse = Warehouse(rows=7, cols=10, waiting=0, delivery=71,
-                          racks=tuple(Rack(c) for c in CASE_STUDY_RACKS))
-    robots = tuple(
-        Robot(id=k, tasks=(Task(*task),), **robot_fields)
-        for k, task in sorted(CASE_STUDY_TASKS.items())
-    )
+    warehouse = Warehouse(rows=7, cols=10, waiting=0, delivery=71, racks=tuple(Rack(c) for c in CASE_STUDY_RACKS))
+    robots = tuple(Robot(id=k, tasks=(Task(*task),), **robot_fields) for k, task in sorted(CASE_STUDY_TASKS.items()))
     return Model(file=file, warehouse=warehouse, robots=robots, host=Host(), layout=Layout())
 
 

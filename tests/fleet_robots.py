@@ -60,8 +60,16 @@ class RobotState:
 class SimFleet:
     """``robots`` simulated robots for the host at ``port`` (see the module docstring)."""
 
-    def __init__(self, robots: list[int], port: int, delivery: int, move_s: float = 0.05,
-                 heartbeat: float = 1.0, host: str = "127.0.0.1", reconnect_s: float = 5.0) -> None:
+    def __init__(
+        self,
+        robots: list[int],
+        port: int,
+        delivery: int,
+        move_s: float = 0.05,
+        heartbeat: float = 1.0,
+        host: str = "127.0.0.1",
+        reconnect_s: float = 5.0,
+    ) -> None:
         self.robots = {r: RobotState(r) for r in robots}
         self.port, self.host, self.delivery = port, host, delivery
         self.move_s, self.heartbeat = move_s, heartbeat
@@ -104,8 +112,18 @@ class SimFleet:
     async def _talk(self, s: RobotState, reader: asyncio.StreamReader) -> None:
         assert s.writer is not None
         s.error = None
-        self._send(s, {"type": "hello", "robot": s.robot, "token": "", "cell": s.cell,
-                       "heading": s.heading, "last_seq": s.last_seq, "moving": s.moving})
+        self._send(
+            s,
+            {
+                "type": "hello",
+                "robot": s.robot,
+                "token": "",
+                "cell": s.cell,
+                "heading": s.heading,
+                "last_seq": s.last_seq,
+                "moving": s.moving,
+            },
+        )
         try:
             async for line in reader:
                 msg = json.loads(line)
@@ -148,9 +166,11 @@ class SimFleet:
 
 # -- a whole run: `lookahead serve` as a child process and a simulated fleet -----------
 
-SUMMARY = re.compile(r"^(\w+): (\d+) events fired; decision latency median ([\d.]+) ms, "
-                     r"p99 ([\d.]+) ms, max ([\d.]+) ms(?: \(outside the supervisor: "
-                     r"p99 ([\d.]+) ms, max ([\d.]+) ms; CPU time p50 ([\d.]+) ms, p99 ([\d.]+) ms\))?")
+SUMMARY = re.compile(
+    r"^(\w+): (\d+) events fired; decision latency median ([\d.]+) ms, "
+    r"p99 ([\d.]+) ms, max ([\d.]+) ms(?: \(outside the supervisor: "
+    r"p99 ([\d.]+) ms, max ([\d.]+) ms; CPU time p50 ([\d.]+) ms, p99 ([\d.]+) ms\))?"
+)
 
 
 @dataclass
@@ -180,8 +200,15 @@ def peak_rss(pid: int) -> int | None:
     return None
 
 
-async def serve_fleet(spec: Path, model, log: Path, move_s: float = 0.05, heartbeat: float = 1.0,
-                      timeout: float = 600.0, profile: Path | None = None) -> FleetRun:
+async def serve_fleet(
+    spec: Path,
+    model,
+    log: Path,
+    move_s: float = 0.05,
+    heartbeat: float = 1.0,
+    timeout: float = 600.0,
+    profile: Path | None = None,
+) -> FleetRun:
     """`lookahead serve SPEC` on loopback (port 0, logging to ``log``) with one simulated
     robot per robot of ``model`` (its loaded spec), until the server exits or ``timeout``."""
     wh = model.warehouse
@@ -189,10 +216,23 @@ async def serve_fleet(spec: Path, model, log: Path, move_s: float = 0.05, heartb
     raise_descriptor_limit(2 * len(ids) + 256)
     t0 = time.perf_counter()
     proc = await asyncio.create_subprocess_exec(
-        sys.executable, *(("-m", "cProfile", "-o", str(profile)) if profile else ()),
-        "-m", "lookahead_dsl", "serve", str(spec), "--port", "0", "--log", str(log),
-        "--quiet", "--heartbeat", str(heartbeat), stdout=asyncio.subprocess.PIPE,
-        stderr=asyncio.subprocess.DEVNULL, cwd=spec.parent)
+        sys.executable,
+        *(("-m", "cProfile", "-o", str(profile)) if profile else ()),
+        "-m",
+        "lookahead_dsl",
+        "serve",
+        str(spec),
+        "--port",
+        "0",
+        "--log",
+        str(log),
+        "--quiet",
+        "--heartbeat",
+        str(heartbeat),
+        stdout=asyncio.subprocess.PIPE,
+        stderr=asyncio.subprocess.DEVNULL,
+        cwd=spec.parent,
+    )
     assert proc.stdout is not None
     first = (await proc.stdout.readline()).decode()
     port = re.search(r":(\d+) \(", first)

@@ -27,9 +27,16 @@ def fleet_trace(model: Model, snapshot_every: int = 1000, sink=None) -> tuple[Tr
     assert w is not None
     graph = grid_graph(w)
     ids = tuple(r.id for r in model.robots)
-    build = TraceBuilder(Header(ids, (w.waiting,) * len(ids),
-                                (("schedule", "one robot at a time along a free shortest path"),), "",
-                                snapshot_every), sink=sink)
+    build = TraceBuilder(
+        Header(
+            ids,
+            (w.waiting,) * len(ids),
+            (("schedule", "one robot at a time along a free shortest path"),),
+            "",
+            snapshot_every,
+        ),
+        sink=sink,
+    )
     task = {r.id: (r.tasks[0].start, r.tasks[0].goal) for r in model.robots}
     held: dict[int, int] = {}  # cell -> the robot on it
     short = [r for r in ids if not _drive(build, graph, held, r, *task[r])]

@@ -17,8 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 CLIENT_TIMEOUT = 120.0  # seconds: only a guard against a client that hangs for good
-HELLO = {"type": "hello", "robot": 1, "token": "", "cell": 0, "heading": "south",
-         "last_seq": 0, "moving": False}
+HELLO = {"type": "hello", "robot": 1, "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
 
 
 def rss_kib(pid: int) -> int | None:
@@ -183,7 +182,7 @@ def slowloris(port: int, count: int, rounds: int, gap: float = 0.1) -> int:
             if k in closed:
                 continue
             try:
-                s.sendall(text[i % len(text): i % len(text) + 1])
+                s.sendall(text[i % len(text) : i % len(text) + 1])
             except OSError:
                 closed.add(k)
         time.sleep(gap)
@@ -281,8 +280,7 @@ def scripted_log(model, path: Path, events: int):
         p = min(fleet.outstanding(), key=lambda q: q.robot)
         journal.append(Record.make("ack", robot=p.robot, seq=p.seq))
         fleet.apply_ack(p.robot, p.seq)
-        journal.append(Record.make("done", robot=p.robot, seq=p.seq, cell=p.dst, event=p.event,
-                                   count=fleet.fired + 1))
+        journal.append(Record.make("done", robot=p.robot, seq=p.seq, cell=p.dst, event=p.event, count=fleet.fired + 1))
         fleet.apply_done(p.robot, p.seq)
     for p in fleet.propose(set(fleet.state)):
         journal.append(p.record())
@@ -317,7 +315,7 @@ def _flip(lines: list[bytes], field: bytes) -> list[bytes]:
     while chr(raw[at + 1]).isdigit():
         at += 1  # the last digit: a digit it stays
     raw[at] ^= 0x04 if raw[at] & 0x04 else 0x02 if raw[at] & 0x02 else 0x01
-    return lines[:i] + [bytes(raw)] + lines[i + 1:]
+    return lines[:i] + [bytes(raw)] + lines[i + 1 :]
 
 
 def _mid_end(lines: list[bytes]) -> list[bytes]:
@@ -331,7 +329,7 @@ def _forged_move(lines: list[bytes]) -> list[bytes]:
     i = _last_permit(lines)
     obj = json.loads(lines[i])
     obj["to"] = 71
-    return rechain(lines[:i] + [json.dumps(obj).encode()] + lines[i + 1:])
+    return rechain(lines[:i] + [json.dumps(obj).encode()] + lines[i + 1 :])
 
 
 def _unversioned(lines: list[bytes]) -> list[bytes]:
@@ -358,8 +356,7 @@ TAMPERS: dict[str, tuple[Callable[[list[bytes]], list[bytes]], str, Callable[[li
     "deleted_line": (lambda ls: ls[:5] + ls[6:], "E854", lambda ls: 6),
     "duplicated_line": (lambda ls: ls[:6] + ls[5:], "E854", lambda ls: 7),
     "swapped_lines": (lambda ls: ls[:5] + [ls[6], ls[5]] + ls[7:], "E854", lambda ls: 6),
-    "changed_last_record": (lambda ls: ls[:-1] + [ls[-1].replace(b'"seq": ', b'"seq": 1')], "E854",
-                            lambda ls: len(ls)),
+    "changed_last_record": (lambda ls: ls[:-1] + [ls[-1].replace(b'"seq": ', b'"seq": 1')], "E854", lambda ls: len(ls)),
     "garbage_line": (lambda ls: ls[:4] + [b"\x1b[2J garbage \xff"] + ls[4:], "E854", lambda ls: 5),
     "mid_log_end": (_mid_end, "E854", lambda ls: len(ls) // 2 + 2),
     "unversioned": (_unversioned, "E855", lambda ls: 1),

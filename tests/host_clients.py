@@ -58,9 +58,18 @@ class SimRobot:
         self._last_tx = asyncio.get_running_loop().time()
 
     async def _talk(self, reader, writer, stop) -> None:
-        self._send(writer, {"type": "hello", "robot": self.robot, "token": self.token,
-                            "cell": self.cell, "heading": self.heading,
-                            "last_seq": self.last_seq, "moving": False})
+        self._send(
+            writer,
+            {
+                "type": "hello",
+                "robot": self.robot,
+                "token": self.token,
+                "cell": self.cell,
+                "heading": self.heading,
+                "last_seq": self.last_seq,
+                "moving": False,
+            },
+        )
         loop = asyncio.get_running_loop()
         while not stop.is_set():
             if loop.time() - self._last_tx >= self.beat_s:
@@ -88,8 +97,11 @@ class SimRobot:
         if seq <= self.last_seq:
             self._send(writer, {"type": "ack", "seq": seq})
             return
-        if self.hold is not None and len(self.moves) >= self.hold and not (
-                self.release is not None and self.release.is_set()):
+        if (
+            self.hold is not None
+            and len(self.moves) >= self.hold
+            and not (self.release is not None and self.release.is_set())
+        ):
             self.held = msg
             return
         self.last_seq = seq

@@ -43,8 +43,9 @@ def load_model(spec: str = SPEC):
 class Server:
     """`lookahead serve` in a child process, its output in files."""
 
-    def __init__(self, tmp: Path, *args: str, spec: str = SPEC, name: str = "serve",
-                 cwd: Path = ROOT, limits: dict | None = None) -> None:
+    def __init__(
+        self, tmp: Path, *args: str, spec: str = SPEC, name: str = "serve", cwd: Path = ROOT, limits: dict | None = None
+    ) -> None:
         """``cwd``: where it runs (the spec is found from the project either way);
         ``limits``: resource limits of the child, {resource.RLIMIT_FSIZE: bytes, ...}."""
         self.out = tmp / f"{name}.out"
@@ -53,15 +54,18 @@ class Server:
         cmd = [sys.executable, "-m", "lookahead_dsl", "serve", spec, *args]
         env = dict(os.environ, PYTHONPATH=str(ROOT))
         with open(self.out, "w") as out, open(self.err, "w") as err:
-            self.proc = subprocess.Popen(cmd, stdout=out, stderr=err, cwd=cwd, env=env,
-                                         preexec_fn=_limiter(limits) if limits else None)
+            self.proc = subprocess.Popen(
+                cmd, stdout=out, stderr=err, cwd=cwd, env=env, preexec_fn=_limiter(limits) if limits else None
+            )
         self.port, self.view_port = self._wait_listening()
 
     def _wait_listening(self, timeout: float = 30.0) -> tuple[int, int | None]:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            m = re.search(r"listening on [^:]+:(\d+).*?(?:live view on http://[^:]+:(\d+)/)?$",
-                          self.out.read_text().split("\n")[0])
+            m = re.search(
+                r"listening on [^:]+:(\d+).*?(?:live view on http://[^:]+:(\d+)/)?$",
+                self.out.read_text().split("\n")[0],
+            )
             if m:
                 return int(m.group(1)), int(m.group(2)) if m.group(2) else None
             if self.proc.poll() is not None:
@@ -75,8 +79,11 @@ class Server:
         except subprocess.TimeoutExpired:
             self.proc.kill()
             self.proc.wait()
-            raise AssertionError(f"serve did not finish in {timeout} s; last output:\n"
-                                 + self.out.read_text()[-3000:] + self.err.read_text()[-2000:]) from None
+            raise AssertionError(
+                f"serve did not finish in {timeout} s; last output:\n"
+                + self.out.read_text()[-3000:]
+                + self.err.read_text()[-2000:]
+            ) from None
 
     def kill(self) -> None:
         if self.proc.poll() is None:
@@ -90,6 +97,7 @@ def _limiter(limits: dict):
 
         for which, value in limits.items():
             resource.setrlimit(which, (value, value))
+
     return apply
 
 
@@ -126,8 +134,7 @@ def start_fake_robot(program: Path, pose: dict, trace: Path, bt_port: int | None
         cfg["bt_port"] = bt_port
     env["FAKE_EV3"] = json.dumps(cfg)
     log = open(trace.with_suffix(".stderr"), "a")  # noqa: SIM115 - the child writes it until it exits
-    return subprocess.Popen([sys.executable, str(program)], env=env, stdout=subprocess.DEVNULL,
-                            stderr=log)
+    return subprocess.Popen([sys.executable, str(program)], env=env, stdout=subprocess.DEVNULL, stderr=log)
 
 
 def stop_all(procs) -> None:
@@ -166,8 +173,9 @@ def check_log(records: list[dict], model) -> dict:
             assert rec["from"] == at[rec["robot"]], f"permit from the wrong cell: {rec}"
             held = {c: r for r, c in at.items()} | {p["to"]: r for r, p in flight.items()}
             other = held.get(rec["to"])
-            assert rec["to"] in exempt or other in (None, rec["robot"]), \
+            assert rec["to"] in exempt or other in (None, rec["robot"]), (
                 f"robot {rec['robot']} permitted into cell {rec['to']} held by robot {other}"
+            )
             flight[rec["robot"]] = rec
             most_moving = max(most_moving, len(flight))
         elif kind == "done":
@@ -180,6 +188,10 @@ def check_log(records: list[dict], model) -> dict:
         elif kind == "fault":
             flight.pop(rec["robot"], None)
     ends = [r for r in records if r.kind == "end"]
-    return {"fired": fired, "at": at, "most_moving": most_moving,
-            "outcome": ends[-1]["outcome"] if ends else None,
-            "delivered": sorted(r for r, c in at.items() if c == wh.delivery_cell)}
+    return {
+        "fired": fired,
+        "at": at,
+        "most_moving": most_moving,
+        "outcome": ends[-1]["outcome"] if ends else None,
+        "delivered": sorted(r for r, c in at.items() if c == wh.delivery_cell),
+    }

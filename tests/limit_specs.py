@@ -10,8 +10,7 @@ def crossing_robot(rows: int, cols: int, extra: str = "") -> str:
     """A spec whose robot's two legs each cross the whole grid: the largest
     model one task gives (start and goal top left, the rack bottom right)."""
     rack = (rows - 2) * cols + cols  # the last column, one row above the bottom
-    return (f"warehouse {{ grid {rows} x {cols}  storage {rack} }}\n"
-            f"robot 1 {{ start 1  item {rack}  goal 1 }}\n{extra}")
+    return f"warehouse {{ grid {rows} x {cols}  storage {rack} }}\nrobot 1 {{ start 1  item {rack}  goal 1 }}\n{extra}"
 
 
 def crossing_robots(rows: int, cols: int, robots: int, extra: str = "") -> str:
@@ -53,9 +52,12 @@ def random_fleets(seed: int, count: int):
         free = [c for c in cells if c not in walls]
         if len(free) < 4:
             continue
-        lines = [f"warehouse {{ grid {rows} x {cols}"
-                 + (f"  storage {' '.join(map(str, racks))}" if racks else "")
-                 + (f"  blocked {' '.join(map(str, blocked))}" if blocked else "") + " }"]
+        lines = [
+            f"warehouse {{ grid {rows} x {cols}"
+            + (f"  storage {' '.join(map(str, racks))}" if racks else "")
+            + (f"  blocked {' '.join(map(str, blocked))}" if blocked else "")
+            + " }"
+        ]
         for k in range(1, rnd.randint(1, 4) + 1):
             tasks = []
             for _ in range(rnd.randint(1, 3)):

@@ -36,8 +36,15 @@ class KernelLocal:
             if len(robots) < 2 and c not in sup.obstacles:
                 continue
             mutex = MutexTable((Mutex(cells=frozenset({c})),), sup.mutex.exempt)
-            ref = reference_step([sup.robot_model(r) for r in robots], [self.q[ids.index(r)] for r in robots],
-                                 self.n, "window", "optimistic", mutex, sup.obstacles & {c})
+            ref = reference_step(
+                [sup.robot_model(r) for r in robots],
+                [self.q[ids.index(r)] for r in robots],
+                self.n,
+                "window",
+                "optimistic",
+                mutex,
+                sup.obstacles & {c},
+            )
             self.local[c] = (tuple(robots), ref.supervisor)
 
     def gamma(self) -> set[int]:
@@ -47,8 +54,9 @@ class KernelLocal:
         for rid, s in zip(self.sup.robot_ids, self.q):
             g = self.sup.robot_model(rid).automaton
             for lab in g.delta[s]:
-                if not g.events[lab].controllable or all(self._enables(sc, lab) for robots, sc in
-                                                          self.local.values() if rid in robots):
+                if not g.events[lab].controllable or all(
+                    self._enables(sc, lab) for robots, sc in self.local.values() if rid in robots
+                ):
                     out.add(lab)
         return out
 

@@ -19,8 +19,15 @@ class KernelPairs:
 
     def __init__(self, sup: OnlineSupervisor, d: Decision) -> None:
         self.sup, self.d = sup, d
-        ref = reference_step([sup.robot_model(r) for r in sup.robot_ids], d.state, d.lookahead,
-                             sup.settings.reading, sup.settings.attitude, sup.mutex, sup.obstacles)
+        ref = reference_step(
+            [sup.robot_model(r) for r in sup.robot_ids],
+            d.state,
+            d.lookahead,
+            sup.settings.reading,
+            sup.settings.attitude,
+            sup.mutex,
+            sup.obstacles,
+        )
         self.sup_q = ref.supervisor
 
     def safe(self, a: int, b: int) -> bool:

@@ -83,20 +83,34 @@ class GraphvizPicture:
 def browser_text_boxes(svg: bytes | str, chromium: str) -> list[tuple[str, Box]]:
     """Every ``<text>``'s box as Chromium lays it out: ``(text, box)`` in the
     SVG's user units (but the texts of the replay's moving discs)."""
-    page = ("<!doctype html><html><body style='margin:0'>" + (svg.decode() if isinstance(svg, bytes) else svg)
-            + "<pre id='boxes'></pre><script>"
-            "const svg = document.querySelector('svg'); const r = svg.getBoundingClientRect();"
-            "const vb = svg.viewBox.baseVal; const k = vb.width / r.width;"
-            "document.getElementById('boxes').textContent = JSON.stringify([...svg.querySelectorAll('text')]"
-            ".filter(t => !t.closest('.robot')).map(t => { const b = t.getBoundingClientRect(); return [t.textContent, vb.x + (b.left - r.left) * k,"
-            " vb.y + (b.top - r.top) * k, vb.x + (b.right - r.left) * k, vb.y + (b.bottom - r.top) * k]; }));"
-            "</script></body></html>")
+    page = (
+        "<!doctype html><html><body style='margin:0'>"
+        + (svg.decode() if isinstance(svg, bytes) else svg)
+        + "<pre id='boxes'></pre><script>"
+        "const svg = document.querySelector('svg'); const r = svg.getBoundingClientRect();"
+        "const vb = svg.viewBox.baseVal; const k = vb.width / r.width;"
+        "document.getElementById('boxes').textContent = JSON.stringify([...svg.querySelectorAll('text')]"
+        ".filter(t => !t.closest('.robot')).map(t => { const b = t.getBoundingClientRect(); return [t.textContent, vb.x + (b.left - r.left) * k,"
+        " vb.y + (b.top - r.top) * k, vb.x + (b.right - r.left) * k, vb.y + (b.bottom - r.top) * k]; }));"
+        "</script></body></html>"
+    )
     folder = Path(tempfile.mkdtemp(prefix="boxes-"))
     (folder / "page.html").write_text(page, encoding="utf-8")
-    cmd = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-sync",
-           "--disable-background-networking", "--disable-component-update", "--disable-dev-shm-usage",
-           f"--user-data-dir={folder / 'profile'}", "--virtual-time-budget=2000", "--dump-dom",
-           (folder / "page.html").as_uri()]
+    cmd = [
+        chromium,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--no-first-run",
+        "--disable-sync",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-dev-shm-usage",
+        f"--user-data-dir={folder / 'profile'}",
+        "--virtual-time-budget=2000",
+        "--dump-dom",
+        (folder / "page.html").as_uri(),
+    ]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     found = re.search(r"<pre id=\"boxes\">(.*?)</pre>", done.stdout, re.S)
     assert found and found.group(1), "Chromium measured nothing:\n" + done.stderr[-2000:]

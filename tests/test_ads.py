@@ -37,8 +37,9 @@ def test_ctct_file_reads_and_rewrites_identically():
 
 def test_initial_state_becomes_zero_and_map_is_written(tmp_path):
     ev = [Event(1, True), Event(2, False)]
-    g = Automaton.build("R", ev, 3, [(2, 1, 0), (0, 2, 1), (1, 1, 2)], initial=2, marked=[1],
-                        state_labels=["a", "b", ("c", 7)])
+    g = Automaton.build(
+        "R", ev, 3, [(2, 1, 0), (0, 2, 1), (1, 1, 2)], initial=2, marked=[1], state_labels=["a", "b", ("c", 7)]
+    )
     out = write_ads(g, tmp_path / "R.ADS")
     back = read_ads(out.path)
     assert back.initial == 0 and isomorph(g, back)
@@ -142,12 +143,18 @@ BAD = [
     ("X\nMarker states:\n0\n", "x.ADS:3:1: error[E902]: no state size"),
     ("X\nState size:\n2\n3\n", "x.ADS:4:1: error[E902]: a second state size `3`"),
     ("X\nState size:\n2\nMarker states:\n0\n 7\n", "x.ADS:6:2: error[E903]: state 7 out of range (states are 0 to 1)"),
-    ("X\nState size:\n2\nTransitions:\n0 1\n", "x.ADS:5:1: error[E904]: expected a transition `source label target` (3 numbers), found 2"),
+    (
+        "X\nState size:\n2\nTransitions:\n0 1\n",
+        "x.ADS:5:1: error[E904]: expected a transition `source label target` (3 numbers), found 2",
+    ),
     ("X\nState size:\n2\nTransitions:\n0 1 1\n0 1 0\n", "x.ADS:6:1: error[E905]: state 0 has event 1 to both 1 and 0"),
     ("X\nState size:\n2\nTransitions:\n0 10000 1\n", "x.ADS:5:3: error[E906]: event label 10000 out of range"),
     ("X\nY\nState size:\n1\n", "x.ADS:2:1: error[E907]: unexpected text `Y` before the first section"),
     ("X\nState size:\n2\nMarker states:\nzero\n", "x.ADS:5:1: error[E904]: expected a marker state, found `zero`"),
-    ("X\nState size:\n99999999999\n", "x.ADS:3:1: error[E902]: state size 99,999,999,999 is above TCT's limit of 2,000,000"),
+    (
+        "X\nState size:\n99999999999\n",
+        "x.ADS:3:1: error[E902]: state size 99,999,999,999 is above TCT's limit of 2,000,000",
+    ),
     ("X\nState size:\n1_0\n", "x.ADS:3:1: error[E904]: expected the state size, found `1_0`"),
     ("X\nState size:\n2\nMarker states:\n\u0661\n", "x.ADS:5:1: error[E904]: expected a marker state, found `\u0661`"),
 ]
@@ -204,8 +211,15 @@ def test_gen_loads_in_libfaudes(tmp_path):
 
 
 def test_state_map_restores_labels_and_events(tmp_path):
-    g = Automaton.build("W", [Event(11, False, "slip"), Event(3, True, "go")], 2, [(0, 3, 1), (1, 11, 0)],
-                        initial=1, marked=[0], state_labels=[("a", 1), "b"])
+    g = Automaton.build(
+        "W",
+        [Event(11, False, "slip"), Event(3, True, "go")],
+        2,
+        [(0, 3, 1), (1, 11, 0)],
+        initial=1,
+        marked=[0],
+        state_labels=[("a", 1), "b"],
+    )
     path = write_ads(g, tmp_path / "W.ADS").path
     back = read_ads(path, state_map=True)
     assert back.events == g.events
@@ -220,9 +234,14 @@ def test_outputs_do_not_depend_on_construction_order():
 
     fact = small_factory()["FACT"]
     triples = list(fact.transitions())
-    shuffled = Automaton.build("FACT", reversed(list(fact.events.values())), fact.num_states,
-                               reversed(triples), marked=sorted(fact.marked, reverse=True),
-                               state_labels=fact.state_labels)
+    shuffled = Automaton.build(
+        "FACT",
+        reversed(list(fact.events.values())),
+        fact.num_states,
+        reversed(triples),
+        marked=sorted(fact.marked, reverse=True),
+        state_labels=fact.state_labels,
+    )
     assert list(shuffled.delta[0]) != list(fact.delta[0])  # really built in another order
     for render in (ads_text, dot_text, gen_text):
         assert render(shuffled) == render(fact)
@@ -230,8 +249,13 @@ def test_outputs_do_not_depend_on_construction_order():
 
 def test_labels_tct_cannot_carry_are_renumbered_and_read_back(tmp_path):
     # 9998 controllable has no free odd label above 9999; 12345 is outside TCT's range.
-    g = Automaton.build("Z", [Event(9999, True), Event(9998, True), Event(12345, False)], 2,
-                        [(0, 9999, 1), (1, 9998, 0), (1, 12345, 1)], marked=[0])
+    g = Automaton.build(
+        "Z",
+        [Event(9999, True), Event(9998, True), Event(12345, False)],
+        2,
+        [(0, 9999, 1), (1, 9998, 0), (1, 12345, 1)],
+        marked=[0],
+    )
     out = write_ads(g, tmp_path / "Z.ADS")
     assert [d.code for d in out.warnings] == ["W901"]
     assert out.events == {0: 12345, 1: 9998, 9999: 9999}

@@ -14,7 +14,9 @@ EVENTS = [Event(1, True), Event(3, True), Event(2, False), Event(5, True)]
 # A small automaton with a cycle, a self-loop, a branch and one far marker.
 #   0 -1-> 1 -1-> 2 -3-> 3 -1-> 4 (marked) ; 1 -2-> 0 ; 2 -2-> 2 ; 0 -3-> 5 -5-> 1
 G = Automaton.build(
-    "G", EVENTS, 6,
+    "G",
+    EVENTS,
+    6,
     [(0, 1, 1), (1, 1, 2), (2, 3, 3), (3, 1, 4), (1, 2, 0), (2, 2, 2), (0, 3, 5), (5, 5, 1)],
     marked=[4],
 )

@@ -24,8 +24,10 @@ from lookahead_dsl.cli.progress import ProgressBar
 from tests.case_study import case_study
 
 # Delay and throttle zero, the clock thread asleep: a redraw per report.
-_PRELUDE = ("import sys, lookahead_dsl.cli.progress as p; p.DELAY = 0; p.REFRESH = 0; p.CLOCK = 3600; "
-            "from lookahead_dsl.cli import main; sys.exit(main(sys.argv[1:]))")
+_PRELUDE = (
+    "import sys, lookahead_dsl.cli.progress as p; p.DELAY = 0; p.REFRESH = 0; p.CLOCK = 3600; "
+    "from lookahead_dsl.cli import main; sys.exit(main(sys.argv[1:]))"
+)
 BAR = re.compile(r"\r([^\r\n]*?)\x1b\[K")
 
 
@@ -35,8 +37,9 @@ def _run(args, terminal=("stdout", "stderr")):
     master, slave = pty.openpty()
     streams = {name: (slave if name in terminal else subprocess.PIPE) for name in ("stdout", "stderr")}
     env = dict(os.environ, PYTHONPATH=str(ROOT), COLUMNS="200")
-    proc = subprocess.Popen([sys.executable, "-c", _PRELUDE, *args], cwd=ROOT, stdin=subprocess.DEVNULL,
-                            env=env, **streams)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _PRELUDE, *args], cwd=ROOT, stdin=subprocess.DEVNULL, env=env, **streams
+    )
     os.close(slave)
     screen = _read_all(master, proc)
     piped = proc.stdout.read().decode() if proc.stdout else ""
@@ -88,12 +91,15 @@ def test_compile_warehouse_finishes_stage_by_stage():
     ticks, built = [], []
 
     def finished(stage, compiled):  # what is built when each stage ends
-        built.append((stage, compiled.plant is not None, compiled.spec is not None,
-                      compiled.supervisor is not None))
+        built.append((stage, compiled.plant is not None, compiled.spec is not None, compiled.supervisor is not None))
 
     api.compile_warehouse(case_study(), progress=ticks.append, finished=finished)
-    assert built == [("robots", False, False, False), ("plant", True, False, False),
-                     ("spec", True, True, False), ("supervisor", True, True, True)]
+    assert built == [
+        ("robots", False, False, False),
+        ("plant", True, False, False),
+        ("spec", True, True, False),
+        ("supervisor", True, True, True),
+    ]
     stages = [t.stage for t in ticks]
     assert stages.index("plant") > stages.index("robots") and stages[-1] == "supervisor"
     assert [t.done for t in ticks if t.stage == "robots"] == [0, 1, 2]
@@ -109,13 +115,22 @@ def test_synth_draws_the_bar_and_prints_each_stage_as_it_finishes():
     assert len(counts) >= 3 and counts == sorted(counts) and counts[-1] == 21_250
     assert any(b.startswith("supervisor: pruning") for b in bars)
     # each stage's line comes before the next stage's first bar, the robots first
-    order = [screen.index(s) for s in ("robots      built in", "] plant 0/", "plant          21,250 states",
-                                       "] spec 0/", "spec           19,448", "] supervisor 0/",
-                                       "supervisor     18,715")]
+    order = [
+        screen.index(s)
+        for s in (
+            "robots      built in",
+            "] plant 0/",
+            "plant          21,250 states",
+            "] spec 0/",
+            "spec           19,448",
+            "] supervisor 0/",
+            "supervisor     18,715",
+        )
+    ]
     assert order == sorted(order)
     # every line of the report starts on a clean line: the bar is erased first
     for name in ("robot 1 ", "plant          21,250", "spec           19,448", "supervisor     18,715"):
-        assert screen[:screen.index(name)].endswith(("\r\x1b[K", "\r\n"))
+        assert screen[: screen.index(name)].endswith(("\r\x1b[K", "\r\n"))
     assert screen.rindex("\r\x1b[K") < screen.index("supervisor     18,715")
 
 
@@ -125,7 +140,10 @@ def test_check_shows_the_robot_models_being_built():
     bars = _bars(screen)
     assert "checking specs/paper_case_study.des" in bars[0]
     assert [b.split("] ")[1].split("  ")[0] for b in bars if "robot models" in b] == [
-        "robot models 0/3", "robot models 1/3", "robot models 2/3"]
+        "robot models 0/3",
+        "robot models 1/3",
+        "robot models 2/3",
+    ]
     assert "specs/paper_case_study.des: ok (3 robots, 7x10 grid)" in screen
 
 

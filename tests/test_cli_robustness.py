@@ -102,8 +102,12 @@ BAD_FILES = {
     "binary.des": (bytes(range(256)) * 4, "E101", True),
     "latin1.des": ("robot 1 { start 7 }  # caf\xe9\n".encode("latin-1"), "E101", True),
     "controls.des": (b"warehouse {\x00\x01\x1b[2J }\n", "E002", True),
-    "errors.des": (b"warehouse { grid 7 x 10  storage 32 }\nrobot 1 { start 7  item 32  goal 99 }\n"
-                   b"robot 2 { start 4  item 33  goal 64 }\nlookahead 0\n", "E301", True),
+    "errors.des": (
+        b"warehouse { grid 7 x 10  storage 32 }\nrobot 1 { start 7  item 32  goal 99 }\n"
+        b"robot 2 { start 4  item 33  goal 64 }\nlookahead 0\n",
+        "E301",
+        True,
+    ),
     "syntax.des": (b"robot 1 { start 7 \n", "E003", True),
 }
 
@@ -249,8 +253,16 @@ OUTPUT_CASES = {
     "tct-dot": lambda out: ["tct", "dot", out / "S.dot", MACH1],
     "tct-condat": lambda out: ["tct", "condat", out / "C.TXT", MACH1, MACH1],
     "tct-selfloop": lambda out: ["tct", "selfloop", out / "S.ADS", MACH1, "11"],
-    "import": lambda out: ["import", "movingai", MOVINGAI / "warehouse-10-20-10-2-1.map",
-                           MOVINGAI / "warehouse-10-20-10-2-1-random-1.scen", "--robots", "2", "-o", out / "w.des"],
+    "import": lambda out: [
+        "import",
+        "movingai",
+        MOVINGAI / "warehouse-10-20-10-2-1.map",
+        MOVINGAI / "warehouse-10-20-10-2-1-random-1.scen",
+        "--robots",
+        "2",
+        "-o",
+        out / "w.des",
+    ],
 }
 
 
@@ -390,7 +402,7 @@ BAD_STATE_MAPS = {
     "a-list": "[1, 2]",
     "too-few-states": '{"states": {"0": 1}}',
     "infinite-event": '{"states": {"0": 1, "1": 2, "2": 3}, "events": {"11": {"original": 1e400, '
-                      '"controllable": true}}}',
+    '"controllable": true}}}',
     "word-event": '{"states": {"0": 1, "1": 2, "2": 3}, "events": {"11": {"original": "x"}}}',
     "deep": '{"states": ' + "[" * 100_000 + "]" * 100_000 + "}",
 }
@@ -407,15 +419,41 @@ def test_a_state_map_that_does_not_fit_is_ignored(case, tmp_path):
 
 # --- ADS files broken line by line --------------------------------------------
 
-ADS_WORDS = ["*", "0", "1", "-1", "9999", "10000", "2000001", "+3", "1.5", "x", ",", "(", ")", "[ ]",
-             "\t", "", "\x00", "é", "State size:", "Marker states:", "Vocal states:", "Transitions:",
-             "MARKER STATES", "# note"]
+ADS_WORDS = [
+    "*",
+    "0",
+    "1",
+    "-1",
+    "9999",
+    "10000",
+    "2000001",
+    "+3",
+    "1.5",
+    "x",
+    ",",
+    "(",
+    ")",
+    "[ ]",
+    "\t",
+    "",
+    "\x00",
+    "é",
+    "State size:",
+    "Marker states:",
+    "Vocal states:",
+    "Transitions:",
+    "MARKER STATES",
+    "# note",
+]
 
 
 @st.composite
 def broken_ads(draw) -> str:
-    lines = draw(st.sampled_from([MACH1, ROOT / "tests" / "cases" / "warehouse" / "ROBOT1.ADS"])) \
-        .read_text(encoding="utf-8").splitlines()
+    lines = (
+        draw(st.sampled_from([MACH1, ROOT / "tests" / "cases" / "warehouse" / "ROBOT1.ADS"]))
+        .read_text(encoding="utf-8")
+        .splitlines()
+    )
     for _ in range(draw(st.integers(1, 5))):
         at = draw(st.integers(0, len(lines)))
         op = draw(st.sampled_from(["delete", "insert", "replace"]))
@@ -460,8 +498,9 @@ def test_a_byte_order_mark_is_not_part_of_the_text(tmp_path):
     assert "   1 | robot 1 { start 7 }\ufffd\n     |                    ^\n" in err, err
 
 
-@pytest.mark.parametrize("argv", [["tct", "info", MACH1], ["fmt", FACTORY], ["check", FACTORY]],
-                         ids=["tct-info", "fmt", "check"])
+@pytest.mark.parametrize(
+    "argv", [["tct", "info", MACH1], ["fmt", FACTORY], ["check", FACTORY]], ids=["tct-info", "fmt", "check"]
+)
 def test_a_reader_that_goes_away_is_no_error(argv):
     """``lookahead ... | head -1``: the pipe closes before the output is written."""
     import os
@@ -472,8 +511,14 @@ def test_a_reader_that_goes_away_is_no_error(argv):
     os.close(read)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     try:
-        done = subprocess.run([sys.executable, "-m", "lookahead_dsl", *map(str, argv)], stdout=write,
-                              stderr=subprocess.PIPE, text=True, env=env, timeout=60)
+        done = subprocess.run(
+            [sys.executable, "-m", "lookahead_dsl", *map(str, argv)],
+            stdout=write,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+            timeout=60,
+        )
     finally:
         os.close(write)
     assert done.returncode == 0 and done.stderr == "", done.stderr
@@ -481,8 +526,11 @@ def test_a_reader_that_goes_away_is_no_error(argv):
 
 def test_build_writes_ads_that_reads_back_whatever_the_labels(tmp_path):
     spec = tmp_path / "labels.des"
-    spec.write_text("automaton A { events { 9999 a  9998 b controllable  20000 c } states x y initial x\n"
-                    "  marked x  x -9998-> y  y -9999-> x  y -20000-> y }\n", encoding="utf-8")
+    spec.write_text(
+        "automaton A { events { 9999 a  9998 b controllable  20000 c } states x y initial x\n"
+        "  marked x  x -9998-> y  y -9999-> x  y -20000-> y }\n",
+        encoding="utf-8",
+    )
     status, _, err = invoke("build", spec, "-o", tmp_path / "out")
     assert status == 0 and "warning[W901]" in err, err
     status, out, err = invoke("tct", "info", tmp_path / "out" / "A.ADS", "--json")

@@ -18,13 +18,21 @@ print(json.dumps([status, sorted(sys.modules)]))
 """
 
 # export/dot.py (the render command's --labels and --layout choices) is light; the pictures are not.
-HEAVY = ("networkx", "jinja2", "graphviz", "asyncio", "lookahead_dsl.host", "lookahead_dsl.codegen",
-         "lookahead_dsl.export.render", "lookahead_dsl.export.replay", "lookahead_dsl.online")
+HEAVY = (
+    "networkx",
+    "jinja2",
+    "graphviz",
+    "asyncio",
+    "lookahead_dsl.host",
+    "lookahead_dsl.codegen",
+    "lookahead_dsl.export.render",
+    "lookahead_dsl.export.replay",
+    "lookahead_dsl.online",
+)
 
 
 def _modules(*argv: str) -> tuple[int, list[str]]:
-    done = subprocess.run([sys.executable, "-c", _CHILD, *argv], capture_output=True, text=True,
-                          cwd=ROOT, timeout=300)
+    done = subprocess.run([sys.executable, "-c", _CHILD, *argv], capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert done.returncode == 0, done.stderr
     status, modules = json.loads(done.stdout.splitlines()[-1])
     return status, modules

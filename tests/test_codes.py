@@ -43,15 +43,23 @@ def test_every_catalogued_code_is_raised_somewhere():
 
 
 def test_each_family_is_raised_by_its_own_stages():
-    wrong = {code: sorted(stages - STAGES[FAMILY[code]]) for code, stages in _users().items()
-             if code in FAMILY and not stages <= STAGES[FAMILY[code]]}
+    wrong = {
+        code: sorted(stages - STAGES[FAMILY[code]])
+        for code, stages in _users().items()
+        if code in FAMILY and not stages <= STAGES[FAMILY[code]]
+    }
     assert not wrong, f"codes raised outside their family's stages: {wrong}"
 
 
 def test_families_do_not_overlap_and_follow_their_numbering():
     assert sum(len(f) for f in FAMILIES.values()) == len(CODES)
-    ranges = {"language": r"[EW]0|E[1-7]", "warehouse": r"E45|W40", "firmware": r"[EW]80",
-              "host": r"E85", "files": r"[EW]9"}
+    ranges = {
+        "language": r"[EW]0|E[1-7]",
+        "warehouse": r"E45|W40",
+        "firmware": r"[EW]80",
+        "host": r"E85",
+        "files": r"[EW]9",
+    }
     for name, family in FAMILIES.items():
         assert all(re.match(ranges[name], code) for code in family), name
 

@@ -74,8 +74,14 @@ call("tct", "info", tct / "SUP.ADS", "--json", stdout=tct / "info.json")
 
 def _start(cwd: Path, specs: Path, seed: str) -> subprocess.Popen:
     env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
-    return subprocess.Popen([sys.executable, "-c", DRIVER, str(specs), BUDGET], cwd=cwd, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-c", DRIVER, str(specs), BUDGET],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _files(run: subprocess.Popen, cwd: Path) -> dict[str, bytes]:

@@ -273,8 +273,9 @@ def test_supnorm_agrees_with_libfaudes(case):
     labels = sorted(set(plant.events) | set(spec.events))
     ours = supnorm(spec, plant, null)
     event("empty" if ours.is_empty() else "not empty")
-    theirs = faudes_supnorm(faudes, to_faudes(faudes, _over(spec, labels)), to_faudes(faudes, _over(plant, labels)),
-                            labels, null)
+    theirs = faudes_supnorm(
+        faudes, to_faudes(faudes, _over(spec, labels)), to_faudes(faudes, _over(plant, labels)), labels, null
+    )
     assert _same_languages(faudes, _over(ours, labels), theirs)
     assert ours.num_states == _faudes_minimal_size(faudes, theirs)
 
@@ -296,8 +297,7 @@ def test_supnorm_agrees_with_tct(case, tmp_path_factory):
     same = ours.is_empty() if theirs is None else not ours.is_empty() and isomorph(ours, theirs)
     event("the same as TCT's" if same else "TCT's is smaller")
     if not same:  # about 1 case in 100: TCT's is then a smaller sublanguage of ours, the supremal one (above)
-        assert theirs is not None and isomorph(minstate(trim(meet(_over(theirs, ours.events), ours))),
-                                               minstate(theirs))
+        assert theirs is not None and isomorph(minstate(trim(meet(_over(theirs, ours.events), ours))), minstate(theirs))
 
 
 def _reduction_case(case):
@@ -394,8 +394,13 @@ def test_natobs_against_tct(case, tmp_path_factory):
     pitct.natobs("OBS", "EXT", "G", image)
     theirs = sorted({e for _, e, _ in tct.automaton("EXT").transitions()})
     observed, ours = natobs(g, image)
-    event("the same image as TCT" if ours == theirs else
-          "a larger image than TCT's" if len(ours) > len(theirs) else "another image than TCT's")
+    event(
+        "the same image as TCT"
+        if ours == theirs
+        else "a larger image than TCT's"
+        if len(ours) > len(theirs)
+        else "another image than TCT's"
+    )
     assert observer_violation(g, theirs) is None  # both are observers
     if ours == theirs:
         assert isomorph(observed, tct.automaton("OBS"))

@@ -47,7 +47,8 @@ def test_render_replay_takes_the_run_itself(model, run):
     robots = la.robot_models(model)
     for fmt in ("svg", "html"):
         assert la.render_replay(model, robots, run, fmt) == la.render_replay(
-            model, robots, run.to_json(timing=False), fmt)
+            model, robots, run.to_json(timing=False), fmt
+        )
 
 
 def test_an_automaton_shows_its_states(compiled):
@@ -64,8 +65,9 @@ def test_an_automaton_shows_its_states(compiled):
 def test_a_compiled_warehouse_shows_its_grid(compiled):
     require_tool("neato")
     data = _bundle(compiled)
-    assert data["text/plain"] == ("Compiled(ROBOT1 34, ROBOT2 25, ROBOT3 25; "
-                                  "PLANT not built, SPEC not built, SUPER not built states)")
+    assert data["text/plain"] == (
+        "Compiled(ROBOT1 34, ROBOT2 25, ROBOT3 25; PLANT not built, SPEC not built, SUPER not built states)"
+    )
     titles = set(_titles(data["image/svg+xml"]))
     assert {f"c{k}" for k in range(1, 71)} | {"waiting", "delivery"} <= titles
     # The legend is the graph's label below the cells: one row per robot.

@@ -38,8 +38,11 @@ def test_nothing_cites_files_outside_the_project():
     found = []
     for folder in ("lookahead_dsl", "tests", "benchmarks", "docs", "examples", "specs", "grammar", ".ci"):
         for path in sorted((ROOT / folder).rglob("*")):
-            if path.is_file() and path.suffix in (".py", ".md", ".des", ".lark", ".j2", ".txt", "") \
-                    and "__pycache__" not in path.parts:
+            if (
+                path.is_file()
+                and path.suffix in (".py", ".md", ".des", ".lark", ".j2", ".txt", "")
+                and "__pycache__" not in path.parts
+            ):
                 text = path.read_text(encoding="utf-8", errors="replace")
                 found += [f"{path.relative_to(ROOT)}: {name}" for name in OUTSIDE if name in text]
     for page in PAGES:

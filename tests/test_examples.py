@@ -47,8 +47,11 @@ def test_examples_use_the_public_api_only(path):
     tree = ast.parse(path.read_text(encoding="utf-8"))
     ours = [(name, alias) for name, alias in _imports(tree) if name.split(".")[0] == "lookahead_dsl"]
     assert ours == [("lookahead_dsl", "la")]
-    touched = [n for n in ast.walk(tree) if isinstance(n, ast.Attribute) and n.attr == "path"
-               and isinstance(n.value, ast.Name) and n.value.id == "sys"]
+    touched = [
+        n
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Attribute) and n.attr == "path" and isinstance(n.value, ast.Name) and n.value.id == "sys"
+    ]
     assert not touched, f"{path.name}:{touched[0].lineno}: sys.path"
 
 
@@ -56,7 +59,10 @@ def run_example(name: str, *args: str, cwd: Path | None = None) -> subprocess.Co
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.run(
         [sys.executable, str(EXAMPLES / name), *args],
-        cwd=cwd or ROOT, capture_output=True, text=True, env=env,
+        cwd=cwd or ROOT,
+        capture_output=True,
+        text=True,
+        env=env,
     )
 
 

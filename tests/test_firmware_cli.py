@@ -43,8 +43,11 @@ def test_every_warehouse_spec_gives_programs_that_pass_the_gates(tmp_path):
         for path in api.generate_firmware(model, out):
             if path.name != "main.py":
                 continue
-            done = subprocess.run([mpy_cross, "-c", "1.11", "-mcache-lookup-bc", "-o",
-                                   str(path.with_suffix(".mpy")), str(path)], capture_output=True, text=True)
+            done = subprocess.run(
+                [mpy_cross, "-c", "1.11", "-mcache-lookup-bc", "-o", str(path.with_suffix(".mpy")), str(path)],
+                capture_output=True,
+                text=True,
+            )
             assert done.returncode == 0, f"{path}: {done.stderr}"
             flat = tmp_path / "mypy" / f"{spec.stem}_{path.parent.name}.py"
             flat.parent.mkdir(exist_ok=True)
@@ -52,18 +55,33 @@ def test_every_warehouse_spec_gives_programs_that_pass_the_gates(tmp_path):
             checked.append(flat)
     assert len(checked) >= 4
     env = dict(os.environ, MYPYPATH=str(STUBS))
-    done = subprocess.run([sys.executable, "-m", "mypy", "--check-untyped-defs", "--cache-dir",
-                           str(tmp_path / "cache"), *map(str, checked)],
-                          capture_output=True, text=True, env=env, cwd=tmp_path / "mypy")
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mypy",
+            "--check-untyped-defs",
+            "--cache-dir",
+            str(tmp_path / "cache"),
+            *map(str, checked),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path / "mypy",
+    )
     assert done.returncode == 0, done.stdout
 
 
-@pytest.mark.parametrize("args", [
-    ("firmware", "specs/paper_case_study.des"),  # no -o
-    ("firmware", "specs/paper_case_study.des", "-o", "x", "--port", "http"),
-    ("firmware", "specs/paper_case_study.des", "-o", "x", "--port", "0"),
-    ("firmware", "specs/paper_case_study.des", "-o", "x", "--transport", "carrier-pigeon"),
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("firmware", "specs/paper_case_study.des"),  # no -o
+        ("firmware", "specs/paper_case_study.des", "-o", "x", "--port", "http"),
+        ("firmware", "specs/paper_case_study.des", "-o", "x", "--port", "0"),
+        ("firmware", "specs/paper_case_study.des", "-o", "x", "--transport", "carrier-pigeon"),
+    ],
+)
 def test_bad_usage_exits_2_without_a_traceback(args, tmp_path):
     done = run_cli(*args, cwd=ROOT)
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
@@ -97,7 +115,8 @@ def test_host_address_messages(case, tmp_path, update_golden):
 
 def test_a_spec_without_robots_is_an_error_not_a_traceback(tmp_path):
     spec = tmp_path / "plain.des"
-    spec.write_text("automaton A {\n  events { 1 go }\n  states s\n  initial s\n  marked s\n  s -1-> s\n}\n",
-                    encoding="utf-8")
+    spec.write_text(
+        "automaton A {\n  events { 1 go }\n  states s\n  initial s\n  marked s\n  s -1-> s\n}\n", encoding="utf-8"
+    )
     done = run_cli("firmware", spec, "-o", tmp_path / "out")
     assert done.returncode == 1 and "error[E801]" in done.stderr and "Traceback" not in done.stderr

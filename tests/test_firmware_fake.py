@@ -26,7 +26,8 @@ PYI_ONLY = {("messaging", "BluetoothMailboxClient", "close")}
 def _load_fake():
     if "fake_pybricks" not in sys.modules:
         spec = importlib.util.spec_from_file_location(
-            "fake_pybricks", FAKE / "__init__.py", submodule_search_locations=[str(FAKE)])
+            "fake_pybricks", FAKE / "__init__.py", submodule_search_locations=[str(FAKE)]
+        )
         module = importlib.util.module_from_spec(spec)
         sys.modules["fake_pybricks"] = module
         spec.loader.exec_module(module)
@@ -34,8 +35,9 @@ def _load_fake():
 
 
 def _public(module):
-    return {n: v for n, v in vars(module).items()
-            if not n.startswith("_") and (inspect.isclass(v) or inspect.isfunction(v))}
+    return {
+        n: v for n, v in vars(module).items() if not n.startswith("_") and (inspect.isclass(v) or inspect.isfunction(v))
+    }
 
 
 def _shape(fn) -> list[tuple]:
@@ -51,8 +53,13 @@ def _members(cls) -> dict:
     out = {}
     for klass in reversed(cls.__mro__):
         if klass.__module__.startswith("fake_pybricks"):
-            out.update({n: v for n, v in vars(klass).items()
-                        if n == "__init__" or n in ("__enter__", "__exit__") or not n.startswith("_")})
+            out.update(
+                {
+                    n: v
+                    for n, v in vars(klass).items()
+                    if n == "__init__" or n in ("__enter__", "__exit__") or not n.startswith("_")
+                }
+            )
     return out
 
 
@@ -111,8 +118,9 @@ def test_every_fake_class_method_and_parameter_exists_in_pybricks_2_0():
                     assert hasattr(real_obj, attr), f"pybricks has no {where}"
                     assert _shape(value) == _shape(getattr(real_obj, attr)), where
                 if attr != "__init__" or (name, attr) in pyi:
-                    assert params in pyi.get((name, attr), []) or _inherited_in_pyi(pyi, real_obj, attr, params), \
+                    assert params in pyi.get((name, attr), []) or _inherited_in_pyi(pyi, real_obj, attr, params), (
                         f"{where}{params} not in the .pyi"
+                    )
                 checked += 1
     assert checked > 40
 

@@ -28,8 +28,7 @@ BT_ADDRESS = "00:17:E9:00:00:01"  # the fake brick reaches its host over loopbac
 QUIET = Host(heartbeat=10.0)
 
 
-def run(model: Model, robot_id: int, script: Script, tmp: Path, world=None,
-        transport=None, wait_s=60.0, token=None):
+def run(model: Model, robot_id: int, script: Script, tmp: Path, world=None, transport=None, wait_s=60.0, token=None):
     """Generate the robot's program, run it against a scripted host; returns
     (host, trace records, stderr)."""
     robot = model.robot(robot_id)
@@ -40,9 +39,15 @@ def run(model: Model, robot_id: int, script: Script, tmp: Path, world=None,
         wh, task, layout = model.warehouse, robot.tasks[0], model.layout
         x, y = cell_xy(wh, task, wh.waiting, layout.cell_mm, layout.parking_side, layout.delivery_side)
         heading = HEADING_DEG[OPPOSITE[layout.parking_side]]
-        cfg = {"x": x, "y": y, "heading": heading, "speedup": SPEEDUP,
-               "cell_mm": model.layout.cell_mm, "bt_port": host.port,
-               "sensor_offset": robot.calibration.sensor_offset}
+        cfg = {
+            "x": x,
+            "y": y,
+            "heading": heading,
+            "speedup": SPEEDUP,
+            "cell_mm": model.layout.cell_mm,
+            "bt_port": host.port,
+            "sensor_offset": robot.calibration.sensor_offset,
+        }
         cfg.update(world or {})
         trace = tmp / "trace.jsonl"
         host.trace = trace
@@ -67,8 +72,9 @@ def test_case_study_robot_follows_its_route_and_reports_every_move(robot_id, tmp
     assert host.finished.is_set(), err[-2000:]
     assert dones(host) == [(i + 1, b) for i, (_, b, _) in enumerate(moves)]
     assert [m["seq"] for m in host.received if m["type"] == "ack"] == list(range(1, len(moves) + 1))
-    assert host.hellos == [{"type": "hello", "robot": robot_id, "token": "", "cell": 0,
-                            "heading": "south", "last_seq": 0, "moving": False}]
+    assert host.hellos == [
+        {"type": "hello", "robot": robot_id, "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
+    ]
     worst = check_trace(trace, model.warehouse, task, moves)
     assert worst["mm"] < 20 and worst["deg"] < 8
     # The pickup and drop hooks ran on the item and the delivery spot.
@@ -90,8 +96,15 @@ def test_link_loss_mid_move_stops_at_the_next_intersection_then_resumes(tmp_path
     assert host.connections == 2
     _, to3, dir3 = moves[2]
     # It finished the move it held, stopped there, and said so on reconnecting.
-    assert host.hellos[1] == {"type": "hello", "robot": 1, "token": "", "cell": to3,
-                              "heading": dir3, "last_seq": 3, "moving": False}
+    assert host.hellos[1] == {
+        "type": "hello",
+        "robot": 1,
+        "token": "",
+        "cell": to3,
+        "heading": dir3,
+        "last_seq": 3,
+        "moving": False,
+    }
     assert host.trace_at_hello[1]["kind"] == "rest"
     x, y = cell_xy(model.warehouse, task, to3, 300.0)
     assert abs(host.trace_at_hello[1]["x"] - x) + abs(host.trace_at_hello[1]["y"] - y) < 20
@@ -139,8 +152,9 @@ def test_a_restarted_program_takes_the_hosts_record_from_welcome(tmp_path):
     moves = route(model.warehouse, task)[2:5]  # 17 -> 27 -> 26 -> 25
     record = {"cell": 17, "heading": "south", "last_seq": 2}
     x, y = cell_xy(model.warehouse, task, 17, 300.0)
-    host, trace, err = run(model, 1, Script(robot=1, moves=moves, record=record), tmp_path,
-                           world={"x": x, "y": y, "heading": 180.0})
+    host, trace, err = run(
+        model, 1, Script(robot=1, moves=moves, record=record), tmp_path, world={"x": x, "y": y, "heading": 180.0}
+    )
     assert host.finished.is_set(), err[-2000:]
     assert host.hellos[0]["last_seq"] == 0 and host.hellos[0]["cell"] == 0
     assert host.done[2] == {"type": "done", "seq": 2, "cell": 17}  # the re-sent done, from the record
@@ -151,8 +165,7 @@ def test_a_restarted_program_takes_the_hosts_record_from_welcome(tmp_path):
 def test_a_bad_token_is_refused_and_the_robot_stays_parked(tmp_path):
     model = replace(case_study_model(), host=QUIET)
     moves = route(model.warehouse, model.robot(1).tasks[0])[:2]
-    host, trace, _ = run(model, 1, Script(robot=1, moves=moves, token="right"), tmp_path,
-                         wait_s=0.6, token="wrong")
+    host, trace, _ = run(model, 1, Script(robot=1, moves=moves, token="right"), tmp_path, wait_s=0.6, token="wrong")
     assert host.hellos and all(h["token"] == "wrong" for h in host.hellos)
     assert not host.done and host.issued == 0
     assert not [r for r in trace if r["kind"] in ("drive", "turn")]
@@ -175,8 +188,16 @@ def test_bluetooth_mailboxes_carry_the_same_conversation(tmp_path):
 SWEEP_GRID = Warehouse(rows=4, cols=4, waiting=0, delivery=17)
 SWEEP_TASK = Task(start=2, item=7, goal=15)
 # Every kind of turn: straight, left, right, right, left.
-SWEEP_MOVES = [(0, 2, "south"), (2, 6, "south"), (6, 7, "east"), (7, 8, "east"),
-               (8, 12, "south"), (12, 11, "west"), (11, 15, "south"), (15, 17, "south")]
+SWEEP_MOVES = [
+    (0, 2, "south"),
+    (2, 6, "south"),
+    (6, 7, "east"),
+    (7, 8, "east"),
+    (8, 12, "south"),
+    (12, 11, "west"),
+    (11, 15, "south"),
+    (15, 17, "south"),
+]
 # Values inside the ranges that work, each varied alone from the defaults
 # (speed 150 mm/s, turn 90 deg/s, kp 1.2, exact wheels and axle, lines 20 mm,
 # sensors 40 mm apart); the ranges are in docs/firmware.md.
@@ -190,8 +211,10 @@ SWEEP = [
     *[({}, {"sensor_spacing": v}) for v in (28, 56)],
     ({}, {"motor_lag_ms": 100}),
     ({}, {"noise": 8, "seed": 1}),
-    ({"drive_speed": 250, "turn_rate": 180}, {"wheel_scale": 1.1, "axle_scale": 0.85, "line_width": 12,
-                                              "motor_lag_ms": 30, "noise": 3}),
+    (
+        {"drive_speed": 250, "turn_rate": 180},
+        {"wheel_scale": 1.1, "axle_scale": 0.85, "line_width": 12, "motor_lag_ms": 30, "noise": 3},
+    ),
 ]
 
 
@@ -199,8 +222,9 @@ SWEEP = [
 def test_sweep_over_calibration_values_still_reaches_every_intersection(calibration, world, tmp_path):
     robot = Robot(id=1, tasks=(SWEEP_TASK,), calibration=Calibration(**calibration))
     model = Model(file="sweep.des", warehouse=SWEEP_GRID, robots=(robot,), host=QUIET, layout=Layout())
-    host, trace, err = run(model, 1, Script(robot=1, moves=SWEEP_MOVES), tmp_path,
-                           world=dict(world, speedup=60.0), wait_s=40)
+    host, trace, err = run(
+        model, 1, Script(robot=1, moves=SWEEP_MOVES), tmp_path, world=dict(world, speedup=60.0), wait_s=40
+    )
     assert host.finished.is_set(), err[-2000:]
     assert dones(host) == [(i + 1, b) for i, (_, b, _) in enumerate(SWEEP_MOVES)]
     check_trace(trace, SWEEP_GRID, SWEEP_TASK, SWEEP_MOVES, tol_mm=25, tol_deg=10)
@@ -211,10 +235,8 @@ def test_other_parking_and_delivery_sides(tmp_path):
     layout = Layout(parking_side="west", delivery_side="east")
     task = Task(start=5, item=10, goal=12)
     wh = Warehouse(rows=3, cols=4, waiting=0, delivery=13)
-    model = Model(file="sides.des", warehouse=wh, robots=(Robot(id=2, tasks=(task,)),),
-                  host=QUIET, layout=layout)
-    moves = [(0, 5, "east"), (5, 6, "east"), (6, 10, "south"), (10, 11, "east"),
-             (11, 12, "east"), (12, 13, "east")]
+    model = Model(file="sides.des", warehouse=wh, robots=(Robot(id=2, tasks=(task,)),), host=QUIET, layout=layout)
+    moves = [(0, 5, "east"), (5, 6, "east"), (6, 10, "south"), (10, 11, "east"), (11, 12, "east"), (12, 13, "east")]
     host, trace, err = run(model, 2, Script(robot=2, moves=moves), tmp_path, world={"speedup": 60.0})
     assert host.finished.is_set(), err[-2000:]
     assert host.hellos[0]["heading"] == "east"

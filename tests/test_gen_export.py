@@ -85,5 +85,17 @@ def test_the_gen_files_name_selfloop_events_as_their_automata_do(tmp_path):
     write_all(named, ["gen"], tmp_path)
     text = Path(tmp_path / "SPEC.gen").read_text()
     alphabet = text.split("<Alphabet>")[1].split("</Alphabet>")[0].split()
-    assert alphabet == ["finish1_10", "start1_11", "+C+", "break1_12", "repair1_13", "+C+",
-                        "finish2_20", "start2_21", "+C+", "break2_22", "repair2_23", "+C+"]
+    assert alphabet == [
+        "finish1_10",
+        "start1_11",
+        "+C+",
+        "break1_12",
+        "repair1_13",
+        "+C+",
+        "finish2_20",
+        "start2_21",
+        "+C+",
+        "break2_22",
+        "repair2_23",
+        "+C+",
+    ]

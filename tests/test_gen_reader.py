@@ -33,9 +33,13 @@ def _same(a: Automaton, b: Automaton) -> None:
 @settings(max_examples=200, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(automata("G", LABELS, 5), st.lists(st.sampled_from(["go", "stop", "a_b", "x_"]), min_size=6, max_size=6))
 def test_our_files_read_back(g, names):
-    named = Automaton(g.name, {l: Event(l, e.controllable, names[i] if i % 2 else None)
-                               for i, (l, e) in enumerate(sorted(g.events.items()))},
-                      g.delta, g.initial, g.marked)
+    named = Automaton(
+        g.name,
+        {l: Event(l, e.controllable, names[i] if i % 2 else None) for i, (l, e) in enumerate(sorted(g.events.items()))},
+        g.delta,
+        g.initial,
+        g.marked,
+    )
     _same(parse_gen(gen_text(named)), named)
 
 
@@ -63,19 +67,28 @@ def test_files_libfaudes_writes_read_back(tmp_path_factory, g, xml):
 
 
 def test_names_without_a_number_are_numbered_in_file_order_with_tct_parity():
-    g = parse_gen('<Generator name="M">\n<Alphabet> alpha +C+ beta gamma +CF+ x_2 "delta" +o+ </Alphabet>\n'
-                  '<States> idle busy#7 </States>\n<TransRel> idle alpha busy 7 beta idle idle x_2 idle'
-                  ' </TransRel>\n<InitStates> idle </InitStates> <MarkedStates> 7 </MarkedStates>\n</Generator>\n')
+    g = parse_gen(
+        '<Generator name="M">\n<Alphabet> alpha +C+ beta gamma +CF+ x_2 "delta" +o+ </Alphabet>\n'
+        "<States> idle busy#7 </States>\n<TransRel> idle alpha busy 7 beta idle idle x_2 idle"
+        " </TransRel>\n<InitStates> idle </InitStates> <MarkedStates> 7 </MarkedStates>\n</Generator>\n"
+    )
     assert {str(e): (l, e.controllable) for l, e in g.events.items()} == {
-        "alpha": (1, True), "beta": (4, False), "gamma": (3, True), "x": (2, False), "delta": (6, False)}
+        "alpha": (1, True),
+        "beta": (4, False),
+        "gamma": (3, True),
+        "x": (2, False),
+        "delta": (6, False),
+    }
     assert list(g.transitions()) == [(0, 1, 1), (0, 2, 0), (1, 4, 0)]
     assert g.state_labels == ("idle", "busy") and g.marked == {1}
 
 
 def test_consecutive_states_and_the_older_layout():
-    g = parse_gen('<Generator> "OLD" <Alphabet> e11 +C+ </Alphabet> <States> <Consecutive> 1 4 </Consecutive>'
-                  ' </States> <TransRel> 1 e11 2 2 e11 3 </TransRel> <InitStates> 1 </InitStates>'
-                  ' <MarkedStates> <Consecutive> 3 4 </Consecutive> </MarkedStates> </Generator>')
+    g = parse_gen(
+        '<Generator> "OLD" <Alphabet> e11 +C+ </Alphabet> <States> <Consecutive> 1 4 </Consecutive>'
+        " </States> <TransRel> 1 e11 2 2 e11 3 </TransRel> <InitStates> 1 </InitStates>"
+        " <MarkedStates> <Consecutive> 3 4 </Consecutive> </MarkedStates> </Generator>"
+    )
     assert (g.name, g.num_states, sorted(g.marked), g.state_labels) == ("OLD", 4, [2, 3], None)
     assert g.events == {11: Event(11, True)}
 
@@ -92,23 +105,48 @@ BAD = {
     "unclosed-section": ("<Generator>\n<States> 1\n</Generator>", "E921", 3, 1),
     "no-end": ("<Generator>\n<States> 1 </States>", "E921", 2, 12),
     "stray-word": ('<Generator name="x">\n<States> 1 </States> 2 </Generator>', "E921", 2, 22),
-    "short-triple": ("<Generator><Alphabet> a </Alphabet><States> 1 </States>\n<TransRel> 1 a </TransRel>"
-                     "</Generator>", "E921", 2, 14),
+    "short-triple": (
+        "<Generator><Alphabet> a </Alphabet><States> 1 </States>\n<TransRel> 1 a </TransRel></Generator>",
+        "E921",
+        2,
+        14,
+    ),
     "bad-consecutive": ("<Generator><States>\n<Consecutive> 1 </Consecutive></States></Generator>", "E921", 2, 1),
-    "unknown-state": ("<Generator><Alphabet> a </Alphabet><States> 1 </States>\n<TransRel> 1 a 9 </TransRel>"
-                      "</Generator>", "E922", 2, 16),
-    "unknown-event": ("<Generator><Alphabet> a </Alphabet><States> 1 </States>\n<TransRel> 1 b 1 </TransRel>"
-                      "</Generator>", "E922", 2, 14),
+    "unknown-state": (
+        "<Generator><Alphabet> a </Alphabet><States> 1 </States>\n<TransRel> 1 a 9 </TransRel></Generator>",
+        "E922",
+        2,
+        16,
+    ),
+    "unknown-event": (
+        "<Generator><Alphabet> a </Alphabet><States> 1 </States>\n<TransRel> 1 b 1 </TransRel></Generator>",
+        "E922",
+        2,
+        14,
+    ),
     "state-twice": ("<Generator><States> 1\n 1 </States></Generator>", "E922", 2, 2),
     "event-twice": ("<Generator><Alphabet> a\n a </Alphabet></Generator>", "E922", 2, 2),
-    "two-targets": ("<Generator><Alphabet> a </Alphabet><States> 1 2 </States><TransRel>\n1 a 1\n1 a 2\n"
-                    "</TransRel></Generator>", "E923", 3, 1),
+    "two-targets": (
+        "<Generator><Alphabet> a </Alphabet><States> 1 2 </States><TransRel>\n1 a 1\n1 a 2\n</TransRel></Generator>",
+        "E923",
+        3,
+        1,
+    ),
     "two-initial": ("<Generator><States> 1 2 </States>\n<InitStates> 1 2 </InitStates></Generator>", "E923", 2, 16),
-    "xml-two-initial": ('<Generator><StateSet>\n<State id="1"><Initial/></State>\n<State id="2"><Initial/></State>'
-                        "</StateSet></Generator>", "E923", 3, 15),
+    "xml-two-initial": (
+        '<Generator><StateSet>\n<State id="1"><Initial/></State>\n<State id="2"><Initial/></State>'
+        "</StateSet></Generator>",
+        "E923",
+        3,
+        15,
+    ),
     "same-number": ("<Generator><Alphabet> a_11 +C+\n b_11 </Alphabet></Generator>", "E924", 2, 2),
-    "too-many-states": ("<Generator><States>\n<Consecutive> 1 3000000 </Consecutive></States></Generator>",
-                        "E925", 2, 17),
+    "too-many-states": (
+        "<Generator><States>\n<Consecutive> 1 3000000 </Consecutive></States></Generator>",
+        "E925",
+        2,
+        17,
+    ),
 }
 
 
@@ -138,8 +176,12 @@ def test_reads_are_bounded(tmp_path):
     folder.mkdir()
     fifo = tmp_path / "FIFO.gen"
     os.mkfifo(fifo)  # opened without blocking, refused unread
-    for path, words in ((big, "larger than 16 MiB"), (folder, "not a regular file"), (fifo, "not a regular file"),
-                        (tmp_path / "none.gen", "No such file")):
+    for path, words in (
+        (big, "larger than 16 MiB"),
+        (folder, "not a regular file"),
+        (fifo, "not a regular file"),
+        (tmp_path / "none.gen", "No such file"),
+    ):
         with pytest.raises(DiagnosticError) as exc:
             read_gen(path)
         assert exc.value.diagnostics[0].code == "E901" and words in exc.value.diagnostics[0].message
@@ -156,7 +198,7 @@ VALID = gen_text(api.evaluate(api.load(str(ROOT / "specs" / "small_factory.des")
 @settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(st.integers(0, len(VALID) - 1), st.integers(0, 40), st.text(max_size=8))
 def test_mangled_files_give_diagnostics_or_automata(start, length, insert):
-    text = VALID[:start] + insert + VALID[start + length:]
+    text = VALID[:start] + insert + VALID[start + length :]
     try:
         g = parse_gen(text, "m.gen")
     except DiagnosticError as exc:

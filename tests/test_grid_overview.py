@@ -20,8 +20,9 @@ DATA = ROOT / "benchmarks" / "data"
 
 @pytest.fixture(scope="module")
 def fleet():
-    done = api.import_movingai(str(DATA / "warehouse-10-20-10-2-1.map"),
-                               str(DATA / "warehouse-10-20-10-2-1-random-1.scen"))
+    done = api.import_movingai(
+        str(DATA / "warehouse-10-20-10-2-1.map"), str(DATA / "warehouse-10-20-10-2-1-random-1.scen")
+    )
     return done.model, api.robot_models(done.model)
 
 
@@ -54,7 +55,7 @@ def overlaps(boxes) -> list[tuple[str, str]]:
     """Pairs of texts whose boxes overlap."""
     out = []
     for i, a in enumerate(boxes):
-        for b in boxes[i + 1:]:
+        for b in boxes[i + 1 :]:
             if a[1] < b[3] and b[1] < a[3] and a[2] < b[4] and b[2] < a[4]:
                 out.append((a[0], b[0]))
     return out
@@ -75,7 +76,8 @@ def test_the_overlap_check_has_teeth():
     root = ET.fromstring(
         '<svg xmlns="http://www.w3.org/2000/svg"><text x="10" y="20" font-size="11">8051</text>'
         '<text x="30" y="24" font-size="11" text-anchor="middle">+150</text>'
-        '<text x="90" y="24" font-size="11">far</text></svg>')
+        '<text x="90" y="24" font-size="11">far</text></svg>'
+    )
     assert overlaps(text_boxes(root)) == [("8051", "+150")]
 
 

@@ -112,7 +112,8 @@ def test_connections_that_never_say_hello_cannot_keep_the_robots_out(tmp_path):
     records = delivered_exactly_once(log, tokens_model())
     assert count(records, "rejected", robot=None) <= 5  # the rest are summed up
     reasons = {r["reason"] for r in records if r.kind == "rejected"}.union(
-        *(r["counts"] for r in records if r.kind == "rejections"))
+        *(r["counts"] for r in records if r.kind == "rejections")
+    )
     assert "server busy" in reasons and reasons <= {"server busy", "no hello in time"}, reasons
 
 
@@ -136,6 +137,7 @@ def test_a_robot_whose_link_died_replaces_its_stale_session(tmp_path):
         assert (await impostor.expect("error"))["reason"] == "bad token"
         task.cancel()
         await asyncio.gather(task, return_exceptions=True)
+
     run(main())
     recs = read_journal(tmp_path / "run.jsonl")
     assert count(recs, "disconnect", robot=1, why="replaced by a new connection") == 1
@@ -179,6 +181,7 @@ def test_a_fleet_connecting_at_once_is_not_told_busy():
         server._admit(_QuietLink())
         assert server.stats.refused_busy == 1 and len(server.anonymous) == 164
         assert links[0] not in {s.link for s in server.anonymous}
+
     run(main())
 
 
@@ -190,8 +193,18 @@ def test_a_full_disk_stops_the_run_and_the_log_resumes(tmp_path):
     model, port, log = tokens_model(), free_port(), tmp_path / "run.jsonl"
     robots = RobotThread(sim_robots(port))
     try:
-        full = Server(tmp_path, "--port", str(port), "--log", "run.jsonl", "--heartbeat", "0.5",
-                      spec=TOKENS_SPEC, cwd=tmp_path, limits={resource.RLIMIT_FSIZE: 6000})
+        full = Server(
+            tmp_path,
+            "--port",
+            str(port),
+            "--log",
+            "run.jsonl",
+            "--heartbeat",
+            "0.5",
+            spec=TOKENS_SPEC,
+            cwd=tmp_path,
+            limits={resource.RLIMIT_FSIZE: 6000},
+        )
         rc = full.wait(120)
         err = full.err.read_text()
         assert rc == 1, err
@@ -200,8 +213,18 @@ def test_a_full_disk_stops_the_run_and_the_log_resumes(tmp_path):
         assert log.stat().st_size <= 6000
         before = read_journal(log)  # a log to resume: whole lines, verified
         assert before and not count(before, "end")
-        resumed = Server(tmp_path, "--resume", "run.jsonl", "--port", str(port), "--heartbeat", "0.5",
-                         spec=TOKENS_SPEC, cwd=tmp_path, name="resumed")
+        resumed = Server(
+            tmp_path,
+            "--resume",
+            "run.jsonl",
+            "--port",
+            str(port),
+            "--heartbeat",
+            "0.5",
+            spec=TOKENS_SPEC,
+            cwd=tmp_path,
+            name="resumed",
+        )
         rc = resumed.wait(120)
     finally:
         robots.close()
@@ -215,13 +238,22 @@ def test_a_full_disk_is_one_diagnostic_naming_the_log(tmp_path, update_golden):
     model = tokens_model()
     room = len(start_record(model, Fleet(model)).line(1, "")[0]) + 10
     shutil.copy(ROOT / TOKENS_SPEC, tmp_path / "host_tokens.des")  # short paths in the golden
-    server = Server(tmp_path, "--port", "0", "--log", "run.jsonl", spec="host_tokens.des", cwd=tmp_path,
-                    limits={resource.RLIMIT_FSIZE: room})
+    server = Server(
+        tmp_path,
+        "--port",
+        "0",
+        "--log",
+        "run.jsonl",
+        spec="host_tokens.des",
+        cwd=tmp_path,
+        limits={resource.RLIMIT_FSIZE: room},
+    )
 
     async def robot():
         c = await Raw.open(server.port)
         c.send(**dict(HELLO, robot=1, token=TOKENS[1]))
         return await c.messages()
+
     got = asyncio.run(robot())
     rc = server.wait(60)
     assert rc == 1 and got == ["welcome", "resume", "stop", "error"]  # the permit never left
@@ -328,6 +360,7 @@ def test_a_lone_surrogate_or_terminal_escapes_neither_end_the_run_nor_reach_the_
         c.send(type="fault", seq=p["seq"], reason=reason)
         assert (await c.expect("stop", timeout=30)) is not None
         assert (await c.expect("error", timeout=30))["reason"].startswith("robot failed: ")
+
     asyncio.run(faulty_robot())
     robots = RobotThread([SimRobot(k, server.port) for k in (2, 3)])
     try:
@@ -383,8 +416,9 @@ def test_sigkill_and_resume_again_and_again_fire_every_event_once(tmp_path):
             wait_until(lambda: count(read_log(log), "done") >= 10 * kill, f"{10 * kill} events")
             os.kill(server.proc.pid, signal.SIGKILL)
             server.proc.wait()
-            server = Server(tmp_path, "--resume", str(log), "--port", str(port), "--heartbeat", "0.5",
-                            name=f"resumed{kill}")
+            server = Server(
+                tmp_path, "--resume", str(log), "--port", str(port), "--heartbeat", "0.5", name=f"resumed{kill}"
+            )
         rc = server.wait(120)
     finally:
         robots.close()
@@ -407,6 +441,7 @@ def test_deeply_nested_json_gets_an_error_and_the_server_goes_on(tmp_path):
         assert (await good.expect("welcome"))["robot"] == 1
         task.cancel()
         await asyncio.gather(task, return_exceptions=True)
+
     run(main())
 
 
@@ -415,8 +450,18 @@ def test_a_view_flood_leaves_the_robots_their_file_descriptors(tmp_path):
     descriptors for the whole server (RLIMIT_NOFILE): the view holds at most
     16 (and as many for a moment), so the robots' port never runs out."""
     log = tmp_path / "run.jsonl"
-    server = Server(tmp_path, "--port", "0", "--view-port", "0", "--log", str(log), "--heartbeat", "0.5",
-                    limits={resource.RLIMIT_NOFILE: 100})
+    server = Server(
+        tmp_path,
+        "--port",
+        "0",
+        "--view-port",
+        "0",
+        "--log",
+        str(log),
+        "--heartbeat",
+        "0.5",
+        limits={resource.RLIMIT_NOFILE: 100},
+    )
     stop = threading.Event()
     made = view_flood(server.view_port, 200, stop)
     fds = []
@@ -442,12 +487,14 @@ def test_a_view_flood_leaves_the_robots_their_file_descriptors(tmp_path):
 
 def test_the_view_answers_its_two_pages_and_nothing_else():
     """Path traversal, odd methods, a TLS hello, headers over 8 KiB."""
+
     async def main():
         view = LiveView(lambda: {"robots": []})
         port = await view.start()
         got = [await asyncio.to_thread(ask_view, port, req) for req, _ in VIEW_REQUESTS]
         await view.close()
         return got
+
     assert run(main()) == [want for _, want in VIEW_REQUESTS]
 
 
@@ -457,19 +504,31 @@ def test_a_robot_that_never_comes_back_after_resume_falls_silent(tmp_path):
     lost = RobotThread([SimRobot(3, port, token=TOKENS[3], hold=2)])  # two moves, then a permit held
     try:
         first = Server(tmp_path, "--port", str(port), "--log", str(log), "--heartbeat", "0.5", spec=TOKENS_SPEC)
-        wait_until(lambda: count(read_log(log), "done", robot=3) >= 2 and count(read_log(log), "done") >= 10,
-                   "robot 3 holding")
+        wait_until(
+            lambda: count(read_log(log), "done", robot=3) >= 2 and count(read_log(log), "done") >= 10, "robot 3 holding"
+        )
         first.kill()
         lost.close()  # robot 3 is gone for good
-        resumed = Server(tmp_path, "--resume", str(log), "--port", str(port), "--heartbeat", "0.5",
-                         "--on-silence", "remove", spec=TOKENS_SPEC, name="resumed")
+        resumed = Server(
+            tmp_path,
+            "--resume",
+            str(log),
+            "--port",
+            str(port),
+            "--heartbeat",
+            "0.5",
+            "--on-silence",
+            "remove",
+            spec=TOKENS_SPEC,
+            name="resumed",
+        )
         rc = resumed.wait(120)
     finally:
         others.close()
         lost.close()
     assert rc in (0, 1), resumed.err.read_text()[-2000:]
     after = read_log(log)
-    after = after[max(i for i, r in enumerate(after) if r.kind == "resume"):]
+    after = after[max(i for i, r in enumerate(after) if r.kind == "resume") :]
     assert count(after, "silent", robot=3) == 1 and count(after, "remove", robot=3) == 1
     assert count(after, "end") == 1
 
@@ -483,6 +542,7 @@ def test_tokens_are_compared_in_constant_time(monkeypatch):
     def spy(a, b):
         calls.append((a, b))
         return real(a, b)
+
     monkeypatch.setattr(hmac, "compare_digest", spy)
     fleet = Fleet(tokens_model())
     assert fleet.token_ok(1, TOKENS[1]) and not fleet.token_ok(1, "r1-7f3b")

@@ -37,8 +37,7 @@ def _start_robots(model, tmp: Path, fw: Path, poses=None):
 
 
 def _serve(tmp: Path, *extra: str, name: str = "serve") -> Server:
-    return Server(tmp, "--log", str(tmp / "run.jsonl"), "--heartbeat", str(SERVER_HEARTBEAT),
-                  *extra, name=name)
+    return Server(tmp, "--log", str(tmp / "run.jsonl"), "--heartbeat", str(SERVER_HEARTBEAT), *extra, name=name)
 
 
 def _wait_for(pred, timeout: float, what: str):
@@ -122,11 +121,15 @@ def test_robot_killed_mid_move_and_restarted(tmp_path):
         procs[2].kill()
         procs[2].wait()
         # The operator puts the robot back where the host last saw it stand.
-        _wait_for(lambda: any(r.kind == "silent" and r["robot"] == 2 for r in read_log(log)),
-                  20, "the server to notice the silence")
+        _wait_for(
+            lambda: any(r.kind == "silent" and r["robot"] == 2 for r in read_log(log)),
+            20,
+            "the server to notice the silence",
+        )
         cell, heading = _host_record(log, 2)
-        procs[2] = start_fake_robot(fw / "robot2" / "main.py", robot_pose(model, 2, cell, heading),
-                                    tmp_path / "trace2.jsonl")
+        procs[2] = start_fake_robot(
+            fw / "robot2" / "main.py", robot_pose(model, 2, cell, heading), tmp_path / "trace2.jsonl"
+        )
         rc = server.wait(120)
     finally:
         stop_all(procs.values())
@@ -152,8 +155,9 @@ def test_server_killed_mid_run_and_resumed(tmp_path):
         before = read_log(log)
         fired_before = sum(r.kind == "done" for r in before)
         time.sleep(0.5)
-        resumed = Server(tmp_path, "--resume", str(log), "--port", str(port),
-                         "--heartbeat", str(SERVER_HEARTBEAT), name="resumed")
+        resumed = Server(
+            tmp_path, "--resume", str(log), "--port", str(port), "--heartbeat", str(SERVER_HEARTBEAT), name="resumed"
+        )
         rc = resumed.wait(120)
     finally:
         stop_all(procs.values())
@@ -172,8 +176,15 @@ def test_case_study_over_mailbox_frames(tmp_path, transport):
     server = _serve(tmp_path, "--port", "0", "--transport", transport)
     fw = firmware(model, tmp_path / "fw", server.port, transport="bluetooth")
     fakes_dir()
-    procs = [start_fake_robot(fw / f"robot{k}" / "main.py", robot_pose(model, k, 0, "south"),
-                              tmp_path / f"trace{k}.jsonl", bt_port=server.port) for k in ROBOTS]
+    procs = [
+        start_fake_robot(
+            fw / f"robot{k}" / "main.py",
+            robot_pose(model, k, 0, "south"),
+            tmp_path / f"trace{k}.jsonl",
+            bt_port=server.port,
+        )
+        for k in ROBOTS
+    ]
     try:
         rc = server.wait(150)
     finally:

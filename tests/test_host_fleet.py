@@ -170,8 +170,13 @@ def cut_off(fleet: Fleet) -> list[int]:
         if not fleet.sup.guard.reach_cells(rid, s) & fleet.sup.obstacles:
             continue
         try:
-            resume_model(fleet.model, fleet.model.robot(rid), fleet.sup.robot_model(rid), s,
-                         blocked=frozenset(fleet.sup.obstacles))
+            resume_model(
+                fleet.model,
+                fleet.model.robot(rid),
+                fleet.sup.robot_model(rid),
+                s,
+                blocked=frozenset(fleet.sup.obstacles),
+            )
         except DiagnosticError:
             continue  # no way around
         out.append(rid)
@@ -218,8 +223,9 @@ def step_randomly(fleet: Fleet, rng: random.Random, count: int) -> list[Record]:
 
 def test_changes_during_a_run_robot_arrives_and_one_fails():
     robot4 = Robot(4, (Task(10, 35, 65),))
-    model = replace(case_study(), changes=(Change(8, "arrive", robot=robot4),
-                                           Change(20, "fail", robot_id=3, mode="obstacle")))
+    model = replace(
+        case_study(), changes=(Change(8, "arrive", robot=robot4), Change(20, "fail", robot_id=3, mode="obstacle"))
+    )
     fleet = Fleet(model)
     assert fleet.slots[4].status == "waiting" and 4 not in fleet.state
     outcome, records, _ = drive(fleet, random.Random(5))
@@ -244,7 +250,7 @@ def test_the_changes_spec_delivers_in_any_report_order_and_new_tasks_start_where
         from_parking = [r for r in permits if r["robot"] == 1 and r["from"] == 0]
         assert len(from_parking) == 1, from_parking  # only the very first move
         changes = [i for i, r in enumerate(records) if r.kind == "change"]
-        assert not any(r.kind == "permit" and r["to"] == 54 for r in records[changes[-1]:])
+        assert not any(r.kind == "permit" and r["to"] == 54 for r in records[changes[-1] :])
         assert most >= 2
 
 

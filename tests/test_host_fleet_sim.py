@@ -21,8 +21,14 @@ DATA = ROOT / "benchmarks" / "data"
 def imported(tmp: Path, crop: Crop, robots: int | None = None):
     grid = api.read_movingai_map(str(DATA / "warehouse-10-20-10-2-1.map"))
     scen = str(DATA / "warehouse-10-20-10-2-1-random-1.scen")
-    done = api.movingai_model(grid, api.read_movingai_scenario(scen, grid), robots=robots, crop=crop,
-                              scenario=scen, file=str(tmp / "crop.des"))
+    done = api.movingai_model(
+        grid,
+        api.read_movingai_scenario(scen, grid),
+        robots=robots,
+        crop=crop,
+        scenario=scen,
+        file=str(tmp / "crop.des"),
+    )
     (tmp / "crop.des").write_text(api.movingai_spec(done), encoding="utf-8")
     return tmp / "crop.des", done.model
 
@@ -30,15 +36,18 @@ def imported(tmp: Path, crop: Crop, robots: int | None = None):
 def test_serve_delivers_a_simulated_fleet_on_a_map_crop(tmp_path):
     spec, model = imported(tmp_path, Crop(0, 0, 30, 20))
     assert len(model.robots) == 7
-    run = asyncio.run(serve_fleet(spec, model, tmp_path / "run.jsonl", move_s=0.01, heartbeat=1.0,
-                                  timeout=300))
+    run = asyncio.run(serve_fleet(spec, model, tmp_path / "run.jsonl", move_s=0.01, heartbeat=1.0, timeout=300))
     assert run.summary.startswith("delivered:"), run.summary
     assert run.delivered == 7 and run.log.delivered == {r.id for r in model.robots}
     assert run.log.violations == []
     assert run.log.outcome == "delivered"
     assert run.log.events == int(run.summary.split()[1])  # the server's count of events fired
     assert run.log.most_moving >= 2  # robots did move at once
-    assert len(run.figures) == 7 and run.figures[5] <= run.figures[6] and run.figures[0] <= run.figures[1] <= run.figures[2]
+    assert (
+        len(run.figures) == 7
+        and run.figures[5] <= run.figures[6]
+        and run.figures[0] <= run.figures[1] <= run.figures[2]
+    )
     assert run.peak_rss > 0
 
 
@@ -61,18 +70,35 @@ def done(robot, seq, cell, count):
 
 
 def test_log_check_sees_two_robots_in_one_cell_and_a_moving_robots_two_cells(tmp_path):
-    ok = [permit(1, 1, 0, 5), done(1, 1, 5, 1), permit(2, 1, 0, 4), done(2, 1, 4, 2), permit(1, 2, 5, 6),
-          done(1, 2, 6, 3), permit(2, 2, 4, 5)]
+    ok = [
+        permit(1, 1, 0, 5),
+        done(1, 1, 5, 1),
+        permit(2, 1, 0, 4),
+        done(2, 1, 4, 2),
+        permit(1, 2, 5, 6),
+        done(1, 2, 6, 3),
+        permit(2, 2, 4, 5),
+    ]
     assert check_log(_log(tmp_path, ok), cols=10, waiting=0, delivery=101).violations == []
     # robot 2 into 5 while robot 1 is still leaving it (5 -> 6); into 6 while robot 1 moves there
     leaving = ok[:5] + [permit(2, 2, 4, 5)]
-    entering = [permit(1, 1, 0, 5), done(1, 1, 5, 1), permit(2, 1, 0, 7), done(2, 1, 7, 2),
-                permit(1, 2, 5, 6), permit(2, 2, 7, 6)]
+    entering = [
+        permit(1, 1, 0, 5),
+        done(1, 1, 5, 1),
+        permit(2, 1, 0, 7),
+        done(2, 1, 7, 2),
+        permit(1, 2, 5, 6),
+        permit(2, 2, 7, 6),
+    ]
     for bad, cell in ((leaving, 5), (entering, 6)):
         checked = check_log(_log(tmp_path, bad), cols=10, waiting=0, delivery=101)
         assert [v for v in checked.violations if f"into {cell}, held by robot 1" in v], checked.violations
-    jump = check_log(_log(tmp_path, [permit(1, 1, 0, 5), done(1, 1, 5, 1), permit(1, 2, 5, 15 + 1)]),
-                     cols=10, waiting=0, delivery=101)
+    jump = check_log(
+        _log(tmp_path, [permit(1, 1, 0, 5), done(1, 1, 5, 1), permit(1, 2, 5, 15 + 1)]),
+        cols=10,
+        waiting=0,
+        delivery=101,
+    )
     assert any("not a move to a neighbour" in v for v in jump.violations)
     wrong = check_log(_log(tmp_path, [permit(1, 1, 0, 5), done(1, 1, 4, 1)]), cols=10, waiting=0, delivery=101)
     assert any("not its move under way" in v for v in wrong.violations)
@@ -85,9 +111,12 @@ def test_an_interrupt_stops_the_run_with_its_figures_and_a_resumable_log(tmp_pat
 
     spec, model = imported(tmp_path, Crop(0, 0, 30, 20))
     log = tmp_path / "run.jsonl"
-    proc = subprocess.Popen([sys.executable, "-m", "lookahead_dsl", "serve", str(spec), "--port", "0",
-                             "--log", str(log), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "lookahead_dsl", "serve", str(spec), "--port", "0", "--log", str(log), "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     assert proc.stdout is not None and "listening on" in proc.stdout.readline()
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
@@ -95,4 +124,5 @@ def test_an_interrupt_stops_the_run_with_its_figures_and_a_resumable_log(tmp_pat
     assert out.strip().splitlines()[-1].startswith("stopped: 0 events fired"), out
     assert f"--resume {log}" in err and "Traceback" not in err
     from lookahead_dsl.host.journal import read_journal
+
     assert [r.kind for r in read_journal(log)] == ["start"]  # no end: the run goes on when resumed

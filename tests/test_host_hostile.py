@@ -33,23 +33,35 @@ def test_hostile_flood_during_a_run(tmp_path):
     log = tmp_path / "run.jsonl"
     server = Server(tmp_path, "--port", "0", "--log", str(log), "--heartbeat", "1.0", spec=SPEC)
     release = threading.Event()
-    robots = RobotThread([SimRobot(k, server.port, token=TOKENS[k], hold=HOLD, release=release)
-                          for k in (1, 2, 3)])
+    robots = RobotThread([SimRobot(k, server.port, token=TOKENS[k], hold=HOLD, release=release) for k in (1, 2, 3)])
     try:
         held = lambda: sum(r.kind == "done" for r in read_log(log)) == 3 * HOLD  # noqa: E731
         while not held():
             assert server.proc.poll() is None, server.err.read_text()[-2000:]
             threading.Event().wait(0.05)
         before = rss_kib(server.proc.pid)
-        replay = [json.dumps({"type": "permit", "seq": r["seq"], "event": r["event"], "dir": r["dir"],
-                              "from": r["from"], "to": r["to"]}).encode()
-                  for r in read_log(log) if r.kind == "permit"]
+        replay = [
+            json.dumps(
+                {
+                    "type": "permit",
+                    "seq": r["seq"],
+                    "event": r["event"],
+                    "dir": r["dir"],
+                    "from": r["from"],
+                    "to": r["to"],
+                }
+            ).encode()
+            for r in read_log(log)
+            if r.kind == "permit"
+        ]
         payloads = hostile_payloads(random.Random(7), HOSTILE, replay)
         answers: list[bytes] = []
         big: list[int] = []
         rss = PeakRss(server.proc.pid)
-        in_threads([lambda i=i: send_each(server.port, payloads[i::THREADS], answers) for i in range(THREADS)]
-                   + [lambda: send_big(server.port, 3 * 2**20, big) for _ in range(BIG_LINES)])
+        in_threads(
+            [lambda i=i: send_each(server.port, payloads[i::THREADS], answers) for i in range(THREADS)]
+            + [lambda: send_big(server.port, 3 * 2**20, big) for _ in range(BIG_LINES)]
+        )
         peak, after = rss.stop(), rss_kib(server.proc.pid)
         during = sum(r.kind == "done" for r in read_log(log))
         release.set()
@@ -74,6 +86,8 @@ def test_hostile_flood_during_a_run(tmp_path):
     assert {"not JSON", "bad token", "unknown robot", "hello first", "line too long"} <= reasons, reasons
     growth = (max(peak, after or 0) - before) / 1024
     assert growth < 16, f"RSS grew by {growth:.1f} MiB"
-    print(f"\n{HOSTILE} hostile messages and {BIG_LINES} x 3 MB lines; {len(alone)} rejections logged "
-          f"alone, {len(summed)} summaries; server RSS {before} KiB before, peak {peak} KiB, "
-          f"after {after} KiB; run delivered with 53 events")
+    print(
+        f"\n{HOSTILE} hostile messages and {BIG_LINES} x 3 MB lines; {len(alone)} rejections logged "
+        f"alone, {len(summed)} summaries; server RSS {before} KiB before, peak {peak} KiB, "
+        f"after {after} KiB; run delivered with 53 events"
+    )

@@ -24,8 +24,9 @@ LOCAL = dict(reading="local", decompose=False, choice="progress", guard="rescue"
 def crop_model():
     grid = api.read_movingai_map(str(DATA / "warehouse-10-20-10-2-1.map"))
     scen = str(DATA / "warehouse-10-20-10-2-1-random-1.scen")
-    done = api.movingai_model(grid, api.read_movingai_scenario(scen, grid), crop=Crop(0, 0, 30, 20),
-                              scenario=scen, file="crop.des")
+    done = api.movingai_model(
+        grid, api.read_movingai_scenario(scen, grid), crop=Crop(0, 0, 30, 20), scenario=scen, file="crop.des"
+    )
     model = done.model
     return replace(model, lookahead=replace(model.lookahead, **LOCAL))
 
@@ -54,8 +55,7 @@ def run_in_random_order(fleet: Fleet, seed: int, records: list[Record]) -> int:
             break
         rid = rng.choice(sorted(fleet.moving))
         p = fleet.moving[rid]
-        records.append(Record.make("done", robot=rid, seq=p.seq, cell=p.dst, event=p.event,
-                                   count=fleet.fired + 1))
+        records.append(Record.make("done", robot=rid, seq=p.seq, cell=p.dst, event=p.event, count=fleet.fired + 1))
         fleet.apply_done(rid, p.seq)
     return most
 

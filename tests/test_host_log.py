@@ -38,9 +38,14 @@ GOLDEN = sorted(set(TAMPERS) - {"forged_move"}) + ["spec_changed"]
 def serve_resume(log: Path, spec: Path = SPEC, *flags: str) -> subprocess.CompletedProcess:
     """``lookahead serve SPEC --resume LOG`` from the log's folder (paths in the output stay short)."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, *flags, "-m", "lookahead_dsl", "serve", str(spec), "--resume",
-                           log.name, "--port", "0"], cwd=log.parent, capture_output=True, text=True,
-                          timeout=120, env=env)
+    return subprocess.run(
+        [sys.executable, *flags, "-m", "lookahead_dsl", "serve", str(spec), "--resume", log.name, "--port", "0"],
+        cwd=log.parent,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
 
 
 @pytest.fixture(scope="module")

@@ -24,8 +24,7 @@ from lookahead_dsl.host.mailbox import (
 )
 from lookahead_dsl.host.protocol import MAX_LINE, ProtocolError, decode_line
 
-HELLO = {"type": "hello", "robot": 1, "token": "", "cell": 0, "heading": "south", "last_seq": 0,
-         "moving": False}
+HELLO = {"type": "hello", "robot": 1, "token": "", "cell": 0, "heading": "south", "last_seq": 0, "moving": False}
 
 
 def line(msg) -> bytes:
@@ -43,20 +42,23 @@ def test_types_not_for_the_host_are_ignored():
     assert decode_line(line({"type": "future-thing"})) is None
 
 
-@pytest.mark.parametrize("raw,reason", [
-    (b"not json\n", "not JSON"),
-    (b"\xff\xfe\n", "not JSON"),
-    (b"[1, 2]\n", "not a JSON object"),
-    (b'{"robot": 1}\n', "no type"),
-    (b'{"type": 7}\n', "no type"),
-    (line({"type": "ack"}), "ack: missing seq"),
-    (line({"type": "ack", "seq": "1"}), "ack: bad seq"),
-    (line({"type": "ack", "seq": True}), "ack: bad seq"),
-    (line({"type": "done", "seq": 1, "cell": 2.0}), "done: bad cell"),
-    (line(dict(HELLO, heading="up")), "hello: bad heading"),
-    (line(dict(HELLO, moving=0)), "hello: bad moving"),
-    (b'{"type": "heartbeat", "pad": "' + b"x" * MAX_LINE + b'"}\n', "line too long"),
-])
+@pytest.mark.parametrize(
+    "raw,reason",
+    [
+        (b"not json\n", "not JSON"),
+        (b"\xff\xfe\n", "not JSON"),
+        (b"[1, 2]\n", "not a JSON object"),
+        (b'{"robot": 1}\n', "no type"),
+        (b'{"type": 7}\n', "no type"),
+        (line({"type": "ack"}), "ack: missing seq"),
+        (line({"type": "ack", "seq": "1"}), "ack: bad seq"),
+        (line({"type": "ack", "seq": True}), "ack: bad seq"),
+        (line({"type": "done", "seq": 1, "cell": 2.0}), "done: bad cell"),
+        (line(dict(HELLO, heading="up")), "hello: bad heading"),
+        (line(dict(HELLO, moving=0)), "hello: bad moving"),
+        (b'{"type": "heartbeat", "pad": "' + b"x" * MAX_LINE + b'"}\n', "line too long"),
+    ],
+)
 def test_malformed_lines_are_protocol_errors(raw, reason):
     with pytest.raises(ProtocolError) as exc:
         decode_line(raw)
@@ -64,13 +66,25 @@ def test_malformed_lines_are_protocol_errors(raw, reason):
 
 
 def test_host_messages_fit_a_line_and_carry_their_type():
-    for msg in (protocol.welcome(1, 4, 5, "west", 3), protocol.permit(4, 17, "west", 5, 4),
-                protocol.stop(), protocol.resume(4), protocol.heartbeat(), protocol.error("bad token")):
+    for msg in (
+        protocol.welcome(1, 4, 5, "west", 3),
+        protocol.permit(4, 17, "west", 5, 4),
+        protocol.stop(),
+        protocol.resume(4),
+        protocol.heartbeat(),
+        protocol.error("bad token"),
+    ):
         data = protocol.encode(msg)
         assert data.endswith(b"\n") and data.count(b"\n") == 1 and len(data) <= MAX_LINE
         assert json.loads(data)["type"] == msg["type"]
     assert json.loads(protocol.encode(protocol.permit(4, 17, "west", 5, 4))) == {
-        "type": "permit", "seq": 4, "event": 17, "dir": "west", "from": 5, "to": 4}
+        "type": "permit",
+        "seq": 4,
+        "event": 17,
+        "dir": "west",
+        "from": 5,
+        "to": 4,
+    }
 
 
 def test_mailbox_frame_matches_the_documented_example():
@@ -95,12 +109,13 @@ def test_mailbox_text_round_trip_and_errors():
 
 
 def test_frame_reader_cuts_frames_across_chunks_and_bounds_its_buffer():
-    stream = encode_frame("robot2", encode_text({"type": "heartbeat", "n": 1})) + \
-        encode_frame("robot2", encode_text({"type": "ack", "seq": 1, "n": 2}))
+    stream = encode_frame("robot2", encode_text({"type": "heartbeat", "n": 1})) + encode_frame(
+        "robot2", encode_text({"type": "ack", "seq": 1, "n": 2})
+    )
     reader = FrameReader()
     frames = []
     for i in range(0, len(stream), 5):
-        frames += reader.feed(stream[i:i + 5])
+        frames += reader.feed(stream[i : i + 5])
     assert [decode_text(decode_frame(f)[1])["type"] for f in frames] == ["heartbeat", "ack"]
     assert not reader.buffer
     with pytest.raises(ProtocolError):
@@ -152,10 +167,13 @@ def test_a_record_is_checked_against_its_kind():
         Record.make("teleport", robot=1)
 
 
-@pytest.mark.parametrize("raw,reason", [
-    (b"[" * 2000 + b"\n", "nested too deep"),
-    (b'{"type": "fault", "seq": 1, "reason": ' + b"[" * 1500 + b"\n", "nested too deep"),
-])
+@pytest.mark.parametrize(
+    "raw,reason",
+    [
+        (b"[" * 2000 + b"\n", "nested too deep"),
+        (b'{"type": "fault", "seq": 1, "reason": ' + b"[" * 1500 + b"\n", "nested too deep"),
+    ],
+)
 def test_deeply_nested_json_is_a_protocol_error(raw, reason):
     with pytest.raises(ProtocolError) as exc:
         decode_line(raw[:MAX_LINE])

@@ -25,8 +25,7 @@ def tokens_model():
 def test_tokens_unknown_robots_and_second_connections_are_refused(tmp_path):
     async def main():
         task, port = await started(tokens_model(), tmp_path)
-        for robot, token, reason in ((9, "", "unknown robot"), (1, "wrong", "bad token"),
-                                     (2, "", "bad token")):
+        for robot, token, reason in ((9, "", "unknown robot"), (1, "wrong", "bad token"), (2, "", "bad token")):
             c = await Raw.open(port)
             c.send(**dict(HELLO, robot=robot, token=token))
             assert (await c.expect("error"))["reason"] == reason
@@ -34,8 +33,7 @@ def test_tokens_unknown_robots_and_second_connections_are_refused(tmp_path):
         good = await Raw.open(port)
         good.send(**dict(HELLO, robot=1, token="r1-7f3a"))
         welcome = await good.expect("welcome")
-        assert welcome == {"type": "welcome", "robot": 1, "seq": 0, "cell": 0, "heading": "south",
-                           "last_seq": 0}
+        assert welcome == {"type": "welcome", "robot": 1, "seq": 0, "cell": 0, "heading": "south", "last_seq": 0}
         twin = await Raw.open(port)
         twin.send(**dict(HELLO, robot=1, token="r1-7f3a"))
         assert (await twin.expect("error"))["reason"] == "robot already connected"
@@ -43,6 +41,7 @@ def test_tokens_unknown_robots_and_second_connections_are_refused(tmp_path):
         before.send(type="done", seq=1, cell=7)
         assert (await before.expect("error"))["reason"] == "hello first"
         task.cancel()
+
     run(main())
 
 
@@ -79,6 +78,7 @@ def test_duplicate_stale_and_out_of_order_reports_are_rejected_without_harm(tmp_
         assert summed[0]["counts"] == {"message type not for the host": 1, "duplicate fault N": 1}
         assert any("never issued" in r for r in reasons) and any("duplicate done" in r for r in reasons)
         assert any("goes to 7" in r for r in reasons)
+
     run(main())
 
 
@@ -110,6 +110,7 @@ def test_reconnecting_robot_resumes_from_its_hello(tmp_path):
         ahead.send(**dict(HELLO, robot=3, token="r3-09be", last_seq=99))
         assert (await ahead.expect("error"))["reason"] == "seq ahead of host"
         task.cancel()
+
     run(main())
 
 
@@ -162,8 +163,7 @@ def test_serve_exits_1_when_the_run_blocks(tmp_path, guard, code):
     from host_clients import RobotThread
     from host_support import Server
 
-    server = Server(tmp_path, "--port", "0", "--guard", guard, "--heartbeat", "0.5",
-                    spec="specs/host_blocking.des")
+    server = Server(tmp_path, "--port", "0", "--guard", guard, "--heartbeat", "0.5", spec="specs/host_blocking.des")
     robots = RobotThread([SimRobot(k, server.port) for k in (1, 2, 3)])
     try:
         rc = server.wait(60)
@@ -187,8 +187,9 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
 
     model = load_model("specs/warehouse_changes.des")
     tokens = {r.id: r.token for r in model.robots}
-    tokens.update({c.robot.id: c.robot.token for c in model.changes
-                   if c.robot is not None and c.robot.id not in tokens})
+    tokens.update(
+        {c.robot.id: c.robot.token for c in model.changes if c.robot is not None and c.robot.id not in tokens}
+    )
 
     async def main():
         task, port = await started(model, tmp_path, host="127.0.0.1", on_silence="remove")
@@ -211,8 +212,8 @@ def test_changes_of_the_spec_happen_during_serve(tmp_path):
     assert result.removed == (3,)  # it failed
     assert robots[4].moves and robots[4].delivered  # the late robot did its task
     first4 = next(r for r in recs if r.kind == "permit" and r["robot"] == 4)
-    assert sum(r.kind == "done" for r in recs[:recs.index(first4)]) >= 20
-    after_block = recs[[i for i, r in enumerate(recs) if r.kind == "change"][-1]:]
+    assert sum(r.kind == "done" for r in recs[: recs.index(first4)]) >= 20
+    after_block = recs[[i for i, r in enumerate(recs) if r.kind == "change"][-1] :]
     assert not any(r.kind == "permit" and r["to"] == 54 for r in after_block)
     # --resume's checks accept every record of the run (changes, faults, removals included)
     again = resumed_fleet(model, str(tmp_path / "run.jsonl"))
@@ -231,8 +232,7 @@ def test_a_port_in_use_is_a_usage_error_that_keeps_the_old_log(tmp_path, which):
         taken.listen()
         port = taken.getsockname()[1]
         other = [] if which == "--port" else ["--port", "0"]
-        out = run_cli("serve", "specs/paper_case_study.des", which, str(port), *other,
-                      "--log", str(log), timeout=60)
+        out = run_cli("serve", "specs/paper_case_study.des", which, str(port), *other, "--log", str(log), timeout=60)
     assert out.returncode == 2, out.stderr
     assert "Traceback" not in out.stderr and f"127.0.0.1', {port}" in out.stderr
     assert ("the live view" in out.stderr) == (which == "--view-port")

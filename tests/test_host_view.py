@@ -22,9 +22,21 @@ HOLD = {1: 4, 2: 3, 3: 5}  # moves each simulated robot makes before it holds st
 
 def chromium(binary: str, url: str, *args: str) -> subprocess.CompletedProcess:
     profile = tempfile.mkdtemp(prefix="chromium-")
-    cmd = [binary, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-           "--disable-background-networking", "--disable-component-update", "--disable-sync",
-           "--disable-dev-shm-usage", f"--user-data-dir={profile}", *args, url]
+    cmd = [
+        binary,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--disable-dev-shm-usage",
+        f"--user-data-dir={profile}",
+        *args,
+        url,
+    ]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=90)
 
 
@@ -62,6 +74,7 @@ def _drive(port: int, stop: threading.Event, robots: list[SimRobot]) -> None:
             await asyncio.sleep(0.05)
         flag.set()
         await asyncio.gather(*tasks, return_exceptions=True)
+
     asyncio.run(main())
 
 
@@ -82,8 +95,7 @@ def test_live_page_shows_each_robot_where_the_server_says(tmp_path):
         state = json.loads(urllib.request.urlopen(url + "state.json", timeout=5).read())
         dom = chromium(binary, url, "--virtual-time-budget=3000", "--dump-dom")
         shot = tmp_path / "live-view.png"
-        chromium(binary, url, "--virtual-time-budget=3000", "--window-size=700,640",
-                 f"--screenshot={shot}")
+        chromium(binary, url, "--virtual-time-budget=3000", "--window-size=700,640", f"--screenshot={shot}")
         after = json.loads(urllib.request.urlopen(url + "state.json", timeout=5).read())
     finally:
         stop.set()

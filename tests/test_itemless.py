@@ -39,8 +39,7 @@ def _on_shortest_paths(graph: nx.DiGraph, a: int, b: int) -> tuple[set, set]:
     to_b = nx.single_source_shortest_path_length(graph.reverse(copy=False), b)
     length = from_a[b]
     cells = {c for c in from_a if c in to_b and from_a[c] + to_b[c] == length}
-    moves = {(x, y) for x, y in graph.edges if x in from_a and y in to_b
-             and from_a[x] + 1 + to_b[y] == length}
+    moves = {(x, y) for x, y in graph.edges if x in from_a and y in to_b and from_a[x] + 1 + to_b[y] == length}
     return cells, moves
 
 
@@ -51,11 +50,15 @@ SPEC = ROOT / "specs" / "itemless.des"  # the same warehouse as text
 def _grid_moves(rm) -> set:
     """The moves between grid cells (not from the waiting area, not into the delivery)."""
     ends = {0, rm.cells[rm.delivery]}
-    return {(rm.cells[s], rm.cells[t]) for s, _, t in rm.automaton.transitions()
-            if rm.cells[s] not in ends and rm.cells[t] not in ends}
+    return {
+        (rm.cells[s], rm.cells[t])
+        for s, _, t in rm.automaton.transitions()
+        if rm.cells[s] not in ends and rm.cells[t] not in ends
+    }
 
 
 # --- robot models ------------------------------------------------------------
+
 
 def test_an_itemless_robot_holds_exactly_its_shortest_paths():
     """0, every cell on every shortest path start -> goal, the delivery: against
@@ -85,8 +88,16 @@ def test_itemless_and_item_tasks_chain():
     want = {(a, b) for s, t in legs for p in nx.all_shortest_paths(grid, s, t) for a, b in zip(p, p[1:])}
     assert _grid_moves(rm) == want | {(11, 18), (18, 25)}
     parts = {(i, p) for i, p in rm.part}
-    assert parts == {(0, "waiting"), (0, "start"), (0, "fetch"), (0, "item"), (0, "exit"),
-                     (0, "deliver"), (1, "deliver"), (1, "delivery")}
+    assert parts == {
+        (0, "waiting"),
+        (0, "start"),
+        (0, "fetch"),
+        (0, "item"),
+        (0, "exit"),
+        (0, "deliver"),
+        (1, "deliver"),
+        (1, "delivery"),
+    }
     assert len(rm.states_of(32)) == 1  # task 2 starts at goal 32: no approach leg
 
 
@@ -137,8 +148,7 @@ def test_free_grid_finds_the_two_search_dag(seed):
             assert sorted(edges) == sorted(dag.edges(data="direction"))
             assert {c for level in levels for c in level} == set(dag.nodes)
             depth = nx.single_source_shortest_path_length(nxg, a)
-            assert all(depth[c] == d and level == sorted(level)
-                       for d, level in enumerate(levels) for c in level)
+            assert all(depth[c] == d and level == sorted(level) for d, level in enumerate(levels) for c in level)
 
 
 def test_a_resumed_itemless_robot_replans_around_a_blocked_cell():
@@ -154,6 +164,7 @@ def test_a_resumed_itemless_robot_replans_around_a_blocked_cell():
 
 
 # --- plant, spec, offline supervisor -----------------------------------------
+
 
 @pytest.mark.parametrize("uncontrollable", [frozenset(), frozenset({"east"})])
 def test_plant_spec_and_supervisor_of_itemless_robots(uncontrollable):
@@ -186,10 +197,14 @@ def test_the_offline_supervisor_agrees_with_libfaudes():
 
 # --- online run and replay ----------------------------------------------------
 
-@pytest.mark.parametrize("settings", [
-    dict(),
-    dict(reading="horizon", decompose=True, guard="rescue"),
-])
+
+@pytest.mark.parametrize(
+    "settings",
+    [
+        dict(),
+        dict(reading="horizon", decompose=True, guard="rescue"),
+    ],
+)
 def test_the_online_run_delivers_itemless_robots_safely(settings):
     model = small_model(**settings)
     run = api.run(model)
@@ -226,6 +241,7 @@ def test_the_grid_picture_badges_no_item():
 
 # --- firmware -------------------------------------------------------------------
 
+
 def test_itemless_firmware_has_no_pickup_errand(tmp_path):
     model = small_model()
     assert errands(model.robot(1), 36) == ((36, "drop"),)
@@ -246,9 +262,19 @@ def test_itemless_firmware_passes_the_gates(tmp_path):
     programs = sorted((tmp_path / "fw").glob("robot*/main.py"))
     assert len(programs) == 3
     for path in programs:
-        done = subprocess.run([mpy_cross, "-c", "1.11", "-mcache-lookup-bc", "-o",
-                               str(tmp_path / (path.parent.name + ".mpy")), str(path)],
-                              capture_output=True, text=True)
+        done = subprocess.run(
+            [
+                mpy_cross,
+                "-c",
+                "1.11",
+                "-mcache-lookup-bc",
+                "-o",
+                str(tmp_path / (path.parent.name + ".mpy")),
+                str(path),
+            ],
+            capture_output=True,
+            text=True,
+        )
         assert done.returncode == 0, done.stderr
     flat = []
     for path in programs:  # mypy wants distinct module names
@@ -260,6 +286,7 @@ def test_itemless_firmware_passes_the_gates(tmp_path):
 
 
 # --- host ------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("seed", range(8))
 def test_the_host_delivers_itemless_robots_in_any_report_order(seed):
@@ -289,11 +316,23 @@ def test_generated_itemless_programs_complete_a_run_against_lookahead_serve(tmp_
     )
 
     model = api.load(str(SPEC))
-    server = Server(tmp_path, "--port", "0", "--log", str(tmp_path / "run.jsonl"),
-                    "--heartbeat", str(SERVER_HEARTBEAT), spec="specs/itemless.des")
+    server = Server(
+        tmp_path,
+        "--port",
+        "0",
+        "--log",
+        str(tmp_path / "run.jsonl"),
+        "--heartbeat",
+        str(SERVER_HEARTBEAT),
+        spec="specs/itemless.des",
+    )
     fw = firmware(model, tmp_path / "fw", server.port)
-    procs = [start_fake_robot(fw / f"robot{r.id}" / "main.py", robot_pose(model, r.id, 0, "south"),
-                              tmp_path / f"trace{r.id}.jsonl") for r in model.robots]
+    procs = [
+        start_fake_robot(
+            fw / f"robot{r.id}" / "main.py", robot_pose(model, r.id, 0, "south"), tmp_path / f"trace{r.id}.jsonl"
+        )
+        for r in model.robots
+    ]
     try:
         rc = server.wait(180)
     finally:

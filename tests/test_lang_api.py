@@ -12,10 +12,12 @@ from lookahead_dsl.syntax.grammar import grammar_text, keywords
 
 
 def test_load_text_raises_with_every_error_sorted():
-    text = ("warehouse { grid 7 x 10  storage 32 }\n"
-            "robot 1 { start 7 item 31 goal 70 }\n"
-            "lookahead 0\n"
-            "robot 2 { start 4 item 32 goal 99 }\n")
+    text = (
+        "warehouse { grid 7 x 10  storage 32 }\n"
+        "robot 1 { start 7 item 31 goal 70 }\n"
+        "lookahead 0\n"
+        "robot 2 { start 4 item 32 goal 99 }\n"
+    )
     with pytest.raises(DiagnosticError) as exc:
         load_text(text, "x.des")
     codes = [(d.span.line, d.code) for d in exc.value.diagnostics]
@@ -73,8 +75,6 @@ def test_grammar_ships_and_is_lalr_without_conflicts(caplog):
 def test_format_text_is_stable_on_a_messy_file():
     messy = "automaton A{events{11 a 10 b}states x y\ninitial x marked x\nx-11->y   y - b ->x}\n"
     once = format_text(messy)
-    assert once == ("automaton A { events { 11 a  10 b }  states x y\n"
-                    "  initial x  marked x\n"
-                    "  x -11-> y  y -b-> x }\n")
+    assert once == ("automaton A { events { 11 a  10 b }  states x y\n  initial x  marked x\n  x -11-> y  y -b-> x }\n")
     assert format_text(once) == once
     assert load_text(once) == load_text(messy)

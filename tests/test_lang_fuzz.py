@@ -25,8 +25,37 @@ SPECS = sorted((ROOT / "specs").glob("*.des"))
 TOTAL_INPUTS = 2100  # across all specs, at least 2,000 as the issue asks
 PER_SPEC = math.ceil(TOTAL_INPUTS / len(SPECS))
 TOKEN = re.compile(r'"[^"\n]*"|#[^\n]*|[A-Za-z_][A-Za-z0-9_]*|[0-9]+(?:\.[0-9]+)?|\.\.|->|\S')
-EXTRA = ["{", "}", "(", ")", "[", "]", ",", "=", "..", "-", "->", ">", "x", "0", "99999", "-1",
-         '"', "#", "robot", "at", "step", "include", "\"x.des\"", "const", "1.5", "\t", "\n", "é", "\x00"]
+EXTRA = [
+    "{",
+    "}",
+    "(",
+    ")",
+    "[",
+    "]",
+    ",",
+    "=",
+    "..",
+    "-",
+    "->",
+    ">",
+    "x",
+    "0",
+    "99999",
+    "-1",
+    '"',
+    "#",
+    "robot",
+    "at",
+    "step",
+    "include",
+    '"x.des"',
+    "const",
+    "1.5",
+    "\t",
+    "\n",
+    "é",
+    "\x00",
+]
 
 
 def _tokens(text: str) -> list[str]:
@@ -61,9 +90,13 @@ def _inside(span: Span, texts: dict[str, str]) -> bool:
     if text is None:
         text = Path(span.file).read_text(encoding="utf-8", errors="replace")
     lines = text.splitlines() or [""]
+
     def ok(line: int, col: int) -> bool:
         return 1 <= line <= len(lines) and 1 <= col <= len(lines[line - 1]) + 1
-    end_ok = span.end_line == 0 or ok(span.end_line, span.end_col) and (span.end_line, span.end_col) >= (span.line, span.col)
+
+    end_ok = (
+        span.end_line == 0 or ok(span.end_line, span.end_col) and (span.end_line, span.end_col) >= (span.line, span.col)
+    )
     return ok(span.line, span.col) and end_ok
 
 
@@ -83,8 +116,13 @@ def test_broken_specs_give_only_our_diagnostics(spec):
     name = str(spec)  # absolute, so includes resolve wherever pytest runs
     text = spec.read_text(encoding="utf-8")
 
-    @settings(max_examples=PER_SPEC, deadline=None, derandomize=True, database=None,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @settings(
+        max_examples=PER_SPEC,
+        deadline=None,
+        derandomize=True,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
     @given(mutated(text))
     def run(source: str) -> None:
         model, diagnostics = check_text(source, name)

@@ -26,8 +26,10 @@ def _built(spec: str, folder, formats=("ads",)) -> dict:
 @pytest.mark.parametrize("suffix", [".ADS", ".gen"])
 def test_the_small_factory_from_its_files(tmp_path, suffix):
     named = _built("small_factory.des", tmp_path, ("ads", "gen"))
-    (tmp_path / "again.des").write_text(f'automaton FACT from "FACT{suffix}"\nautomaton SPEC from "SPEC{suffix}"\n'
-                                        "supervisor SUPER = supcon(FACT, SPEC)\n")
+    (tmp_path / "again.des").write_text(
+        f'automaton FACT from "FACT{suffix}"\nautomaton SPEC from "SPEC{suffix}"\n'
+        "supervisor SUPER = supcon(FACT, SPEC)\n"
+    )
     got = api.evaluate(api.load(str(tmp_path / "again.des")))
     assert isomorph(got["SUPER"], named["SUPER"])
     assert got["SUPER"].events == named["SUPER"].events  # names and controllability come back too
@@ -36,8 +38,9 @@ def test_the_small_factory_from_its_files(tmp_path, suffix):
 
 def test_the_case_study_from_its_ads_files(tmp_path):
     named = _built("paper_case_study.des", tmp_path)
-    (tmp_path / "again.des").write_text('automaton PLANT from "PLANT.ADS"\nautomaton SPEC from "SPEC.ADS"\n'
-                                        "supervisor SUPER = supcon(PLANT, SPEC)\n")
+    (tmp_path / "again.des").write_text(
+        'automaton PLANT from "PLANT.ADS"\nautomaton SPEC from "SPEC.ADS"\nsupervisor SUPER = supcon(PLANT, SPEC)\n'
+    )
     got = api.evaluate(api.load(str(tmp_path / "again.des")))
     assert got["SUPER"].num_states == 18_715
     assert isomorph(got["SUPER"], named["SUPER"])
@@ -45,10 +48,12 @@ def test_the_case_study_from_its_ads_files(tmp_path):
 
 def test_a_file_ctct_wrote_joins_the_specs_events(tmp_path):
     shutil.copy(MACH1_ADS, tmp_path / "MACH1.ADS")
-    text = ('automaton MACH1 from "MACH1.ADS"\n'
-            "automaton BUF { events { 10 finish1  21 start2 } states e f  initial e  marked e  e -10-> f  f -21-> e }\n"
-            "automaton BUFSPEC = selfloop(BUF, [11, 12, 13])\n"
-            "supervisor S = supcon(MACH1, BUFSPEC)\n")
+    text = (
+        'automaton MACH1 from "MACH1.ADS"\n'
+        "automaton BUF { events { 10 finish1  21 start2 } states e f  initial e  marked e  e -10-> f  f -21-> e }\n"
+        "automaton BUFSPEC = selfloop(BUF, [11, 12, 13])\n"
+        "supervisor S = supcon(MACH1, BUFSPEC)\n"
+    )
     (tmp_path / "uses.des").write_text(text)
     got = api.evaluate(api.load(str(tmp_path / "uses.des")))
     assert got["MACH1"].num_states == 3 and str(got["MACH1"].events[10]) == "finish1"
@@ -58,9 +63,11 @@ def test_a_file_ctct_wrote_joins_the_specs_events(tmp_path):
 
 def test_a_loaded_event_must_agree_with_the_spec(tmp_path):
     shutil.copy(MACH1_ADS, tmp_path / "MACH1.ADS")
-    (tmp_path / "clash.des").write_text('automaton MACH1 from "MACH1.ADS"\n'
-                                        "automaton M { events { 11 go uncontrollable } states a  initial a  marked a"
-                                        "  a -11-> a }\n")
+    (tmp_path / "clash.des").write_text(
+        'automaton MACH1 from "MACH1.ADS"\n'
+        "automaton M { events { 11 go uncontrollable } states a  initial a  marked a"
+        "  a -11-> a }\n"
+    )
     with pytest.raises(DiagnosticError) as exc:
         api.load(str(tmp_path / "clash.des"))
     assert "E608" in [d.code for d in exc.value.diagnostics]

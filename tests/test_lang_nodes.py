@@ -16,8 +16,11 @@ from lookahead_dsl.syntax import nodes, parse
 from lookahead_dsl.syntax.grammar import lark_parser
 from lookahead_dsl.syntax.tree import GrammarMismatch, ToNodes
 
-NODE_CLASSES = [c for c in vars(nodes).values()
-                if isinstance(c, type) and dataclasses.is_dataclass(c) and c.__module__ == nodes.__name__]
+NODE_CLASSES = [
+    c
+    for c in vars(nodes).values()
+    if isinstance(c, type) and dataclasses.is_dataclass(c) and c.__module__ == nodes.__name__
+]
 
 
 def _rule_names() -> set[str]:
@@ -63,8 +66,10 @@ def test_a_child_the_builder_does_not_expect_breaks_loudly():
     at = dict(line=1, column=1, end_line=1, end_column=2, start_pos=0, end_pos=1)
     word = ToNodes("x.des")._word(Token("NAME", "north", **at))
     num = Token("INT", "1", **at)
-    for tree, rule in ((LarkTree("offset", [word, num, None, None]), "offset"),  # one child too many
-                       (LarkTree("robot", [num, word]), "robot")):  # a child a robot body never has
+    for tree, rule in (
+        (LarkTree("offset", [word, num, None, None]), "offset"),  # one child too many
+        (LarkTree("robot", [num, word]), "robot"),
+    ):  # a child a robot body never has
         with pytest.raises(VisitError) as info:
             ToNodes("x.des").transform(tree)
         assert isinstance(info.value.orig_exc, GrammarMismatch)
@@ -75,8 +80,7 @@ def test_the_tree_of_a_file():
     tree = parse("robot 2 { start 7 goal 70 }\nmutex cells 4 5 robots 1 2\nlookahead 3 horizon seed 4\n")
     robot, mutex, line = tree.statements
     assert isinstance(robot, nodes.RobotStmt) and robot.id.literal == 2
-    assert [(p.key, p.cell.value) for p in robot.items if isinstance(p, nodes.TaskPart)] == [
-        ("start", 7), ("goal", 70)]
+    assert [(p.key, p.cell.value) for p in robot.items if isinstance(p, nodes.TaskPart)] == [("start", 7), ("goal", 70)]
     assert isinstance(mutex, nodes.MutexStmt) and not mutex.exclude
     assert mutex.robots is not None and [r.literal for r in mutex.robots] == [1, 2]
     assert isinstance(line, nodes.LookaheadStmt)

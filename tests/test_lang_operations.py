@@ -31,12 +31,15 @@ automaton TWICE {
 
 
 def test_operations_are_the_kernels():
-    text = FACTORY + """
+    text = (
+        FACTORY
+        + """
 automaton SEEN = project(MACH1, [break1, 13])
 automaton SMALL = minstate(TWICE)
 automaton NOT = complement(TWICE)
 automaton NOT_WIDER = complement(TWICE, [12, repair1])
 """
+    )
     got = api.evaluate(api.load_text(text, "ops.des"))
     assert isomorph(got["SEEN"], project(got["MACH1"], [12, 13])) and sorted(got["SEEN"].events) == [10, 11]
     assert got["SMALL"].num_states == 2 and isomorph(got["SMALL"], minstate(got["TWICE"]))
@@ -46,8 +49,9 @@ automaton NOT_WIDER = complement(TWICE, [12, repair1])
     assert {g.name for g in got.values()} == set(got)
 
 
-@pytest.mark.parametrize("call", ["project(MACH1)", "minstate(MACH1, TWICE)", "complement(MACH1, [11], [12])",
-                                  "complement([11])"])
+@pytest.mark.parametrize(
+    "call", ["project(MACH1)", "minstate(MACH1, TWICE)", "complement(MACH1, [11], [12])", "complement([11])"]
+)
 def test_wrong_arguments(call):
     with pytest.raises(DiagnosticError) as exc:
         api.load_text(FACTORY + f"automaton X = {call}\n", "ops.des")
@@ -61,18 +65,25 @@ def test_supcon_warns_about_a_spec_without_the_plants_events():
     assert (w.code, w.severity, w.span.line) == ("W007", "warning", 16)
     assert "lacks the plant's events 12 (break1), 13 (repair1)" in w.message and "selfloop(TWICE, [12, 13])" in w.hint
     warnings = []
-    api.evaluate(api.load_text(FACTORY + "automaton FREE = selfloop(TWICE, [12, 13])\n"
-                               "supervisor SUP = supcon(MACH1, FREE)\n", "w.des"), warnings)
+    api.evaluate(
+        api.load_text(
+            FACTORY + "automaton FREE = selfloop(TWICE, [12, 13])\nsupervisor SUP = supcon(MACH1, FREE)\n", "w.des"
+        ),
+        warnings,
+    )
     assert warnings == []
 
 
 def test_supcon_warns_about_inputs_that_are_not_trim():
-    text = FACTORY.replace("marked a c", "marked a") + "automaton FREE = selfloop(TWICE, [12, 13])\n" \
+    text = (
+        FACTORY.replace("marked a c", "marked a") + "automaton FREE = selfloop(TWICE, [12, 13])\n"
         "supervisor SUP = supcon(MACH1, FREE)\n"
+    )
     warnings: list = []
     api.evaluate(api.load_text(text, "w.des"), warnings)
     assert [(w.code, w.message.split(": ", 1)[1]) for w in warnings] == [
-        ("W008", "the spec FREE is not trim (2 of 3 states are unreachable or cannot reach a marker state)")]
+        ("W008", "the spec FREE is not trim (2 of 3 states are unreachable or cannot reach a marker state)")
+    ]
 
 
 def test_synth_and_check_print_the_warnings(tmp_path):
@@ -90,11 +101,14 @@ def test_supnorm_supreduce_natobs_are_the_kernels():
     from lookahead_dsl.automata import natobs, supnorm, supreduce
 
     model = api.load(str(ROOT / "specs" / "small_factory.des"))
-    text = (ROOT / "specs" / "small_factory.des").read_text() + """
+    text = (
+        (ROOT / "specs" / "small_factory.des").read_text()
+        + """
 supervisor SMALL = supreduce(FACT, SUPER)
 spec NORMAL = supnorm(SPEC, FACT, [break1, 22])
 automaton SEEN = natobs(FACT, [10, 20])
 """
+    )
     got = api.evaluate(api.load_text(text, str(ROOT / "specs" / "x.des")))
     base = api.evaluate(model)
     assert got["SMALL"].num_states == 3 and isomorph(got["SMALL"], supreduce(base["FACT"], base["SUPER"]))

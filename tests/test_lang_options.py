@@ -74,8 +74,12 @@ def test_the_checks_and_the_command_line_use_the_same_lists():
 
     run = parser()._subparsers._group_actions[0].choices["run"]
     choices = {a.dest: tuple(a.choices) for a in run._actions if a.choices}
-    assert choices == {"attitude": options.ATTITUDES, "reading": options.READINGS,
-                       "choice": options.CHOICES, "guard": options.GUARDS}
+    assert choices == {
+        "attitude": options.ATTITUDES,
+        "reading": options.READINGS,
+        "choice": options.CHOICES,
+        "guard": options.GUARDS,
+    }
     assert settings.HOST["transport"].choices is options.TRANSPORTS
     for name in options.CHOICES:
         assert ChoicePolicy(name).name == name

@@ -86,8 +86,9 @@ print(json.dumps(out))
 def _child(cache_home, *, cache: str = "on") -> dict:
     env = dict(os.environ, XDG_CACHE_HOME=str(cache_home), LOOKAHEAD_CACHE=cache)
     specs = [str(p) for p in sorted((ROOT / "specs").glob("*.des"))[:6]]
-    done = subprocess.run([sys.executable, "-c", _CHILD, *specs], capture_output=True, text=True,
-                          env=env, cwd=ROOT, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-c", _CHILD, *specs], capture_output=True, text=True, env=env, cwd=ROOT, timeout=300
+    )
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
 

@@ -84,7 +84,10 @@ def test_case_study_layout():
     assert sorted(w.rack_cells) == [12, 13, 15, 16, 18, 19, 32, 33, 35, 36, 38, 39, 52, 53, 55, 56, 58, 59]
     assert all(r.entry == "north" for r in w.racks)
     assert [(r.id, r.tasks[0].start, r.tasks[0].item, r.tasks[0].goal) for r in m.robots] == [
-        (1, 7, 32, 70), (2, 4, 18, 64), (3, 1, 38, 67)]
+        (1, 7, 32, 70),
+        (2, 4, 18, 64),
+        (3, 1, 38, 67),
+    ]
     assert [m.scheme.label(1, d) for d in ("north", "east", "south", "west")] == [11, 13, 15, 17]
     assert len(m.mutex) == 1 and m.mutex[0].cells is None and m.mutex[0].robots is None
     assert (m.lookahead.n, m.lookahead.attitude, m.lookahead.reading) == (3, "optimistic", "window")
@@ -112,8 +115,7 @@ def test_small_factory_matches_tct(monkeypatch):
 
 
 def test_evaluate_numbers_states_in_declaration_order():
-    m = load_text("automaton A { events { 11 go 10 back } states x y z initial y marked x "
-                  "y -11-> z z -10-> x }")
+    m = load_text("automaton A { events { 11 go 10 back } states x y z initial y marked x y -11-> z z -10-> x }")
     a = evaluate(m)["A"]
     assert a.state_labels == ("y", "x", "z") and a.initial == 0
     assert a.marked == frozenset({1})
@@ -125,7 +127,10 @@ def test_transfer_line_supervisor_is_proper():
     built = evaluate(load(str(ROOT / "specs" / "transfer_line.des")))
     sup = built["TLSUP"]
     assert is_controllable(built["TL"], sup) and is_nonblocking(sup)
-    assert (sup.num_states, sup.num_transitions) == (built["TLSUP_TRIM"].num_states, built["TLSUP_TRIM"].num_transitions)
+    assert (sup.num_states, sup.num_transitions) == (
+        built["TLSUP_TRIM"].num_states,
+        built["TLSUP_TRIM"].num_transitions,
+    )
 
 
 def test_changes_spec_holds_every_kind_of_change():

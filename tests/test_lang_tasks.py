@@ -21,7 +21,9 @@ def test_a_task_without_an_item():
 
 
 def test_in_task_lists_and_arrivals():
-    text = BIG + """robot 1 {
+    text = (
+        BIG
+        + """robot 1 {
   task { start 1  item 212  goal 9000 }
   task { start 9000  goal 2 }
 }
@@ -29,6 +31,7 @@ at step 5 robot 2 { start 3  goal 9001 }
 at step 9 robot 1 { task { goal 40  start 7 } }
 mutex cells except waiting delivery
 """
+    )
     model = load_text(text)
     tasks = {r.id: r.tasks for r in fleet(model)}
     assert tasks[1] == (Task(1, 212, 9000), Task(9000, None, 2), Task(7, None, 40))
@@ -36,16 +39,18 @@ mutex cells except waiting delivery
 
 
 def test_the_item_checks_apply_only_with_an_item():
-    _, diagnostics = check_text(BIG + "robot 1 { start 1  goal 2 }\nrobot 2 { start 3  item 4  goal 5 }\n"
-                                "mutex cells except waiting delivery\n")
-    assert [(d.code, d.message) for d in diagnostics] == [
-        ("E302", "robot 2's item 4 is not a storage cell")]
+    _, diagnostics = check_text(
+        BIG + "robot 1 { start 1  goal 2 }\nrobot 2 { start 3  item 4  goal 5 }\nmutex cells except waiting delivery\n"
+    )
+    assert [(d.code, d.message) for d in diagnostics] == [("E302", "robot 2's item 4 is not a storage cell")]
 
 
 def test_start_and_goal_are_still_checked():
-    _, diagnostics = check_text("warehouse { grid 2 x 3  storage 2  blocked 5 }\n"
-                                "robot 1 { start 2  goal 9 }\nrobot 2 { start 1  goal 5 }\n"
-                                "robot 3 { start 1  goal 6 }\nmutex cells except waiting delivery\n")
+    _, diagnostics = check_text(
+        "warehouse { grid 2 x 3  storage 2  blocked 5 }\n"
+        "robot 1 { start 2  goal 9 }\nrobot 2 { start 1  goal 5 }\n"
+        "robot 3 { start 1  goal 6 }\nmutex cells except waiting delivery\n"
+    )
     found = sorted((d.code, d.message) for d in diagnostics if d.severity == "error")
     assert found == [
         ("E301", "goal 9 is outside the grid (cells are 1..6)"),
@@ -54,9 +59,14 @@ def test_start_and_goal_are_still_checked():
     ]
 
 
-@pytest.mark.parametrize("body, missing", [
-    ("item 212  goal 50", "start"), ("start 1  item 212", "goal"), ("item 212", "start and no goal"),
-])
+@pytest.mark.parametrize(
+    "body, missing",
+    [
+        ("item 212  goal 50", "start"),
+        ("start 1  item 212", "goal"),
+        ("item 212", "start and no goal"),
+    ],
+)
 def test_a_task_needs_a_start_and_a_goal(body, missing):
     with pytest.raises(DiagnosticError) as info:
         load_text(BIG + f"robot 1 {{ {body} }}\n")

@@ -26,8 +26,14 @@ ORDER = [
 # Stages that must not import one another even though the order allows it.
 INDEPENDENT = {("automata", "diagnostics")}
 # Each third-party library has one home.
-HOMES = {"lark": "syntax", "jinja2": "codegen", "graphviz": "export", "dask": "sweep", "distributed": "sweep",
-         "matplotlib": "sweep"}
+HOMES = {
+    "lark": "syntax",
+    "jinja2": "codegen",
+    "graphviz": "export",
+    "dask": "sweep",
+    "distributed": "sweep",
+    "matplotlib": "sweep",
+}
 
 
 def _stage(path: Path) -> str:
@@ -69,4 +75,3 @@ def test_stages_import_only_earlier_stages():
             if home and stage != home:
                 bad.append(f"{path.relative_to(PKG)}:{line}: {parts[0]} belongs in {home}/")
     assert not bad, "\n".join(bad)
-

@@ -32,10 +32,10 @@ def test_the_brace_the_message_asks_for_makes_the_file_parse(case):
     with pytest.raises(DiagnosticError) as err:
         api.load_text(text, case)
     (d,) = err.value.diagnostics
-    (note_span, note), = d.notes
+    ((note_span, note),) = d.notes
     assert note == "the block opened here is not closed"
     lines = text.splitlines()
-    opened = lines[note_span.line - 1][note_span.col - 1:note_span.end_col - 1]
+    opened = lines[note_span.line - 1][note_span.col - 1 : note_span.end_col - 1]
     assert opened.endswith("{") and opened.split()[0] in d.message  # the note is the block's opening
     line = re.search(r"before line (\d+)", d.hint)
     at = int(line.group(1)) - 1 if line else len(lines)  # the hint: before that line, or at the end
@@ -86,8 +86,7 @@ def test_every_problem_of_at_is_reported(capsys, update_golden):
 
 
 def test_the_conservative_halt_is_said_once(capsys, update_golden):
-    status, out, _ = _run(["run", "specs/paper_case_study.des", "--attitude", "conservative", "--no-timing"],
-                          capsys)
+    status, out, _ = _run(["run", "specs/paper_case_study.des", "--attitude", "conservative", "--no-timing"], capsys)
     assert status == 1
     check_golden(MESSAGES / "run_conservative_halt.out", out, update_golden)
     assert out.count("with the conservative attitude") == 1

@@ -82,7 +82,8 @@ def test_the_map_and_scenario_read_as_the_independent_parse(full):
     agents = independent_agents(SCEN)
     assert len(agents) == len(model.robots) == 1000
     assert [(r.id, r.tasks[0].start, r.tasks[0].item, r.tasks[0].goal) for r in model.robots] == [
-        (k, sy * width + sx + 1, None, gy * width + gx + 1) for k, (sx, sy, gx, gy, _) in enumerate(agents, 1)]
+        (k, sy * width + sx + 1, None, gy * width + gx + 1) for k, (sx, sy, gx, gy, _) in enumerate(agents, 1)
+    ]
     assert len({r.tasks[0].start for r in model.robots}) == len({r.tasks[0].goal for r in model.robots}) == 1000
 
 
@@ -96,8 +97,7 @@ def test_shortest_paths_agree_with_the_scenario_lengths(full):
         assert len(levels) - 1 == optimal, robot.id
     sub = movingai_model(full.grid, list(full.agents), robots=150)
     for rm, (*_, optimal) in zip(robot_models(sub.model), agents):
-        depth = nx.single_source_shortest_path_length(
-            nx.DiGraph([(s, t) for s, _, t in rm.automaton.transitions()]), 0)
+        depth = nx.single_source_shortest_path_length(nx.DiGraph([(s, t) for s, _, t in rm.automaton.transitions()]), 0)
         assert depth[rm.delivery] == optimal + 2  # in from the waiting area, out to the delivery
 
 
@@ -140,8 +140,10 @@ def test_a_crop_keeps_its_cells_and_the_agents_connected_inside_it(full):
     assert [(*a.start, *a.goal) for a in done.agents] == want and len(want) >= 8
     assert done.cut_off == inside - len(want) and done.outside == 1000 - inside
     for robot, (sx, sy, gx, gy) in zip(done.model.robots, want):
-        assert robot.tasks[0].stops == (("start", (sy - CROP.y0) * width + sx - CROP.x0 + 1),
-                                        ("goal", (gy - CROP.y0) * width + gx - CROP.x0 + 1))
+        assert robot.tasks[0].stops == (
+            ("start", (sy - CROP.y0) * width + sx - CROP.x0 + 1),
+            ("goal", (gy - CROP.y0) * width + gx - CROP.x0 + 1),
+        )
     for rm, (sx, sy, gx, gy) in zip(robot_models(done.model), want):
         # every state of one shortest path at least: the path's cells and 0, the delivery
         assert len(set(rm.cells)) >= nx.shortest_path_length(g, (sx, sy), (gx, gy)) + 3
@@ -150,8 +152,13 @@ def test_a_crop_keeps_its_cells_and_the_agents_connected_inside_it(full):
 def test_agents_cut_off_by_a_crop_are_left_out():
     """A wall splits the crop: the agent across it is left out, the others kept."""
     grid = parse_map("type octile\nheight 3\nwidth 5\nmap\n..@..\n..@..\n.....\n", "w.map")
-    lines = ["version 1", "0\tw.map\t5\t3\t0\t0\t4\t0\t6", "0\tw.map\t5\t3\t0\t1\t1\t0\t2",
-             "0\tw.map\t5\t3\t3\t0\t4\t2\t3", "0\tw.map\t5\t3\t1\t2\t4\t2\t3"]
+    lines = [
+        "version 1",
+        "0\tw.map\t5\t3\t0\t0\t4\t0\t6",
+        "0\tw.map\t5\t3\t0\t1\t1\t0\t2",
+        "0\tw.map\t5\t3\t3\t0\t4\t2\t3",
+        "0\tw.map\t5\t3\t1\t2\t4\t2\t3",
+    ]
     agents = parse_scenario("\n".join(lines), "w.scen", grid)
     whole = movingai_model(grid, agents)
     assert len(whole.agents) == 4 and whole.cut_off == whole.outside == 0
@@ -180,16 +187,17 @@ GOLDEN = ROOT / "tests" / "cases" / "import" / "warehouse_crop.des"
 def test_the_golden_crop_spec_says_what_the_map_says(full, update_golden):
     from conftest import check_golden
 
-    done = movingai_model(full.grid, list(full.agents), robots=8, crop=CROP,
-                          scenario=str(SCEN))
+    done = movingai_model(full.grid, list(full.agents), robots=8, crop=CROP, scenario=str(SCEN))
     check_golden(GOLDEN, movingai_spec(done), update_golden)
     text = GOLDEN.read_text(encoding="utf-8")
     size, blocked, robots, last = _spec_facts(text)
     width, free, kept, _, _ = independent_crop(CROP)
     assert size == (CROP.height, width)
     assert blocked == set(range(1, CROP.height * width + 1)) - free
-    assert robots == [(k, (sy - CROP.y0) * width + sx - CROP.x0 + 1, (gy - CROP.y0) * width + gx - CROP.x0 + 1)
-                      for k, (sx, sy, gx, gy) in enumerate(kept[:8], 1)]
+    assert robots == [
+        (k, (sy - CROP.y0) * width + sx - CROP.x0 + 1, (gy - CROP.y0) * width + gx - CROP.x0 + 1)
+        for k, (sx, sy, gx, gy) in enumerate(kept[:8], 1)
+    ]
     assert last == "lookahead 3 optimistic local choice progress guard rescue"
     assert "--robots 8 --crop 20,10,70,30" in text and str(ROOT) not in text
 
@@ -202,16 +210,25 @@ def test_the_spec_of_the_whole_map_is_short_and_the_same_every_time(full):
     assert len(text.splitlines()) < 1200 and max(map(len, text.splitlines())) < 120
 
 
-@pytest.mark.parametrize("lookahead", [
-    Lookahead(), Lookahead(2, "conservative", "window", choice="random", seed=4, grow=5),
-    Lookahead(4, path="slack", slack=2, choice="progress", guard="filter"),
-])
+@pytest.mark.parametrize(
+    "lookahead",
+    [
+        Lookahead(),
+        Lookahead(2, "conservative", "window", choice="random", seed=4, grow=5),
+        Lookahead(4, path="slack", slack=2, choice="progress", guard="filter"),
+    ],
+)
 def test_the_lookahead_line_names_the_settings(lookahead):
     line = lookahead_line(lookahead)
     assert line.startswith(f"lookahead {lookahead.n} {lookahead.attitude} {lookahead.reading}")
-    for word, wanted in (("decompose", lookahead.decompose), ("seed", lookahead.choice == "random"),
-                         ("slack", lookahead.path == "slack"), ("grow", bool(lookahead.grow)),
-                         ("guard", lookahead.guard != "off"), ("choice", lookahead.choice != "smallest")):
+    for word, wanted in (
+        ("decompose", lookahead.decompose),
+        ("seed", lookahead.choice == "random"),
+        ("slack", lookahead.path == "slack"),
+        ("grow", bool(lookahead.grow)),
+        ("guard", lookahead.guard != "off"),
+        ("choice", lookahead.choice != "smallest"),
+    ):
         assert (word in line.split()) == wanted, (word, line)
 
 
@@ -221,8 +238,10 @@ def test_random_scenarios_of_our_own_read_back(full, tmp_path):
     width, height, rows = independent_map(MAP)
     free = [(x, y) for y, row in enumerate(rows) for x, c in enumerate(row) if c == "."]
     starts, goals = rng.sample(free, 40), rng.sample(free, 40)
-    lines = ["version 1"] + [f"{k % 10}\tmap.map\t{width}\t{height}\t{s[0]}\t{s[1]}\t{g[0]}\t{g[1]}\t0"
-                             for k, (s, g) in enumerate(zip(starts, goals))]
+    lines = ["version 1"] + [
+        f"{k % 10}\tmap.map\t{width}\t{height}\t{s[0]}\t{s[1]}\t{g[0]}\t{g[1]}\t0"
+        for k, (s, g) in enumerate(zip(starts, goals))
+    ]
     path = tmp_path / "mine.scen"
     path.write_text("\n".join(lines) + "\n")
     agents = read_scenario(str(path), full.grid)
@@ -248,17 +267,20 @@ def test_options_that_do_not_fit_are_refused(full):
 HEADER = "type octile\nheight 2\nwidth 3\nmap\n"
 
 
-@pytest.mark.parametrize("text, code, line, col, words", [
-    ("type hex\nheight 2\nwidth 3\nmap\n...\n...\n", "E941", 1, 1, "expected `type octile`"),
-    ("type octile\nheight two\nwidth 3\nmap\n...\n...\n", "E941", 2, 8, "not a whole number"),
-    ("type octile\nwidth 3\nwidth 3\nmap\n...\n...\n", "E941", 3, 1, "expected `height N`"),
-    ("type octile\nheight 2\nwidth 3\nmaps\n...\n...\n", "E941", 4, 1, "expected `map`"),
-    ("type octile\nheight 5000\nwidth 5000\nmap\n", "E941", 2, 1, "larger than"),
-    (HEADER + "...\n.x.\n", "E942", 6, 2, "unknown map character `x`"),
-    (HEADER + "...\n....\n", "E942", 6, 4, "has 4 characters"),
-    (HEADER + "...\n", "E942", 5, 1, "has 1 rows"),
-    (HEADER + "...\n...\nmore\n", "E942", 7, 1, "text after the last row"),
-])
+@pytest.mark.parametrize(
+    "text, code, line, col, words",
+    [
+        ("type hex\nheight 2\nwidth 3\nmap\n...\n...\n", "E941", 1, 1, "expected `type octile`"),
+        ("type octile\nheight two\nwidth 3\nmap\n...\n...\n", "E941", 2, 8, "not a whole number"),
+        ("type octile\nwidth 3\nwidth 3\nmap\n...\n...\n", "E941", 3, 1, "expected `height N`"),
+        ("type octile\nheight 2\nwidth 3\nmaps\n...\n...\n", "E941", 4, 1, "expected `map`"),
+        ("type octile\nheight 5000\nwidth 5000\nmap\n", "E941", 2, 1, "larger than"),
+        (HEADER + "...\n.x.\n", "E942", 6, 2, "unknown map character `x`"),
+        (HEADER + "...\n....\n", "E942", 6, 4, "has 4 characters"),
+        (HEADER + "...\n", "E942", 5, 1, "has 1 rows"),
+        (HEADER + "...\n...\nmore\n", "E942", 7, 1, "text after the last row"),
+    ],
+)
 def test_bad_maps_are_positioned_diagnostics(text, code, line, col, words):
     with pytest.raises(DiagnosticError) as err:
         parse_map(text, "bad.map")
@@ -270,15 +292,18 @@ def test_bad_maps_are_positioned_diagnostics(text, code, line, col, words):
 GRID = parse_map(HEADER + "..@\n...\n", "tiny.map")
 
 
-@pytest.mark.parametrize("text, code, line, col, words", [
-    ("version one\n", "E943", 1, 1, "expected `version 1`"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\n", "E944", 2, 1, "9 tab-separated fields, this one 7"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\tz\t2\t1\t3\n", "E944", 2, 18, "start y `z`"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\t1\tlong\n", "E944", 2, 24, "optimal length `long`"),
-    ("version 1\n0\ttiny.map\t4\t2\t0\t0\t2\t1\t3\n", "E945", 2, 12, "map width 4"),
-    ("version 1\n0\ttiny.map\t3\t2\t2\t0\t0\t1\t3\n", "E945", 2, 16, "the start (2, 0) is an obstacle"),
-    ("version 1\n0\ttiny.map\t3\t2\t0\t0\t3\t1\t3\n", "E945", 2, 20, "the goal (3, 1) is outside the map"),
-])
+@pytest.mark.parametrize(
+    "text, code, line, col, words",
+    [
+        ("version one\n", "E943", 1, 1, "expected `version 1`"),
+        ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\n", "E944", 2, 1, "9 tab-separated fields, this one 7"),
+        ("version 1\n0\ttiny.map\t3\t2\t0\tz\t2\t1\t3\n", "E944", 2, 18, "start y `z`"),
+        ("version 1\n0\ttiny.map\t3\t2\t0\t0\t2\t1\tlong\n", "E944", 2, 24, "optimal length `long`"),
+        ("version 1\n0\ttiny.map\t4\t2\t0\t0\t2\t1\t3\n", "E945", 2, 12, "map width 4"),
+        ("version 1\n0\ttiny.map\t3\t2\t2\t0\t0\t1\t3\n", "E945", 2, 16, "the start (2, 0) is an obstacle"),
+        ("version 1\n0\ttiny.map\t3\t2\t0\t0\t3\t1\t3\n", "E945", 2, 20, "the goal (3, 1) is outside the map"),
+    ],
+)
 def test_bad_scenarios_are_positioned_diagnostics(text, code, line, col, words):
     with pytest.raises(DiagnosticError) as err:
         parse_scenario(text, "bad.scen", GRID)
@@ -336,6 +361,7 @@ def test_the_doctests():
 
 # --- the command line ---------------------------------------------------------
 
+
 def _import(*args, cwd=ROOT):
     from conftest import run_cli
 
@@ -344,8 +370,16 @@ def _import(*args, cwd=ROOT):
 
 def test_the_command_writes_the_golden_crop(tmp_path):
     out = tmp_path / "crop.des"
-    done = _import("benchmarks/data/warehouse-10-20-10-2-1.map", "benchmarks/data/warehouse-10-20-10-2-1-random-1.scen",
-                   "--robots", "8", "--crop", "20,10,70,30", "-o", str(out))
+    done = _import(
+        "benchmarks/data/warehouse-10-20-10-2-1.map",
+        "benchmarks/data/warehouse-10-20-10-2-1-random-1.scen",
+        "--robots",
+        "8",
+        "--crop",
+        "20,10,70,30",
+        "-o",
+        str(out),
+    )
     assert done.returncode == 0, done.stderr
     assert out.read_bytes() == GOLDEN.read_bytes()
     free = independent_crop(CROP)[1]
@@ -354,14 +388,17 @@ def test_the_command_writes_the_golden_crop(tmp_path):
     assert again.returncode == 0 and again.stdout.encode() == GOLDEN.read_bytes()  # any folder, any path
 
 
-@pytest.mark.parametrize("args, words", [
-    (["--robots", "1001"], "--robots 1001: the scenario has 1000 agents"),
-    (["--robots", "0"], "--robots must be at least 1"),
-    (["--robots", "11", "--crop", "20,10,70,30"], "has 10 agents inside the crop"),
-    (["--crop", "1,2,3"], "a crop is X0,Y0,X1,Y1"),
-    (["--crop", "1,2,3,-4"], "a crop is X0,Y0,X1,Y1"),
-    (["--crop", "0,0,161,62"], "is not a rectangle of the map"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--robots", "1001"], "--robots 1001: the scenario has 1000 agents"),
+        (["--robots", "0"], "--robots must be at least 1"),
+        (["--robots", "11", "--crop", "20,10,70,30"], "has 10 agents inside the crop"),
+        (["--crop", "1,2,3"], "a crop is X0,Y0,X1,Y1"),
+        (["--crop", "1,2,3,-4"], "a crop is X0,Y0,X1,Y1"),
+        (["--crop", "0,0,161,62"], "is not a rectangle of the map"),
+    ],
+)
 def test_options_that_do_not_fit_are_usage_errors(args, words):
     done = _import(str(MAP), str(SCEN), *args)
     assert done.returncode == 2 and words in done.stderr and "Traceback" not in done.stderr, done.stderr
@@ -387,6 +424,7 @@ def test_swapped_and_bad_files_are_diagnostics(tmp_path):
 
 
 # --- the spec text read back by the language ----------------------------------
+
 
 def _same_model(loaded, built) -> None:
     assert loaded.warehouse == built.warehouse and loaded.robots == built.robots

@@ -66,7 +66,8 @@ def test_a_zone_holds_at_least_one_robot():
     model, diagnostics = check_text(ZONE_SPEC.replace("capacity 1", "capacity 0"))
     assert model is None
     assert [(d.code, d.message, d.span.line, d.span.col) for d in diagnostics] == [
-        ("E113", "a zone's capacity must be at least 1, not 0", 5, 34)]
+        ("E113", "a zone's capacity must be at least 1, not 0", 5, 34)
+    ]
     assert diagnostics[0].hint
 
 
@@ -101,8 +102,9 @@ def test_cells_rule_is_zones_of_one_cell():
         model, rms, _, _ = zoned(seed)
         w = model.warehouse
         per_cell = replace(model, mutex=(Mutex(),))
-        as_zones = replace(model, mutex=tuple(Mutex(frozenset({c}), capacity=1, zone=True)
-                                             for c in range(1, w.rows * w.cols + 1)))
+        as_zones = replace(
+            model, mutex=tuple(Mutex(frozenset({c}), capacity=1, zone=True) for c in range(1, w.rows * w.cols + 1))
+        )
         plant = plant_of(rms, budget=None)
         a, b = mutex_spec(per_cell, plant, rms), mutex_spec(as_zones, plant, rms)
         assert (a.delta, a.state_labels) == (b.delta, b.state_labels)
@@ -113,9 +115,15 @@ def test_online_runs_keep_every_zone():
     for seed in range(60):
         model, rms, zone, per_cell = zoned(seed)
         rng = random.Random(seed)
-        settings = dict(n=rng.choice([1, 2, 3]), attitude=rng.choice(["optimistic", "conservative"]),
-                        reading=rng.choice(["window", "horizon"]), decompose=rng.random() < 0.5,
-                        guard=rng.choice(["off", "filter", "rescue"]), choice="random", seed=seed)
+        settings = dict(
+            n=rng.choice([1, 2, 3]),
+            attitude=rng.choice(["optimistic", "conservative"]),
+            reading=rng.choice(["window", "horizon"]),
+            decompose=rng.random() < 0.5,
+            guard=rng.choice(["off", "filter", "rescue"]),
+            choice="random",
+            seed=seed,
+        )
         size = model.warehouse.rows * model.warehouse.cols
         run = run_supervisor(OnlineSupervisor(model, rms, **settings))
         for step in run.steps:
@@ -203,6 +211,8 @@ def test_a_halt_before_a_full_zone_says_so():
     model, rms, zone, _ = zoned(1)
     run = run_supervisor(OnlineSupervisor(model, rms, n=2))
     assert run.outcome == "blocked"
-    assert ("every way to reach the ends of their 2-step windows puts more robots in a zone than it holds "
-            "(entering cells 7, 8, 10)") in run.reason
+    assert (
+        "every way to reach the ends of their 2-step windows puts more robots in a zone than it holds "
+        "(entering cells 7, 8, 10)"
+    ) in run.reason
     assert {7, 8, 10} <= zone.cells  # the cells named are the zone's

@@ -17,7 +17,11 @@ def _mypy(cache: Path, *targets: str) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k not in ("MYPYPATH", "MYPY_CONFIG_FILE_DIR")}
     return subprocess.run(
         [sys.executable, "-m", "mypy", "--config-file", str(CONFIG), "--cache-dir", str(cache), *targets],
-        capture_output=True, text=True, env=env, cwd=ROOT, timeout=300,
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=300,
     )
 
 
@@ -50,9 +54,22 @@ def test_the_annotated_stages_refuse_an_unannotated_function(tmp_path):
         (tmp_path / "lookahead_dsl" / stage / "loose.py").write_text("def f(x):\n    return x\n", encoding="utf-8")
     env = {k: v for k, v in os.environ.items() if k not in ("MYPYPATH", "MYPY_CONFIG_FILE_DIR")}
     done = subprocess.run(
-        [sys.executable, "-m", "mypy", "--config-file", str(CONFIG), "--cache-dir", str(tmp_path / "cache"),
-         "lookahead_dsl/cli/loose.py", "lookahead_dsl/host/loose.py"],
-        capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
+        [
+            sys.executable,
+            "-m",
+            "mypy",
+            "--config-file",
+            str(CONFIG),
+            "--cache-dir",
+            str(tmp_path / "cache"),
+            "lookahead_dsl/cli/loose.py",
+            "lookahead_dsl/host/loose.py",
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=300,
     )
     flagged = [line for line in done.stdout.splitlines() if "no-untyped-def" in line]
     assert len(flagged) == 1 and flagged[0].startswith("lookahead_dsl/cli/loose.py"), done.stdout + done.stderr

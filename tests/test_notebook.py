@@ -32,9 +32,16 @@ def execute(nb):
     busy machine loses no output."""
     from nbclient import NotebookClient
 
-    NotebookClient(nb, kernel_name=_kernel(), resources={"metadata": {"path": str(EXAMPLES)}},
-                   allow_errors=False, timeout=None, startup_timeout=600, iopub_timeout=600,
-                   raise_on_iopub_timeout=True).execute()
+    NotebookClient(
+        nb,
+        kernel_name=_kernel(),
+        resources={"metadata": {"path": str(EXAMPLES)}},
+        allow_errors=False,
+        timeout=None,
+        startup_timeout=600,
+        iopub_timeout=600,
+        raise_on_iopub_timeout=True,
+    ).execute()
     return nb
 
 
@@ -73,7 +80,8 @@ def test_a_cell_that_raises_fails_the_test():
     nbformat = require_module("nbformat")
     from nbclient.exceptions import CellExecutionError
 
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1"),
-                                         nbformat.v4.new_code_cell("raise ValueError('broken cell')")])
+    nb = nbformat.v4.new_notebook(
+        cells=[nbformat.v4.new_code_cell("1 + 1"), nbformat.v4.new_code_cell("raise ValueError('broken cell')")]
+    )
     with pytest.raises(CellExecutionError, match="broken cell"):
         execute(nb)

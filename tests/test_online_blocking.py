@@ -115,8 +115,10 @@ def test_grow_resolves_the_halt_at_26_0_11():
 
 def test_replay_svg_and_html(tmp_path):
     trace = tmp_path / "t.json"
-    assert run_cli("run", "specs/paper_case_study.des", "--choice", "largest", "--trace", trace,
-                   "--no-timing").returncode == 1
+    assert (
+        run_cli("run", "specs/paper_case_study.des", "--choice", "largest", "--trace", trace, "--no-timing").returncode
+        == 1
+    )
     svg = tmp_path / "run.svg"
     out = run_cli("render", "specs/paper_case_study.des", "--replay", trace, "-o", svg)
     assert out.returncode == 0, out.stderr
@@ -128,8 +130,11 @@ def test_replay_svg_and_html(tmp_path):
     page = tmp_path / "run.html"
     assert run_cli("render", "specs/paper_case_study.des", "--replay", "-o", page).returncode == 0
     text = page.read_text()
-    assert text.startswith("<!DOCTYPE html>") and "<svg" in text and "http" not in text.replace(
-        "http://www.w3.org/2000/svg", "")
+    assert (
+        text.startswith("<!DOCTYPE html>")
+        and "<svg" in text
+        and "http" not in text.replace("http://www.w3.org/2000/svg", "")
+    )
     data = json.loads(trace.read_text())
     assert data["outcome"] == "blocked"
     assert api.render_replay(case_study(), api.robot_models(case_study()), data, "svg") == svg.read_bytes()

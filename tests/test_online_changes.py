@@ -71,8 +71,12 @@ def test_changes_spec_runs_to_delivery_under_its_own_settings():
     run = api.run(model)
     assert run.outcome == "delivered"
     notes = [c for s in run.steps for c in s.changes]
-    assert notes == ["robot 4 arrives", "robot 1 gets 1 more task(s)",
-                     "robot 3 fails and is removed", "cell 54 blocked"]
+    assert notes == [
+        "robot 4 arrives",
+        "robot 1 gets 1 more task(s)",
+        "robot 3 fails and is removed",
+        "cell 54 blocked",
+    ]
     _grid_cells_distinct(run)
     assert all(54 not in s.state for s in run.steps[50:])
 
@@ -94,7 +98,7 @@ def test_new_tasks_for_a_delivered_robot_continue_from_the_delivery():
     assert what == ("robot 1 gets 1 more task(s)",)
     rm = sup.robot_model(1)
     assert rm.cells[state[0]] == 71 and 0 not in rm.cells
-    (label, nxt), = rm.automaton.delta[state[0]].items()
+    ((label, nxt),) = rm.automaton.delta[state[0]].items()
     assert rm.direction[label] == "north" and rm.cells[nxt] == 70
     assert len(rm.tasks) == 2 and {59, 49, 69, 68} <= set(rm.cells)
     run = run_supervisor(sup, start=state, changes=ChangeApplier(sup, []))

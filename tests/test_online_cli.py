@@ -63,8 +63,14 @@ def _invariants(data, args):
     sup = api.OnlineSupervisor(model)
     for step in steps:  # every step against the kernel; a guard may only narrow gamma(q)
         state = sup.state_at(step["state"])
-        ref = reference_step([sup.robot_model(r) for r in sup.robot_ids], state, settings["lookahead"],
-                             settings["reading"], settings["attitude"], sup.mutex)
+        ref = reference_step(
+            [sup.robot_model(r) for r in sup.robot_ids],
+            state,
+            settings["lookahead"],
+            settings["reading"],
+            settings["attitude"],
+            sup.mutex,
+        )
         assert ref.supervisor_states == step["supervisor_states"], step["state"]
         if settings["guard"] == "off":
             assert list(ref.enabled) == step["enabled"], step["state"]
@@ -103,12 +109,15 @@ def test_trace_file(tmp_path):
     assert data["max_supervisor_states"] == 168
 
 
-@pytest.mark.parametrize("at, message", [
-    ("7,4", "expected 3 cells"),
-    ("7,x,1", "not a cell"),
-    ("7,99,1", "not on robot 2"),
-    ("4,4,1", "robots 1 and 2 are both at cell 4"),
-])
+@pytest.mark.parametrize(
+    "at, message",
+    [
+        ("7,4", "expected 3 cells"),
+        ("7,x,1", "not a cell"),
+        ("7,99,1", "not on robot 2"),
+        ("4,4,1", "robots 1 and 2 are both at cell 4"),
+    ],
+)
 def test_bad_at_is_usage_error(at, message):
     out = run_cli("run", CASE, "--at", at)
     assert out.returncode == 2 and message in out.stderr
@@ -125,8 +134,11 @@ def test_ambiguous_bare_cell_says_so():
 def test_over_the_budget_names_the_robots_and_exits_1():
     out = run_cli("run", CASE, "--budget", "5")
     assert out.returncode == 1
-    assert re.match(r"lookahead run: the window product of robots 1, 2 \(24 states at most\) exceeds the "
-                    r"budget of 5 states\nhelp: ", out.stderr), out.stderr
+    assert re.match(
+        r"lookahead run: the window product of robots 1, 2 \(24 states at most\) exceeds the "
+        r"budget of 5 states\nhelp: ",
+        out.stderr,
+    ), out.stderr
     assert run_cli("run", CASE, "--budget", "24", "--steps", "1").returncode == 0
     with pytest.raises(api.BudgetExceeded) as info:
         api.run(api.load(CASE), factor=False, budget=143)  # one product of all windows: 6 * 4 * 6

@@ -21,8 +21,10 @@ def test_same_gamma_as_monolithic_on_200_runs():
         empty += run_empty
         whole += run_compared > 0 and not run_empty
         seed += 1
-    print(f"{seed} runs, {whole} with every group's SUP non-empty throughout, {compared} steps "
-          f"compared, {split} with several groups, {empty} steps with an empty group")
+    print(
+        f"{seed} runs, {whole} with every group's SUP non-empty throughout, {compared} steps "
+        f"compared, {split} with several groups, {empty} steps with an empty group"
+    )
     assert whole == 200 and compared > 2000 and split > 500 and empty > 0
 
 

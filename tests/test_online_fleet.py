@@ -97,8 +97,13 @@ def test_the_replay_finds_two_robots_in_one_cell():
     for e in sorted(run.trace.events, key=lambda e: e.tick):
         by_tick.setdefault(e.tick, []).append(e)
     _occupancy(sup, by_tick, run.ticks)  # the run itself passes
-    t, a, b = next((t, a, b) for t, es in by_tick.items() for a in es for b in es if a.robot != b.robot
-                   and not {a.source, a.target, b.source, b.target} & exempt)
+    t, a, b = next(
+        (t, a, b)
+        for t, es in by_tick.items()
+        for a in es
+        for b in es
+        if a.robot != b.robot and not {a.source, a.target, b.source, b.target} & exempt
+    )
     by_tick[t] = [replace(e, target=a.source) if e is b else e for e in by_tick[t]]  # b into a's cell
     with pytest.raises(AssertionError, match="in cell"):
         _occupancy(sup, by_tick, run.ticks)

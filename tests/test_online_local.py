@@ -68,8 +68,11 @@ def test_local_sizes_are_listed_per_local_supervisor():
 def _clash_free(sup: OnlineSupervisor, q) -> bool:
     cells = sup.cells(q)
     ids = sup.robot_ids
-    return not any(cells[i] == cells[j] and sup.mutex.clash(ids[i], ids[j], cells[i])
-                   for i in range(len(ids)) for j in range(i + 1, len(ids)))
+    return not any(
+        cells[i] == cells[j] and sup.mutex.clash(ids[i], ids[j], cells[i])
+        for i in range(len(ids))
+        for j in range(i + 1, len(ids))
+    )
 
 
 @pytest.mark.parametrize("choice", ["smallest", "progress"])

@@ -20,8 +20,7 @@ def test_a_follower_in_a_corridor_trails_by_two_ticks():
     at ticks 1 and 2; robot 2 enters cell 1 once robot 1 has left it (tick 1, no time
     taken), must wait while robot 1 still holds cell 2 (moving 2 -> 3 during tick 2), so
     its grid moves end at 3 and 4.  Makespan 4, sum of costs 2 + 4."""
-    events = [(WAIT, 1, 1), (1, 2, 1), (WAIT, 1, 2), (2, 3, 1), (1, 2, 2), (3, DONE, 1),
-              (2, 3, 2), (3, DONE, 2)]
+    events = [(WAIT, 1, 1), (1, 2, 1), (WAIT, 1, 2), (2, 3, 1), (1, 2, 2), (3, DONE, 1), (2, 3, 2), (3, DONE, 2)]
     sched = schedule_moves(events, {WAIT, DONE}, robots=(1, 2, 3))
     assert sched.ends == (0, 1, 1, 2, 3, 2, 4, 4)
     assert sched.finish == {1: 2, 2: 4, 3: 0}  # robot 3 never moved
@@ -50,8 +49,10 @@ def _longest_path_finish(events, outside):
     return tuple(end[i] for i in range(len(events)))
 
 
-@pytest.mark.parametrize("choice,seed,guard", [("smallest", 0, "rescue"), ("random", 3, "rescue"),
-                                               ("random", 7, "off"), ("progress", 0, "rescue")])
+@pytest.mark.parametrize(
+    "choice,seed,guard",
+    [("smallest", 0, "rescue"), ("random", 3, "rescue"), ("random", 7, "off"), ("progress", 0, "rescue")],
+)
 def test_the_schedule_of_a_run_is_the_longest_path_of_its_precedences(choice, seed, guard):
     model = api.load(SPEC)
     sup = api.OnlineSupervisor(model, choice=choice, seed=seed, guard=guard)
@@ -62,8 +63,7 @@ def test_the_schedule_of_a_run_is_the_longest_path_of_its_precedences(choice, se
     sched = schedule(run, outside)
     assert sched.ends == _longest_path_finish(events, outside)
     for r in run.robots:
-        grid = [e for (a, b, who), e in zip(events, sched.ends) if who == r and a not in outside
-                and b not in outside]
+        grid = [e for (a, b, who), e in zip(events, sched.ends) if who == r and a not in outside and b not in outside]
         assert sched.finish[r] == max(grid, default=0)
     assert sched.makespan == max(sched.ends, default=0)
     if run.outcome == "delivered":

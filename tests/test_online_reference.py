@@ -26,8 +26,7 @@ def _walk(sup, rng, length):
     state = sup.initial_state()
     out = [state]
     for _ in range(length):
-        moves = [lab for r, s in zip(sup.robot_ids, state)
-                 for lab in sup.robot_model(r).automaton.delta[s]]
+        moves = [lab for r, s in zip(sup.robot_ids, state) for lab in sup.robot_model(r).automaton.delta[s]]
         if not moves:
             break
         state = sup.step(state, rng.choice(moves))
@@ -36,10 +35,14 @@ def _walk(sup, rng, length):
 
 
 @settings(max_examples=150, deadline=None)
-@given(seed=st.integers(0, 10**6), n=st.integers(1, 3), robots=st.integers(2, 3),
-       reading=st.sampled_from(["window", "horizon"]),
-       attitude=st.sampled_from(["optimistic", "conservative"]),
-       unc=st.sets(st.sampled_from(DIRS), max_size=2))
+@given(
+    seed=st.integers(0, 10**6),
+    n=st.integers(1, 3),
+    robots=st.integers(2, 3),
+    reading=st.sampled_from(["window", "horizon"]),
+    attitude=st.sampled_from(["optimistic", "conservative"]),
+    unc=st.sets(st.sampled_from(DIRS), max_size=2),
+)
 def test_agrees_with_kernel(seed, n, robots, reading, attitude, unc):
     rng = random.Random(seed)
     model, rms = some_model(seed, robots, rng.randint(5, 6), rng.randint(4, 6), uncontrollable=frozenset(unc))
@@ -76,8 +79,7 @@ def test_sup_is_controllable_and_nonblocking_in_the_kernel():
     model = case_study()
     sup = OnlineSupervisor(model)
     state = sup.state_at((7, 4, 1))
-    ref = reference_step([sup.robot_model(r) for r in sup.robot_ids], state, 3, "window", "optimistic",
-                         sup.mutex)
+    ref = reference_step([sup.robot_model(r) for r in sup.robot_ids], state, 3, "window", "optimistic", sup.mutex)
     assert ref.plant_states == 7 * 4 * 7
     assert ref.supervisor_states == 101
     assert is_controllable(ref.plant, ref.supervisor) and is_nonblocking(ref.supervisor)

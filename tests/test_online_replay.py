@@ -77,8 +77,11 @@ def test_disabled_moves_are_offered_and_not_enabled():
             for rid, label, a, b in frame.disabled:
                 rm = robots[rid]
                 assert label not in frame.enabled and frame.cell_of(rid) == a
-                assert any(rm.cells[s] == a and rm.cells[rm.automaton.delta[s][label]] == b
-                           for s in range(rm.automaton.num_states) if label in rm.automaton.delta[s])
+                assert any(
+                    rm.cells[s] == a and rm.cells[rm.automaton.delta[s][label]] == b
+                    for s in range(rm.automaton.num_states)
+                    if label in rm.automaton.delta[s]
+                )
                 seen += 1
     assert seen
     halt = replay_frames(list(robots.values()), trace_of_run_json(_trace(choice="largest")))[-1]
@@ -159,8 +162,13 @@ def test_a_late_robot_that_arrives_twice_is_replayed_with_all_its_tasks():
 
     model = case_study()
     first, second = Task(10, 35, 65), Task(65, 59, 68)
-    model = replace(model, changes=(Change(step=30, kind="arrive", robot=Robot(id=4, tasks=(second,))),
-                                    Change(step=20, kind="arrive", robot=Robot(id=4, tasks=(first,)))))
+    model = replace(
+        model,
+        changes=(
+            Change(step=30, kind="arrive", robot=Robot(id=4, tasks=(second,))),
+            Change(step=20, kind="arrive", robot=Robot(id=4, tasks=(first,))),
+        ),
+    )
     robots = with_arrivals(model, api.robot_models(model))
     assert [rm.robot for rm in robots] == [1, 2, 3, 4]
     late = robots[3]
@@ -173,8 +181,10 @@ def test_a_trace_of_another_warehouse_is_refused():
     """A robot the spec does not know, or a cell outside its grid, is a trace of
     another spec: a usage message, not a picture of robots off the grid."""
     model = case_study()
-    for where, value, message in [("robots", [1, 2, 4], "robot 4 is not in the spec"),
-                                  ("state", [999, 0, 0], "cell 999 of robot 1 is not in the warehouse")]:
+    for where, value, message in [
+        ("robots", [1, 2, 4], "robot 4 is not in the spec"),
+        ("state", [999, 0, 0], "cell 999 of robot 1 is not in the warehouse"),
+    ]:
         trace = _trace(steps=4)
         trace["steps"][2][where] = value
         try:

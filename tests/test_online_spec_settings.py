@@ -62,11 +62,14 @@ def test_spec_grow_gets_past_a_halt():
     assert any(s.get("note", "").startswith("lookahead grown") for s in grown.to_json()["steps"])
 
 
-@pytest.mark.parametrize("line,guard", [
-    ("lookahead 3", "rescue"),                 # the spec says nothing: the host's own default
-    ("lookahead 3 guard off", "off"),          # an explicit guard is kept, even `off`
-    ("lookahead 3 guard filter", "filter"),
-])
+@pytest.mark.parametrize(
+    "line,guard",
+    [
+        ("lookahead 3", "rescue"),  # the spec says nothing: the host's own default
+        ("lookahead 3 guard off", "off"),  # an explicit guard is kept, even `off`
+        ("lookahead 3 guard filter", "filter"),
+    ],
+)
 def test_the_host_uses_the_spec_guard(line, guard):
     m = _case(line)
     assert serve_guard(m.lookahead) == guard

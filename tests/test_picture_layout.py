@@ -88,8 +88,13 @@ def test_grid_text_in_a_browser_stays_in_its_place(grid):
 def _replay_parts(svg: bytes):
     """(viewBox, cell boxes, text elements outside the robots' discs)."""
     root = ET.fromstring(svg)
-    cells = sorted({(float(r.get("x")), float(r.get("y")), float(r.get("x")) + 52, float(r.get("y")) + 52)
-                    for r in root.iter(f"{SVG}rect") if r.get("width") == "52" and r.get("height") == "52"})
+    cells = sorted(
+        {
+            (float(r.get("x")), float(r.get("y")), float(r.get("x")) + 52, float(r.get("y")) + 52)
+            for r in root.iter(f"{SVG}rect")
+            if r.get("width") == "52" and r.get("height") == "52"
+        }
+    )
     discs = {id(t) for g in root.iter(f"{SVG}g") if g.get("class") == "robot" for t in g.iter(f"{SVG}text")}
     texts = [t for t in root.iter(f"{SVG}text") if id(t) not in discs]
     return viewbox(root), cells, texts

@@ -42,8 +42,10 @@ def test_internal_names_are_not_reachable_through_the_package():
 
 def test_import_loads_nothing_of_the_api():
     """``import lookahead_dsl`` alone imports none of the stages or libraries."""
-    code = ("import sys, lookahead_dsl; print(sorted(m for m in sys.modules if m.startswith("
-            "('lookahead_dsl.', 'lark', 'networkx', 'graphviz', 'jinja2', 'importlib.metadata', 'typing'))))")
+    code = (
+        "import sys, lookahead_dsl; print(sorted(m for m in sys.modules if m.startswith("
+        "('lookahead_dsl.', 'lark', 'networkx', 'graphviz', 'jinja2', 'importlib.metadata', 'typing'))))"
+    )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
@@ -51,8 +53,12 @@ def test_import_loads_nothing_of_the_api():
 
 def test_what_the_examples_and_docs_use_is_public():
     used = set()
-    for path in [*ROOT.glob("examples/*.py"), *ROOT.glob("examples/*.ipynb"), *ROOT.glob("docs/*.md"),
-                 ROOT / "README.md"]:
+    for path in [
+        *ROOT.glob("examples/*.py"),
+        *ROOT.glob("examples/*.ipynb"),
+        *ROOT.glob("docs/*.md"),
+        ROOT / "README.md",
+    ]:
         used |= set(re.findall(r"\bla\.([A-Za-z_]\w*)", path.read_text(encoding="utf-8")))
     assert used, "no example uses la."
     assert used - {"__version__", "__all__"} <= set(la.__all__), sorted(used - set(la.__all__))
@@ -61,7 +67,8 @@ def test_what_the_examples_and_docs_use_is_public():
 def test_the_version_is_pyproject_s():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
     assert la.__version__ == project["version"] == version("lookahead-dsl"), (
-        "the installed metadata is stale: pip install -e . again")
+        "the installed metadata is stale: pip install -e . again"
+    )
 
 
 def test_lookahead_version_prints_it():
@@ -74,8 +81,11 @@ DOC = ROOT / "docs" / "python.md"
 
 
 def test_the_names_the_api_page_lists_are_public():
-    rows = [line.split("|")[2] for line in DOC.read_text(encoding="utf-8").splitlines()
-            if line.startswith("| ") and line.count("|") == 4]
+    rows = [
+        line.split("|")[2]
+        for line in DOC.read_text(encoding="utf-8").splitlines()
+        if line.startswith("| ") and line.count("|") == 4
+    ]
     listed = {name for row in map(_outside_brackets, rows) for name in re.findall(r"`(\w+)`", row)}
     assert len(listed) > 40 and listed <= set(la.__all__), sorted(listed - set(la.__all__))
 

@@ -82,8 +82,13 @@ NOT_FILES = {
     "a directory": lambda tmp: tmp,
     "a sparse file over 16 MiB": _sparse,
 }
-WHY = {"/dev/zero": "character device", "/dev/urandom": "character device", "a FIFO": "FIFO",
-       "a directory": "directory", "a sparse file over 16 MiB": "larger than 16 MiB"}
+WHY = {
+    "/dev/zero": "character device",
+    "/dev/urandom": "character device",
+    "a FIFO": "FIFO",
+    "a directory": "directory",
+    "a sparse file over 16 MiB": "larger than 16 MiB",
+}
 
 
 @pytest.mark.parametrize("kind", sorted(NOT_FILES))
@@ -105,8 +110,7 @@ def test_an_ads_file_that_is_no_file_is_refused(kind, tmp_path):
 
 @pytest.mark.parametrize("kind", sorted(NOT_FILES))
 def test_a_trace_that_is_no_file_is_refused(kind, tmp_path):
-    child = lookahead("render", SPEC, "--replay", NOT_FILES[kind](tmp_path), "-o", tmp_path / "r.html",
-                      timeout=120)
+    child = lookahead("render", SPEC, "--replay", NOT_FILES[kind](tmp_path), "-o", tmp_path / "r.html", timeout=120)
     assert child.returncode == 1 and "Traceback" not in child.stderr
     assert UNPOSITIONED.search(child.stderr).group(1) == "E901" and WHY[kind] in child.stderr
     assert child.peak_kib < 150 * MB and not (tmp_path / "r.html").exists()
@@ -169,9 +173,11 @@ def test_a_15_mib_identifier_is_quoted_in_80_characters(tmp_path):
 
 
 def test_a_50_mb_identifier_through_the_api_gives_a_small_diagnostic():
-    code = ("import sys; from lookahead_dsl.semantics import check_text\n"
-            "model, ds = check_text('const X = ' + 'b' * 50_000_000 + '\\n', 'big.des')\n"
-            "print(max(len(d.render()) for d in ds), [d.code for d in ds])\n")
+    code = (
+        "import sys; from lookahead_dsl.semantics import check_text\n"
+        "model, ds = check_text('const X = ' + 'b' * 50_000_000 + '\\n', 'big.des')\n"
+        "print(max(len(d.render()) for d in ds), [d.code for d in ds])\n"
+    )
     child = python(code)
     assert child.returncode == 0, child.stderr[-2000:]
     longest, codes = child.stdout.split(" ", 1)
@@ -299,11 +305,14 @@ def test_the_path_count_follows_the_searches_the_models_make(monkeypatch):
 
     searched: list[tuple[int, int]] = []
     real = free_grid.FreeGrid.shortest_paths
-    monkeypatch.setattr(free_grid.FreeGrid, "shortest_paths",
-                        lambda self, s, t: searched.append((s, t)) or real(self, s, t))
+    monkeypatch.setattr(
+        free_grid.FreeGrid, "shortest_paths", lambda self, s, t: searched.append((s, t)) or real(self, s, t)
+    )
     counted: list[tuple[int, int]] = []
-    monkeypatch.setattr("lookahead_dsl.semantics.work.depths_toward",
-                        lambda grid, s, t: counted.append((s, t)) or depths_toward(grid, s, t))
+    monkeypatch.setattr(
+        "lookahead_dsl.semantics.work.depths_toward",
+        lambda grid, s, t: counted.append((s, t)) or depths_toward(grid, s, t),
+    )
     specs = 0
     for model in random_fleets(seed=11, count=40):
         searched.clear(), counted.clear()
@@ -397,7 +406,7 @@ HOSTILE = {
     "a cell as text": ({(2, "state"): ["<b>", 0, 0]}, "E913"),
     "a boolean for a count": ({(None, "events_fired"): True}, "E913"),
     "a list of lists for the robots": ({(None, "robots"): [[1], [2], [3]]}, "E913"),
-    "a huge event number": ({(4, "enabled"): [10 ** 30]}, "E913"),
+    "a huge event number": ({(4, "enabled"): [10**30]}, "E913"),
     "a robot of another spec": ({(6, "robots"): [1, 2, 7]}, "E914"),
     "an unknown outcome": ({(None, "outcome"): "<svg onload=alert(1)>"}, "E913"),
 }
@@ -417,7 +426,7 @@ def test_a_hostile_trace_is_refused_at_the_bad_field(name, tmp_path):
 
 
 def test_strings_that_are_allowed_reach_the_page_escaped(tmp_path):
-    evil = '</script><script>alert(1)</script><img src=x onerror=alert(2)>\x1b[31m'
+    evil = "</script><script>alert(1)</script><img src=x onerror=alert(2)>\x1b[31m"
     trace = _trace({(None, "outcome"): "blocked", (None, "reason"): evil})
     trace["settings"]["note"] = evil
     trace["steps"][0]["note"] = evil
@@ -443,8 +452,14 @@ def test_a_deeply_nested_trace_is_refused(tmp_path):
 
 
 def test_a_trace_of_more_than_100000_steps_is_refused(tmp_path):
-    step = {"state": [0, 0, 0], "robots": [1, 2, 3], "window_states": [], "supervisor_states": 1,
-            "enabled": [], "fired": None}
+    step = {
+        "state": [0, 0, 0],
+        "robots": [1, 2, 3],
+        "window_states": [],
+        "supervisor_states": 1,
+        "enabled": [],
+        "fired": None,
+    }
     trace = _trace()
     trace["steps"] = [step] * 100_001
     path = tmp_path / "long.json"
@@ -465,7 +480,7 @@ def _write_events(path: Path, records: list[dict]) -> Path:
 
 
 def test_strings_of_an_event_trace_reach_the_page_escaped(tmp_path):
-    evil = '</script><script>alert(1)</script><img src=x onerror=alert(2)>\x1b[31m'
+    evil = "</script><script>alert(1)</script><img src=x onerror=alert(2)>\x1b[31m"
     records = _events(tmp_path)
     records[0]["settings"]["note"] = evil
     records[2]["note"] = evil
@@ -501,22 +516,27 @@ def test_terminal_escapes_in_an_include_path_are_escaped(tmp_path):
 def test_automaton_build_refuses_a_bad_initial_or_marked_state():
     from lookahead_dsl.automata import Automaton, Event
 
-    for kwargs, what in (({"initial": 5}, "initial state 5"), ({"marked": [0, 3]}, "marked state 3"),
-                         ({"initial": -1}, "initial state -1")):
+    for kwargs, what in (
+        ({"initial": 5}, "initial state 5"),
+        ({"marked": [0, 3]}, "marked state 3"),
+        ({"initial": -1}, "initial state -1"),
+    ):
         with pytest.raises(ValueError, match=f"{what}: state out of range"):
             Automaton.build("M", [Event(11, True)], 2, [(0, 11, 1)], **kwargs)
 
 
 def test_a_missing_command_module_fails_loudly():
-    code = ("import sys, importlib\n"
-            "real = importlib.import_module\n"
-            "def fake(name, *a):\n"
-            "    if name == 'lookahead_dsl.cli.run':\n"
-            "        raise ModuleNotFoundError(f'No module named {name!r}', name=name)\n"
-            "    return real(name, *a)\n"
-            "importlib.import_module = fake\n"
-            "from lookahead_dsl.cli import main\n"
-            "sys.exit(main(['check', sys.argv[1]]))\n")
+    code = (
+        "import sys, importlib\n"
+        "real = importlib.import_module\n"
+        "def fake(name, *a):\n"
+        "    if name == 'lookahead_dsl.cli.run':\n"
+        "        raise ModuleNotFoundError(f'No module named {name!r}', name=name)\n"
+        "    return real(name, *a)\n"
+        "importlib.import_module = fake\n"
+        "from lookahead_dsl.cli import main\n"
+        "sys.exit(main(['check', sys.argv[1]]))\n"
+    )
     child = python(code, SPEC)
     assert child.returncode == 1 and "Traceback" not in child.stderr
     assert "the `run` command is missing from this installation" in child.stderr

@@ -29,7 +29,7 @@ POSITIONED = re.compile(r"^\S+:\d+:\d+: error\[(E9\d\d)\]", re.M)
 
 def _expected(case: Path) -> str:
     found = re.search(r'"expect": "(E9\d\d)"', case.read_text(encoding="utf-8", errors="replace"))
-    assert found, f"{case.name} has no \"expect\" field"
+    assert found, f'{case.name} has no "expect" field'
     return found.group(1)
 
 
@@ -46,8 +46,9 @@ def test_trace_case(case: Path, tmp_path, capsys, update_golden, monkeypatch):
 
 
 def test_every_reader_code_has_a_case():
-    raised = {code for reader in READERS
-              for code in re.findall(r'"(E9\d\d)"', reader.read_text(encoding="utf-8"))} - {"E901"}
+    raised = {code for reader in READERS for code in re.findall(r'"(E9\d\d)"', reader.read_text(encoding="utf-8"))} - {
+        "E901"
+    }
     covered = {_expected(c) for c in CASE_FILES}
     assert raised and raised <= covered, f"codes without a case in tests/cases/trace/: {sorted(raised - covered)}"
 

@@ -27,13 +27,14 @@ MAP, SCEN = DATA / "warehouse-10-20-10-2-1.map", DATA / "warehouse-10-20-10-2-1-
 FRAMES = 240  # animation frames the page is watched for
 MAX_PAGE_BYTES = 20 * 1000 * 1000
 
+# The braces are JavaScript's, so the count goes in by replace().
 PROBE = """new Promise(done => { let n = 0, d0 = 0, e0 = 0, a0 = 0;
   function tick() {
     if (n === 0) { d0 = replayStats.drawn; e0 = replayStats.event; a0 = replayStats.animationFrames; }
-    if (++n <= %d) requestAnimationFrame(tick);
+    if (++n <= FRAMES_HERE) requestAnimationFrame(tick);
     else done({drawn: replayStats.drawn - d0, events: replayStats.event - e0,
                pageFrames: replayStats.animationFrames - a0}); }
-  requestAnimationFrame(tick); })""" % FRAMES  # noqa: UP031 - the braces are JavaScript's
+  requestAnimationFrame(tick); })""".replace("FRAMES_HERE", str(FRAMES))
 
 
 @pytest.fixture(scope="module")

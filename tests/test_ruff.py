@@ -14,8 +14,13 @@ CONFIG = ROOT / "pyproject.toml"
 
 
 def _ruff(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "ruff", *args, "--config", str(CONFIG), "--no-cache"],
-                          capture_output=True, text=True, cwd=ROOT, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "ruff", *args, "--config", str(CONFIG), "--no-cache"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
 
 
 def test_ruff_check_finds_nothing():
@@ -32,9 +37,24 @@ def test_the_settings_catch_a_likely_bug(tmp_path):
     require_module("ruff")
     bad = tmp_path / "bad.py"
     bad.write_text("import os\n\n\ndef f(x=[]):\n    return x\n", encoding="utf-8")
-    done = subprocess.run([sys.executable, "-m", "ruff", "check", "--config", str(CONFIG), "--no-cache",
-                           "--output-format", "concise", str(bad)],
-                          capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ruff",
+            "check",
+            "--config",
+            str(CONFIG),
+            "--no-cache",
+            "--output-format",
+            "concise",
+            str(bad),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+    )
     assert done.returncode == 1 and "B006" in done.stdout and "F401" in done.stdout, done.stdout
 
 
@@ -42,7 +62,7 @@ def test_the_settings_catch_a_likely_bug(tmp_path):
 # merged (formatting first would conflict with each of them): `.ci/format`
 # sorts the imports, runs the formatter and sets FORMATTED; until then the
 # check below is expected to fail (and must: strict).
-FORMATTED = False
+FORMATTED = True
 
 
 @pytest.mark.xfail(not FORMATTED, strict=True, reason="the code base is formatted by .ci/format in one commit")
@@ -50,5 +70,4 @@ def test_the_code_is_formatted():
     require_module("ruff")
     imports = _ruff("check", "--select", "I", "--output-format", "concise")
     layout = _ruff("format", "--check")
-    assert imports.returncode == 0 and layout.returncode == 0, (
-        imports.stdout + layout.stdout + "\nrun .ci/format")
+    assert imports.returncode == 0 and layout.returncode == 0, imports.stdout + layout.stdout + "\nrun .ci/format"

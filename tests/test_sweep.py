@@ -57,8 +57,16 @@ def test_the_issues_sweep_gives_30_rows_in_plan_order(local):
     keys = [(r["lookahead"], int(r["seed"])) for r in local]
     assert keys == [(n, s) for n in "234" for s in range(10)]
     for r in local:
-        assert (r["spec"], r["robots"], r["attitude"], r["reading"], r["choice"], r["guard"], r["grow"],
-                r["decompose"]) == (SPEC, "3", "optimistic", "window", "random", "off", "0", "off")
+        assert (
+            r["spec"],
+            r["robots"],
+            r["attitude"],
+            r["reading"],
+            r["choice"],
+            r["guard"],
+            r["grow"],
+            r["decompose"],
+        ) == (SPEC, "3", "optimistic", "window", "random", "off", "0", "off")
         assert r["outcome"] in ("delivered", "blocked")
         assert float(r["decision_ms_p50"]) <= float(r["decision_ms_p99"]) <= float(r["decision_ms_max"])
 
@@ -142,11 +150,18 @@ def test_a_folder_of_other_arguments_is_refused(local, tmp_path):
     out = tmp_path / "out"
     _sweep(SPEC, "--lookahead", "3", "--seeds", "2", "-o", str(out))
     before = (out / "results.csv").read_bytes()
-    done = subprocess.run(sweep_argv(SPEC, "--lookahead", "3,4", "--guard", "rescue", "--seeds", "2",
-                                     "-o", str(out)), cwd=ROOT, capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        sweep_argv(SPEC, "--lookahead", "3,4", "--guard", "rescue", "--seeds", "2", "-o", str(out)),
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert done.returncode == 2
-    assert "holds a sweep with other arguments: --lookahead: 3 before, 3,4 now; " \
-           "--guard: (not given) before, rescue now" in done.stderr
+    assert (
+        "holds a sweep with other arguments: --lookahead: 3 before, 3,4 now; "
+        "--guard: (not given) before, rescue now" in done.stderr
+    )
     assert "Traceback" not in done.stderr
     assert (out / "results.csv").read_bytes() == before
     assert len(_rows(out)) == 2 and [r["seed"] for r in _rows(out)] == ["0", "1"]
@@ -155,8 +170,13 @@ def test_a_folder_of_other_arguments_is_refused(local, tmp_path):
 def test_a_scheduler_that_does_not_answer_is_said(tmp_path):
     from dask_support import free_port
 
-    done = subprocess.run(sweep_argv(SPEC, "--scheduler", f"tcp://127.0.0.1:{free_port()}", "-o",
-                                     str(tmp_path / "out")), cwd=ROOT, capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        sweep_argv(SPEC, "--scheduler", f"tcp://127.0.0.1:{free_port()}", "-o", str(tmp_path / "out")),
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert done.returncode == 1
     assert "no Dask scheduler answers at tcp://127.0.0.1:" in done.stderr and "help: start one" in done.stderr
     assert "Traceback" not in done.stderr

@@ -32,7 +32,10 @@ def _occupancy(run, sched, outside):
     """(cell, robot, from, to) for every stay of a robot on a grid cell, its moves in and
     out included; 'to' is None while it is still there."""
     stays, where = [], {}
-    for (a, b, r), end, in zip(moves(run), sched.ends):
+    for (
+        (a, b, r),
+        end,
+    ) in zip(moves(run), sched.ends):
         grid = a not in outside and b not in outside
         begin = end - 1 if grid else end
         if r in where:
@@ -55,7 +58,7 @@ def test_the_schedule_never_puts_two_robots_in_one_cell(choice, seed):
     assert len(sched.ends) == run.events_fired
     stays = _occupancy(run, sched, out)
     for i, (c, r, a, b) in enumerate(stays):
-        for c2, r2, a2, b2 in stays[i + 1:]:
+        for c2, r2, a2, b2 in stays[i + 1 :]:
             if c == c2 and r != r2:
                 assert b is not None and b2 is not None
                 assert b <= a2 or b2 <= a, (c, r, a, b, r2, a2, b2)
@@ -91,9 +94,16 @@ def test_runs_are_every_combination_in_column_order():
     assert jobs[0].key == (SPEC, "3", "2", "optimistic", "window", "smallest", "off", "0", "on", "0")
     assert jobs[1].key[-1] == "1" and jobs[2].key[-2] == "off" and jobs[4].key[6] == "rescue"
     assert jobs[8].key[2] == "3"
-    assert dict(jobs[3].settings) == {"n": 2, "attitude": "optimistic", "reading": "window",
-                                      "choice": "smallest", "guard": "off", "grow": 0,
-                                      "decompose": False, "seed": 1}
+    assert dict(jobs[3].settings) == {
+        "n": 2,
+        "attitude": "optimistic",
+        "reading": "window",
+        "choice": "smallest",
+        "guard": "off",
+        "grow": 0,
+        "decompose": False,
+        "seed": 1,
+    }
     assert len({j.key for j in jobs}) == len({j.name for j in jobs}) == 16
 
 
@@ -101,8 +111,11 @@ def test_robots_keeps_the_first_robots_and_slack_makes_variants():
     args = SweepArgs(specs=(str(ROOT / "specs" / "paper_remark2.des"),), robots=(2, 4), slack=(0, 2))
     sources = load_sources(args)
     assert [(s.spec.rsplit("/", 1)[1], s.robots) for s in sources] == [
-        ("paper_remark2.des shortest", 2), ("paper_remark2.des shortest", 4),
-        ("paper_remark2.des slack 2", 2), ("paper_remark2.des slack 2", 4)]
+        ("paper_remark2.des shortest", 2),
+        ("paper_remark2.des shortest", 4),
+        ("paper_remark2.des slack 2", 2),
+        ("paper_remark2.des slack 2", 4),
+    ]
     assert [r.id for r in sources[0].model.robots] == [1, 2]
     assert sources[2].model.lookahead.path == "slack" and sources[2].model.lookahead.slack == 2
     assert sources[0].digest != sources[2].digest
@@ -131,8 +144,10 @@ def test_robots_keeps_the_first_agents_of_an_imported_map(tmp_path):
     tasks; alone on their routes here, each takes its scenario's optimal length (4-connected
     shortest path), so the lower bound is the longest and the sum of costs adds them."""
     spec = tmp_path / "crop.des"
-    assert cli.main(["import", "movingai", str(MAP), str(SCEN), "--robots", "4", "--crop", "20,10,70,30",
-                     "-o", str(spec)]) == 0
+    assert (
+        cli.main(["import", "movingai", str(MAP), str(SCEN), "--robots", "4", "--crop", "20,10,70,30", "-o", str(spec)])
+        == 0
+    )
     full = api.load(str(spec))
     optimal = _optimal_inside(20, 10, 70, 30)[:4]
     assert optimal == [10, 54, 31, 14]
@@ -140,7 +155,7 @@ def test_robots_keeps_the_first_agents_of_an_imported_map(tmp_path):
     sources = load_sources(args)
     assert [s.robots for s in sources] == [2, 3]
     for s in sources:
-        assert s.model.robots == full.robots[:s.robots]
+        assert s.model.robots == full.robots[: s.robots]
     rows = [execute(sources[j.source].model, sources[j.source].digest, j) for j in runs(args, sources)]
     for row, n in zip(rows, (2, 3)):
         assert (row["robots"], row["outcome"]) == (str(n), "delivered")
@@ -166,8 +181,12 @@ def test_instances_are_the_seeded_generator_s():
 def test_differences_name_each_argument():
     a = SweepArgs(specs=("a.des",), lookahead=(2, 3), decompose=(True,), seeds=10, models=("x",))
     b = replace(a, lookahead=None, decompose=(True, False), seeds=20, models=("y",))
-    assert differences(a, b) == ["--lookahead: 2,3 before, (not given) now", "--decompose: on before, on,off now",
-                                 "--seeds: 10 before, 20 now", "the specs' contents (a spec or an include changed)"]
+    assert differences(a, b) == [
+        "--lookahead: 2,3 before, (not given) now",
+        "--decompose: on before, on,off now",
+        "--seeds: 10 before, 20 now",
+        "the specs' contents (a spec or an include changed)",
+    ]
     assert differences(a, a) == []
     assert SweepArgs.from_json(a.to_json()) == a
 
@@ -239,8 +258,11 @@ def test_plots_are_the_same_bytes_for_the_same_rows(rows, tmp_path):
     b.mkdir()
     first = write_plots(rows, {}, a)
     second = write_plots(list(rows), {}, b)
-    assert [p.name for p in first] == [p.name for p in second] == [
-        f"{n}.{f}" for n in ("delivered_rate", "decision_time", "makespan") for f in ("png", "svg")]
+    assert (
+        [p.name for p in first]
+        == [p.name for p in second]
+        == [f"{n}.{f}" for n in ("delivered_rate", "decision_time", "makespan") for f in ("png", "svg")]
+    )
     for p, q in zip(first, second):
         assert p.read_bytes() == q.read_bytes(), p.name
     svg = (a / "makespan.svg").read_text()
@@ -254,19 +276,22 @@ def test_plots_are_the_same_bytes_for_the_same_rows(rows, tmp_path):
 # -- the command line ----------------------------------------------------------------
 
 
-@pytest.mark.parametrize("argv,message", [
-    ([SPEC, "--reading", "window,sideways"], "invalid choice: 'sideways' (choose from window, horizon)"),
-    ([SPEC, "--decompose", "yes"], "invalid choice: 'yes' (choose from on, off)"),
-    ([SPEC, "--lookahead", "0"], "the lookahead must be at least 1"),
-    ([SPEC, "--lookahead", "2,,3"], "an empty entry"),
-    ([], "give a SPEC or --instances K"),
-    ([SPEC, "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--workers is for the local cluster"),
-    ([SPEC, "--robots", "4"], "fewer than --robots 4"),
-    ([str(ROOT / "specs" / "small_factory.des")], "has no warehouse with robots"),
-    (["--instances", "3", "--grid", "2x9", "--robots", "3"], "not ROWSxCOLS"),
-    ([SPEC, "--scheduler", "127.0.0.1"], "not tcp://HOST:PORT: '127.0.0.1'"),
-    ([SPEC, "--scheduler", "tcp://127.0.0.1:99999"], "not tcp://HOST:PORT"),
-])
+@pytest.mark.parametrize(
+    "argv,message",
+    [
+        ([SPEC, "--reading", "window,sideways"], "invalid choice: 'sideways' (choose from window, horizon)"),
+        ([SPEC, "--decompose", "yes"], "invalid choice: 'yes' (choose from on, off)"),
+        ([SPEC, "--lookahead", "0"], "the lookahead must be at least 1"),
+        ([SPEC, "--lookahead", "2,,3"], "an empty entry"),
+        ([], "give a SPEC or --instances K"),
+        ([SPEC, "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--workers is for the local cluster"),
+        ([SPEC, "--robots", "4"], "fewer than --robots 4"),
+        ([str(ROOT / "specs" / "small_factory.des")], "has no warehouse with robots"),
+        (["--instances", "3", "--grid", "2x9", "--robots", "3"], "not ROWSxCOLS"),
+        ([SPEC, "--scheduler", "127.0.0.1"], "not tcp://HOST:PORT: '127.0.0.1'"),
+        ([SPEC, "--scheduler", "tcp://127.0.0.1:99999"], "not tcp://HOST:PORT"),
+    ],
+)
 def test_bad_usage_says_why(argv, message, tmp_path, capsys):
     assert _status(["sweep", *argv, "-o", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
@@ -305,9 +330,20 @@ def test_a_varied_setting_gets_lines_of_its_own(tmp_path):
     for grow, delivered in (("0", 1), ("6", 3)):
         for seed in range(4):
             row = dict.fromkeys(COLUMNS, "")
-            row.update(spec="s.des", robots="3", lookahead="3", attitude="optimistic", reading="window",
-                       choice="random", guard="off", grow=grow, decompose="off", seed=str(seed),
-                       outcome="delivered" if seed < delivered else "blocked", makespan_lower_bound="19")
+            row.update(
+                spec="s.des",
+                robots="3",
+                lookahead="3",
+                attitude="optimistic",
+                reading="window",
+                choice="random",
+                guard="off",
+                grow=grow,
+                decompose="off",
+                seed=str(seed),
+                outcome="delivered" if seed < delivered else "blocked",
+                makespan_lower_bound="19",
+            )
             rows.append(row)
     write_plots(rows, {}, tmp_path)
     svg = (tmp_path / "delivered_rate.svg").read_text()

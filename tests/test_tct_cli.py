@@ -16,8 +16,12 @@ from lookahead_dsl.formats.ads import read_ads, write_ads
 def factory(tmp_path_factory):
     folder = tmp_path_factory.mktemp("sf")
     sf = small_factory()
-    for g in (sf["MACH1"], sf["MACH2"], tct_automaton("BUF", 2, [(0, 10, 1), (1, 21, 0)], [0]),
-              tct_automaton("BR", 2, [(0, 22, 1), (1, 23, 0), (0, 13, 0)], [0])):
+    for g in (
+        sf["MACH1"],
+        sf["MACH2"],
+        tct_automaton("BUF", 2, [(0, 10, 1), (1, 21, 0)], [0]),
+        tct_automaton("BR", 2, [(0, 22, 1), (1, 23, 0), (0, 13, 0)], [0]),
+    ):
         write_ads(g, folder / f"{g.name}.ADS", state_map=False)
     return folder
 
@@ -32,7 +36,9 @@ def ok(*args, cwd):
 def test_small_factory_session(factory):
     sf = small_factory()
     assert ok("sync", "FACT.ADS", "MACH1.ADS", "MACH2.ADS", cwd=factory) == "FACT (9,24)\n"
-    assert ok("selfloop", "BUFSPEC.ADS", "BUF.ADS", "11", "12", "13", "20", "22", "23", cwd=factory) == "BUFSPEC (2,14)\n"
+    assert (
+        ok("selfloop", "BUFSPEC.ADS", "BUF.ADS", "11", "12", "13", "20", "22", "23", cwd=factory) == "BUFSPEC (2,14)\n"
+    )
     assert ok("selfloop", "BRSPEC.ADS", "BR.ADS", "10", "11", "12", "20", "21", cwd=factory) == "BRSPEC (2,13)\n"
     assert ok("meet", "SPEC.ADS", "BUFSPEC.ADS", "BRSPEC.ADS", cwd=factory) == "SPEC (4,22)\n"
     assert ok("supcon", "SUPER.ADS", "FACT.ADS", "SPEC.ADS", cwd=factory) == "SUPER (12,24)\n"
@@ -43,8 +49,9 @@ def test_small_factory_session(factory):
     ok("condat", "SUPDAT.TXT", "FACT.ADS", "SUPER.ADS", cwd=factory)
     text = (factory / "SUPDAT.TXT").read_text()
     assert "SUPER is CONTROLLABLE" in text
-    data = {int(l.split(":")[0]): [int(x) for x in l.split(":")[1].split()]
-            for l in text.splitlines() if l[:1].isdigit()}
+    data = {
+        int(l.split(":")[0]): [int(x) for x in l.split(":")[1].split()] for l in text.splitlines() if l[:1].isdigit()
+    }
     assert data == condat(read_ads(factory / "FACT.ADS"), sup)
     assert ok("trim", "T.ADS", "SUPER.ADS", cwd=factory) == "T (12,24)\n"
 
@@ -52,7 +59,12 @@ def test_small_factory_session(factory):
 def test_info_json(factory):
     info = json.loads(ok("info", "MACH1.ADS", "--json", cwd=factory))
     assert {k: info[k] for k in ("name", "states", "transitions", "marked", "events")} == {
-        "name": "MACH1", "states": 3, "transitions": 4, "marked": 1, "events": [10, 11, 12, 13]}
+        "name": "MACH1",
+        "states": 3,
+        "transitions": 4,
+        "marked": 1,
+        "events": [10, 11, 12, 13],
+    }
     assert "MACH1: 3 states, 4 transitions, 1 marked" in ok("info", "MACH1.ADS", cwd=factory)
 
 

@@ -52,6 +52,7 @@ def test_the_run_json_and_the_event_trace_read_to_one_trace(runs, name):
     model = api.load(str(SPEC if name == "paper" else CHANGES))
     from_json = parse_trace(json.dumps(run.to_json(timing=False)), "run.json", model)
     from_events = parse_trace(trace_text(run.to_trace(timing=False)), "run.jsonl", model)
+
     # The run JSON names no robot per event: the reader finds it where one cell changed.
     def unmoved(events):
         return [replace(e, robot=None, source=None, target=None) for e in events]

@@ -57,9 +57,7 @@ def test_supervisor_is_controllable_and_nonblocking(compiled):
     assert all(len(g) == len(set(g)) for g in grid)
 
 
-@pytest.mark.parametrize(
-    "cells,sizes", [((7, 4, 1), [7, 4, 7]), ((22, 27, 26), [4, 8, 4])]
-)
+@pytest.mark.parametrize("cells,sizes", [((7, 4, 1), [7, 4, 7]), ((22, 27, 26), [4, 8, 4])])
 def test_paper_truncations(cells, sizes):
     robots = robot_models(case_study())
     got = [truncate(rm.automaton, rm.state_of(c), 3).automaton.num_states for rm, c in zip(robots, cells)]

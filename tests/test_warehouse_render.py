@@ -18,11 +18,7 @@ SVG = "{http://www.w3.org/2000/svg}"
 
 def _nodes(svg: bytes) -> dict[str, ET.Element]:
     root = ET.fromstring(svg)
-    return {
-        g.find(f"{SVG}title").text: g
-        for g in root.iter(f"{SVG}g")
-        if g.get("class") == "node"
-    }
+    return {g.find(f"{SVG}title").text: g for g in root.iter(f"{SVG}g") if g.get("class") == "node"}
 
 
 def _texts(element: ET.Element) -> list[str]:
@@ -166,5 +162,6 @@ def test_layout_top_bottom(factory):
     _, _, tb = _drawn(render_automaton(sup, "svg", layout="top-bottom"))
     assert min(lr, key=lambda s: lr[s][0]) == "0"  # the initial state leftmost
     assert min(tb, key=lambda s: tb[s][1]) == "0"  # the initial state on top
-    assert max(x for x, _ in tb.values()) - min(x for x, _ in tb.values()) < \
-        max(x for x, _ in lr.values()) - min(x for x, _ in lr.values())
+    assert max(x for x, _ in tb.values()) - min(x for x, _ in tb.values()) < max(x for x, _ in lr.values()) - min(
+        x for x, _ in lr.values()
+    )

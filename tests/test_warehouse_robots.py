@@ -126,8 +126,7 @@ def test_slack_models_are_acyclic_and_grow():
 
 def _two_task_model():
     base = case_study()
-    return Model("two.des", warehouse=base.warehouse,
-                 robots=(Robot(1, (Task(7, 32, 70), Task(4, 18, 64))),))
+    return Model("two.des", warehouse=base.warehouse, robots=(Robot(1, (Task(7, 32, 70), Task(4, 18, 64))),))
 
 
 def test_tasks_in_sequence():
@@ -238,8 +237,9 @@ def test_resume_keeps_the_later_tasks():
 @pytest.mark.parametrize("path", ["shortest", "slack"])
 def test_a_task_may_start_at_the_last_goal(path):
     base = case_study(path=path, slack=2)
-    model = Model("x", warehouse=base.warehouse, lookahead=base.lookahead,
-                  robots=(Robot(2, (Task(4, 18, 64), Task(64, 55, 61))),))
+    model = Model(
+        "x", warehouse=base.warehouse, lookahead=base.lookahead, robots=(Robot(2, (Task(4, 18, 64), Task(64, 55, 61))),)
+    )
     rm = robot_models(model)[0]
     assert rm.cells.count(64) >= 2 and rm.cells[-1] == 71
     assert _paths(rm, 0, rm.delivery)
@@ -253,8 +253,9 @@ def test_slack_one_equals_shortest_when_the_first_move_goes_north():
     base = case_study()
     robots = (Robot(1, (Task(70, 59, 68),)),)
     shortest = robot_models(Model("x", warehouse=base.warehouse, robots=robots))[0]
-    slack = robot_models(Model("x", warehouse=base.warehouse, robots=robots,
-                               lookahead=case_study(path="slack", slack=1).lookahead))[0]
+    slack = robot_models(
+        Model("x", warehouse=base.warehouse, robots=robots, lookahead=case_study(path="slack", slack=1).lookahead)
+    )[0]
     assert shortest.cells[shortest.automaton.delta[0][15]] == 70
     assert _paths(slack, 0, slack.delivery) == _paths(shortest, 0, shortest.delivery)
     assert all(p[:3] == (0, 70, 60) for p in _paths(slack, 0, slack.delivery))

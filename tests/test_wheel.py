@@ -27,8 +27,14 @@ SPEC = ROOT / "specs" / "paper_case_study.des"
 
 
 def _pip(*args: str, cwd: Path) -> None:
-    done = subprocess.run([sys.executable, "-m", "pip", *args], cwd=cwd, capture_output=True,
-                          text=True, timeout=180, env=dict(os.environ, PIP_DISABLE_PIP_VERSION_CHECK="1"))
+    done = subprocess.run(
+        [sys.executable, "-m", "pip", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=180,
+        env=dict(os.environ, PIP_DISABLE_PIP_VERSION_CHECK="1"),
+    )
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
 
 
@@ -72,18 +78,29 @@ def test_the_installed_wheel_checks_a_spec_outside_the_repo(wheel, tmp_path):
     shutil.copy(SPEC, work / SPEC.name)
     env = dict(os.environ, PYTHONPATH=str(site))
     where = subprocess.run(
-        [sys.executable, "-c", "import lookahead_dsl.syntax.grammar as g, importlib.resources as r; "
-         "print(g.__file__); print(r.files('lookahead_dsl.grammar').joinpath('des.lark'))"],
-        cwd=work, env=env, capture_output=True, text=True, timeout=60)
+        [
+            sys.executable,
+            "-c",
+            "import lookahead_dsl.syntax.grammar as g, importlib.resources as r; "
+            "print(g.__file__); print(r.files('lookahead_dsl.grammar').joinpath('des.lark'))",
+        ],
+        cwd=work,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     module, grammar = where.stdout.split()
     assert Path(module).is_relative_to(site) and Path(grammar).is_relative_to(site), where.stdout
     script = site / "bin" / "lookahead"
     command = [str(script)] if script.exists() else [sys.executable, "-m", "lookahead_dsl"]
-    check = subprocess.run([*command, "check", SPEC.name], cwd=work, env=env,
-                           capture_output=True, text=True, timeout=60)
+    check = subprocess.run(
+        [*command, "check", SPEC.name], cwd=work, env=env, capture_output=True, text=True, timeout=60
+    )
     assert check.returncode == 0, check.stderr
     assert check.stdout.startswith(f"{SPEC.name}: ok (3 robots, 7x10 grid")
-    firmware = subprocess.run([*command, "firmware", SPEC.name, "-o", "fw"], cwd=work, env=env,
-                              capture_output=True, text=True, timeout=60)
+    firmware = subprocess.run(
+        [*command, "firmware", SPEC.name, "-o", "fw"], cwd=work, env=env, capture_output=True, text=True, timeout=60
+    )
     assert firmware.returncode == 0, firmware.stderr
     assert (work / "fw" / "robot3" / "main.py").read_text(encoding="utf-8").startswith("#!")

@@ -62,9 +62,7 @@ class Automaton:
     ) -> None:
         self.name = name
         self.events = dict(events)
-        self.delta: tuple[dict[int, int], ...] = tuple(
-            d if type(d) is dict else dict(d) for d in delta
-        )
+        self.delta: tuple[dict[int, int], ...] = tuple(d if type(d) is dict else dict(d) for d in delta)
         self.initial = initial
         self.marked = frozenset(marked)
         self.state_labels = tuple(state_labels) if state_labels is not None else None
@@ -107,9 +105,7 @@ class Automaton:
                 raise ValueError(f"transition ({src}, {label}, {dst}): state out of range")
             old = delta[src].get(label)
             if old is not None and old != dst:
-                raise ValueError(
-                    f"nondeterministic: state {src} has event {label} to {old} and {dst}"
-                )
+                raise ValueError(f"nondeterministic: state {src} has event {label} to {old} and {dst}")
             delta[src][label] = dst
         return cls(name, evs, delta, initial if num_states else None, marked, state_labels)
 

@@ -104,7 +104,7 @@ class _Partition:
             self.loc[s] = i
 
     def members(self, b: int) -> list[int]:
-        return self.elems[self.first[b]:self.end[b]]
+        return self.elems[self.first[b] : self.end[b]]
 
     def split_by(self, sources: list[int]) -> list[int]:
         """Split every block into its members in ``sources`` and the rest;

@@ -32,8 +32,9 @@ from .projection import project
 from .structure import complement, selfloop, trim
 
 
-def supnorm(spec: Automaton, plant: Automaton, null: Iterable[int], name: str = "",
-            budget: int | None = None) -> Automaton:
+def supnorm(
+    spec: Automaton, plant: Automaton, null: Iterable[int], name: str = "", budget: int | None = None
+) -> Automaton:
     """TCT ``supnorm`` (see the module docstring); the alphabet is the
     union of both.  Raises :class:`~.product.BudgetExceeded` above
     ``budget`` states in a product or the projection."""

@@ -53,8 +53,9 @@ def observer_violation(g: Automaton, image: Iterable[int]) -> tuple[frozenset[in
     return None
 
 
-def _marked_future_classes(g: Automaton, subsets: Sequence[frozenset[int]],
-                           delta: Sequence[Mapping[int, int]]) -> list[int]:
+def _marked_future_classes(
+    g: Automaton, subsets: Sequence[frozenset[int]], delta: Sequence[Mapping[int, int]]
+) -> list[int]:
     """Per subset, a class number shared exactly by the subsets with the
     same marked future (-1: none at all)."""
     marked = [i for i, subset in enumerate(subsets) if not g.marked.isdisjoint(subset)]

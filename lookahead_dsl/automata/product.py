@@ -66,8 +66,9 @@ def _clash(label: int, g: Automaton) -> ValueError:
     return ValueError(f"event {label} is controllable in one automaton and not in {g.name or 'another'}")
 
 
-def sync(*automata: Automaton, name: str = "", budget: int | None = None,
-         progress: Progress | None = None) -> Automaton:
+def sync(
+    *automata: Automaton, name: str = "", budget: int | None = None, progress: Progress | None = None
+) -> Automaton:
     """Synchronous product (TCT ``sync``): shared events synchronise.
 
     Only the part reachable from the initial state is built.  The alphabet
@@ -81,8 +82,9 @@ def sync(*automata: Automaton, name: str = "", budget: int | None = None,
     return _product(automata, owners, events, name, budget, progress)
 
 
-def meet(*automata: Automaton, name: str = "", budget: int | None = None,
-         progress: Progress | None = None) -> Automaton:
+def meet(
+    *automata: Automaton, name: str = "", budget: int | None = None, progress: Progress | None = None
+) -> Automaton:
     """TCT ``meet``: every event must be enabled in every component.
 
     The language is the intersection of the components' languages; the
@@ -107,8 +109,9 @@ def product_size(*automata: Automaton, shared_only: bool = True, limit: int) -> 
         return 0
     events = union_events(automata)
     everyone = list(range(len(automata)))
-    owners = {label: [c for c, g in enumerate(automata) if label in g.events] if shared_only else everyone
-              for label in events}
+    owners = {
+        label: [c for c, g in enumerate(automata) if label in g.events] if shared_only else everyone for label in events
+    }
     strides = _strides(automata)
     moves = [_moves(g, c, owners, strides) for c, g in enumerate(automata)]
     deltas = [g.delta for g in automata]
@@ -157,8 +160,13 @@ def _product(
     return Automaton(name, events, delta, 0, marked, labels)
 
 
-def _explore(automata: Sequence[Automaton], moves: Sequence[MoveTable], strides: list[int], limit: int,
-             progress: Progress | None = None) -> tuple[list[tuple[int, ...]], list[dict[int, int]]]:
+def _explore(
+    automata: Sequence[Automaton],
+    moves: Sequence[MoveTable],
+    strides: list[int],
+    limit: int,
+    progress: Progress | None = None,
+) -> tuple[list[tuple[int, ...]], list[dict[int, int]]]:
     """Breadth-first exploration, events in label order at each state (TCT's
     numbering); returns the state tuples and the delta."""
     deltas = [g.delta for g in automata]
@@ -220,8 +228,9 @@ def _leaders_in_label_order(moves: Sequence[MoveTable]) -> bool:
     return True
 
 
-def _next_code(deltas: Sequence[Delta], t: Sequence[int], moved_alone: int, label: int,
-               partners: Partners) -> int | None:
+def _next_code(
+    deltas: Sequence[Delta], t: Sequence[int], moved_alone: int, label: int, partners: Partners
+) -> int | None:
     """The code after an event given the code when its leader alone moves
     (None when a partner blocks it)."""
     if not partners:
@@ -230,8 +239,9 @@ def _next_code(deltas: Sequence[Delta], t: Sequence[int], moved_alone: int, labe
     return None if moved is None else moved_alone + sum((d - t[o]) * stride for o, d, stride in moved)
 
 
-def _partners(deltas: Sequence[Delta], t: Sequence[int], label: int,
-              partners: Partners) -> list[tuple[int, int, int]] | None:
+def _partners(
+    deltas: Sequence[Delta], t: Sequence[int], label: int, partners: Partners
+) -> list[tuple[int, int, int]] | None:
     """The partners' targets on a shared event, or None if one blocks it."""
     moved = []
     for o, stride in partners:

@@ -46,8 +46,9 @@ def observer_automaton(g: Automaton, erased: set[int], events: dict, budget: int
     return Automaton(g.name, events, delta, 0, marked)
 
 
-def _subsets(g: Automaton, erased: set[int], closure: _NullClosure, starts: list[frozenset[int]],
-             budget: int | None = None) -> tuple[list[frozenset[int]], list[dict[int, int]]]:
+def _subsets(
+    g: Automaton, erased: set[int], closure: _NullClosure, starts: list[frozenset[int]], budget: int | None = None
+) -> tuple[list[frozenset[int]], list[dict[int, int]]]:
     """The subsets reachable from ``starts`` (numbered first, in order) by
     the events not erased, breadth-first, and their transitions."""
     index: dict[frozenset[int], int] = {}

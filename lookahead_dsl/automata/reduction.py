@@ -31,8 +31,9 @@ from .automaton import Automaton
 from .synthesis import _pairs, condat
 
 
-def supreduce(plant: Automaton, sup: Automaton, control: Mapping[int, Sequence[int]] | None = None,
-              name: str = "") -> Automaton:
+def supreduce(
+    plant: Automaton, sup: Automaton, control: Mapping[int, Sequence[int]] | None = None, name: str = ""
+) -> Automaton:
     """TCT ``supreduce``: a reduced supervisor for ``sup`` w.r.t. ``plant``
     from the control data ``control`` (``condat(plant, sup)`` when not
     given); states numbered breadth-first, the alphabet is ``sup``'s."""

@@ -182,8 +182,11 @@ def parity_renumbering(g: Automaton) -> dict[int, int]:
     >>> parity_renumbering(g)
     {10: 11, 20001: 13}
     """
-    wrong = [label for label, ev in sorted(g.events.items())
-             if (label % 2 == 1) != ev.controllable or not 0 <= label <= MAX_TCT_LABEL]
+    wrong = [
+        label
+        for label, ev in sorted(g.events.items())
+        if (label % 2 == 1) != ev.controllable or not 0 <= label <= MAX_TCT_LABEL
+    ]
     used = set(g.events)
     mapping: dict[int, int] = {}
     top = max((label for label in used if label <= MAX_TCT_LABEL), default=-1)

@@ -29,8 +29,9 @@ from .automaton import Automaton, Event
 from .product import PROGRESS_EVERY, BudgetExceeded, Progress
 
 
-def supcon(plant: Automaton, spec: Automaton, name: str = "", budget: int | None = None,
-           progress: Progress | None = None) -> Automaton:
+def supcon(
+    plant: Automaton, spec: Automaton, name: str = "", budget: int | None = None, progress: Progress | None = None
+) -> Automaton:
     """TCT ``supcon``: the trim supervisor of the supremal controllable
     nonblocking sublanguage of L_m(spec) ∩ L_m(plant) w.r.t. ``plant``.
 
@@ -76,8 +77,9 @@ def _supervisor_events(plant: Automaton, spec: Automaton) -> dict[int, Event]:
     return events
 
 
-def _meet_graph(plant: Automaton, spec: Automaton, budget: int | None, progress: Progress = _silent) -> tuple[
-        list[int], list[dict[int, int]], bytearray, list[list[int]], list[list[int]]]:
+def _meet_graph(
+    plant: Automaton, spec: Automaton, budget: int | None, progress: Progress = _silent
+) -> tuple[list[int], list[dict[int, int]], bytearray, list[list[int]], list[list[int]]]:
     """Reachable meet of plant and spec as flat lists: ``codes[i]`` = x*ny+y,
     ``succ[i]`` = {label: j}, ``bad`` flags, predecessor lists (``upred``
     over uncontrollable transitions only, ``pred`` over all)."""
@@ -152,8 +154,15 @@ def _fixpoint(bad: bytearray, upred: list[list[int]], pred: list[list[int]], mar
             bad[i] = 1
 
 
-def _extract(plant: Automaton, spec: Automaton, codes: list[int], succ: list[dict[int, int]], bad: bytearray,
-             events: Mapping[int, Event], name: str) -> Automaton:
+def _extract(
+    plant: Automaton,
+    spec: Automaton,
+    codes: list[int],
+    succ: list[dict[int, int]],
+    bad: bytearray,
+    events: Mapping[int, Event],
+    name: str,
+) -> Automaton:
     if bad[0]:
         return Automaton.empty(name, events)
     seen = bytearray(len(bad))  # good states reachable through good states

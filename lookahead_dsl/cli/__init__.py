@@ -25,8 +25,7 @@ class MissingCommand(ImportError):
     out loud rather than leaving the command out of ``--help``."""
 
     def __init__(self, name: str, cause: ModuleNotFoundError) -> None:
-        super().__init__(f"the `{name}` command is missing from this installation ({cause}): "
-                         "reinstall lookahead-dsl")
+        super().__init__(f"the `{name}` command is missing from this installation ({cause}): reinstall lookahead-dsl")
         self.command = name
 
 
@@ -57,8 +56,13 @@ class _Version(argparse.Action):
     def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any) -> None:
         super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
 
-    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
-                 values: object, option_string: str | None = None) -> None:
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: object,
+        option_string: str | None = None,
+    ) -> None:
         from .. import __version__
 
         print(f"lookahead {__version__}")

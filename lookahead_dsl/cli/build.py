@@ -75,8 +75,9 @@ def _write(fmt: str, g: Automaton, path: Path) -> list:
     return []
 
 
-def build_automata(model: Model, budget: int,
-                   bar: ProgressBar | None = None) -> tuple[dict[str, Automaton], list[Diagnostic]]:
+def build_automata(
+    model: Model, budget: int, bar: ProgressBar | None = None
+) -> tuple[dict[str, Automaton], list[Diagnostic]]:
     """``(automata, warnings)``: every automaton to write, by file name.
 
     Warehouse automata are relabelled with their cells (a cell per robot

@@ -22,11 +22,15 @@ def register(subparsers: _output.Subparsers) -> None:
     p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write into")
     p.add_argument("--transport", choices=TRANSPORTS, help="how the robots reach the host")
-    p.add_argument("--host", type=_host, metavar="H",
-                   help="host address (IP or name; for bluetooth the adapter's address, six hex pairs "
-                   "like 00:1A:7D:DA:71:13)")
-    p.add_argument("--port", type=_output.port_number(any_port=False), metavar="P",
-                   help="TCP port of the permit server")
+    p.add_argument(
+        "--host",
+        type=_host,
+        metavar="H",
+        help="host address (IP or name; for bluetooth the adapter's address, six hex pairs like 00:1A:7D:DA:71:13)",
+    )
+    p.add_argument(
+        "--port", type=_output.port_number(any_port=False), metavar="P", help="TCP port of the permit server"
+    )
     p.add_argument("--token", metavar="T", help="token every robot presents (overrides the spec's)")
     p.set_defaults(func=run)
 
@@ -42,8 +46,10 @@ def _wrong_host(host: str, transport: str) -> str | None:
     from ..codegen import BLUETOOTH_FORM, is_bluetooth_address
 
     if transport == "bluetooth" and not is_bluetooth_address(host):
-        return (f"--host {host} is not a Bluetooth address: with the bluetooth transport give the "
-                f"host's adapter address, {BLUETOOTH_FORM}")
+        return (
+            f"--host {host} is not a Bluetooth address: with the bluetooth transport give the "
+            f"host's adapter address, {BLUETOOTH_FORM}"
+        )
     if transport == "tcp" and is_bluetooth_address(host):
         return f"--host {host} is a Bluetooth address: with the tcp transport give an IP address or a host name"
     return None
@@ -58,8 +64,15 @@ def run(args: argparse.Namespace) -> int:
         if wrong:
             return _output.usage_error("firmware", wrong)
     warnings: list = []
-    written = api.generate_firmware(model, args.output, transport=args.transport,
-                                    host=args.host, port=args.port, token=args.token, warnings=warnings)
+    written = api.generate_firmware(
+        model,
+        args.output,
+        transport=args.transport,
+        host=args.host,
+        port=args.port,
+        token=args.token,
+        warnings=warnings,
+    )
     if warnings:
         _output.print_diagnostics(warnings)
     for path in written:

@@ -17,21 +17,30 @@ if TYPE_CHECKING:
 
 def register(subparsers: _output.Subparsers) -> None:
     p = subparsers.add_parser(
-        "import", help="write a .des spec from another format (MovingAI benchmarks)",
-        description="Write a .des spec from the files of another tool.")
+        "import",
+        help="write a .des spec from another format (MovingAI benchmarks)",
+        description="Write a .des spec from the files of another tool.",
+    )
     formats = p.add_subparsers(dest="format", metavar="FORMAT")
     m = formats.add_parser(
-        "movingai", help="a MovingAI .map and .scen (MAPF benchmarks)",
+        "movingai",
+        help="a MovingAI .map and .scen (MAPF benchmarks)",
         description="A warehouse spec from a MovingAI grid map and scenario: cells numbered "
         "row by row from 1, obstacles as blocked cells, one robot per scenario line with a "
-        "task from its start to its goal (no item), the mutex rule and a lookahead line.")
+        "task from its start to its goal (no item), the mutex rule and a lookahead line.",
+    )
     m.add_argument("map", metavar="MAP", help="the .map file")
     m.add_argument("scen", metavar="SCEN", help="the .scen file")
-    m.add_argument("--robots", type=_output.positive_number("--robots"), metavar="N",
-                   help="the first N agents (default: all)")
-    m.add_argument("--crop", type=_crop, metavar="X0,Y0,X1,Y1",
-                   help="keep this rectangle (corners included, x the column, y the row from 0) "
-                   "and the agents whose start and goal lie in it")
+    m.add_argument(
+        "--robots", type=_output.positive_number("--robots"), metavar="N", help="the first N agents (default: all)"
+    )
+    m.add_argument(
+        "--crop",
+        type=_crop,
+        metavar="X0,Y0,X1,Y1",
+        help="keep this rectangle (corners included, x the column, y the row from 0) "
+        "and the agents whose start and goal lie in it",
+    )
     m.add_argument("-o", "--output", metavar="FILE.des", help="write here (default: print)")
     m.set_defaults(func=run)
     p.set_defaults(func=lambda args: _output.usage_error("import", "say which format: movingai"))
@@ -52,8 +61,9 @@ def run(args: argparse.Namespace) -> int:
     grid = api.read_movingai_map(args.map)
     agents = api.read_movingai_scenario(args.scen, grid)
     try:
-        done = api.movingai_model(grid, agents, robots=args.robots, crop=args.crop, scenario=args.scen,
-                                  file=args.output)
+        done = api.movingai_model(
+            grid, agents, robots=args.robots, crop=args.crop, scenario=args.scen, file=args.output
+        )
     except api.ImportOptionError as exc:
         return _output.usage_error("import movingai", str(exc))
     text = api.movingai_spec(done)
@@ -63,6 +73,9 @@ def run(args: argparse.Namespace) -> int:
     Path(args.output).write_text(text, encoding="utf-8", newline="\n")
     w = done.model.warehouse
     assert w is not None, "an import always has a warehouse"
-    print(f"{args.output}: {len(done.model.robots):,} robots on a {w.rows} x {w.cols} grid "
-          f"({len(w.free_cells()):,} free cells)", file=sys.stderr)
+    print(
+        f"{args.output}: {len(done.model.robots):,} robots on a {w.rows} x {w.cols} grid "
+        f"({len(w.free_cells()):,} free cells)",
+        file=sys.stderr,
+    )
     return 0

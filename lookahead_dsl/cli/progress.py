@@ -30,8 +30,9 @@ PHASES = {"prune": "pruning", "trim": "trimming"}
 class ProgressBar:
     """``with ProgressBar() as bar: work(progress=bar.update)``."""
 
-    def __init__(self, stream: TextIO | None = None, delay: float | None = None, enabled: bool = True,
-                 out: TextIO | None = None):
+    def __init__(
+        self, stream: TextIO | None = None, delay: float | None = None, enabled: bool = True, out: TextIO | None = None
+    ):
         self.stream = stream or sys.stderr
         self.out = out or sys.stdout
         self.delay = DELAY if delay is None else delay

@@ -51,21 +51,42 @@ def register(subparsers: _output.Subparsers) -> None:
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("name", nargs="?", metavar="NAME", help="ROBOT1, PLANT, SPEC, SUPER or an automaton's name")
     what.add_argument("--grid", action="store_true", help="draw the warehouse with the robots' tasks")
-    what.add_argument("--replay", metavar="TRACE", nargs="?", const="",
-                      help="animate a run over the grid (.svg or .html): the trace from "
-                      "lookahead run --trace or --events, or without TRACE a fresh run with the spec's "
-                      "settings")
+    what.add_argument(
+        "--replay",
+        metavar="TRACE",
+        nargs="?",
+        const="",
+        help="animate a run over the grid (.svg or .html): the trace from "
+        "lookahead run --trace or --events, or without TRACE a fresh run with the spec's "
+        "settings",
+    )
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.svg, OUT.png or OUT.pdf")
-    p.add_argument("--robots", metavar="LIST", default=None,
-                   help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)")
-    p.add_argument("--max-states", type=_output.positive_number("the number of states"), default=MAX_STATES,
-                   metavar="N",
-                   help=f"refuse to draw more than N states (default {MAX_STATES})")
-    p.add_argument("--labels", choices=LABELS, default=None,
-                   help="with NAME: what states and events show (default both; a robot's moves by name); "
-                   "number matches the states and events of tct condat")
-    p.add_argument("--layout", choices=tuple(RANKDIR), default=None,
-                   help="with NAME: the direction of the drawing (top-bottom suits wide products)")
+    p.add_argument(
+        "--robots",
+        metavar="LIST",
+        default=None,
+        help="with --grid: only these robots, e.g. 1 (the paper's Fig. 4) or none (Fig. 3)",
+    )
+    p.add_argument(
+        "--max-states",
+        type=_output.positive_number("the number of states"),
+        default=MAX_STATES,
+        metavar="N",
+        help=f"refuse to draw more than N states (default {MAX_STATES})",
+    )
+    p.add_argument(
+        "--labels",
+        choices=LABELS,
+        default=None,
+        help="with NAME: what states and events show (default both; a robot's moves by name); "
+        "number matches the states and events of tct condat",
+    )
+    p.add_argument(
+        "--layout",
+        choices=tuple(RANKDIR),
+        default=None,
+        help="with NAME: the direction of the drawing (top-bottom suits wide products)",
+    )
     p.set_defaults(func=run)
 
 
@@ -106,8 +127,11 @@ def _draw(model: Model, args: argparse.Namespace, out: Path, fmt: str) -> int:
             return _usage(target)
         states = target.automaton.num_states if isinstance(target, api.RobotModel) else target.num_states
         if states > args.max_states:
-            print(f"lookahead render: {args.name} has {states:,} states, more than "
-                  f"--max-states {args.max_states:,}: not drawn", file=sys.stderr)
+            print(
+                f"lookahead render: {args.name} has {states:,} states, more than "
+                f"--max-states {args.max_states:,}: not drawn",
+                file=sys.stderr,
+            )
             return 1
         picture = api.render_automaton(target, fmt, labels=args.labels, layout=args.layout or "left-right")
     out.write_bytes(picture)  # OSError: E901 (cli/__init__.py)

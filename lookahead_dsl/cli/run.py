@@ -39,26 +39,50 @@ def register(subparsers: _output.Subparsers) -> None:
     p.add_argument("--no-timing", action="store_true", help="leave the times out (for golden traces)")
     p.add_argument("--trace", metavar="F", help="also write the run as JSON to F")
     p.add_argument("--events", metavar="F", help="also write the run as an event trace (JSON lines) to F")
-    p.add_argument("--lookahead", type=_output.positive_number("the lookahead"), metavar="N",
-                   help="lookahead N (default: the spec's)")
+    p.add_argument(
+        "--lookahead",
+        type=_output.positive_number("the lookahead"),
+        metavar="N",
+        help="lookahead N (default: the spec's)",
+    )
     p.add_argument("--attitude", choices=ATTITUDES)
     p.add_argument("--reading", choices=READINGS)
-    p.add_argument("--at", metavar="CELLS", help="start with the robots at these cells: one entry "
-                   "per robot, a cell (0 waiting, 71 delivered) or cell:n, e.g. 7,4,1")
-    p.add_argument("--steps", type=_output.positive_number("the number of steps", 0), metavar="K",
-                   help="stop after K events")
+    p.add_argument(
+        "--at",
+        metavar="CELLS",
+        help="start with the robots at these cells: one entry "
+        "per robot, a cell (0 waiting, 71 delivered) or cell:n, e.g. 7,4,1",
+    )
+    p.add_argument(
+        "--steps", type=_output.positive_number("the number of steps", 0), metavar="K", help="stop after K events"
+    )
     p.add_argument("--seed", type=int, metavar="S", help="seed of the random choice policy")
     p.add_argument("--choice", choices=CHOICES, help="which enabled event fires (default: the spec's)")
-    p.add_argument("--decompose", action=argparse.BooleanOptionalAction, default=None,
-                   help="synthesize independent groups of robots alone (less halting)")
-    p.add_argument("--grow", type=_output.positive_number("the lookahead bound", 0), metavar="M",
-                   help="variable lookahead: when nothing is enabled retry up to N = M")
-    p.add_argument("--guard", choices=GUARDS,
-                   help="blocking answer: filter = never enter a state without a completion "
-                   "order (banker's test); rescue = also move the first robot of such an order "
-                   "when nothing else may move")
-    p.add_argument("--budget", type=_output.positive_number("the budget"), metavar="STATES",
-                   help="the largest window product explored at one state (default: 2,000,000)")
+    p.add_argument(
+        "--decompose",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="synthesize independent groups of robots alone (less halting)",
+    )
+    p.add_argument(
+        "--grow",
+        type=_output.positive_number("the lookahead bound", 0),
+        metavar="M",
+        help="variable lookahead: when nothing is enabled retry up to N = M",
+    )
+    p.add_argument(
+        "--guard",
+        choices=GUARDS,
+        help="blocking answer: filter = never enter a state without a completion "
+        "order (banker's test); rescue = also move the first robot of such an order "
+        "when nothing else may move",
+    )
+    p.add_argument(
+        "--budget",
+        type=_output.positive_number("the budget"),
+        metavar="STATES",
+        help="the largest window product explored at one state (default: 2,000,000)",
+    )
     p.set_defaults(func=run)
 
 
@@ -70,9 +94,16 @@ def run(args: argparse.Namespace) -> int:
     model = api.load(args.file)
     if model.warehouse is None or not model.robots:
         return _usage(f"{args.file} has no warehouse with robots to run")
-    overrides = dict(n=args.lookahead, attitude=args.attitude, reading=args.reading,
-                     choice=args.choice, decompose=args.decompose, grow=args.grow, guard=args.guard,
-                     budget=args.budget)
+    overrides = dict(
+        n=args.lookahead,
+        attitude=args.attitude,
+        reading=args.reading,
+        choice=args.choice,
+        decompose=args.decompose,
+        grow=args.grow,
+        guard=args.guard,
+        budget=args.budget,
+    )
     try:
         sup = api.OnlineSupervisor(model, seed=args.seed, **overrides)
         start = sup.state_at(args.at.split(",")) if args.at else None
@@ -95,8 +126,11 @@ def run(args: argparse.Namespace) -> int:
         try:
             result = api.run_supervisor(sup, start, args.steps, on_step)
         except api.BudgetExceeded as exc:
-            print(f"lookahead run: {exc}\nhelp: read the lookahead as a horizon (--reading horizon), "
-                  "synthesize groups alone (--decompose) or raise --budget", file=sys.stderr)
+            print(
+                f"lookahead run: {exc}\nhelp: read the lookahead as a horizon (--reading horizon), "
+                "synthesize groups alone (--decompose) or raise --budget",
+                file=sys.stderr,
+            )
             return 1
     from ..online.run import run_json_text  # the online stage loads only for `run`
     from ..online.trace import trace_text
@@ -170,8 +204,10 @@ class _EventPrinter:
             self.say(f"      change: {change}")
         t = f"  {step.seconds * 1000:.2f} ms" if self.timing else ""
         num = f"{self.count:4d}" if step.fired is not None else "   -"
-        self.say(f"{num}  ({state})  SUP {step.supervisor_states}  windows "
-                 f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}")
+        self.say(
+            f"{num}  ({state})  SUP {step.supervisor_states}  windows "
+            f"{','.join(map(str, step.window_states))}  enabled {enabled}  {fired}{t}{extra}"
+        )
 
     def summary(self, result: Run) -> None:
         state = ",".join(map(str, result.final_state))
@@ -185,8 +221,9 @@ class _EventPrinter:
         print(f"largest SUP(q): {result.max_supervisor_states} states")
         if self.timing:
             med, mx = result.step_seconds()
-            print(f"per-step time: median {med * 1000:.3f} ms, max {mx * 1000:.3f} ms "
-                  f"over {len(result.steps)} decisions")
+            print(
+                f"per-step time: median {med * 1000:.3f} ms, max {mx * 1000:.3f} ms over {len(result.steps)} decisions"
+            )
 
 
 def _move(sup: OnlineSupervisor, label: int) -> str:

@@ -35,26 +35,57 @@ def register(subparsers: _output.Subparsers) -> None:
     )
     p.add_argument("file", metavar="FILE", help="a .des spec with a warehouse and robots")
     p.add_argument("--host", default=None, help="address to bind (default: the spec's, 127.0.0.1)")
-    p.add_argument("--port", type=_output.port_number(any_port=True), default=None,
-                   help="port (default: the spec's, 5050; 0: any)")
+    p.add_argument(
+        "--port", type=_output.port_number(any_port=True), default=None, help="port (default: the spec's, 5050; 0: any)"
+    )
     p.add_argument("--log", metavar="RUN.jsonl", default=None, help="append every permit and report here")
-    p.add_argument("--resume", metavar="RUN.jsonl", default=None,
-                   help="continue the run recorded in this log (and keep logging to it)")
-    p.add_argument("--view-port", type=_output.port_number(any_port=True), default=None, metavar="P",
-                   help="serve the live view on this port (0: any)")
-    p.add_argument("--transport", choices=(*TRANSPORTS, "mailbox-tcp"), default=None,
-                   help="tcp (JSON lines), bluetooth (EV3 mailboxes over RFCOMM), or mailbox-tcp "
-                   "(mailbox frames over TCP, for simulators)")
-    p.add_argument("--heartbeat", type=_seconds, default=None, metavar="S",
-                   help="heartbeat period in seconds (default: the spec's)")
-    p.add_argument("--on-silence", choices=ON_SILENCE, default=None,
-                   help="what to do with a robot silent for 3 periods (default: the spec's)")
-    p.add_argument("--guard", choices=GUARDS, default=None,
-                   help="the blocking answer of the online supervisor (default: the spec's "
-                   "`guard`, or rescue when its lookahead line names none)")
-    p.add_argument("--max-clients", type=_output.positive_number("--max-clients"), default=None,
-                   metavar="N", help="connections open at once (default: the spec's robots + 64; "
-                   "at least its robots)")
+    p.add_argument(
+        "--resume",
+        metavar="RUN.jsonl",
+        default=None,
+        help="continue the run recorded in this log (and keep logging to it)",
+    )
+    p.add_argument(
+        "--view-port",
+        type=_output.port_number(any_port=True),
+        default=None,
+        metavar="P",
+        help="serve the live view on this port (0: any)",
+    )
+    p.add_argument(
+        "--transport",
+        choices=(*TRANSPORTS, "mailbox-tcp"),
+        default=None,
+        help="tcp (JSON lines), bluetooth (EV3 mailboxes over RFCOMM), or mailbox-tcp "
+        "(mailbox frames over TCP, for simulators)",
+    )
+    p.add_argument(
+        "--heartbeat",
+        type=_seconds,
+        default=None,
+        metavar="S",
+        help="heartbeat period in seconds (default: the spec's)",
+    )
+    p.add_argument(
+        "--on-silence",
+        choices=ON_SILENCE,
+        default=None,
+        help="what to do with a robot silent for 3 periods (default: the spec's)",
+    )
+    p.add_argument(
+        "--guard",
+        choices=GUARDS,
+        default=None,
+        help="the blocking answer of the online supervisor (default: the spec's "
+        "`guard`, or rescue when its lookahead line names none)",
+    )
+    p.add_argument(
+        "--max-clients",
+        type=_output.positive_number("--max-clients"),
+        default=None,
+        metavar="N",
+        help="connections open at once (default: the spec's robots + 64; at least its robots)",
+    )
     p.add_argument("--quiet", action="store_true", help="print only the outcome")
     p.set_defaults(func=run)
 
@@ -90,11 +121,15 @@ def line(rec: Record) -> str | None:
     """The printed line for a log record, or None for records not printed."""
     kind = rec.kind
     if kind == "permit":
-        return (f"permit  robot {rec['robot']} seq {rec['seq']}: event {rec['event']}, "
-                f"{rec['dir']} {rec['from']} -> {rec['to']}")
+        return (
+            f"permit  robot {rec['robot']} seq {rec['seq']}: event {rec['event']}, "
+            f"{rec['dir']} {rec['from']} -> {rec['to']}"
+        )
     if kind == "done":
-        return (f"done    robot {rec['robot']} seq {rec['seq']} at {rec['cell']}: "
-                f"event {rec['event']} fired ({rec['count']} so far)")
+        return (
+            f"done    robot {rec['robot']} seq {rec['seq']} at {rec['cell']}: "
+            f"event {rec['event']} fired ({rec['count']} so far)"
+        )
     if kind == "fault":
         return f"fault   robot {rec['robot']} seq {rec['seq']}: {shown(rec['reason'])}"
     if kind == "silent":
@@ -126,6 +161,7 @@ def _printer(quiet: bool) -> Callable[[Record], None]:
         text = None if quiet else line(rec)
         if text:
             print(text, flush=True)
+
     return report
 
 
@@ -149,16 +185,29 @@ def run(args: argparse.Namespace) -> int:
 
     model = api.load(args.file)
     if model.warehouse is None or not model.robots:
-        raise DiagnosticError(Diagnostic("E852", f"{args.file} has no warehouse robots to serve",
-                                         None, "add a `warehouse { ... }` block and robots"))
+        raise DiagnosticError(
+            Diagnostic(
+                "E852",
+                f"{args.file} has no warehouse robots to serve",
+                None,
+                "add a `warehouse { ... }` block and robots",
+            )
+        )
     if args.resume and not Path(args.resume).is_file():
-        raise DiagnosticError(Diagnostic("E853", f"cannot resume: no run log at `{args.resume}`", None,
-                                         "give the --log file of the interrupted run"))
+        raise DiagnosticError(
+            Diagnostic(
+                "E853",
+                f"cannot resume: no run log at `{args.resume}`",
+                None,
+                "give the --log file of the interrupted run",
+            )
+        )
     options = server_options(model, args)
     robots = [r.id for r in fleet(model)]
     if args.max_clients is not None and args.max_clients < len(robots):
-        return _output.usage_error("serve", f"--max-clients {args.max_clients} is below the spec's "
-                                   f"{len(robots)} robots")
+        return _output.usage_error(
+            "serve", f"--max-clients {args.max_clients} is below the spec's {len(robots)} robots"
+        )
 
     def started(port: int, view_port: int | None) -> None:
         where = f"listening on {options.host}:{port} ({options.transport})"
@@ -170,9 +219,18 @@ def run(args: argparse.Namespace) -> int:
     import asyncio  # with the host, not for every command
 
     try:
-        result = asyncio.run(serve(model, options, log=args.log, resume=args.resume,
-                                   view_port=args.view_port, report=_printer(args.quiet),
-                                   guard=args.guard, started=started))
+        result = asyncio.run(
+            serve(
+                model,
+                options,
+                log=args.log,
+                resume=args.resume,
+                view_port=args.view_port,
+                report=_printer(args.quiet),
+                guard=args.guard,
+                started=started,
+            )
+        )
     except OSError as exc:
         if exc.filename is not None:  # the log or the resume file: E901 from the dispatcher
             raise
@@ -202,9 +260,13 @@ def warn_open_robots(model: Model, where: str) -> None:
     ids = [r.id for r in fleet(model) if not r.token]
     if ids:
         many = len(ids) > 1
-        print(f"warning: robot{'s' * many} {', '.join(map(str, ids))} {'have' if many else 'has'} no "
-              f"token: any client that can reach {where} can claim {'them' if many else 'it'} "
-              "(give each robot a `token` in the spec)", file=sys.stderr, flush=True)
+        print(
+            f"warning: robot{'s' * many} {', '.join(map(str, ids))} {'have' if many else 'has'} no "
+            f"token: any client that can reach {where} can claim {'them' if many else 'it'} "
+            "(give each robot a `token` in the spec)",
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 def summary(result: ServeResult) -> str:
@@ -212,19 +274,24 @@ def summary(result: ServeResult) -> str:
     from ..host.run import percentile
 
     med, mx = result.latency()
-    text = (f"{result.outcome}: {result.events_fired} events fired; decision latency "
-            f"median {med * 1000:.2f} ms, p99 {result.latency_p99() * 1000:.2f} ms, max {mx * 1000:.2f} ms")
+    text = (
+        f"{result.outcome}: {result.events_fired} events fired; decision latency "
+        f"median {med * 1000:.2f} ms, p99 {result.latency_p99() * 1000:.2f} ms, max {mx * 1000:.2f} ms"
+    )
     own, cpu = result.host_share(), result.stats.cpu
     if own:
-        text += (f" (outside the supervisor: p99 {percentile(own, 0.99) * 1000:.2f} ms, "
-                 f"max {max(own) * 1000:.2f} ms; CPU time p50 {percentile(cpu, 0.5) * 1000:.2f} ms, "
-                 f"p99 {percentile(cpu, 0.99) * 1000:.2f} ms)")
+        text += (
+            f" (outside the supervisor: p99 {percentile(own, 0.99) * 1000:.2f} ms, "
+            f"max {max(own) * 1000:.2f} ms; CPU time p50 {percentile(cpu, 0.5) * 1000:.2f} ms, "
+            f"p99 {percentile(cpu, 0.99) * 1000:.2f} ms)"
+        )
     if result.removed:
         text += f"; removed robots {', '.join(map(str, result.removed))}"
     st = result.stats
     if st.rejected:
-        text += (f"; {st.rejected:,} rejected of {st.connections:,} connections"
-                 + (f" ({st.refused_busy:,} closed as server busy)" if st.refused_busy else ""))
+        text += f"; {st.rejected:,} rejected of {st.connections:,} connections" + (
+            f" ({st.refused_busy:,} closed as server busy)" if st.refused_busy else ""
+        )
     return text
 
 
@@ -234,7 +301,10 @@ def log_failure(result: ServeResult, args: argparse.Namespace) -> Diagnostic:
     assert exc is not None
     log = args.log or args.resume
     return Diagnostic(
-        "E856", f"cannot write the run log `{log}`: {exc.strerror or exc}; the run stopped after "
+        "E856",
+        f"cannot write the run log `{log}`: {exc.strerror or exc}; the run stopped after "
         f"{result.events_fired} events, every robot was told to stop, and nothing was sent that "
-        "the log does not hold", None,
-        f"make room, then continue the run: lookahead serve {args.file} --resume {log}")
+        "the log does not hold",
+        None,
+        f"make room, then continue the run: lookahead serve {args.file} --resume {log}",
+    )

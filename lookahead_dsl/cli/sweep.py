@@ -41,25 +41,55 @@ def register(subparsers: _output.Subparsers) -> None:
     p.add_argument("--reading", type=_words(READINGS), metavar=_choices(READINGS))
     p.add_argument("--choice", type=_words(CHOICES), metavar=_choices(CHOICES))
     p.add_argument("--guard", type=_words(GUARDS), metavar=_choices(GUARDS))
-    p.add_argument("--grow", type=_numbers("the lookahead bound", 0), metavar="M,...",
-                   help="variable lookahead bounds (0: off)")
+    p.add_argument(
+        "--grow", type=_numbers("the lookahead bound", 0), metavar="M,...", help="variable lookahead bounds (0: off)"
+    )
     p.add_argument("--decompose", type=_switches, metavar="on,off")
-    p.add_argument("--robots", type=_numbers("the number of robots", 1), metavar="n,...",
-                   help="keep robots 1..n of each spec (with --instances: robots per instance)")
-    p.add_argument("--seeds", type=_output.positive_number("the number of seeds"), metavar="K",
-                   help="run seeds 0..K-1 of the choice policy (default: the spec's seed)")
-    p.add_argument("--slack", type=_numbers("the slack", 0), metavar="K,...",
-                   help="path variants of each spec: 0 = shortest paths, K = paths up to K moves longer")
-    p.add_argument("--instances", type=_output.positive_number("the number of instances"), metavar="K",
-                   help="also run K seeded random warehouses per --robots value")
-    p.add_argument("--grid", type=_grid, default=(6, 8), metavar="ROWSxCOLS",
-                   help="the random warehouses' size (default 6x8)")
-    p.add_argument("--budget", type=_output.positive_number("the budget"), metavar="STATES",
-                   help="the largest window product explored at one state (default: 2,000,000)")
-    p.add_argument("--workers", type=_output.positive_number("the number of workers"), metavar="W",
-                   help="worker processes of the local cluster (default: one per CPU)")
-    p.add_argument("--scheduler", type=_address, metavar="ADDRESS",
-                   help="use the Dask scheduler at ADDRESS (tcp://HOST:PORT) instead of a local cluster")
+    p.add_argument(
+        "--robots",
+        type=_numbers("the number of robots", 1),
+        metavar="n,...",
+        help="keep robots 1..n of each spec (with --instances: robots per instance)",
+    )
+    p.add_argument(
+        "--seeds",
+        type=_output.positive_number("the number of seeds"),
+        metavar="K",
+        help="run seeds 0..K-1 of the choice policy (default: the spec's seed)",
+    )
+    p.add_argument(
+        "--slack",
+        type=_numbers("the slack", 0),
+        metavar="K,...",
+        help="path variants of each spec: 0 = shortest paths, K = paths up to K moves longer",
+    )
+    p.add_argument(
+        "--instances",
+        type=_output.positive_number("the number of instances"),
+        metavar="K",
+        help="also run K seeded random warehouses per --robots value",
+    )
+    p.add_argument(
+        "--grid", type=_grid, default=(6, 8), metavar="ROWSxCOLS", help="the random warehouses' size (default 6x8)"
+    )
+    p.add_argument(
+        "--budget",
+        type=_output.positive_number("the budget"),
+        metavar="STATES",
+        help="the largest window product explored at one state (default: 2,000,000)",
+    )
+    p.add_argument(
+        "--workers",
+        type=_output.positive_number("the number of workers"),
+        metavar="W",
+        help="worker processes of the local cluster (default: one per CPU)",
+    )
+    p.add_argument(
+        "--scheduler",
+        type=_address,
+        metavar="ADDRESS",
+        help="use the Dask scheduler at ADDRESS (tcp://HOST:PORT) instead of a local cluster",
+    )
     p.set_defaults(func=run)
 
 
@@ -108,8 +138,15 @@ def _address(text: str) -> str:
     """A scheduler's address: tcp://HOST:PORT (or tls://)."""
     scheme, sep, rest = text.partition("://")
     host, colon, port = rest.rpartition(":")
-    if not sep or scheme not in ("tcp", "tls") or not colon or not host or not port.isdigit() \
-            or not 0 < int(port) < 65536 or any(c.isspace() or c == "/" for c in host):
+    if (
+        not sep
+        or scheme not in ("tcp", "tls")
+        or not colon
+        or not host
+        or not port.isdigit()
+        or not 0 < int(port) < 65536
+        or any(c.isspace() or c == "/" for c in host)
+    ):
         raise argparse.ArgumentTypeError(f"not tcp://HOST:PORT: {text!r}")
     return text
 
@@ -131,10 +168,21 @@ def run(args: argparse.Namespace) -> int:
         print(f"lookahead sweep: error: {exc.name} is not installed\nhelp: {EXTRA_HINT}", file=sys.stderr)
         return 1
     plan = sweep.SweepArgs(
-        specs=tuple(args.specs), instances=args.instances or 0, grid=args.grid, robots=args.robots,
-        lookahead=args.lookahead, attitude=args.attitude, reading=args.reading, choice=args.choice,
-        guard=args.guard, grow=args.grow, decompose=args.decompose, seeds=args.seeds, slack=args.slack,
-        budget=args.budget)
+        specs=tuple(args.specs),
+        instances=args.instances or 0,
+        grid=args.grid,
+        robots=args.robots,
+        lookahead=args.lookahead,
+        attitude=args.attitude,
+        reading=args.reading,
+        choice=args.choice,
+        guard=args.guard,
+        grow=args.grow,
+        decompose=args.decompose,
+        seeds=args.seeds,
+        slack=args.slack,
+        budget=args.budget,
+    )
     try:
         sources = sweep.load_sources(plan)
     except ValueError as exc:
@@ -142,20 +190,24 @@ def run(args: argparse.Namespace) -> int:
     workers = args.workers or os.cpu_count() or 1
     with ProgressBar() as bar:
         try:
-            result = sweep.run_sweep(plan, sources, Path(args.output), workers, args.scheduler,
-                                     bar.update)
+            result = sweep.run_sweep(plan, sources, Path(args.output), workers, args.scheduler, bar.update)
         except sweep.SweepRefused as exc:
             return _usage(f"{exc}\nhelp: give another -o DIR, or the arguments of the sweep in it")
         except sweep.SchedulerUnreachable as exc:
-            print(f"lookahead sweep: error: {exc}\nhelp: start one with `dask scheduler` and "
-                  "`dask worker ADDRESS`, or leave --scheduler out for a local cluster", file=sys.stderr)
+            print(
+                f"lookahead sweep: error: {exc}\nhelp: start one with `dask scheduler` and "
+                "`dask worker ADDRESS`, or leave --scheduler out for a local cluster",
+                file=sys.stderr,
+            )
             return 1
         except sweep.ClusterLost as exc:
-            print(f"lookahead sweep: error: {exc}; the runs finished are kept in {args.output}/results.csv\n"
-                  "help: run the same command again to run the rest", file=sys.stderr)
+            print(
+                f"lookahead sweep: error: {exc}; the runs finished are kept in {args.output}/results.csv\n"
+                "help: run the same command again to run the rest",
+                file=sys.stderr,
+            )
             return 1
     counts = ", ".join(f"{result.outcomes[o]} {o}" for o in sorted(result.outcomes))
-    print(f"{result.runs} runs ({result.ran} run now, {result.runs - result.ran} already in "
-          f"{result.folder}): {counts}")
+    print(f"{result.runs} runs ({result.ran} run now, {result.runs - result.ran} already in {result.folder}): {counts}")
     print("wrote " + ", ".join(str(f) for f in result.files))
     return 0

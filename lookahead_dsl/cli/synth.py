@@ -41,8 +41,13 @@ _positive = _output.positive_number("the budget")
 
 def add_budget(p: argparse.ArgumentParser) -> None:
     """The ``--budget N`` option of build and synth."""
-    p.add_argument("--budget", type=_positive, default=DEFAULT_BUDGET, metavar="N",
-                   help=f"skip a plant or supervisor above N states (default {DEFAULT_BUDGET:,})")
+    p.add_argument(
+        "--budget",
+        type=_positive,
+        default=DEFAULT_BUDGET,
+        metavar="N",
+        help=f"skip a plant or supervisor above N states (default {DEFAULT_BUDGET:,})",
+    )
 
 
 def _size(g: Automaton | None) -> dict[str, int] | None:
@@ -52,16 +57,18 @@ def _size(g: Automaton | None) -> dict[str, int] | None:
 STAGES = ("plant", "spec", "supervisor")
 
 
-def synth_report(model: Model, budget: int, *, bar: ProgressBar | None = None,
-                 rows: Rows | None = None) -> tuple[dict[str, Any], list[Diagnostic]]:
+def synth_report(
+    model: Model, budget: int, *, bar: ProgressBar | None = None, rows: Rows | None = None
+) -> tuple[dict[str, Any], list[Diagnostic]]:
     """The report as JSON-ready data, and the warnings met on the way;
     ``rows`` prints each stage's line as it finishes."""
     data: dict[str, Any] = {}
     warnings: list[Diagnostic] = []
     seconds: dict[str, float] = {}
     if model.warehouse is not None and model.robots:
-        compiled = api.compile_warehouse(model, budget, progress=bar.tick if bar else None,
-                                         finished=rows.finished if rows else None)
+        compiled = api.compile_warehouse(
+            model, budget, progress=bar.tick if bar else None, finished=rows.finished if rows else None
+        )
         data["robots"] = {str(rm.robot): _size(rm.automaton) for rm in compiled.robots}
         for stage in STAGES:
             data[stage] = _size(getattr(compiled, stage))

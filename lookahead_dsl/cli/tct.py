@@ -37,19 +37,43 @@ PROCEDURES = {
     "trim": ("reachable and coreachable part", "OUT.ADS", ("IN.ADS",), ()),
     "selfloop": ("add self-loops on the given events at every state", "OUT.ADS", ("IN.ADS",), ()),
     "allevents": ("one marked state with a self-loop on every event", "OUT.ADS", ("IN.ADS",), ()),
-    "project": ("natural projection erasing the NULL events (deterministic, minimal)", "OUT.ADS", ("IN.ADS",),
-                (("NULL", True),)),
+    "project": (
+        "natural projection erasing the NULL events (deterministic, minimal)",
+        "OUT.ADS",
+        ("IN.ADS",),
+        (("NULL", True),),
+    ),
     "minstate": ("the minimal automaton with the same closed and marked languages", "OUT.ADS", ("IN.ADS",), ()),
-    "complement": ("complement of the marked language over the alphabet plus EXTRA", "OUT.ADS", ("IN.ADS",),
-                   (("EXTRA", False),)),
-    "supnorm": ("supremal sublanguage of SPEC and PLANT normal w.r.t. PLANT (TCT's argument order)", "OUT.ADS",
-                ("SPEC.ADS", "PLANT.ADS"), (("NULL", True),)),
-    "condat": ("control data: disabled controllable events per supervisor state", "OUT.TXT",
-               ("PLANT.ADS", "SUP.ADS"), ()),
-    "supreduce": ("reduced supervisor with SUP's control action, from condat's DAT", "OUT.ADS",
-                  ("PLANT.ADS", "SUP.ADS", "DAT.TXT"), ()),
-    "natobs": ("natural observer: the projection onto IMAGE widened until it is an observer", "OUT.ADS",
-               ("IN.ADS",), (("IMAGE", True),)),
+    "complement": (
+        "complement of the marked language over the alphabet plus EXTRA",
+        "OUT.ADS",
+        ("IN.ADS",),
+        (("EXTRA", False),),
+    ),
+    "supnorm": (
+        "supremal sublanguage of SPEC and PLANT normal w.r.t. PLANT (TCT's argument order)",
+        "OUT.ADS",
+        ("SPEC.ADS", "PLANT.ADS"),
+        (("NULL", True),),
+    ),
+    "condat": (
+        "control data: disabled controllable events per supervisor state",
+        "OUT.TXT",
+        ("PLANT.ADS", "SUP.ADS"),
+        (),
+    ),
+    "supreduce": (
+        "reduced supervisor with SUP's control action, from condat's DAT",
+        "OUT.ADS",
+        ("PLANT.ADS", "SUP.ADS", "DAT.TXT"),
+        (),
+    ),
+    "natobs": (
+        "natural observer: the projection onto IMAGE widened until it is an observer",
+        "OUT.ADS",
+        ("IN.ADS",),
+        (("IMAGE", True),),
+    ),
     "nonconflict": ("is meet(A, B) nonblocking?", None, ("A.ADS", "B.ADS"), ()),
     "isomorph": ("are A and B the same automaton up to state numbers?", None, ("A.ADS", "B.ADS"), ()),
     "dot": ("Graphviz DOT of an automaton", "OUT.dot", ("IN.ADS",), ()),
@@ -60,8 +84,9 @@ EVENT_LIST_HELP = "comma-separated event labels or names (e.g. 12,14 or break1_1
 
 def register(subparsers: _output.Subparsers) -> None:
     """Add ``tct`` and one sub-parser per procedure."""
-    p = subparsers.add_parser("tct", help="TCT procedures on ADS and .gen files (output first)",
-                              description=__doc__.splitlines()[0])
+    p = subparsers.add_parser(
+        "tct", help="TCT procedures on ADS and .gen files (output first)", description=__doc__.splitlines()[0]
+    )
     procs = p.add_subparsers(dest="procedure", metavar="PROC")
     for name, (text, out, inputs, lists) in PROCEDURES.items():
         q = procs.add_parser(name, help=text, description=text)
@@ -77,12 +102,17 @@ def register(subparsers: _output.Subparsers) -> None:
         if name == "selfloop":
             q.add_argument("events", metavar="EVENT", type=int, nargs="+", help="TCT event labels")
         for list_name, required in lists:
-            q.add_argument("event_list", metavar=list_name, nargs=None if required else "?", default="",
-                           help=EVENT_LIST_HELP)
+            q.add_argument(
+                "event_list", metavar=list_name, nargs=None if required else "?", default="", help=EVENT_LIST_HELP
+            )
         q.add_argument("--json", action="store_true", help="print the result as JSON")
         if name in ("sync", "meet", "supcon", "project", "supnorm"):
-            q.add_argument("--budget", type=_output.positive_number("the budget"), default=DEFAULT_BUDGET,
-                           help=f"largest product to build (default {DEFAULT_BUDGET:,} states)")
+            q.add_argument(
+                "--budget",
+                type=_output.positive_number("the budget"),
+                default=DEFAULT_BUDGET,
+                help=f"largest product to build (default {DEFAULT_BUDGET:,} states)",
+            )
         q.set_defaults(func=run)
     p.set_defaults(func=lambda args: _usage(p))
 
@@ -98,8 +128,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         return handler(args)
     except api.BudgetExceeded as exc:
-        raise DiagnosticError(Diagnostic("E910", f"{args.procedure}: {exc}", None,
-                                         "raise --budget, or split the problem")) from None
+        raise DiagnosticError(
+            Diagnostic("E910", f"{args.procedure}: {exc}", None, "raise --budget, or split the problem")
+        ) from None
     except BrokenPipeError:
         raise
     except OSError as exc:
@@ -175,17 +206,29 @@ def _supcon_warnings(paths: Sequence[str], plant: Automaton, spec: Automaton) ->
     found = []
     missing = api.missing_events(plant, spec)
     if missing:
-        found.append(Diagnostic(
-            "W902", f"{paths[1]} lacks the plant's events {', '.join(map(str, missing))}: the supervisor disables "
-            "them", Span(str(paths[1]), 1, 1), f"to leave them free: lookahead tct selfloop SPEC2.ADS {paths[1]} "
-            + " ".join(map(str, missing)), severity="warning"))
+        found.append(
+            Diagnostic(
+                "W902",
+                f"{paths[1]} lacks the plant's events {', '.join(map(str, missing))}: the supervisor disables them",
+                Span(str(paths[1]), 1, 1),
+                f"to leave them free: lookahead tct selfloop SPEC2.ADS {paths[1]} " + " ".join(map(str, missing)),
+                severity="warning",
+            )
+        )
     for path, g in zip(paths, (plant, spec)):
         stuck = api.non_trim_states(g)
         if stuck:
-            found.append(Diagnostic(
-                "W903", f"{path} is not trim ({stuck:,} of {g.num_states:,} states unreachable or unable to reach "
-                "a marker state)", Span(str(path), 1, 1), "supcon keeps only states that can reach a marker state; "
-                f"lookahead tct trim T.ADS {path} shows what remains", severity="warning"))
+            found.append(
+                Diagnostic(
+                    "W903",
+                    f"{path} is not trim ({stuck:,} of {g.num_states:,} states unreachable or unable to reach "
+                    "a marker state)",
+                    Span(str(path), 1, 1),
+                    "supcon keeps only states that can reach a marker state; "
+                    f"lookahead tct trim T.ADS {path} shows what remains",
+                    severity="warning",
+                )
+            )
     return found
 
 
@@ -198,8 +241,9 @@ def _selfloop(args: argparse.Namespace) -> int:
     (g,) = _read_all(args.inputs)
     bad = [e for e in args.events if not 0 <= e <= MAX_TCT_LABEL]
     if bad:
-        raise DiagnosticError(Diagnostic("E906", f"event label {bad[0]} out of range", None,
-                                         f"TCT labels are 0 to {MAX_TCT_LABEL}"))
+        raise DiagnosticError(
+            Diagnostic("E906", f"event label {bad[0]} out of range", None, f"TCT labels are 0 to {MAX_TCT_LABEL}")
+        )
     return _write(args, api.selfloop(g, args.events))
 
 
@@ -244,10 +288,18 @@ def _events(text: str, g: Automaton, what: str, known_only: bool = True) -> list
 
 
 def _unknown_event(word: str, g: Automaton, what: str) -> DiagnosticError:
-    shown = ", ".join(str(ev) if ev.name is None else f"{ev.label} ({ev.name})" for ev in
-                      sorted(g.events.values())) or "none"
-    return DiagnosticError(Diagnostic("E919", f"{what}: `{_shown(word)}` is not an event of {g.name} (events: "
-                                      f"{_shown(shown, 200)})", None, EVENT_LIST_HELP))
+    shown = (
+        ", ".join(str(ev) if ev.name is None else f"{ev.label} ({ev.name})" for ev in sorted(g.events.values()))
+        or "none"
+    )
+    return DiagnosticError(
+        Diagnostic(
+            "E919",
+            f"{what}: `{_shown(word)}` is not an event of {g.name} (events: {_shown(shown, 200)})",
+            None,
+            EVENT_LIST_HELP,
+        )
+    )
 
 
 def _shown(text: str, width: int = 40) -> str:
@@ -265,9 +317,14 @@ def _supreduce(args: argparse.Namespace) -> int:
     plant, sup = _read_all(args.inputs[:2])
     data = api.read_condat(args.inputs[2])
     if data != api.condat(plant, sup):
-        raise DiagnosticError(Diagnostic(
-            "E932", f"{args.inputs[2]} is not the control data of {args.inputs[1]} w.r.t. {args.inputs[0]}", None,
-            f"write it again: lookahead tct condat {args.inputs[2]} {args.inputs[0]} {args.inputs[1]}"))
+        raise DiagnosticError(
+            Diagnostic(
+                "E932",
+                f"{args.inputs[2]} is not the control data of {args.inputs[1]} w.r.t. {args.inputs[0]}",
+                None,
+                f"write it again: lookahead tct condat {args.inputs[2]} {args.inputs[0]} {args.inputs[1]}",
+            )
+        )
     return _write(args, api.supreduce(plant, sup, data))
 
 
@@ -286,11 +343,14 @@ def _condat(args: argparse.Namespace) -> int:
     name = Path(args.output).stem
     Path(args.output).write_text(api.condat_text(name, sup.name, plant.name, data, controllable), encoding="utf-8")
     if args.json:
-        _output.print_json({"name": name, "controllable": controllable,
-                            "disabled": {str(s): e for s, e in data.items()}})
+        _output.print_json(
+            {"name": name, "controllable": controllable, "disabled": {str(s): e for s, e in data.items()}}
+        )
     else:
-        print(f"{name}: {sup.name} is {'controllable' if controllable else 'NOT controllable'}; "
-              f"disabling at {len(data)} state{'s' * (len(data) != 1)}")
+        print(
+            f"{name}: {sup.name} is {'controllable' if controllable else 'NOT controllable'}; "
+            f"disabling at {len(data)} state{'s' * (len(data) != 1)}"
+        )
     return 0
 
 
@@ -304,14 +364,22 @@ def _answer(args: argparse.Namespace, question: str, yes: bool, words: tuple[str
 
 def _nonconflict(args: argparse.Namespace) -> int:
     a, b = _read_all(args.inputs)
-    return _answer(args, "nonconflicting", api.nonconflict(a, b),
-                   (f"{a.name} and {b.name} are nonconflicting", f"{a.name} and {b.name} are conflicting"))
+    return _answer(
+        args,
+        "nonconflicting",
+        api.nonconflict(a, b),
+        (f"{a.name} and {b.name} are nonconflicting", f"{a.name} and {b.name} are conflicting"),
+    )
 
 
 def _isomorph(args: argparse.Namespace) -> int:
     a, b = _read_all(args.inputs)
-    return _answer(args, "isomorphic", api.isomorph(a, b),
-                   (f"{a.name} and {b.name} are isomorphic", f"{a.name} and {b.name} are not isomorphic"))
+    return _answer(
+        args,
+        "isomorphic",
+        api.isomorph(a, b),
+        (f"{a.name} and {b.name} are isomorphic", f"{a.name} and {b.name} are not isomorphic"),
+    )
 
 
 def _dot(args: argparse.Namespace) -> int:

@@ -95,18 +95,21 @@ def connection(model: Model, transport=None, host=None, port=None, token=None) -
     """The spec's host settings with the command line's overrides applied."""
     chosen = transport if transport is not None else model.host.transport
     if chosen not in TRANSPORTS:
-        raise DiagnosticError(Diagnostic(
-            "E802", f"unknown transport `{chosen}`", None, "use tcp or bluetooth"))
+        raise DiagnosticError(Diagnostic("E802", f"unknown transport `{chosen}`", None, "use tcp or bluetooth"))
     chosen_port = port if port is not None else model.host.port
     if not 0 < int(chosen_port) < 65536:
-        raise DiagnosticError(Diagnostic(
-            "E803", f"port {chosen_port} is out of range", None, "use a port in 1..65535"))
+        raise DiagnosticError(Diagnostic("E803", f"port {chosen_port} is out of range", None, "use a port in 1..65535"))
     address = host if host is not None else model.host.address
     if chosen == "bluetooth" and not is_bluetooth_address(address):
-        raise DiagnosticError(Diagnostic(
-            "E809", f"the host address `{address}` is not a Bluetooth address", None,
-            f"give the host's Bluetooth adapter address, {BLUETOOTH_FORM} "
-            "(`host { address \"...\" }` in the spec, or --host)"))
+        raise DiagnosticError(
+            Diagnostic(
+                "E809",
+                f"the host address `{address}` is not a Bluetooth address",
+                None,
+                f"give the host's Bluetooth adapter address, {BLUETOOTH_FORM} "
+                '(`host { address "..." }` in the spec, or --host)',
+            )
+        )
     return Connection(
         transport=chosen,
         host=address,
@@ -120,10 +123,16 @@ def connection_warnings(conn: Connection) -> list[Diagnostic]:
     """W801 when the robots would connect to an address of their own brick."""
     if conn.transport != "tcp" or not is_loopback(conn.host):
         return []
-    return [Diagnostic(
-        "W801", f"the programs connect to the host at {conn.host}, which on a brick is the brick itself",
-        None, "give the address of the machine that runs `lookahead serve`: "
-        "`host { address \"192.168.0.10\" }` in the spec, or --host", severity="warning")]
+    return [
+        Diagnostic(
+            "W801",
+            f"the programs connect to the host at {conn.host}, which on a brick is the brick itself",
+            None,
+            "give the address of the machine that runs `lookahead serve`: "
+            '`host { address "192.168.0.10" }` in the spec, or --host',
+            severity="warning",
+        )
+    ]
 
 
 def _check_calibration(robot: Robot) -> list[Diagnostic]:
@@ -137,17 +146,23 @@ def _check_calibration(robot: Robot) -> list[Diagnostic]:
         ("line_color", cal.line_color, LINE_COLORS),
     ):
         if value not in allowed:
-            problems.append(Diagnostic(
-                "E804", f"robot {robot.id}: {name} `{value}` is not one of {', '.join(allowed)}",
-                robot.span, None))
+            problems.append(
+                Diagnostic(
+                    "E804", f"robot {robot.id}: {name} `{value}` is not one of {', '.join(allowed)}", robot.span, None
+                )
+            )
     for name in ("wheel_diameter", "axle_track", "drive_speed", "turn_rate"):
         if getattr(cal, name) <= 0:
-            problems.append(Diagnostic(
-                "E805", f"robot {robot.id}: {name} must be positive", robot.span, None))
+            problems.append(Diagnostic("E805", f"robot {robot.id}: {name} must be positive", robot.span, None))
     if len({cal.left_motor, cal.right_motor}) < 2 or len({cal.left_sensor, cal.right_sensor}) < 2:
-        problems.append(Diagnostic(
-            "E806", f"robot {robot.id}: two devices share a port", robot.span,
-            "give the motors two ports and the sensors two ports"))
+        problems.append(
+            Diagnostic(
+                "E806",
+                f"robot {robot.id}: two devices share a port",
+                robot.span,
+                "give the motors two ports and the sensors two ports",
+            )
+        )
     return problems
 
 
@@ -223,14 +238,18 @@ def errands(robot: Robot, delivery: int) -> tuple[tuple[int, str], ...]:
 def check_model(model: Model) -> None:
     """Raise DiagnosticError unless firmware can be made for ``model``."""
     if model.warehouse is None or not model.robots:
-        raise DiagnosticError(Diagnostic(
-            "E801", "the spec has no warehouse robots to generate firmware for", None,
-            "add a `warehouse { ... }` block and `robot N { ... }` blocks"))
+        raise DiagnosticError(
+            Diagnostic(
+                "E801",
+                "the spec has no warehouse robots to generate firmware for",
+                None,
+                "add a `warehouse { ... }` block and `robot N { ... }` blocks",
+            )
+        )
     problems: list[Diagnostic] = []
     for side in (model.layout.parking_side, model.layout.delivery_side):
         if side not in DIRECTIONS:
-            problems.append(Diagnostic("E808", f"unknown side `{side}`", None,
-                                       "use north, east, south or west"))
+            problems.append(Diagnostic("E808", f"unknown side `{side}`", None, "use north, east, south or west"))
     for robot in fleet(model):
         if not robot.tasks:
             problems.append(Diagnostic("E807", f"robot {robot.id} has no task", robot.span, None))
@@ -249,8 +268,9 @@ def render_robot(model: Model, robot: Robot, conn: Connection) -> dict[str, str]
     }
 
 
-def generate_firmware(model: Model, out_dir, transport=None, host=None, port=None,
-                      token=None, warnings: list[Diagnostic] | None = None) -> list[Path]:
+def generate_firmware(
+    model: Model, out_dir, transport=None, host=None, port=None, token=None, warnings: list[Diagnostic] | None = None
+) -> list[Path]:
     """Write ``out_dir/robotK/main.py`` and ``README.md`` for every robot.
 
     ``transport`` ("tcp" or "bluetooth"), ``host``, ``port`` and ``token``

@@ -173,7 +173,11 @@ FILES: dict[str, str] = {
     "W903": "supcon input not trim",
 }
 FAMILIES: dict[Family, dict[str, str]] = {
-    "language": LANGUAGE, "warehouse": WAREHOUSE, "firmware": FIRMWARE, "host": HOST, "files": FILES,
+    "language": LANGUAGE,
+    "warehouse": WAREHOUSE,
+    "firmware": FIRMWARE,
+    "host": HOST,
+    "files": FILES,
 }
 CODES: dict[str, str] = {code: title for family in FAMILIES.values() for code, title in family.items()}
 FAMILY: dict[str, Family] = {code: name for name, family in FAMILIES.items() for code in family}

@@ -27,8 +27,7 @@ def automaton_data(g: Automaton) -> dict[str, Any]:
         "initial": g.initial,
         "marked": sorted(g.marked),
         "events": [
-            {"label": e.label, "controllable": e.controllable, "name": e.name}
-            for _, e in sorted(g.events.items())
+            {"label": e.label, "controllable": e.controllable, "name": e.name} for _, e in sorted(g.events.items())
         ],
         "transitions": [list(t) for t in g.transitions()],
     }

@@ -77,8 +77,10 @@ def run_html(run: Run) -> str | None:
     size = re.search(rb'<svg [^>]*width="(\d+(?:\.\d+)?)" height="(\d+(?:\.\d+)?)"', page)
     width, height = (float(size.group(1)), float(size.group(2))) if size else (800.0, 600.0)
     document = html.escape(page.decode("utf-8"), quote=True)
-    return (f'<iframe srcdoc="{document}" title="replay" style="border:0;width:100%;'
-            f'max-width:{width + PANEL_WIDTH:.0f}px;height:{max(height, PANEL_HEIGHT) + 80:.0f}px"></iframe>')
+    return (
+        f'<iframe srcdoc="{document}" title="replay" style="border:0;width:100%;'
+        f'max-width:{width + PANEL_WIDTH:.0f}px;height:{max(height, PANEL_HEIGHT) + 80:.0f}px"></iframe>'
+    )
 
 
 def _replay(run: Run, fmt: str) -> bytes | None:

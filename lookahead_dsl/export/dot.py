@@ -37,8 +37,15 @@ def state_text(label: Hashable, nested: bool = False) -> str:
     return str(label)
 
 
-def dot_text(g: Automaton, name: str | None = None, event_name: Callable[[int], str | None] | None = None,
-             *, states: str = "both", events: str = "both", layout: str = "left-right") -> str:
+def dot_text(
+    g: Automaton,
+    name: str | None = None,
+    event_name: Callable[[int], str | None] | None = None,
+    *,
+    states: str = "both",
+    events: str = "both",
+    layout: str = "left-right",
+) -> str:
     """The DOT text of ``g`` (files and pictures alike).
 
     ``states`` and ``events`` say what each shows (one of :data:`LABELS`);
@@ -46,8 +53,12 @@ def dot_text(g: Automaton, name: str | None = None, event_name: Callable[[int], 
     ``layout`` is a key of :data:`RANKDIR`.
     """
     title = name or g.name or "G"
-    lines = [f"digraph {dot_quote(title)} {{", f"  rankdir={RANKDIR[layout]};",
-             '  node [shape=circle, fontname="Helvetica"];', '  edge [fontname="Helvetica"];']
+    lines = [
+        f"digraph {dot_quote(title)} {{",
+        f"  rankdir={RANKDIR[layout]};",
+        '  node [shape=circle, fontname="Helvetica"];',
+        '  edge [fontname="Helvetica"];',
+    ]
     if g.initial is not None:
         lines += ['  __start [shape=point, label=""];', f"  __start -> {g.initial};"]
     for s in range(g.num_states):

@@ -125,9 +125,7 @@ def _cell_node(model, cell, users, badges, items) -> str:
         elif others:
             share = int(1000 / len(others)) / 1000  # Graphviz wants a sum <= 1
             attrs["style"] = '"striped"'
-            attrs["fillcolor"] = '"' + ":".join(
-                f"{tint(k)};{share:.3f}" for k in others
-            ) + '"'
+            attrs["fillcolor"] = '"' + ":".join(f"{tint(k)};{share:.3f}" for k in others) + '"'
         else:
             attrs["fillcolor"] = '"white"'
     attrs["label"] = _cell_label(cell, badges, fg)
@@ -138,11 +136,10 @@ def _cell_node(model, cell, users, badges, items) -> str:
 def _cell_label(cell: int, badges, fg: str) -> str:
     size = 10 if len(badges) == 1 else 8
     cells = [
-        f'<TD BGCOLOR="{k}"><FONT COLOR="white" POINT-SIZE="{size}"><B>{text}</B></FONT></TD>'
-        for text, k in badges
+        f'<TD BGCOLOR="{k}"><FONT COLOR="white" POINT-SIZE="{size}"><B>{text}</B></FONT></TD>' for text, k in badges
     ]
     rows = "".join("<TR>" + "".join(cells[i : i + 2]) + "</TR>" for i in range(0, len(cells), 2))
-    second = f"<TR><TD><TABLE BORDER=\"0\" CELLSPACING=\"1\" CELLPADDING=\"1\">{rows}</TABLE></TD></TR>"
+    second = f'<TR><TD><TABLE BORDER="0" CELLSPACING="1" CELLPADDING="1">{rows}</TABLE></TD></TR>'
     return (
         '<<TABLE BORDER="0" CELLBORDER="0" CELLSPACING="0" CELLPADDING="0">'
         f'<TR><TD><FONT COLOR="{fg}" POINT-SIZE="14">{cell}</FONT></TD></TR>'

@@ -55,8 +55,7 @@ def overview_dot(model: Model, robots: Sequence[RobotModel]) -> str:
     lines = [
         "digraph warehouse {",
         '  graph [bgcolor="white", pad="0.3", outputorder="edgesfirst"];',
-        '  node [shape="box", style="filled", fixedsize="true", label="", penwidth="0", '
-        'fontname="Helvetica"];',
+        '  node [shape="box", style="filled", fixedsize="true", label="", penwidth="0", fontname="Helvetica"];',
     ]
     for row in range(w.rows):
         lines += _row_runs(w, row, pitch, load, scale)
@@ -138,8 +137,10 @@ def _row_runs(w: Warehouse, row: int, pitch: float, load: dict[int, int], scale:
             end += 1
         width = (end - col + 1) * pitch / 72
         pos = _at(w, pitch, row, (col + end) / 2)
-        out.append(f'  r{first} [pos={pos}, width="{width:.3f}", height="{pitch / 72:.3f}", '
-                   f'fillcolor="{fill}", tooltip="cells {first}..{first + end - col}"];')
+        out.append(
+            f'  r{first} [pos={pos}, width="{width:.3f}", height="{pitch / 72:.3f}", '
+            f'fillcolor="{fill}", tooltip="cells {first}..{first + end - col}"];'
+        )
         col = end + 1
     return out
 
@@ -157,9 +158,11 @@ def _marks(w: Warehouse, robots: Sequence[RobotModel], pitch: float) -> list[str
             # framed in the colour: both show on every shade
             fill, ring = (colour, "white") if shape == "circle" else ("white", colour)
             what = "start" if name == "s" else "goal"
-            out.append(f'  {name}{rm.robot} [shape="{shape}", pos={_at(w, pitch, row, col)}, '
-                       f'width="{side:.3f}", height="{side:.3f}", fillcolor="{fill}", color="{ring}", '
-                       f'penwidth="1.2", tooltip="robot {rm.robot} {what} {cell}"];')
+            out.append(
+                f'  {name}{rm.robot} [shape="{shape}", pos={_at(w, pitch, row, col)}, '
+                f'width="{side:.3f}", height="{side:.3f}", fillcolor="{fill}", color="{ring}", '
+                f'penwidth="1.2", tooltip="robot {rm.robot} {what} {cell}"];'
+            )
     return out
 
 
@@ -173,14 +176,18 @@ def _margins(w: Warehouse, pitch: float) -> list[str]:
     for row in range(0, w.rows, every_row):
         text = str(row * w.cols + 1)
         x = -(text_width(text, LABEL_PT) / 2 + 4)
-        out.append(f'  row{row} [shape="plaintext", style="", fixedsize="false", '
-                   f'pos="{x:.1f},{(w.rows - row - 0.5) * pitch:.1f}!", label="{text}", '
-                   f'fontsize="{LABEL_PT:.0f}"];')
+        out.append(
+            f'  row{row} [shape="plaintext", style="", fixedsize="false", '
+            f'pos="{x:.1f},{(w.rows - row - 0.5) * pitch:.1f}!", label="{text}", '
+            f'fontsize="{LABEL_PT:.0f}"];'
+        )
     every_col = 10 * math.ceil(text_width("+" + str(w.cols), LABEL_PT) * 1.5 / (10 * pitch))
     for col in range(0, w.cols, every_col):
-        out.append(f'  col{col} [shape="plaintext", style="", fixedsize="false", '
-                   f'pos="{(col + 0.5) * pitch:.1f},{w.rows * pitch + LABEL_PT:.1f}!", label="+{col}", '
-                   f'fontsize="{LABEL_PT:.0f}"];')
+        out.append(
+            f'  col{col} [shape="plaintext", style="", fixedsize="false", '
+            f'pos="{(col + 0.5) * pitch:.1f},{w.rows * pitch + LABEL_PT:.1f}!", label="+{col}", '
+            f'fontsize="{LABEL_PT:.0f}"];'
+        )
     return out
 
 
@@ -193,40 +200,51 @@ def _bands(w: Warehouse, pitch: float) -> list[str]:
     """The waiting area above the grid and the delivery below."""
     width = w.cols * pitch
     out = []
-    for name, cell, y, text in (("waiting", w.waiting, w.rows * pitch + 3.2 * LABEL_PT, "waiting area"),
-                                ("delivery", w.delivery_cell, -1.8 * LABEL_PT, "delivery")):
-        out.append(f'  {name} [pos="{width / 2:.1f},{y:.1f}!", width="{width / 72:.3f}", '
-                   f'height="{1.8 * LABEL_PT / 72:.3f}", fillcolor="{BAND}", label="{cell} – {text}", '
-                   f'fontsize="{LABEL_PT + 1:.0f}"];')
+    for name, cell, y, text in (
+        ("waiting", w.waiting, w.rows * pitch + 3.2 * LABEL_PT, "waiting area"),
+        ("delivery", w.delivery_cell, -1.8 * LABEL_PT, "delivery"),
+    ):
+        out.append(
+            f'  {name} [pos="{width / 2:.1f},{y:.1f}!", width="{width / 72:.3f}", '
+            f'height="{1.8 * LABEL_PT / 72:.3f}", fillcolor="{BAND}", label="{cell} – {text}", '
+            f'fontsize="{LABEL_PT + 1:.0f}"];'
+        )
     return out
 
 
-def _legend(w: Warehouse, robots: Sequence[RobotModel], pitch: float, load: dict[int, int],
-            scale: ShadeScale) -> str:
+def _legend(w: Warehouse, robots: Sequence[RobotModel], pitch: float, load: dict[int, int], scale: ShadeScale) -> str:
     counts: dict[str, int] = {}
     for cell in w.free_cells():
         shade = scale.shade(load.get(cell, 0))
         counts[shade] = counts.get(shade, 0) + 1
-    rows = [f'<TR><TD COLSPAN="2" ALIGN="LEFT"><B>{len(robots):,} robots on {w.rows} x {w.cols} cells</B></TD></TR>',
-            '<TR><TD COLSPAN="2" ALIGN="LEFT">● start, □ goal, in the robot\'s colour</TD></TR>',
-            '<TR><TD COLSPAN="2" ALIGN="LEFT">cell = row number (left) + column (top)</TD></TR>',
-            '<TR><TD COLSPAN="2" ALIGN="LEFT">free cells, by the robots whose paths use them:</TD></TR>']
+    rows = [
+        f'<TR><TD COLSPAN="2" ALIGN="LEFT"><B>{len(robots):,} robots on {w.rows} x {w.cols} cells</B></TD></TR>',
+        '<TR><TD COLSPAN="2" ALIGN="LEFT">● start, □ goal, in the robot\'s colour</TD></TR>',
+        '<TR><TD COLSPAN="2" ALIGN="LEFT">cell = row number (left) + column (top)</TD></TR>',
+        '<TR><TD COLSPAN="2" ALIGN="LEFT">free cells, by the robots whose paths use them:</TD></TR>',
+    ]
     for shade, text in [("white", "none")] + scale.bands():
         if counts.get(shade):
-            rows.append(f'<TR><TD BGCOLOR="{shade}" BORDER="1">   </TD>'
-                        f'<TD ALIGN="LEFT">{text} ({counts[shade]:,} cells)</TD></TR>')
+            rows.append(
+                f'<TR><TD BGCOLOR="{shade}" BORDER="1">   </TD>'
+                f'<TD ALIGN="LEFT">{text} ({counts[shade]:,} cells)</TD></TR>'
+            )
     rows.append(f'<TR><TD BGCOLOR="{BLOCKED}" BORDER="1">   </TD><TD ALIGN="LEFT">blocked</TD></TR>')
     if w.racks:
         rows.append(f'<TR><TD BGCOLOR="{RACK}" BORDER="1">   </TD><TD ALIGN="LEFT">rack</TD></TR>')
     if len(robots) <= LISTED:
         for rm in robots:
             tasks = "; ".join(" → ".join(str(c) for _, c in t.stops) for t in rm.tasks)
-            rows.append(f'<TR><TD BGCOLOR="{colour_of_robot(rm.robot)}"><FONT COLOR="white">'
-                        f'<B>robot {rm.robot}</B></FONT></TD><TD ALIGN="LEFT">{tasks}</TD></TR>')
+            rows.append(
+                f'<TR><TD BGCOLOR="{colour_of_robot(rm.robot)}"><FONT COLOR="white">'
+                f'<B>robot {rm.robot}</B></FONT></TD><TD ALIGN="LEFT">{tasks}</TD></TR>'
+            )
     label = '<<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="2" CELLPADDING="3">' + "".join(rows) + "</TABLE>>"
     # pos is the legend's centre: half its (estimated) width right of the grid
     longest = max(len(re.sub(r"<[^>]*>", "", row)) for row in rows)
     half = text_width("x" * longest, LABEL_PT + 1) / 2 + 12
     pos = f'"{w.cols * pitch + 24 + half:.1f},{w.rows * pitch / 2:.1f}!"'
-    return (f'  legend [shape="plain", style="", fixedsize="false", pos={pos}, '
-            f'fontsize="{LABEL_PT + 1:.0f}", label={label}];')
+    return (
+        f'  legend [shape="plain", style="", fixedsize="false", pos={pos}, '
+        f'fontsize="{LABEL_PT + 1:.0f}", label={label}];'
+    )

@@ -61,12 +61,18 @@ def reproducible(picture: bytes) -> bytes:
 def robot_dot(rm: RobotModel, labels: str | None = None, layout: str = "left-right") -> str:
     """DOT text of a robot model: cells as state labels, N/E/S/W moves (by
     default the moves without their numbers)."""
-    return dot_text(rm.automaton, event_name=lambda label: _ARROW.get(rm.direction.get(label, "")),
-                    states=labels or "both", events=labels or "name", layout=layout)
+    return dot_text(
+        rm.automaton,
+        event_name=lambda label: _ARROW.get(rm.direction.get(label, "")),
+        states=labels or "both",
+        events=labels or "name",
+        layout=layout,
+    )
 
 
-def render_automaton(g: Automaton | RobotModel, fmt: str = "svg", *, labels: str | None = None,
-                     layout: str = "left-right") -> bytes:
+def render_automaton(
+    g: Automaton | RobotModel, fmt: str = "svg", *, labels: str | None = None, layout: str = "left-right"
+) -> bytes:
     """A picture of an automaton (or a robot model) in ``fmt``.
 
     ``labels`` ("number", "name" or "both"; default both, and a robot's moves

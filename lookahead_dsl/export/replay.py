@@ -49,8 +49,13 @@ SPLINE = "0.8 0 0.95 1"
 class Layout:
     """Where things go on the picture of warehouse ``w``."""
 
-    def __init__(self, w: Warehouse, ids: Sequence[int], legend: Sequence[tuple[Any, list[str]]] = (),
-                 captions: Sequence[str] = ()):
+    def __init__(
+        self,
+        w: Warehouse,
+        ids: Sequence[int],
+        legend: Sequence[tuple[Any, list[str]]] = (),
+        captions: Sequence[str] = (),
+    ):
         self.w = w
         self.ids = list(ids)
         self.top = MARGIN + BAND_H + GAP
@@ -63,8 +68,9 @@ class Layout:
         caption = max((text_width(c, CAPTION_SIZE) for c in captions), default=0)
         extra = sum(len(lines) - 1 for _, lines in legend)
         self.legend_bottom = self.legend_y(len(legend), extra) + 24  # with the "move disabled" key
-        self.width = max(2 * MARGIN + self.grid_w + LEGEND_W, self.legend_x + LEGEND_TEXT + tasks + MARGIN,
-                         MARGIN + caption + MARGIN)
+        self.width = max(
+            2 * MARGIN + self.grid_w + LEGEND_W, self.legend_x + LEGEND_TEXT + tasks + MARGIN, MARGIN + caption + MARGIN
+        )
         self.height = max(self.delivery_y + BAND_H + 60, self.legend_bottom + MARGIN)
         self.legend = list(legend)
         slots = max(len(self.ids), 1)
@@ -113,8 +119,9 @@ def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) 
         out.append(f'<rect {box} fill="white"/>')
         share = SIDE / max(len(users), 1)
         for k, colour in enumerate(users):
-            out.append(f'<rect x="{x + k * share:.1f}" y="{y}" width="{share:.1f}" height="{SIDE}" '
-                       f'fill="{tint(colour)}"/>')
+            out.append(
+                f'<rect x="{x + k * share:.1f}" y="{y}" width="{share:.1f}" height="{SIDE}" fill="{tint(colour)}"/>'
+            )
         out.append(f'<rect {box} fill="none" stroke="{OUTLINE}"/>')
     fg = "white" if cell in w.rack_cells else "#222"
     out.append(f'<text x="{x + 5}" y="{y + 16}" font-size="14" fill="{fg}">{cell}</text>')
@@ -125,17 +132,19 @@ def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
     w = lay.w
     users = path_colours(robots)
     items = item_colours(robots)
-    out = ['<defs><pattern id="hatch" width="8" height="8" patternUnits="userSpaceOnUse">'
-           f'<rect width="8" height="8" fill="{BLOCKED}"/>'
-           '<path d="M0,8 L8,0" stroke="#666" stroke-width="1.2"/></pattern></defs>',
-           '<rect width="100%" height="100%" fill="white"/>']
+    out = [
+        '<defs><pattern id="hatch" width="8" height="8" patternUnits="userSpaceOnUse">'
+        f'<rect width="8" height="8" fill="{BLOCKED}"/>'
+        '<path d="M0,8 L8,0" stroke="#666" stroke-width="1.2"/></pattern></defs>',
+        '<rect width="100%" height="100%" fill="white"/>',
+    ]
     for cell in range(1, w.rows * w.cols + 1):
         out += _cell_rect(lay, cell, users.get(cell, []), items)
     for y, cell, text in ((MARGIN, w.waiting, "waiting area"), (lay.delivery_y, w.delivery_cell, "delivery")):
-        out.append(f'<rect x="{MARGIN}" y="{y}" width="{lay.grid_w}" height="{BAND_H}" fill="{BAND}" '
-                   f'stroke="{OUTLINE}"/>')
-        out.append(f'<text x="{MARGIN + 12}" y="{y + BAND_H / 2 + 6}" font-size="16">'
-                   f'{cell} – {text}</text>')
+        out.append(
+            f'<rect x="{MARGIN}" y="{y}" width="{lay.grid_w}" height="{BAND_H}" fill="{BAND}" stroke="{OUTLINE}"/>'
+        )
+        out.append(f'<text x="{MARGIN + 12}" y="{y + BAND_H / 2 + 6}" font-size="16">{cell} – {text}</text>')
     return out
 
 
@@ -151,15 +160,20 @@ def _legend(lay: Layout) -> list[str]:
     for k, (rm, lines) in enumerate(lay.legend):
         y = lay.legend_y(k, extra)
         out.append(f'<rect x="{x}" y="{y}" width="66" height="20" fill="{colour_of_robot(rm.robot)}"/>')
-        out.append(f'<text x="{x + 6}" y="{y + 15}" font-size="13" font-weight="bold" fill="white">'
-                   f'robot {rm.robot}</text>')
+        out.append(
+            f'<text x="{x + 6}" y="{y + 15}" font-size="13" font-weight="bold" fill="white">robot {rm.robot}</text>'
+        )
         for n, text in enumerate(lines):
-            out.append(f'<text x="{x + LEGEND_TEXT}" y="{y + 15 + n * LEGEND_LINE}" '
-                       f'font-size="{LEGEND_SIZE}">{html.escape(text)}</text>')
+            out.append(
+                f'<text x="{x + LEGEND_TEXT}" y="{y + 15 + n * LEGEND_LINE}" '
+                f'font-size="{LEGEND_SIZE}">{html.escape(text)}</text>'
+            )
         extra += len(lines) - 1
     y = lay.legend_y(len(lay.legend), extra) + 14
-    out.append(f'<path d="M{x},{y} h22" stroke="{DISABLED}" stroke-width="3"/>'
-               f'<rect x="{x + 22}" y="{y - 9}" width="6" height="18" rx="2" fill="{DISABLED}"/>')
+    out.append(
+        f'<path d="M{x},{y} h22" stroke="{DISABLED}" stroke-width="3"/>'
+        f'<rect x="{x + 22}" y="{y - 9}" width="6" height="18" rx="2" fill="{DISABLED}"/>'
+    )
     out.append(f'<text x="{x + 36}" y="{y + 5}" font-size="12">move disabled</text>')
     return out
 
@@ -175,8 +189,10 @@ def _only_at(i: int, frames: int, total: float) -> str:
         values, times = "hidden;visible", f"0;{a:.6f}"
     else:
         values, times = "hidden;visible;hidden", f"0;{a:.6f};{b:.6f}"
-    return (f'<animate attributeName="visibility" values="{values}" keyTimes="{times}" '
-            f'dur="{total:.2f}s" calcMode="discrete" repeatCount="indefinite"/>')
+    return (
+        f'<animate attributeName="visibility" values="{values}" keyTimes="{times}" '
+        f'dur="{total:.2f}s" calcMode="discrete" repeatCount="indefinite"/>'
+    )
 
 
 def _edge_points(lay: Layout, a: int, b: int):
@@ -203,15 +219,17 @@ def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
         return ""
     (sx, sy), (bx, by), (dx, dy) = points
     hx, hy = (7, 26) if dx else (26, 7)
-    return (f'<g><title>robot {rid}: {label} ({a} → {b}) disabled</title>'
-            f'<path d="M{sx:.1f},{sy:.1f} L{bx - dx * 3:.1f},{by - dy * 3:.1f}" stroke="{colour_of_robot(rid)}" '
-            f'stroke-width="3.5"/><rect x="{bx - hx / 2:.1f}" y="{by - hy / 2:.1f}" width="{hx}" '
-            f'height="{hy}" rx="2" fill="{DISABLED}" stroke="white" stroke-width="1"/></g>')
+    return (
+        f"<g><title>robot {rid}: {label} ({a} → {b}) disabled</title>"
+        f'<path d="M{sx:.1f},{sy:.1f} L{bx - dx * 3:.1f},{by - dy * 3:.1f}" stroke="{colour_of_robot(rid)}" '
+        f'stroke-width="3.5"/><rect x="{bx - hx / 2:.1f}" y="{by - hy / 2:.1f}" width="{hx}" '
+        f'height="{hy}" rx="2" fill="{DISABLED}" stroke="white" stroke-width="1"/></g>'
+    )
 
 
 def _caption(lay: Layout, i: int, f: Frame) -> str:
     y = lay.delivery_y + BAND_H + 26
-    return (f'<text x="{MARGIN}" y="{y}" font-size="{CAPTION_SIZE}">{html.escape(f.caption(i))}</text>')
+    return f'<text x="{MARGIN}" y="{y}" font-size="{CAPTION_SIZE}">{html.escape(f.caption(i))}</text>'
 
 
 def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
@@ -220,8 +238,7 @@ def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
     for i, f in enumerate(frames):
         marks = "".join(_disabled_mark(lay, *d) for d in f.disabled)
         hidden = ' visibility="hidden"' if i else ""
-        out.append(f'<g class="frame"{hidden}>{marks}{_caption(lay, i, f)}'
-                   f'{_only_at(i, len(frames), total)}</g>')
+        out.append(f'<g class="frame"{hidden}>{marks}{_caption(lay, i, f)}{_only_at(i, len(frames), total)}</g>')
     return out
 
 
@@ -243,21 +260,31 @@ def _discs(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
             filled.append(first)
         filled.append(filled[-1])  # the last frame rests until the loop restarts
         values = ";".join(f"{x:.1f},{y:.1f}" for x, y in filled)
-        move = (f'<animateTransform attributeName="transform" type="translate" values="{values}" '
+        move = (
+            (
+                f'<animateTransform attributeName="transform" type="translate" values="{values}" '
                 f'keyTimes="{times}" calcMode="spline" keySplines="{splines}" dur="{total:.2f}s" '
-                f'repeatCount="indefinite"/>') if n > 1 else ""
+                f'repeatCount="indefinite"/>'
+            )
+            if n > 1
+            else ""
+        )
         show = ""
         if not all(seen):
             vis = ";".join("visible" if s else "hidden" for s in seen)
-            show = (f'<animate attributeName="visibility" values="{vis}" '
-                    f'keyTimes="{";".join(f"{i / n:.6f}" for i in range(n))}" dur="{total:.2f}s" '
-                    f'calcMode="discrete" repeatCount="indefinite"/>')
+            show = (
+                f'<animate attributeName="visibility" values="{vis}" '
+                f'keyTimes="{";".join(f"{i / n:.6f}" for i in range(n))}" dur="{total:.2f}s" '
+                f'calcMode="discrete" repeatCount="indefinite"/>'
+            )
         x0, y0 = filled[0]
-        out.append(f'<g class="robot" data-robot="{rid}" transform="translate({x0:.1f},{y0:.1f})">'
-                   f'<title>robot {rid}</title>{move}{show}'
-                   f'<circle r="{lay.radius:.1f}" fill="{colour_of_robot(rid)}" stroke="#222" '
-                   f'stroke-width="1.5"/><text text-anchor="middle" y="5" font-size="14" '
-                   f'font-weight="bold" fill="white">{rid}</text></g>')
+        out.append(
+            f'<g class="robot" data-robot="{rid}" transform="translate({x0:.1f},{y0:.1f})">'
+            f"<title>robot {rid}</title>{move}{show}"
+            f'<circle r="{lay.radius:.1f}" fill="{colour_of_robot(rid)}" stroke="#222" '
+            f'stroke-width="1.5"/><text text-anchor="middle" y="5" font-size="14" '
+            f'font-weight="bold" fill="white">{rid}</text></g>'
+        )
     return out
 
 
@@ -274,21 +301,24 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: Trace) -> str:
     ids = sorted({r for f in frames for r in f.robots})
     lay = Layout(model.warehouse, ids, legend_lines(robots), [f.caption(i) for i, f in enumerate(frames)])
     total = len(frames) * STEP_SECONDS
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{lay.width}" height="{lay.height}" '
-             f'viewBox="0 0 {lay.width} {lay.height}" font-family="Helvetica, Arial, sans-serif" '
-             f'data-step-seconds="{STEP_SECONDS}" data-frames="{len(frames)}">']
+    parts = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{lay.width}" height="{lay.height}" '
+        f'viewBox="0 0 {lay.width} {lay.height}" font-family="Helvetica, Arial, sans-serif" '
+        f'data-step-seconds="{STEP_SECONDS}" data-frames="{len(frames)}">'
+    ]
     parts += _grid(lay, robots)
     parts += _legend(lay)
     parts += _frames(lay, frames, total)
     parts += _discs(lay, frames, total)
-    parts.append(f'<text x="{MARGIN}" y="{lay.delivery_y + BAND_H + 48}" font-size="13" '
-                 f'fill="#555">{html.escape(outcome_line(trace))}</text>')
+    parts.append(
+        f'<text x="{MARGIN}" y="{lay.delivery_y + BAND_H + 48}" font-size="13" '
+        f'fill="#555">{html.escape(outcome_line(trace))}</text>'
+    )
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
 
-def render_replay(model: Model, robots: Sequence[Any], trace: Run | Trace | str | dict[str, Any],
-                  fmt: str) -> bytes:
+def render_replay(model: Model, robots: Sequence[Any], trace: Run | Trace | str | dict[str, Any], fmt: str) -> bytes:
     """The replay as bytes: ``fmt`` is "svg" or "html" (only "html", the
     canvas page of :mod:`.replay_fleet`, on a grid too large for numbered
     cells; ``robots`` is not needed there).
@@ -315,8 +345,10 @@ def render_replay(model: Model, robots: Sequence[Any], trace: Run | Trace | str 
         data = trace
     if model.warehouse is not None and is_fleet_size(model.warehouse):
         if fmt != "html":
-            raise ValueError(f"a grid of {model.warehouse.rows} x {model.warehouse.cols} cells is replayed as "
-                             f".html (a canvas page), not .{fmt}")
+            raise ValueError(
+                f"a grid of {model.warehouse.rows} x {model.warehouse.cols} cells is replayed as "
+                f".html (a canvas page), not .{fmt}"
+            )
         return fleet_replay_html(model, data).encode("utf-8")
     robots = with_arrivals(model, robots)
     if fmt == "svg":

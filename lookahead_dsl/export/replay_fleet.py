@@ -180,11 +180,18 @@ def _data(w: Warehouse, trace: Trace) -> dict[str, Any]:
     events = len(trace.events)
     snapshots.append([events, list(trace.end.robots), list(trace.end.cells)])
     return {
-        "rows": w.rows, "cols": w.cols, "cell": cell, "robots": ids, "palette": list(PALETTE),
+        "rows": w.rows,
+        "cols": w.cols,
+        "cell": cell,
+        "robots": ids,
+        "palette": list(PALETTE),
         "colours": {"blocked": BLOCKED, "rack": RACK},
-        "blocked": _runs(set(w.blocked)), "racks": _runs(set(w.rack_cells)),
-        "snapshots": snapshots, "snapshotAt": {str(s[0]): k for k, s in enumerate(snapshots) if s[0]},
-        "moves": _moves(trace, ids), "speed": max(1, math.ceil(events / (PLAY_SECONDS * 60))),
+        "blocked": _runs(set(w.blocked)),
+        "racks": _runs(set(w.rack_cells)),
+        "snapshots": snapshots,
+        "snapshotAt": {str(s[0]): k for k, s in enumerate(snapshots) if s[0]},
+        "moves": _moves(trace, ids),
+        "speed": max(1, math.ceil(events / (PLAY_SECONDS * 60))),
     }
 
 
@@ -203,21 +210,23 @@ def fleet_replay_html(model: Model, trace: Trace) -> str:
     data = _data(w, trace)
     name = html.escape(model.file.replace("\\", "/").split("/")[-1])
     sizes = max((max(e.sizes, default=0) for e in trace.events), default=0)
-    outcome = (f"{trace.end.outcome}: {trace.events_fired} events, {len(data['robots'])} robots, "
-               f"largest local supervisor {sizes} states")
+    outcome = (
+        f"{trace.end.outcome}: {trace.events_fired} events, {len(data['robots'])} robots, "
+        f"largest local supervisor {sizes} states"
+    )
     if trace.end.reason:
         outcome += f". {trace.end.reason}"
     s = trace.header.settings_dict()
     settings = ", ".join(f"{k} {json.dumps(s[k])}" for k in sorted(s))
     width, height = w.cols * data["cell"], w.rows * data["cell"]
     return (
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>lookahead replay</title>"
+        '<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>lookahead replay</title>'
         f"<style>{STYLE}</style></head><body>\n<h1>Replay of {name}</h1>\n"
-        "<div id=\"controls\"><button id=\"play\">❚❚ Pause</button>"
-        "<input id=\"slider\" type=\"range\" min=\"0\" max=\"0\" value=\"0\"><span id=\"status\"></span></div>\n"
-        f"<canvas id=\"grid\" width=\"{width}\" height=\"{height}\"></canvas>\n"
-        f"<div id=\"here\">&nbsp;</div>\n<div id=\"outcome\">{html.escape(outcome)}<br>"
+        '<div id="controls"><button id="play">❚❚ Pause</button>'
+        '<input id="slider" type="range" min="0" max="0" value="0"><span id="status"></span></div>\n'
+        f'<canvas id="grid" width="{width}" height="{height}"></canvas>\n'
+        f'<div id="here">&nbsp;</div>\n<div id="outcome">{html.escape(outcome)}<br>'
         f"<small>{html.escape(settings)}</small></div>\n"
-        f"<script type=\"application/json\" id=\"replay-data\">{script_json(data)}</script>\n"
+        f'<script type="application/json" id="replay-data">{script_json(data)}</script>\n'
         f"<script>{SCRIPT}</script>\n</body></html>\n"
     )

@@ -49,7 +49,9 @@ class Frame:
         cells += " …" if len(self.robots) > CAPTION_ROBOTS else ""
         if self.supervisor_states is None:
             return f"final state {i}: {cells}"
-        fired = "none (halt)" if self.fired is None else f"{self.fired} (robot {self.fired_robot} {self.fired_direction})"
+        fired = (
+            "none (halt)" if self.fired is None else f"{self.fired} (robot {self.fired_robot} {self.fired_direction})"
+        )
         enabled = ",".join(map(str, self.enabled[:CAPTION_EVENTS])) or "∅"
         enabled += ",…" if len(self.enabled) > CAPTION_EVENTS else ""
         return f"step {i}: {cells} · SUP(q) {self.supervisor_states} · γ {{{enabled}}} · fired {fired}"
@@ -57,9 +59,13 @@ class Frame:
     def as_json(self) -> dict[str, Any]:
         """The frame for the HTML page's script."""
         return {
-            "robots": list(self.robots), "state": list(self.state),
-            "supervisor_states": self.supervisor_states, "window_states": list(self.window_states),
-            "enabled": list(self.enabled), "fired": self.fired, "fired_robot": self.fired_robot,
+            "robots": list(self.robots),
+            "state": list(self.state),
+            "supervisor_states": self.supervisor_states,
+            "window_states": list(self.window_states),
+            "enabled": list(self.enabled),
+            "fired": self.fired,
+            "fired_robot": self.fired_robot,
             "fired_direction": self.fired_direction,
             "disabled": [list(d) for d in self.disabled],
         }

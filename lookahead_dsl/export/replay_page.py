@@ -102,8 +102,11 @@ def _page_data(robots: Sequence[Any], trace: Trace) -> str:
     frames = replay_frames(robots, trace)
     owner = {str(lab): rm.robot for rm in robots for lab in sorted(rm.automaton.events)}
     data = {
-        "step_seconds": STEP_SECONDS, "palette": list(PALETTE), "owner": owner,
-        "outcome": trace.end.outcome, "reason": trace.end.reason,
+        "step_seconds": STEP_SECONDS,
+        "palette": list(PALETTE),
+        "owner": owner,
+        "outcome": trace.end.outcome,
+        "reason": trace.end.reason,
         "frames": [f.as_json() for f in frames],
     }
     return script_json(data)
@@ -116,8 +119,10 @@ def _step_table(trace: Trace) -> str:
         sup = e.supervisor_states if e.supervisor_states is not None else max(e.sizes, default=0)
         cells = [" ".join(map(str, state)), sup, " ".join(map(str, e.enabled or ())), fired]
         rows.append(f"<tr><td>{i}</td>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>")
-    return ("<div id=\"steps\"><table><thead><tr><th>step</th><th>cells</th><th>SUP(q)</th>"
-            "<th>enabled</th><th>fired</th></tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>")
+    return (
+        '<div id="steps"><table><thead><tr><th>step</th><th>cells</th><th>SUP(q)</th>'
+        "<th>enabled</th><th>fired</th></tr></thead><tbody>\n" + "\n".join(rows) + "\n</tbody></table></div>"
+    )
 
 
 def replay_html(model: Model, robots: Sequence[Any], trace: Trace) -> str:
@@ -130,15 +135,15 @@ def replay_html(model: Model, robots: Sequence[Any], trace: Trace) -> str:
     s = trace.header.settings_dict()
     settings = ", ".join(f"{k} {json.dumps(s[k])}" for k in sorted(s))
     return (
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>lookahead replay</title>"
+        '<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>lookahead replay</title>'
         f"<style>{STYLE}</style></head><body>\n"
-        f"<h1>Replay of {name}</h1>\n<div id=\"main\"><div id=\"picture\">\n{svg}</div>\n"
-        "<div id=\"panel\"><div id=\"controls\"><button id=\"play\">❚❚ Pause</button>"
-        "<button id=\"prev\">◀</button><input id=\"slider\" type=\"range\" min=\"0\" max=\"0\" value=\"0\">"
-        "<button id=\"next\">▶</button><span id=\"stepno\"></span></div>\n"
-        "<table id=\"info\"></table>\n"
-        f"<div id=\"outcome\">{html.escape(outcome)}<br><small>{html.escape(settings)}</small></div>\n"
+        f'<h1>Replay of {name}</h1>\n<div id="main"><div id="picture">\n{svg}</div>\n'
+        '<div id="panel"><div id="controls"><button id="play">❚❚ Pause</button>'
+        '<button id="prev">◀</button><input id="slider" type="range" min="0" max="0" value="0">'
+        '<button id="next">▶</button><span id="stepno"></span></div>\n'
+        '<table id="info"></table>\n'
+        f'<div id="outcome">{html.escape(outcome)}<br><small>{html.escape(settings)}</small></div>\n'
         f"{_step_table(trace)}</div></div>\n"
-        f"<script type=\"application/json\" id=\"replay-data\">{_page_data(robots, trace)}</script>\n"
+        f'<script type="application/json" id="replay-data">{_page_data(robots, trace)}</script>\n'
         f"<script>{SCRIPT}</script>\n</body></html>\n"
     )

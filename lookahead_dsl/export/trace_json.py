@@ -39,8 +39,9 @@ def parse_run_json(text: str, name: str = "<trace>") -> dict[str, Any]:
         raise DiagnosticError(Diagnostic("E911", f"the trace is not JSON: {exc.msg}", where, HINT)) from None
     except RecursionError:
         offset = too_deep(text)
-        raise DiagnosticError(Diagnostic("E912", "the trace nests lists or objects too deep to read",
-                                         span_at(text, name, offset), HINT)) from None
+        raise DiagnosticError(
+            Diagnostic("E912", "the trace nests lists or objects too deep to read", span_at(text, name, offset), HINT)
+        ) from None
     found = trace_problem(trace)
     if found is not None:
         raise DiagnosticError(Diagnostic("E913", found[1], span_at(text, name, json_offset(text, found[0])), HINT))
@@ -98,24 +99,43 @@ def check_fits(model: Model, trace: dict[str, Any], text: str | None = None, nam
 # 1..MAX_NUMBER, "counts"/"robots" lists of those, "event?" a count or null,
 # "text", "texts", "number" (seconds), "scalars" an object of plain values.
 TOP = {
-    "outcome": (True, "outcome"), "robots": (True, "robots"), "steps": (True, "steps"),
-    "final_state": (True, "counts"), "max_supervisor_states": (True, "count"),
-    "events_fired": (True, "count"), "settings": (False, "scalars"), "reason": (False, "text"),
-    "robots_involved": (False, "robots"), "seconds": (False, "scalars"),
+    "outcome": (True, "outcome"),
+    "robots": (True, "robots"),
+    "steps": (True, "steps"),
+    "final_state": (True, "counts"),
+    "max_supervisor_states": (True, "count"),
+    "events_fired": (True, "count"),
+    "settings": (False, "scalars"),
+    "reason": (False, "text"),
+    "robots_involved": (False, "robots"),
+    "seconds": (False, "scalars"),
 }
 STEP = {
-    "state": (True, "counts"), "robots": (True, "robots"), "window_states": (True, "counts"),
-    "supervisor_states": (True, "count"), "enabled": (True, "counts"), "fired": (True, "event?"),
-    "group_supervisor_states": (False, "counts"), "note": (False, "text"), "changes": (False, "texts"),
+    "state": (True, "counts"),
+    "robots": (True, "robots"),
+    "window_states": (True, "counts"),
+    "supervisor_states": (True, "count"),
+    "enabled": (True, "counts"),
+    "fired": (True, "event?"),
+    "group_supervisor_states": (False, "counts"),
+    "note": (False, "text"),
+    "changes": (False, "texts"),
     "seconds": (False, "number"),
 }
 WHAT = {
-    "count": f"a whole number 0..{MAX_NUMBER:,}", "robot": f"a robot number 1..{MAX_NUMBER:,}",
-    "counts": "a list of whole numbers", "robots": "a list of robot numbers",
-    "event?": "an event number or null", "text": "a string", "texts": "a list of strings",
-    "number": "a number", "scalars": "an object of numbers, strings, booleans or nulls",
-    "outcome": " or ".join(f'"{o}"' for o in OUTCOMES), "steps": f"a list of at most {MAX_STEPS:,} steps",
-    "seconds": "a number of seconds, 0 or more", "format": f'"{FORMAT}"',
+    "count": f"a whole number 0..{MAX_NUMBER:,}",
+    "robot": f"a robot number 1..{MAX_NUMBER:,}",
+    "counts": "a list of whole numbers",
+    "robots": "a list of robot numbers",
+    "event?": "an event number or null",
+    "text": "a string",
+    "texts": "a list of strings",
+    "number": "a number",
+    "scalars": "an object of numbers, strings, booleans or nulls",
+    "outcome": " or ".join(f'"{o}"' for o in OUTCOMES),
+    "steps": f"a list of at most {MAX_STEPS:,} steps",
+    "seconds": "a number of seconds, 0 or more",
+    "format": f'"{FORMAT}"',
     "version": f"{VERSION} (the version this reader knows)",
 }
 
@@ -137,13 +157,15 @@ def trace_problem(trace: Any) -> tuple[Where, str] | None:
         if found is not None:
             return found
     if len(trace["final_state"]) != len(trace["robots"]):
-        return ("final_state",), (f"`final_state` has {len(trace['final_state'])} cells for "
-                                  f"{len(trace['robots'])} robots")
+        return ("final_state",), (
+            f"`final_state` has {len(trace['final_state'])} cells for {len(trace['robots'])} robots"
+        )
     return None
 
 
-def fields_problem(data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Where,
-                   where: str | None = None) -> tuple[Where, str] | None:
+def fields_problem(
+    data: dict[str, Any], shape: dict[str, tuple[bool, str]], at: Where, where: str | None = None
+) -> tuple[Where, str] | None:
     """The first field of ``data`` (at ``at``, called ``where`` in messages)
     that ``shape`` does not allow, or None."""
     if where is None:

@@ -29,17 +29,39 @@ from .trace_json import HINT, SpecFit, Where, check_fits, fields_problem, json_o
 MAX_RECORDS = 2_000_000  # lines of an event trace
 EVENT_HINT = "give the event trace that `lookahead run --events FILE` wrote for this spec"
 
-HEADER = {"trace": (True, "format"), "version": (True, "version"), "spec": (True, "text"),
-          "robots": (True, "robots"), "start": (True, "counts"), "snapshot_every": (True, "robot"),
-          "settings": (False, "scalars")}
-EVENT = {"event": (True, "count"), "label": (False, "count"), "robot": (False, "robot"),
-         "from": (False, "count"), "to": (False, "count"), "tick": (False, "count"),
-         "seconds": (False, "seconds"), "sizes": (False, "counts"), "supervisor_states": (False, "count"),
-         "window_states": (False, "counts"), "enabled": (False, "counts"), "note": (False, "text"),
-         "changes": (False, "texts")}
+HEADER = {
+    "trace": (True, "format"),
+    "version": (True, "version"),
+    "spec": (True, "text"),
+    "robots": (True, "robots"),
+    "start": (True, "counts"),
+    "snapshot_every": (True, "robot"),
+    "settings": (False, "scalars"),
+}
+EVENT = {
+    "event": (True, "count"),
+    "label": (False, "count"),
+    "robot": (False, "robot"),
+    "from": (False, "count"),
+    "to": (False, "count"),
+    "tick": (False, "count"),
+    "seconds": (False, "seconds"),
+    "sizes": (False, "counts"),
+    "supervisor_states": (False, "count"),
+    "window_states": (False, "counts"),
+    "enabled": (False, "counts"),
+    "note": (False, "text"),
+    "changes": (False, "texts"),
+}
 SNAPSHOT = {"snapshot": (True, "count"), "robots": (True, "robots"), "cells": (True, "counts")}
-END = {"end": (True, "outcome"), "events": (True, "count"), "robots": (True, "robots"),
-       "cells": (True, "counts"), "reason": (False, "text"), "robots_involved": (False, "robots")}
+END = {
+    "end": (True, "outcome"),
+    "events": (True, "count"),
+    "robots": (True, "robots"),
+    "cells": (True, "counts"),
+    "reason": (False, "text"),
+    "robots_involved": (False, "robots"),
+}
 
 
 def read_trace(path: str, model: Model | None = None) -> Trace:
@@ -51,14 +73,19 @@ def read_trace(path: str, model: Model | None = None) -> Trace:
     except FileRefused as exc:
         raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: it {exc}", None, HINT)) from None
     except OSError as exc:
-        raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: {exc.strerror or exc}", None,
-                                         HINT)) from None
+        raise DiagnosticError(Diagnostic("E901", f"cannot read `{path}`: {exc.strerror or exc}", None, HINT)) from None
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         before = data[: exc.start].decode("utf-8", errors="replace")
-        raise DiagnosticError(Diagnostic("E911", f"the trace is not UTF-8 text (byte 0x{data[exc.start]:02x})",
-                                         span_at(before, path, len(before)), HINT)) from None
+        raise DiagnosticError(
+            Diagnostic(
+                "E911",
+                f"the trace is not UTF-8 text (byte 0x{data[exc.start]:02x})",
+                span_at(before, path, len(before)),
+                HINT,
+            )
+        ) from None
     return parse_trace(text, path, model)
 
 
@@ -79,12 +106,30 @@ def is_event_trace(text: str) -> bool:
 
 def trace_of_run_json(data: dict[str, Any]) -> Trace:
     """The typed trace of a checked run JSON (:func:`.trace_json.parse_run_json`)."""
-    steps = [Step(tuple(s["state"]), tuple(s["robots"]), tuple(s["window_states"]), s["supervisor_states"],
-                  tuple(s.get("group_supervisor_states", ())), tuple(s["enabled"]), s["fired"],
-                  s.get("seconds", 0.0), s.get("note"), tuple(s.get("changes", ())))
-             for s in data["steps"]]
-    run = Run(data["outcome"], steps, tuple(data["final_state"]), tuple(data["robots"]), data.get("reason"),
-              tuple(data.get("robots_involved", ())), dict(data.get("settings", {})))
+    steps = [
+        Step(
+            tuple(s["state"]),
+            tuple(s["robots"]),
+            tuple(s["window_states"]),
+            s["supervisor_states"],
+            tuple(s.get("group_supervisor_states", ())),
+            tuple(s["enabled"]),
+            s["fired"],
+            s.get("seconds", 0.0),
+            s.get("note"),
+            tuple(s.get("changes", ())),
+        )
+        for s in data["steps"]
+    ]
+    run = Run(
+        data["outcome"],
+        steps,
+        tuple(data["final_state"]),
+        tuple(data["robots"]),
+        data.get("reason"),
+        tuple(data.get("robots_involved", ())),
+        dict(data.get("settings", {})),
+    )
     return run.to_trace(timing=all("seconds" in s for s in data["steps"]) and bool(steps))
 
 
@@ -125,8 +170,7 @@ class _EventReader:
                 self._fail(k, (), f"line {k + 1} follows the end record", "E913")
             end = self._line(k)
         if end is None:
-            self._fail(len(self.lines) - 1, (), "the trace has no end record (the run did not finish writing?)",
-                       "E913")
+            self._fail(len(self.lines) - 1, (), "the trace has no end record (the run did not finish writing?)", "E913")
         return Trace(header, tuple(self.events), tuple(self.snapshots), end)
 
     def _line(self, k: int) -> End | None:
@@ -148,8 +192,9 @@ class _EventReader:
         self._same_length(0, robots, start, "start", "the header")
         self._fit(0, robots, start, "start")
         self.place.reset(robots, start)
-        return Header(robots, start, tuple(rec.get("settings", {}).items()), rec["spec"], rec["snapshot_every"],
-                      rec["version"])
+        return Header(
+            robots, start, tuple(rec.get("settings", {}).items()), rec["spec"], rec["snapshot_every"], rec["version"]
+        )
 
     def _event(self, k: int, rec: dict[str, Any]) -> None:
         index = rec["event"]
@@ -158,29 +203,47 @@ class _EventReader:
         robot, source, target = rec.get("robot"), rec.get("from"), rec.get("to")
         if robot is not None:
             if rec.get("label") is None or source is None or target is None:
-                self._fail(k, ("robot",), f"event {index} moves robot {robot} but lacks `label`, `from` or `to`",
-                           "E913")
+                self._fail(
+                    k, ("robot",), f"event {index} moves robot {robot} but lacks `label`, `from` or `to`", "E913"
+                )
             if robot not in self.place.where:
                 self._fail(k, ("robot",), f"event {index} moves robot {robot}, which is not in the run", "E913")
             here = self.place.cells[self.place.where[robot]]
             if source != here:
-                self._fail(k, ("from",), f"event {index} moves robot {robot} from cell {source}, but it is at "
-                           f"cell {here}", "E913")
+                self._fail(
+                    k,
+                    ("from",),
+                    f"event {index} moves robot {robot} from cell {source}, but it is at cell {here}",
+                    "E913",
+                )
             self._fit(k, (robot,), (target,), "to", single=True)
             self.place.cells[self.place.where[robot]] = target
         self.fired += rec.get("label") is not None
         enabled = rec.get("enabled")
-        self.events.append(Event(index, rec.get("label"), robot, source, target, rec.get("tick"),
-                                 rec.get("seconds"), tuple(rec.get("sizes", ())), rec.get("supervisor_states"),
-                                 tuple(rec.get("window_states", ())),
-                                 tuple(enabled) if enabled is not None else None, rec.get("note"),
-                                 tuple(rec.get("changes", ()))))
+        self.events.append(
+            Event(
+                index,
+                rec.get("label"),
+                robot,
+                source,
+                target,
+                rec.get("tick"),
+                rec.get("seconds"),
+                tuple(rec.get("sizes", ())),
+                rec.get("supervisor_states"),
+                tuple(rec.get("window_states", ())),
+                tuple(enabled) if enabled is not None else None,
+                rec.get("note"),
+                tuple(rec.get("changes", ())),
+            )
+        )
 
     def _snapshot(self, k: int, rec: dict[str, Any]) -> None:
         index, robots, cells = rec["snapshot"], tuple(rec["robots"]), tuple(rec["cells"])
         if index != len(self.events):
-            self._fail(k, ("snapshot",), f"a snapshot before event {index} where event {len(self.events)} "
-                       "comes next", "E913")
+            self._fail(
+                k, ("snapshot",), f"a snapshot before event {index} where event {len(self.events)} comes next", "E913"
+            )
         self._same_length(k, robots, cells, "cells", "the snapshot")
         self._fit(k, robots, cells, "cells")
         self.place.reset(robots, cells)
@@ -191,8 +254,9 @@ class _EventReader:
         self._same_length(k, robots, cells, "cells", "the end record")
         self._fit(k, robots, cells, "cells")
         if rec["events"] != self.fired:
-            self._fail(k, ("events",), f"the end record counts {rec['events']} events, the trace fired "
-                       f"{self.fired}", "E913")
+            self._fail(
+                k, ("events",), f"the end record counts {rec['events']} events, the trace fired {self.fired}", "E913"
+            )
         return End(rec["end"], rec["events"], robots, cells, rec.get("reason"), tuple(rec.get("robots_involved", ())))
 
     # -- checks -----------------------------------------------------------------------

@@ -13,9 +13,24 @@ from .gen import event_from_gen_name, gen_event_name, gen_text, write_gen
 from .gen_reader import parse_gen, read_gen
 
 __all__ = [
-    "AdsExport", "ads_text", "parse_ads", "read_ads", "tct_order", "write_ads", "write_state_map",
-    "event_from_gen_name", "gen_event_name", "gen_text", "write_gen", "parse_gen", "read_gen",
-    "is_gen", "read_automaton", "condat_text", "parse_condat", "read_condat",
+    "AdsExport",
+    "ads_text",
+    "parse_ads",
+    "read_ads",
+    "tct_order",
+    "write_ads",
+    "write_state_map",
+    "event_from_gen_name",
+    "gen_event_name",
+    "gen_text",
+    "write_gen",
+    "parse_gen",
+    "read_gen",
+    "is_gen",
+    "read_automaton",
+    "condat_text",
+    "parse_condat",
+    "read_condat",
 ]
 
 

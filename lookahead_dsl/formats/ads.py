@@ -101,9 +101,14 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
     try:
         mapping = parity_renumbering(g)
     except ValueError:
-        raise DiagnosticError(Diagnostic(
-            "E908", f"{name} cannot be written as TCT ADS: more events than TCT's labels 0..{MAX_TCT_LABEL} hold",
-            None, "write it as .gen, .dot or JSON instead (--format gen,dot,json)")) from None
+        raise DiagnosticError(
+            Diagnostic(
+                "E908",
+                f"{name} cannot be written as TCT ADS: more events than TCT's labels 0..{MAX_TCT_LABEL} hold",
+                None,
+                "write it as .gen, .dot or JSON instead (--format gen,dot,json)",
+            )
+        ) from None
     warnings: tuple[Diagnostic, ...] = ()
     if mapping:
         g = relabel(g, mapping)
@@ -126,8 +131,9 @@ def write_ads(g: Automaton, path: str | Path, name: str | None = None, state_map
     return AdsExport(path, states, events, warnings)
 
 
-def write_state_map(path: str | Path, name: str, states: dict[int, Hashable], g: Automaton,
-                    events: dict[int, int] | None = None) -> Path:
+def write_state_map(
+    path: str | Path, name: str, states: dict[int, Hashable], g: Automaton, events: dict[int, int] | None = None
+) -> Path:
     """Write ``{"name", "states": {number: label}, "events": {label: {"original",
     "controllable", "name"}}}`` as JSON (keys in numeric order); ``events``
     maps written labels to original ones (identity by default)."""
@@ -228,8 +234,9 @@ class _Reader:
         self.errors.append(Diagnostic(code, message, Span(self.file, line, col, line, col + width), hint))
         if len(self.errors) == MAX_ERRORS:
             last = self.errors[-1]
-            self.errors[-1] = Diagnostic(last.code, last.message, last.span, f"{last.hint} (reading stopped "
-                                         f"after {MAX_ERRORS} errors)")
+            self.errors[-1] = Diagnostic(
+                last.code, last.message, last.span, f"{last.hint} (reading stopped after {MAX_ERRORS} errors)"
+            )
             raise _TooManyErrors
 
     def columns(self, line: int) -> list[int]:
@@ -248,9 +255,15 @@ class _Reader:
             if self.name is None:
                 self.name = body
             else:
-                self.error("E907", f"unexpected text `{_shown(body)}` before the first section", number, indent,
-                           len(body), "an ADS file starts with its name, then `State size`, `Marker states`, "
-                           "`Vocal states` and `Transitions`")
+                self.error(
+                    "E907",
+                    f"unexpected text `{_shown(body)}` before the first section",
+                    number,
+                    indent,
+                    len(body),
+                    "an ADS file starts with its name, then `State size`, `Marker states`, "
+                    "`Vocal states` and `Transitions`",
+                )
             return
         tokens = _tokens(text)
         if tokens:  # a line of separators only (`,`, brackets) is as good as blank
@@ -262,13 +275,20 @@ class _Reader:
             try:
                 values.append(_int(tok))
             except ValueError:
-                self.error("E904", f"expected {what}, found `{_shown(tok)}`", number, col, len(tok),
-                           f"write e.g. `{example}`")
+                self.error(
+                    "E904", f"expected {what}, found `{_shown(tok)}`", number, col, len(tok), f"write e.g. `{example}`"
+                )
                 return None
         if len(values) != count:
             col = tokens[0][1]
-            self.error("E904", f"expected {what} ({count} number{'s' * (count > 1)}), found {len(values)}",
-                       number, col, 1, f"write e.g. `{example}`")
+            self.error(
+                "E904",
+                f"expected {what} ({count} number{'s' * (count > 1)}), found {len(values)}",
+                number,
+                col,
+                1,
+                f"write e.g. `{example}`",
+            )
             return None
         return values
 
@@ -280,12 +300,24 @@ class _Reader:
         values = self.ints(number, tokens, 1, "the state size", "3")
         if values is not None:
             if values[0] < 0:
-                self.error("E902", f"negative state size {values[0]}", number, tokens[0][1], len(tokens[0][0]),
-                           "the state size is a count, 0 or more")
+                self.error(
+                    "E902",
+                    f"negative state size {values[0]}",
+                    number,
+                    tokens[0][1],
+                    len(tokens[0][0]),
+                    "the state size is a count, 0 or more",
+                )
                 return
             if values[0] > MAX_ADS_STATES:
-                self.error("E902", f"state size {values[0]:,} is above TCT's limit of {MAX_ADS_STATES:,}", number,
-                           tokens[0][1], len(tokens[0][0]), "an ADS file holds at most 2,000,000 states")
+                self.error(
+                    "E902",
+                    f"state size {values[0]:,} is above TCT's limit of {MAX_ADS_STATES:,}",
+                    number,
+                    tokens[0][1],
+                    len(tokens[0][0]),
+                    "an ADS file holds at most 2,000,000 states",
+                )
                 return
             self.size, self.size_line = values[0], number
 
@@ -297,8 +329,14 @@ class _Reader:
             try:
                 self.marks.append((_int(tok), number, col))
             except ValueError:
-                self.error("E904", f"expected a marker state, found `{_shown(tok)}`", number, col, len(tok),
-                           "list marker states one per line, or `*` to mark all states")
+                self.error(
+                    "E904",
+                    f"expected a marker state, found `{_shown(tok)}`",
+                    number,
+                    col,
+                    len(tok),
+                    "list marker states one per line, or `*` to mark all states",
+                )
 
     def read_vocal(self, number: int, tokens) -> None:
         self.ints(number, tokens, 2, "a vocal state and its output", "0 10")
@@ -314,8 +352,14 @@ def parse_ads(text: str, filename: str = "<ads>") -> Automaton:
     E902-E907) with every problem found."""
     r = _Reader(text, filename)
     if r.size is None and not r.errors:
-        r.error("E902", "no state size", max(1, len(r.lines)), 1, 1,
-                "add `State size (State set will be (0,1....,size-1)):` and the number on the next line")
+        r.error(
+            "E902",
+            "no state size",
+            max(1, len(r.lines)),
+            1,
+            1,
+            "add `State size (State set will be (0,1....,size-1)):` and the number on the next line",
+        )
     size = r.size or 0
     if r.errors:
         raise DiagnosticError(r.errors)
@@ -349,21 +393,40 @@ def _delta(r: _Reader, size: int) -> list[dict[int, int]]:
                 continue
         cols = r.columns(line)
         if not 0 <= label <= MAX_TCT_LABEL:
-            r.error("E906", f"event label {label} out of range", line, cols[1], len(str(label)),
-                    f"TCT labels are 0 to {MAX_TCT_LABEL}")
+            r.error(
+                "E906",
+                f"event label {label} out of range",
+                line,
+                cols[1],
+                len(str(label)),
+                f"TCT labels are 0 to {MAX_TCT_LABEL}",
+            )
         ok_src = _check_state(r, src, size, line, cols[0])
         if _check_state(r, dst, size, line, cols[2]) and ok_src and 0 <= label <= MAX_TCT_LABEL:
-            r.error("E905", f"state {src} has event {label} to both {delta[src][label]} and {dst}", line,
-                    cols[0], len(str(src)), "ADS automata are deterministic: keep one of the two transitions")
+            r.error(
+                "E905",
+                f"state {src} has event {label} to both {delta[src][label]} and {dst}",
+                line,
+                cols[0],
+                len(str(src)),
+                "ADS automata are deterministic: keep one of the two transitions",
+            )
     return delta
 
 
 def _check_state(r: _Reader, state: int, size: int, line: int, col: int) -> bool:
     if 0 <= state < size:
         return True
-    r.error("E903", f"state {state} out of range (states are 0 to {size - 1})" if size else
-            f"state {state} in an automaton of size 0", line, col, len(str(state)),
-            f"raise the state size (line {r.size_line}) or fix the state number")
+    r.error(
+        "E903",
+        f"state {state} out of range (states are 0 to {size - 1})"
+        if size
+        else f"state {state} in an automaton of size 0",
+        line,
+        col,
+        len(str(state)),
+        f"raise the state size (line {r.size_line}) or fix the state number",
+    )
     return False
 
 
@@ -381,8 +444,12 @@ def read_ads(path: str | Path, state_map: bool = False) -> Automaton:
     except (OSError, FileRefused) as exc:
         reason = f"it {exc}" if isinstance(exc, FileRefused) else exc.strerror or str(exc)
         raise DiagnosticError(
-            Diagnostic("E901", f"cannot read {path}: {reason}", None,
-                       "check the file name (TCT files end in .ADS; a file holds at most 16 MiB)")
+            Diagnostic(
+                "E901",
+                f"cannot read {path}: {reason}",
+                None,
+                "check the file name (TCT files end in .ADS; a file holds at most 16 MiB)",
+            )
         ) from None
     g = parse_ads(text, str(path))
     if state_map and path.with_suffix(".json").is_file():
@@ -398,8 +465,11 @@ def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
             return g
         labels = [label_from_json(states[str(i)]) for i in range(g.num_states)]
         events = {int(k): v for k, v in data.get("events", {}).items()}
-        mapping = {label: Event(int(events[label]["original"]), bool(events[label]["controllable"]),
-                                events[label].get("name")) for label in g.events if label in events}
+        mapping = {
+            label: Event(int(events[label]["original"]), bool(events[label]["controllable"]), events[label].get("name"))
+            for label in g.events
+            if label in events
+        }
         restored = relabel(g, mapping)
     except (ValueError, KeyError, TypeError, AttributeError, OSError, OverflowError, RecursionError, FileRefused):
         return g

@@ -24,12 +24,18 @@ _ENTRY = re.compile(r"(?P<state>[0-9]+):|(?P<event>[0-9]+)|(?P<empty>empty\.)|(?
 
 def condat_text(name: str, sup: str, plant: str, data: Mapping[int, Sequence[int]], controllable: bool) -> str:
     """The control data of ``sup`` w.r.t. ``plant`` as TCT prints it."""
-    lines = [f"{name}    # condat of {sup} w.r.t. {plant}", "",
-             "Control data are displayed as a list of supervisor states",
-             "where disabling occurs, together with the events that must",
-             "be disabled there.", "",
-             f"{sup} is {'CONTROLLABLE' if controllable else 'NOT CONTROLLABLE'}", "",
-             "control data:", ""]
+    lines = [
+        f"{name}    # condat of {sup} w.r.t. {plant}",
+        "",
+        "Control data are displayed as a list of supervisor states",
+        "where disabling occurs, together with the events that must",
+        "be disabled there.",
+        "",
+        f"{sup} is {'CONTROLLABLE' if controllable else 'NOT CONTROLLABLE'}",
+        "",
+        "control data:",
+        "",
+    ]
     lines += [f"{state}:   " + "   ".join(str(e) for e in events) for state, events in data.items()]
     return "\n".join(lines) + "\n"
 
@@ -56,11 +62,19 @@ def parse_condat(text: str, filename: str = "<condat>") -> dict[int, list[int]]:
             elif m.group("event") and state is not None:
                 data[state].add(int(m.group("event")))
             elif not m.group("empty"):
-                col = m.start() + 1 + (len("control data:") + len(head.rsplit("\n", 1)[-1]) if number == first_line
-                                       else 0)
-                raise DiagnosticError(Diagnostic(
-                    "E931", f"expected `STATE:` or an event number, found `{_shown(m.group())}`",
-                    Span(filename, number, col, number, col + len(m.group())), _HINT))
+                col = (
+                    m.start()
+                    + 1
+                    + (len("control data:") + len(head.rsplit("\n", 1)[-1]) if number == first_line else 0)
+                )
+                raise DiagnosticError(
+                    Diagnostic(
+                        "E931",
+                        f"expected `STATE:` or an event number, found `{_shown(m.group())}`",
+                        Span(filename, number, col, number, col + len(m.group())),
+                        _HINT,
+                    )
+                )
     return {s: sorted(e) for s, e in sorted(data.items())}
 
 

@@ -113,8 +113,11 @@ class _GenReader:
             if tok.kind in ("word", "string") and i == 1 and self.name is None:
                 self.name = tok.text  # the older layout: `<Generator> "name"`
             else:
-                raise self.fail(f"unexpected `{tok.text}` in the generator", tok,
-                                "everything in a generator sits in a section such as `<States> ... </States>`")
+                raise self.fail(
+                    f"unexpected `{tok.text}` in the generator",
+                    tok,
+                    "everything in a generator sits in a section such as `<States> ... </States>`",
+                )
             i += 1
         raise self.fail(f"no `</{root.text}>` at the end", tokens[-1], f"close the file with `</{root.text}>`")
 
@@ -128,8 +131,11 @@ class _GenReader:
             if tok.kind == "end":
                 if depth == 0:
                     if tok.text != open_tag.text:
-                        raise self.fail(f"`</{tok.text}>` closes `<{open_tag.text}>`", tok,
-                                        f"close `<{open_tag.text}>` (line {self.positions.line_col(open_tag.offset)[0]}) first")
+                        raise self.fail(
+                            f"`</{tok.text}>` closes `<{open_tag.text}>`",
+                            tok,
+                            f"close `<{open_tag.text}>` (line {self.positions.line_col(open_tag.offset)[0]}) first",
+                        )
                     return body, j + 1
                 depth -= 1
                 body.append((tok, depth))
@@ -140,8 +146,11 @@ class _GenReader:
 
     def section(self, tag: Token, body: list[tuple[Token, int]]) -> None:
         handler = {
-            "Alphabet": self.alphabet, "States": self.state_set, "StateSet": self.state_set,
-            "TransRel": self.transition_relation, "TransitionRelation": self.transition_relation,
+            "Alphabet": self.alphabet,
+            "States": self.state_set,
+            "StateSet": self.state_set,
+            "TransRel": self.transition_relation,
+            "TransitionRelation": self.transition_relation,
             "InitStates": lambda b: self.initial.extend(self.references(b)),
             "MarkedStates": lambda b: self.marked.extend(self.references(b)),
         }.get(tag.text)
@@ -169,8 +178,7 @@ class _GenReader:
             return None
         if name in self.events:
             first = self.events[name].token
-            self.error("E922", f"event `{name}` is listed twice", tok,
-                       notes=((self.span(first), "first listed here"),))
+            self.error("E922", f"event `{name}` is listed twice", tok, notes=((self.span(first), "first listed here"),))
             return None
         self.events[name] = _Event(name, controllable, tok)
         return name
@@ -195,7 +203,7 @@ class _GenReader:
             self.error("E921", f"state id `{ident}` is not a number", tok, 'write `<State id="1"/>`')
             return
         self.add_state(int(ident), attrs.get("name") or None, tok)
-        for inner, depth in body[i + 1:]:
+        for inner, depth in body[i + 1 :]:
             if inner.kind == "end" and depth == 0:
                 break
             ref = Token("word", ident, inner.offset)
@@ -219,8 +227,12 @@ class _GenReader:
     def add_state(self, index: int, name: str | None, tok: Token) -> None:
         known = self.by_index.get(index, self.by_name.get(name) if name is not None else None)
         if known is not None:
-            self.error("E922", f"state `{tok.text}` is listed twice", tok,
-                       notes=((self.span(self.states[known][2]), "first listed here"),))
+            self.error(
+                "E922",
+                f"state `{tok.text}` is listed twice",
+                tok,
+                notes=((self.span(self.states[known][2]), "first listed here"),),
+            )
             return
         if len(self.states) >= MAX_GEN_STATES:
             self.error("E925", f"more than {MAX_GEN_STATES:,} states", tok, "split the model")
@@ -234,7 +246,7 @@ class _GenReader:
         """``<Consecutive> first last </Consecutive>``: ``each(index, token)``
         for every index; returns the position after the end tag."""
         tok = body[i][0]
-        inner = body[i + 1:i + 4]
+        inner = body[i + 1 : i + 4]
         bounds = [t for t, _ in inner[:2] if t.kind == "word" and _DECIMAL.match(t.text)]
         if len(bounds) != 2 or len(inner) < 3 or inner[2][0].kind != "end":
             raise self.fail("`<Consecutive>` takes two state numbers", tok, "write `<Consecutive> 1 10 </Consecutive>`")
@@ -266,8 +278,11 @@ class _GenReader:
                 a = tok.attrs or {}
                 words += [Token("word", a.get(k, ""), tok.offset) for k in ("x1", "event", "x2")]
         if len(words) % 3:
-            raise self.fail("a transition is `source event target`", words[-1],
-                            "write one `source event target` triple per transition")
+            raise self.fail(
+                "a transition is `source event target`",
+                words[-1],
+                "write one `source event target` triple per transition",
+            )
         self.transitions += [(words[k], words[k + 1], words[k + 2]) for k in range(0, len(words), 3)]
 
     # -- the automaton --------------------------------------------------------
@@ -290,9 +305,13 @@ class _GenReader:
                 continue
             label, name = numbered
             if label in owner:
-                self.error("E924", f"events `{owner[label].name}` and `{ev.name}` both have number {label}",
-                           ev.token, "rename one of them (the number after the last `_` is the TCT label)",
-                           notes=((self.span(owner[label].token), "the other one"),))
+                self.error(
+                    "E924",
+                    f"events `{owner[label].name}` and `{ev.name}` both have number {label}",
+                    ev.token,
+                    "rename one of them (the number after the last `_` is the TCT label)",
+                    notes=((self.span(owner[label].token), "the other one"),),
+                )
                 continue
             owner[label] = ev
             out[ev.name] = Event(label, ev.controllable, name)
@@ -318,15 +337,23 @@ class _GenReader:
                 continue
             old = delta[src].setdefault(ev.label, dst)
             if old != dst:
-                self.error("E923", f"state `{src_tok.text}` has event `{ev_tok.text}` to two states", src_tok,
-                           "the automata here are deterministic: keep one of the two transitions",
-                           notes=((self.span(where[(src, ev.label)]), "the other transition"),))
+                self.error(
+                    "E923",
+                    f"state `{src_tok.text}` has event `{ev_tok.text}` to two states",
+                    src_tok,
+                    "the automata here are deterministic: keep one of the two transitions",
+                    notes=((self.span(where[(src, ev.label)]), "the other transition"),),
+                )
             where.setdefault((src, ev.label), src_tok)
         starts = [s for s in (self.state(t) for t in self.initial) if s is not None]
         marked = [s for s in (self.state(t) for t in self.marked) if s is not None]
         if len(set(starts)) > 1:
-            self.error("E923", "more than one initial state", self.initial[1],
-                       "the automata here have one initial state (libFAUDES' Deterministic() makes one)")
+            self.error(
+                "E923",
+                "more than one initial state",
+                self.initial[1],
+                "the automata here have one initial state (libFAUDES' Deterministic() makes one)",
+            )
         alphabet = {ev.label: ev for ev in sorted(events.values())}
         if self.errors:
             return None

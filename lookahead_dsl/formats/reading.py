@@ -26,7 +26,7 @@ def read_text(path: str | Path, limit: int = MAX_FILE_BYTES, hint: str = "check 
     except OSError as exc:
         raise _error(f"cannot read {path}: {exc.strerror or exc}", hint) from None
     if data.startswith(codecs.BOM_UTF8):
-        data = data[len(codecs.BOM_UTF8):]
+        data = data[len(codecs.BOM_UTF8) :]
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError:

@@ -87,8 +87,8 @@ def _bad(text: str, offset: int, filename: str) -> DiagnosticError:
     if text[offset] == '"':
         message, hint = "a string that is not closed on its line", 'close it: `"my event"`'
     else:
-        message = f"`{_shown(text[offset:offset + 12])}` is not a tag"
-        hint = "a tag is `<Name>`, `</Name>` or `<Name attribute=\"value\"/>`"
+        message = f"`{_shown(text[offset : offset + 12])}` is not a tag"
+        hint = 'a tag is `<Name>`, `</Name>` or `<Name attribute="value"/>`'
     return DiagnosticError(Diagnostic("E921", message, Span(filename, line, col, line, col + 1), hint))
 
 

@@ -15,5 +15,14 @@ from .journal import Journal, Record, read_journal
 from .run import ServeResult, serve
 from .server import PermitServer, ServerOptions
 
-__all__ = ["Fleet", "Journal", "Permit", "PermitServer", "Record", "ServeResult", "ServerOptions",
-           "read_journal", "serve"]
+__all__ = [
+    "Fleet",
+    "Journal",
+    "Permit",
+    "PermitServer",
+    "Record",
+    "ServeResult",
+    "ServerOptions",
+    "read_journal",
+    "serve",
+]

@@ -65,8 +65,14 @@ class Permit:
         return protocol.permit(self.seq, self.event, self.direction, self.src, self.dst)
 
     def record(self) -> Record:
-        return Record.make("permit", robot=self.robot, seq=self.seq, event=self.event,
-                           dir=self.direction, **{"from": self.src, "to": self.dst})
+        return Record.make(
+            "permit",
+            robot=self.robot,
+            seq=self.seq,
+            event=self.event,
+            dir=self.direction,
+            **{"from": self.src, "to": self.dst},
+        )
 
     @classmethod
     def of_record(cls, rec: Record) -> Permit:
@@ -97,13 +103,19 @@ class Fleet:
     changes or a robot is removed.  Which moves to permit is the
     :attr:`rule`'s (:mod:`.moves`): the one for the spec's reading."""
 
-    def __init__(self, model: Model, supervisor: OnlineSupervisor | None = None,
-                 guard: str | None = None, max_moving: int | None = None) -> None:
+    def __init__(
+        self,
+        model: Model,
+        supervisor: OnlineSupervisor | None = None,
+        guard: str | None = None,
+        max_moving: int | None = None,
+    ) -> None:
         """``guard``: the blocking guard (None: :func:`serve_guard` of the spec)."""
         self.model = model
         self.max_moving = max_moving  # None: as many as the rules allow
         self.sup = supervisor or OnlineSupervisor(
-            model, robot_models(model), guard=guard or serve_guard(model.lookahead))
+            model, robot_models(model), guard=guard or serve_guard(model.lookahead)
+        )
         self.changes = ChangeApplier(self.sup, model.changes)
         self.slots: dict[int, Slot] = {}
         for robot in model.robots:
@@ -129,8 +141,7 @@ class Fleet:
 
     def _add_slot(self, robot: Robot, status: str) -> None:
         wh = self.model.warehouse
-        self.slots[robot.id] = Slot(robot.id, robot.token, status=status,
-                                    cell=wh.waiting if wh is not None else 0)
+        self.slots[robot.id] = Slot(robot.id, robot.token, status=status, cell=wh.waiting if wh is not None else 0)
 
     def _reindex(self) -> None:
         """Rebuild what the reports keep up to date (after a change of the spec or
@@ -144,8 +155,7 @@ class Fleet:
             self._hold(self.cell(rid), rid)
         for p in self.moving.values():
             self._hold(p.dst, p.robot)
-        self.undelivered = {rid for rid, s in self.state.items()
-                            if s not in sup.robot_model(rid).automaton.marked}
+        self.undelivered = {rid for rid, s in self.state.items() if s not in sup.robot_model(rid).automaton.marked}
 
     def _hold(self, cell: int, rid: int) -> None:
         if not self.exempt(cell):
@@ -244,11 +254,10 @@ class Fleet:
 
     def permit(self, rid: int, event: int, src: int, dst: int) -> Permit:
         """The next permit of robot ``rid`` for ``event``."""
-        return Permit(rid, self.slots[rid].issued + 1, event,
-                      self.sup.robot_model(rid).direction[event], src, dst)
+        return Permit(rid, self.slots[rid].issued + 1, event, self.sup.robot_model(rid).direction[event], src, dst)
 
     def outcome(self) -> str | None:
-        """"delivered", "blocked", or None while the run goes on."""
+        """ "delivered", "blocked", or None while the run goes on."""
         if self.moving or self.changes_due():
             return None
         if self.delivered() or not self.state:
@@ -399,15 +408,21 @@ class Fleet:
         for rid in sorted(self.slots):
             slot = self.slots[rid]
             p = slot.outstanding
-            robots.append({
-                "robot": rid, "cell": self.cell(rid), "status": slot.status,
-                "moving_to": p.dst if p else None, "heading": slot.heading,
-                "delivered": rid in self.state and self.state[rid] in self.sup.robot_model(rid).automaton.marked,
-                "events": len(slot.history),
-            })
+            robots.append(
+                {
+                    "robot": rid,
+                    "cell": self.cell(rid),
+                    "status": slot.status,
+                    "moving_to": p.dst if p else None,
+                    "heading": slot.heading,
+                    "delivered": rid in self.state and self.state[rid] in self.sup.robot_model(rid).automaton.marked,
+                    "events": len(slot.history),
+                }
+            )
         return {
-            "grid": {"rows": wh.rows, "cols": wh.cols, "waiting": wh.waiting,
-                     "delivery": wh.delivery_cell} if wh else None,
+            "grid": {"rows": wh.rows, "cols": wh.cols, "waiting": wh.waiting, "delivery": wh.delivery_cell}
+            if wh
+            else None,
             "racks": sorted(wh.rack_cells) if wh else [],
             "obstacles": sorted(self.sup.obstacles),
             "robots": robots,
@@ -470,7 +485,12 @@ class Fleet:
             return f"permit {p.seq} for robot {p.robot}, whose next permit is {slot.issued + 1}"
         rm = self.sup.robot_model(p.robot)
         t = rm.automaton.delta[self.state[p.robot]].get(p.event)
-        if t is None or (p.src, p.dst, p.direction) != (rm.cells[self.state[p.robot]], rm.cells[t],
-                                                         rm.direction[p.event]):
-            return f"permit {p.seq} of robot {p.robot}: no move {p.src} -> {p.dst} by event {p.event} from where it stands"
+        if t is None or (p.src, p.dst, p.direction) != (
+            rm.cells[self.state[p.robot]],
+            rm.cells[t],
+            rm.direction[p.event],
+        ):
+            return (
+                f"permit {p.seq} of robot {p.robot}: no move {p.src} -> {p.dst} by event {p.event} from where it stands"
+            )
         return None

@@ -93,8 +93,7 @@ class Record:
 
     def body(self, index: int) -> bytes:
         """The line's bytes without the hash (what the hash covers)."""
-        text = json.dumps({"i": index, "kind": self.kind, **self.fields}, ensure_ascii=True,
-                          allow_nan=False)
+        text = json.dumps({"i": index, "kind": self.kind, **self.fields}, ensure_ascii=True, allow_nan=False)
         return text.encode("ascii")
 
     def line(self, index: int, prev: str) -> tuple[bytes, str]:
@@ -151,15 +150,19 @@ def spec_hash(model: Any) -> str:
 def _canonical(value: Any, top: bool = False) -> Any:
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         skip = {"file", "host"} if top else set()
-        return {f.name: _canonical(getattr(value, f.name)) for f in dataclasses.fields(value)
-                if f.compare and f.name not in skip}
+        return {
+            f.name: _canonical(getattr(value, f.name))
+            for f in dataclasses.fields(value)
+            if f.compare and f.name not in skip
+        }
     if isinstance(value, (list, tuple)):
         return [_canonical(v) for v in value]
     if isinstance(value, (set, frozenset)):
         return sorted((_canonical(v) for v in value), key=lambda v: json.dumps(v, sort_keys=True))
     if isinstance(value, dict):
-        return sorted([[_canonical(k), _canonical(v)] for k, v in value.items()],
-                      key=lambda kv: json.dumps(kv, sort_keys=True))
+        return sorted(
+            [[_canonical(k), _canonical(v)] for k, v in value.items()], key=lambda kv: json.dumps(kv, sort_keys=True)
+        )
     return value
 
 
@@ -176,8 +179,9 @@ class Journal:
     ``fresh`` False continues the log at ``path`` after its verified records
     (``after``: the last of them), cutting a torn last line first."""
 
-    def __init__(self, path: str | os.PathLike | None, fresh: bool = True,
-                 after: Record | None = None, writer: Any = os.write) -> None:
+    def __init__(
+        self, path: str | os.PathLike | None, fresh: bool = True, after: Record | None = None, writer: Any = os.write
+    ) -> None:
         self.path = Path(path) if path is not None else None
         self.records = after.index if after is not None else 0
         self.last_hash = after.chain if after is not None else ""
@@ -340,11 +344,16 @@ def _check_version(raw: bytes) -> None:
     except (ValueError, RecursionError):
         obj = None
     if isinstance(obj, dict) and obj.get("kind") == "start" and "format" not in obj:
-        raise LogDamage(1, 1, "the log predates the run log format (its start record has no format version)",
-                        unversioned=True)
+        raise LogDamage(
+            1, 1, "the log predates the run log format (its start record has no format version)", unversioned=True
+        )
     if isinstance(obj, dict) and obj.get("kind") == "start" and obj.get("format") != FORMAT:
-        raise LogDamage(1, _col(raw, b'"format"'), f"run log format {obj.get('format')!r}; this host "
-                        f"reads format {FORMAT}", unversioned=True)
+        raise LogDamage(
+            1,
+            _col(raw, b'"format"'),
+            f"run log format {obj.get('format')!r}; this host reads format {FORMAT}",
+            unversioned=True,
+        )
     if not isinstance(obj, dict) or obj.get("kind") != "start":
         raise LogDamage(1, 1, "the first line is not the start record of a run log")
 

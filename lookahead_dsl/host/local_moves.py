@@ -148,8 +148,7 @@ class LocalMoves:
         rm = d.models[rid]
         s = d.state[rid]
         t = rm.automaton.delta[s][label]
-        move = Move(rid, label, s, t, rm.cells[s], rm.cells[t], 0,
-                    note=f"rescue: robot {rid} moves on toward delivery")
+        move = Move(rid, label, s, t, rm.cells[s], rm.cells[t], 0, note=f"rescue: robot {rid} moves on toward delivery")
         return [move] if self.fleet.free(rid, move.dst) and d.start(move) else []
 
     def blocked(self) -> str | None:

@@ -109,8 +109,11 @@ def rfcomm_listener(address: str, channel: int = RFCOMM_CHANNEL) -> socket.socke
     """A listening RFCOMM socket on the adapter ``address`` (untestable here)."""
     if not bluetooth_available():
         raise OSError("this Python has no AF_BLUETOOTH (RFCOMM) sockets")
-    sock = socket.socket(socket.AF_BLUETOOTH, socket.SOCK_STREAM,  # type: ignore[attr-defined]
-                         socket.BTPROTO_RFCOMM)  # type: ignore[attr-defined]
+    sock = socket.socket(
+        socket.AF_BLUETOOTH,
+        socket.SOCK_STREAM,  # type: ignore[attr-defined]
+        socket.BTPROTO_RFCOMM,
+    )  # type: ignore[attr-defined]
     sock.bind((address, channel))
     sock.listen(8)
     sock.setblocking(False)

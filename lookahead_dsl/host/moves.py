@@ -131,8 +131,9 @@ class WholeFleetMoves:
             after[p.robot] = f.sup.robot_model(p.robot).automaton.delta[after[p.robot]][p.event]
         return after
 
-    def _candidate(self, ev: int, ready: Container[int], taken: dict[int, int],
-                   chosen_robots: set[int]) -> tuple[int, int, int, int] | None:
+    def _candidate(
+        self, ev: int, ready: Container[int], taken: dict[int, int], chosen_robots: set[int]
+    ) -> tuple[int, int, int, int] | None:
         """(robot, next state, from, to) when rules 2 and 3 let event ``ev`` go."""
         f = self.fleet
         rid = f.robot_of(ev)
@@ -152,6 +153,7 @@ class WholeFleetMoves:
         def left(lab: int) -> int:
             rid = f.robot_of(lab)
             return 0 if rid is None else f.moves_left(rid)
+
         return f.policy.order(list(enabled), left)
 
     def blocked(self) -> str | None:

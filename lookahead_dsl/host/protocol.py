@@ -20,8 +20,7 @@ MAX_REASON = 200  # characters of a reason the host keeps (logs, sends back)
 
 # Required fields of each robot-to-host message and their kinds.
 ROBOT_MESSAGES: dict[str, dict[str, str]] = {
-    "hello": {"robot": "int", "token": "str", "cell": "int", "heading": "dir",
-              "last_seq": "int", "moving": "bool"},
+    "hello": {"robot": "int", "token": "str", "cell": "int", "heading": "dir", "last_seq": "int", "moving": "bool"},
     "ack": {"seq": "int"},
     "done": {"seq": "int", "cell": "int"},
     "fault": {"seq": "int", "reason": "str"},
@@ -93,8 +92,7 @@ def encode(msg: dict[str, Any]) -> bytes:
 
 def welcome(robot: int, seq: int, cell: int, heading: str, last_seq: int) -> dict[str, Any]:
     """``welcome``; ``cell``, ``heading``, ``last_seq`` are the host's record (§5)."""
-    return {"type": "welcome", "robot": robot, "seq": seq, "cell": cell, "heading": heading,
-            "last_seq": last_seq}
+    return {"type": "welcome", "robot": robot, "seq": seq, "cell": cell, "heading": heading, "last_seq": last_seq}
 
 
 def permit(seq: int, event: int, direction: str, src: int, dst: int) -> dict[str, Any]:

@@ -64,10 +64,14 @@ def percentile(xs: list[float], q: float) -> float:
 
 def start_record(model: Model, fleet: Fleet) -> Record:
     s = fleet.sup.settings
-    return Record.make("start", format=FORMAT, spec=PurePath(model.file).name, spec_hash=spec_hash(model),
-                       robots=sorted(fleet.slots),
-                       settings={"lookahead": s.n, "attitude": s.attitude, "reading": s.reading,
-                                 "choice": s.choice, "guard": s.guard})
+    return Record.make(
+        "start",
+        format=FORMAT,
+        spec=PurePath(model.file).name,
+        spec_hash=spec_hash(model),
+        robots=sorted(fleet.slots),
+        settings={"lookahead": s.n, "attitude": s.attitude, "reading": s.reading, "choice": s.choice, "guard": s.guard},
+    )
 
 
 @dataclass
@@ -81,24 +85,34 @@ class Resumed:
     data: bytes
 
 
-DAMAGED_HINT = ("the log is not as the host wrote it; resume from a copy made before it was changed, "
-                "or start a new run with --log NEW.jsonl")
+DAMAGED_HINT = (
+    "the log is not as the host wrote it; resume from a copy made before it was changed, "
+    "or start a new run with --log NEW.jsonl"
+)
 
 
-def resumed_fleet(model: Model, path: str, guard: str | None = None,
-                  max_moving: int | None = None) -> Resumed:
+def resumed_fleet(model: Model, path: str, guard: str | None = None, max_moving: int | None = None) -> Resumed:
     """The fleet rebuilt from the durable records of log ``path``, verified line by
     line (:class:`DiagnosticError` E851, E854, E855 naming the line at fault)."""
     data = Path(path).read_bytes()
     try:
         records = list(iter_journal(data))
     except LogDamage as exc:
-        code, hint = ("E855", "this version cannot resume it; finish the run with the version that "
-                      "wrote it, or start a new run") if exc.unversioned else ("E854", DAMAGED_HINT)
+        code, hint = (
+            ("E855", "this version cannot resume it; finish the run with the version that wrote it, or start a new run")
+            if exc.unversioned
+            else ("E854", DAMAGED_HINT)
+        )
         raise DiagnosticError(Diagnostic(code, exc.message, Span(path, exc.line, exc.col), hint)) from None
     if not records:
-        raise DiagnosticError(Diagnostic("E854", f"the log `{path}` holds no record", Span(path, 1, 1),
-                                         "give the --log file of the interrupted run"))
+        raise DiagnosticError(
+            Diagnostic(
+                "E854",
+                f"the log `{path}` holds no record",
+                Span(path, 1, 1),
+                "give the --log file of the interrupted run",
+            )
+        )
     fleet = Fleet(model, guard=guard, max_moving=max_moving)
     _check_start(records[0], model, fleet, path)
     ended = None
@@ -108,9 +122,14 @@ def resumed_fleet(model: Model, path: str, guard: str | None = None,
         if rec.durable:
             why = fleet.replay(rec)
             if why is not None:
-                raise DiagnosticError(Diagnostic(
-                    "E854", f"record {rec.index} does not fit the run: {why}", Span(path, rec.index, 1),
-                    DAMAGED_HINT))
+                raise DiagnosticError(
+                    Diagnostic(
+                        "E854",
+                        f"record {rec.index} does not fit the run: {why}",
+                        Span(path, rec.index, 1),
+                        DAMAGED_HINT,
+                    )
+                )
     return Resumed(fleet, ended, records[-1], data[: data.rfind(b"\n") + 1])
 
 
@@ -123,16 +142,27 @@ def _check_start(start: Record, model: Model, fleet: Fleet, path: str) -> None:
     else:
         return
     col = line.find(b'"spec_hash"') + 1 or 1
-    raise DiagnosticError(Diagnostic(
-        "E851", f"`{path}` is not a run log of this spec: {why}", Span(path, 1, col),
-        "resume with the spec the run was started with (its host block and comments may differ)"))
+    raise DiagnosticError(
+        Diagnostic(
+            "E851",
+            f"`{path}` is not a run log of this spec: {why}",
+            Span(path, 1, col),
+            "resume with the spec the run was started with (its host block and comments may differ)",
+        )
+    )
 
 
-async def serve(model: Model, options: ServerOptions, log: str | None = None,
-                resume: str | None = None, view_port: int | None = None,
-                report: Reporter | None = None, guard: str | None = None,
-                started: Callable[[int, int | None], None] | None = None,
-                max_moving: int | None = None) -> ServeResult:
+async def serve(
+    model: Model,
+    options: ServerOptions,
+    log: str | None = None,
+    resume: str | None = None,
+    view_port: int | None = None,
+    report: Reporter | None = None,
+    guard: str | None = None,
+    started: Callable[[int, int | None], None] | None = None,
+    max_moving: int | None = None,
+) -> ServeResult:
     """Run the host until the run ends; ``started(port, view_port)`` once listening.
 
     ``guard`` overrides the spec's blocking guard (None: the spec's, or
@@ -170,8 +200,7 @@ async def serve(model: Model, options: ServerOptions, log: str | None = None,
         server.journal.close()
     removed = tuple(sorted(r for r, s in fleet.slots.items() if s.status == "removed"))
     failure = server.log_failure or server.journal.failed
-    return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats,
-                       failure)
+    return ServeResult(server.outcome or "stopped", fleet.fired, fleet.last_reason, removed, server.stats, failure)
 
 
 @contextmanager
@@ -201,8 +230,7 @@ async def _start_view(view: LiveView, host: str, port: int) -> int:
         raise OSError(exc.errno, f"the live view on {host}:{port}: {exc.strerror or exc}") from None
 
 
-def _open_log(model: Model, fleet: Fleet, log: str | None, resume: str | None,
-              resumed: Resumed | None) -> Journal:
+def _open_log(model: Model, fleet: Fleet, log: str | None, resume: str | None, resumed: Resumed | None) -> Journal:
     """The run log: ``log`` made afresh with a start record, or, resuming, the log
     ``resume`` continued (or a fresh ``log`` holding its records) with a resume record."""
     if resumed is None or resume is None:

@@ -95,8 +95,7 @@ class Ready:
 class PermitServer:
     """Serves permits for ``fleet``, logging to ``journal``; ``report`` sees each record."""
 
-    def __init__(self, fleet: Fleet, journal: Journal, options: ServerOptions,
-                 report: Reporter | None = None) -> None:
+    def __init__(self, fleet: Fleet, journal: Journal, options: ServerOptions, report: Reporter | None = None) -> None:
         self.fleet = fleet
         self.outbox = Outbox(journal, self._log_failed)
         self.options = options
@@ -351,8 +350,7 @@ class PermitServer:
         if old not in (None, s):
             self._replace(old)
         slot = fleet.slots[rid]
-        self._log(Record.make("hello", robot=rid, cell=msg["cell"], last_seq=msg["last_seq"],
-                              moving=msg["moving"]))
+        self._log(Record.make("hello", robot=rid, cell=msg["cell"], last_seq=msg["last_seq"], moving=msg["moving"]))
         s.robot = rid
         self.sessions[rid] = s
         self.anonymous.pop(s, None)
@@ -391,8 +389,7 @@ class PermitServer:
             return
         p = self.fleet.slots[rid].outstanding
         assert p is not None
-        self._log(Record.make("done", robot=rid, seq=seq, cell=cell, event=p.event,
-                              count=self.fleet.fired + 1))
+        self._log(Record.make("done", robot=rid, seq=seq, cell=cell, event=p.event, count=self.fleet.fired + 1))
         self.fleet.apply_done(rid, seq)
         self._dispatch(rid, t0)
         self.stats.handling.append(time.perf_counter() - t0)
@@ -402,7 +399,7 @@ class PermitServer:
         if why:
             self._reject(s, why, fatal=False)
             return
-        self._log(Record.make("fault", robot=rid, seq=seq, reason=reason[:protocol.MAX_REASON]))
+        self._log(Record.make("fault", robot=rid, seq=seq, reason=reason[: protocol.MAX_REASON]))
         if self.fleet.apply_fault(rid, seq, reason) == "failed":
             self._cut_off(rid, "robot failed: " + reason)
         self._dispatch(rid)
@@ -411,7 +408,7 @@ class PermitServer:
         """Log (or count, see :mod:`.rejections`) a rejection; ``fatal`` closes the connection.
         ``claimed``: the robot a refused hello named."""
         self.stats.rejected += 1
-        reason = reason[:protocol.MAX_REASON]
+        reason = reason[: protocol.MAX_REASON]
         if self.rejections.note((peer_address(s.link.peer), s.robot), reason, time.monotonic()):
             extra = {"claimed": claimed} if claimed is not None else {}
             self._log(Record.make("rejected", robot=s.robot, reason=reason, peer=s.link.peer, **extra))
@@ -423,8 +420,9 @@ class PermitServer:
     def _summarise(self, now: float, everything: bool = False) -> None:
         for summary in self.rejections.due(now, everything):
             address, robot = summary.peer
-            self._log(Record.make("rejections", peer=address, robot=robot, counts=summary.counts,
-                                  seconds=summary.seconds))
+            self._log(
+                Record.make("rejections", peer=address, robot=robot, counts=summary.counts, seconds=summary.seconds)
+            )
 
     def _cut_off(self, rid: int, reason: str) -> None:
         s = self.sessions.pop(rid, None)
@@ -482,6 +480,7 @@ class PermitServer:
         def send() -> None:
             link.send(msg)
             self.stats.to_permit.append(time.perf_counter() - received)
+
         self.outbox.later(send)
 
     # -- heartbeats and silence -------------------------------------------------------

@@ -35,8 +35,7 @@ class LiveView:
     served; the others wait in the listening socket's backlog (as long again),
     so the view never holds more descriptors than that, whatever arrives."""
 
-    def __init__(self, snapshot: Callable[[], dict[str, Any]], host: str = "127.0.0.1",
-                 port: int = 0) -> None:
+    def __init__(self, snapshot: Callable[[], dict[str, Any]], host: str = "127.0.0.1", port: int = 0) -> None:
         self.snapshot = snapshot
         self.host = host
         self.port = port
@@ -55,8 +54,11 @@ class LiveView:
             sock.bind((self.host, self.port))
         except OSError as exc:
             sock.close()
-            raise OSError(exc.errno, f"error while attempting to bind on address "
-                          f"{(self.host, self.port)!r}: {(exc.strerror or str(exc)).lower()}") from None
+            raise OSError(
+                exc.errno,
+                f"error while attempting to bind on address "
+                f"{(self.host, self.port)!r}: {(exc.strerror or str(exc)).lower()}",
+            ) from None
         sock.listen(MAX_VIEWERS)
         sock.setblocking(False)
         self._sock, self.port = sock, sock.getsockname()[1]
@@ -118,6 +120,9 @@ class LiveView:
     @staticmethod
     def _reply(writer: asyncio.StreamWriter, status: int, kind: str, body: bytes) -> None:
         reason = {200: "OK", 404: "Not Found", 405: "Method Not Allowed"}[status]
-        writer.write(f"HTTP/1.1 {status} {reason}\r\nContent-Type: {kind}\r\n"
-                     f"Content-Length: {len(body)}\r\nCache-Control: no-store\r\n"
-                     "Connection: close\r\n\r\n".encode() + body)
+        writer.write(
+            f"HTTP/1.1 {status} {reason}\r\nContent-Type: {kind}\r\n"
+            f"Content-Length: {len(body)}\r\nCache-Control: no-store\r\n"
+            "Connection: close\r\n\r\n".encode()
+            + body
+        )

@@ -94,15 +94,22 @@ def read_text(path: str, what: str) -> str:
     except UnicodeDecodeError as exc:
         before = data[: exc.start].decode("utf-8", errors="replace").split("\n")
         line, col = len(before), len(before[-1]) + 1
-        raise DiagnosticError(Diagnostic(
-            "E940", f"`{path}` is not text (byte 0x{data[exc.start]:02x})",
-            Span(path, line, col, line, col + 1), f"a MovingAI {what} file is plain ASCII text")) from None
+        raise DiagnosticError(
+            Diagnostic(
+                "E940",
+                f"`{path}` is not text (byte 0x{data[exc.start]:02x})",
+                Span(path, line, col, line, col + 1),
+                f"a MovingAI {what} file is plain ASCII text",
+            )
+        ) from None
 
 
 def _unreadable(path: str, what: str, reason: str) -> DiagnosticError:
-    return DiagnosticError(Diagnostic(
-        "E940", f"cannot read the {what} file `{path}`: {reason}", None,
-        f"give the path of a MovingAI .{what} file"))
+    return DiagnosticError(
+        Diagnostic(
+            "E940", f"cannot read the {what} file `{path}`: {reason}", None, f"give the path of a MovingAI .{what} file"
+        )
+    )
 
 
 def read_map(path: str) -> GridMap:
@@ -134,12 +141,19 @@ def parse_map(text: str, file: str = "<map>") -> GridMap:
     for y, row in enumerate(rows):
         _map_row(row, y, width, report)
     if len(rows) < height:
-        report.error("E942", f"the map has {len(rows)} rows, the header says {height}",
-                     max(1, len(lines)), 1, 1, "give one line of `width` characters per row")
+        report.error(
+            "E942",
+            f"the map has {len(rows)} rows, the header says {height}",
+            max(1, len(lines)),
+            1,
+            1,
+            "give one line of `width` characters per row",
+        )
     for number, extra in enumerate(lines[4 + height :], start=5 + height):
         if extra.strip():
-            report.error("E942", "text after the last row of the map", number, 1, len(extra),
-                         f"the header says height {height}")
+            report.error(
+                "E942", "text after the last row of the map", number, 1, len(extra), f"the header says height {height}"
+            )
             break
     report.raise_any()
     return GridMap(file, height, width, tuple(rows))
@@ -151,32 +165,58 @@ def _map_header(lines: list[str], report: _Report) -> tuple[int, int]:
     words = [line.split() for line in head]
     if words[0] != ["type", "octile"]:
         scenario = words[0][:1] == ["version"]
-        report.error("E941", f"expected `type octile`, found `{_shown(head[0])}`", 1, 1, len(head[0]),
-                     "this is a scenario: give the .map file first, then the .scen" if scenario
-                     else "a MovingAI map starts with the line `type octile`")
+        report.error(
+            "E941",
+            f"expected `type octile`, found `{_shown(head[0])}`",
+            1,
+            1,
+            len(head[0]),
+            "this is a scenario: give the .map file first, then the .scen"
+            if scenario
+            else "a MovingAI map starts with the line `type octile`",
+        )
         return 0, 0
     found: dict[str, int] = {}
     for number in (2, 3):
         parts = words[number - 1]
         if len(parts) != 2 or parts[0] not in ("height", "width") or parts[0] in found:
             want = " or ".join(k for k in ("height", "width") if k not in found)
-            report.error("E941", f"expected `{want} N`, found `{_shown(head[number - 1])}`",
-                         number, 1, len(head[number - 1]), "lines 2 and 3 are `height H` and `width W`")
+            report.error(
+                "E941",
+                f"expected `{want} N`, found `{_shown(head[number - 1])}`",
+                number,
+                1,
+                len(head[number - 1]),
+                "lines 2 and 3 are `height H` and `width W`",
+            )
             continue
         value = _whole(parts[1])
         col = head[number - 1].index(parts[1], len(parts[0])) + 1
         if value is None or value < 1:
-            report.error("E941", f"{parts[0]} `{_shown(parts[1])}` is not a whole number of at least 1",
-                         number, col, len(parts[1]), f"write the map's {parts[0]} in cells, e.g. `{parts[0]} 63`")
+            report.error(
+                "E941",
+                f"{parts[0]} `{_shown(parts[1])}` is not a whole number of at least 1",
+                number,
+                col,
+                len(parts[1]),
+                f"write the map's {parts[0]} in cells, e.g. `{parts[0]} 63`",
+            )
             continue
         found[parts[0]] = value
     if words[3] != ["map"]:
-        report.error("E941", f"expected `map`, found `{_shown(head[3])}`", 4, 1, len(head[3]),
-                     "line 4 is `map`; the rows follow")
+        report.error(
+            "E941", f"expected `map`, found `{_shown(head[3])}`", 4, 1, len(head[3]), "line 4 is `map`; the rows follow"
+        )
     height, width = found.get("height", 0), found.get("width", 0)
     if height and width and height * width > MAX_CELLS:
-        report.error("E941", f"a map of {height} x {width} cells is larger than {MAX_CELLS:,} cells", 2, 1,
-                     len(head[1]), f"maps of up to {MAX_CELLS:,} cells are read")
+        report.error(
+            "E941",
+            f"a map of {height} x {width} cells is larger than {MAX_CELLS:,} cells",
+            2,
+            1,
+            len(head[1]),
+            f"maps of up to {MAX_CELLS:,} cells are read",
+        )
     return height, width
 
 
@@ -184,12 +224,24 @@ def _map_row(row: str, y: int, width: int, report: _Report) -> None:
     number = 5 + y
     for x, char in enumerate(row[:width]):
         if char not in FREE and char not in OBSTACLES:
-            report.error("E942", f"unknown map character `{_shown(char)}` at x {x}, y {y}", number, x + 1, 1,
-                         "free cells are `.`, `G` or `S`; obstacles `@`, `O`, `T` or `W`")
+            report.error(
+                "E942",
+                f"unknown map character `{_shown(char)}` at x {x}, y {y}",
+                number,
+                x + 1,
+                1,
+                "free cells are `.`, `G` or `S`; obstacles `@`, `O`, `T` or `W`",
+            )
             return
     if len(row) != width:
-        report.error("E942", f"row y {y} has {len(row)} characters, the header says width {width}",
-                     number, min(len(row), width) + 1, 1, "give every row `width` characters")
+        report.error(
+            "E942",
+            f"row y {y} has {len(row)} characters, the header says width {width}",
+            number,
+            min(len(row), width) + 1,
+            1,
+            "give every row `width` characters",
+        )
 
 
 def parse_scenario(text: str, file: str = "<scen>", grid: GridMap | None = None) -> list[Agent]:
@@ -200,8 +252,14 @@ def parse_scenario(text: str, file: str = "<scen>", grid: GridMap | None = None)
     first = lines[0] if lines else ""
     version = first.split()
     if len(version) != 2 or version[0] != "version" or _number(version[1]) is None:
-        report.error("E943", f"expected `version 1`, found `{_shown(first)}`", 1, 1, len(first),
-                     "a MovingAI scenario starts with the line `version 1`")
+        report.error(
+            "E943",
+            f"expected `version 1`, found `{_shown(first)}`",
+            1,
+            1,
+            len(first),
+            "a MovingAI scenario starts with the line `version 1`",
+        )
     agents = []
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip():
@@ -214,23 +272,27 @@ def parse_scenario(text: str, file: str = "<scen>", grid: GridMap | None = None)
 
 
 # The scenario columns, for messages.
-_COLUMNS = ("bucket", "map", "map width", "map height", "start x", "start y", "goal x", "goal y",
-            "optimal length")
+_COLUMNS = ("bucket", "map", "map width", "map height", "start x", "start y", "goal x", "goal y", "optimal length")
 
 
 def _agent(line: str, number: int, grid: GridMap | None, report: _Report) -> Agent | None:
     fields = _fields(line)
     if len(fields) != 9:
-        report.error("E944", f"a scenario line has 9 tab-separated fields, this one {len(fields)}",
-                     number, 1, len(line), "bucket, map, width, height, start x, start y, goal x, goal y, length")
+        report.error(
+            "E944",
+            f"a scenario line has 9 tab-separated fields, this one {len(fields)}",
+            number,
+            1,
+            len(line),
+            "bucket, map, width, height, start x, start y, goal x, goal y, length",
+        )
         return None
     values: list[int] = []
     for index in (0, 2, 3, 4, 5, 6, 7):
         col, word = fields[index]
         value = _whole(word)
         if value is None:
-            report.error("E944", f"{_COLUMNS[index]} `{_shown(word)}` is not a whole number", number, col,
-                         len(word))
+            report.error("E944", f"{_COLUMNS[index]} `{_shown(word)}` is not a whole number", number, col, len(word))
             return None
         values.append(value)
     col, word = fields[8]
@@ -249,17 +311,32 @@ def _fits(fields, number, size, ends, grid: GridMap, report: _Report) -> bool:
     for index, value, want in ((2, size[0], grid.width), (3, size[1], grid.height)):
         if value != want:
             col, word = fields[index]
-            report.error("E945", f"{_COLUMNS[index]} {value} does not match the map's {want}", number, col,
-                         len(word), f"use the scenario of `{os.path.basename(grid.file)}`")
+            report.error(
+                "E945",
+                f"{_COLUMNS[index]} {value} does not match the map's {want}",
+                number,
+                col,
+                len(word),
+                f"use the scenario of `{os.path.basename(grid.file)}`",
+            )
             return False
     for name, (x, y), index in (("start", ends[0], 4), ("goal", ends[1], 6)):
         if not grid.is_free(x, y):
             col = fields[index][0]
             end = fields[index + 1][0] + len(fields[index + 1][1])
-            what = "outside the map" if not (0 <= x < grid.width and 0 <= y < grid.height) else \
-                f"an obstacle `{grid.rows[y][x]}`"
-            report.error("E945", f"the {name} ({x}, {y}) is {what}", number, col, end - col,
-                         "starts and goals lie on free cells (`.`)")
+            what = (
+                "outside the map"
+                if not (0 <= x < grid.width and 0 <= y < grid.height)
+                else f"an obstacle `{grid.rows[y][x]}`"
+            )
+            report.error(
+                "E945",
+                f"the {name} ({x}, {y}) is {what}",
+                number,
+                col,
+                end - col,
+                "starts and goals lie on free cells (`.`)",
+            )
             return False
     return True
 

@@ -30,8 +30,9 @@ from ..semantics.model import Lookahead, Model, Mutex, Robot, Task, Warehouse
 from .movingai import Agent, GridMap
 
 # The lookahead line an imported spec ends with.
-IMPORT_LOOKAHEAD = Lookahead(3, "optimistic", "local", choice="progress", guard="rescue",
-                             written=("attitude", "choice", "guard", "reading"))
+IMPORT_LOOKAHEAD = Lookahead(
+    3, "optimistic", "local", choice="progress", guard="rescue", written=("attitude", "choice", "guard", "reading")
+)
 _WIDTH = 96  # wrap blocked-cell lines after this many characters
 
 
@@ -98,9 +99,15 @@ class Imported:
         return " ".join(words)
 
 
-def movingai_model(grid: GridMap, agents: list[Agent], robots: int | None = None,
-                   crop: Crop | None = None, scenario: str = "", file: str | None = None,
-                   lookahead: Lookahead = IMPORT_LOOKAHEAD) -> Imported:
+def movingai_model(
+    grid: GridMap,
+    agents: list[Agent],
+    robots: int | None = None,
+    crop: Crop | None = None,
+    scenario: str = "",
+    file: str | None = None,
+    lookahead: Lookahead = IMPORT_LOOKAHEAD,
+) -> Imported:
     """The warehouse model of ``grid`` with ``agents`` as robots (see the
     module docstring; ``scenario`` names their file); :class:`ImportOptionError`
     when ``crop`` leaves the map or ``robots`` is more than the agents kept."""
@@ -114,28 +121,43 @@ def movingai_model(grid: GridMap, agents: list[Agent], robots: int | None = None
         raise ImportOptionError(f"--robots {robots}: the scenario has {len(kept)} agents{where}")
     chosen = kept[:robots] if robots is not None else kept
     warehouse = Warehouse(area.height, area.width, blocked=frozenset(_obstacles(grid, area)))
-    fleet = tuple(Robot(k, (Task(area.cell(a.start), None, area.cell(a.goal)),))
-                  for k, a in enumerate(chosen, start=1))
+    fleet = tuple(Robot(k, (Task(area.cell(a.start), None, area.cell(a.goal)),)) for k, a in enumerate(chosen, start=1))
     name = file if file is not None else os.path.splitext(os.path.basename(grid.file))[0] + ".des"
     model = Model(name, warehouse=warehouse, robots=fleet, mutex=(Mutex(),), lookahead=lookahead)
-    return Imported(model, grid, scenario, area, tuple(chosen), len(agents), len(agents) - len(inside),
-                    len(inside) - len(kept), robots, crop is not None)
+    return Imported(
+        model,
+        grid,
+        scenario,
+        area,
+        tuple(chosen),
+        len(agents),
+        len(agents) - len(inside),
+        len(inside) - len(kept),
+        robots,
+        crop is not None,
+    )
 
 
 def _check_crop(area: Crop, grid: GridMap) -> None:
     if not (0 <= area.x0 <= area.x1 < grid.width and 0 <= area.y0 <= area.y1 < grid.height):
         raise ImportOptionError(
             f"--crop {area.x0},{area.y0},{area.x1},{area.y1} is not a rectangle of the map "
-            f"(x 0..{grid.width - 1}, y 0..{grid.height - 1}, X0 <= X1, Y0 <= Y1)")
+            f"(x 0..{grid.width - 1}, y 0..{grid.height - 1}, X0 <= X1, Y0 <= Y1)"
+        )
     if area.width * area.height > MAX_GRID_CELLS:
         raise ImportOptionError(
             f"{area.width} x {area.height} = {area.width * area.height:,} cells are more than the "
-            f"{MAX_GRID_CELLS:,} a warehouse may have: --crop X0,Y0,X1,Y1 a part of the map")
+            f"{MAX_GRID_CELLS:,} a warehouse may have: --crop X0,Y0,X1,Y1 a part of the map"
+        )
 
 
 def _obstacles(grid: GridMap, area: Crop) -> list[int]:
-    return [area.cell((x, y)) for y in range(area.y0, area.y1 + 1) for x in range(area.x0, area.x1 + 1)
-            if not grid.is_free(x, y)]
+    return [
+        area.cell((x, y))
+        for y in range(area.y0, area.y1 + 1)
+        for x in range(area.x0, area.x1 + 1)
+        if not grid.is_free(x, y)
+    ]
 
 
 def _regions(grid: GridMap, area: Crop) -> list[int]:
@@ -177,8 +199,12 @@ def movingai_spec(done: Imported) -> str:
     for robot, agent in zip(model.robots, done.agents):
         task = robot.tasks[0]
         (sx, sy), (gx, gy) = agent.start, agent.goal
-        robots.append(([f"robot {robot.id} {{ start {task.start}  goal {task.goal} }}"],
-                       f"line {agent.line}: ({sx}, {sy}) -> ({gx}, {gy})"))
+        robots.append(
+            (
+                [f"robot {robot.id} {{ start {task.start}  goal {task.goal} }}"],
+                f"line {agent.line}: ({sx}, {sy}) -> ({gx}, {gy})",
+            )
+        )
     lines += _commented(robots)
     lines += ["mutex cells except waiting delivery", lookahead_line(model.lookahead)]
     return "\n".join(lines) + "\n"
@@ -200,16 +226,16 @@ def _header(done: Imported) -> list[str]:
     options = f" {done.options}" if done.options else ""
     lines = [
         f"# Imported by `lookahead import movingai MAP SCEN{options}` from",
-        f"#   map       {os.path.basename(grid.file)} ({grid.width} x {grid.height}, "
-        f"{grid.free_count:,} free cells)",
+        f"#   map       {os.path.basename(grid.file)} ({grid.width} x {grid.height}, {grid.free_count:,} free cells)",
         f"#   scenario  {scen} ({done.total:,} agents),",
         "# public MAPF benchmark data of the MovingAI collection (Sturtevant 2012).",
     ]
     if done.cropped:
-        lines.append(f"# Kept: the rectangle x {area.x0}..{area.x1}, y {area.y0}..{area.y1} "
-                     f"({done.outside:,} agents outside it, {done.cut_off:,} cut off inside it).")
-    cell = (f"(y - {area.y0}) * {area.width} + (x - {area.x0}) + 1" if done.cropped
-            else f"y * {area.width} + x + 1")
+        lines.append(
+            f"# Kept: the rectangle x {area.x0}..{area.x1}, y {area.y0}..{area.y1} "
+            f"({done.outside:,} agents outside it, {done.cut_off:,} cut off inside it)."
+        )
+    cell = f"(y - {area.y0}) * {area.width} + (x - {area.x0}) + 1" if done.cropped else f"y * {area.width} + x + 1"
     lines += [
         f"# Cell = {cell}, x the column and y the row from 0 at the top left;",
         f"# obstacles are blocked cells.  Robot k is the k-th agent kept ({len(done.agents):,} robots),",

@@ -59,8 +59,15 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
     return ReferenceStep(sup.num_states, tuple(sorted(enabled)), plant.num_states, plant, sup, spec)
 
 
-def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, reading: str,
-                   attitude: str, mutex: MutexTable, obstacles=frozenset()) -> ReferenceStep:
+def reference_step(
+    robot_models: Sequence[Any],
+    state: Sequence[int],
+    n: int,
+    reading: str,
+    attitude: str,
+    mutex: MutexTable,
+    obstacles=frozenset(),
+) -> ReferenceStep:
     """One decision from the kernel's truncate, sync and supcon."""
     ids = [rm.robot for rm in robot_models]
     truncs = [truncate(rm.automaton, s, n) for rm, s in zip(robot_models, state)]
@@ -68,14 +75,21 @@ def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, re
     labels = product.state_labels or ()
     # component state of a product state: the tuple of truncation-local indices
     local = [{t.automaton.label_of(i): i for i in range(t.automaton.num_states)} for t in truncs]
-    comps = [tuple(m[x] for m, x in zip(local, lab if isinstance(lab, tuple) else (lab,)))
-             for lab in labels]
-    true_mark = [all(t.original[c] in rm.automaton.marked for t, rm, c in zip(truncs, robot_models, cs))
-                 for cs in comps]
+    comps = [tuple(m[x] for m, x in zip(local, lab if isinstance(lab, tuple) else (lab,))) for lab in labels]
+    true_mark = [
+        all(t.original[c] in rm.automaton.marked for t, rm, c in zip(truncs, robot_models, cs)) for cs in comps
+    ]
     if reading == "window":
-        terminal = [all(c in t.exact or not t.automaton.delta[c] or t.automaton.delta[c] == {}
-                        or t.original[c] in rm.automaton.marked
-                        for t, rm, c in zip(truncs, robot_models, cs)) for cs in comps]
+        terminal = [
+            all(
+                c in t.exact
+                or not t.automaton.delta[c]
+                or t.automaton.delta[c] == {}
+                or t.original[c] in rm.automaton.marked
+                for t, rm, c in zip(truncs, robot_models, cs)
+            )
+            for cs in comps
+        ]
         g = product
         pending = terminal
     else:
@@ -91,8 +105,7 @@ def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, re
         drop = {i for i in range(g.num_states) if pending[i] and not true_mark[i]}
         kept = [i for i in range(g.num_states) if i not in drop]
         if g.initial in drop:
-            return ReferenceStep(0, tuple(sorted(_uncontrollable_at(robot_models, state))),
-                                 g.num_states)
+            return ReferenceStep(0, tuple(sorted(_uncontrollable_at(robot_models, state))), g.num_states)
         sub = subautomaton(g, kept)
         remap = {old: new for new, old in enumerate(kept)}
         true_mark = [true_mark[o] for o in kept]
@@ -104,8 +117,12 @@ def reference_step(robot_models: Sequence[Any], state: Sequence[int], n: int, re
 
 
 def _uncontrollable_at(robot_models: Sequence[Any], state: Sequence[int]) -> set[int]:
-    return {lab for rm, s in zip(robot_models, state) for lab in rm.automaton.delta[s]
-            if not rm.automaton.events[lab].controllable}
+    return {
+        lab
+        for rm, s in zip(robot_models, state)
+        for lab in rm.automaton.delta[s]
+        if not rm.automaton.events[lab].controllable
+    }
 
 
 class ChungBaseline:
@@ -116,10 +133,10 @@ class ChungBaseline:
         self.mutex = mutex
         self.plant = sync(*(rm.automaton for rm in self.models), name="PLANT", budget=budget)
         self._index = {lab: i for i, lab in enumerate(self.plant.state_labels or ())}
-        self._label = [[rm.automaton.label_of(s) for s in range(rm.automaton.num_states)]
-                       for rm in self.models]
-        self._cells = [tuple(m.cells[s] for m, s in zip(self.models, self._states(lab)))
-                       for lab in (self.plant.state_labels or ())]
+        self._label = [[rm.automaton.label_of(s) for s in range(rm.automaton.num_states)] for rm in self.models]
+        self._cells = [
+            tuple(m.cells[s] for m, s in zip(self.models, self._states(lab))) for lab in (self.plant.state_labels or ())
+        ]
 
     def _states(self, lab) -> tuple[int, ...]:
         lab = lab if isinstance(lab, tuple) else (lab,)
@@ -142,8 +159,10 @@ class ChungBaseline:
             keep_orig = list(range(g.num_states))
         else:
             keep_orig = [i for i in range(g.num_states) if not pending[i] or true_mark[i]]
-            g = _marked_copy(subautomaton(g, keep_orig),
-                             [k for k, i in enumerate(keep_orig) if true_mark[i]])
-        keep = [k for k, i in enumerate(keep_orig)
-                if not _clashes(self._cells[tr.original[i]], ids, self.mutex, frozenset())]
+            g = _marked_copy(subautomaton(g, keep_orig), [k for k, i in enumerate(keep_orig) if true_mark[i]])
+        keep = [
+            k
+            for k, i in enumerate(keep_orig)
+            if not _clashes(self._cells[tr.original[i]], ids, self.mutex, frozenset())
+        ]
         return _control(g, keep, _uncontrollable_at(self.models, state))

@@ -80,8 +80,7 @@ def completion_order(
                 del pending[k]
                 break
         else:
-            return Completion(None, None, tuple(sorted(r[0] for r in pending)),
-                              _needs(pending, mutex, obstacles))
+            return Completion(None, None, tuple(sorted(r[0] for r in pending)), _needs(pending, mutex, obstacles))
     return Completion(tuple(order), first)
 
 
@@ -127,8 +126,9 @@ def _names(robots: Sequence[int]) -> str:
     return "robot " + rs[0] if len(rs) == 1 else "robots " + ", ".join(rs[:-1]) + " and " + rs[-1]
 
 
-def explain_empties(sups: Sequence[GroupSupervisor], n: int, reading: str,
-                    attitude: str) -> tuple[tuple[int, ...], str]:
+def explain_empties(
+    sups: Sequence[GroupSupervisor], n: int, reading: str, attitude: str
+) -> tuple[tuple[int, ...], str]:
     """(robots involved, why) for the groups whose SUP(q) is empty: the
     conservative attitude's reason is said once for all the groups it stops."""
     stopped = [g for g in sups if not g.any_marked and attitude == "conservative"]
@@ -139,8 +139,14 @@ def explain_empties(sups: Sequence[GroupSupervisor], n: int, reading: str,
         robots = tuple(sorted(r for g in stopped for r in g.robots))
         sets = ["{" + ", ".join(map(str, sorted(g.robots))) + "}" for g in stopped]
         groups = ", ".join(sets[:-1]) + " and " + sets[-1]
-        found.insert(0, (robots, f"{_names(robots)}: with the conservative attitude only delivery counts as "
-                                 f"marked, and none of the groups {groups} can deliver within {n} steps"))
+        found.insert(
+            0,
+            (
+                robots,
+                f"{_names(robots)}: with the conservative attitude only delivery counts as "
+                f"marked, and none of the groups {groups} can deliver within {n} steps",
+            ),
+        )
     return tuple(sorted({r for inv, _ in found for r in inv})), "; ".join(w for _, w in found)
 
 
@@ -148,16 +154,19 @@ def explain_empty(sup: GroupSupervisor, n: int, reading: str, attitude: str) -> 
     """(robots involved, why) for a group whose SUP(q) is empty."""
     p = sup
     if not p.any_marked and attitude == "conservative":
-        why = (f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
-               f"marked, and they cannot all deliver within {n} steps")
+        why = (
+            f"{_names(p.robots)}: with the conservative attitude only delivery counts as "
+            f"marked, and they cannot all deliver within {n} steps"
+        )
         return p.robots, why
-    involved = sorted({r for pairs in p.collisions.values() for pair in pairs for r in pair}
-                      | {r for rs in p.obstacle_hits.values() for r in rs}
-                      | {r for rs in p.crowded.values() for r in rs}) or list(p.robots)
+    involved = sorted(
+        {r for pairs in p.collisions.values() for pair in pairs for r in pair}
+        | {r for rs in p.obstacle_hits.values() for r in rs}
+        | {r for rs in p.crowded.values() for r in rs}
+    ) or list(p.robots)
     cells = sorted(p.collisions)
     where = "cell " + str(cells[0]) if len(cells) == 1 else "cells " + ", ".join(map(str, cells))
-    scope = (f"the ends of their {n}-step windows" if reading == "window"
-             else f"{n} events ahead")
+    scope = f"the ends of their {n}-step windows" if reading == "window" else f"{n} events ahead"
     bits = []
     breaches = [f"two robots in one cell ({where})"] if cells else []
     if p.crowded:

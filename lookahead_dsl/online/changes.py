@@ -29,8 +29,9 @@ from .supervisor import OnlineSupervisor
 Builder = Callable[..., Any]
 
 
-def _default_builder(model: Model, rid: int, blocked: frozenset[int] = frozenset(),
-                     current: Any = None, state: int | None = None) -> Any:
+def _default_builder(
+    model: Model, rid: int, blocked: frozenset[int] = frozenset(), current: Any = None, state: int | None = None
+) -> Any:
     """A robot's model; with ``current`` and ``state``, the rest of its tasks from there."""
     from ..warehouse.robots import resume_model, robot_model
 
@@ -121,8 +122,7 @@ class ChangeApplier:
             return self.block((cell,), state), f"robot {rid} fails and stays at cell {cell} as an obstacle"
         return state, f"robot {rid} fails and is removed"
 
-    def block(self, cells: Iterable[int], state: tuple[int, ...],
-              keep: Iterable[int] = ()) -> tuple[int, ...]:
+    def block(self, cells: Iterable[int], state: tuple[int, ...], keep: Iterable[int] = ()) -> tuple[int, ...]:
         """Make ``cells`` obstacles and replan, from ``state``, every robot not in
         ``keep`` that could still enter one of them; returns the new state."""
         cells = frozenset(cells)

@@ -32,8 +32,9 @@ class MutexTable(Zones):
     def __init__(self, rules: Sequence[Mutex], exempt: Iterable[int], cells: Iterable[int] = ()) -> None:
         super().__init__(rules, cells)
         self.exempt = frozenset(exempt)
-        self.uniform = (any(r.cells is None and r.robots is None and not r.zone for r in rules)
-                        and not any(r.zone for r in rules))
+        self.uniform = any(r.cells is None and r.robots is None and not r.zone for r in rules) and not any(
+            r.zone for r in rules
+        )
 
     @classmethod
     def of_model(cls, model: Model) -> MutexTable:

@@ -102,8 +102,9 @@ class Shapes:
             self._shapes.append(sig)
         return got
 
-    def outcome(self, shapes: tuple[int, ...], obstacle: bool,
-                clashes: tuple[tuple[int, int], ...] | None, n: int) -> LocalOutcome:
+    def outcome(
+        self, shapes: tuple[int, ...], obstacle: bool, clashes: tuple[tuple[int, int], ...] | None, n: int
+    ) -> LocalOutcome:
         """SUP_c for robots of these shapes (in this order); ``clashes``: the
         pairs of positions that may not share the cell (None: every pair)."""
         key = (shapes, obstacle, clashes, n)
@@ -121,16 +122,17 @@ class Shapes:
         if clashes is None:
             mutex = MutexTable((Mutex(),), {0})
         else:
-            mutex = MutexTable(tuple(Mutex(robots=frozenset(p)) for p in clashes) or (Mutex(robots=frozenset()),),
-                               {0})
+            mutex = MutexTable(tuple(Mutex(robots=frozenset(p)) for p in clashes) or (Mutex(robots=frozenset()),), {0})
         blocked = frozenset({1}) if obstacle else frozenset()
         if self.reading == "horizon":
             p = horizon_product(windows, mutex, self.attitude, n, unc, blocked)
         else:
             p = window_product(windows, mutex, self.attitude, unc, blocked)
         sup = supervise(p, unc)
-        enabled = tuple(frozenset((lab % _LABELS) >> 1 for lab in sup.enabled
-                                  if lab // _LABELS == i and not lab & 1) for i in range(len(shapes)))
+        enabled = tuple(
+            frozenset((lab % _LABELS) >> 1 for lab in sup.enabled if lab // _LABELS == i and not lab & 1)
+            for i in range(len(shapes))
+        )
         return LocalOutcome(sup.size, enabled)
 
 
@@ -190,9 +192,18 @@ def _synthetic_window(i: int, sig: tuple) -> Window:
             if level[v] == 0 and v != 0:
                 level[v] = level[u] + 1
     graded = all(level[v] == level[u] + 1 for u, sc in enumerate(succ) for _, v in sc)
-    return Window(robot=i, depth=0, states=tuple(range(size)), succ=tuple(succ), cells=tuple(cells),
-                  marked=tuple(marked), exact=tuple(term), dead_end=tuple(False for _ in succ),
-                  level=tuple(level), graded=graded)
+    return Window(
+        robot=i,
+        depth=0,
+        states=tuple(range(size)),
+        succ=tuple(succ),
+        cells=tuple(cells),
+        marked=tuple(marked),
+        exact=tuple(term),
+        dead_end=tuple(False for _ in succ),
+        level=tuple(level),
+        graded=graded,
+    )
 
 
 class LocalTable:
@@ -204,9 +215,16 @@ class LocalTable:
     old and new windows); :meth:`reset` starts from any state.
     """
 
-    def __init__(self, ids: Sequence[int], caches: Mapping[int, WindowCache],
-                 unc: Mapping[int, frozenset[int]], mutex: MutexTable, obstacles: frozenset[int],
-                 shapes: Shapes, n: int) -> None:
+    def __init__(
+        self,
+        ids: Sequence[int],
+        caches: Mapping[int, WindowCache],
+        unc: Mapping[int, frozenset[int]],
+        mutex: MutexTable,
+        obstacles: frozenset[int],
+        shapes: Shapes,
+        n: int,
+    ) -> None:
         self.ids = tuple(ids)
         self.caches = caches
         self.unc = unc
@@ -263,7 +281,7 @@ class LocalTable:
         for c in new - old:
             self.holders.setdefault(c, set()).add(rid)
         k = self._pos[rid]
-        self.state = self.state[:k] + (s,) + self.state[k + 1:]
+        self.state = self.state[:k] + (s,) + self.state[k + 1 :]
         affected = {rid}
         for c in old | new:
             self._refresh(c)
@@ -291,16 +309,28 @@ class LocalTable:
         uniform = self.mutex.uniform
         entries = sorted((self.shapes.shape(w, c, self.unc[r]), r) for r, w in windows.items())
         robots = tuple(r for _, r in entries)
-        clashes = None if uniform else tuple(
-            (i, j) for i in range(len(robots)) for j in range(i + 1, len(robots))
-            if self.mutex.clash(robots[i], robots[j], c))
+        clashes = (
+            None
+            if uniform
+            else tuple(
+                (i, j)
+                for i in range(len(robots))
+                for j in range(i + 1, len(robots))
+                if self.mutex.clash(robots[i], robots[j], c)
+            )
+        )
         outcome = self.shapes.outcome(tuple(s for s, _ in entries), c in self.obstacles, clashes, self.n)
         return LocalSupervisor(c, robots, outcome)
 
     # -- answers ---------------------------------------------------------------
 
-    def _allowed(self, rid: int, local: Mapping[int, LocalSupervisor] | None = None,
-                 window: Window | None = None, cells: Iterable[int] | None = None) -> frozenset[int]:
+    def _allowed(
+        self,
+        rid: int,
+        local: Mapping[int, LocalSupervisor] | None = None,
+        window: Window | None = None,
+        cells: Iterable[int] | None = None,
+    ) -> frozenset[int]:
         local = self.local if local is None else local
         w = window or self.windows[rid]
         edges = set(range(len(w.succ[0])))
@@ -328,7 +358,8 @@ class LocalTable:
             for r, w in moved.items():
                 had = r in holders
                 has = c in (w.guarded if w.guarded is not None else self.mutex.cells_of(r, w.cells)) or (
-                    c in self.obstacles and c in w.cells)
+                    c in self.obstacles and c in w.cells
+                )
                 if had or has:
                     touched = True
                     holders.discard(r)

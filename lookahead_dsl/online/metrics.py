@@ -56,8 +56,9 @@ def schedule(run: Run, outside: Iterable[int]) -> Schedule:
     return schedule_moves(moves(run), outside, run.robots)
 
 
-def schedule_moves(events: Iterable[tuple[int, int, int]], outside: Iterable[int],
-                   robots: Iterable[int] = ()) -> Schedule:
+def schedule_moves(
+    events: Iterable[tuple[int, int, int]], outside: Iterable[int], robots: Iterable[int] = ()
+) -> Schedule:
     """The earliest timing of ``events`` ((source cell, target cell, robot),
     in the order they fired); ``robots`` that never move cost 0."""
     off = frozenset(outside)

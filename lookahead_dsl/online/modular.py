@@ -39,8 +39,10 @@ def local_decision(sup: OnlineSupervisor, state: tuple[int, ...], n: int) -> Dec
     from .supervisor import Decision
 
     if any(rule.whole or rule.capacity > 1 for rule in sup.mutex.rules):
-        raise ValueError("the local reading has one local supervisor per cell: a zone rule (capacity K "
-                         "over several cells) needs the window or horizon reading")
+        raise ValueError(
+            "the local reading has one local supervisor per cell: a zone rule (capacity K "
+            "over several cells) needs the window or horizon reading"
+        )
     table = sup.local_table(n)
     table.sync(state)
     ids = sup.robot_ids
@@ -53,8 +55,22 @@ def local_decision(sup: OnlineSupervisor, state: tuple[int, ...], n: int) -> Dec
     if not enabled and not delivered:
         involved, reason = _why_empty(table, ids)
     windows = tuple(table.windows[r].size for r in ids)
-    return Decision(state, sup.cells(state), ids, enabled, sum(sizes), sizes,
-                    tuple(ls.robots for ls in local), windows, (), n, reason, involved, None, delivered)
+    return Decision(
+        state,
+        sup.cells(state),
+        ids,
+        enabled,
+        sum(sizes),
+        sizes,
+        tuple(ls.robots for ls in local),
+        windows,
+        (),
+        n,
+        reason,
+        involved,
+        None,
+        delivered,
+    )
 
 
 def _why_empty(table: LocalTable, ids: Sequence[int]) -> tuple[tuple[int, ...], str]:
@@ -62,8 +78,10 @@ def _why_empty(table: LocalTable, ids: Sequence[int]) -> tuple[tuple[int, ...], 
     if empty:
         robots = tuple(sorted({r for c in empty for r in table.local[c].robots}))
         cells = ", ".join(map(str, empty[:8])) + (" ..." if len(empty) > 8 else "")
-        return robots, (f"the local supervisors of cell(s) {cells} are empty (robots "
-                        f"{', '.join(map(str, robots))}: every way inside their windows meets another robot)")
+        return robots, (
+            f"the local supervisors of cell(s) {cells} are empty (robots "
+            f"{', '.join(map(str, robots))}: every way inside their windows meets another robot)"
+        )
     stuck = tuple(r for r in ids if table.windows[r].succ[0])
     return stuck, "no robot has a move that all its local supervisors enable"
 
@@ -89,5 +107,4 @@ def local_pair_safe(sup: OnlineSupervisor, decision: Decision, a: int, b: int) -
         moves[rid] = (t, {rm.cells[s], rm.cells[t]} - sup.mutex.exempt)
     if moves[ra][1] & moves[rb][1]:
         return False
-    return (a in table.allowed_after(ra, {rb: moves[rb][0]})
-            and b in table.allowed_after(rb, {ra: moves[ra][0]}))
+    return a in table.allowed_after(ra, {rb: moves[rb][0]}) and b in table.allowed_after(rb, {ra: moves[ra][0]})

@@ -37,8 +37,13 @@ from .witness import Blocked, _cuts, _Edit, _Plan, _ranks, _Witness
 class CompletionOrder(WitnessBook):
     """A completion order for the committed state of every robot (see the module docstring)."""
 
-    def __init__(self, models: Mapping[int, Any], mutex: MutexTable,
-                 obstacles: frozenset[int] = frozenset(), walk_limit: int | None = None) -> None:
+    def __init__(
+        self,
+        models: Mapping[int, Any],
+        mutex: MutexTable,
+        obstacles: frozenset[int] = frozenset(),
+        walk_limit: int | None = None,
+    ) -> None:
         self.models = models
         self.walk_limit = walk_limit if walk_limit is not None else len(models) + 1
         self.mutex = mutex
@@ -116,14 +121,21 @@ class CompletionOrder(WitnessBook):
             todo[:0] = sorted(woken)
         return None if waiting else out
 
-    def _blocked_by(self, rid: int, keep: Callable[[int], bool], mover: int | None = None,
-                    a: int | None = None, b: int | None = None) -> Blocked:
+    def _blocked_by(
+        self,
+        rid: int,
+        keep: Callable[[int], bool],
+        mover: int | None = None,
+        a: int | None = None,
+        b: int | None = None,
+    ) -> Blocked:
         """Cells held by robots ``keep`` accepts (``rid`` aside), with ``mover``
         moved from cell ``a`` to cell ``b``, and obstacles."""
         occ, obstacles = self.occ, self.obstacles
         clash = None if self.mutex.uniform else self.mutex.clash
-        mover_blocks = mover is not None and mover != rid and keep(mover) and (
-            clash is None or b is None or clash(rid, mover, b))
+        mover_blocks = (
+            mover is not None and mover != rid and keep(mover) and (clash is None or b is None or clash(rid, mover, b))
+        )
 
         def blocked(c: int) -> bool:
             if c == b and mover_blocks:
@@ -165,8 +177,10 @@ class CompletionOrder(WitnessBook):
 
         own = self._own_edit(rid, state, later(rid, ky))
         failing = []
-        users = sorted((x for x in self.uses.get(b, ()) if x != rid and key[x] < ky
-                        and self.mutex.clash(x, rid, b)), key=key.__getitem__)
+        users = sorted(
+            (x for x in self.uses.get(b, ()) if x != rid and key[x] < ky and self.mutex.clash(x, rid, b)),
+            key=key.__getitem__,
+        )
         if users and own is not None:
             # cheapest first: the robots that would pass b finish after y instead
             after = self._after(rid, plan, own, users, ky)
@@ -247,9 +261,9 @@ class CompletionOrder(WitnessBook):
             first = failing[0]
             kf = self.key[first]
             key = self.key
-            before = self._own_edit(rid, plan.state,
-                                    self._blocked_by(rid, lambda h: h != rid and key[h] >= kf, rid, a, b),
-                                    verify=True)
+            before = self._own_edit(
+                rid, plan.state, self._blocked_by(rid, lambda h: h != rid and key[h] >= kf, rid, a, b), verify=True
+            )
             if before is not None:  # y finishes just before the first robot that needs b
                 plan.edits = {x: e for x, e in plan.edits.items() if key[x] < kf}
                 plan.edits[rid] = before
@@ -476,8 +490,9 @@ class CompletionOrder(WitnessBook):
         order, then those holding no cell, and the first move)."""
         if not self.valid:
             return Completion(None, None)
-        rest = sorted(r for r, s in self.state.items()
-                      if r not in self.key and s not in self.models[r].automaton.marked)
+        rest = sorted(
+            r for r, s in self.state.items() if r not in self.key and s not in self.models[r].automaton.marked
+        )
         order = tuple(self.order) + tuple(rest)
         for r in order:
             label = self.next_move(r)

@@ -11,6 +11,7 @@ from .witness import Blocked, _Edit, _Plan
 if TYPE_CHECKING:
     from .order import CompletionOrder
 
+
 class _Walk:
     """The greedy elimination of :meth:`CompletionOrder._walk`.
 

@@ -77,8 +77,9 @@ class WitnessBook:
             w.head = e.start
         self._link(rid, w, e.start, e.states, e.join, cells, guarded, indexed)
 
-    def _link(self, rid, w: _Witness, start: int, states: tuple[int, ...], join: int | None,
-              cells, guarded, indexed) -> None:
+    def _link(
+        self, rid, w: _Witness, start: int, states: tuple[int, ...], join: int | None, cells, guarded, indexed
+    ) -> None:
         prev = start
         for s in states + ((join,) if join is not None else ()):
             w.nxt[prev] = s
@@ -118,11 +119,11 @@ class WitnessBook:
             return [start], set()
         met: set[int] = set()
         w = self.wit.get(rid)
-        return self._dfs(rid, start, blocked, marked.__contains__, set(), met,
-                         w.nxt if w is not None else None), met
+        return self._dfs(rid, start, blocked, marked.__contains__, set(), met, w.nxt if w is not None else None), met
 
-    def _bfs(self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], seen: set[int],
-             met: set[int]) -> list[int] | None:
+    def _bfs(
+        self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], seen: set[int], met: set[int]
+    ) -> list[int] | None:
         """Breadth first from ``start`` to the nearest ``target`` state (a
         detour joins the witness again as soon as it can); states already in
         ``seen`` lead nowhere.  Gives up (None) past :data:`DETOUR_STATES`."""
@@ -155,8 +156,16 @@ class WitnessBook:
             frontier = nxt
         return None
 
-    def _dfs(self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], dead: set[int],
-             met: set[int], prefer: Mapping[int, int] | None) -> list[int] | None:
+    def _dfs(
+        self,
+        rid: int,
+        start: int,
+        blocked: Blocked,
+        target: Callable[[int], bool],
+        dead: set[int],
+        met: set[int],
+        prefer: Mapping[int, int] | None,
+    ) -> list[int] | None:
         """Depth first from ``start`` to a ``target`` state, along ``prefer``
         where it can; states found to lead nowhere go into ``dead``."""
         self.searches += 1

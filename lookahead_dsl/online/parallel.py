@@ -74,8 +74,12 @@ class FiredEvent:
 class Dispatcher:
     """Which moves may start now, with moves under way (see the module docstring)."""
 
-    def __init__(self, sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
-                 clock: Callable[[], float] = time.perf_counter) -> None:
+    def __init__(
+        self,
+        sup: OnlineSupervisor,
+        start: tuple[int, ...] | None = None,
+        clock: Callable[[], float] = time.perf_counter,
+    ) -> None:
         self.sup = sup
         self.clock = clock  # what a decision's seconds are measured with
         self.ids = sup.robot_ids
@@ -163,8 +167,9 @@ class Dispatcher:
         table = self.table
         if a.label not in table.allowed[a.robot] or b.label not in table.allowed[b.robot]:
             return False
-        return (a.label in table.allowed_after(a.robot, {b.robot: b.target})
-                and b.label in table.allowed_after(b.robot, {a.robot: a.target}))
+        return a.label in table.allowed_after(a.robot, {b.robot: b.target}) and b.label in table.allowed_after(
+            b.robot, {a.robot: a.target}
+        )
 
     def local_rescue(self, rid: int, tick: int) -> Move | None:
         """With the ``rescue`` guard, a robot whose local supervisors enable none
@@ -251,11 +256,16 @@ class ParallelRun:
     trace: Trace
 
 
-def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
-                 on_event: Callable[[FiredEvent], None] | None = None,
-                 max_ticks: int | None = None, sink: Callable[[str], None] | None = None,
-                 keep: bool = True, snapshot_every: int = SNAPSHOT_EVERY,
-                 clock: Callable[[], float] = time.perf_counter) -> ParallelRun:
+def run_parallel(
+    sup: OnlineSupervisor,
+    start: tuple[int, ...] | None = None,
+    on_event: Callable[[FiredEvent], None] | None = None,
+    max_ticks: int | None = None,
+    sink: Callable[[str], None] | None = None,
+    keep: bool = True,
+    snapshot_every: int = SNAPSHOT_EVERY,
+    clock: Callable[[], float] = time.perf_counter,
+) -> ParallelRun:
     """Run ``sup`` with robots moving at once (see the module docstring).
 
     The run keeps no global state per event: its trace records each event
@@ -265,8 +275,12 @@ def run_parallel(sup: OnlineSupervisor, start: tuple[int, ...] | None = None,
     CPU seconds of this process on a loaded machine)."""
     d = Dispatcher(sup, start, clock)
     dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
-    header = Header(d.ids, sup.cells(tuple(d.state[r] for r in d.ids)), _plain(sup.settings.summary()),
-                    snapshot_every=snapshot_every)
+    header = Header(
+        d.ids,
+        sup.cells(tuple(d.state[r] for r in d.ids)),
+        _plain(sup.settings.summary()),
+        snapshot_every=snapshot_every,
+    )
     trace = TraceBuilder(header, sink, keep)
 
     def priority(r: int) -> tuple[int, int]:
@@ -356,8 +370,7 @@ def _rescue(d: Dispatcher, tick: int, spent, started, record) -> bool:
     rm = d.models[rid]
     s = d.state[rid]
     t = rm.automaton.delta[s][label]
-    move = Move(rid, label, s, t, rm.cells[s], rm.cells[t], tick,
-                note=f"rescue: robot {rid} moves on toward delivery")
+    move = Move(rid, label, s, t, rm.cells[s], rm.cells[t], tick, note=f"rescue: robot {rid} moves on toward delivery")
     t0 = d.clock()
     d.woken = set()
     sizes = tuple(s.size for s in d.table.supervisors_of(rid))

@@ -97,8 +97,13 @@ class _Explorer:
                 return False
             others = [i for i, c in enumerate(cells) if c == cell and i != k]
         else:
-            crowd = set(mx.crowds(self.robots[k], cell, ((r, c) for i, (r, c) in enumerate(zip(self.robots, cells))
-                                                          if i != k and c >= 0)))
+            crowd = set(
+                mx.crowds(
+                    self.robots[k],
+                    cell,
+                    ((r, c) for i, (r, c) in enumerate(zip(self.robots, cells)) if i != k and c >= 0),
+                )
+            )
             others = [i for i, r in enumerate(self.robots) if r in crowd]
         if not others:
             return False
@@ -136,17 +141,31 @@ class _Explorer:
         return new
 
     def product(self, marked: list[bool], topological: bool) -> Product:
-        return Product(self.robots, self.windows, self.states, self.succ, marked, self.bad,
-                       self.collisions, self.obstacle_hits, topological, self.crowded)
+        return Product(
+            self.robots,
+            self.windows,
+            self.states,
+            self.succ,
+            marked,
+            self.bad,
+            self.collisions,
+            self.obstacle_hits,
+            topological,
+            self.crowded,
+        )
 
 
 def _all(flags: Sequence[Sequence[bool]], t: tuple[int, ...]) -> bool:
     return all(f[x] for f, x in zip(flags, t))
 
 
-def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attitude,
-                   uncontrollable: frozenset[int] = frozenset(),
-                   obstacles: frozenset[int] = frozenset()) -> Product:
+def window_product(
+    windows: Sequence[Window],
+    mutex: MutexTable,
+    attitude: Attitude,
+    uncontrollable: frozenset[int] = frozenset(),
+    obstacles: frozenset[int] = frozenset(),
+) -> Product:
     """G(q) and K(q) for the ``window`` reading: the product of the windows."""
     ex = _Explorer(windows, mutex, uncontrollable, obstacles)
     terminal = [w.terminal for w in windows]
@@ -165,9 +184,14 @@ def window_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attit
     return ex.product(marked, graded)
 
 
-def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: Attitude, n: int,
-                    uncontrollable: frozenset[int] = frozenset(),
-                    obstacles: frozenset[int] = frozenset()) -> Product:
+def horizon_product(
+    windows: Sequence[Window],
+    mutex: MutexTable,
+    attitude: Attitude,
+    n: int,
+    uncontrollable: frozenset[int] = frozenset(),
+    obstacles: frozenset[int] = frozenset(),
+) -> Product:
     """G(q) and K(q) for the ``horizon`` reading: f^N of the product at q.
 
     ``windows`` must have depth >= n.  With graded windows a state's depth is
@@ -180,8 +204,12 @@ def horizon_product(windows: Sequence[Window], mutex: MutexTable, attitude: Atti
         # every move raises the depth by one, so breadth-first order is by depth
         depth = [0]
         last = n if attitude == "optimistic" else n - 1
-        allow_deep = (lambda u: True) if attitude == "optimistic" else (  # noqa: E731
-            lambda u: _all(true_mark, u))
+        allow_deep = (
+            (lambda u: True)
+            if attitude == "optimistic"
+            # noqa: E731
+            else (lambda u: _all(true_mark, u))
+        )
         i = 0 if ex.root() else 1
         if i:
             depth.append(0)

@@ -74,8 +74,10 @@ class Run:
 
     def __repr__(self) -> str:
         robots = " ".join(map(str, self.robots))
-        return (f"Run({self.outcome} after {self.events_fired} events, robots {robots}, "
-                f"largest SUP(q) {self.max_supervisor_states})")
+        return (
+            f"Run({self.outcome} after {self.events_fired} events, robots {robots}, "
+            f"largest SUP(q) {self.max_supervisor_states})"
+        )
 
     @property
     def events_fired(self) -> int:
@@ -109,8 +111,11 @@ class Run:
             out["robots_involved"] = list(self.robots_involved)
         if timing:
             med, mx = self.step_seconds()
-            out["seconds"] = {"median": round(med, 6), "max": round(mx, 6),
-                              "total": round(sum(s.seconds for s in self.steps), 6)}
+            out["seconds"] = {
+                "median": round(med, 6),
+                "max": round(mx, 6),
+                "total": round(sum(s.seconds for s in self.steps), 6),
+            }
         return out
 
     def to_trace(self, spec_hash: str = "", snapshot_every: int = SNAPSHOT_EVERY, timing: bool = True) -> Trace:
@@ -127,11 +132,18 @@ class Run:
                 build.reset(step.robots, step.state)
             mover = step.robot if step.robot is not None else _mover(step, next_robots, next_state)
             target = next_state[next_robots.index(mover)] if mover in next_robots else None
-            build.event(step.fired, mover if step.fired is not None else None,
-                        target if step.fired is not None else None,
-                        seconds=step.seconds if timing else None, sizes=step.group_supervisor_states,
-                        supervisor_states=step.supervisor_states, window_states=step.window_states,
-                        enabled=step.enabled, note=step.note, changes=step.changes)
+            build.event(
+                step.fired,
+                mover if step.fired is not None else None,
+                target if step.fired is not None else None,
+                seconds=step.seconds if timing else None,
+                sizes=step.group_supervisor_states,
+                supervisor_states=step.supervisor_states,
+                window_states=step.window_states,
+                enabled=step.enabled,
+                note=step.note,
+                changes=step.changes,
+            )
         return build.end(self.outcome, self.reason, self.robots_involved, self.robots, self.final_state)
 
 
@@ -198,8 +210,15 @@ def run_supervisor(
         state = sup.step(state, fired)
 
 
-def run_model(model, at=None, steps: int | None = None, seed: int | None = None,
-              robot_models=None, on_step: Callable[[Step], None] | None = None, **overrides) -> Run:
+def run_model(
+    model,
+    at=None,
+    steps: int | None = None,
+    seed: int | None = None,
+    robot_models=None,
+    on_step: Callable[[Step], None] | None = None,
+    **overrides,
+) -> Run:
     """Run the online supervisor on ``model`` (its changes included).
 
     ``at``: one entry per robot (a cell, ``"cell:n"`` or ``(cell, n)``) to
@@ -212,8 +231,10 @@ def run_model(model, at=None, steps: int | None = None, seed: int | None = None,
 
 
 def _remaining(sup: OnlineSupervisor) -> Callable[[tuple[int, ...], int], int]:
-    dist = {r: moves_to_marker(sup.robot_model(r).automaton.delta, sup.robot_model(r).automaton.marked)
-            for r in sup.robot_ids}
+    dist = {
+        r: moves_to_marker(sup.robot_model(r).automaton.delta, sup.robot_model(r).automaton.marked)
+        for r in sup.robot_ids
+    }
     ids = sup.robot_ids
 
     def remaining(state: tuple[int, ...], label: int) -> int:
@@ -224,13 +245,32 @@ def _remaining(sup: OnlineSupervisor) -> Callable[[tuple[int, ...], int], int]:
 
 
 def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...], robot: int | None) -> Step:
-    return Step(d.cells, d.robot_ids, d.window_states, d.supervisor_states,
-                d.group_supervisor_states, d.enabled, fired, dt, d.note, applied, robot)
+    return Step(
+        d.cells,
+        d.robot_ids,
+        d.window_states,
+        d.supervisor_states,
+        d.group_supervisor_states,
+        d.enabled,
+        fired,
+        dt,
+        d.note,
+        applied,
+        robot,
+    )
 
 
 def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
-    return Run(outcome, record, sup.cells(state), sup.robot_ids,
-               d.reason if d else None, d.robots_involved if d else (), sup.settings.summary(), sup.model)
+    return Run(
+        outcome,
+        record,
+        sup.cells(state),
+        sup.robot_ids,
+        d.reason if d else None,
+        d.robots_involved if d else (),
+        sup.settings.summary(),
+        sup.model,
+    )
 
 
 def closed_loop(sup: OnlineSupervisor) -> tuple[set[tuple[int, ...]], list[tuple[int, ...]]]:

@@ -61,5 +61,13 @@ class Settings(Lookahead):
 
     def summary(self) -> dict[str, object]:
         """The settings a run reports (its JSON ``settings``)."""
-        return {"lookahead": self.n, "attitude": self.attitude, "reading": self.reading, "choice": self.choice,
-                "seed": self.seed, "decompose": self.decompose, "grow": self.grow, "guard": self.guard}
+        return {
+            "lookahead": self.n,
+            "attitude": self.attitude,
+            "reading": self.reading,
+            "choice": self.choice,
+            "seed": self.seed,
+            "decompose": self.decompose,
+            "grow": self.grow,
+            "guard": self.guard,
+        }

@@ -64,8 +64,9 @@ class OnlineSupervisor:
     overrides are :class:`Settings` fields (``n=4``, ``reading=...``).
     """
 
-    def __init__(self, model: Model, robot_models: Mapping[int, Any] | Iterable[Any] | None = None,
-                 **overrides) -> None:
+    def __init__(
+        self, model: Model, robot_models: Mapping[int, Any] | Iterable[Any] | None = None, **overrides
+    ) -> None:
         self.model = model
         self.settings = Settings.of(model.lookahead, **overrides)
         self.mutex = MutexTable.of_model(model)
@@ -134,8 +135,9 @@ class OnlineSupervisor:
         table = self._tables.get(n)
         if table is None:
             unc = {r: rm.automaton.uncontrollable for r, rm in self._models.items()}
-            table = self._tables[n] = LocalTable(self.robot_ids, self._windows, unc, self.mutex,
-                                                 self.obstacles, self._shapes, n)
+            table = self._tables[n] = LocalTable(
+                self.robot_ids, self._windows, unc, self.mutex, self.obstacles, self._shapes, n
+            )
         return table
 
     # -- states ---------------------------------------------------------------
@@ -216,9 +218,11 @@ class OnlineSupervisor:
         """Say whether a halt is a true deadlock (banker's test) or spurious."""
         c = self.completion(state)
         if c.possible:
-            why = (f"{d.reason}; a delivery is still possible (robots can finish one at a time in "
-                   f"the order {', '.join(map(str, c.order or ()))}): a longer lookahead (--grow) or "
-                   "--guard rescue gets past this halt")
+            why = (
+                f"{d.reason}; a delivery is still possible (robots can finish one at a time in "
+                f"the order {', '.join(map(str, c.order or ()))}): a longer lookahead (--grow) or "
+                "--guard rescue gets past this halt"
+            )
             return _with(d, reason=why)
         involved = tuple(sorted(set(d.robots_involved) | set(c.stuck)))
         return _with(d, reason=f"{d.reason}; deadlock: {describe_completion(c)}", robots_involved=involved)
@@ -244,11 +248,24 @@ class OnlineSupervisor:
         involved: tuple[int, ...] = ()
         if not enabled and not delivered:
             involved, reason = self._why(sups, n)
-        collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.collisions.items()
-                                  for pair in pairs))
-        return Decision(state, self.cells(state), ids, enabled, prod(sizes), sizes,
-                        tuple(groups), tuple(w.size for w in windows), collisions, n,
-                        reason, involved, None, delivered, tuple(sups))
+        collisions = tuple(sorted((c, pair) for g in sups for c, pairs in g.collisions.items() for pair in pairs))
+        return Decision(
+            state,
+            self.cells(state),
+            ids,
+            enabled,
+            prod(sizes),
+            sizes,
+            tuple(groups),
+            tuple(w.size for w in windows),
+            collisions,
+            n,
+            reason,
+            involved,
+            None,
+            delivered,
+            tuple(sups),
+        )
 
     def _group(self, windows: tuple[Window, ...], n: int) -> GroupSupervisor:
         s = self.settings
@@ -259,8 +276,7 @@ class OnlineSupervisor:
                 _check_budget(windows, s.budget)
                 p = window_product(windows, self.mutex, s.attitude, self.uncontrollable, self.obstacles)
             else:
-                p = horizon_product(windows, self.mutex, s.attitude, n, self.uncontrollable,
-                                    self.obstacles)
+                p = horizon_product(windows, self.mutex, s.attitude, n, self.uncontrollable, self.obstacles)
             sup = supervise(p, self.uncontrollable)
             if len(self._sups) >= _GROUP_CACHE:
                 self._sups.popitem(last=False)  # least recently used
@@ -281,22 +297,36 @@ class OnlineSupervisor:
         """Apply the blocking answer: keep events into completable states, or rescue."""
         passing = tuple(lab for lab in d.enabled if self.completion(self.step(state, lab)).possible)
         if passing:
-            return d if passing == d.enabled else _with(d, enabled=passing,
-                                                        note=_join(d.note, "guard dropped "
-                                                                   + _labels(set(d.enabled) - set(passing))))
+            return (
+                d
+                if passing == d.enabled
+                else _with(
+                    d, enabled=passing, note=_join(d.note, "guard dropped " + _labels(set(d.enabled) - set(passing)))
+                )
+            )
         here = self.completion(state)
         if self.settings.guard == "rescue" and here.possible and here.first_move:
             rid, lab = here.first_move
-            return _with(d, enabled=(lab,), reason=None, robots_involved=(),
-                         note=_join(d.note, f"rescue: robot {rid} moves on toward delivery "
-                                    f"(completion order {', '.join(map(str, here.order or ()))})"))
+            return _with(
+                d,
+                enabled=(lab,),
+                reason=None,
+                robots_involved=(),
+                note=_join(
+                    d.note,
+                    f"rescue: robot {rid} moves on toward delivery "
+                    f"(completion order {', '.join(map(str, here.order or ()))})",
+                ),
+            )
         if d.enabled:
             why = "every enabled event leads to a state from which no completion order exists"
-            return _with(d, enabled=(), reason=why, robots_involved=tuple(self.robot_of(l) or 0
-                                                                           for l in d.enabled))
+            return _with(d, enabled=(), reason=why, robots_involved=tuple(self.robot_of(l) or 0 for l in d.enabled))
         if not here.possible:
-            return _with(d, reason=_join(d.reason, describe_completion(here)),
-                         robots_involved=tuple(sorted(set(d.robots_involved) | set(here.stuck))))
+            return _with(
+                d,
+                reason=_join(d.reason, describe_completion(here)),
+                robots_involved=tuple(sorted(set(d.robots_involved) | set(here.stuck))),
+            )
         return d
 
     def completion(self, state: Sequence[int]) -> Completion:

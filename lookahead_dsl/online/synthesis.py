@@ -129,8 +129,9 @@ def supervise(p: Product, uncontrollable: frozenset[int] = frozenset()) -> Group
                 enabled.add(lab)
         enabled.update(_uncontrollable_out(p, uncontrollable))
     edges = {i: tuple(row) for i, row in enumerate(p.succ) if alive[i]}
-    return GroupSupervisor(p.robots, edges, size, tuple(sorted(enabled)), any(p.marked),
-                           p.collisions, p.obstacle_hits, p.crowded)
+    return GroupSupervisor(
+        p.robots, edges, size, tuple(sorted(enabled)), any(p.marked), p.collisions, p.obstacle_hits, p.crowded
+    )
 
 
 def _uncontrollable_out(p: Product, unc: frozenset[int]) -> set[int]:

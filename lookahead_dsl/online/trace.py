@@ -117,8 +117,10 @@ class Trace:
     def max_supervisor_states(self) -> int:
         """The largest |SUP(q)| of a decision (the largest local supervisor
         when decisions record no whole size)."""
-        return max((e.supervisor_states if e.supervisor_states is not None else max(e.sizes, default=0)
-                    for e in self.events), default=0)
+        return max(
+            (e.supervisor_states if e.supervisor_states is not None else max(e.sizes, default=0) for e in self.events),
+            default=0,
+        )
 
     def states(self) -> Iterator[tuple[tuple[int, ...], tuple[int, ...]]]:
         """(robots, cells) before each decision, in order: the last snapshot
@@ -185,13 +187,15 @@ class TraceBuilder:
             self._snapshots.pop()
         self._snapshot()
 
-    def event(self, label: int | None = None, robot: int | None = None, target: int | None = None,
-              **detail) -> Event:
+    def event(self, label: int | None = None, robot: int | None = None, target: int | None = None, **detail) -> Event:
         """Record decision number ``len(events)``: robot ``robot`` fired
         ``label`` and moved to ``target`` (``source`` is its current cell);
         ``detail``: the other :class:`Event` fields (seconds, sizes, tick, ...)."""
-        if self._count and self._count % self.header.snapshot_every == 0 and (
-                not self._snapshots or self._snapshots[-1].index != self._count):
+        if (
+            self._count
+            and self._count % self.header.snapshot_every == 0
+            and (not self._snapshots or self._snapshots[-1].index != self._count)
+        ):
             self._snapshot()
         source = None
         if robot is not None:
@@ -208,8 +212,14 @@ class TraceBuilder:
         self._emit(event_json(e))
         return e
 
-    def end(self, outcome: str, reason: str | None = None, robots_involved: Sequence[int] = (),
-            robots: Sequence[int] | None = None, cells: Sequence[int] | None = None) -> Trace:
+    def end(
+        self,
+        outcome: str,
+        reason: str | None = None,
+        robots_involved: Sequence[int] = (),
+        robots: Sequence[int] | None = None,
+        cells: Sequence[int] | None = None,
+    ) -> Trace:
         """The end record (the robots and cells: the builder's own unless
         given) and the whole trace."""
         if outcome not in OUTCOMES:
@@ -234,14 +244,27 @@ class TraceBuilder:
 
 
 def header_json(h: Header) -> dict:
-    return {"trace": FORMAT, "version": h.version, "spec": h.spec_hash, "robots": list(h.robots),
-            "start": list(h.start), "snapshot_every": h.snapshot_every, "settings": dict(h.settings)}
+    return {
+        "trace": FORMAT,
+        "version": h.version,
+        "spec": h.spec_hash,
+        "robots": list(h.robots),
+        "start": list(h.start),
+        "snapshot_every": h.snapshot_every,
+        "settings": dict(h.settings),
+    }
 
 
 def event_json(e: Event) -> dict:
     out: dict = {"event": e.index}
-    for key, value in (("label", e.label), ("robot", e.robot), ("from", e.source), ("to", e.target),
-                       ("tick", e.tick), ("seconds", e.seconds)):
+    for key, value in (
+        ("label", e.label),
+        ("robot", e.robot),
+        ("from", e.source),
+        ("to", e.target),
+        ("tick", e.tick),
+        ("seconds", e.seconds),
+    ):
         if value is not None:
             out[key] = round(value, 6) if key == "seconds" else value
     if e.sizes:

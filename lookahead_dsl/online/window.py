@@ -43,9 +43,7 @@ class Window:
         return tuple(e or d or m for e, d, m in zip(self.exact, self.dead_end, self.marked))
 
 
-def window_of(
-    robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int], state: int, n: int
-) -> Window:
+def window_of(robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int], state: int, n: int) -> Window:
     """The N-step window of ``automaton`` at ``state`` (layered breadth-first search).
 
     ``cells`` maps automaton states to grid cells.  Layer i holds the states
@@ -107,8 +105,13 @@ class WindowCache:
     clash; the result is stored on each window as ``guarded``.
     """
 
-    def __init__(self, robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int],
-                 guard: Callable[[int, Iterable[int]], frozenset[int]] | None = None) -> None:
+    def __init__(
+        self,
+        robot: int,
+        automaton: Automaton,
+        cells: Mapping[int, int] | Sequence[int],
+        guard: Callable[[int, Iterable[int]], frozenset[int]] | None = None,
+    ) -> None:
         self.robot = robot
         self.automaton = automaton
         self.cells = cells

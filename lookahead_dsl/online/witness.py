@@ -15,6 +15,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 Blocked = Callable[[int], bool]  # is this cell in the way?
 
+
 class _Witness:
     """A path of one robot's model from its state (``head``) to delivery, linked both ways."""
 
@@ -59,7 +60,6 @@ class _Plan:
     holds: int | None  # the cell the robot holds after the move
     edits: dict[int, _Edit] = field(default_factory=dict)
     keys: dict[int, float] = field(default_factory=dict)  # new places in the order
-
 
 
 def _ranks(delta: Sequence[Mapping[int, int]]) -> Sequence[int] | range:

@@ -90,8 +90,12 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     rules.event_clashes(all_robots, context)
     rules.shared_places(robot_list, context)
     if len(all_robots) > 1 and not mutexes and warehouse is not None:
-        report.warning("W004", "no `mutex` rule: the default applies (no two robots in one grid cell)",
-                       all_robots[1].span, "write `mutex cells except waiting delivery` to say so")
+        report.warning(
+            "W004",
+            "no `mutex` rule: the default applies (no two robots in one grid cell)",
+            all_robots[1].span,
+            "write `mutex cells except waiting delivery` to say so",
+        )
     decls, comps = _automata(statements, report)
     line = _single(singles, LookaheadStmt)
     host, layout = _single(singles, HostBlock), _single(singles, LayoutBlock)
@@ -123,8 +127,13 @@ def _singles(statements: list[Statement], report: Report) -> dict[type, _Single]
         if not isinstance(s, SINGLE):
             continue
         if type(s) in first:
-            report.error("E109", f"a second `{s.kind}` block", _head(s), "merge it into the first one",
-                         notes=((_head(first[type(s)]), "the first one"),))
+            report.error(
+                "E109",
+                f"a second `{s.kind}` block",
+                _head(s),
+                "merge it into the first one",
+                notes=((_head(first[type(s)]), "the first one"),),
+            )
             continue
         first[type(s)] = s
     return first
@@ -171,16 +180,21 @@ def _robots(statements: list[Statement], context: robots.RobotContext, has_wareh
         elif isinstance(s, ChangeStmt) and needs_warehouse is None:
             needs_warehouse = s
     if needs_warehouse is not None and not has_warehouse:
-        context.report.error("E207", "robots need a `warehouse { ... }` block", _head(needs_warehouse),
-                           "add `warehouse { grid 7 x 10 storage CELLS }`")
+        context.report.error(
+            "E207",
+            "robots need a `warehouse { ... }` block",
+            _head(needs_warehouse),
+            "add `warehouse { grid 7 x 10 storage CELLS }`",
+        )
     return out
 
 
 def _changes(statements: list[Statement], context: robots.RobotContext) -> list[Change]:
     failed: dict[int, int] = {}
     out: list[Change] = []
-    ordered = sorted((s for s in statements if isinstance(s, ChangeStmt)),
-                     key=lambda s: context.values.number(s.step) or 0)
+    ordered = sorted(
+        (s for s in statements if isinstance(s, ChangeStmt)), key=lambda s: context.values.number(s.step) or 0
+    )
     for s in ordered:
         rid = s.what.id.value if isinstance(s.what, Arrive) else None
         if rid is not None and rid not in context.known and rid not in context.arrivals:
@@ -207,8 +221,12 @@ def _automata(statements: list[Statement], report: Report) -> tuple[list[Automat
         name = s.name
         later.pop(name.text, None) if name.text not in defined else None
         if name.text in defined:
-            report.error("E105", f"`{name.text}` is defined twice", name.span,
-                         notes=((defined[name.text], "first defined here"),))
+            report.error(
+                "E105",
+                f"`{name.text}` is defined twice",
+                name.span,
+                notes=((defined[name.text], "first defined here"),),
+            )
             continue
         if isinstance(s, AutomatonStmt):
             decl = loaded_automaton(s, alphabet) if s.path is not None else automata.automaton(s, alphabet)

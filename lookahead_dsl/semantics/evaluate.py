@@ -47,8 +47,13 @@ def build_automaton(decl: AutomatonDecl, known: dict | None = None) -> Automaton
     events = [known.get(e.label) or Event(e.label, e.controllable, e.name) for e in decl.events]
     triples = [(index[a], label, index[b]) for a, label, b in decl.transitions]
     return Automaton.build(
-        decl.name, events, len(decl.states), triples, initial=index[decl.initial],
-        marked=sorted(index[m] for m in decl.marked), state_labels=decl.states,
+        decl.name,
+        events,
+        len(decl.states),
+        triples,
+        initial=index[decl.initial],
+        marked=sorted(index[m] for m in decl.marked),
+        state_labels=decl.states,
     )
 
 
@@ -86,8 +91,9 @@ def _apply(comp: Composition, results: dict, known: dict, budget: int | None) ->
         if comp.op == "complement":
             return kernel.complement(operands[0], events[0] if events else (), comp.name)
         if comp.op == "supnorm":
-            return kernel.supnorm(operands[0], operands[1], [getattr(e, "label", e) for e in events[0]],
-                                  comp.name, budget)
+            return kernel.supnorm(
+                operands[0], operands[1], [getattr(e, "label", e) for e in events[0]], comp.name, budget
+            )
         if comp.op == "supreduce":
             return kernel.supreduce(operands[0], operands[1], name=comp.name)
         if comp.op == "natobs":
@@ -107,20 +113,35 @@ def supcon_warnings(comp: Composition, plant: Automaton, spec: Automaton) -> lis
     found = []
     missing = kernel.missing_events(plant, spec)
     if missing:
-        shown = ", ".join(str(l) if plant.events[l].name is None else f"{l} ({plant.events[l].name})"
-                          for l in missing)
-        found.append(Diagnostic(
-            "W007", f"{call}: the spec {spec.name} lacks the plant's events {shown}, so the supervisor disables "
-            "them" + (" (an uncontrollable one removes every state where the plant enables it)"
-                      if any(not plant.events[l].controllable for l in missing) else ""),
-            comp.span, f"to leave them free, selfloop the spec: `spec {spec.name}_ALL = selfloop({spec.name}, "
-            f"[{', '.join(map(str, missing))}])`", severity="warning"))
+        shown = ", ".join(str(l) if plant.events[l].name is None else f"{l} ({plant.events[l].name})" for l in missing)
+        found.append(
+            Diagnostic(
+                "W007",
+                f"{call}: the spec {spec.name} lacks the plant's events {shown}, so the supervisor disables "
+                "them"
+                + (
+                    " (an uncontrollable one removes every state where the plant enables it)"
+                    if any(not plant.events[l].controllable for l in missing)
+                    else ""
+                ),
+                comp.span,
+                f"to leave them free, selfloop the spec: `spec {spec.name}_ALL = selfloop({spec.name}, "
+                f"[{', '.join(map(str, missing))}])`",
+                severity="warning",
+            )
+        )
     for role, g in (("plant", plant), ("spec", spec)):
         stuck = kernel.non_trim_states(g)
         if stuck:
-            found.append(Diagnostic(
-                "W008", f"{call}: the {role} {g.name} is not trim ({stuck:,} of {g.num_states:,} states "
-                f"{'is' if stuck == 1 else 'are'} unreachable or cannot reach a marker state)", comp.span,
-                f"supcon keeps only states that can reach a marker state; check {g.name}'s marker states, or "
-                f"see what remains with `automaton {g.name}_TRIM = trim({g.name})`", severity="warning"))
+            found.append(
+                Diagnostic(
+                    "W008",
+                    f"{call}: the {role} {g.name} is not trim ({stuck:,} of {g.num_states:,} states "
+                    f"{'is' if stuck == 1 else 'are'} unreachable or cannot reach a marker state)",
+                    comp.span,
+                    f"supcon keeps only states that can reach a marker state; check {g.name}'s marker states, or "
+                    f"see what remains with `automaton {g.name}_TRIM = trim({g.name})`",
+                    severity="warning",
+                )
+            )
     return found

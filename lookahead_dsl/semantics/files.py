@@ -34,17 +34,23 @@ def read_source(path: str, at: Span | None = None, written: str | None = None) -
     except FileNotFoundError:
         if at is None:
             raise DiagnosticError(Diagnostic("E101", f"cannot find `{path}`", at)) from None
-        raise DiagnosticError(Diagnostic(
-            "E102", f"cannot find `{written or path}`: there is no {os.path.abspath(path)}", at,
-            "an include is relative to the folder of the file that includes it; "
-            "the checks stop here, as what it would define is missing")) from None
+        raise DiagnosticError(
+            Diagnostic(
+                "E102",
+                f"cannot find `{written or path}`: there is no {os.path.abspath(path)}",
+                at,
+                "an include is relative to the folder of the file that includes it; "
+                "the checks stop here, as what it would define is missing",
+            )
+        ) from None
     except FileRefused as exc:
-        raise DiagnosticError(Diagnostic("E101", f"cannot read `{path}`: it {exc}", at,
-                                         "a spec is a text file of at most 16 MiB")) from None
+        raise DiagnosticError(
+            Diagnostic("E101", f"cannot read `{path}`: it {exc}", at, "a spec is a text file of at most 16 MiB")
+        ) from None
     except OSError as exc:
         raise DiagnosticError(Diagnostic("E101", f"cannot read `{path}`: {exc.strerror}", at)) from None
     if data.startswith(codecs.BOM_UTF8):  # a byte order mark (Windows editors) is not part of the text
-        data = data[len(codecs.BOM_UTF8):]
+        data = data[len(codecs.BOM_UTF8) :]
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -53,8 +59,9 @@ def read_source(path: str, at: Span | None = None, written: str | None = None) -
         col = len(before) - (before.rfind("\n") + 1) + 1
         span = Span(path, line, col, line, col + 1)
         raise DiagnosticError(
-            Diagnostic("E101", f"`{path}` is not UTF-8 text (byte 0x{data[exc.start]:02x})", span,
-                       "save the file as UTF-8")
+            Diagnostic(
+                "E101", f"`{path}` is not UTF-8 text (byte 0x{data[exc.start]:02x})", span, "save the file as UTF-8"
+            )
         ) from None
 
 
@@ -88,14 +95,18 @@ class _Walk:
         real = _real(target)
         reals = [r for r, _, _ in self.stack]
         if real in reals:
-            chain = " -> ".join([n for _, n, _ in self.stack[reals.index(real):]] + [target])
+            chain = " -> ".join([n for _, n, _ in self.stack[reals.index(real) :]] + [target])
             self.report.error("E103", f"include cycle: {chain}", at, "remove one of these includes")
             return
         if real in self.seen:
             return
         if len(self.stack) > MAX_INCLUDE_DEPTH:
-            self.report.error("E115", f"includes nest more than {MAX_INCLUDE_DEPTH} deep: `{target}` is not read",
-                              at, f"include the files from fewer levels (the chain starts at {self.stack[0][1]})")
+            self.report.error(
+                "E115",
+                f"includes nest more than {MAX_INCLUDE_DEPTH} deep: `{target}` is not read",
+                at,
+                f"include the files from fewer levels (the chain starts at {self.stack[0][1]})",
+            )
             return
         self.seen.add(real)
         try:

@@ -28,8 +28,9 @@ def warehouse(block: WarehouseStmt, values: Values, report: Report) -> Warehouse
         if isinstance(item, (Grid, Waiting, Delivery)):
             key = _KEYS[type(item)]
             if key in singles:
-                report.error("E110", f"`{key}` is given twice", item.span,
-                             notes=((singles[key].span, "first given here"),))
+                report.error(
+                    "E110", f"`{key}` is given twice", item.span, notes=((singles[key].span, "first given here"),)
+                )
                 continue
             singles[key] = item
     grid = singles.get("grid")
@@ -42,8 +43,9 @@ def warehouse(block: WarehouseStmt, values: Values, report: Report) -> Warehouse
     delivery = _area(singles.get("delivery"), values)
     _areas(0 if waiting is None else waiting, delivery, size, singles, report)
     racks, blocked = _racks(block, size, values, report)
-    return Warehouse(rows, cols, 0 if waiting is None else waiting, delivery, tuple(racks), frozenset(blocked),
-                     block.span)
+    return Warehouse(
+        rows, cols, 0 if waiting is None else waiting, delivery, tuple(racks), frozenset(blocked), block.span
+    )
 
 
 _KEYS: dict[type, str] = {Grid: "grid", Waiting: "waiting", Delivery: "delivery"}
@@ -60,8 +62,12 @@ def _grid(item: Grid | None, at: Span, values: Values, report: Report) -> tuple[
         report.error("E305", f"a {rows} x {cols} grid has no cells", item.span, "rows and columns start at 1")
         return None
     if rows * cols > MAX_CELLS:
-        report.error("E305", f"a {rows} x {cols} grid has {rows * cols:,} cells, more than the {MAX_CELLS:,} "
-                     "a warehouse may have", item.span, "256 x 256 is the largest square grid")
+        report.error(
+            "E305",
+            f"a {rows} x {cols} grid has {rows * cols:,} cells, more than the {MAX_CELLS:,} a warehouse may have",
+            item.span,
+            "256 x 256 is the largest square grid",
+        )
         return None
     return rows, cols
 
@@ -77,13 +83,20 @@ def _areas(waiting: int, delivery: int | None, size: int, singles: dict[str, _Si
     for key, value in (("waiting", waiting), ("delivery", delivery)):
         item = singles.get(key)
         if value is not None and 1 <= value <= size and isinstance(item, (Waiting, Delivery)):
-            report.error("E306", f"the {key} area {value} is a grid cell (cells are 1..{size})",
-                         item.cell.span,
-                         f"use a number outside the grid, e.g. {0 if key == 'waiting' else size + 1}")
+            report.error(
+                "E306",
+                f"the {key} area {value} is a grid cell (cells are 1..{size})",
+                item.cell.span,
+                f"use a number outside the grid, e.g. {0 if key == 'waiting' else size + 1}",
+            )
     given = singles.get("delivery")
     if delivery is not None and delivery == waiting and isinstance(given, Delivery):
-        report.error("E306", f"the waiting area and the delivery are both {waiting}",
-                     given.cell.span, f"the delivery is usually {size + 1}")
+        report.error(
+            "E306",
+            f"the waiting area and the delivery are both {waiting}",
+            given.cell.span,
+            f"the delivery is usually {size + 1}",
+        )
 
 
 def _racks(block: WarehouseStmt, size: int, values: Values, report: Report) -> tuple[list[Rack], set[int]]:
@@ -116,8 +129,11 @@ def in_grid(cell: int, size: int, span: Span, report: Report, what: str = "cell"
     """True for a grid cell; E301 otherwise."""
     if 1 <= cell <= size:
         return True
-    report.error("E301", f"{what} {cell} is outside the grid (cells are 1..{size})", span,
-                 f"grid cells are numbered 1..{size} row by row from the top left; the waiting area and "
-                 "the delivery are not grid cells (`waiting N` and `delivery N` name them)")
+    report.error(
+        "E301",
+        f"{what} {cell} is outside the grid (cells are 1..{size})",
+        span,
+        f"grid cells are numbered 1..{size} row by row from the top left; the waiting area and "
+        "the delivery are not grid cells (`waiting N` and `delivery N` name them)",
+    )
     return False
-

@@ -38,26 +38,43 @@ def loaded_automaton(statement: AutomatonStmt, alphabet: Alphabet) -> AutomatonD
         first = exc.diagnostics[0]
         notes = tuple((d.span, f"{d.severity}[{d.code}]: {d.message}") for d in exc.diagnostics[:MAX_NOTES] if d.span)
         more = len(exc.diagnostics) - MAX_NOTES
-        alphabet.report.error("E117", f"cannot load `{statement.path}`: {first.message}"
-                              + (f" (and {more} more problems)" if more > 0 else ""), at,
-                              first.hint, notes=notes)
+        alphabet.report.error(
+            "E117",
+            f"cannot load `{statement.path}`: {first.message}" + (f" (and {more} more problems)" if more > 0 else ""),
+            at,
+            first.hint,
+            notes=notes,
+        )
         return None
     name = statement.name.text
     if g.is_empty():
-        alphabet.report.error("E609", f"automaton {name} has no states: `{path}` holds none (or no initial state)",
-                              at, "load a file with an initial state")
+        alphabet.report.error(
+            "E609",
+            f"automaton {name} has no states: `{path}` holds none (or no initial state)",
+            at,
+            "load a file with an initial state",
+        )
         return None
     assert g.initial is not None
-    events = tuple(alphabet.declare(_event_node(ev.label, ev.name, ev.controllable, at)) for ev in
-                   sorted(g.events.values()))
+    events = tuple(
+        alphabet.declare(_event_node(ev.label, ev.name, ev.controllable, at)) for ev in sorted(g.events.values())
+    )
     order = [g.initial] + [s for s in range(g.num_states) if s != g.initial]
     transitions = tuple((str(s), label, str(t)) for s, label, t in g.transitions())
-    return AutomatonDecl(name, events, tuple(map(str, order)), str(g.initial), tuple(str(m) for m in sorted(g.marked)),
-                         transitions, statement.span)
+    return AutomatonDecl(
+        name,
+        events,
+        tuple(map(str, order)),
+        str(g.initial),
+        tuple(str(m) for m in sorted(g.marked)),
+        transitions,
+        statement.span,
+    )
 
 
 def _event_node(label: int, name: str | None, controllable: bool, at: Span) -> EventNode:
     """An event as if written ``events { LABEL NAME controllable }`` at ``at``."""
     control = Word(text="controllable" if controllable else "uncontrollable", span=at)
-    return EventNode(label=label, label_span=at, name=None if name is None else Word(text=name, span=at),
-                     control=control, span=at)
+    return EventNode(
+        label=label, label_span=at, name=None if name is None else Word(text=name, span=at), control=control, span=at
+    )

@@ -28,12 +28,24 @@ class Report:
         self.suggestions += 1
         return did_you_mean(word, choices() if callable(choices) else choices)
 
-    def error(self, code: str, message: str, span: Span | None, hint: str | None = None,
-              notes: tuple[tuple[Span, str], ...] = ()) -> None:
+    def error(
+        self,
+        code: str,
+        message: str,
+        span: Span | None,
+        hint: str | None = None,
+        notes: tuple[tuple[Span, str], ...] = (),
+    ) -> None:
         self._add(Diagnostic(code, message, span, hint, "error", tuple(notes)))
 
-    def warning(self, code: str, message: str, span: Span | None, hint: str | None = None,
-                notes: tuple[tuple[Span, str], ...] = ()) -> None:
+    def warning(
+        self,
+        code: str,
+        message: str,
+        span: Span | None,
+        hint: str | None = None,
+        notes: tuple[tuple[Span, str], ...] = (),
+    ) -> None:
         self._add(Diagnostic(code, message, span, hint, "warning", tuple(notes)))
 
     def _add(self, diagnostic: Diagnostic) -> None:

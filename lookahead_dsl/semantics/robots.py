@@ -35,9 +35,13 @@ def robot(statement: RobotStmt, context: RobotContext) -> Robot | None:
         report.error("E203", f"robot {rid.literal}: robot numbers start at 1", rid.span)
         return None
     if rid.literal in context.known:
-        report.error("E202", f"robot {rid.literal} is declared twice", rid.span,
-                     "give each robot its own number, or put several tasks in one robot block",
-                     notes=((context.known[rid.literal], "first declared here"),))
+        report.error(
+            "E202",
+            f"robot {rid.literal} is declared twice",
+            rid.span,
+            "give each robot its own number, or put several tasks in one robot block",
+            notes=((context.known[rid.literal], "first declared here"),),
+        )
         return None
     context.known[rid.literal] = rid.span
     return robot_body(rid.literal, statement.items, statement.span, statement.span, context)
@@ -61,8 +65,12 @@ def robot_body(rid: int, items: tuple[RobotItem, ...], body: Span, span: Span, c
 
 
 def _calibration_dict(c: Calibration) -> dict:
-    return {"left_motor": c.left_motor, "right_motor": c.right_motor,
-            "left_sensor": c.left_sensor, "right_sensor": c.right_sensor}
+    return {
+        "left_motor": c.left_motor,
+        "right_motor": c.right_motor,
+        "left_sensor": c.left_sensor,
+        "right_sensor": c.right_sensor,
+    }
 
 
 def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, context: RobotContext) -> tuple[Task, ...]:
@@ -70,12 +78,15 @@ def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, context: RobotCon
     blocks = [i for i in items if isinstance(i, TaskBlock)]
     report = context.report
     if loose and blocks:
-        report.error("E206", f"robot {rid} has both `start/item/goal` and `task` blocks", loose[0].span,
-                     "put every task in its own `task { start .. item .. goal .. }`")
+        report.error(
+            "E206",
+            f"robot {rid} has both `start/item/goal` and `task` blocks",
+            loose[0].span,
+            "put every task in its own `task { start .. item .. goal .. }`",
+        )
         return ()
     if not loose and not blocks:
-        report.error("E205", f"robot {rid} has no task", span,
-                     "add `start CELL item CELL goal CELL`")
+        report.error("E205", f"robot {rid} has no task", span, "add `start CELL item CELL goal CELL`")
         return ()
     groups = [(tuple(loose), span)] if loose else [(b.items, b.span) for b in blocks]
     tasks = [_task(rid, parts, at, context) for parts, at in groups]
@@ -87,15 +98,20 @@ def _task(rid: int, parts: tuple[TaskPart, ...], span: Span, context: RobotConte
     first: dict[str, Span] = {}
     for part in parts:
         if part.key in found:
-            context.report.error("E110", f"`{part.key}` is given twice", part.span,
-                               notes=((first[part.key], "first given here"),))
+            context.report.error(
+                "E110", f"`{part.key}` is given twice", part.span, notes=((first[part.key], "first given here"),)
+            )
             continue
         found[part.key] = (context.values.number(part.cell), part.cell.span)
         first[part.key] = part.span
     missing = [k for k in ("start", "goal") if k not in found]
     if missing:
-        context.report.error("E204", f"robot {rid}'s task has no {' and no '.join(missing)}", span,
-                           "a task is `start CELL goal CELL`, with `item CELL` between to fetch an item")
+        context.report.error(
+            "E204",
+            f"robot {rid}'s task has no {' and no '.join(missing)}",
+            span,
+            "a task is `start CELL goal CELL`, with `item CELL` between to fetch an item",
+        )
         return None
     start, goal = found["start"][0], found["goal"][0]
     rack = found["item"][0] if "item" in found else None
@@ -118,20 +134,27 @@ def check_task(rid: int, task: Task, at: dict[str, Span], w: Warehouse, report: 
         cell = getattr(task, key)
         if not w.is_free(cell):
             kind = "a storage rack" if cell in w.rack_cells else "blocked"
-            report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key],
-                         "robots start and end on free cells")
+            report.error("E304", f"robot {rid}'s {key} {cell} is {kind}", at[key], "robots start and end on free cells")
             ok = False
     item = task.item
     if item is None:
         if ok and not w.connected(task.start, task.goal):
-            report.error("E303", f"robot {rid} cannot get from its start {task.start} to its goal {task.goal}",
-                         at["goal"], "racks and blocked cells wall it in")
+            report.error(
+                "E303",
+                f"robot {rid} cannot get from its start {task.start} to its goal {task.goal}",
+                at["goal"],
+                "racks and blocked cells wall it in",
+            )
         return
     if item not in w.rack_cells:
         racks = sorted(w.rack_cells)
         near = min(racks, key=lambda r: (abs(r - item), r)) if racks else None
-        report.error("E302", f"robot {rid}'s item {item} is not a storage cell", at["item"],
-                     f"the nearest storage cell is {near}" if near is not None else "add `storage CELLS` to the warehouse")
+        report.error(
+            "E302",
+            f"robot {rid}'s item {item} is not a storage cell",
+            at["item"],
+            f"the nearest storage cell is {near}" if near is not None else "add `storage CELLS` to the warehouse",
+        )
         return
     if ok:
         _paths(rid, task.start, item, task.goal, at, w, report)
@@ -146,13 +169,25 @@ def _paths(rid: int, start: int, item: int, goal: int, at: dict[str, Span], w: W
     for cell, what in ((entry, f"entered from the {side}"), (leave, "left on the other side")):
         if cell is None or not w.is_free(cell):
             reason = "the grid ends there" if cell is None else f"cell {cell} is not free"
-            report.error("E307", f"rack {item} cannot be {what}: {reason}", at["item"],
-                         "change the rack's side with `storage CELL from SIDE`")
+            report.error(
+                "E307",
+                f"rack {item} cannot be {what}: {reason}",
+                at["item"],
+                "change the rack's side with `storage CELL from SIDE`",
+            )
             return
     assert entry is not None and leave is not None, "the loop above returns when either is off the grid"
     if not w.connected(start, entry):
-        report.error("E303", f"robot {rid} cannot get from its start {start} to cell {entry}, "
-                     f"where it enters rack {item}", at["item"], "racks and blocked cells wall it in")
+        report.error(
+            "E303",
+            f"robot {rid} cannot get from its start {start} to cell {entry}, where it enters rack {item}",
+            at["item"],
+            "racks and blocked cells wall it in",
+        )
     elif not w.connected(leave, goal):
-        report.error("E303", f"robot {rid} cannot get from rack {item} (leaving at {leave}) to its "
-                     f"goal {goal}", at["goal"], "racks and blocked cells wall it in")
+        report.error(
+            "E303",
+            f"robot {rid} cannot get from rack {item} (leaving at {leave}) to its goal {goal}",
+            at["goal"],
+            "racks and blocked cells wall it in",
+        )

@@ -24,8 +24,12 @@ from .robots import RobotContext
 
 def unknown_robot(rid: Num, context: RobotContext) -> None:
     known = ", ".join(str(r) for r in sorted(set(context.known) | set(context.arrivals))) or "none"
-    context.report.error("E201", f"unknown robot {rid.literal} (robots are {known})", rid.span,
-                       f"declare it: `robot {rid.literal} {{ start CELL item CELL goal CELL }}`")
+    context.report.error(
+        "E201",
+        f"unknown robot {rid.literal} (robots are {known})",
+        rid.span,
+        f"declare it: `robot {rid.literal} {{ start CELL item CELL goal CELL }}`",
+    )
 
 
 def mutex(statement: MutexStmt, context: RobotContext, names: dict[str, Span]) -> Mutex | None:
@@ -36,8 +40,12 @@ def mutex(statement: MutexStmt, context: RobotContext, names: dict[str, Span]) -
     name = statement.name.text if statement.name is not None else None
     if statement.name is not None and name is not None:
         if name in names:
-            report.error("E105", f"mutex rule `{name}` is defined twice", statement.name.span,
-                         notes=((names[name], "first defined here"),))
+            report.error(
+                "E105",
+                f"mutex rule `{name}` is defined twice",
+                statement.name.span,
+                notes=((names[name], "first defined here"),),
+            )
         names.setdefault(name, statement.name.span)
     rids = None
     if statement.robots is not None:
@@ -71,8 +79,12 @@ def _capacity(statement: MutexStmt, context: RobotContext) -> int | None:
         return 1
     k = context.values.number(statement.capacity)
     if k is not None and k < 1:
-        context.report.error("E113", f"a zone's capacity must be at least 1, not {k}", statement.capacity.span,
-                           "`capacity 1` lets one robot into the zone at a time")
+        context.report.error(
+            "E113",
+            f"a zone's capacity must be at least 1, not {k}",
+            statement.capacity.span,
+            "`capacity 1` lets one robot into the zone at a time",
+        )
         return None
     return k
 
@@ -100,9 +112,12 @@ def _arrive(step: int, what: Arrive, span: Span, context: RobotContext) -> list[
     if exists:
         for item in what.items:
             if not isinstance(item, (TaskBlock, TaskPart)):
-                context.report.error("E501", f"robot {rid.literal} already exists: its `{_word(item)}` belongs "
-                                   "where it is first declared", item.span,
-                                   "an arrival for an existing robot only adds tasks")
+                context.report.error(
+                    "E501",
+                    f"robot {rid.literal} already exists: its `{_word(item)}` belongs where it is first declared",
+                    item.span,
+                    "an arrival for an existing robot only adds tasks",
+                )
     robot = robots.robot_body(rid.literal, what.items, what.span, span, context)
     return [Change(step, "arrive", robot=robot, robot_id=rid.literal, span=span)]
 
@@ -120,8 +135,9 @@ def _fail(step: int, what: Fail, span: Span, context: RobotContext, failed: dict
         return []
     arrives = context.arrivals.get(rid.literal)
     if rid.literal not in context.known and arrives is not None and arrives > step:
-        context.report.error("E502", f"robot {rid.literal} cannot fail at step {step}: it arrives at step {arrives}",
-                           rid.span)
+        context.report.error(
+            "E502", f"robot {rid.literal} cannot fail at step {step}: it arrives at step {arrives}", rid.span
+        )
         return []
     if rid.literal in failed:
         context.report.error("E502", f"robot {rid.literal} has already failed at step {failed[rid.literal]}", rid.span)
@@ -164,8 +180,12 @@ def event_clashes(all_robots: list[Robot], context: RobotContext) -> None:
             owner.setdefault(label, r.id)
         for other, labels in sorted(shared.items()):
             shown = ", ".join(map(str, labels))
-            context.report.error("E208", f"robot {r.id}'s events {shown} are also robot {other}'s", r.span,
-                               "change one robot's `events { ... }` so every move has its own number")
+            context.report.error(
+                "E208",
+                f"robot {r.id}'s events {shown} are also robot {other}'s",
+                r.span,
+                "change one robot's `events { ... }` so every move has its own number",
+            )
 
 
 def shared_places(all_robots: list[Robot], context: RobotContext) -> None:
@@ -179,6 +199,10 @@ def shared_places(all_robots: list[Robot], context: RobotContext) -> None:
                     other, task = first[cell]
                     spot = "parking spots" if key == "start" else "delivery spots"
                     notes = ((task.span, f"robot {other}'s task"),) if task.span is not None else ()
-                    context.report.warning(code, f"robots {other} and {r.id} both have {key} {cell}: their "
-                                         f"{spot} coincide", t.span, notes=notes)
+                    context.report.warning(
+                        code,
+                        f"robots {other} and {r.id} both have {key} {cell}: their {spot} coincide",
+                        t.span,
+                        notes=notes,
+                    )
                 first.setdefault(cell, (r.id, t))

@@ -114,8 +114,12 @@ def _value(s: Setting, f: Field, kind: str, report: Report) -> int | float | str
             return None
         if not f.choices and (not str(value).strip() or any(c.isspace() for c in str(value))):
             problem = "is empty" if not str(value).strip() else f"`{value}` has spaces in it"
-            report.error("E112", f"`{key}` {problem}: it takes a host name or address", span,
-                         'write e.g. `address "192.168.0.10"`')
+            report.error(
+                "E112",
+                f"`{key}` {problem}: it takes a host name or address",
+                span,
+                'write e.g. `address "192.168.0.10"`',
+            )
             return None
         if f.choices and value not in f.choices:
             hint = did_you_mean(str(value), f.choices) or "one of: " + ", ".join(f.choices)
@@ -127,9 +131,7 @@ def _value(s: Setting, f: Field, kind: str, report: Report) -> int | float | str
         report.error("E112", f"`{key}` takes {want}, not `{value}`", span)
         return None
     assert isinstance(value, (int, float)), f"`{key}` is a {s.value_kind} setting but holds {value!r}"
-    if (f.positive and value <= 0) or (f.low is not None and value < f.low) or (
-        f.high is not None and value > f.high
-    ):
+    if (f.positive and value <= 0) or (f.low is not None and value < f.low) or (f.high is not None and value > f.high):
         report.error("E113", f"`{key}` {value} is out of range ({_bounds(f)})", span)
         return None
     return float(value) if f.kind == "number" else value
@@ -159,8 +161,12 @@ def calibration_pairs(values: dict, span: Span, report: Report) -> None:
     """Two motors (or sensors) on one port cannot both be right."""
     for a, b in (("left_motor", "right_motor"), ("left_sensor", "right_sensor")):
         if a in values and values.get(a) == values.get(b):
-            report.error("E112", f"`{a}` and `{b}` are both on port {values[a]}", span,
-                         "each motor and each sensor needs its own port")
+            report.error(
+                "E112",
+                f"`{a}` and `{b}` are both on port {values[a]}",
+                span,
+                "each motor and each sensor needs its own port",
+            )
 
 
 def scheme(block: SchemeBlock, values: Values, report: Report, base: EventScheme | None = None) -> EventScheme:
@@ -199,11 +205,16 @@ def _check_scheme(s: EventScheme, where: dict[str, Span], block: Span, report: R
     for d, o in s.offsets:
         span = where.get(d, block)
         if o >= s.multiplier:
-            report.error("E209", f"offset {o} for {d} is not below the multiplier {s.multiplier}", span,
-                         "robot k's event is multiplier*k + offset, so offsets must be 0..multiplier-1")
+            report.error(
+                "E209",
+                f"offset {o} for {d} is not below the multiplier {s.multiplier}",
+                span,
+                "robot k's event is multiplier*k + offset, so offsets must be 0..multiplier-1",
+            )
         elif o in by_offset:
-            report.error("E209", f"{by_offset[o]} and {d} have the same offset {o}", span,
-                         "each direction needs its own event")
+            report.error(
+                "E209", f"{by_offset[o]} and {d} have the same offset {o}", span, "each direction needs its own event"
+            )
         by_offset.setdefault(o, d)
 
 
@@ -214,25 +225,37 @@ def lookahead(statement: LookaheadStmt, values: Values, report: Report) -> Looka
     given: set[str] = set()  # the fields set from the text (a bad value sets nothing)
     n = values.number(statement.n)
     if n is not None and n < 1:
-        report.error("E401", f"lookahead {n} is below 1", statement.n.span,
-                     "the supervisor must look at least one step ahead: `lookahead 1`")
+        report.error(
+            "E401",
+            f"lookahead {n} is below 1",
+            statement.n.span,
+            "the supervisor must look at least one step ahead: `lookahead 1`",
+        )
     elif n is not None:
         line = replace(line, n=n)
         given.add("n")
     groups: dict[str, Span] = {}
     for opt in statement.options:
         if opt.group in groups:
-            report.error("E402", f"`{opt.key}` conflicts with an earlier {opt.group} setting", opt.span,
-                         notes=((groups[opt.group], "set here"),))
+            report.error(
+                "E402",
+                f"`{opt.key}` conflicts with an earlier {opt.group} setting",
+                opt.span,
+                notes=((groups[opt.group], "set here"),),
+            )
             continue
         groups[opt.group] = opt.span
         line = _option(opt, line, given, values, report)
     if "seed" in given and line.choice != "random":
         report.warning("W006", "a seed only matters with `choice random`", groups["seed"])
     if "grow" in given and "n" in given and line.grow <= line.n:
-        report.error("E405", f"`grow {line.grow}` is not above the lookahead {line.n}", groups["grow"],
-                     f"grow retries with lookahead {line.n + 1} .. M when nothing is enabled: "
-                     f"write `grow {line.n + 1}` or more, or leave it out")
+        report.error(
+            "E405",
+            f"`grow {line.grow}` is not above the lookahead {line.n}",
+            groups["grow"],
+            f"grow retries with lookahead {line.n + 1} .. M when nothing is enabled: "
+            f"write `grow {line.n + 1}` or more, or leave it out",
+        )
         line = replace(line, grow=0)
     return replace(line, written=tuple(sorted(groups)), span=statement.span)
 

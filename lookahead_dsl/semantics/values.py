@@ -25,13 +25,20 @@ def reserve(report: Report, count: int, at: Span) -> bool:
     """Whether a list of ``count`` cells at ``at`` may be expanded (E116 if not);
     the spec's running total is kept on ``report``."""
     if count > MAX_LIST_CELLS:
-        report.error("E116", f"this list has {count:,} cells, more than the {MAX_LIST_CELLS:,} a list or "
-                     "constant may hold", at, "a warehouse has fewer cells: look for constants that repeat "
-                     "each other")
+        report.error(
+            "E116",
+            f"this list has {count:,} cells, more than the {MAX_LIST_CELLS:,} a list or constant may hold",
+            at,
+            "a warehouse has fewer cells: look for constants that repeat each other",
+        )
         return False
     if report.expanded + count > MAX_SPEC_CELLS:
-        report.error("E116", f"this list's {count:,} cells take the spec's lists over {MAX_SPEC_CELLS:,} "
-                     "cells in all", at, "define a list once and use it where it is needed")
+        report.error(
+            "E116",
+            f"this list's {count:,} cells take the spec's lists over {MAX_SPEC_CELLS:,} cells in all",
+            at,
+            "define a list once and use it where it is needed",
+        )
         return False
     report.expanded += count
     return True
@@ -64,13 +71,18 @@ class Values:
 
     def _define(self, name: str, span: Span, cells: Sequence[MutexCell]) -> None:
         if name in keywords():
-            self.report.error("E106", f"`{name}` is a reserved word and cannot name a constant", span,
-                              "choose another name, e.g. `" + name.upper() + "`")
+            self.report.error(
+                "E106",
+                f"`{name}` is a reserved word and cannot name a constant",
+                span,
+                "choose another name, e.g. `" + name.upper() + "`",
+            )
             return
         if name in self.constants:
             first = self.constants[name][2]
-            self.report.error("E105", f"constant `{name}` is defined twice", span,
-                              notes=((first, "first defined here"),))
+            self.report.error(
+                "E105", f"constant `{name}` is defined twice", span, notes=((first, "first defined here"),)
+            )
             return
         chunks = self._chunks(cells)
         if chunks is None:
@@ -92,8 +104,12 @@ class Values:
             return None
         values, is_list, _ = found
         if is_list:
-            self.report.error("E107", f"`{num.name}` is a list of {len(values)} cells, not a number",
-                              num.span, "use a constant that holds one number here")
+            self.report.error(
+                "E107",
+                f"`{num.name}` is a list of {len(values)} cells, not a number",
+                num.span,
+                "use a constant that holds one number here",
+            )
             return None
         return values[0] if values else None
 
@@ -104,12 +120,17 @@ class Values:
         if num.name in self.refused:
             return None
         if num.name in self.pending:
-            self.report.error("E114", f"constant `{num.name}` is used before it is defined", num.span,
-                              notes=((self.pending[num.name], "defined here"),))
+            self.report.error(
+                "E114",
+                f"constant `{num.name}` is used before it is defined",
+                num.span,
+                notes=((self.pending[num.name], "defined here"),),
+            )
             return None
         hint = self.report.suggest(num.name, self.constants)
-        self.report.error("E104", f"unknown constant `{num.name}`", num.span,
-                          hint or "define it first: `const " + num.name + " = 12`")
+        self.report.error(
+            "E104", f"unknown constant `{num.name}`", num.span, hint or "define it first: `const " + num.name + " = 12`"
+        )
         return None
 
     def cells(self, items: Sequence[MutexCell], areas: dict[str, int] | None = None) -> list[tuple[int, Span]]:
@@ -138,7 +159,9 @@ class Values:
         found = self.constants.get(num.name)
         return found[0][0] if found is not None and not found[1] and found[0] else None
 
-    def _chunks(self, items: Sequence[MutexCell], areas: dict[str, int] | None = None) -> list[tuple[Sequence[int], Span]] | None:
+    def _chunks(
+        self, items: Sequence[MutexCell], areas: dict[str, int] | None = None
+    ) -> list[tuple[Sequence[int], Span]] | None:
         """Each item's values and where it is, or None when the list is too large (E116)."""
         if items and not reserve(self.report, self._size(items), list_span(items)):
             return None
@@ -162,11 +185,11 @@ class Values:
         if lo is None or hi is None:
             return ()
         if lo > hi:
-            self.report.error("E108", f"the range {lo}..{hi} is empty", item.span,
-                              f"write it low to high: `{hi}..{lo}`")
+            self.report.error(
+                "E108", f"the range {lo}..{hi} is empty", item.span, f"write it low to high: `{hi}..{lo}`"
+            )
             return ()
         if hi - lo >= MAX_RANGE:
-            self.report.error("E113", f"the range {lo}..{hi} is too large ({hi - lo + 1} values)",
-                              item.span)
+            self.report.error("E113", f"the range {lo}..{hi} is too large ({hi - lo + 1} values)", item.span)
             return ()
         return range(lo, hi + 1)

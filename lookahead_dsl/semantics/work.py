@@ -75,11 +75,16 @@ class FlatMoves:
         for cell in range(1, size + 1):
             if free[cell]:
                 col = (cell - 1) % cols
-                near = (cell - cols if cell > cols else 0, cell + 1 if col + 1 < cols else 0,
-                        cell + cols if cell + cols <= size else 0, cell - 1 if col else 0)
+                near = (
+                    cell - cols if cell > cols else 0,
+                    cell + 1 if col + 1 < cols else 0,
+                    cell + cols if cell + cols <= size else 0,
+                    cell - 1 if col else 0,
+                )
                 succ[cell] = tuple(other for other in near if other and free[other])
-        return FlatMoves(cols, free, succ, [(c - 1) // cols for c in range(size + 1)],
-                         [(c - 1) % cols for c in range(size + 1)])
+        return FlatMoves(
+            cols, free, succ, [(c - 1) // cols for c in range(size + 1)], [(c - 1) % cols for c in range(size + 1)]
+        )
 
 
 class Moves(Protocol):

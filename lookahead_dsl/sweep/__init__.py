@@ -12,5 +12,17 @@ from .plan import AXES, COLUMNS, KEY, TIMING, WORDS, SweepArgs
 from .store import SweepRefused
 from .sweep import SweepResult, load_sources, run_sweep
 
-__all__ = ["AXES", "ClusterLost", "COLUMNS", "KEY", "TIMING", "WORDS", "SchedulerUnreachable", "SweepArgs", "SweepRefused", "SweepResult",
-           "load_sources", "run_sweep"]
+__all__ = [
+    "AXES",
+    "ClusterLost",
+    "COLUMNS",
+    "KEY",
+    "TIMING",
+    "WORDS",
+    "SchedulerUnreachable",
+    "SweepArgs",
+    "SweepRefused",
+    "SweepResult",
+    "load_sources",
+    "run_sweep",
+]

@@ -53,8 +53,15 @@ def client(workers: int, scheduler: str | None = None, timeout: float = 30) -> I
             return
         # No dashboard; the scheduler's small HTTP server (health, metrics) on a free loopback port.
         quiet = {"dashboard": False, "dashboard_address": "127.0.0.1:0"}
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, scheduler_kwargs=quiet, silence_logs=SILENT)
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            scheduler_kwargs=quiet,
+            silence_logs=SILENT,
+        )
         with _closing(cluster), _closing(Client(cluster, set_as_default=False)) as c:
             yield c
 
@@ -86,8 +93,9 @@ def _closing(thing: Any) -> Iterator[Any]:
             logging.getLogger(__name__).debug("closing %s: %r", type(thing).__name__, exc)
 
 
-def run_jobs(c: Client, sources: Sequence[Source], jobs: Sequence[Job],
-             on_row: Callable[[dict[str, str]], None]) -> None:
+def run_jobs(
+    c: Client, sources: Sequence[Source], jobs: Sequence[Job], on_row: Callable[[dict[str, str]], None]
+) -> None:
     """Run ``jobs`` on ``c``'s workers; ``on_row(row)`` in the caller's thread as each ends."""
     if not jobs:
         return
@@ -95,8 +103,7 @@ def run_jobs(c: Client, sources: Sequence[Source], jobs: Sequence[Job],
     models = {k: c.scatter(sources[k].model, hash=False) for k in needed}
     digests = {k: sources[k].digest for k in needed}
     token = uuid.uuid4().hex[:8]  # keys of this call only (a shared scheduler keeps others')
-    futures = [c.submit(execute, models[j.source], digests[j.source], j, key=f"{j.name}-{token}")
-               for j in jobs]
+    futures = [c.submit(execute, models[j.source], digests[j.source], j, key=f"{j.name}-{token}") for j in jobs]
     try:
         for future in as_completed(futures, loop=c.loop):
             row = future.result()

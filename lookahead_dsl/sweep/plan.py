@@ -19,19 +19,32 @@ from typing import Any, Iterator, Sequence
 from ..semantics.model import Lookahead, Model
 from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS
 
-__all__ = ["AXES", "COLUMNS", "KEY", "TIMING", "Job", "Source", "SweepArgs", "differences",
-           "keep_robots", "runs", "with_slack"]
+__all__ = [
+    "AXES",
+    "COLUMNS",
+    "KEY",
+    "TIMING",
+    "Job",
+    "Source",
+    "SweepArgs",
+    "differences",
+    "keep_robots",
+    "runs",
+    "with_slack",
+]
 
 # The swept settings, in column order, with the Settings field each one sets.
 AXES = ("lookahead", "attitude", "reading", "choice", "guard", "grow", "decompose")
 FIELD = {"lookahead": "n"}
 KEY = ("spec", "robots", *AXES, "seed")
 TIMING = ("decision_ms_p50", "decision_ms_p99", "decision_ms_max", "seconds")
-COLUMNS = KEY + ("outcome", "events", "makespan", "makespan_lower_bound", "sum_of_costs",
-                 "max_sup_states", "rescue_moves") + TIMING
+COLUMNS = (
+    KEY
+    + ("outcome", "events", "makespan", "makespan_lower_bound", "sum_of_costs", "max_sup_states", "rescue_moves")
+    + TIMING
+)
 # The values a word axis may take (semantics/options.py is their one home).
-WORDS: dict[str, tuple[str, ...]] = {"attitude": ATTITUDES, "reading": READINGS, "choice": CHOICES,
-                                     "guard": GUARDS}
+WORDS: dict[str, tuple[str, ...]] = {"attitude": ATTITUDES, "reading": READINGS, "choice": CHOICES, "guard": GUARDS}
 
 
 @dataclass(frozen=True)
@@ -139,8 +152,9 @@ def keep_robots(model: Model, n: int) -> Model:
         raise ValueError(f"{model.file} has {len(model.robots)} robots, fewer than --robots {n}")
     kept = model.robots[:n]
     ids = {r.id for r in kept}
-    changes = tuple(c for c in model.changes if c.kind == "block"
-                    or (c.robot.id if c.robot is not None else c.robot_id) in ids)
+    changes = tuple(
+        c for c in model.changes if c.kind == "block" or (c.robot.id if c.robot is not None else c.robot_id) in ids
+    )
     return replace(model, robots=kept, changes=changes)
 
 

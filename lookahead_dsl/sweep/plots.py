@@ -27,8 +27,14 @@ from matplotlib.figure import Figure
 __all__ = ["PLOTS", "write_plots"]
 
 PLOTS = ("delivered_rate", "decision_time", "makespan")
-STYLE: Any = {"svg.hashsalt": "lookahead-sweep", "svg.fonttype": "path", "font.family": "DejaVu Sans",
-         "font.size": 9, "axes.grid": True, "grid.alpha": 0.3}
+STYLE: Any = {
+    "svg.hashsalt": "lookahead-sweep",
+    "svg.fonttype": "path",
+    "font.family": "DejaVu Sans",
+    "font.size": 9,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+}
 METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
 MAX_PANELS = 12
 SPLIT = ("attitude", "choice", "grow", "decompose")  # lines of their own where a sweep varies them
@@ -40,8 +46,11 @@ def write_plots(rows: Sequence[Row], family: Mapping[str, str], folder: Path) ->
     """Draw the three plots into ``folder``; the files written."""
     written = []
     with matplotlib.rc_context(STYLE):
-        for name, draw in (("delivered_rate", _delivered_rate), ("decision_time", _decision_time),
-                           ("makespan", _makespan)):
+        for name, draw in (
+            ("delivered_rate", _delivered_rate),
+            ("decision_time", _decision_time),
+            ("makespan", _makespan),
+        ):
             fig = draw(rows, family)
             for fmt in ("png", "svg"):
                 path = folder / f"{name}.{fmt}"
@@ -75,7 +84,7 @@ def _delivered_rate(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
         ax.set_ylabel("delivered rate")
         ax.set_ylim(-0.03, 1.03)
         ax.legend(fontsize=7)
-    for ax in list(axes.flat)[len(panels):]:
+    for ax in list(axes.flat)[len(panels) :]:
         ax.set_axis_off()
     return fig
 
@@ -92,8 +101,14 @@ def _decision_time(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
         color = f"C{k % 10}"
         for column, style, marker in (("decision_ms_p50", "-", "o"), ("decision_ms_p99", "--", "^")):
             ys = [median(float(r[column]) for r in series[label][x]) for x in xs]
-            ax.plot(xs, ys, style, marker=marker, color=color,
-                    label=f"{label}: {'p50' if column.endswith('p50') else 'p99'}")
+            ax.plot(
+                xs,
+                ys,
+                style,
+                marker=marker,
+                color=color,
+                label=f"{label}: {'p50' if column.endswith('p50') else 'p99'}",
+            )
     ax.set_yscale("log")
     ax.set_xticks(sorted({x for by_robots in series.values() for x in by_robots}))
     ax.set_xlabel("robots")
@@ -117,8 +132,9 @@ def _makespan(rows: Sequence[Row], family: Mapping[str, str]) -> Figure:
         xs, ys = [x for x, _ in spots], [y for _, y in spots]
         top = max(top, *xs, *ys)
         runs = sum(points[label].values())
-        ax.scatter(xs, ys, s=[10 + 30 * points[label][p] ** 0.5 for p in spots], alpha=0.5,
-                   label=f"{label} ({runs} runs)")
+        ax.scatter(
+            xs, ys, s=[10 + 30 * points[label][p] ** 0.5 for p in spots], alpha=0.5, label=f"{label} ({runs} runs)"
+        )
     ax.plot([0, top], [0, top], color="black", linewidth=0.8, label="makespan = lower bound")
     ax.set_xlim(0, top * 1.05)
     ax.set_ylim(0, top * 1.05)

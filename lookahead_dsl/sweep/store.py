@@ -77,8 +77,7 @@ class ResultStore:
         path = self.folder / ARGS_FILE
         if not path.exists():
             if self.results.exists():
-                raise SweepRefused(f"{self.folder} has a {RESULTS_FILE} but no {ARGS_FILE}: "
-                                   "it is not a sweep's folder")
+                raise SweepRefused(f"{self.folder} has a {RESULTS_FILE} but no {ARGS_FILE}: it is not a sweep's folder")
             write_atomic(path, json.dumps(self.args.to_json(), indent=1, sort_keys=True) + "\n")
             return
         try:

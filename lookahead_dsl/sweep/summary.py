@@ -21,15 +21,30 @@ __all__ = ["SUMMARY_COLUMNS", "combinations", "summary_text"]
 
 GROUP = ("spec", "robots", *AXES)
 SUMMARY_COLUMNS = GROUP + (
-    "runs", "delivered", "blocked", "over_budget", "errors", "delivered_rate", "blocked_rate",
-    "events_median", "makespan_median", "makespan_lower_bound_median", "makespan_ratio_median",
-    "sum_of_costs_median", "max_sup_states_median", "rescue_moves_median",
-    "decision_ms_p50_median", "decision_ms_p99_median", "decision_ms_max_max", "seconds_median",
+    "runs",
+    "delivered",
+    "blocked",
+    "over_budget",
+    "errors",
+    "delivered_rate",
+    "blocked_rate",
+    "events_median",
+    "makespan_median",
+    "makespan_lower_bound_median",
+    "makespan_ratio_median",
+    "sum_of_costs_median",
+    "max_sup_states_median",
+    "rescue_moves_median",
+    "decision_ms_p50_median",
+    "decision_ms_p99_median",
+    "decision_ms_max_max",
+    "seconds_median",
 )
 
 
-def combinations(rows: Sequence[Mapping[str, str]], family: Mapping[str, str]
-                 ) -> dict[tuple[str, ...], list[Mapping[str, str]]]:
+def combinations(
+    rows: Sequence[Mapping[str, str]], family: Mapping[str, str]
+) -> dict[tuple[str, ...], list[Mapping[str, str]]]:
     """Rows by combination (``family`` maps a spec column to its family), in first-seen order."""
     groups: dict[tuple[str, ...], list[Mapping[str, str]]] = {}
     for row in rows:
@@ -52,16 +67,29 @@ def _figures(group: Sequence[Mapping[str, str]]) -> tuple[str, ...]:
     count = {o: sum(1 for r in group if r["outcome"] == o) for o in ("delivered", "blocked", "budget", "error")}
     delivered = [r for r in group if r["outcome"] == "delivered"]
     finished = [r for r in group if r["outcome"] in ("delivered", "blocked", "stopped")]
-    ratios = [int(r["makespan"]) / int(r["makespan_lower_bound"]) for r in delivered
-              if r["makespan"] and int(r["makespan_lower_bound"] or 0) > 0]
+    ratios = [
+        int(r["makespan"]) / int(r["makespan_lower_bound"])
+        for r in delivered
+        if r["makespan"] and int(r["makespan_lower_bound"] or 0) > 0
+    ]
     return (
-        str(n), str(count["delivered"]), str(count["blocked"]), str(count["budget"]), str(count["error"]),
-        _rate(count["delivered"], n), _rate(count["blocked"], n),
-        _median(finished, "events"), _median(delivered, "makespan"),
-        _median(group, "makespan_lower_bound"), _number(median(ratios)) if ratios else "",
-        _median(delivered, "sum_of_costs"), _median(finished, "max_sup_states"),
-        _median(finished, "rescue_moves"), _median(finished, "decision_ms_p50"),
-        _median(finished, "decision_ms_p99"), _maximum(finished, "decision_ms_max"),
+        str(n),
+        str(count["delivered"]),
+        str(count["blocked"]),
+        str(count["budget"]),
+        str(count["error"]),
+        _rate(count["delivered"], n),
+        _rate(count["blocked"], n),
+        _median(finished, "events"),
+        _median(delivered, "makespan"),
+        _median(group, "makespan_lower_bound"),
+        _number(median(ratios)) if ratios else "",
+        _median(delivered, "sum_of_costs"),
+        _median(finished, "max_sup_states"),
+        _median(finished, "rescue_moves"),
+        _median(finished, "decision_ms_p50"),
+        _median(finished, "decision_ms_p99"),
+        _maximum(finished, "decision_ms_max"),
         _median(finished, "seconds"),
     )
 

@@ -63,8 +63,13 @@ def _instances(args: SweepArgs) -> list[Source]:
             for i in range(args.instances):
                 model = instance(i, n, rows, cols)
                 model = model if slack is None else with_slack(model, slack)
-                out.append(Source(instance_name(n, rows, cols, i) + _variant(slack),
-                                  instance_name(n, rows, cols) + _variant(slack), model))
+                out.append(
+                    Source(
+                        instance_name(n, rows, cols, i) + _variant(slack),
+                        instance_name(n, rows, cols) + _variant(slack),
+                        model,
+                    )
+                )
     return out
 
 
@@ -75,8 +80,14 @@ def _variant(slack: int | None) -> str:
     return f" slack {slack}" if slack else " shortest"
 
 
-def run_sweep(args: SweepArgs, sources: list[Source], folder: Path, workers: int = 1,
-              scheduler: str | None = None, progress: Progress | None = None) -> SweepResult:
+def run_sweep(
+    args: SweepArgs,
+    sources: list[Source],
+    folder: Path,
+    workers: int = 1,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
+) -> SweepResult:
     """Run the sweep's missing runs and write its files (``SweepRefused`` when
     ``folder`` holds another sweep)."""
     args = replace(args, models=tuple(s.digest for s in sources))
@@ -107,4 +118,3 @@ def run_sweep(args: SweepArgs, sources: list[Source], folder: Path, workers: int
     for r in rows:
         outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
     return SweepResult(folder, len(rows), len(todo), outcomes, tuple(files))
-

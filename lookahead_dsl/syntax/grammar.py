@@ -28,9 +28,7 @@ GRAMMAR_FILE = "des.lark"
 def grammar_text() -> str:
     """The text of ``des.lark``, from the installed package or the source tree."""
     try:
-        return importlib.resources.files("lookahead_dsl.grammar").joinpath(GRAMMAR_FILE).read_text(
-            encoding="utf-8"
-        )
+        return importlib.resources.files("lookahead_dsl.grammar").joinpath(GRAMMAR_FILE).read_text(encoding="utf-8")
     except (ModuleNotFoundError, FileNotFoundError):
         source = Path(__file__).resolve().parents[2] / "grammar" / GRAMMAR_FILE
         return source.read_text(encoding="utf-8")
@@ -174,7 +172,5 @@ def grammar_cache(text: str) -> Path | None:
 def keywords() -> frozenset[str]:
     """Every word the grammar reserves somewhere (``robot``, ``north``, ...)."""
     return frozenset(
-        t.pattern.value
-        for t in lark_parser().terminals
-        if t.pattern.type == "str" and t.pattern.value.isidentifier()
+        t.pattern.value for t in lark_parser().terminals if t.pattern.type == "str" and t.pattern.value.isidentifier()
     )

@@ -330,8 +330,15 @@ class GuardOption(NameOption):
 
 
 LookaheadOption = (
-    AttitudeOption | ReadingOption | ShortestOption | SlackOption | ChoiceOption | SeedOption |
-    DecomposeOption | GrowOption | GuardOption
+    AttitudeOption
+    | ReadingOption
+    | ShortestOption
+    | SlackOption
+    | ChoiceOption
+    | SeedOption
+    | DecomposeOption
+    | GrowOption
+    | GuardOption
 )
 
 
@@ -502,6 +509,17 @@ class ConstStmt:
 
 
 Statement = (
-    IncludeStmt | ConstStmt | WarehouseStmt | SchemeBlock | RobotStmt | MutexStmt | LookaheadStmt |
-    CalibrationBlock | HostBlock | LayoutBlock | ChangeStmt | AutomatonStmt | CompositionStmt
+    IncludeStmt
+    | ConstStmt
+    | WarehouseStmt
+    | SchemeBlock
+    | RobotStmt
+    | MutexStmt
+    | LookaheadStmt
+    | CalibrationBlock
+    | HostBlock
+    | LayoutBlock
+    | ChangeStmt
+    | AutomatonStmt
+    | CompositionStmt
 )

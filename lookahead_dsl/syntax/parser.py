@@ -41,8 +41,21 @@ FRIENDLY = {
 }
 # Keywords that begin a top-level statement: listed together as one choice.
 STATEMENT_KEYWORDS = (
-    "include", "const", "warehouse", "events", "robot", "mutex", "lookahead", "host",
-    "layout", "calibration", "at", "automaton", "plant", "spec", "supervisor",
+    "include",
+    "const",
+    "warehouse",
+    "events",
+    "robot",
+    "mutex",
+    "lookahead",
+    "host",
+    "layout",
+    "calibration",
+    "at",
+    "automaton",
+    "plant",
+    "spec",
+    "supervisor",
 )
 
 # Punctuation the language does without, and what to write instead.
@@ -56,23 +69,31 @@ NOT_NEEDED = {
 # Common mistakes, recognised by the parser state they leave (match_examples).
 MISTAKES = {
     ("grid needs rows `x` columns", "write it as `grid 7 x 10`"): [
-        "warehouse { grid 7 10 }", "warehouse { grid 7 }",
+        "warehouse { grid 7 10 }",
+        "warehouse { grid 7 }",
     ],
     ("a robot needs its number", "write `robot 1 { start 7 item 32 goal 70 }`"): [
         "robot { start 1 }",
     ],
     ("an event needs its TCT number first", "write `events { 11 start 10 finish }`"): [
-        "automaton A { events { start } }", "automaton A { events { start 11 } }",
+        "automaton A { events { start } }",
+        "automaton A { events { start 11 } }",
     ],
     ("a transition is written `source -event-> target`", "for example `idle -11-> working`"): [
-        "automaton A { states a b  a 11 b }", "automaton A { states a b  a -> b }",
-        "automaton A { a - 11 > b }", "automaton A { states a b a -11 b }",
+        "automaton A { states a b  a 11 b }",
+        "automaton A { states a b  a -> b }",
+        "automaton A { a - 11 > b }",
+        "automaton A { states a b a -11 b }",
     ],
     ("`at step K` is followed by `robot N { ... }`, `fail robot N` or `block CELLS`", None): [
-        "at step 3 robot 4 fail", "at step 3 foo", "at step 3 { }",
+        "at step 3 robot 4 fail",
+        "at step 3 foo",
+        "at step 3 { }",
     ],
     ("a composition is written `NAME = op(ARGS)`", "for example `plant FACT = sync(MACH1, MACH2)`"): [
-        "plant FACT sync(A, B)", "plant = sync(A)", "plant P = sync A",
+        "plant FACT sync(A, B)",
+        "plant = sync(A)",
+        "plant P = sync A",
     ],
 }
 
@@ -137,16 +158,24 @@ def _check_digits(token: Token, file: str) -> None:
     at = token_span(file, token)
     col = at.col + long.start() if at.line == at.end_line else at.col
     digits = long.end() - long.start()
-    raise DiagnosticError(Diagnostic(
-        "E006", f"a number of {digits:,} digits: numbers have at most {MAX_DIGITS} digits",
-        Span(file, at.line, col, at.line, col + digits), "cells, robots, events and steps are below 1,000,000,000"))
+    raise DiagnosticError(
+        Diagnostic(
+            "E006",
+            f"a number of {digits:,} digits: numbers have at most {MAX_DIGITS} digits",
+            Span(file, at.line, col, at.line, col + digits),
+            "cells, robots, events and steps are below 1,000,000,000",
+        )
+    )
 
 
 def _too_many(token: Token, file: str) -> Diagnostic:
     at = token_span(file, token)
-    return Diagnostic("E007", f"more than {MAX_TOKENS:,} words, numbers and comments: a spec and its "
-                      "includes hold at most that many", at,
-                      "write long lists as ranges (`12..40`) and name them once with `const`")
+    return Diagnostic(
+        "E007",
+        f"more than {MAX_TOKENS:,} words, numbers and comments: a spec and its includes hold at most that many",
+        at,
+        "write long lists as ranges (`12..40`) and name them once with `const`",
+    )
 
 
 _DIGITS = re.compile(r"[0-9]+")
@@ -189,8 +218,9 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str, found: list[To
     mistake = _mistake(exc)
     if token.type == "$END":
         span = _end_span(text, file)
-        return Diagnostic("E003", f"the file ends too early: expected {expected}", span,
-                          mistake[1] if mistake else None)
+        return Diagnostic(
+            "E003", f"the file ends too early: expected {expected}", span, mistake[1] if mistake else None
+        )
     span = token_span(file, token)
     if mistake:
         return Diagnostic("E001", f"{mistake[0]} (found {_describe(token)})", span, mistake[1])
@@ -200,8 +230,7 @@ def syntax_diagnostic(exc: UnexpectedInput, text: str, file: str, found: list[To
     return Diagnostic("E001", f"unexpected {_describe(token)}: expected {expected}", span, hint)
 
 
-def _unclosed(found: list[Token], token: Token, names: Iterable[str], text: str,
-              file: str) -> Diagnostic | None:
+def _unclosed(found: list[Token], token: Token, names: Iterable[str], text: str, file: str) -> Diagnostic | None:
     """A new statement (or the end of the file) where a `}` would close a
     block still open: the error names the block and points at both places."""
     if "RBRACE" not in names or not (token.type == "$END" or _fits_after_brace(text, token)):
@@ -212,11 +241,21 @@ def _unclosed(found: list[Token], token: Token, names: Iterable[str], text: str,
     brace, what = opened
     note = ((_opener_span(found, brace, file), "the block opened here is not closed"),)
     if token.type == "$END":
-        return Diagnostic("E003", f"the file ends inside the `{what}` block: it is not closed",
-                          _end_span(text, file), f"add `}}` at the end to close the `{what}` block", notes=note)
+        return Diagnostic(
+            "E003",
+            f"the file ends inside the `{what}` block: it is not closed",
+            _end_span(text, file),
+            f"add `}}` at the end to close the `{what}` block",
+            notes=note,
+        )
     at = token_span(file, token)
-    return Diagnostic("E001", f"unexpected `{token}`: the `{what}` block before it is not closed", at,
-                      f"add `}}` to close the `{what}` block before line {at.line}", notes=note)
+    return Diagnostic(
+        "E001",
+        f"unexpected `{token}`: the `{what}` block before it is not closed",
+        at,
+        f"add `}}` to close the `{what}` block before line {at.line}",
+        notes=note,
+    )
 
 
 def _fits_after_brace(text: str, token: Token) -> bool:
@@ -275,8 +314,7 @@ def _bad_character(exc: UnexpectedCharacters, text: str, file: str) -> Diagnosti
     char = text[pos] if pos < len(text) else ""
     span = Span(file, exc.line, exc.column, exc.line, exc.column + 1)
     if char == '"':
-        return Diagnostic("E004", "this string is not closed before the end of the line", span,
-                          'add the closing `"`')
+        return Diagnostic("E004", "this string is not closed before the end of the line", span, 'add the closing `"`')
     shown = repr(char)[1:-1] if not char.isprintable() or char == "`" else char
     expected = _expected(_acceptable(text, pos) or exc.allowed or set())
     hint = "numbers are whole numbers; a range is written `32..35`" if char in ".-" else NOT_NEEDED.get(char)

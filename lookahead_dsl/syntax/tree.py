@@ -153,8 +153,20 @@ def _robot_item(x: object) -> RobotItem:
 
 
 def _option(x: object) -> LookaheadOption:
-    if isinstance(x, (AttitudeOption, ReadingOption, ShortestOption, SlackOption, ChoiceOption, SeedOption,
-                      DecomposeOption, GrowOption, GuardOption)):
+    if isinstance(
+        x,
+        (
+            AttitudeOption,
+            ReadingOption,
+            ShortestOption,
+            SlackOption,
+            ChoiceOption,
+            SeedOption,
+            DecomposeOption,
+            GrowOption,
+            GuardOption,
+        ),
+    ):
         return x
     raise _mismatch("lookahead", "a lookahead option", x)
 
@@ -193,8 +205,9 @@ def _state_list(kind: type[StateList]) -> _Rule[StateList]:
     return build
 
 
-def _settings_block(kind: type[CalibrationBlock] | type[HostBlock] | type[LayoutBlock]) -> _Rule[
-        CalibrationBlock | HostBlock | LayoutBlock]:
+def _settings_block(
+    kind: type[CalibrationBlock] | type[HostBlock] | type[LayoutBlock],
+) -> _Rule[CalibrationBlock | HostBlock | LayoutBlock]:
     """``calibration``, ``host``, ``layout``: a block of settings."""
 
     def build(self: ToNodes, meta: Meta, ch: list[object]) -> CalibrationBlock | HostBlock | LayoutBlock:
@@ -294,8 +307,21 @@ class ToNodes(Transformer):
         return Area(name="waiting" if word.text == "waiting" else "delivery", span=word.span)
 
     def start(self, meta: Meta, ch: list[object]) -> list[Statement]:
-        kinds = (IncludeStmt, ConstStmt, WarehouseStmt, SchemeBlock, RobotStmt, MutexStmt, LookaheadStmt,
-                 CalibrationBlock, HostBlock, LayoutBlock, ChangeStmt, AutomatonStmt, CompositionStmt)
+        kinds = (
+            IncludeStmt,
+            ConstStmt,
+            WarehouseStmt,
+            SchemeBlock,
+            RobotStmt,
+            MutexStmt,
+            LookaheadStmt,
+            CalibrationBlock,
+            HostBlock,
+            LayoutBlock,
+            ChangeStmt,
+            AutomatonStmt,
+            CompositionStmt,
+        )
         out: list[Statement] = []
         for c in ch:
             if not isinstance(c, kinds):
@@ -324,8 +350,11 @@ class ToNodes(Transformer):
             tok = _as(Token, ch[0], "grid")
             rows, cols = re.split(r"[ \t]*x[ \t]*", str(tok))
             at = self._tspan(tok)
-            return Grid(rows=Num(value=int(rows), name=None, span=at), cols=Num(value=int(cols), name=None, span=at),
-                        span=self._span(meta))
+            return Grid(
+                rows=Num(value=int(rows), name=None, span=at),
+                cols=Num(value=int(cols), name=None, span=at),
+                span=self._span(meta),
+            )
         rows_num, cols_num = _exactly(ch, 2, "grid")
         return Grid(rows=self._num(rows_num), cols=self._num(cols_num), span=self._span(meta))
 
@@ -349,8 +378,12 @@ class ToNodes(Transformer):
 
     def offset(self, meta: Meta, ch: list[object]) -> Offset:
         direction, value, control = _exactly(ch, 3, "offset")
-        return Offset(direction=_as(Word, direction, "offset"), value=self._num(value),
-                      control=self._maybe_word(control, "offset"), span=self._span(meta))
+        return Offset(
+            direction=_as(Word, direction, "offset"),
+            value=self._num(value),
+            control=self._maybe_word(control, "offset"),
+            span=self._span(meta),
+        )
 
     def multiplier(self, meta: Meta, ch: list[object]) -> Multiplier:
         (value,) = _exactly(ch, 1, "multiplier")
@@ -378,16 +411,21 @@ class ToNodes(Transformer):
         tok = _as(Token, value, "setting")
         span = self._span(meta)
         if tok.type == "INT":
-            return Setting(key=self._word(key), value=int(tok), value_kind="int", value_span=self._tspan(tok), span=span)
+            return Setting(
+                key=self._word(key), value=int(tok), value_kind="int", value_span=self._tspan(tok), span=span
+            )
         if tok.type == "FLOAT":
-            return Setting(key=self._word(key), value=float(tok), value_kind="float", value_span=self._tspan(tok),
-                           span=span)
+            return Setting(
+                key=self._word(key), value=float(tok), value_kind="float", value_span=self._tspan(tok), span=span
+            )
         if tok.type == "NAME":
-            return Setting(key=self._word(key), value=str(tok), value_kind="name", value_span=self._tspan(tok),
-                           span=span)
+            return Setting(
+                key=self._word(key), value=str(tok), value_kind="name", value_span=self._tspan(tok), span=span
+            )
         if tok.type == "STRING":
-            return Setting(key=self._word(key), value=_unquote(tok), value_kind="string",
-                           value_span=self._tspan(tok), span=span)
+            return Setting(
+                key=self._word(key), value=_unquote(tok), value_kind="string", value_span=self._tspan(tok), span=span
+            )
         raise _mismatch("setting", "INT, FLOAT, NAME or STRING", tok)
 
     calibration = _settings_block(CalibrationBlock)
@@ -399,9 +437,13 @@ class ToNodes(Transformer):
     def mutex(self, meta: Meta, ch: list[object]) -> MutexStmt:
         name, cells, robots = _exactly(ch, 3, "mutex")
         listed = _as(_MutexCells, cells, "mutex")
-        return MutexStmt(name=None if name is None else self._word(name), exclude=listed.exclude,
-                         cells=listed.cells, robots=None if robots is None else _as(_Robots, robots, "mutex").ids,
-                         span=self._span(meta))
+        return MutexStmt(
+            name=None if name is None else self._word(name),
+            exclude=listed.exclude,
+            cells=listed.cells,
+            robots=None if robots is None else _as(_Robots, robots, "mutex").ids,
+            span=self._span(meta),
+        )
 
     def mutex_zone(self, meta: Meta, ch: list[object]) -> MutexStmt:
         name, cells, capacity, robots = _exactly(ch, 4, "mutex")
@@ -473,8 +515,9 @@ class ToNodes(Transformer):
     def loaded(self, meta: Meta, ch: list[object]) -> AutomatonStmt:
         name, path = _exactly(ch, 2, "loaded")
         tok = _as(Token, path, "loaded")
-        return AutomatonStmt(name=self._word(name), items=(), span=self._span(meta), path=_unquote(tok),
-                             path_span=self._tspan(tok))
+        return AutomatonStmt(
+            name=self._word(name), items=(), span=self._span(meta), path=_unquote(tok), path_span=self._tspan(tok)
+        )
 
     def _transition(self, tok: Token) -> Transition:
         m = _TRANSITION.fullmatch(str(tok))
@@ -484,7 +527,9 @@ class ToNodes(Transformer):
         parts = []
         for g in (1, 2, 3):
             col = whole.col + m.start(g)
-            parts.append(Word(text=m.group(g), span=Span(self.file, whole.line, col, whole.line, col + len(m.group(g)))))
+            parts.append(
+                Word(text=m.group(g), span=Span(self.file, whole.line, col, whole.line, col + len(m.group(g))))
+            )
         return Transition(source=parts[0], event=parts[1], target=parts[2], span=whole)
 
     def events(self, meta: Meta, ch: list[object]) -> EventsBlock:
@@ -493,8 +538,13 @@ class ToNodes(Transformer):
     def event(self, meta: Meta, ch: list[object]) -> EventNode:
         label, name, control = _exactly(ch, 3, "event")
         tok = _as(Token, label, "event")
-        return EventNode(label=int(tok), label_span=self._tspan(tok), name=None if name is None else self._word(name),
-                         control=self._maybe_word(control, "event"), span=self._span(meta))
+        return EventNode(
+            label=int(tok),
+            label_span=self._tspan(tok),
+            name=None if name is None else self._word(name),
+            control=self._maybe_word(control, "event"),
+            span=self._span(meta),
+        )
 
     states = _state_list(StatesItem)
     initial = _state_list(InitialItem)
@@ -510,13 +560,18 @@ class ToNodes(Transformer):
     def derived(self, meta: Meta, ch: list[object]) -> CompositionStmt:
         name, call = _exactly(ch, 2, "derived")
         span = self._span(meta)
-        return CompositionStmt(role=Word(text="automaton", span=span), name=self._word(name),
-                               call=_as(Call, call, "derived"), span=span)
+        return CompositionStmt(
+            role=Word(text="automaton", span=span), name=self._word(name), call=_as(Call, call, "derived"), span=span
+        )
 
     def composition(self, meta: Meta, ch: list[object]) -> CompositionStmt:
         role, name, call = _exactly(ch, 3, "composition")
-        return CompositionStmt(role=_as(Word, role, "composition"), name=self._word(name),
-                               call=_as(Call, call, "composition"), span=self._span(meta))
+        return CompositionStmt(
+            role=_as(Word, role, "composition"),
+            name=self._word(name),
+            call=_as(Call, call, "composition"),
+            span=self._span(meta),
+        )
 
     def call(self, meta: Meta, ch: list[object]) -> Call:
         op, *args = ch

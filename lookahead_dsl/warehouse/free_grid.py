@@ -56,9 +56,7 @@ class FreeGrid:
         copy.pred[cell] = ()
         return copy
 
-    def shortest_paths(
-        self, source: int, target: int
-    ) -> tuple[list[list[int]], list[tuple[int, int, str]]] | None:
+    def shortest_paths(self, source: int, target: int) -> tuple[list[list[int]], list[tuple[int, int, str]]] | None:
         """Every cell and move on a shortest path ``source -> target``, or None.
 
         ``levels[d]`` are the cells ``d`` moves from the source, in order;

@@ -19,9 +19,17 @@ from .robots import robot_models
 __all__ = ["first_model", "instance", "instance_name", "random_model", "some_model"]
 
 
-def random_model(rng: random.Random, robots: int, rows: int, cols: int, *, racks: int | None = None,
-                 uncontrollable: frozenset[str] = frozenset(), lookahead: Lookahead | None = None,
-                 name: str = "random.des"):
+def random_model(
+    rng: random.Random,
+    robots: int,
+    rows: int,
+    cols: int,
+    *,
+    racks: int | None = None,
+    uncontrollable: frozenset[str] = frozenset(),
+    lookahead: Lookahead | None = None,
+    name: str = "random.des",
+):
     """A warehouse with ``robots`` random tasks, or None when a task is impossible.
 
     Racks sit in rows 2 .. rows-1 so that every rack has cells above and below.
@@ -77,6 +85,7 @@ def instance_name(robots: int, rows: int, cols: int, index: int | None = None) -
 
 def instance(index: int, robots: int, rows: int = 6, cols: int = 8, lookahead: Lookahead | None = None) -> Model:
     """Instance ``index`` of the seeded ``robots``-robot family (see the module)."""
-    model, _ = some_model(10_000 * robots + index, robots, rows, cols, lookahead=lookahead,
-                          name=instance_name(robots, rows, cols, index))
+    model, _ = some_model(
+        10_000 * robots + index, robots, rows, cols, lookahead=lookahead, name=instance_name(robots, rows, cols, index)
+    )
     return model

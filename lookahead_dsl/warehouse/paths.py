@@ -82,9 +82,7 @@ def shortest_leg(grid: FreeGrid, source: int, target: int) -> Leg:
     return Leg(nodes, {c: c for c in nodes}, tuple(edges), source, target)
 
 
-def slack_leg(
-    graph: nx.DiGraph, source: int, target: int, slack: int, heading: str | None = None
-) -> Leg:
+def slack_leg(graph: nx.DiGraph, source: int, target: int, slack: int, heading: str | None = None) -> Leg:
     """Simple, never-reversing paths at most ``slack`` moves over the shortest.
 
     ``heading`` is the direction the robot faces on arrival at ``source``
@@ -159,9 +157,7 @@ def _minimise(tree, target) -> Leg:
         if node == "T":
             key: tuple = (cells[node], "T")
         else:
-            moves = tuple(
-                (d, signature[child]) for d, child in edges[node] if signature[child] is not None
-            )
+            moves = tuple((d, signature[child]) for d, child in edges[node] if signature[child] is not None)
             if not moves:
                 signature[node] = None
                 continue

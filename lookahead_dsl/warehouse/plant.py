@@ -67,8 +67,10 @@ class Compiled:
 
     def __repr__(self) -> str:
         robots = ", ".join(f"{rm.automaton.name} {rm.automaton.num_states}" for rm in self.robots)
-        sizes = ", ".join(f"{name} {'not built' if g is None else g.num_states}"
-                          for name, g in (("PLANT", self.plant), ("SPEC", self.spec), ("SUPER", self.supervisor)))
+        sizes = ", ".join(
+            f"{name} {'not built' if g is None else g.num_states}"
+            for name, g in (("PLANT", self.plant), ("SPEC", self.spec), ("SUPER", self.supervisor))
+        )
         return f"Compiled({robots}; {sizes} states)"
 
     def automata(self) -> dict[str, Automaton]:
@@ -88,8 +90,9 @@ def mutex_zones(model: Model) -> Zones:
     return Zones(model.mutex or (Mutex(),), grid)
 
 
-def plant_of(robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET,
-             progress: KernelProgress | None = None) -> Automaton:
+def plant_of(
+    robots: Sequence[RobotModel], budget: int | None = DEFAULT_BUDGET, progress: KernelProgress | None = None
+) -> Automaton:
     """The synchronous product of the robot automata (``BudgetExceeded``
     above ``budget``); ``state_labels`` are tuples of robot state labels."""
     return sync(*(rm.automaton for rm in robots), name="PLANT", budget=budget, progress=progress)
@@ -106,8 +109,9 @@ def plant_cells(plant: Automaton, robots: Sequence[RobotModel]) -> list[tuple[in
     return [tuple(m[x] for m, x in zip(maps, t)) for t in labels]
 
 
-def mutex_spec(model: Model, plant: Automaton, robots: Sequence[RobotModel],
-               progress: Callable[[int], None] | None = None) -> Automaton:
+def mutex_spec(
+    model: Model, plant: Automaton, robots: Sequence[RobotModel], progress: Callable[[int], None] | None = None
+) -> Automaton:
     """K: the plant without the states that break a mutex rule, trimmed to
     its reachable part, every state marked; ``progress(states)`` hears of
     the states found every few thousand."""
@@ -163,11 +167,15 @@ def compile_warehouse(
         if bound > budget and _disjoint(models):
             raise BudgetExceeded(budget)
         plant = stage("plant", bound, lambda report: plant_of(models, budget, report))
-        spec = stage("spec", plant.num_states,
-                     lambda report: mutex_spec(model, plant, models, lambda n: report("explore", n)))
+        spec = stage(
+            "spec", plant.num_states, lambda report: mutex_spec(model, plant, models, lambda n: report("explore", n))
+        )
         # The meet of plant and spec has at most one state per spec state.
-        stage("supervisor", spec.num_states,
-              lambda report: supcon(plant, spec, name="SUPER", budget=budget, progress=report))
+        stage(
+            "supervisor",
+            spec.num_states,
+            lambda report: supcon(plant, spec, name="SUPER", budget=budget, progress=report),
+        )
     except BudgetExceeded:
         out.diagnostics.append(_over_budget(bound, budget, out))
     return out

@@ -99,10 +99,7 @@ class RobotModel:
             occurrence = 1
         matching = [s for s in states if self.occurrence[s] == occurrence]
         if not matching:
-            raise ValueError(
-                f"cell {cell} occurs {count} time(s) along robot {self.robot}'s tasks, "
-                f"not {occurrence}"
-            )
+            raise ValueError(f"cell {cell} occurs {count} time(s) along robot {self.robot}'s tasks, not {occurrence}")
         return matching[0]
 
 
@@ -429,6 +426,5 @@ def robot_models(
 ) -> list[RobotModel]:
     """Every robot's model, in robot order."""
     return [
-        robot_model(model, r, blocked=blocked, lookahead=lookahead)
-        for r in sorted(model.robots, key=lambda r: r.id)
+        robot_model(model, r, blocked=blocked, lookahead=lookahead) for r in sorted(model.robots, key=lambda r: r.id)
     ]

@@ -76,8 +76,9 @@ class Zones:
 
     def __init__(self, rules: Sequence[Mutex], grid: Iterable[int]) -> None:
         cells = frozenset(grid)
-        self.rules = tuple(ZoneRule(r.cells if r.cells is not None else cells, r.robots, r.capacity, r.zone)
-                           for r in rules)
+        self.rules = tuple(
+            ZoneRule(r.cells if r.cells is not None else cells, r.robots, r.capacity, r.zone) for r in rules
+        )
 
     def respects(self, placed: Placed) -> bool:
         """No zone holds more robots than its capacity."""

@@ -11,7 +11,9 @@ import random
 import time
 
 DEFAULTS = {
-    "x": 0.0, "y": 0.0, "heading": 180.0,  # initial pose of the axle's middle
+    "x": 0.0,
+    "y": 0.0,
+    "heading": 180.0,  # initial pose of the axle's middle
     "cell_mm": 300.0,
     "line_width": 20.0,  # lines along every row and column
     "line_color": "black",  # "black" or "blue" tape on a white floor
@@ -65,8 +67,13 @@ class World:
     def log(self, kind, **extra):
         if self.trace is None:
             return
-        rec = {"t": round(self.now, 1), "kind": kind, "x": round(self.x, 2),
-               "y": round(self.y, 2), "h": round(self.h % 360, 2)}
+        rec = {
+            "t": round(self.now, 1),
+            "kind": kind,
+            "x": round(self.x, 2),
+            "y": round(self.y, 2),
+            "h": round(self.h % 360, 2),
+        }
         rec.update(extra)
         self.trace.write(json.dumps(rec) + "\n")
         self.trace.flush()

@@ -40,8 +40,7 @@ class Mailbox:
 
 class TextMailbox(Mailbox):
     def __init__(self, name, connection):
-        super().__init__(name, connection, lambda v: f"{v}\0".encode(),
-                         lambda p: p.decode().strip("\0"))
+        super().__init__(name, connection, lambda v: f"{v}\0".encode(), lambda p: p.decode().strip("\0"))
 
 
 class BluetoothMailboxClient:
@@ -71,9 +70,9 @@ class BluetoothMailboxClient:
                 (size,) = _struct.unpack("<H", head)
                 buf = stream.read(size)
                 name_size = buf[4]
-                name = buf[5:5 + name_size].decode().strip("\0")
-                (data_size,) = _struct.unpack("<H", buf[5 + name_size:7 + name_size])
-                self._mailboxes[name] = buf[7 + name_size:7 + name_size + data_size]
+                name = buf[5 : 5 + name_size].decode().strip("\0")
+                (data_size,) = _struct.unpack("<H", buf[5 + name_size : 7 + name_size])
+                self._mailboxes[name] = buf[7 + name_size : 7 + name_size + data_size]
         except (OSError, ValueError):
             return
 
