@@ -216,3 +216,19 @@ def test_a_halt_before_a_full_zone_says_so():
         "(entering cells 7, 8, 10)"
     ) in run.reason
     assert {7, 8, 10} <= zone.cells  # the cells named are the zone's
+
+
+def test_the_local_reading_refuses_a_zone_rule(tmp_path):
+    """In the spec: E402 (tests/cases/check/local_reading_zone.des); chosen on
+    the command line: a usage error naming the readings that hold zones."""
+    from conftest import run_cli
+
+    spec = tmp_path / "zone.des"
+    spec.write_text(
+        "warehouse { grid 3 x 4 }\nrobot 1 { start 1  goal 12 }\nrobot 2 { start 4  goal 9 }\n"
+        "mutex cells except waiting delivery\nmutex aisle zone 5..8 capacity 1\nlookahead 3 optimistic window\n"
+    )
+    assert run_cli("run", str(spec)).returncode == 0
+    done = run_cli("run", str(spec), "--reading", "local")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "use the window or horizon reading" in done.stderr

@@ -70,6 +70,11 @@ class OnlineSupervisor:
         self.model = model
         self.settings = Settings.of(model.lookahead, **overrides)
         self.mutex = MutexTable.of_model(model)
+        if self.settings.reading == "local" and any(r.whole or r.capacity > 1 for r in self.mutex.rules):
+            raise ValueError(
+                "the local reading has one local supervisor per cell, and a zone rule (capacity K "
+                "over several cells) is not one: use the window or horizon reading"
+            )
         self.obstacles: frozenset[int] = frozenset()
         self._models: dict[int, Any] = {}
         self._windows: dict[int, WindowCache] = {}

@@ -99,13 +99,16 @@ def build(file: str, statements: list[Statement], report: Report) -> Model:
     decls, comps = _automata(statements, report)
     line = _single(singles, LookaheadStmt)
     host, layout = _single(singles, HostBlock), _single(singles, LayoutBlock)
+    line_settings = settings.lookahead(line, values, report) if line is not None else Lookahead()
+    if line is not None:
+        _local_reading_without_zones(line, line_settings, mutexes, report)
     return Model(
         file=file,
         warehouse=warehouse,
         scheme=scheme,
         robots=tuple(sorted(robot_list, key=lambda r: r.id)),
         mutex=tuple(mutexes),
-        lookahead=settings.lookahead(line, values, report) if line is not None else Lookahead(),
+        lookahead=line_settings,
         host=settings.host(settings.read_settings(host, report)) if host is not None else Host(),
         layout=settings.layout(settings.read_settings(layout, report)) if layout is not None else Layout(),
         changes=tuple(sorted(changes, key=lambda c: c.step)),
@@ -202,6 +205,26 @@ def _changes(statements: list[Statement], context: robots.RobotContext) -> list[
     for s in ordered:
         out += rules.change(s, context, failed)
     return out
+
+
+def _local_reading_without_zones(
+    line: LookaheadStmt, lookahead: Lookahead, mutexes: list[Mutex], report: Report
+) -> None:
+    """The ``local`` reading keeps one local supervisor per cell: a zone rule
+    (several cells, or a capacity above 1) is not one of those."""
+    if lookahead.reading != "local":
+        return
+    zones = [m for m in mutexes if m.zone or m.capacity > 1]
+    if not zones:
+        return
+    reading = next((o.span for o in line.options if o.group == "reading"), line.span)
+    report.error(
+        "E402",
+        "the local reading keeps one supervisor per cell and cannot hold a zone rule",
+        reading,
+        "read the lookahead as a window or a horizon, or write the zone as `mutex cells ...`",
+        notes=tuple((m.span, "the zone rule") for m in zones if m.span is not None),
+    )
 
 
 def _mutexes(statements: list[Statement], context: robots.RobotContext) -> list[Mutex]:
