@@ -1,8 +1,10 @@
 """Blocking: why gamma(q) is empty, and a cheap test that a delivery is still possible.
 
-:func:`completion_order` is the banker's-style test (docs/online.md, blocking):
-is there an order in which the robots can finish one at a time, each along
-its own model to delivery while every other robot waits where it stands?
+The banker's-style test itself is :class:`~.guard.CompletionGuard`
+(docs/online.md, blocking); this module holds its answer
+(:class:`Completion`) and the explanations.  The test: is there an order
+in which the robots can finish one at a time, each along its own model to
+delivery while every other robot waits where it stands?
 Finishing a robot only frees cells, so a greedy search decides it in
 O(robots^2 x model size).  It is sufficient, not necessary, for a delivery
 to be reachable: a state that passes it can always be completed, and the
@@ -56,32 +58,6 @@ def free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> 
                 return path[::-1]
             todo.append(t)
     return None
-
-
-def completion_order(
-    robots: Sequence[tuple[int, Automaton, Mapping[int, int], int]],
-    mutex: MutexTable,
-    obstacles: frozenset[int] = frozenset(),
-) -> Completion:
-    """Banker's test.  ``robots``: (id, automaton, state -> cell, current state)."""
-    pending = [r for r in robots if r[3] not in r[1].marked]
-    order: list[int] = []
-    first: tuple[int, int] | None = None
-    while pending:
-        for k, (rid, g, cells, s) in enumerate(pending):
-            others = [(r[0], r[2][r[3]]) for r in pending if r[0] != rid]
-            reach = cells.values() if isinstance(cells, Mapping) else cells
-            blocked = mutex.blocked(rid, set(reach), others) | obstacles
-            path = free_path(g, cells, s, blocked.__contains__)
-            if path is not None:
-                order.append(rid)
-                if first is None and path:
-                    first = (rid, path[0])
-                del pending[k]
-                break
-        else:
-            return Completion(None, None, tuple(sorted(r[0] for r in pending)), _needs(pending, mutex, obstacles))
-    return Completion(tuple(order), first)
 
 
 def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int], ...]:
