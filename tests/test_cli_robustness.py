@@ -90,10 +90,11 @@ def _argv(command: str, spec: Path, tmp: Path) -> list:
         "firmware": ["firmware", spec, "-o", tmp / "fw"],
         "run": ["run", spec, "--steps", "1"],
         "serve": ["serve", spec, "--port", "0"],
+        "sweep": ["sweep", spec, "--workers", "1", "-o", tmp / "out"],
     }[command]
 
 
-SPEC_COMMANDS = ["check", "fmt", "build", "synth", "render", "firmware", "run", "serve"]
+SPEC_COMMANDS = ["check", "fmt", "build", "synth", "render", "firmware", "run", "serve", "sweep"]
 
 # name -> (file contents or None for "does not exist" or "dir" for a folder, code, position)
 BAD_FILES = {
@@ -148,7 +149,7 @@ def test_every_semantic_error_is_reported_at_once(tmp_path):
 
 
 # An empty file is a valid, empty spec: what each command makes of it.
-EMPTY_EXIT = {"check": 0, "fmt": 0, "build": 0, "synth": 0, "render": 2, "firmware": 1, "run": 2}
+EMPTY_EXIT = {"check": 0, "fmt": 0, "build": 0, "synth": 0, "render": 2, "firmware": 1, "run": 2, "sweep": 2}
 
 
 @pytest.mark.parametrize("command", sorted(EMPTY_EXIT))

@@ -142,4 +142,5 @@ def test_small_grids_keep_their_numbered_cells():
 
     model = case_study()
     text = grid_dot(model, api.robot_models(model))
-    assert 'POINT-SIZE="14">70</FONT>' in text and "S1" in text and "legend" in text
+    assert 'POINT-SIZE="14">70</FONT>' in text and "S1" in text
+    assert "<B>robot 1</B>" in text and 'labelloc="b"' in text  # the legend, below the cells
