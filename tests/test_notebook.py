@@ -66,7 +66,7 @@ def test_the_tour_shows_an_automaton_the_grid_and_a_replay():
     svgs = [d["image/svg+xml"] for d in shown if "image/svg+xml" in d]
     # robot 1 (34 states), its window and the Small Factory's supervisor: dot pictures of automata
     assert sum('class="node"' in s and "<title>0</title>" in s for s in svgs) >= 3
-    assert any("<title>c70</title>" in s and "<title>legend</title>" in s for s in svgs)  # the grid
+    assert any("<title>c70</title>" in s and ">robot 1<" in s for s in svgs)  # the grid and its legend
     replays = [d for d in shown if 'class="robot"' in d.get("image/svg+xml", "")]
     assert len(replays) == 1 and replays[0]["text/html"].startswith("<iframe srcdoc=")
     assert "&lt;!DOCTYPE html&gt;" in replays[0]["text/html"]
