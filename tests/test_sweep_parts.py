@@ -279,7 +279,7 @@ def test_plots_are_the_same_bytes_for_the_same_rows(rows, tmp_path):
 @pytest.mark.parametrize(
     "argv,message",
     [
-        ([SPEC, "--reading", "window,sideways"], "invalid choice: 'sideways' (choose from window, horizon)"),
+        ([SPEC, "--reading", "window,sideways"], "invalid choice: 'sideways' (choose from window, horizon, local)"),
         ([SPEC, "--decompose", "yes"], "invalid choice: 'yes' (choose from on, off)"),
         ([SPEC, "--lookahead", "0"], "the lookahead must be at least 1"),
         ([SPEC, "--lookahead", "2,,3"], "an empty entry"),
