@@ -43,3 +43,10 @@ def test_the_install_is_pinned():
         name = re.sub(r"[-_.]+", "-", re.match(r"[A-Za-z0-9_.-]+", requirement).group()).lower()
         if name != "lookahead-dsl":
             assert name in pins, f"{name} is not pinned in constraints.txt (.ci/refresh-constraints)"
+
+
+def test_the_build_backend_is_pinned():
+    """pip builds the package in an isolated environment that ``-c constraints.txt``
+    does not reach, so the build backend is pinned exactly in pyproject.toml."""
+    requires = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["build-system"]["requires"]
+    assert requires and all(re.fullmatch(r"[A-Za-z0-9_.-]+==[0-9][0-9A-Za-z.]*", r) for r in requires), requires
