@@ -41,7 +41,7 @@ def _run(args, terminal=("stdout", "stderr")):
         [sys.executable, "-c", _PRELUDE, *args], cwd=ROOT, stdin=subprocess.DEVNULL, env=env, **streams
     )
     os.close(slave)
-    screen = _read_all(master, proc)
+    screen = _read_all(master)
     piped = proc.stdout.read().decode() if proc.stdout else ""
     if proc.stderr:
         proc.stderr.read()
@@ -50,8 +50,9 @@ def _run(args, terminal=("stdout", "stderr")):
     return proc.returncode, screen, piped
 
 
-def _read_all(master: int, proc) -> str:
-    """Everything written to the terminal until the command exits."""
+def _read_all(master: int) -> str:
+    """Everything written to the terminal until its writer closes it (one read
+    may return only part of it)."""
     out = b""
     for _ in range(100_000):  # bounded: each pass reads one chunk or ends
         ready, _, _ = select.select([master], [], [], 60)
@@ -178,7 +179,7 @@ def test_the_bar_on_a_pseudo_terminal_and_off_it(monkeypatch):
         bar.say("plant done")
         bar.update("supervisor", 7, 9, "states", phase="prune")
     os.close(slave)
-    screen = os.read(master, 65536).decode()
+    screen = _read_all(master)
     os.close(master)
     assert screen.startswith("\r[######------------------] plant 6/24 states  0.")
     assert "\x1b[K\r\x1b[Kplant done\r\n" in screen  # the bar erased before the line
