@@ -29,6 +29,10 @@ holds both cells), so its makespans are under a looser rule.  Its makespan
 counts steps from all agents at their starts to all at their goals.
 
     python benchmarks/fleet.py [--robots 100,250,500,1000] [--lookahead 3] [--max-ticks 3000]
+                               [--choice progress,late]
+
+``--choice`` runs each n with each of the choice policies given (default:
+the imported spec's own), one row each, side by side.
 """
 
 from __future__ import annotations
@@ -50,6 +54,7 @@ from lookahead_dsl.online import OnlineSupervisor  # noqa: E402
 from lookahead_dsl.online.parallel import run_parallel  # noqa: E402
 from lookahead_dsl.online.policy import moves_to_marker  # noqa: E402
 from lookahead_dsl.semantics.model import Lookahead  # noqa: E402
+from lookahead_dsl.semantics.options import CHOICES, require  # noqa: E402
 from lookahead_dsl.warehouse import robot_models  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
@@ -137,9 +142,10 @@ def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
     }
 
 
-def one(n: int, lookahead: int, max_ticks: int) -> None:
+def one(n: int, lookahead: int, max_ticks: int, choice: str) -> None:
     """One n, in this process: its row as JSON on stdout."""
-    print(json.dumps(row(n, replace(IMPORT_LOOKAHEAD, n=lookahead), max_ticks)))
+    line = replace(IMPORT_LOOKAHEAD, n=lookahead, choice=require(choice, CHOICES, "choice policy"))
+    print(json.dumps({**row(n, line, max_ticks), "choice": choice}))
 
 
 def show(r: dict) -> None:
@@ -147,7 +153,7 @@ def show(r: dict) -> None:
     ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
     ok = "ok" if r["p99"] <= r["budget"] else "over"
     print(
-        f"{r['n']:5} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+        f"{r['n']:5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
         f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
         f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
         f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
@@ -161,10 +167,11 @@ def main() -> None:
     ap.add_argument("--robots", default="100,250,500,1000")
     ap.add_argument("--lookahead", type=int, default=3)
     ap.add_argument("--max-ticks", type=int, default=3000)
+    ap.add_argument("--choice", default=IMPORT_LOOKAHEAD.choice, help="choice policies, comma-separated")
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # run one n here (a child)
     args = ap.parse_args()
     if args.one:
-        one(args.one, args.lookahead, args.max_ticks)
+        one(args.one, args.lookahead, args.max_ticks, args.choice)
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
     print(
@@ -172,10 +179,10 @@ def main() -> None:
         "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds"
     )
     print(
-        "    n outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
+        "    n choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
         "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)"
     )
-    for n in (int(x) for x in args.robots.split(",")):
+    for n, choice in ((int(x), c) for x in args.robots.split(",") for c in args.choice.split(",")):
         out = subprocess.run(
             [
                 sys.executable,
@@ -186,6 +193,8 @@ def main() -> None:
                 str(args.lookahead),
                 "--max-ticks",
                 str(args.max_ticks),
+                "--choice",
+                choice,
             ],
             capture_output=True,
             text=True,

@@ -21,6 +21,12 @@ With the ``rescue`` guard, when nothing is under way and no robot may start,
 the first robot of the completion order takes the next step of its witness
 (a move outside the local supervisors, noted in the trace).
 
+Robots are asked most moves left first.  With ``choice late`` they are asked
+in the order of their lateness (most moves left, then longest wait), and a
+waiting robot holds off the moves of robots less late than it that would
+meet it head on along its way (:mod:`.late`); when nothing is under way and
+no robot may start, everyone is asked again with no robot held off.
+
 The work is incremental: after a ``done`` only the robots that hold a cell of
 the moving robot's old or new window are asked again, and a robot the guard
 refused is asked again when a robot in its way starts a move.
@@ -40,6 +46,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
+from .late import LateRule
 from .order import CompletionOrder
 from .policy import moves_to_marker
 from .supervisor import OnlineSupervisor
@@ -99,6 +106,8 @@ class Dispatcher:
         self.guard_waits: dict[int, set[int]] = {}  # robot -> robots refused because of it
         self.pair_waits: dict[int, set[int]] = {}
         self.woken: set[int] = set()  # robots to ask again after the last start
+        self.late: LateRule | None = None  # the ``late`` choice's rule, when chosen
+        self.hold = True  # whether late robots hold others off now
 
     # -- questions ---------------------------------------------------------------
 
@@ -135,11 +144,25 @@ class Dispatcher:
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
         move = Move(rid, label, s, t, src, dst, tick)
+        if self.held_off(rid, t, src, dst, tick):
+            return None
         for y in self._interacting(rid, t):
             if not self.pair_safe(move, self.under_way[y]):
                 self.pair_waits.setdefault(y, set()).add(rid)
                 return None
         return move
+
+    def held_off(self, rid: int, target: int, src: int, dst: int, tick: int) -> bool:
+        """With ``choice late``, a later robot waiting holds this move off (:mod:`.late`)."""
+        return (
+            self.late is not None
+            and self.hold
+            and self.late.holds_off(rid, target, src, dst, tick, self.waits_for) is not None
+        )
+
+    def waits_for(self, rid: int, other: int) -> bool:
+        """Robot ``rid`` was refused because of robot ``other`` (the guard or the pair rule)."""
+        return rid in self.guard_waits.get(other, ()) or rid in self.pair_waits.get(other, ())
 
     def _interacting(self, rid: int, target: int) -> set[int]:
         """Moving robots that may share a local supervisor with ``rid`` at q,
@@ -187,6 +210,8 @@ class Dispatcher:
         src, dst = rm.cells[s], rm.cells[t]
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
+        if self.held_off(rid, t, src, dst, tick):
+            return None
         move = Move(rid, label, s, t, src, dst, tick, note=f"rescue: robot {rid} moves on toward delivery")
         return move if self.start(move) else None
 
@@ -198,6 +223,8 @@ class Dispatcher:
             return False
         for y in self.guard_waits.pop(move.robot, set()):
             self.woken.add(y)
+        if self.late is not None:
+            self.woken |= self.late.moves(move.robot)
         if self.instant(move):
             self.woken |= self._fire(move)
             return True
@@ -275,6 +302,8 @@ def run_parallel(
     CPU seconds of this process on a loaded machine)."""
     d = Dispatcher(sup, start, clock)
     dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
+    if sup.settings.choice == "late":
+        d.late = LateRule(d.models, dist, d.exempt)
     header = Header(
         d.ids,
         sup.cells(tuple(d.state[r] for r in d.ids)),
@@ -283,7 +312,9 @@ def run_parallel(
     )
     trace = TraceBuilder(header, sink, keep)
 
-    def priority(r: int) -> tuple[int, int]:
+    def priority(r: int) -> tuple[int, ...]:
+        if d.late is not None:
+            return d.late.key(r, d.state[r], tick)
         return (-dist[r][d.state[r]], r)
 
     def record(ev: FiredEvent) -> None:
@@ -305,13 +336,15 @@ def run_parallel(
         if not d.under_way:
             if d.all_delivered():
                 return ended("delivered")
+            d.hold = False  # everyone once more, no robot held off
             _decide(d, {r for r in d.ids if d.idle(r)}, tick, priority, spent, started, record)
+            d.hold = True
             if not d.under_way and not _rescue(d, tick, spent, started, record):
                 return ended("delivered" if d.all_delivered() else "blocked")
         if max_ticks is not None and tick >= max_ticks:
             return ended("stopped")
         tick += 1
-        woken = set()
+        woken = d.late.held_off() if d.late is not None else set()
         for move, sizes, dt in started:
             if move.robot in d.under_way:
                 t1 = d.clock()
@@ -340,6 +373,8 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
                 break
         if move is None:
             move = d.local_rescue(r, tick)
+        if d.late is not None and move is None:
+            d.late.waits(r, d.state[r], tick)
         dt = d.clock() - t0
         if move is None:
             spent[r] += dt

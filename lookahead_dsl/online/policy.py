@@ -6,6 +6,9 @@
 - ``progress``: the move of the robot with the most moves still to make
   (ties: smallest label), which keeps the longest task moving and so
   shortens the makespan.
+- ``late``: one event at a time, as ``progress``; with robots moving at once
+  (:mod:`.parallel`) the late robots first, and a waiting robot holds off
+  those that would meet it head on along its way (:mod:`.late`).
 """
 
 from __future__ import annotations
@@ -44,7 +47,7 @@ class ChoicePolicy:
         if self.name == "random":
             self.rng.shuffle(labels)
             return labels
-        if self.name == "progress":
+        if self.name in ("progress", "late"):
             rem: Callable[[int], int] = remaining or (lambda _l: 0)
             return sorted(labels, key=lambda lab: (-rem(lab), lab))
         return labels

@@ -17,7 +17,7 @@ T = TypeVar("T", bound=str)
 Attitude = Literal["optimistic", "conservative"]
 Reading = Literal["window", "horizon", "local"]
 PathMode = Literal["shortest", "slack"]
-Choice = Literal["smallest", "largest", "random", "progress"]
+Choice = Literal["smallest", "largest", "random", "progress", "late"]
 Guard = Literal["off", "filter", "rescue"]
 # Robots, the grid and changes during a run.
 Direction = Literal["north", "east", "south", "west"]
