@@ -94,8 +94,16 @@ class Shapes:
 
     def shape(self, w: Window, cell: int, unc: frozenset[int]) -> int:
         """The id of ``w``'s shape relative to ``cell`` (reduced when optimistic);
-        ``unc``: the robot's uncontrollable events."""
-        sig = _signature(w, cell, self.reduce, unc)
+        ``unc``: the robot's uncontrollable events.  Kept on the window
+        (``w.memo``), since windows come from a per-robot cache."""
+        key = (self, cell, unc)
+        got = w.memo.get(key)
+        if got is None:
+            got = w.memo[key] = self.shape_of(_signature(w, cell, self.reduce, unc))
+        return got
+
+    def shape_of(self, sig: tuple) -> int:
+        """The id of a shape signature (interned)."""
         got = self._ids.get(sig)
         if got is None:
             got = self._ids[sig] = len(self._shapes)

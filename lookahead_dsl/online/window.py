@@ -11,8 +11,8 @@ window.  Windows depend only on the robot automaton, the state and N, so a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Callable, Hashable, Iterable, Mapping, Sequence
 
 from ..automata.automaton import Automaton
 
@@ -32,6 +32,9 @@ class Window:
     level: tuple[int, ...]  # breadth-first distance from q_k
     graded: bool  # every transition inside the window goes from level d to d + 1
     guarded: frozenset[int] | None = None  # cells where a mutex rule applies (None: not known)
+    # what callers derive from the window alone, kept with it (the local
+    # reading's shape ids by cell); not part of the window's value
+    memo: dict[Hashable, int] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def size(self) -> int:
@@ -124,6 +127,6 @@ class WindowCache:
         if w is None:
             w = window_of(self.robot, self.automaton, self.cells, state, n)
             if self.guard is not None:
-                w = replace(w, guarded=self.guard(self.robot, w.cells))
+                w = replace(w, guarded=self.guard(self.robot, w.cells), memo={})
             self._cache[key] = w
         return w
