@@ -38,6 +38,7 @@ from typing import Iterable, Mapping, Sequence
 
 from ..semantics.model import Mutex
 from ..semantics.options import Attitude
+from .cell_supervisor import CellShape, cell_outcome, cell_shape, closed_form_applies
 from .conflicts import MutexTable
 from .product import horizon_product, window_product
 from .synthesis import supervise
@@ -87,6 +88,9 @@ class Shapes:
         self.attitude = attitude
         self.reading = reading
         self.reduce = attitude == "optimistic" and reading == "window"
+        # SUP_c in closed form (.cell_supervisor) where it is exact
+        self.closed_form = self.reduce
+        self._facts: dict[int, CellShape | None] = {}
         self._ids: dict[tuple, int] = {}
         self._shapes: list[tuple] = []
         self._outcomes: dict[tuple, LocalOutcome] = {}
@@ -125,6 +129,22 @@ class Shapes:
         return got
 
     def _synthesize(self, shapes, obstacle, clashes, n) -> LocalOutcome:
+        closed = self.closed_form and (obstacle or clashes is None)
+        facts = [self._cell_shape(s) for s in shapes] if closed else []
+        if closed and all(f is not None for f in facts):
+            return LocalOutcome(*cell_outcome([f for f in facts if f is not None], obstacle))
+        return self.synthesize(shapes, obstacle, clashes, n)
+
+    def _cell_shape(self, s: int) -> CellShape | None:
+        if s not in self._facts:
+            sig = self._shapes[s]
+            self._facts[s] = cell_shape(sig) if closed_form_applies(sig) else None
+        return self._facts[s]
+
+    def synthesize(
+        self, shapes: tuple[int, ...], obstacle: bool, clashes: tuple[tuple[int, int], ...] | None, n: int
+    ) -> LocalOutcome:
+        """SUP_c by the product and the synthesis, never the closed form."""
         windows = [_synthetic_window(i, self._shapes[s]) for i, s in enumerate(shapes)]
         unc = frozenset(lab for w in windows for sc in w.succ for lab, _ in sc if lab & 1)
         if clashes is None:
