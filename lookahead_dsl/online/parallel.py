@@ -144,7 +144,7 @@ class Dispatcher:
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
         move = Move(rid, label, s, t, src, dst, tick)
-        if self.held_off(rid, t, src, dst, tick):
+        if self.late_holds(rid, t, src, dst, tick):
             return None
         for y in self._interacting(rid, t):
             if not self.pair_safe(move, self.under_way[y]):
@@ -152,7 +152,7 @@ class Dispatcher:
                 return None
         return move
 
-    def held_off(self, rid: int, target: int, src: int, dst: int, tick: int) -> bool:
+    def late_holds(self, rid: int, target: int, src: int, dst: int, tick: int) -> bool:
         """With ``choice late``, a later robot waiting holds this move off (:mod:`.late`)."""
         return (
             self.late is not None
@@ -210,7 +210,7 @@ class Dispatcher:
         src, dst = rm.cells[s], rm.cells[t]
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
-        if self.held_off(rid, t, src, dst, tick):
+        if self.late_holds(rid, t, src, dst, tick):
             return None
         move = Move(rid, label, s, t, src, dst, tick, note=f"rescue: robot {rid} moves on toward delivery")
         return move if self.start(move) else None
