@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import time
-from typing import Any
+from typing import Any, Protocol
 
 from . import protocol
 from .mailbox import FrameReader, decode_frame, decode_text, encode_frame, encode_text
@@ -24,6 +24,34 @@ MAILBOX_GAP_S = 0.25  # the host sends a robot at most one mailbox message per 2
 
 class LinkClosed(Exception):
     """The peer has gone (end of stream, reset, or cut off by the host)."""
+
+
+class Link(Protocol):
+    """A connection as the server uses it (:class:`LineLink` and
+    :class:`MailboxLink` are two): ``peer`` for the log, ``closed`` once it
+    is closed or cut off, ``last_tx`` the monotonic time of the last send."""
+
+    @property
+    def peer(self) -> str: ...
+
+    @property
+    def closed(self) -> bool: ...
+
+    @property
+    def last_tx(self) -> float: ...
+
+    async def receive(self) -> dict[str, Any] | None:
+        """The next message (``None``: a type the host ignores); raises
+        :class:`ProtocolError` for a bad line, :class:`LinkClosed` at the end."""
+        ...
+
+    def send(self, msg: dict[str, Any]) -> None:
+        """Queue ``msg`` without waiting."""
+        ...
+
+    def close(self) -> None:
+        """Close once what was sent has gone out."""
+        ...
 
 
 class LineLink:

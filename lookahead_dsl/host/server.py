@@ -31,7 +31,7 @@ from ..diagnostics import DiagnosticError
 from . import protocol
 from .fleet import Fleet, Permit
 from .journal import Journal, Record
-from .links import LineLink, LinkClosed, MailboxLink
+from .links import LineLink, Link, LinkClosed, MailboxLink
 from .outbox import Outbox
 from .protocol import MAX_LINE, ProtocolError
 from .rejections import RejectionCounter, peer_address
@@ -58,7 +58,7 @@ class ServerOptions:
 class Session:
     """One open connection (a robot once its hello is accepted)."""
 
-    link: Any
+    link: Link
     opened: float
     last_rx: float
     robot: int | None = None
@@ -212,10 +212,10 @@ class PermitServer:
         self.report(self.journal.append(rec))
         self.outbox.schedule()
 
-    def _send(self, link: Any, msg: dict[str, Any]) -> None:
+    def _send(self, link: Link, msg: dict[str, Any]) -> None:
         self.outbox.later(lambda: link.send(msg))
 
-    def _close(self, link: Any) -> None:
+    def _close(self, link: Link) -> None:
         self.outbox.later(link.close)
 
     def _log_failed(self, exc: OSError) -> None:
@@ -243,7 +243,7 @@ class PermitServer:
         except asyncio.CancelledError:
             pass
 
-    async def _serve(self, link: Any) -> None:
+    async def _serve(self, link: Link) -> None:
         await self._begun.wait()  # nothing is logged before the log is open
         s = self._admit(link)
         try:
@@ -269,7 +269,7 @@ class PermitServer:
         finally:
             self._gone(s)
 
-    def _admit(self, link: Any) -> Session:
+    def _admit(self, link: Link) -> Session:
         """A session for a new connection; when the places for connections without
         a hello are taken, the oldest of them is closed to make room."""
         self.stats.connections += 1

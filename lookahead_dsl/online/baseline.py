@@ -16,10 +16,11 @@ product in memory.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Sequence
 
 from ..automata import Automaton, subautomaton, supcon, sync, truncate
 from .conflicts import MutexTable
+from .robot import RobotAutomaton
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,7 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
 
 
 def reference_step(
-    robot_models: Sequence[Any],
+    robot_models: Sequence[RobotAutomaton],
     state: Sequence[int],
     n: int,
     reading: str,
@@ -116,7 +117,7 @@ def reference_step(
     return _control(g, keep, _uncontrollable_at(robot_models, state))
 
 
-def _uncontrollable_at(robot_models: Sequence[Any], state: Sequence[int]) -> set[int]:
+def _uncontrollable_at(robot_models: Sequence[RobotAutomaton], state: Sequence[int]) -> set[int]:
     return {
         lab
         for rm, s in zip(robot_models, state)
@@ -128,7 +129,7 @@ def _uncontrollable_at(robot_models: Sequence[Any], state: Sequence[int]) -> set
 class ChungBaseline:
     """Truncate the full plant at each state (needs the full product)."""
 
-    def __init__(self, robot_models: Sequence[Any], mutex: MutexTable, budget: int | None = 2_000_000):
+    def __init__(self, robot_models: Sequence[RobotAutomaton], mutex: MutexTable, budget: int | None = 2_000_000):
         self.models = list(robot_models)
         self.mutex = mutex
         self.plant = sync(*(rm.automaton for rm in self.models), name="PLANT", budget=budget)

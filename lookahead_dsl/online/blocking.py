@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Sequence
 
 from ..automata.automaton import Automaton
 from .conflicts import MutexTable
@@ -36,7 +36,7 @@ class Completion:
         return self.order is not None
 
 
-def free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> list[int] | None:
+def free_path(g: Automaton, cells: Sequence[int], start: int, forbidden) -> list[int] | None:
     """Labels of a path from ``start`` to a marker state avoiding ``forbidden(cell)``."""
     if start in g.marked:
         return []

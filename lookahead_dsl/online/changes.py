@@ -20,25 +20,44 @@ event count is reached.  Only the robot models a change touches are rebuilt:
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any, Callable, Iterable, Sequence
+from typing import Iterable, Protocol, Sequence
 
 from ..diagnostics import DiagnosticError
 from ..semantics.model import Change, Model
+from .robot import RobotAutomaton, initial_state
 from .supervisor import OnlineSupervisor
 
-Builder = Callable[..., Any]
+
+class Builder(Protocol):
+    """Builds robot ``rid``'s model avoiding ``blocked``; with ``current`` and
+    ``state``, the rest of its tasks from that state of its current model."""
+
+    def __call__(
+        self,
+        model: Model,
+        rid: int,
+        blocked: frozenset[int] = ...,
+        current: RobotAutomaton | None = None,
+        state: int | None = None,
+    ) -> RobotAutomaton: ...
 
 
 def _default_builder(
-    model: Model, rid: int, blocked: frozenset[int] = frozenset(), current: Any = None, state: int | None = None
-) -> Any:
+    model: Model,
+    rid: int,
+    blocked: frozenset[int] = frozenset(),
+    current: RobotAutomaton | None = None,
+    state: int | None = None,
+) -> RobotAutomaton:
     """A robot's model; with ``current`` and ``state``, the rest of its tasks from there."""
-    from ..warehouse.robots import resume_model, robot_model
+    from ..warehouse.robots import RobotModel, resume_model, robot_model
 
     robot = model.robot(rid)
     if robot is None:
         raise ValueError(f"no robot {rid}")
     if current is not None and state is not None:
+        if not isinstance(current, RobotModel):
+            raise TypeError(f"robot {rid}: only a warehouse robot model can be replanned, not {type(current).__name__}")
         return resume_model(model, robot, current, state, blocked=blocked)
     return robot_model(model, robot, blocked=blocked)
 
@@ -46,7 +65,7 @@ def _default_builder(
 class ChangeApplier:
     """Applies a model's changes to a supervisor and its current state."""
 
-    def __init__(self, sup: OnlineSupervisor, changes: Sequence[Change], builder: Builder | None = None):
+    def __init__(self, sup: OnlineSupervisor, changes: Sequence[Change], builder: Builder | None = None) -> None:
         self.sup = sup
         self.model = sup.model
         self.todo = sorted(changes, key=lambda c: c.step)
@@ -81,15 +100,16 @@ class ChangeApplier:
             return self.block((c.cell,), state), f"cell {c.cell} blocked"
         raise ValueError(f"unknown change {c.kind!r}")
 
-    def _positions(self, state):
+    def _positions(self, state: Sequence[int]) -> dict[int, int]:
         return dict(zip(self.sup.robot_ids, state))
 
     def _rebuild_from(self, pos: dict[int, int]) -> tuple[int, ...]:
         return tuple(pos[r] for r in self.sup.robot_ids)
 
-    def _arrive(self, c: Change, state):
+    def _arrive(self, c: Change, state: tuple[int, ...]) -> tuple[tuple[int, ...], str]:
         robot = c.robot
         assert robot is not None
+        added = len(robot.tasks)
         pos = self._positions(state)
         old = self.model.robot(robot.id)
         present = robot.id in pos  # in the run: at work or delivered
@@ -101,15 +121,15 @@ class ChangeApplier:
         blocked = frozenset(self.blocked)
         if present:  # it goes on from where it stands, not from its parking spot
             rm = self.build(self.model, robot.id, blocked, self.sup.robot_model(robot.id), pos[robot.id])
-            what = f"robot {robot.id} gets {len(c.robot.tasks)} more task(s)"  # type: ignore[union-attr]
+            what = f"robot {robot.id} gets {added} more task(s)"
         else:
             rm = self.build(self.model, robot.id, blocked)
             what = f"robot {robot.id} arrives" if old is None else f"robot {robot.id} starts new task(s)"
         self.sup.replace_robot(rm)
-        pos[robot.id] = rm.automaton.initial
+        pos[robot.id] = initial_state(rm)
         return self._rebuild_from(pos), what
 
-    def _fail(self, c: Change, state):
+    def _fail(self, c: Change, state: tuple[int, ...]) -> tuple[tuple[int, ...], str]:
         rid = c.robot_id if c.robot_id is not None else (c.robot.id if c.robot else None)
         pos = self._positions(state)
         if rid is None or rid not in pos:
@@ -138,6 +158,6 @@ class ChangeApplier:
             except DiagnosticError:
                 continue  # no way around: it keeps its model and may not enter the cell
             self.sup.replace_robot(new)
-            pos[rid] = new.automaton.initial
+            pos[rid] = initial_state(new)
         self.sup.set_obstacles(self.blocked)
         return self._rebuild_from(pos)

@@ -9,10 +9,11 @@ in robots) before the greedy search runs.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Sequence
 
 from .blocking import Completion, _needs, free_path
 from .conflicts import MutexTable
+from .robot import RobotAutomaton
 
 
 class CompletionGuard:
@@ -21,12 +22,12 @@ class CompletionGuard:
     def __init__(self, mutex: MutexTable) -> None:
         self.mutex = mutex
         self.obstacles: frozenset[int] = frozenset()
-        self._models: dict[int, Any] = {}
+        self._models: dict[int, RobotAutomaton] = {}
         self._reach: dict[tuple[int, int], frozenset[int]] = {}
         self._free: dict[tuple, tuple[bool, int | None]] = {}
         self._last: tuple[int, ...] = ()
 
-    def install(self, rm: Any) -> None:
+    def install(self, rm: RobotAutomaton) -> None:
         self._models[rm.robot] = rm
         self._reset()
 

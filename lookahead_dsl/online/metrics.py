@@ -24,8 +24,9 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Iterable, Iterator
+from typing import Iterable, Iterator
 
+from .robot import RobotAutomaton, initial_state
 from .run import Run
 
 __all__ = ["Schedule", "grid_moves_to_delivery", "makespan_lower_bound", "moves", "schedule", "schedule_moves"]
@@ -95,14 +96,15 @@ def moves(run: Run) -> Iterator[tuple[int, int, int]]:
             yield here[robot], there[robot], robot
 
 
-def grid_moves_to_delivery(rm: Any, outside: Iterable[int]) -> int:
+def grid_moves_to_delivery(rm: RobotAutomaton, outside: Iterable[int]) -> int:
     """Fewest grid moves along ``rm``'s automaton from its initial state to a
     marker state (moves into or out of ``outside`` cost nothing); -1 when
     no marker state is reachable."""
     off = frozenset(outside)
     g = rm.automaton
-    dist = {g.initial: 0}
-    todo = deque([g.initial])
+    start = initial_state(rm)
+    dist = {start: 0}
+    todo = deque([start])
     while todo:
         s = todo.popleft()
         if s in g.marked:
@@ -115,7 +117,7 @@ def grid_moves_to_delivery(rm: Any, outside: Iterable[int]) -> int:
     return -1
 
 
-def makespan_lower_bound(robot_models: Iterable[Any], outside: Iterable[int]) -> int:
+def makespan_lower_bound(robot_models: Iterable[RobotAutomaton], outside: Iterable[int]) -> int:
     """The longest shortest route of the robots, in grid moves."""
     off = frozenset(outside)
     return max((grid_moves_to_delivery(rm, off) for rm in robot_models), default=0)

@@ -25,6 +25,7 @@ from .guard import CompletionGuard
 from .local import LocalTable, Shapes
 from .modular import local_decision, local_pair_safe
 from .product import horizon_product, window_product
+from .robot import RobotAutomaton, initial_state
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
 from .window import Window, WindowCache
@@ -59,13 +60,17 @@ class Decision:
 class OnlineSupervisor:
     """The paper's multi-agent online supervisor over a warehouse model.
 
-    ``robot_models`` maps robot id to a robot model (``automaton``, ``cells``,
-    ``state_of``); by default the warehouse compiler builds them.  Keyword
+    ``robot_models`` maps robot id to a robot model (a :class:`.RobotAutomaton`:
+    ``automaton``, ``cells``, ``state_of``, ...), or lists them; by default
+    the warehouse compiler builds them.  Keyword
     overrides are :class:`Settings` fields (``n=4``, ``reading=...``).
     """
 
     def __init__(
-        self, model: Model, robot_models: Mapping[int, Any] | Iterable[Any] | None = None, **overrides
+        self,
+        model: Model,
+        robot_models: Mapping[int, RobotAutomaton] | Iterable[RobotAutomaton] | None = None,
+        **overrides: Any,
     ) -> None:
         self.model = model
         self.settings = Settings.of(model.lookahead, **overrides)
@@ -76,7 +81,7 @@ class OnlineSupervisor:
                 "over several cells) is not one: use the window or horizon reading"
             )
         self.obstacles: frozenset[int] = frozenset()
-        self._models: dict[int, Any] = {}
+        self._models: dict[int, RobotAutomaton] = {}
         self._windows: dict[int, WindowCache] = {}
         self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
@@ -94,10 +99,10 @@ class OnlineSupervisor:
     def robot_ids(self) -> tuple[int, ...]:
         return tuple(sorted(self._models))
 
-    def robot_model(self, rid: int) -> Any:
+    def robot_model(self, rid: int) -> RobotAutomaton:
         return self._models[rid]
 
-    def _install(self, rm: Any) -> None:
+    def _install(self, rm: RobotAutomaton) -> None:
         self._models[rm.robot] = rm
         self._windows[rm.robot] = WindowCache(rm.robot, rm.automaton, rm.cells, self.mutex.cells_of)
         self.guard.install(rm)
@@ -106,7 +111,7 @@ class OnlineSupervisor:
         self._unc = None
         self._owner = None
 
-    def replace_robot(self, rm: Any) -> None:
+    def replace_robot(self, rm: RobotAutomaton) -> None:
         """Add a robot model, or replace the one with the same robot id."""
         self._install(rm)
 
@@ -148,7 +153,7 @@ class OnlineSupervisor:
     # -- states ---------------------------------------------------------------
 
     def initial_state(self) -> tuple[int, ...]:
-        return tuple(self._models[r].automaton.initial for r in self.robot_ids)
+        return tuple(initial_state(self._models[r]) for r in self.robot_ids)
 
     def state_at(self, entries: Sequence[int | str | tuple[int, int]]) -> tuple[int, ...]:
         """The global state with the robots at ``entries`` (one per robot, in order).
@@ -408,7 +413,7 @@ def _check_budget(windows: Sequence[Window], budget: int) -> None:
         raise BudgetExceeded(budget, f"the window product of {who} ({size:,} states at most)")
 
 
-def _with(d: Decision, **changes) -> Decision:
+def _with(d: Decision, **changes: Any) -> Decision:
     from dataclasses import replace
 
     return replace(d, **changes)
@@ -422,11 +427,13 @@ def _labels(labels: Iterable[int]) -> str:
     return ", ".join(map(str, sorted(labels)))
 
 
-def _as_models(model: Model, robot_models) -> list[Any]:
+def _as_models(
+    model: Model, robot_models: Mapping[int, RobotAutomaton] | Iterable[RobotAutomaton] | None
+) -> list[RobotAutomaton]:
     if robot_models is None:
         from ..warehouse.robots import robot_models as build_all
 
-        return build_all(model)
+        return list(build_all(model))
     if isinstance(robot_models, Mapping):
         return list(robot_models.values())
     return list(robot_models)
