@@ -16,7 +16,7 @@ product in memory.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Hashable, Iterable, Sequence
 
 from ..automata import Automaton, subautomaton, supcon, sync, truncate
 from .conflicts import MutexTable
@@ -35,11 +35,11 @@ class ReferenceStep:
     spec: Automaton | None = field(default=None, compare=False, repr=False)
 
 
-def _marked_copy(g: Automaton, marked) -> Automaton:
+def _marked_copy(g: Automaton, marked: Iterable[int]) -> Automaton:
     return Automaton(g.name, g.events, g.delta, g.initial, marked, g.state_labels)
 
 
-def _clashes(cells: Sequence[int], ids: Sequence[int], mutex: MutexTable, obstacles) -> bool:
+def _clashes(cells: Sequence[int], ids: Sequence[int], mutex: MutexTable, obstacles: frozenset[int]) -> bool:
     return any(c in obstacles for c in cells) or not mutex.respects(zip(ids, cells))
 
 
@@ -67,7 +67,7 @@ def reference_step(
     reading: str,
     attitude: str,
     mutex: MutexTable,
-    obstacles=frozenset(),
+    obstacles: frozenset[int] = frozenset(),
 ) -> ReferenceStep:
     """One decision from the kernel's truncate, sync and supcon."""
     ids = [rm.robot for rm in robot_models]
@@ -139,7 +139,7 @@ class ChungBaseline:
             tuple(m.cells[s] for m, s in zip(self.models, self._states(lab))) for lab in (self.plant.state_labels or ())
         ]
 
-    def _states(self, lab) -> tuple[int, ...]:
+    def _states(self, lab: Hashable) -> tuple[int, ...]:
         lab = lab if isinstance(lab, tuple) else (lab,)
         return tuple(labels.index(x) for labels, x in zip(self._label, lab))
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 from ..automata.automaton import Automaton
 from .conflicts import MutexTable
@@ -36,7 +36,7 @@ class Completion:
         return self.order is not None
 
 
-def free_path(g: Automaton, cells: Sequence[int], start: int, forbidden) -> list[int] | None:
+def free_path(g: Automaton, cells: Sequence[int], start: int, forbidden: Callable[[int], bool]) -> list[int] | None:
     """Labels of a path from ``start`` to a marker state avoiding ``forbidden(cell)``."""
     if start in g.marked:
         return []
@@ -60,7 +60,11 @@ def free_path(g: Automaton, cells: Sequence[int], start: int, forbidden) -> list
     return None
 
 
-def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int], ...]:
+# A robot that cannot finish alone: (robot id, its automaton, the cell of each state, its state).
+Stuck = tuple[int, Automaton, Sequence[int], int]
+
+
+def _needs(pending: Sequence[Stuck], mutex: MutexTable, obstacles: frozenset[int]) -> tuple[tuple[int, int, int], ...]:
     """For each stuck robot, the first cell on its model that another robot or an obstacle holds."""
     out = []
     for rid, g, cells, s in pending:

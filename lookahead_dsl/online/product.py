@@ -22,11 +22,14 @@ Marking, by reading and attitude (docs/design.md, docs/online.md):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Callable, Sequence
 
 from ..semantics.options import Attitude
 from .conflicts import MutexTable
 from .window import Window
+
+# Which product states an exploration may add (a state is a tuple of window-local states).
+Allow = Callable[[tuple[int, ...]], bool]
 
 
 @dataclass
@@ -52,7 +55,9 @@ class Product:
 class _Explorer:
     """Shared state of one product exploration."""
 
-    def __init__(self, windows, mutex, uncontrollable, obstacles):
+    def __init__(
+        self, windows: Sequence[Window], mutex: MutexTable, uncontrollable: frozenset[int], obstacles: frozenset[int]
+    ) -> None:
         self.windows = tuple(windows)
         self.robots = tuple(w.robot for w in windows)
         self.mutex = mutex
@@ -117,7 +122,7 @@ class _Explorer:
                 pairs.add((a, b))
         return True
 
-    def expand(self, i: int, allow) -> list[int]:
+    def expand(self, i: int, allow: Allow) -> list[int]:
         """Add the edges of state ``i``; ``allow(t)`` filters targets (None: drop)."""
         t = self.states[i]
         ws = self.windows
@@ -225,7 +230,7 @@ def horizon_product(
     return _horizon_layered(ex, n, true_mark, attitude)
 
 
-def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: Attitude) -> Product:
+def _horizon_layered(ex: _Explorer, n: int, true_mark: Sequence[Sequence[bool]], attitude: Attitude) -> Product:
     """Horizon exploration for windows whose paths differ in length."""
     layer = {0} if ex.root() else set()
     expanded: set[int] = set()
@@ -247,7 +252,9 @@ def _horizon_layered(ex: _Explorer, n: int, true_mark, attitude: Attitude) -> Pr
     return _horizon_marks(ex, exact, true_mark, attitude, False)
 
 
-def _drop_pending(ex: _Explorer, exact: list[bool], true_mark):
+def _drop_pending(
+    ex: _Explorer, exact: list[bool], true_mark: Sequence[Sequence[bool]]
+) -> tuple[list[bool], _Explorer]:
     """Remove exact-N states that are not true markers (conservative horizon)."""
     keep = [not e or _all(true_mark, t) for e, t in zip(exact, ex.states)]
     remap: dict[int, int] = {}
@@ -266,7 +273,9 @@ def _drop_pending(ex: _Explorer, exact: list[bool], true_mark):
     return [False] * len(new.states), new
 
 
-def _horizon_marks(ex, exact, true_mark, attitude, topological) -> Product:
+def _horizon_marks(
+    ex: _Explorer, exact: list[bool], true_mark: Sequence[Sequence[bool]], attitude: Attitude, topological: bool
+) -> Product:
     if attitude == "optimistic":
         marked = [e or _all(true_mark, t) for e, t in zip(exact, ex.states)]
     else:

@@ -8,7 +8,7 @@ those readers and a model built some other way needs only these members.
 
 from __future__ import annotations
 
-from typing import Mapping, Protocol, Sequence
+from typing import Iterable, Mapping, Protocol, Sequence
 
 from ..automata import Automaton
 
@@ -47,3 +47,7 @@ def initial_state(rm: RobotAutomaton) -> int:
     if s is None:
         raise ValueError(f"robot {rm.robot}'s automaton has no states")
     return s
+
+
+# The robot models a supervisor is given: by robot id, or listed.
+RobotModels = Mapping[int, RobotAutomaton] | Iterable[RobotAutomaton]

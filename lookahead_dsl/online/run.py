@@ -15,12 +15,13 @@ import json
 import time
 from dataclasses import dataclass, field
 from statistics import median
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 from ..semantics.model import Model
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
-from .supervisor import Decision, OnlineSupervisor
+from .robot import RobotModels
+from .supervisor import Decision, OnlineSupervisor, Placement
 from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
 
 
@@ -211,13 +212,13 @@ def run_supervisor(
 
 
 def run_model(
-    model,
-    at=None,
+    model: Model,
+    at: Sequence[Placement] | None = None,
     steps: int | None = None,
     seed: int | None = None,
-    robot_models=None,
+    robot_models: RobotModels | None = None,
     on_step: Callable[[Step], None] | None = None,
-    **overrides,
+    **overrides: Any,
 ) -> Run:
     """Run the online supervisor on ``model`` (its changes included).
 
@@ -260,7 +261,9 @@ def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...], r
     )
 
 
-def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
+def _end(
+    sup: OnlineSupervisor, outcome: str, record: list[Step], state: Sequence[int], d: Decision | None = None
+) -> Run:
     return Run(
         outcome,
         record,

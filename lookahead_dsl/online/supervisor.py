@@ -25,7 +25,7 @@ from .guard import CompletionGuard
 from .local import LocalTable, Shapes
 from .modular import local_decision, local_pair_safe
 from .product import horizon_product, window_product
-from .robot import RobotAutomaton, initial_state
+from .robot import RobotAutomaton, RobotModels, initial_state
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
 from .window import Window, WindowCache
@@ -34,6 +34,9 @@ from .window import Window, WindowCache
 # the moving robot's, so a few hundred suffice; a large cache of products
 # only feeds the garbage collector.
 _GROUP_CACHE = 256
+
+# Where a robot starts: a cell, "cell:n" or (cell, n) for its n-th occurrence.
+Placement = int | str | tuple[int, int]
 
 
 @dataclass(frozen=True)
@@ -69,7 +72,7 @@ class OnlineSupervisor:
     def __init__(
         self,
         model: Model,
-        robot_models: Mapping[int, RobotAutomaton] | Iterable[RobotAutomaton] | None = None,
+        robot_models: RobotModels | None = None,
         **overrides: Any,
     ) -> None:
         self.model = model
@@ -155,7 +158,7 @@ class OnlineSupervisor:
     def initial_state(self) -> tuple[int, ...]:
         return tuple(initial_state(self._models[r]) for r in self.robot_ids)
 
-    def state_at(self, entries: Sequence[int | str | tuple[int, int]]) -> tuple[int, ...]:
+    def state_at(self, entries: Sequence[Placement]) -> tuple[int, ...]:
         """The global state with the robots at ``entries`` (one per robot, in order).
 
         An entry is a cell (0 waiting, the delivery cell delivered), ``"cell:n"``
@@ -390,7 +393,7 @@ class PlacementError(ValueError):
         super().__init__("; ".join(self.problems))
 
 
-def _entry(entry: int | str | tuple[int, int]) -> tuple[int, int | None]:
+def _entry(entry: Placement) -> tuple[int, int | None]:
     if isinstance(entry, tuple):
         return int(entry[0]), int(entry[1])
     if isinstance(entry, int):
@@ -427,9 +430,7 @@ def _labels(labels: Iterable[int]) -> str:
     return ", ".join(map(str, sorted(labels)))
 
 
-def _as_models(
-    model: Model, robot_models: Mapping[int, RobotAutomaton] | Iterable[RobotAutomaton] | None
-) -> list[RobotAutomaton]:
+def _as_models(model: Model, robot_models: RobotModels | None) -> list[RobotAutomaton]:
     if robot_models is None:
         from ..warehouse.robots import robot_models as build_all
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Iterable, Sequence
 
 from .product import Product
 
@@ -97,7 +98,9 @@ def _worklist(p: Product, unc: frozenset[int]) -> list[bool]:
         _kill_uncontrollable(pred, alive, unc, dead)
 
 
-def _kill_uncontrollable(pred, alive, unc, dead) -> None:
+def _kill_uncontrollable(
+    pred: Sequence[Sequence[tuple[int, int]]], alive: list[bool], unc: frozenset[int], dead: Iterable[int]
+) -> None:
     todo = deque(dead)
     while todo:
         v = todo.popleft()
