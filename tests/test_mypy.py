@@ -43,14 +43,14 @@ def test_the_settings_check_the_bodies_of_unannotated_functions(tmp_path):
 
 
 def test_the_annotated_stages_refuse_an_unannotated_function(tmp_path):
-    """``disallow_untyped_defs`` holds for automata/, syntax/, semantics/ and
-    cli/ (not yet for the other stages)."""
+    """``disallow_untyped_defs`` holds for automata/, syntax/, semantics/,
+    online/, host/ and cli/ (not yet for the other stages)."""
     require_module("mypy")
-    for stage in ("", "cli", "host"):
+    for stage in ("", "cli", "host", "export"):
         folder = tmp_path / "lookahead_dsl" / stage
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "__init__.py").write_text("", encoding="utf-8")
-    for stage in ("cli", "host"):
+    for stage in ("cli", "host", "export"):
         (tmp_path / "lookahead_dsl" / stage / "loose.py").write_text("def f(x):\n    return x\n", encoding="utf-8")
     env = {k: v for k, v in os.environ.items() if k not in ("MYPYPATH", "MYPY_CONFIG_FILE_DIR")}
     done = subprocess.run(
@@ -64,6 +64,7 @@ def test_the_annotated_stages_refuse_an_unannotated_function(tmp_path):
             str(tmp_path / "cache"),
             "lookahead_dsl/cli/loose.py",
             "lookahead_dsl/host/loose.py",
+            "lookahead_dsl/export/loose.py",
         ],
         capture_output=True,
         text=True,
@@ -72,4 +73,7 @@ def test_the_annotated_stages_refuse_an_unannotated_function(tmp_path):
         timeout=300,
     )
     flagged = [line for line in done.stdout.splitlines() if "no-untyped-def" in line]
-    assert len(flagged) == 1 and flagged[0].startswith("lookahead_dsl/cli/loose.py"), done.stdout + done.stderr
+    assert sorted(line.split(":")[0] for line in flagged) == [
+        "lookahead_dsl/cli/loose.py",
+        "lookahead_dsl/host/loose.py",
+    ], done.stdout + done.stderr

@@ -116,7 +116,9 @@ class Shapes:
             self.computed += 1
         return got
 
-    def _synthesize(self, shapes, obstacle, clashes, n) -> LocalOutcome:
+    def _synthesize(
+        self, shapes: tuple[int, ...], obstacle: bool, clashes: tuple[tuple[int, int], ...] | None, n: int
+    ) -> LocalOutcome:
         windows = [_synthetic_window(i, self._shapes[s]) for i, s in enumerate(shapes)]
         unc = frozenset(lab for w in windows for sc in w.succ for lab, _ in sc if lab & 1)
         if clashes is None:

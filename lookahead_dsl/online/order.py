@@ -25,12 +25,13 @@ than the fleet.
 from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import Callable, Iterable, Mapping, Sequence
 
 from .blocking import Completion
 from .conflicts import MutexTable
 from .order_walk import _Walk
 from .order_witness import WitnessBook
+from .robot import RobotAutomaton
 from .witness import Blocked, _cuts, _Edit, _Plan, _ranks, _Witness
 
 
@@ -39,7 +40,7 @@ class CompletionOrder(WitnessBook):
 
     def __init__(
         self,
-        models: Mapping[int, Any],
+        models: Mapping[int, RobotAutomaton],
         mutex: MutexTable,
         obstacles: frozenset[int] = frozenset(),
         walk_limit: int | None = None,
@@ -254,7 +255,7 @@ class CompletionOrder(WitnessBook):
         plan.keys[rid] = (low + k) / 2
         return plan
 
-    def _harder(self, plan: _Plan, a: int | None, own, failing: list[int], ky: float) -> _Plan | None:
+    def _harder(self, plan: _Plan, a: int | None, own: _Edit | None, failing: list[int], ky: float) -> _Plan | None:
         rid, b = plan.robot, plan.holds
         assert b is not None
         if failing:

@@ -9,8 +9,9 @@ it again (breadth first, bounded by :data:`DETOUR_STATES`).
 
 from __future__ import annotations
 
-from typing import Any, Callable, Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
+from .robot import RobotAutomaton
 from .witness import Blocked, _Edit, _successors, _Witness
 
 # A detour search that has looked at this many states gives up: the move
@@ -21,7 +22,7 @@ DETOUR_STATES = 400
 class WitnessBook:
     """Witnesses, their index and searches (a base of :class:`~.order.CompletionOrder`)."""
 
-    models: Mapping[int, Any]
+    models: Mapping[int, RobotAutomaton]
     wit: dict[int, _Witness]
     uses: dict[int, set[int]]
     key: dict[int, float]
@@ -78,7 +79,15 @@ class WitnessBook:
         self._link(rid, w, e.start, e.states, e.join, cells, guarded, indexed)
 
     def _link(
-        self, rid, w: _Witness, start: int, states: tuple[int, ...], join: int | None, cells, guarded, indexed
+        self,
+        rid: int,
+        w: _Witness,
+        start: int,
+        states: tuple[int, ...],
+        join: int | None,
+        cells: Sequence[int],
+        guarded: frozenset[int],
+        indexed: bool,
     ) -> None:
         prev = start
         for s in states + ((join,) if join is not None else ()):
@@ -96,7 +105,7 @@ class WitnessBook:
                         here.append(s)
             prev = s
 
-    def _uncount(self, rid: int, w: _Witness, s: int, c: int, guarded, indexed: bool) -> None:
+    def _uncount(self, rid: int, w: _Witness, s: int, c: int, guarded: frozenset[int], indexed: bool) -> None:
         if c not in guarded:
             return
         here = w.at[c]

@@ -320,7 +320,15 @@ def run_parallel(
         started.clear()
 
 
-def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started, record) -> None:
+def _decide(
+    d: Dispatcher,
+    woken: set[int],
+    tick: int,
+    priority: Callable[[int], tuple[int, int]],
+    spent: dict[int, float],
+    started: list[tuple[Move, tuple[int, ...], float]],
+    record: Callable[[FiredEvent], None],
+) -> None:
     heap = [(priority(r), r) for r in woken if d.idle(r)]
     heapq.heapify(heap)
     queued = {r for _, r in heap}
@@ -353,13 +361,21 @@ def _decide(d: Dispatcher, woken: set[int], tick: int, priority, spent, started,
                 queued.add(y)
 
 
-def _record(move: Move, sizes: tuple[int, ...], spent, dt: float, record) -> None:
+def _record(
+    move: Move, sizes: tuple[int, ...], spent: dict[int, float], dt: float, record: Callable[[FiredEvent], None]
+) -> None:
     seconds = spent[move.robot] + dt
     spent[move.robot] = 0.0
     record(FiredEvent(move, seconds, sizes))
 
 
-def _rescue(d: Dispatcher, tick: int, spent, started, record) -> bool:
+def _rescue(
+    d: Dispatcher,
+    tick: int,
+    spent: dict[int, float],
+    started: list[tuple[Move, tuple[int, ...], float]],
+    record: Callable[[FiredEvent], None],
+) -> bool:
     """Nothing may start: the first robot of the completion order takes a step."""
     if d.order is None or d.sup.settings.guard != "rescue":
         return False

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, replace
-from typing import Callable, Iterator, Mapping, Sequence
+from typing import Any, Callable, Iterator, Mapping, Sequence
 
 FORMAT = "lookahead-events"
 VERSION = 1
@@ -187,7 +187,9 @@ class TraceBuilder:
             self._snapshots.pop()
         self._snapshot()
 
-    def event(self, label: int | None = None, robot: int | None = None, target: int | None = None, **detail) -> Event:
+    def event(
+        self, label: int | None = None, robot: int | None = None, target: int | None = None, **detail: Any
+    ) -> Event:
         """Record decision number ``len(events)``: robot ``robot`` fired
         ``label`` and moved to ``target`` (``source`` is its current cell);
         ``detail``: the other :class:`Event` fields (seconds, sizes, tick, ...)."""

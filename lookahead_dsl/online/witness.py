@@ -11,7 +11,9 @@ states every way to delivery passes (cuts).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Sequence
+from typing import Callable, Mapping, Sequence
+
+from ..automata import Automaton
 
 Blocked = Callable[[int], bool]  # is this cell in the way?
 
@@ -86,7 +88,7 @@ def _ranks(delta: Sequence[Mapping[int, int]]) -> Sequence[int] | range:
     return rank
 
 
-def _cuts(g: Any) -> frozenset[int]:
+def _cuts(g: Automaton) -> frozenset[int]:
     """States every way from the initial state to delivery passes: in a
     model whose moves all go one level deeper, the states alone at their level."""
     if g.initial is None:
