@@ -14,7 +14,7 @@ it), so ``import lookahead_dsl`` stays cheap::
 _DISTRIBUTION = "lookahead-dsl"
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> object:  # any name of the API, typed where .api defines it
     # ``import_module``, not ``from . import api``: that would ask this very hook for ``api``
     from importlib import import_module
 
@@ -32,7 +32,9 @@ def __getattr__(name: str):
 
 
 def __dir__() -> list[str]:
-    return sorted([*__getattr__("__all__"), "__version__"])
+    from importlib import import_module
+
+    return sorted([*import_module(f"{__name__}.api").__all__, "__version__"])
 
 
 def _version() -> str:

@@ -6,6 +6,8 @@ not listed in ``__all__`` is internal.
 
 from __future__ import annotations
 
+from typing import Any, Sequence
+
 from .automata.automaton import Automaton, Event
 from .diagnostics import Diagnostic, DiagnosticError
 
@@ -212,9 +214,16 @@ from .online import (  # noqa: E402
     run_supervisor,
     trace_text,
 )
+from .online.robot import Placement  # noqa: E402
 
 
-def run(model, at=None, steps=None, seed=None, **overrides) -> Run:
+def run(
+    model: Model,
+    at: Sequence[Placement] | None = None,
+    steps: int | None = None,
+    seed: int | None = None,
+    **overrides: Any,
+) -> Run:
     """Run the online supervisor on ``model``; see :func:`lookahead_dsl.online.run_model`."""
     return run_model(model, at=at, steps=steps, seed=seed, **overrides)
 

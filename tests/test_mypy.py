@@ -42,30 +42,25 @@ def test_the_settings_check_the_bodies_of_unannotated_functions(tmp_path):
     assert done.returncode == 1 and 'Argument 1 to "len"' in done.stdout, done.stdout + done.stderr
 
 
-def test_the_annotated_stages_refuse_an_unannotated_function(tmp_path):
-    """``disallow_untyped_defs`` holds for automata/, syntax/, semantics/,
-    online/, host/ and cli/ (not yet for the other stages)."""
+def test_every_stage_refuses_an_unannotated_function(tmp_path):
+    """``disallow_untyped_defs`` holds for the whole package: a stage whose
+    functions were annotated late (online/, host/, export/, ...) as much as
+    the first ones and the package's own modules."""
     require_module("mypy")
-    for stage in ("", "cli", "host", "export"):
+    stages = ("cli", "host", "online", "export", "warehouse", "formats")
+    (tmp_path / "lookahead_dsl").mkdir()
+    (tmp_path / "lookahead_dsl" / "__init__.py").write_text("", encoding="utf-8")
+    loose = ["lookahead_dsl/loose.py"]
+    for stage in stages:
         folder = tmp_path / "lookahead_dsl" / stage
-        folder.mkdir(parents=True, exist_ok=True)
+        folder.mkdir()
         (folder / "__init__.py").write_text("", encoding="utf-8")
-    for stage in ("cli", "host", "export"):
-        (tmp_path / "lookahead_dsl" / stage / "loose.py").write_text("def f(x):\n    return x\n", encoding="utf-8")
+        loose.append(f"lookahead_dsl/{stage}/loose.py")
+    for path in loose:
+        (tmp_path / path).write_text("def f(x):\n    return x\n", encoding="utf-8")
     env = {k: v for k, v in os.environ.items() if k not in ("MYPYPATH", "MYPY_CONFIG_FILE_DIR")}
     done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mypy",
-            "--config-file",
-            str(CONFIG),
-            "--cache-dir",
-            str(tmp_path / "cache"),
-            "lookahead_dsl/cli/loose.py",
-            "lookahead_dsl/host/loose.py",
-            "lookahead_dsl/export/loose.py",
-        ],
+        [sys.executable, "-m", "mypy", "--config-file", str(CONFIG), "--cache-dir", str(tmp_path / "cache"), *loose],
         capture_output=True,
         text=True,
         env=env,
@@ -73,7 +68,4 @@ def test_the_annotated_stages_refuse_an_unannotated_function(tmp_path):
         timeout=300,
     )
     flagged = [line for line in done.stdout.splitlines() if "no-untyped-def" in line]
-    assert sorted(line.split(":")[0] for line in flagged) == [
-        "lookahead_dsl/cli/loose.py",
-        "lookahead_dsl/host/loose.py",
-    ], done.stdout + done.stderr
+    assert sorted(line.split(":")[0] for line in flagged) == sorted(loose), done.stdout + done.stderr

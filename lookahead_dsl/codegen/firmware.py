@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ipaddress
 import json
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path, PurePath
@@ -67,7 +68,7 @@ def _environment() -> jinja2.Environment:
     return env
 
 
-def python_literal(value) -> str:
+def python_literal(value: object) -> str:
     """A value as Python source; strings in double quotes, like the rest."""
     if isinstance(value, str):
         return json.dumps(value)
@@ -91,7 +92,13 @@ def header_lines(file: str) -> list[str]:
     ]
 
 
-def connection(model: Model, transport=None, host=None, port=None, token=None) -> Connection:
+def connection(
+    model: Model,
+    transport: str | None = None,
+    host: str | None = None,
+    port: int | None = None,
+    token: str | None = None,
+) -> Connection:
     """The spec's host settings with the command line's overrides applied."""
     chosen = transport if transport is not None else model.host.transport
     if chosen not in TRANSPORTS:
@@ -269,7 +276,13 @@ def render_robot(model: Model, robot: Robot, conn: Connection) -> dict[str, str]
 
 
 def generate_firmware(
-    model: Model, out_dir, transport=None, host=None, port=None, token=None, warnings: list[Diagnostic] | None = None
+    model: Model,
+    out_dir: str | os.PathLike[str],
+    transport: str | None = None,
+    host: str | None = None,
+    port: int | None = None,
+    token: str | None = None,
+    warnings: list[Diagnostic] | None = None,
 ) -> list[Path]:
     """Write ``out_dir/robotK/main.py`` and ``README.md`` for every robot.
 

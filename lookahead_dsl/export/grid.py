@@ -15,7 +15,7 @@ path load, start and goal marks.
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Mapping, Sequence
 
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
@@ -102,8 +102,10 @@ def _badges(robots: Sequence[RobotModel]) -> dict[int, list[tuple[str, str]]]:
     return out
 
 
-def _cell_node(model, cell, users, badges, items) -> str:
-    w = model.warehouse
+def _cell_node(
+    model: Model, cell: int, users: Sequence[str], badges: Sequence[tuple[str, str]], items: Mapping[int, str]
+) -> str:
+    w = _warehouse(model)
     row, col = w.coords(cell)
     attrs = {"pos": _pos(model, row, col), "tooltip": f'"cell {cell}"'}
     if cell in w.rack_cells:
@@ -133,7 +135,7 @@ def _cell_node(model, cell, users, badges, items) -> str:
     return f"  c{cell} [{body}];"
 
 
-def _cell_label(cell: int, badges, fg: str) -> str:
+def _cell_label(cell: int, badges: Sequence[tuple[str, str]], fg: str) -> str:
     size = 10 if len(badges) == 1 else 8
     cells = [
         f'<TD BGCOLOR="{k}"><FONT COLOR="white" POINT-SIZE="{size}"><B>{text}</B></FONT></TD>' for text, k in badges

@@ -23,7 +23,7 @@ from __future__ import annotations
 import bisect
 import math
 import re
-from typing import Sequence
+from typing import Iterable, Sequence
 
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
@@ -88,7 +88,7 @@ class ShadeScale:
     ([1, 2, 3, 5, 8, 13, 40], 'white', True)
     """
 
-    def __init__(self, loads) -> None:
+    def __init__(self, loads: Iterable[int]) -> None:
         values = sorted(v for v in loads if v > 0)
         n = len(SHADES)
         self.highs = sorted({values[math.ceil(len(values) * i / n) - 1] for i in range(1, n + 1)}) if values else []

@@ -195,7 +195,9 @@ def _only_at(i: int, frames: int, total: float) -> str:
     )
 
 
-def _edge_points(lay: Layout, a: int, b: int):
+def _edge_points(
+    lay: Layout, a: int, b: int
+) -> tuple[tuple[float, float], tuple[float, float], tuple[int, int]] | None:
     """The facing edges of a move from cell ``a`` to ``b``: (start, bar centre, direction)."""
     w = lay.w
     if lay.in_grid(a) and lay.in_grid(b):

@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
-from typing import Hashable, NamedTuple
+from typing import Hashable, NamedTuple, Sequence
 
 from ..automata import Automaton, Event, parity_renumbering, relabel
 from ..automata.structure import MAX_TCT_LABEL
@@ -193,6 +193,10 @@ def _int(token: str) -> int:
     return int(token)
 
 
+# A line's words with their 1-based columns.
+Words = Sequence[tuple[str, int]]
+
+
 def _tokens(text: str) -> list[tuple[str, int]]:
     """Tokens with their 1-based columns; commas and brackets separate."""
     return [(m.group(), m.start() + 1) for m in _NUMBER.finditer(text)]
@@ -269,7 +273,7 @@ class _Reader:
         if tokens:  # a line of separators only (`,`, brackets) is as good as blank
             getattr(self, "read_" + self.section)(number, tokens)
 
-    def ints(self, number: int, tokens, count: int, what: str, example: str) -> list[int] | None:
+    def ints(self, number: int, tokens: Words, count: int, what: str, example: str) -> list[int] | None:
         values = []
         for tok, col in tokens:
             try:
@@ -292,7 +296,7 @@ class _Reader:
             return None
         return values
 
-    def read_size(self, number: int, tokens) -> None:
+    def read_size(self, number: int, tokens: Words) -> None:
         if self.size is not None:
             tok, col = tokens[0]
             self.error("E902", f"a second state size `{tok}`", number, col, len(tok), "give the state size once")
@@ -321,7 +325,7 @@ class _Reader:
                 return
             self.size, self.size_line = values[0], number
 
-    def read_marker(self, number: int, tokens) -> None:
+    def read_marker(self, number: int, tokens: Words) -> None:
         for tok, col in tokens:
             if tok == "*":
                 self.all_marked = True
@@ -338,10 +342,10 @@ class _Reader:
                     "list marker states one per line, or `*` to mark all states",
                 )
 
-    def read_vocal(self, number: int, tokens) -> None:
+    def read_vocal(self, number: int, tokens: Words) -> None:
         self.ints(number, tokens, 2, "a vocal state and its output", "0 10")
 
-    def read_trans(self, number: int, tokens) -> None:
+    def read_trans(self, number: int, tokens: Words) -> None:
         values = self.ints(number, tokens, 3, "a transition `source label target`", "0 11 1")
         if values is not None:
             self.triples += (*values, number)
@@ -476,7 +480,7 @@ def _apply_state_map(g: Automaton, json_path: Path) -> Automaton:
     return Automaton(g.name, restored.events, restored.delta, restored.initial, restored.marked, labels)
 
 
-def _depth(data) -> int:
+def _depth(data: object) -> int:
     """How deep lists nest in JSON data (a label), counted without recursion."""
     deepest, todo = 0, [(data, 0)]
     while todo:

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import NamedTuple
+from typing import Callable, NamedTuple, Sequence
 
 from ..automata import Automaton, Event
 from ..diagnostics import Diagnostic, DiagnosticError, Span
@@ -36,6 +36,9 @@ _ROOTS = ("Generator", "System")
 _FLAGS = re.compile(r"^\+[A-Za-z]*\+$")
 _DECIMAL = re.compile(r"^(0|[1-9][0-9]*)$")
 _INDEXED = re.compile(r"^(?P<name>.+)#(?P<index>0|[1-9][0-9]*)$")
+
+# The tokens of one element's body, each with its nesting depth below the element.
+Body = Sequence[tuple[Token, int]]
 
 
 class _Event(NamedTuple):
@@ -83,7 +86,9 @@ class _GenReader:
         self.initial: list[Token] = []
         self.marked: list[Token] = []
 
-    def error(self, code: str, message: str, token: Token, hint: str | None = None, notes=()) -> None:
+    def error(
+        self, code: str, message: str, token: Token, hint: str | None = None, notes: Sequence[tuple[Span, str]] = ()
+    ) -> None:
         self.errors.append(Diagnostic(code, message, self.span(token), hint, notes=tuple(notes)))
 
     def span(self, token: Token) -> Span:
@@ -159,7 +164,7 @@ class _GenReader:
 
     # -- sections -------------------------------------------------------------
 
-    def alphabet(self, body) -> None:
+    def alphabet(self, body: Body) -> None:
         last: str | None = None
         for tok, depth in body:
             if tok.kind == "begin" and tok.text == "Event" and depth == 0:
@@ -183,7 +188,7 @@ class _GenReader:
         self.events[name] = _Event(name, controllable, tok)
         return name
 
-    def state_set(self, body) -> None:
+    def state_set(self, body: Body) -> None:
         i = 0
         while i < len(body):
             tok, depth = body[i]
@@ -196,7 +201,7 @@ class _GenReader:
                 self.declare(tok)
             i += 1
 
-    def xml_state(self, tok: Token, body, i: int) -> None:
+    def xml_state(self, tok: Token, body: Body, i: int) -> None:
         attrs = tok.attrs or {}
         ident = attrs.get("id", "")
         if not _DECIMAL.match(ident):
@@ -242,7 +247,7 @@ class _GenReader:
             self.by_name[name] = len(self.states)
         self.states.append((index, name, tok))
 
-    def consecutive(self, body, i: int, each) -> int:
+    def consecutive(self, body: Body, i: int, each: Callable[[int, Token], None]) -> int:
         """``<Consecutive> first last </Consecutive>``: ``each(index, token)``
         for every index; returns the position after the end tag."""
         tok = body[i][0]
@@ -258,7 +263,7 @@ class _GenReader:
             each(index, bounds[0])
         return i + 4
 
-    def references(self, body) -> list[Token]:
+    def references(self, body: Body) -> list[Token]:
         found: list[Token] = []
         i = 0
         while i < len(body):
@@ -271,7 +276,7 @@ class _GenReader:
             i += 1
         return found
 
-    def transition_relation(self, body) -> None:
+    def transition_relation(self, body: Body) -> None:
         words = [t for t, depth in body if depth == 0 and t.kind in ("word", "string") and not _FLAGS.match(t.text)]
         for tok, depth in body:
             if tok.kind == "begin" and tok.text == "Transition" and depth == 0:

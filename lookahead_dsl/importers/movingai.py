@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from typing import Sequence
 
 from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
 
@@ -306,7 +307,14 @@ def _agent(line: str, number: int, grid: GridMap | None, report: _Report) -> Age
     return Agent(number, bucket, (sx, sy), (gx, gy), optimal)
 
 
-def _fits(fields, number, size, ends, grid: GridMap, report: _Report) -> bool:
+def _fits(
+    fields: Sequence[tuple[int, str]],
+    number: int,
+    size: tuple[int, int],
+    ends: tuple[tuple[int, int], tuple[int, int]],
+    grid: GridMap,
+    report: _Report,
+) -> bool:
     """The line's map size is the grid's and its start and goal are free cells."""
     for index, value, want in ((2, size[0], grid.width), (3, size[1], grid.height)):
         if value != want:

@@ -51,3 +51,7 @@ def initial_state(rm: RobotAutomaton) -> int:
 
 # The robot models a supervisor is given: by robot id, or listed.
 RobotModels = Mapping[int, RobotAutomaton] | Iterable[RobotAutomaton]
+
+# Where a robot starts: a cell, "cell:n" or (cell, n) for its n-th occurrence
+# along its tasks (OnlineSupervisor.state_at).
+Placement = int | str | tuple[int, int]

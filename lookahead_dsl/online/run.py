@@ -20,8 +20,8 @@ from typing import Any, Callable, Sequence
 from ..semantics.model import Model
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
-from .robot import RobotModels
-from .supervisor import Decision, OnlineSupervisor, Placement
+from .robot import Placement, RobotModels
+from .supervisor import Decision, OnlineSupervisor
 from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
 
 

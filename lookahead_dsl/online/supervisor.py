@@ -25,7 +25,7 @@ from .guard import CompletionGuard
 from .local import LocalTable, Shapes
 from .modular import local_decision, local_pair_safe
 from .product import horizon_product, window_product
-from .robot import RobotAutomaton, RobotModels, initial_state
+from .robot import Placement, RobotAutomaton, RobotModels, initial_state
 from .settings import Settings
 from .synthesis import GroupSupervisor, supervise
 from .window import Window, WindowCache
@@ -34,9 +34,6 @@ from .window import Window, WindowCache
 # the moving robot's, so a few hundred suffice; a large cache of products
 # only feeds the garbage collector.
 _GROUP_CACHE = 256
-
-# Where a robot starts: a cell, "cell:n" or (cell, n) for its n-th occurrence.
-Placement = int | str | tuple[int, int]
 
 
 @dataclass(frozen=True)

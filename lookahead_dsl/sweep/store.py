@@ -50,7 +50,7 @@ class ResultStore:
             self._write_line(COLUMNS)
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         if self._file is not None:
             self._file.close()
             self._file = None

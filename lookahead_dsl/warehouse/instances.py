@@ -11,10 +11,11 @@ the top row and end on the bottom row.
 from __future__ import annotations
 
 import random
+from typing import Any
 
 from ..diagnostics import DiagnosticError
 from ..semantics.model import EventScheme, Lookahead, Model, Mutex, Rack, Robot, Task, Warehouse
-from .robots import robot_models
+from .robots import RobotModel, robot_models
 
 __all__ = ["first_model", "instance", "instance_name", "random_model", "some_model"]
 
@@ -29,7 +30,7 @@ def random_model(
     uncontrollable: frozenset[str] = frozenset(),
     lookahead: Lookahead | None = None,
     name: str = "random.des",
-):
+) -> tuple[Model, list[RobotModel]] | None:
     """A warehouse with ``robots`` random tasks, or None when a task is impossible.
 
     Racks sit in rows 2 .. rows-1 so that every rack has cells above and below.
@@ -63,12 +64,12 @@ def random_model(
     return model, models
 
 
-def some_model(seed: int, robots: int, rows: int, cols: int, **kw):
+def some_model(seed: int, robots: int, rows: int, cols: int, **kw: Any) -> tuple[Model, list[RobotModel]]:
     """The first possible random model from ``seed`` on."""
     return first_model(random.Random(seed), robots, rows, cols, **kw)
 
 
-def first_model(rng: random.Random, robots: int, rows: int, cols: int, **kw):
+def first_model(rng: random.Random, robots: int, rows: int, cols: int, **kw: Any) -> tuple[Model, list[RobotModel]]:
     """The first possible random model that ``rng`` draws."""
     for _ in range(1000):
         got = random_model(rng, robots, rows, cols, **kw)

@@ -14,7 +14,7 @@ on a cell (:class:`Leg`):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Hashable
+from typing import TYPE_CHECKING, Hashable, Mapping
 
 from ..semantics.model import OPPOSITE
 from ..semantics.work import SLACK_NODE_LIMIT, SLACK_VISITED_LIMIT
@@ -99,7 +99,21 @@ def slack_leg(graph: nx.DiGraph, source: int, target: int, slack: int, heading: 
     return _minimise(tree, target)
 
 
-def _explore(graph, dist, source, target, budget, heading, track_visited):
+# The slack search's tree: its start node, each node's (direction, child) list,
+# and each node's cell; a node is (cell, moves left, heading, visited cells or
+# None), the target the single node "T".
+_Tree = tuple[Hashable, dict, dict[Hashable, int]]
+
+
+def _explore(
+    graph: nx.DiGraph,
+    dist: Mapping[int, int],
+    source: int,
+    target: int,
+    budget: int,
+    heading: str | None,
+    track_visited: bool,
+) -> _Tree:
     """Forward search over (cell, moves left, heading[, visited]) nodes.
 
     Returns ``(edges, cells)``: ``edges[node] = [(direction, node'), ...]`` and
@@ -109,7 +123,7 @@ def _explore(graph, dist, source, target, budget, heading, track_visited):
     """
     start = (source, budget, heading, frozenset([source]) if track_visited else None)
     edges: dict = {}
-    cells = {start: source, "T": target}
+    cells: dict[Hashable, int] = {start: source, "T": target}
     stack = [start]
     held = 0  # cells in the visited sets of the nodes made
     while stack:
@@ -140,11 +154,11 @@ def _explore(graph, dist, source, target, budget, heading, track_visited):
     return start, edges, cells
 
 
-def _by_dir(edge) -> int:
+def _by_dir(edge: tuple[int, int, str]) -> int:
     return ("north", "east", "south", "west").index(edge[2])
 
 
-def _minimise(tree, target) -> Leg:
+def _minimise(tree: _Tree, target: int) -> Leg:
     """Merge nodes with the same cell and the same continuations (bottom up).
 
     Nodes that cannot reach the target are dropped.
@@ -177,7 +191,7 @@ def _minimise(tree, target) -> Leg:
     return Leg.of_graph(dag, signature[start], signature["T"])
 
 
-def _postorder(start, edges) -> list:
+def _postorder(start: Hashable, edges: dict) -> list:
     """Nodes of the acyclic ``edges`` graph, every node after its children."""
     order, done, stack = [], set(), [(start, False)]
     while stack:

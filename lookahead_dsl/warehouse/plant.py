@@ -246,6 +246,7 @@ def state_cells(compiled: Compiled) -> dict[str, list]:
     return out
 
 
-def _plant_label(label):
+def _plant_label(label: Hashable) -> Hashable:
     """A supervisor state's plant label: supcon labels are (plant, spec) pairs."""
+    assert isinstance(label, tuple), "supcon labels its states with (plant, spec) pairs"
     return label[0]

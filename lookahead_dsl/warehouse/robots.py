@@ -188,12 +188,14 @@ class _Plan:
     blocked: frozenset[int]
     leave: int | None
     policy: Lookahead
-    events: list
+    events: list[Event]
     direction: dict[int, str]
     labels: dict[str, int]
 
     @staticmethod
-    def of(model, robot, blocked, lookahead, leave: int | None = None) -> _Plan:
+    def of(
+        model: Model, robot: Robot, blocked: Iterable[int], lookahead: Lookahead | None, leave: int | None = None
+    ) -> _Plan:
         """``leave``: the cell the robot stands on; when it is blocked (a cell
         blocked under a robot) the robot may still leave it, never re-enter."""
         if model.warehouse is None:
@@ -250,7 +252,7 @@ _DELIVERY_MOVE = "south"
 _STAGE = {"start": 0, "approach": 0, "fetch": 1, "item": 2, "exit": 3, "deliver": 3}
 
 
-def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = None) -> int:
+def _add_task(builder: _Builder, plan: _Plan, index: int, prev: int, resume: str | None = None) -> int:
     """Add task ``index``'s legs after state ``prev`` (from part ``resume`` of
     it when resuming); returns the goal's state.  A task without an item
     drives from its start straight to its goal."""
@@ -272,12 +274,15 @@ def _add_task(builder, plan: _Plan, index: int, prev: int, resume: str | None = 
     return builder.add_leg(leg, at, (index, "deliver"))
 
 
-def _pass_item(builder, plan: _Plan, index: int, passage, at: int, first: int):
+def _pass_item(
+    builder: _Builder, plan: _Plan, index: int, passage: tuple[int, str, int], at: int, first: int
+) -> tuple[int, str | None]:
     """Task ``index``'s legs to the cell in front of its item, through the
     rack and out behind it (from stage ``first`` on); returns the state
     behind the item and the heading there (None when not yet moved)."""
     entry, through, exit_ = passage
     task = plan.robot.tasks[index]
+    assert task.item is not None, "only a task with an item has a passage"
     heading = None
     if first <= 1:
         leg = plan.leg(task, builder.cells[at], entry, heading)
@@ -291,7 +296,7 @@ def _pass_item(builder, plan: _Plan, index: int, passage, at: int, first: int):
     return at, heading
 
 
-def _deliver(builder, plan: _Plan, prev: int) -> RobotModel:
+def _deliver(builder: _Builder, plan: _Plan, prev: int) -> RobotModel:
     """The last goal's move into the delivery, and the finished model."""
     last = max(len(plan.robot.tasks) - 1, 0)
     goal = builder.add_point(plan.warehouse.delivery_cell, (last, "delivery"))
