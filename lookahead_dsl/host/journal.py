@@ -29,7 +29,10 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Iterator, Mapping
+
+if TYPE_CHECKING:
+    from ..semantics.model import Model
 
 FORMAT = 1
 HASH_HEX = 32
@@ -140,14 +143,14 @@ def check_fields(kind: str, fields: Mapping[str, Any]) -> None:
 # -- the spec's hash ----------------------------------------------------------------
 
 
-def spec_hash(model: Any) -> str:
+def spec_hash(model: Model) -> str:
     """A hash of what the spec means: every compared field of the model but its
     ``host`` block (where and how to serve) and its file name; positions and
     comments do not count."""
     return hashlib.sha256(json.dumps(_canonical(model, top=True), sort_keys=True).encode()).hexdigest()
 
 
-def _canonical(value: Any, top: bool = False) -> Any:
+def _canonical(value: object, top: bool = False) -> object:
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         skip = {"file", "host"} if top else set()
         return {
@@ -180,7 +183,11 @@ class Journal:
     (``after``: the last of them), cutting a torn last line first."""
 
     def __init__(
-        self, path: str | os.PathLike | None, fresh: bool = True, after: Record | None = None, writer: Any = os.write
+        self,
+        path: str | os.PathLike | None,
+        fresh: bool = True,
+        after: Record | None = None,
+        writer: Callable[[int, memoryview], int] = os.write,
     ) -> None:
         self.path = Path(path) if path is not None else None
         self.records = after.index if after is not None else 0

@@ -36,7 +36,7 @@ class ProtocolError(Exception):
         self.reason = reason
 
 
-def _is_kind(value: Any, kind: str) -> bool:
+def _is_kind(value: object, kind: str) -> bool:
     if kind == "int":
         return type(value) is int
     if kind == "bool":
@@ -46,7 +46,7 @@ def _is_kind(value: Any, kind: str) -> bool:
     return value in DIRECTIONS
 
 
-def check_message(msg: Any) -> dict[str, Any] | None:
+def check_message(msg: object) -> dict[str, Any] | None:
     """``msg`` if it is a valid robot message, None if its type is not one."""
     if not isinstance(msg, dict):
         raise ProtocolError("not a JSON object")
@@ -71,7 +71,7 @@ def decode_line(line: bytes) -> dict[str, Any] | None:
     return check_message(parse_json(line.rstrip(b"\n").rstrip(b"\r")))
 
 
-def parse_json(data: bytes) -> Any:
+def parse_json(data: bytes) -> object:
     """The JSON value of ``data``; :class:`ProtocolError` when it is not UTF-8 JSON
     or nests deeper than the parser's stack (``[`` x 2,000 fits in a line)."""
     try:

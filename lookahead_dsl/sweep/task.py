@@ -11,19 +11,18 @@ from __future__ import annotations
 import math
 import time
 from collections import OrderedDict
-from typing import Any
 
 from ..automata import BudgetExceeded
 from ..diagnostics import DiagnosticError
 from ..online import OnlineSupervisor, Run, run_supervisor
 from ..online.metrics import makespan_lower_bound, schedule
 from ..semantics.model import Model
-from ..warehouse.robots import robot_models
+from ..warehouse.robots import RobotModel, robot_models
 from .plan import COLUMNS, KEY, Job
 
 __all__ = ["execute"]
 
-_MODELS: OrderedDict[str, list[Any]] = OrderedDict()
+_MODELS: OrderedDict[str, list[RobotModel]] = OrderedDict()
 _CACHED = 4  # sources whose robot models a worker keeps
 
 
@@ -47,7 +46,7 @@ def execute(model: Model, digest: str, job: Job) -> dict[str, str]:
     return row
 
 
-def _robot_models(model: Model, digest: str) -> list[Any]:
+def _robot_models(model: Model, digest: str) -> list[RobotModel]:
     if digest in _MODELS:
         _MODELS.move_to_end(digest)
         return _MODELS[digest]
