@@ -42,6 +42,15 @@ def test_the_settings_check_the_bodies_of_unannotated_functions(tmp_path):
     assert done.returncode == 1 and 'Argument 1 to "len"' in done.stdout, done.stdout + done.stderr
 
 
+def test_a_type_ignore_that_silences_nothing_is_an_error(tmp_path):
+    """``warn_unused_ignores``: an ignore outlives the error it was for only unseen."""
+    require_module("mypy")
+    stale = tmp_path / "stale.py"
+    stale.write_text("def f(x: int) -> int:\n    return x  # type: ignore[return-value]\n", encoding="utf-8")
+    done = _mypy(tmp_path / "cache", str(stale))
+    assert done.returncode == 1 and "unused-ignore" in done.stdout, done.stdout + done.stderr
+
+
 def test_every_stage_refuses_an_unannotated_function(tmp_path):
     """``disallow_untyped_defs`` holds for the whole package: a stage whose
     functions were annotated late (online/, host/, export/, ...) as much as

@@ -110,10 +110,10 @@ def rfcomm_listener(address: str, channel: int = RFCOMM_CHANNEL) -> socket.socke
     if not bluetooth_available():
         raise OSError("this Python has no AF_BLUETOOTH (RFCOMM) sockets")
     sock = socket.socket(
-        socket.AF_BLUETOOTH,
-        socket.SOCK_STREAM,  # type: ignore[attr-defined]
-        socket.BTPROTO_RFCOMM,
-    )  # type: ignore[attr-defined]
+        socket.AF_BLUETOOTH,  # type: ignore[attr-defined,unused-ignore]  # not in macOS's stubs
+        socket.SOCK_STREAM,
+        socket.BTPROTO_RFCOMM,  # type: ignore[attr-defined,unused-ignore]  # not in macOS's stubs
+    )
     sock.bind((address, channel))
     sock.listen(8)
     sock.setblocking(False)

@@ -51,10 +51,11 @@ def free_path(g: Automaton, cells: Sequence[int], start: int, forbidden: Callabl
             parent[t] = (s, lab)
             if t in g.marked:
                 path = []
-                while parent[t] is not None:
-                    s2, l2 = parent[t]  # type: ignore[misc]
-                    path.append(l2)
-                    t = s2
+                step = parent[t]
+                while step is not None:
+                    t, label = step
+                    path.append(label)
+                    step = parent[t]
                 return path[::-1]
             todo.append(t)
     return None
