@@ -168,10 +168,7 @@ def _check_calibration(robot: Robot) -> list[Diagnostic]:
 
 def _calibration_context(cal: Calibration) -> dict:
     return {
-        "left_motor": cal.left_motor,
-        "right_motor": cal.right_motor,
-        "left_sensor": cal.left_sensor,
-        "right_sensor": cal.right_sensor,
+        **cal.ports(),
         "wheel_diameter": round(cal.wheel_diameter),
         "axle_track": round(cal.axle_track),
         "drive_speed": round(cal.drive_speed),

@@ -228,6 +228,15 @@ class Calibration:
     right_sensor: SensorPort = "S4"
     sensor_offset: float = 60.0  # from the wheel axle forward to the sensors
 
+    def ports(self) -> dict[str, str]:
+        """The four device ports by setting name."""
+        return {
+            "left_motor": self.left_motor,
+            "right_motor": self.right_motor,
+            "left_sensor": self.left_sensor,
+            "right_sensor": self.right_sensor,
+        }
+
 
 @dataclass(frozen=True)
 class Robot:

@@ -57,20 +57,11 @@ def robot_body(rid: int, items: tuple[RobotItem, ...], body: Span, span: Span, c
             scheme = settings.scheme(item, context.values, context.report, context.scheme)
         elif isinstance(item, CalibrationBlock):
             values = settings.read_settings(item, context.report)
-            settings.calibration_pairs({**_calibration_dict(context.calibration), **values}, item.span, context.report)
+            settings.calibration_pairs({**context.calibration.ports(), **values}, item.span, context.report)
             calibration = settings.calibration(values, context.calibration)
         elif isinstance(item, RobotToken):
             token = item.value
     return Robot(rid, tasks, calibration, token, scheme, span)
-
-
-def _calibration_dict(c: Calibration) -> dict:
-    return {
-        "left_motor": c.left_motor,
-        "right_motor": c.right_motor,
-        "left_sensor": c.left_sensor,
-        "right_sensor": c.right_sensor,
-    }
 
 
 def _tasks(rid: int, items: tuple[RobotItem, ...], span: Span, context: RobotContext) -> tuple[Task, ...]:
