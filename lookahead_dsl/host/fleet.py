@@ -61,7 +61,7 @@ class Permit:
     src: int
     dst: int
 
-    def message(self) -> dict[str, Any]:
+    def message(self) -> protocol.PermitMessage:
         return protocol.permit(self.seq, self.event, self.direction, self.src, self.dst)
 
     def record(self) -> Record:

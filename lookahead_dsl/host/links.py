@@ -16,7 +16,7 @@ from typing import Any, Protocol
 
 from . import protocol
 from .mailbox import FrameReader, decode_frame, decode_text, encode_frame, encode_text
-from .protocol import MAX_LINE, ProtocolError
+from .protocol import MAX_LINE, HostMessage, ProtocolError
 
 MAX_UNSENT = 64 * 1024
 MAILBOX_GAP_S = 0.25  # the host sends a robot at most one mailbox message per 250 ms
@@ -45,7 +45,7 @@ class Link(Protocol):
         :class:`ProtocolError` for a bad line, :class:`LinkClosed` at the end."""
         ...
 
-    def send(self, msg: dict[str, Any]) -> None:
+    def send(self, msg: HostMessage) -> None:
         """Queue ``msg`` without waiting."""
         ...
 
@@ -74,7 +74,7 @@ class LineLink:
             raise LinkClosed() from None
         return protocol.decode_line(line)
 
-    def send(self, msg: dict[str, Any]) -> None:
+    def send(self, msg: HostMessage) -> None:
         self._write(protocol.encode(msg))
 
     def _write(self, data: bytes) -> None:
@@ -110,7 +110,7 @@ class MailboxLink(LineLink):
         self.pending: list[bytes] = []
         self.name: str | None = None
         self.n_out = 0
-        self.queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=64)
+        self.queue: asyncio.Queue[HostMessage] = asyncio.Queue(maxsize=64)
         self.pump = asyncio.get_running_loop().create_task(self._pump())
 
     async def receive(self) -> dict[str, Any] | None:
@@ -129,7 +129,7 @@ class MailboxLink(LineLink):
             raise ProtocolError(f"mailbox {name}, expected {self.name}")
         return decode_text(payload)
 
-    def send(self, msg: dict[str, Any]) -> None:
+    def send(self, msg: HostMessage) -> None:
         if self.closed:
             return
         if msg.get("type") == "heartbeat" and not self.queue.empty():

@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import socket
 import struct
-from typing import Any
+from typing import Any, Mapping
 
 from .protocol import MAX_LINE, ProtocolError, check_message, parse_json
 
@@ -60,7 +60,7 @@ def decode_frame(frame: bytes) -> tuple[str, bytes]:
     return name, frame[end + 2 :]
 
 
-def encode_text(msg: dict[str, Any]) -> bytes:
+def encode_text(msg: Mapping[str, object]) -> bytes:
     """A protocol message as a text-mailbox payload (JSON, then NUL)."""
     data = json.dumps(msg, separators=(", ", ": ")).encode("utf-8")
     if len(data) > MAX_LINE:

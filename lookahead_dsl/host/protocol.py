@@ -11,7 +11,7 @@ the small constructors below and encoded by :func:`encode`.
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import Any, Literal, Mapping, TypedDict
 
 from ..semantics.options import DIRECTIONS
 
@@ -26,6 +26,46 @@ ROBOT_MESSAGES: dict[str, dict[str, str]] = {
     "fault": {"seq": "int", "reason": "str"},
     "heartbeat": {},
 }
+
+
+# The host's messages (docs/protocol.md), as its constructors below build them.
+
+
+class WelcomeMessage(TypedDict):
+    type: Literal["welcome"]
+    robot: int
+    seq: int
+    cell: int
+    heading: str
+    last_seq: int
+
+
+# "from" is a keyword, so this one is spelt functionally.
+PermitMessage = TypedDict(
+    "PermitMessage",
+    {"type": Literal["permit"], "seq": int, "event": int, "dir": str, "from": int, "to": int},
+)
+
+
+class StopMessage(TypedDict):
+    type: Literal["stop"]
+
+
+class ResumeMessage(TypedDict):
+    type: Literal["resume"]
+    seq: int
+
+
+class HeartbeatMessage(TypedDict):
+    type: Literal["heartbeat"]
+
+
+class ErrorMessage(TypedDict):
+    type: Literal["error"]
+    reason: str
+
+
+HostMessage = WelcomeMessage | PermitMessage | StopMessage | ResumeMessage | HeartbeatMessage | ErrorMessage
 
 
 class ProtocolError(Exception):
@@ -82,7 +122,7 @@ def parse_json(data: bytes) -> object:
         raise ProtocolError("not JSON") from None
 
 
-def encode(msg: dict[str, Any]) -> bytes:
+def encode(msg: Mapping[str, object]) -> bytes:
     """A host message as one JSON line."""
     data = (json.dumps(msg, separators=(", ", ": "), sort_keys=False) + "\n").encode("utf-8")
     if len(data) > MAX_LINE:
@@ -90,26 +130,26 @@ def encode(msg: dict[str, Any]) -> bytes:
     return data
 
 
-def welcome(robot: int, seq: int, cell: int, heading: str, last_seq: int) -> dict[str, Any]:
+def welcome(robot: int, seq: int, cell: int, heading: str, last_seq: int) -> WelcomeMessage:
     """``welcome``; ``cell``, ``heading``, ``last_seq`` are the host's record (§5)."""
     return {"type": "welcome", "robot": robot, "seq": seq, "cell": cell, "heading": heading, "last_seq": last_seq}
 
 
-def permit(seq: int, event: int, direction: str, src: int, dst: int) -> dict[str, Any]:
+def permit(seq: int, event: int, direction: str, src: int, dst: int) -> PermitMessage:
     return {"type": "permit", "seq": seq, "event": event, "dir": direction, "from": src, "to": dst}
 
 
-def stop() -> dict[str, Any]:
+def stop() -> StopMessage:
     return {"type": "stop"}
 
 
-def resume(seq: int) -> dict[str, Any]:
+def resume(seq: int) -> ResumeMessage:
     return {"type": "resume", "seq": seq}
 
 
-def heartbeat() -> dict[str, Any]:
+def heartbeat() -> HeartbeatMessage:
     return {"type": "heartbeat"}
 
 
-def error(reason: str) -> dict[str, Any]:
+def error(reason: str) -> ErrorMessage:
     return {"type": "error", "reason": reason[:MAX_REASON]}

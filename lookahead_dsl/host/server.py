@@ -33,7 +33,7 @@ from .fleet import Fleet, Permit
 from .journal import Journal, Record
 from .links import LineLink, Link, LinkClosed, MailboxLink
 from .outbox import Outbox
-from .protocol import MAX_LINE, ProtocolError
+from .protocol import MAX_LINE, HostMessage, ProtocolError
 from .rejections import RejectionCounter, peer_address
 
 Reporter = Callable[[Record], None]
@@ -212,7 +212,7 @@ class PermitServer:
         self.report(self.journal.append(rec))
         self.outbox.schedule()
 
-    def _send(self, link: Link, msg: dict[str, Any]) -> None:
+    def _send(self, link: Link, msg: HostMessage) -> None:
         self.outbox.later(lambda: link.send(msg))
 
     def _close(self, link: Link) -> None:
