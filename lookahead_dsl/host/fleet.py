@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import hmac
 from dataclasses import dataclass, field
-from typing import Any, Container, Iterable, Mapping
+from typing import Container, Iterable, Mapping, NotRequired, TypedDict
 
 from ..diagnostics import DiagnosticError
 from ..online.changes import ChangeApplier
@@ -93,6 +93,37 @@ class Slot:
     status: str = "active"  # "active", "waiting" (not arrived yet), "removed"
     cell: int = 0  # last known cell (kept for removed robots)
     history: list[int] = field(default_factory=list)  # events fired
+
+
+# The live view's state.json (docs/host.md): what Fleet.snapshot gives, and
+# what the server adds (who is connected, the outcome once there is one).
+
+
+class RobotSnapshot(TypedDict):
+    robot: int
+    cell: int
+    status: str
+    moving_to: int | None
+    heading: str
+    delivered: bool
+    events: int
+
+
+class GridSnapshot(TypedDict):
+    rows: int
+    cols: int
+    waiting: int
+    delivery: int
+
+
+class Snapshot(TypedDict):
+    grid: GridSnapshot | None
+    racks: list[int]
+    obstacles: list[int]
+    robots: list[RobotSnapshot]
+    events_fired: int
+    connected: NotRequired[list[int]]
+    outcome: NotRequired[str | None]
 
 
 class Fleet:
@@ -401,10 +432,10 @@ class Fleet:
 
     # -- views ------------------------------------------------------------------
 
-    def snapshot(self) -> dict[str, Any]:
+    def snapshot(self) -> Snapshot:
         """The run as plain data, for the live view."""
         wh = self.model.warehouse
-        robots = []
+        robots: list[RobotSnapshot] = []
         for rid in sorted(self.slots):
             slot = self.slots[rid]
             p = slot.outstanding

@@ -16,11 +16,11 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path, PurePath
 from statistics import median
-from typing import Any, Callable, Iterator
+from typing import Callable, Iterator
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
 from ..semantics.model import Model
-from .fleet import Fleet
+from .fleet import Fleet, Snapshot
 from .journal import FORMAT, Journal, LogDamage, Record, iter_journal, spec_hash
 from .server import PermitServer, Reporter, ServerOptions, Stats
 from .view import LiveView
@@ -248,7 +248,7 @@ def _open_log(model: Model, fleet: Fleet, log: str | None, resume: str | None, r
     return journal
 
 
-def _snapshot(server: PermitServer) -> dict[str, Any]:
+def _snapshot(server: PermitServer) -> Snapshot:
     snap = server.fleet.snapshot()
     snap["connected"] = sorted(server.sessions)
     snap["outcome"] = server.outcome

@@ -16,7 +16,7 @@ import asyncio
 import json
 import socket
 from importlib import resources
-from typing import Any, Callable
+from typing import Callable, Mapping
 
 MAX_REQUEST = 8192
 MAX_VIEWERS = 16
@@ -35,7 +35,7 @@ class LiveView:
     served; the others wait in the listening socket's backlog (as long again),
     so the view never holds more descriptors than that, whatever arrives."""
 
-    def __init__(self, snapshot: Callable[[], dict[str, Any]], host: str = "127.0.0.1", port: int = 0) -> None:
+    def __init__(self, snapshot: Callable[[], Mapping[str, object]], host: str = "127.0.0.1", port: int = 0) -> None:
         self.snapshot = snapshot
         self.host = host
         self.port = port
