@@ -32,7 +32,7 @@ from chromium_pipe import Chromium  # noqa: E402
 from fleet_trace import fleet_trace  # noqa: E402
 
 from lookahead_dsl import api  # noqa: E402
-from lookahead_dsl.export.replay import render_replay  # noqa: E402
+from lookahead_dsl.export.replay_render import render_replay  # noqa: E402
 from lookahead_dsl.online.trace import trace_text  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"

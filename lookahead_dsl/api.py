@@ -243,7 +243,7 @@ from .export.render import RenderError, render_automaton, render_grid  # noqa: E
 
 __all__ += ["RenderError", "grid_dot", "render_automaton", "render_grid"]
 
-from .export.replay import render_replay  # noqa: E402
+from .export.replay_render import render_replay  # noqa: E402
 from .export.trace_read import read_trace  # noqa: E402
 
 __all__ += ["render_replay", "read_trace"]

@@ -24,7 +24,7 @@ from lookahead_dsl.automata import is_controllable, is_nonblocking
 from lookahead_dsl.codegen import generate_firmware
 from lookahead_dsl.codegen.firmware import errands
 from lookahead_dsl.diagnostics import DiagnosticError
-from lookahead_dsl.export.replay import render_replay
+from lookahead_dsl.export.replay_render import render_replay
 from lookahead_dsl.host.fleet import Fleet
 from lookahead_dsl.warehouse import grid_graph, robot_model, robot_models
 from lookahead_dsl.warehouse.free_grid import FreeGrid

@@ -30,7 +30,7 @@ from ..online import Run
 from ..warehouse.plant import Compiled
 from ..warehouse.robots import RobotModel, robot_models
 from .render import RenderError, render_automaton, render_grid
-from .replay import render_replay
+from .replay_render import render_replay
 
 # dot needs seconds for a few hundred states, and a bigger picture shows nothing.
 MAX_STATES = 200

@@ -11,25 +11,23 @@ and the supervisor disabled are drawn as arrows in the robot's colour stopped
 by a red bar, on the side of the cell they would leave by; a caption gives
 the step, the cells, SUP(q), the enabled events and the fired one.
 :mod:`.replay_page` wraps the same SVG in an HTML page with play/pause and
-a step slider.  Nothing depends on time or paths: the output is
+a step slider; :mod:`.replay_render` reads a trace of any form and picks the
+picture.  Nothing depends on time or paths: the output is
 deterministic.
 """
 
 from __future__ import annotations
 
 import html
-from typing import Any, Sequence
+from typing import Sequence
 
-from ..online import Run
 from ..online.trace import Trace
 from ..semantics.model import Model, Warehouse
+from ..warehouse.robots import RobotModel
 from .grid import PITCH, item_colours, path_colours
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
-from .replay_fleet import fleet_replay_html, is_fleet_size
-from .replay_frames import Frame, replay_frames, with_arrivals
+from .replay_frames import Frame, replay_frames
 from .text_width import text_width
-from .trace_json import fit_problem, trace_problem
-from .trace_read import parse_trace, trace_of_run_json
 
 SIDE = 52
 MARGIN = 24
@@ -46,14 +44,15 @@ STEP_SECONDS = 0.8
 SPLINE = "0.8 0 0.95 1"
 
 
-class Layout:
-    """Where things go on the picture of warehouse ``w``."""
+class ReplayGeometry:
+    """Where things go on the replay picture of warehouse ``w``: the grid, the
+    bands, the legend, each robot's disc, and the picture's size."""
 
     def __init__(
         self,
         w: Warehouse,
         ids: Sequence[int],
-        legend: Sequence[tuple[Any, list[str]]] = (),
+        legend: Sequence[tuple[RobotModel, list[str]]] = (),
         captions: Sequence[str] = (),
     ):
         self.w = w
@@ -104,7 +103,7 @@ class Layout:
         return x, band_y + BAND_H / 2
 
 
-def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) -> list[str]:
+def _cell_rect(lay: ReplayGeometry, cell: int, users: list[str], items: dict[int, str]) -> list[str]:
     w = lay.w
     x, y = lay.cell_box(cell)
     box = f'x="{x}" y="{y}" width="{SIDE}" height="{SIDE}" rx="2"'
@@ -128,7 +127,7 @@ def _cell_rect(lay: Layout, cell: int, users: list[str], items: dict[int, str]) 
     return out
 
 
-def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
+def _grid(lay: ReplayGeometry, robots: Sequence[RobotModel]) -> list[str]:
     w = lay.w
     users = path_colours(robots)
     items = item_colours(robots)
@@ -148,12 +147,12 @@ def _grid(lay: Layout, robots: Sequence[Any]) -> list[str]:
     return out
 
 
-def legend_lines(robots: Sequence[Any]) -> list[tuple[Any, list[str]]]:
+def legend_lines(robots: Sequence[RobotModel]) -> list[tuple[RobotModel, list[str]]]:
     """Each robot with its tasks, a line each: ``1 → 18 → 41``."""
     return [(rm, [" → ".join(str(cell) for _, cell in t.stops) for t in rm.tasks] or [""]) for rm in robots]
 
 
-def _legend(lay: Layout) -> list[str]:
+def _legend(lay: ReplayGeometry) -> list[str]:
     x = lay.legend_x
     out = []
     extra = 0
@@ -195,7 +194,7 @@ def _only_at(i: int, frames: int, total: float) -> str:
     )
 
 
-def _edge_points(lay: Layout, a: int, b: int):
+def _edge_points(lay: ReplayGeometry, a: int, b: int):
     """The facing edges of a move from cell ``a`` to ``b``: (start, bar centre, direction)."""
     w = lay.w
     if lay.in_grid(a) and lay.in_grid(b):
@@ -213,7 +212,7 @@ def _edge_points(lay: Layout, a: int, b: int):
     return start, (start[0] + dx * GAP * 0.7, start[1] + dy * GAP * 0.7), (dx, dy)
 
 
-def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
+def _disabled_mark(lay: ReplayGeometry, rid: int, label: int, a: int, b: int) -> str:
     points = _edge_points(lay, a, b)
     if points is None:
         return ""
@@ -227,12 +226,12 @@ def _disabled_mark(lay: Layout, rid: int, label: int, a: int, b: int) -> str:
     )
 
 
-def _caption(lay: Layout, i: int, f: Frame) -> str:
+def _caption(lay: ReplayGeometry, i: int, f: Frame) -> str:
     y = lay.delivery_y + BAND_H + 26
     return f'<text x="{MARGIN}" y="{y}" font-size="{CAPTION_SIZE}">{html.escape(f.caption(i))}</text>'
 
 
-def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
+def _frames(lay: ReplayGeometry, frames: Sequence[Frame], total: float) -> list[str]:
     """Per frame: the disabled moves and the caption, shown during that frame only."""
     out = []
     for i, f in enumerate(frames):
@@ -242,7 +241,7 @@ def _frames(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
     return out
 
 
-def _discs(lay: Layout, frames: Sequence[Frame], total: float) -> list[str]:
+def _discs(lay: ReplayGeometry, frames: Sequence[Frame], total: float) -> list[str]:
     out = []
     n = len(frames)
     times = ";".join(f"{i / n:.6f}" for i in range(n)) + ";1"
@@ -293,13 +292,13 @@ def outcome_line(trace: Trace) -> str:
     return f"{trace.end.outcome}: {trace.events_fired} events, largest SUP(q) {trace.max_supervisor_states}"
 
 
-def replay_svg(model: Model, robots: Sequence[Any], trace: Trace) -> str:
+def replay_svg(model: Model, robots: Sequence[RobotModel], trace: Trace) -> str:
     """The animated SVG of a run."""
     if model.warehouse is None:
         raise ValueError("the spec has no warehouse to replay on")
     frames = replay_frames(robots, trace)
     ids = sorted({r for f in frames for r in f.robots})
-    lay = Layout(model.warehouse, ids, legend_lines(robots), [f.caption(i) for i, f in enumerate(frames)])
+    lay = ReplayGeometry(model.warehouse, ids, legend_lines(robots), [f.caption(i) for i, f in enumerate(frames)])
     total = len(frames) * STEP_SECONDS
     parts = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{lay.width}" height="{lay.height}" '
@@ -316,43 +315,3 @@ def replay_svg(model: Model, robots: Sequence[Any], trace: Trace) -> str:
     )
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
-
-
-def render_replay(model: Model, robots: Sequence[Any], trace: Run | Trace | str | dict[str, Any], fmt: str) -> bytes:
-    """The replay as bytes: ``fmt`` is "svg" or "html" (only "html", the
-    canvas page of :mod:`.replay_fleet`, on a grid too large for numbered
-    cells; ``robots`` is not needed there).
-
-    ``trace`` is a :class:`~lookahead_dsl.online.Run` (what ``la.run``
-    returns), a typed :class:`Trace`, the run's JSON (``Run.to_json()``) or
-    either file form as text.  Text is checked like a file
-    (:class:`DiagnosticError`, E911-E914, positioned in ``<trace>``); in the
-    JSON's data, a field of the wrong type or a robot or cell of another spec
-    is a ``ValueError``.
-    """
-    from .replay_page import replay_html  # the page embeds replay_svg
-
-    if isinstance(trace, Run):
-        trace = trace.to_trace(timing=False)
-    if isinstance(trace, str):
-        data = parse_trace(trace, "<trace>", model)
-    elif isinstance(trace, dict):
-        found = trace_problem(trace) or fit_problem(model, trace)
-        if found is not None:
-            raise ValueError(found[1])
-        data = trace_of_run_json(trace)
-    else:
-        data = trace
-    if model.warehouse is not None and is_fleet_size(model.warehouse):
-        if fmt != "html":
-            raise ValueError(
-                f"a grid of {model.warehouse.rows} x {model.warehouse.cols} cells is replayed as "
-                f".html (a canvas page), not .{fmt}"
-            )
-        return fleet_replay_html(model, data).encode("utf-8")
-    robots = with_arrivals(model, robots)
-    if fmt == "svg":
-        return replay_svg(model, robots, data).encode("utf-8")
-    if fmt == "html":
-        return replay_html(model, robots, data).encode("utf-8")
-    raise ValueError(f"a replay is drawn as .svg or .html, not .{fmt}")

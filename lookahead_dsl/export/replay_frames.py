@@ -17,7 +17,7 @@ from typing import Any, Sequence
 from ..diagnostics import DiagnosticError
 from ..online.trace import Event, Trace
 from ..semantics.model import Model, fleet
-from ..warehouse.robots import robot_model
+from ..warehouse.robots import RobotModel, robot_model
 
 # The SVG's one-line caption names at most this many robots and events.
 CAPTION_ROBOTS = 6
@@ -71,7 +71,7 @@ class Frame:
         }
 
 
-def with_arrivals(model: Model, robots: Sequence[Any]) -> list[Any]:
+def with_arrivals(model: Model, robots: Sequence[RobotModel]) -> list[RobotModel]:
     """``robots`` and a model for every robot that only arrives during the run
     (a change of the spec; with all its tasks, see
     :func:`~lookahead_dsl.semantics.model.fleet`), so the replay can colour it
@@ -91,7 +91,7 @@ def with_arrivals(model: Model, robots: Sequence[Any]) -> list[Any]:
 class _Observer:
     """The model states robot models may be in, followed along a trace."""
 
-    def __init__(self, robots: Sequence[Any]):
+    def __init__(self, robots: Sequence[RobotModel]):
         self.models = {rm.robot: rm for rm in robots}
         self.owner = {lab: rm.robot for rm in robots for lab in rm.automaton.events}
         self.states: dict[int, set[int]] = {}
@@ -140,12 +140,12 @@ def _frame(obs: _Observer, robots: tuple[int, ...], state: tuple[int, ...], even
         return Frame(robots, state)
     fired = event.label
     rid = obs.owner.get(fired) if fired is not None else None
-    direction = obs.models[rid].direction.get(fired, "") if rid is not None else ""
+    direction = obs.models[rid].direction.get(fired, "") if rid is not None and fired is not None else ""
     sup = event.supervisor_states if event.supervisor_states is not None else max(event.sizes, default=0)
     return Frame(robots, state, sup, event.window_states, enabled, fired, rid, direction, tuple(sorted(disabled)))
 
 
-def replay_frames(robots: Sequence[Any], trace: Trace) -> list[Frame]:
+def replay_frames(robots: Sequence[RobotModel], trace: Trace) -> list[Frame]:
     """The frames of ``trace``: every decision, then the final state unless
     the last decision already shows it (a halt)."""
     obs = _Observer(robots)

@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import html
 import json
-from typing import Any, Sequence
+from typing import Sequence
 
 from ..online.trace import Trace
 from ..semantics.model import Model
+from ..warehouse.robots import RobotModel
 from .palette import DISABLED, PALETTE
 from .replay import STEP_SECONDS, outcome_line, replay_svg
 from .replay_fleet import script_json
@@ -98,7 +99,7 @@ setInterval(() => { if (playing) show(frameAt(svg.getCurrentTime())); }, 50);
 """
 
 
-def _page_data(robots: Sequence[Any], trace: Trace) -> str:
+def _page_data(robots: Sequence[RobotModel], trace: Trace) -> str:
     frames = replay_frames(robots, trace)
     owner = {str(lab): rm.robot for rm in robots for lab in sorted(rm.automaton.events)}
     data = {
@@ -125,7 +126,7 @@ def _step_table(trace: Trace) -> str:
     )
 
 
-def replay_html(model: Model, robots: Sequence[Any], trace: Trace) -> str:
+def replay_html(model: Model, robots: Sequence[RobotModel], trace: Trace) -> str:
     """A self-contained page: the animated SVG with controls, the current step and the step list."""
     svg = replay_svg(model, robots, trace)
     name = html.escape(model.file.replace("\\", "/").split("/")[-1])
