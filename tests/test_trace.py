@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from typing import NotRequired, TypedDict
 
 import pytest
 from conftest import ROOT
@@ -109,3 +110,43 @@ def test_run_writes_the_event_trace_and_keeps_its_json(tmp_path, capsys):
     trace = read_trace(str(events), api.load(str(SPEC)))
     assert trace.header.spec_hash.startswith("sha256:") and len(trace.header.spec_hash) == 71
     assert list(trace.states()) == list(parse_trace(golden).states())
+
+
+def test_each_record_turns_back_into_what_it_was_written_from():
+    """Every field of each record type, set to a value of its own, survives
+    the writer and the reader's conversion (a field the one forgets fails)."""
+    from dataclasses import fields
+
+    from lookahead_dsl.online import trace as t
+
+    header = t.Header((3, 5), (0, 7), (("choice", "first"), ("depth", 2)), "sha256:ab", 9, 2)
+    event = t.Event(4, 31, 5, 7, 8, 2, 0.25, (3, 4), 12, (5, 6), (31, 33), "grown", ("arrive 5",))
+    snap = t.Snapshot(4, (3, 5), (1, 7))
+    end = t.End("blocked", 4, (3, 5), (1, 8), "deadlock", (3, 5))
+    for value, write, read in (
+        (header, t.header_json, t.header_of),
+        (event, t.event_json, t.event_of),
+        (snap, t.snapshot_json, t.snapshot_of),
+        (end, t.end_json, t.end_of),
+    ):
+        assert read(json.loads(json.dumps(write(value)))) == value
+        assert all(getattr(value, f.name) != f.default for f in fields(value))  # each field set above
+
+
+class _Two(TypedDict):
+    a: int
+    b: NotRequired[int]
+
+
+def test_the_readers_shapes_name_every_field_of_the_typed_records():
+    from lookahead_dsl.export import trace_json, trace_read
+    from lookahead_dsl.export.trace_json import record_shape
+
+    for shape in (trace_read.HEADER, trace_read.EVENT, trace_read.SNAPSHOT, trace_read.END):
+        assert shape and all(kind in trace_json.WHAT for _, kind in shape.values())
+    assert trace_read.EVENT["event"] == (True, "count") and trace_read.EVENT["from"] == (False, "count")
+    assert [k for k, (required, _) in trace_read.END.items() if not required] == ["reason", "robots_involved"]
+
+    assert record_shape(_Two, {"b": "count", "a": "count"}) == {"b": (False, "count"), "a": (True, "count")}
+    with pytest.raises(TypeError, match="name"):
+        record_shape(_Two, {"a": "count"})

@@ -5,10 +5,10 @@ page of :mod:`.replay_fleet`."""
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any, Sequence, cast
 
 from ..online import Run
-from ..online.trace import Trace
+from ..online.trace import RunRecord, Trace
 from ..semantics.model import Model
 from ..warehouse.robots import RobotModel
 from .replay import replay_svg
@@ -20,7 +20,7 @@ from .trace_read import parse_trace, trace_of_run_json
 
 
 def render_replay(
-    model: Model, robots: Sequence[RobotModel], trace: Run | Trace | str | dict[str, Any], fmt: str
+    model: Model, robots: Sequence[RobotModel], trace: Run | Trace | str | RunRecord | dict[str, Any], fmt: str
 ) -> bytes:
     """The replay as bytes: ``fmt`` is "svg" or "html" (only "html", the
     canvas page of :mod:`.replay_fleet`, on a grid too large for numbered
@@ -38,10 +38,10 @@ def render_replay(
     if isinstance(trace, str):
         data = parse_trace(trace, "<trace>", model)
     elif isinstance(trace, dict):
-        found = trace_problem(trace) or fit_problem(model, trace)
+        found = trace_problem(trace) or fit_problem(model, cast(RunRecord, trace))
         if found is not None:
             raise ValueError(found[1])
-        data = trace_of_run_json(trace)
+        data = trace_of_run_json(cast(RunRecord, trace))
     else:
         data = trace
     if model.warehouse is not None and is_fleet_size(model.warehouse):

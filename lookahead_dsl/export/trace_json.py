@@ -17,10 +17,10 @@ from __future__ import annotations
 import json
 import math
 import re
-from typing import Any, Sequence
+from typing import Any, NotRequired, Sequence, cast, get_origin, get_type_hints
 
 from ..diagnostics import Diagnostic, DiagnosticError, Span
-from ..online.trace import FORMAT, OUTCOMES, VERSION
+from ..online.trace import FORMAT, OUTCOMES, VERSION, RunRecord, StepRecord
 from ..semantics.model import Model
 
 MAX_NUMBER = 999_999_999  # cells, robots, events and counts: at most 9 digits
@@ -30,7 +30,7 @@ HINT = "give the trace that `lookahead run --trace FILE` wrote for this spec"
 Where = tuple[Any, ...]  # keys and indexes from the top of the trace to a value
 
 
-def parse_run_json(text: str, name: str = "<trace>") -> dict[str, Any]:
+def parse_run_json(text: str, name: str = "<trace>") -> RunRecord:
     """The checked run JSON in ``text`` (the text of file ``name``)."""
     try:
         trace = json.loads(text)
@@ -45,7 +45,7 @@ def parse_run_json(text: str, name: str = "<trace>") -> dict[str, Any]:
     found = trace_problem(trace)
     if found is not None:
         raise DiagnosticError(Diagnostic("E913", found[1], span_at(text, name, json_offset(text, found[0])), HINT))
-    return trace
+    return cast(RunRecord, trace)
 
 
 class SpecFit:
@@ -71,21 +71,23 @@ class SpecFit:
         return None
 
 
-def fit_problem(model: Model, trace: dict[str, Any]) -> tuple[Where, str] | None:
+def fit_problem(model: Model, trace: RunRecord) -> tuple[Where, str] | None:
     """Where a checked trace does not fit ``model`` (a robot it does not know,
     a cell outside its warehouse), or None."""
     fit = SpecFit(model)
-    places: list[tuple[Where, dict[str, Any]]] = [(("steps", i), step) for i, step in enumerate(trace["steps"])]
-    places.append(((), {"robots": trace["robots"], "state": trace["final_state"]}))
-    for at, step in places:
-        found = fit.problem(step["robots"], step["state"])
+    places: list[tuple[Where, list[int], list[int]]] = [
+        (("steps", i), step["robots"], step["state"]) for i, step in enumerate(trace["steps"])
+    ]
+    places.append(((), trace["robots"], trace["final_state"]))
+    for at, robots, cells in places:
+        found = fit.problem(robots, cells)
         if found is not None:
             key = "robots" if found[0] else ("state" if at else "final_state")
             return at + (key, found[1]), found[2]
     return None
 
 
-def check_fits(model: Model, trace: dict[str, Any], text: str | None = None, name: str = "<trace>") -> None:
+def check_fits(model: Model, trace: RunRecord, text: str | None = None, name: str = "<trace>") -> None:
     """E914 at the value when ``trace`` (read from ``text``) does not fit ``model``."""
     found = fit_problem(model, trace)
     if found is not None:
@@ -95,33 +97,53 @@ def check_fits(model: Model, trace: dict[str, Any], text: str | None = None, nam
 
 # --- the shape of a trace ---------------------------------------------------------
 
+
 # field: (required, kind); kinds: "count" a whole number 0..MAX_NUMBER, "robot"
 # 1..MAX_NUMBER, "counts"/"robots" lists of those, "event?" a count or null,
 # "text", "texts", "number" (seconds), "scalars" an object of plain values.
-TOP = {
-    "outcome": (True, "outcome"),
-    "robots": (True, "robots"),
-    "steps": (True, "steps"),
-    "final_state": (True, "counts"),
-    "max_supervisor_states": (True, "count"),
-    "events_fired": (True, "count"),
-    "settings": (False, "scalars"),
-    "reason": (False, "text"),
-    "robots_involved": (False, "robots"),
-    "seconds": (False, "scalars"),
-}
-STEP = {
-    "state": (True, "counts"),
-    "robots": (True, "robots"),
-    "window_states": (True, "counts"),
-    "supervisor_states": (True, "count"),
-    "enabled": (True, "counts"),
-    "fired": (True, "event?"),
-    "group_supervisor_states": (False, "counts"),
-    "note": (False, "text"),
-    "changes": (False, "texts"),
-    "seconds": (False, "number"),
-}
+def record_shape(record: Any, kinds: dict[str, str]) -> dict[str, tuple[bool, str]]:
+    """field: (required, kind) of the typed record ``record`` (a TypedDict of
+    :mod:`lookahead_dsl.online.trace`), checked in the order of ``kinds``,
+    which must name each of its fields.  Whether a field is required is read
+    from its ``NotRequired`` (the class's own key sets miss it when the
+    annotations are strings)."""
+    hints = get_type_hints(record, include_extras=True)
+    if set(kinds) != set(hints):
+        raise TypeError(f"the kinds of {record.__name__} name {sorted(kinds)}, not {sorted(hints)}")
+    return {key: (get_origin(hints[key]) is not NotRequired, kind) for key, kind in kinds.items()}
+
+
+TOP = record_shape(
+    RunRecord,
+    {
+        "outcome": "outcome",
+        "robots": "robots",
+        "steps": "steps",
+        "final_state": "counts",
+        "max_supervisor_states": "count",
+        "events_fired": "count",
+        "settings": "scalars",
+        "reason": "text",
+        "robots_involved": "robots",
+        "seconds": "scalars",
+    },
+)
+STEP = record_shape(
+    StepRecord,
+    {
+        "state": "counts",
+        "robots": "robots",
+        "window_states": "counts",
+        "supervisor_states": "count",
+        "enabled": "counts",
+        "fired": "event?",
+        "group_supervisor_states": "counts",
+        "note": "text",
+        "changes": "texts",
+        "seconds": "number",
+    },
+)
+
 WHAT = {
     "count": f"a whole number 0..{MAX_NUMBER:,}",
     "robot": f"a robot number 1..{MAX_NUMBER:,}",

@@ -18,50 +18,85 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import Any, NoReturn
+from typing import Any, NoReturn, cast
 
 from ..diagnostics import MAX_FILE_BYTES, Diagnostic, DiagnosticError, FileRefused, Span, read_limited
 from ..online.run import Run, Step
-from ..online.trace import End, Event, Header, Snapshot, Trace
+from ..online.trace import (
+    End,
+    EndRecord,
+    Event,
+    EventRecord,
+    Header,
+    HeaderRecord,
+    RunRecord,
+    Snapshot,
+    SnapshotRecord,
+    Trace,
+    end_of,
+    event_of,
+    header_of,
+    snapshot_of,
+)
 from ..semantics.model import Model
-from .trace_json import HINT, SpecFit, Where, check_fits, fields_problem, json_offset, parse_run_json, span_at, too_deep
+from .trace_json import (
+    HINT,
+    SpecFit,
+    Where,
+    check_fits,
+    fields_problem,
+    json_offset,
+    parse_run_json,
+    record_shape,
+    span_at,
+    too_deep,
+)
 
 MAX_RECORDS = 2_000_000  # lines of an event trace
 EVENT_HINT = "give the event trace that `lookahead run --events FILE` wrote for this spec"
 
-HEADER = {
-    "trace": (True, "format"),
-    "version": (True, "version"),
-    "spec": (True, "text"),
-    "robots": (True, "robots"),
-    "start": (True, "counts"),
-    "snapshot_every": (True, "robot"),
-    "settings": (False, "scalars"),
-}
-EVENT = {
-    "event": (True, "count"),
-    "label": (False, "count"),
-    "robot": (False, "robot"),
-    "from": (False, "count"),
-    "to": (False, "count"),
-    "tick": (False, "count"),
-    "seconds": (False, "seconds"),
-    "sizes": (False, "counts"),
-    "supervisor_states": (False, "count"),
-    "window_states": (False, "counts"),
-    "enabled": (False, "counts"),
-    "note": (False, "text"),
-    "changes": (False, "texts"),
-}
-SNAPSHOT = {"snapshot": (True, "count"), "robots": (True, "robots"), "cells": (True, "counts")}
-END = {
-    "end": (True, "outcome"),
-    "events": (True, "count"),
-    "robots": (True, "robots"),
-    "cells": (True, "counts"),
-    "reason": (False, "text"),
-    "robots_involved": (False, "robots"),
-}
+HEADER = record_shape(
+    HeaderRecord,
+    {
+        "trace": "format",
+        "version": "version",
+        "spec": "text",
+        "robots": "robots",
+        "start": "counts",
+        "snapshot_every": "robot",
+        "settings": "scalars",
+    },
+)
+EVENT = record_shape(
+    EventRecord,
+    {
+        "event": "count",
+        "label": "count",
+        "robot": "robot",
+        "from": "count",
+        "to": "count",
+        "tick": "count",
+        "seconds": "seconds",
+        "sizes": "counts",
+        "supervisor_states": "count",
+        "window_states": "counts",
+        "enabled": "counts",
+        "note": "text",
+        "changes": "texts",
+    },
+)
+SNAPSHOT = record_shape(SnapshotRecord, {"snapshot": "count", "robots": "robots", "cells": "counts"})
+END = record_shape(
+    EndRecord,
+    {
+        "end": "outcome",
+        "events": "count",
+        "robots": "robots",
+        "cells": "counts",
+        "reason": "text",
+        "robots_involved": "robots",
+    },
+)
 
 
 def read_trace(path: str, model: Model | None = None) -> Trace:
@@ -104,31 +139,31 @@ def is_event_trace(text: str) -> bool:
     return text.lstrip()[:40].replace(" ", "").startswith('{"trace":')
 
 
-def trace_of_run_json(data: dict[str, Any]) -> Trace:
+def trace_of_run_json(data: RunRecord) -> Trace:
     """The typed trace of a checked run JSON (:func:`.trace_json.parse_run_json`)."""
     steps = [
         Step(
-            tuple(s["state"]),
-            tuple(s["robots"]),
-            tuple(s["window_states"]),
-            s["supervisor_states"],
-            tuple(s.get("group_supervisor_states", ())),
-            tuple(s["enabled"]),
-            s["fired"],
-            s.get("seconds", 0.0),
-            s.get("note"),
-            tuple(s.get("changes", ())),
+            state=tuple(s["state"]),
+            robots=tuple(s["robots"]),
+            window_states=tuple(s["window_states"]),
+            supervisor_states=s["supervisor_states"],
+            group_supervisor_states=tuple(s.get("group_supervisor_states", ())),
+            enabled=tuple(s["enabled"]),
+            fired=s["fired"],
+            seconds=s.get("seconds", 0.0),
+            note=s.get("note"),
+            changes=tuple(s.get("changes", ())),
         )
         for s in data["steps"]
     ]
     run = Run(
-        data["outcome"],
-        steps,
-        tuple(data["final_state"]),
-        tuple(data["robots"]),
-        data.get("reason"),
-        tuple(data.get("robots_involved", ())),
-        dict(data.get("settings", {})),
+        outcome=data["outcome"],
+        steps=steps,
+        final_state=tuple(data["final_state"]),
+        robots=tuple(data["robots"]),
+        reason=data.get("reason"),
+        robots_involved=tuple(data.get("robots_involved", ())),
+        settings=dict(data.get("settings", {})),
     )
     return run.to_trace(timing=all("seconds" in s for s in data["steps"]) and bool(steps))
 
@@ -163,7 +198,7 @@ class _EventReader:
     def read(self) -> Trace:
         if len(self.lines) > MAX_RECORDS:
             self._fail(MAX_RECORDS, (), f"an event trace has at most {MAX_RECORDS:,} lines", "E913")
-        header = self._header(self._record(0, HEADER, "the header"))
+        header = self._header(cast(HeaderRecord, self._checked(0, self._json(0), HEADER, "the header")))
         end = None
         for k in range(1, len(self.lines)):
             if end is not None:
@@ -176,33 +211,31 @@ class _EventReader:
     def _line(self, k: int) -> End | None:
         rec = self._json(k)
         if "event" in rec:
-            self._event(k, self._checked(k, rec, EVENT, "event"))
+            self._event(k, cast(EventRecord, self._checked(k, rec, EVENT, "event")))
         elif "snapshot" in rec:
-            self._snapshot(k, self._checked(k, rec, SNAPSHOT, "snapshot"))
+            self._snapshot(k, cast(SnapshotRecord, self._checked(k, rec, SNAPSHOT, "snapshot")))
         elif "end" in rec:
-            return self._end(k, self._checked(k, rec, END, "the end record"))
+            return self._end(k, cast(EndRecord, self._checked(k, rec, END, "the end record")))
         else:
             self._fail(k, (), f"line {k + 1} is not an `event`, `snapshot` or `end` record", "E913")
         return None
 
     # -- records --------------------------------------------------------------------
 
-    def _header(self, rec: dict[str, Any]) -> Header:
-        robots, start = tuple(rec["robots"]), tuple(rec["start"])
-        self._same_length(0, robots, start, "start", "the header")
-        self._fit(0, robots, start, "start")
-        self.place.reset(robots, start)
-        return Header(
-            robots, start, tuple(rec.get("settings", {}).items()), rec["spec"], rec["snapshot_every"], rec["version"]
-        )
+    def _header(self, rec: HeaderRecord) -> Header:
+        header = header_of(rec)
+        self._same_length(0, header.robots, header.start, "start", "the header")
+        self._fit(0, header.robots, header.start, "start")
+        self.place.reset(header.robots, header.start)
+        return header
 
-    def _event(self, k: int, rec: dict[str, Any]) -> None:
-        index = rec["event"]
+    def _event(self, k: int, rec: EventRecord) -> None:
+        event = event_of(rec)
+        index, robot, source, target = event.index, event.robot, event.source, event.target
         if index != len(self.events):
             self._fail(k, ("event",), f"event {index} where event {len(self.events)} comes next", "E913")
-        robot, source, target = rec.get("robot"), rec.get("from"), rec.get("to")
         if robot is not None:
-            if rec.get("label") is None or source is None or target is None:
+            if event.label is None or source is None or target is None:
                 self._fail(
                     k, ("robot",), f"event {index} moves robot {robot} but lacks `label`, `from` or `to`", "E913"
                 )
@@ -218,46 +251,32 @@ class _EventReader:
                 )
             self._fit(k, (robot,), (target,), "to", single=True)
             self.place.cells[self.place.where[robot]] = target
-        self.fired += rec.get("label") is not None
-        enabled = rec.get("enabled")
-        self.events.append(
-            Event(
-                index,
-                rec.get("label"),
-                robot,
-                source,
-                target,
-                rec.get("tick"),
-                rec.get("seconds"),
-                tuple(rec.get("sizes", ())),
-                rec.get("supervisor_states"),
-                tuple(rec.get("window_states", ())),
-                tuple(enabled) if enabled is not None else None,
-                rec.get("note"),
-                tuple(rec.get("changes", ())),
-            )
-        )
+        self.fired += event.label is not None
+        self.events.append(event)
 
-    def _snapshot(self, k: int, rec: dict[str, Any]) -> None:
-        index, robots, cells = rec["snapshot"], tuple(rec["robots"]), tuple(rec["cells"])
-        if index != len(self.events):
+    def _snapshot(self, k: int, rec: SnapshotRecord) -> None:
+        snap = snapshot_of(rec)
+        if snap.index != len(self.events):
             self._fail(
-                k, ("snapshot",), f"a snapshot before event {index} where event {len(self.events)} comes next", "E913"
+                k,
+                ("snapshot",),
+                f"a snapshot before event {snap.index} where event {len(self.events)} comes next",
+                "E913",
             )
-        self._same_length(k, robots, cells, "cells", "the snapshot")
-        self._fit(k, robots, cells, "cells")
-        self.place.reset(robots, cells)
-        self.snapshots.append(Snapshot(index, robots, cells))
+        self._same_length(k, snap.robots, snap.cells, "cells", "the snapshot")
+        self._fit(k, snap.robots, snap.cells, "cells")
+        self.place.reset(snap.robots, snap.cells)
+        self.snapshots.append(snap)
 
-    def _end(self, k: int, rec: dict[str, Any]) -> End:
-        robots, cells = tuple(rec["robots"]), tuple(rec["cells"])
-        self._same_length(k, robots, cells, "cells", "the end record")
-        self._fit(k, robots, cells, "cells")
-        if rec["events"] != self.fired:
+    def _end(self, k: int, rec: EndRecord) -> End:
+        end = end_of(rec)
+        self._same_length(k, end.robots, end.cells, "cells", "the end record")
+        self._fit(k, end.robots, end.cells, "cells")
+        if end.events != self.fired:
             self._fail(
-                k, ("events",), f"the end record counts {rec['events']} events, the trace fired {self.fired}", "E913"
+                k, ("events",), f"the end record counts {end.events} events, the trace fired {self.fired}", "E913"
             )
-        return End(rec["end"], rec["events"], robots, cells, rec.get("reason"), tuple(rec.get("robots_involved", ())))
+        return end
 
     # -- checks -----------------------------------------------------------------------
 
@@ -272,10 +291,6 @@ class _EventReader:
         if not isinstance(rec, dict):
             self._fail(k, (), f"line {k + 1} is not a JSON object", "E913")
         return rec
-
-    def _record(self, k: int, shape: dict[str, tuple[bool, str]], what: str) -> dict[str, Any]:
-        rec = self._json(k)
-        return self._checked(k, rec, shape, what)
 
     def _checked(self, k: int, rec: dict[str, Any], shape: dict[str, tuple[bool, str]], what: str) -> dict[str, Any]:
         if what == "event":

@@ -15,13 +15,13 @@ import json
 import time
 from dataclasses import dataclass, field
 from statistics import median
-from typing import Any, Callable
+from typing import Any, Callable, Mapping
 
 from ..semantics.model import Model
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
 from .supervisor import Decision, OnlineSupervisor
-from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
+from .trace import SNAPSHOT_EVERY, Header, RunRecord, StepRecord, Trace, TraceBuilder
 
 
 @dataclass(frozen=True)
@@ -40,8 +40,8 @@ class Step:
     changes: tuple[str, ...] = ()
     robot: int | None = None  # the robot ``fired`` belongs to (not in the JSON)
 
-    def to_json(self, timing: bool = True) -> dict[str, Any]:
-        out: dict[str, Any] = {
+    def to_json(self, timing: bool = True) -> StepRecord:
+        out: StepRecord = {
             "state": list(self.state),
             "robots": list(self.robots),
             "window_states": list(self.window_states),
@@ -96,8 +96,8 @@ class Run:
         ts = [s.seconds for s in self.steps]
         return (median(ts), max(ts)) if ts else (0.0, 0.0)
 
-    def to_json(self, timing: bool = True) -> dict[str, Any]:
-        out: dict[str, Any] = {
+    def to_json(self, timing: bool = True) -> RunRecord:
+        out: RunRecord = {
             "outcome": self.outcome,
             "robots": list(self.robots),
             "settings": self.settings,
@@ -155,7 +155,7 @@ def _mover(step: Step, robots: tuple[int, ...], state: tuple[int, ...]) -> int |
     return moved[0] if len(moved) == 1 else None
 
 
-def run_json_text(data: dict[str, Any]) -> str:
+def run_json_text(data: Mapping[str, Any]) -> str:
     """A run's JSON with one step per line (readable, diffable golden traces)."""
     parts = []
     for key, value in data.items():

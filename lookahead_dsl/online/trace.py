@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, replace
-from typing import Callable, Iterator, Mapping, Sequence
+from typing import Callable, Iterator, Mapping, NotRequired, Sequence, TypedDict
 
 FORMAT = "lookahead-events"
 VERSION = 1
@@ -204,7 +204,7 @@ class TraceBuilder:
             source = self.cell_of(robot)
             if target is not None:
                 self._cells[self._where[robot]] = target
-        e = Event(self._count, label, robot, source, target, **detail)
+        e = Event(self._count, label=label, robot=robot, source=source, target=target, **detail)
         self._count += 1
         self._fired += label is not None
         if self._keep:
@@ -235,15 +235,90 @@ class TraceBuilder:
         self._snapshots.append(snap)
         self._emit(snapshot_json(snap))
 
-    def _emit(self, record: dict) -> None:
+    def _emit(self, record: HeaderRecord | EventRecord | SnapshotRecord | EndRecord) -> None:
         if self._sink is not None:
             self._sink(json.dumps(record, ensure_ascii=False, separators=(", ", ": ")) + "\n")
 
 
 # --- JSON records ----------------------------------------------------------------------
+# The lines of the file, typed: the writer below makes them from the dataclasses
+# and the readers (export/trace_read.py, once a line is checked) turn them back
+# with the ``*_of`` functions, so a field renamed on either side is a type error.
 
 
-def header_json(h: Header) -> dict:
+class HeaderRecord(TypedDict):
+    trace: str
+    version: int
+    spec: str
+    robots: list[int]
+    start: list[int]
+    snapshot_every: int
+    settings: NotRequired[dict[str, Scalar]]
+
+
+EventRecord = TypedDict(
+    "EventRecord",
+    {
+        "event": int,
+        "label": NotRequired[int],
+        "robot": NotRequired[int],
+        "from": NotRequired[int],
+        "to": NotRequired[int],
+        "tick": NotRequired[int],
+        "seconds": NotRequired[float],
+        "sizes": NotRequired[list[int]],
+        "supervisor_states": NotRequired[int],
+        "window_states": NotRequired[list[int]],
+        "enabled": NotRequired[list[int]],
+        "changes": NotRequired[list[str]],
+        "note": NotRequired[str],
+    },
+)
+
+
+class SnapshotRecord(TypedDict):
+    snapshot: int
+    robots: list[int]
+    cells: list[int]
+
+
+class EndRecord(TypedDict):
+    end: str
+    events: int
+    robots: list[int]
+    cells: list[int]
+    reason: NotRequired[str]
+    robots_involved: NotRequired[list[int]]
+
+
+# The run JSON of ``lookahead run --json`` (:meth:`.run.Run.to_json`), one object.
+class StepRecord(TypedDict):
+    state: list[int]
+    robots: list[int]
+    window_states: list[int]
+    supervisor_states: int
+    enabled: list[int]
+    fired: int | None
+    group_supervisor_states: NotRequired[list[int]]
+    note: NotRequired[str]
+    changes: NotRequired[list[str]]
+    seconds: NotRequired[float]
+
+
+class RunRecord(TypedDict):
+    outcome: str
+    robots: list[int]
+    steps: list[StepRecord]
+    final_state: list[int]
+    max_supervisor_states: int
+    events_fired: int
+    settings: NotRequired[dict[str, Scalar]]
+    reason: NotRequired[str]
+    robots_involved: NotRequired[list[int]]
+    seconds: NotRequired[dict[str, float]]
+
+
+def header_json(h: Header) -> HeaderRecord:
     return {
         "trace": FORMAT,
         "version": h.version,
@@ -255,40 +330,90 @@ def header_json(h: Header) -> dict:
     }
 
 
-def event_json(e: Event) -> dict:
-    out: dict = {"event": e.index}
-    for key, value in (
-        ("label", e.label),
-        ("robot", e.robot),
-        ("from", e.source),
-        ("to", e.target),
-        ("tick", e.tick),
-        ("seconds", e.seconds),
-    ):
-        if value is not None:
-            out[key] = round(value, 6) if key == "seconds" else value
+def header_of(rec: HeaderRecord) -> Header:
+    return Header(
+        robots=tuple(rec["robots"]),
+        start=tuple(rec["start"]),
+        settings=tuple(rec.get("settings", {}).items()),
+        spec_hash=rec["spec"],
+        snapshot_every=rec["snapshot_every"],
+        version=rec["version"],
+    )
+
+
+def event_json(e: Event) -> EventRecord:
+    out: EventRecord = {"event": e.index}
+    if e.label is not None:
+        out["label"] = e.label
+    if e.robot is not None:
+        out["robot"] = e.robot
+    if e.source is not None:
+        out["from"] = e.source
+    if e.target is not None:
+        out["to"] = e.target
+    if e.tick is not None:
+        out["tick"] = e.tick
+    if e.seconds is not None:
+        out["seconds"] = round(e.seconds, 6)
     if e.sizes:
         out["sizes"] = list(e.sizes)
     if e.supervisor_states is not None:
         out["supervisor_states"] = e.supervisor_states
-    for key, seq in (("window_states", e.window_states), ("enabled", e.enabled), ("changes", e.changes)):
-        if seq or (key == "enabled" and seq is not None):
-            out[key] = list(seq)
+    if e.window_states:
+        out["window_states"] = list(e.window_states)
+    if e.enabled is not None:
+        out["enabled"] = list(e.enabled)
+    if e.changes:
+        out["changes"] = list(e.changes)
     if e.note:
         out["note"] = e.note
     return out
 
 
-def snapshot_json(s: Snapshot) -> dict:
+def event_of(rec: EventRecord) -> Event:
+    enabled = rec.get("enabled")
+    return Event(
+        index=rec["event"],
+        label=rec.get("label"),
+        robot=rec.get("robot"),
+        source=rec.get("from"),
+        target=rec.get("to"),
+        tick=rec.get("tick"),
+        seconds=rec.get("seconds"),
+        sizes=tuple(rec.get("sizes", ())),
+        supervisor_states=rec.get("supervisor_states"),
+        window_states=tuple(rec.get("window_states", ())),
+        enabled=tuple(enabled) if enabled is not None else None,
+        note=rec.get("note"),
+        changes=tuple(rec.get("changes", ())),
+    )
+
+
+def snapshot_json(s: Snapshot) -> SnapshotRecord:
     return {"snapshot": s.index, "robots": list(s.robots), "cells": list(s.cells)}
 
 
-def end_json(end: End) -> dict:
-    out: dict = {"end": end.outcome, "events": end.events, "robots": list(end.robots), "cells": list(end.cells)}
+def snapshot_of(rec: SnapshotRecord) -> Snapshot:
+    return Snapshot(index=rec["snapshot"], robots=tuple(rec["robots"]), cells=tuple(rec["cells"]))
+
+
+def end_json(end: End) -> EndRecord:
+    out: EndRecord = {"end": end.outcome, "events": end.events, "robots": list(end.robots), "cells": list(end.cells)}
     if end.reason:
         out["reason"] = end.reason
         out["robots_involved"] = list(end.robots_involved)
     return out
+
+
+def end_of(rec: EndRecord) -> End:
+    return End(
+        outcome=rec["end"],
+        events=rec["events"],
+        robots=tuple(rec["robots"]),
+        cells=tuple(rec["cells"]),
+        reason=rec.get("reason"),
+        robots_involved=tuple(rec.get("robots_involved", ())),
+    )
 
 
 def trace_text(trace: Trace) -> str:
@@ -300,7 +425,9 @@ def trace_text(trace: Trace) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _records(trace: Trace, snaps: Mapping[int, Snapshot]) -> Iterator[dict]:
+def _records(
+    trace: Trace, snaps: Mapping[int, Snapshot]
+) -> Iterator[HeaderRecord | EventRecord | SnapshotRecord | EndRecord]:
     yield header_json(trace.header)
     for e in trace.events:
         if e.index in snaps:
