@@ -86,3 +86,40 @@ def test_the_tree_of_a_file():
     assert isinstance(line, nodes.LookaheadStmt)
     assert [type(o).__name__ for o in line.options] == ["ReadingOption", "SeedOption"]
     assert parse("mutex cells 4").statements[0].robots is None
+
+
+def _twin(cls: type) -> type:
+    """``cls`` as a plain frozen dataclass, with the methods dataclasses generates."""
+    fields = [(f.name, f.type, dataclasses.field(kw_only=True)) for f in dataclasses.fields(cls)]
+    return dataclasses.make_dataclass(cls.__name__, fields, frozen=True)
+
+
+def _nodes_of(value):
+    if isinstance(value, tuple):
+        for v in value:
+            yield from _nodes_of(v)
+    elif isinstance(value, nodes.Node):
+        yield value
+        for f in dataclasses.fields(value):
+            yield from _nodes_of(getattr(value, f.name))
+
+
+def test_nodes_compare_hash_and_print_as_generated_dataclasses_would():
+    text = "robot 2 { start 7 goal 70 calibration { cell_mm 250 } }\nmutex cells 4 5 robots 1 2\n"
+    first, again = parse(text).statements, parse(text).statements
+    assert first == again and [hash(n) for n in first] == [hash(n) for n in again]
+    seen = list(_nodes_of(tuple(first)))
+    assert len({type(n) for n in seen}) >= 6
+    for n in seen:
+        twin = _twin(type(n))(**{f.name: getattr(n, f.name) for f in dataclasses.fields(n)})
+        assert repr(n) == repr(twin).replace(f"types.{type(n).__name__}", type(n).__qualname__, 1)
+        assert hash(n) == hash(twin)
+        assert n != twin  # another class, however alike
+        span = dataclasses.replace(n.span, col=n.span.col + 1)
+        assert dataclasses.replace(n, span=span) != n
+    robot = first[0]
+    assert isinstance(robot, nodes.RobotStmt)
+    block = next(i for i in robot.items if isinstance(i, nodes.CalibrationBlock))
+    assert block != nodes.HostBlock(items=block.items, span=block.span)  # same fields, other kind
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        block.items = ()  # type: ignore[misc]

@@ -13,16 +13,44 @@ that diagnostics name.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import ClassVar, Literal
 
 from ..diagnostics import Span
 
+# -- what every node shares -----------------------------------------------------
+
+
+class Node:
+    """Equality, hash and repr by a node's fields, as a dataclass would
+    generate them, defined once here: each node class then needs only its
+    ``__init__`` and the frozen ``__setattr__``/``__delattr__`` made at import
+    (39 classes, so this halves the work of importing the module)."""
+
+    __slots__ = ()
+
+    def _values(self) -> tuple[object, ...]:
+        return tuple(getattr(self, f.name) for f in fields(self))  # type: ignore[arg-type]
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        assert isinstance(other, Node)
+        return self._values() == other._values()
+
+    def __hash__(self) -> int:
+        return hash(self._values())
+
+    def __repr__(self) -> str:
+        values = ", ".join(f"{f.name}={getattr(self, f.name)!r}" for f in fields(self))  # type: ignore[arg-type]
+        return f"{self.__class__.__qualname__}({values})"
+
+
 # -- values -------------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class Num:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Num(Node):
     """A number written out (``value``) or the name of a constant (``name``)."""
 
     value: int | None
@@ -40,23 +68,25 @@ class Num:
         return self.value
 
 
-@dataclass(frozen=True, kw_only=True)
-class Range:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Range(Node):
+    """``LO..HI``: the cells, robots or states from ``lo`` to ``hi``."""
+
     lo: Num
     hi: Num
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Area:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Area(Node):
     """``waiting`` or ``delivery``, where a mutex rule lists cells."""
 
     name: Literal["waiting", "delivery"]
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Word:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Word(Node):
     """A keyword or name with its position (a direction, an option, ...)."""
 
     text: str
@@ -69,8 +99,8 @@ MutexCell = Num | Range | Area
 # -- the warehouse --------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class Grid:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Grid(Node):
     """``grid ROWS x COLUMNS``."""
 
     rows: Num
@@ -78,20 +108,24 @@ class Grid:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Waiting:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Waiting(Node):
+    """``waiting CELL``: the waiting area's cell number."""
+
     cell: Num
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Delivery:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Delivery(Node):
+    """``delivery CELL``: the delivery area's cell number."""
+
     cell: Num
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Storage:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Storage(Node):
     """``storage CELLS [from SIDE]``."""
 
     cells: tuple[Cell, ...]
@@ -99,8 +133,10 @@ class Storage:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Blocked:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Blocked(Node):
+    """``blocked CELLS``: cells no robot may enter."""
+
     cells: tuple[Cell, ...]
     span: Span
 
@@ -108,8 +144,10 @@ class Blocked:
 WarehouseItem = Grid | Waiting | Delivery | Storage | Blocked
 
 
-@dataclass(frozen=True, kw_only=True)
-class WarehouseStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class WarehouseStmt(Node):
+    """``warehouse { ... }``: the grid, its areas, racks and blocked cells."""
+
     kind: ClassVar[str] = "warehouse"
     items: tuple[WarehouseItem, ...]
     span: Span
@@ -118,8 +156,8 @@ class WarehouseStmt:
 # -- the event scheme -------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class Offset:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Offset(Node):
     """``north 1 [controllable|uncontrollable]`` in an ``events { ... }`` block."""
 
     direction: Word
@@ -128,14 +166,16 @@ class Offset:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Multiplier:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Multiplier(Node):
+    """``multiplier N`` of an event scheme."""
+
     value: Num
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class SchemeBlock:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class SchemeBlock(Node):
     """``events { north 1 east 3 ... [multiplier 10] }``, at the top or in a robot."""
 
     kind: ClassVar[str] = "events"
@@ -146,8 +186,8 @@ class SchemeBlock:
 # -- settings blocks --------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class Setting:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Setting(Node):
     """``name value`` in a calibration, host or layout block."""
 
     key: Word
@@ -157,8 +197,8 @@ class Setting:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class SettingsBlock:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class SettingsBlock(Node):
     """A block of ``name value`` settings; ``kind`` picks its schema."""
 
     kind: ClassVar[Literal["calibration", "host", "layout"]]
@@ -183,8 +223,8 @@ class LayoutBlock(SettingsBlock):
 TaskKey = Literal["start", "item", "goal"]
 
 
-@dataclass(frozen=True, kw_only=True)
-class TaskPart:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class TaskPart(Node):
     """``start CELL``, ``item CELL`` or ``goal CELL``."""
 
     key: TaskKey
@@ -192,16 +232,16 @@ class TaskPart:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class TaskBlock:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class TaskBlock(Node):
     """``task { start .. [item ..] goal .. }``."""
 
     items: tuple[TaskPart, ...]
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class RobotToken:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class RobotToken(Node):
     """``token "..."``: the robot's secret for the permit server."""
 
     value: str
@@ -211,8 +251,8 @@ class RobotToken:
 RobotItem = TaskPart | TaskBlock | SchemeBlock | CalibrationBlock | RobotToken
 
 
-@dataclass(frozen=True, kw_only=True)
-class RobotStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class RobotStmt(Node):
     """``robot N { ... }``."""
 
     kind: ClassVar[str] = "robot"
@@ -224,8 +264,8 @@ class RobotStmt:
 # -- mutual exclusion -----------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class MutexStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class MutexStmt(Node):
     """``mutex [NAME] cells [except] CELLS [robots IDS]`` (``capacity`` None),
     or ``mutex [NAME] zone [except] CELLS capacity K [robots IDS]``."""
 
@@ -244,8 +284,8 @@ class MutexStmt:
 # subclasses add no fields, so they need no decorator of their own).
 
 
-@dataclass(frozen=True, kw_only=True)
-class WordOption:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class WordOption(Node):
     """An option that is one keyword of its group (``optimistic``, ``horizon``)."""
 
     group: ClassVar[str]
@@ -257,8 +297,8 @@ class WordOption:
         return self.word.text
 
 
-@dataclass(frozen=True, kw_only=True)
-class FlagOption:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class FlagOption(Node):
     """An option that is its keyword alone (``shortest``, ``decompose``)."""
 
     group: ClassVar[str]
@@ -266,8 +306,8 @@ class FlagOption:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class NumberOption:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class NumberOption(Node):
     """``keyword N`` (``slack``, ``seed``, ``grow``)."""
 
     group: ClassVar[str]
@@ -276,8 +316,8 @@ class NumberOption:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class NameOption:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class NameOption(Node):
     """``keyword NAME`` (``choice``, ``guard``): the name is checked in semantics."""
 
     group: ClassVar[str]
@@ -342,8 +382,8 @@ LookaheadOption = (
 )
 
 
-@dataclass(frozen=True, kw_only=True)
-class LookaheadStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class LookaheadStmt(Node):
     """``lookahead N [options]``."""
 
     kind: ClassVar[str] = "lookahead"
@@ -355,8 +395,8 @@ class LookaheadStmt:
 # -- changes during a run -----------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class Arrive:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Arrive(Node):
     """``robot N { ... }`` after ``at step K``."""
 
     id: Num
@@ -364,8 +404,8 @@ class Arrive:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Fail:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Fail(Node):
     """``fail robot N [remove|obstacle]``."""
 
     id: Num
@@ -373,16 +413,16 @@ class Fail:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class BlockCells:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class BlockCells(Node):
     """``block CELLS``."""
 
     cells: tuple[Cell, ...]
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class ChangeStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class ChangeStmt(Node):
     """``at step K`` followed by an arrival, a failure or blocked cells."""
 
     kind: ClassVar[str] = "change"
@@ -394,8 +434,8 @@ class ChangeStmt:
 # -- plain automata --------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class EventNode:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class EventNode(Node):
     """``LABEL [NAME] [controllable|uncontrollable]`` in an automaton's ``events``."""
 
     label: int
@@ -405,8 +445,8 @@ class EventNode:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class EventsBlock:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class EventsBlock(Node):
     """An automaton's ``events { ... }``."""
 
     items: tuple[EventNode, ...]
@@ -416,8 +456,8 @@ class EventsBlock:
 State = Word | Range
 
 
-@dataclass(frozen=True, kw_only=True)
-class StateList:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class StateList(Node):
     """A list of state names and ranges after a keyword."""
 
     states: tuple[State, ...]
@@ -436,8 +476,8 @@ class MarkedItem(StateList):
     """``marked a b``."""
 
 
-@dataclass(frozen=True, kw_only=True)
-class Transition:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Transition(Node):
     """``source -event-> target``."""
 
     source: Word
@@ -449,8 +489,8 @@ class Transition:
 AutomatonItem = EventsBlock | StatesItem | InitialItem | MarkedItem | Transition
 
 
-@dataclass(frozen=True, kw_only=True)
-class AutomatonStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class AutomatonStmt(Node):
     """``automaton NAME { ... }``, or ``automaton NAME from "FILE"`` (``path``; no items)."""
 
     kind: ClassVar[str] = "automaton"
@@ -461,16 +501,16 @@ class AutomatonStmt:
     path_span: Span | None = None
 
 
-@dataclass(frozen=True, kw_only=True)
-class EventList:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class EventList(Node):
     """``[a, 11, 20..23]``: events by name, number or range."""
 
     events: tuple[Word | Range, ...]
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class Call:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Call(Node):
     """``op(A, B, [events])``."""
 
     op: Word
@@ -478,8 +518,8 @@ class Call:
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class CompositionStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class CompositionStmt(Node):
     """``plant|spec|supervisor|automaton NAME = op(...)``."""
 
     kind: ClassVar[str] = "composition"
@@ -492,16 +532,20 @@ class CompositionStmt:
 # -- files ---------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, kw_only=True)
-class IncludeStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class IncludeStmt(Node):
+    """``include "FILE"``; ``path_span`` is the position of the string."""
+
     kind: ClassVar[str] = "include"
     path: str
     path_span: Span
     span: Span
 
 
-@dataclass(frozen=True, kw_only=True)
-class ConstStmt:
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class ConstStmt(Node):
+    """``const NAME = CELLS``: a name for a list of cells."""
+
     kind: ClassVar[str] = "const"
     name: Word
     cells: tuple[Cell, ...]
