@@ -129,3 +129,53 @@ def test_a_damaged_cache_file_is_rebuilt(tmp_path):
     cached.write_bytes(cached.read_bytes()[:200])
     assert _child(tmp_path) == built
     assert _child(tmp_path) == built
+
+
+# Specs with a syntax error each: an expected-word list (which must name the
+# `local` reading), a missing robot number, a missing `x`, a block left open,
+# a misspelt statement, a character the language does not have.
+BAD_SPECS = {
+    "reading.des": "robot 1 { start 7 goal 70 }\nlookahead 3 lokal\n",
+    "robot.des": "robot { start 1 }\n",
+    "grid.des": "warehouse { grid 7 10 }\n",
+    "open.des": "events { north 1 \n",
+    "statement.des": "robott 1 {}\n",
+    "character.des": "robot 1 { start 7 goal 70 } $\n",
+}
+
+
+def _check(folder, cache_home, cache: str) -> tuple[int, str, str]:
+    env = dict(os.environ, XDG_CACHE_HOME=str(cache_home), LOOKAHEAD_CACHE=cache)
+    files = [str(folder / name) for name in BAD_SPECS]
+    done = subprocess.run(
+        [sys.executable, "-m", "lookahead_dsl", "check", *files],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=300,
+    )
+    return done.returncode, done.stdout, done.stderr
+
+
+def test_check_reports_the_same_with_the_cache_on_and_off(tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    for name, text in BAD_SPECS.items():
+        (specs / name).write_text(text, encoding="utf-8")
+    home = tmp_path / "home"
+    off = _check(specs, home, "off")
+    assert not (home / "lookahead-dsl").exists()
+    written = _check(specs, home, "on")
+    (cached,) = (home / "lookahead-dsl").iterdir()
+    stamp = cached.stat().st_mtime_ns
+    loaded = _check(specs, home, "on")
+    assert cached.stat().st_mtime_ns == stamp  # read, not written again
+    assert off == written == loaded
+    code, _, errors = off
+    assert code == 1
+    for name in BAD_SPECS:
+        assert f"{name}: 1 error" in errors, name
+    assert errors.count("error[E00") == len(BAD_SPECS)
+    expected = next(line for line in errors.splitlines() if line.startswith(str(specs / "reading.des")))
+    assert "expected" in expected and "`local`" in expected

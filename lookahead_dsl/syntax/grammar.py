@@ -133,12 +133,34 @@ def lark_parser() -> Lark:
     # Built into a file of this process's own and renamed into place, so a
     # process reading the cache never sees a half-written one.
     partial = cache.with_name(f"{cache.name}.{os.getpid()}.partial")
-    parser = Lark(text, cache=str(partial), **options)
+    parser = Lark(text, cache=_PartialCache(partial, cache), **options)
     try:
         os.replace(partial, cache)
     except OSError:
         partial.unlink(missing_ok=True)
     return parser
+
+
+class _PartialCache(str):
+    """The partial file's path, for lark to write to, that reads as the cache
+    file's path in lark's digest of its options: lark writes that digest into
+    the file and loads the file only when a later process's digest (made with
+    the cache file's path) matches, so a digest made with the partial name
+    would make the next process build the tables again (and write the file
+    once more, in place)."""
+
+    final: str
+
+    def __new__(cls, partial: Path, final: Path) -> _PartialCache:
+        path = super().__new__(cls, str(partial))
+        path.final = str(final)
+        return path
+
+    def __str__(self) -> str:
+        return self.final
+
+    def __reduce__(self) -> tuple[type[str], tuple[str]]:
+        return str, (self.final,)  # lark keeps its options in the file: a plain string there
 
 
 def grammar_cache(text: str) -> Path | None:
