@@ -232,3 +232,30 @@ def test_the_local_reading_refuses_a_zone_rule(tmp_path):
     done = run_cli("run", str(spec), "--reading", "local")
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert "use the window or horizon reading" in done.stderr
+
+
+def test_w009_exactly_when_the_zone_removes_no_state():
+    """W009 says a zone never holds a robot back: the spec K with the zone is
+    then the spec without it, and a zone one below the count does bite."""
+    from lookahead_dsl.warehouse.robots import robot_models
+
+    base = ZONE_SPEC.replace("mutex aisle zone 21..30 capacity 1 robots 1 2\n", "")
+    checked = 0
+    for zone, warned in (
+        ("zone 21..30 capacity 2 robots 1 2", True),
+        ("zone 21..30 capacity 3", True),
+        ("zone 21..30 capacity 1 robots 1 2", False),
+        ("zone 21..30 capacity 1", False),
+    ):
+        text = base + f"mutex aisle {zone}\n"
+        model, diagnostics = check_text(text)
+        codes = [d.code for d in diagnostics]
+        assert model is not None, diagnostics
+        assert ("W009" in codes) == warned, (zone, codes)
+        rms = robot_models(model)
+        plant = plant_of(rms, budget=None)
+        without = replace(model, mutex=model.mutex[:1])
+        a, b = mutex_spec(model, plant, rms), mutex_spec(without, plant, rms)
+        assert ((a.delta, a.state_labels) == (b.delta, b.state_labels)) == warned, zone
+        checked += 1
+    assert checked == 4

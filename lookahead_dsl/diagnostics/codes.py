@@ -113,6 +113,7 @@ LANGUAGE: dict[str, str] = {
     "W006": "seed without random choice",
     "W007": "supcon spec lacks plant events",
     "W008": "supcon input not trim",
+    "W009": "zone capacity binds no robot",
 }
 WAREHOUSE: dict[str, str] = {
     "E451": "no warehouse to build robot models for",

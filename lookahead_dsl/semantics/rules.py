@@ -70,7 +70,27 @@ def mutex(statement: MutexStmt, context: RobotContext, names: dict[str, Span]) -
     capacity = _capacity(statement, context)
     if capacity is None:
         return None
+    _capacity_binds(statement, capacity, rids, context)
     return Mutex(cells, rids, name, statement.span, capacity, statement.capacity is not None)
+
+
+def _capacity_binds(statement: MutexStmt, capacity: int, rids: frozenset[int] | None, context: RobotContext) -> None:
+    """W009 when a zone's ``capacity K`` is at least the number of robots that
+    may enter it (those the rule names, else every robot of the spec, arrivals
+    included): the zone then never holds a robot back."""
+    if statement.capacity is None:
+        return
+    robots = set(context.known) | set(context.arrivals)
+    whose = "the rule names" if rids is not None else "the spec has"
+    n = len(robots & rids) if rids is not None else len(robots)
+    if n == 0 or capacity < n:
+        return
+    context.report.warning(
+        "W009",
+        f"capacity {capacity} is not below the {n} robot{'s' if n != 1 else ''} {whose}: the zone never holds one back",
+        statement.capacity.span,
+        f"a capacity of at most {n - 1} limits them" if n > 1 else "with one robot a zone rule limits nothing",
+    )
 
 
 def _capacity(statement: MutexStmt, context: RobotContext) -> int | None:
