@@ -38,7 +38,7 @@ from __future__ import annotations
 import heapq
 import time
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Mapping
 
 from .order import CompletionOrder
 from .policy import moves_to_marker
@@ -398,7 +398,7 @@ def _rescue(
     return ok
 
 
-def _plain(settings: dict[str, object]) -> tuple[tuple[str, Scalar], ...]:
+def _plain(settings: Mapping[str, object]) -> tuple[tuple[str, Scalar], ...]:
     """The settings a trace header holds (plain values)."""
     out: list[tuple[str, Scalar]] = []
     for k, v in settings.items():

@@ -22,7 +22,7 @@ from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
 from .robot import Placement, RobotModels
 from .supervisor import Decision, OnlineSupervisor
-from .trace import SNAPSHOT_EVERY, Header, RunRecord, StepRecord, Trace, TraceBuilder
+from .trace import SNAPSHOT_EVERY, Header, RunRecord, Scalar, StepRecord, Trace, TraceBuilder
 
 
 @dataclass(frozen=True)
@@ -70,7 +70,7 @@ class Run:
     robots: tuple[int, ...]
     reason: str | None = None
     robots_involved: tuple[int, ...] = ()
-    settings: dict[str, Any] = field(default_factory=dict)
+    settings: dict[str, Scalar] = field(default_factory=dict)
     model: Model | None = field(default=None, compare=False)
 
     def __repr__(self) -> str:

@@ -13,6 +13,7 @@ from typing import Any
 
 from ..semantics.model import Lookahead
 from ..semantics.options import ATTITUDES, CHOICES, GUARDS, READINGS, require
+from .trace import Scalar
 
 __all__ = ["Settings"]
 
@@ -59,7 +60,7 @@ class Settings(Lookahead):
         base = cls(**{f.name: getattr(line, f.name) for f in fields(Lookahead)})
         return replace(base, **{k: v for k, v in overrides.items() if v is not None})
 
-    def summary(self) -> dict[str, object]:
+    def summary(self) -> dict[str, Scalar]:
         """The settings a run reports (its JSON ``settings``)."""
         return {
             "lookahead": self.n,
