@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import socket
 import struct
-from typing import Any
+from typing import Any, Mapping
 
 from .protocol import MAX_LINE, ProtocolError, check_message, parse_json
 
@@ -60,7 +60,7 @@ def decode_frame(frame: bytes) -> tuple[str, bytes]:
     return name, frame[end + 2 :]
 
 
-def encode_text(msg: dict[str, Any]) -> bytes:
+def encode_text(msg: Mapping[str, object]) -> bytes:
     """A protocol message as a text-mailbox payload (JSON, then NUL)."""
     data = json.dumps(msg, separators=(", ", ": ")).encode("utf-8")
     if len(data) > MAX_LINE:
@@ -110,10 +110,10 @@ def rfcomm_listener(address: str, channel: int = RFCOMM_CHANNEL) -> socket.socke
     if not bluetooth_available():
         raise OSError("this Python has no AF_BLUETOOTH (RFCOMM) sockets")
     sock = socket.socket(
-        socket.AF_BLUETOOTH,
-        socket.SOCK_STREAM,  # type: ignore[attr-defined]
-        socket.BTPROTO_RFCOMM,
-    )  # type: ignore[attr-defined]
+        socket.AF_BLUETOOTH,  # type: ignore[attr-defined,unused-ignore]  # not in macOS's stubs
+        socket.SOCK_STREAM,
+        socket.BTPROTO_RFCOMM,  # type: ignore[attr-defined,unused-ignore]  # not in macOS's stubs
+    )
     sock.bind((address, channel))
     sock.listen(8)
     sock.setblocking(False)

@@ -16,10 +16,11 @@ product in memory.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Hashable, Iterable, Sequence
 
 from ..automata import Automaton, subautomaton, supcon, sync, truncate
 from .conflicts import MutexTable
+from .robot import RobotAutomaton
 
 
 @dataclass(frozen=True)
@@ -34,11 +35,11 @@ class ReferenceStep:
     spec: Automaton | None = field(default=None, compare=False, repr=False)
 
 
-def _marked_copy(g: Automaton, marked) -> Automaton:
+def _marked_copy(g: Automaton, marked: Iterable[int]) -> Automaton:
     return Automaton(g.name, g.events, g.delta, g.initial, marked, g.state_labels)
 
 
-def _clashes(cells: Sequence[int], ids: Sequence[int], mutex: MutexTable, obstacles) -> bool:
+def _clashes(cells: Sequence[int], ids: Sequence[int], mutex: MutexTable, obstacles: frozenset[int]) -> bool:
     return any(c in obstacles for c in cells) or not mutex.respects(zip(ids, cells))
 
 
@@ -60,13 +61,13 @@ def _control(plant: Automaton, keep: list[int], unc: set[int]) -> ReferenceStep:
 
 
 def reference_step(
-    robot_models: Sequence[Any],
+    robot_models: Sequence[RobotAutomaton],
     state: Sequence[int],
     n: int,
     reading: str,
     attitude: str,
     mutex: MutexTable,
-    obstacles=frozenset(),
+    obstacles: frozenset[int] = frozenset(),
 ) -> ReferenceStep:
     """One decision from the kernel's truncate, sync and supcon."""
     ids = [rm.robot for rm in robot_models]
@@ -116,7 +117,7 @@ def reference_step(
     return _control(g, keep, _uncontrollable_at(robot_models, state))
 
 
-def _uncontrollable_at(robot_models: Sequence[Any], state: Sequence[int]) -> set[int]:
+def _uncontrollable_at(robot_models: Sequence[RobotAutomaton], state: Sequence[int]) -> set[int]:
     return {
         lab
         for rm, s in zip(robot_models, state)
@@ -128,7 +129,7 @@ def _uncontrollable_at(robot_models: Sequence[Any], state: Sequence[int]) -> set
 class ChungBaseline:
     """Truncate the full plant at each state (needs the full product)."""
 
-    def __init__(self, robot_models: Sequence[Any], mutex: MutexTable, budget: int | None = 2_000_000):
+    def __init__(self, robot_models: Sequence[RobotAutomaton], mutex: MutexTable, budget: int | None = 2_000_000):
         self.models = list(robot_models)
         self.mutex = mutex
         self.plant = sync(*(rm.automaton for rm in self.models), name="PLANT", budget=budget)
@@ -138,7 +139,7 @@ class ChungBaseline:
             tuple(m.cells[s] for m, s in zip(self.models, self._states(lab))) for lab in (self.plant.state_labels or ())
         ]
 
-    def _states(self, lab) -> tuple[int, ...]:
+    def _states(self, lab: Hashable) -> tuple[int, ...]:
         lab = lab if isinstance(lab, tuple) else (lab,)
         return tuple(labels.index(x) for labels, x in zip(self._label, lab))
 

@@ -15,13 +15,14 @@ import json
 import time
 from dataclasses import dataclass, field
 from statistics import median
-from typing import Any, Callable
+from typing import Any, Callable, Mapping, Sequence
 
 from ..semantics.model import Model
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
+from .robot import Placement, RobotModels
 from .supervisor import Decision, OnlineSupervisor
-from .trace import SNAPSHOT_EVERY, Header, Trace, TraceBuilder
+from .trace import SNAPSHOT_EVERY, Header, RunRecord, Scalar, StepRecord, Trace, TraceBuilder
 
 
 @dataclass(frozen=True)
@@ -40,8 +41,8 @@ class Step:
     changes: tuple[str, ...] = ()
     robot: int | None = None  # the robot ``fired`` belongs to (not in the JSON)
 
-    def to_json(self, timing: bool = True) -> dict[str, Any]:
-        out: dict[str, Any] = {
+    def to_json(self, timing: bool = True) -> StepRecord:
+        out: StepRecord = {
             "state": list(self.state),
             "robots": list(self.robots),
             "window_states": list(self.window_states),
@@ -69,7 +70,7 @@ class Run:
     robots: tuple[int, ...]
     reason: str | None = None
     robots_involved: tuple[int, ...] = ()
-    settings: dict[str, Any] = field(default_factory=dict)
+    settings: dict[str, Scalar] = field(default_factory=dict)
     model: Model | None = field(default=None, compare=False)
 
     def __repr__(self) -> str:
@@ -96,8 +97,8 @@ class Run:
         ts = [s.seconds for s in self.steps]
         return (median(ts), max(ts)) if ts else (0.0, 0.0)
 
-    def to_json(self, timing: bool = True) -> dict[str, Any]:
-        out: dict[str, Any] = {
+    def to_json(self, timing: bool = True) -> RunRecord:
+        out: RunRecord = {
             "outcome": self.outcome,
             "robots": list(self.robots),
             "settings": self.settings,
@@ -155,7 +156,7 @@ def _mover(step: Step, robots: tuple[int, ...], state: tuple[int, ...]) -> int |
     return moved[0] if len(moved) == 1 else None
 
 
-def run_json_text(data: dict[str, Any]) -> str:
+def run_json_text(data: Mapping[str, Any]) -> str:
     """A run's JSON with one step per line (readable, diffable golden traces)."""
     parts = []
     for key, value in data.items():
@@ -211,13 +212,13 @@ def run_supervisor(
 
 
 def run_model(
-    model,
-    at=None,
+    model: Model,
+    at: Sequence[Placement] | None = None,
     steps: int | None = None,
     seed: int | None = None,
-    robot_models=None,
+    robot_models: RobotModels | None = None,
     on_step: Callable[[Step], None] | None = None,
-    **overrides,
+    **overrides: Any,
 ) -> Run:
     """Run the online supervisor on ``model`` (its changes included).
 
@@ -260,7 +261,9 @@ def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...], r
     )
 
 
-def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
+def _end(
+    sup: OnlineSupervisor, outcome: str, record: list[Step], state: Sequence[int], d: Decision | None = None
+) -> Run:
     return Run(
         outcome,
         record,
