@@ -6,8 +6,9 @@
   or marked), edges to the free states of their levels, numbered in
   topological order or not, one to four robots, the cell an obstacle or not;
   |SUP_c(q)| and the enabled root edges of every robot must agree.
-- The shape ids kept on windows against the signature computed afresh, at
-  the states of random walks on random warehouses.
+- The shape ids kept on windows against the signature computed afresh, and
+  the pair rule's kept answers (``LocalTable.allowed_after``) against
+  ``compute_after``, at the states of random walks on random warehouses.
 """
 
 from __future__ import annotations
@@ -77,8 +78,8 @@ def test_uncontrollable_shapes_take_the_synthesis():
     assert not closed_form_applies(((at_c, pending, marked, edges + ((-1, True),)),) + sig[1:])
 
 
-def test_shape_ids_kept_on_windows_equal_fresh_signatures():
-    checked = 0
+def test_kept_shape_ids_and_pair_answers_equal_fresh_ones():
+    checked = after_checked = 0
     for seed in range(6):
         rng = random.Random(seed)
         model, rms = some_model(seed, rng.randint(2, 4), rng.randint(4, 6), rng.randint(4, 6))
@@ -98,5 +99,22 @@ def test_shape_ids_kept_on_windows_equal_fresh_signatures():
             d = sup.decide(q)
             if not d.enabled or sup.delivered(q):
                 break
+            after_checked += _check_kept_pair_answers(sup, table, q, d.enabled)
             q = sup.step(q, rng.choice(d.enabled))
-    assert checked >= 500, checked
+    assert checked >= 500 and after_checked >= 200, (checked, after_checked)
+
+
+def _check_kept_pair_answers(sup: OnlineSupervisor, table, q, enabled) -> int:
+    """allowed_after (asked twice: computed, then kept) equals compute_after
+    for every robot after every other robot's enabled move."""
+    ids = sup.robot_ids
+    checked = 0
+    for lab in enabled:
+        mover = sup.robot_of(lab)
+        target = sup.robot_model(mover).automaton.delta[q[ids.index(mover)]][lab]
+        for rid in ids:
+            if rid != mover:
+                for _ in range(2):
+                    assert table.allowed_after(rid, {mover: target}) == table.compute_after(rid, {mover: target})
+                    checked += 1
+    return checked

@@ -267,11 +267,13 @@ class LocalTable:
         self.local: dict[int, LocalSupervisor] = {}
         self.allowed: dict[int, frozenset[int]] = {}
         self._pos = {r: k for k, r in enumerate(self.ids)}
+        self._after: dict[tuple[int, tuple[tuple[int, int], ...]], frozenset[int]] = {}
 
     # -- building and moving ---------------------------------------------------
 
     def reset(self, state: Sequence[int]) -> None:
         self.state = tuple(state)
+        self._after.clear()
         self.holders.clear()
         self.local.clear()
         for r, s in zip(self.ids, self.state):
@@ -301,6 +303,7 @@ class LocalTable:
     def move(self, rid: int, s: int) -> set[int]:
         """Robot ``rid`` is now in state ``s``."""
         assert self.state is not None, "reset() first"
+        self._after.clear()
         old = self.cells_of[rid]
         self._set_window(rid, self.caches[rid].get(s, self.n))
         new = self.cells_of[rid]
@@ -377,7 +380,17 @@ class LocalTable:
 
     def allowed_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
         """Robot ``rid``'s enabled events once the robots in ``others`` (id ->
-        new state, ``rid`` not among them) have moved; nothing is changed."""
+        new state, ``rid`` not among them) have moved; nothing is changed.
+        Answers are kept until the table next changes (the pair rule asks
+        the same question for each of a robot's candidate moves)."""
+        key = (rid, tuple(sorted(others.items())))
+        got = self._after.get(key)
+        if got is None:
+            got = self._after[key] = self.compute_after(rid, others)
+        return got
+
+    def compute_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
+        """:meth:`allowed_after` computed afresh."""
         moved = {r: self.caches[r].get(s, self.n) for r, s in others.items()}
         local: dict[int, LocalSupervisor] = {}
         for c in self.cells_of[rid]:
