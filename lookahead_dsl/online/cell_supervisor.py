@@ -109,15 +109,21 @@ def cell_shape(sig: Signature) -> CellShape:
     )
 
 
-def _graph(sig: Signature) -> tuple[list[list[int]], list[bool], list[bool]]:
-    """Successors, in-c and pending flags of a shape's states, free states last
-    (one per level, as :func:`.local._synthetic_window` numbers them)."""
-    kept = len(sig)
+def free_states(sig: Signature) -> dict[int, int]:
+    """The numbers of a shape's free states (by target code below 0), after
+    the kept states, in order of first mention."""
     free: dict[int, int] = {}
     for _, _, _, edges in sig:
         for t, _ in edges:
             if t < 0 and t not in free:
-                free[t] = kept + len(free)
+                free[t] = len(sig) + len(free)
+    return free
+
+
+def _graph(sig: Signature) -> tuple[list[list[int]], list[bool], list[bool]]:
+    """Successors, in-c and pending flags of a shape's states, free states last
+    (one per level, as :func:`.local._synthetic_window` numbers them)."""
+    free = free_states(sig)
     succ = [[t if t >= 0 else free[t] for t, _ in edges] for _, _, _, edges in sig] + [[] for _ in free]
     in_c = [at_c for at_c, _, _, _ in sig] + [False] * len(free)
     term = [pending or mark for _, pending, mark, _ in sig] + [True] * len(free)

@@ -38,7 +38,7 @@ from typing import Iterable, Mapping, Sequence
 
 from ..semantics.model import Mutex
 from ..semantics.options import Attitude
-from .cell_supervisor import CellShape, cell_outcome, cell_shape, closed_form_applies
+from .cell_supervisor import CellShape, cell_outcome, cell_shape, closed_form_applies, free_states
 from .conflicts import MutexTable
 from .product import horizon_product, window_product
 from .synthesis import supervise
@@ -194,12 +194,7 @@ def _signature(w: Window, cell: int, reduce: bool, unc: frozenset[int]) -> tuple
 def _synthetic_window(i: int, sig: tuple) -> Window:
     """A window of robot ``i`` from a shape: cell 1 is the constrained cell,
     0 any other; free states follow the kept ones, one per level."""
-    kept = len(sig)
-    free: dict[int, int] = {}
-    for _, _, _, edges in sig:
-        for t, _ in edges:
-            if t < 0 and t not in free:
-                free[t] = kept + len(free)
+    free = free_states(sig)
     base = i * _LABELS
     succ, cells, term, marked = [], [], [], []
     for at_c, pending, mark, edges in sig:
