@@ -38,7 +38,7 @@ from typing import Iterable, Mapping, Sequence
 
 from ..semantics.model import Mutex
 from ..semantics.options import Attitude
-from .cell_supervisor import CellShape, cell_outcome, cell_shape, closed_form_applies
+from .cell_supervisor import CellShape, cell_outcome, cell_shape, closed_form_applies, free_states
 from .conflicts import MutexTable
 from .product import horizon_product, window_product
 from .synthesis import supervise
@@ -196,12 +196,7 @@ def _signature(w: Window, cell: int, reduce: bool, unc: frozenset[int]) -> tuple
 def _synthetic_window(i: int, sig: tuple) -> Window:
     """A window of robot ``i`` from a shape: cell 1 is the constrained cell,
     0 any other; free states follow the kept ones, one per level."""
-    kept = len(sig)
-    free: dict[int, int] = {}
-    for _, _, _, edges in sig:
-        for t, _ in edges:
-            if t < 0 and t not in free:
-                free[t] = kept + len(free)
+    free = free_states(sig)
     base = i * _LABELS
     succ, cells, term, marked = [], [], [], []
     for at_c, pending, mark, edges in sig:
@@ -269,11 +264,13 @@ class LocalTable:
         self.local: dict[int, LocalSupervisor] = {}
         self.allowed: dict[int, frozenset[int]] = {}
         self._pos = {r: k for k, r in enumerate(self.ids)}
+        self._after: dict[tuple[int, tuple[tuple[int, int], ...]], frozenset[int]] = {}
 
     # -- building and moving ---------------------------------------------------
 
     def reset(self, state: Sequence[int]) -> None:
         self.state = tuple(state)
+        self._after.clear()
         self.holders.clear()
         self.local.clear()
         for r, s in zip(self.ids, self.state):
@@ -303,6 +300,7 @@ class LocalTable:
     def move(self, rid: int, s: int) -> set[int]:
         """Robot ``rid`` is now in state ``s``."""
         assert self.state is not None, "reset() first"
+        self._after.clear()
         old = self.cells_of[rid]
         self._set_window(rid, self.caches[rid].get(s, self.n))
         new = self.cells_of[rid]
@@ -379,7 +377,17 @@ class LocalTable:
 
     def allowed_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
         """Robot ``rid``'s enabled events once the robots in ``others`` (id ->
-        new state, ``rid`` not among them) have moved; nothing is changed."""
+        new state, ``rid`` not among them) have moved; nothing is changed.
+        Answers are kept until the table next changes (the pair rule asks
+        the same question for each of a robot's candidate moves)."""
+        key = (rid, tuple(sorted(others.items())))
+        got = self._after.get(key)
+        if got is None:
+            got = self._after[key] = self.compute_after(rid, others)
+        return got
+
+    def compute_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
+        """:meth:`allowed_after` computed afresh."""
         moved = {r: self.caches[r].get(s, self.n) for r, s in others.items()}
         local: dict[int, LocalSupervisor] = {}
         for c in self.cells_of[rid]:
