@@ -357,7 +357,7 @@ def _decide(
     d: Dispatcher,
     woken: set[int],
     tick: int,
-    priority: Callable[[int], tuple[int, int]],
+    priority: Callable[[int], tuple[int, ...]],
     spent: dict[int, float],
     started: list[tuple[Move, tuple[int, ...], float]],
     record: Callable[[FiredEvent], None],
