@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import time
-from typing import Any
+from typing import Any, Callable
 
 from . import protocol
 from .mailbox import FrameReader, decode_frame, decode_text, encode_frame, encode_text
@@ -33,6 +33,7 @@ class LineLink:
         self.reader = reader
         self.writer = writer
         self.last_tx = time.monotonic()
+        self.on_sent: Callable[[float], None] | None = None  # told the time of each send
         peer = writer.get_extra_info("peername")
         self.peer = f"{peer[0]}:{peer[1]}" if isinstance(peer, tuple) and len(peer) >= 2 else str(peer)
         self.closed = False
@@ -56,7 +57,12 @@ class LineLink:
             self.abort()
             return
         self.writer.write(data)
+        self._sent()
+
+    def _sent(self) -> None:
         self.last_tx = time.monotonic()
+        if self.on_sent is not None:
+            self.on_sent(self.last_tx)
 
     def close(self) -> None:
         if not self.closed:
@@ -110,7 +116,7 @@ class MailboxLink(LineLink):
             self.queue.put_nowait(msg)
         except asyncio.QueueFull:
             self.abort()
-        self.last_tx = time.monotonic()
+        self._sent()
 
     async def _pump(self) -> None:
         while True:

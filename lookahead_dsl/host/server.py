@@ -34,6 +34,7 @@ from .journal import Journal, Record
 from .links import LineLink, LinkClosed, MailboxLink
 from .outbox import Outbox
 from .protocol import MAX_LINE, ProtocolError
+from .recency import Recency
 from .rejections import RejectionCounter, peer_address
 
 Reporter = Callable[[Record], None]
@@ -59,8 +60,6 @@ class Session:
     """One open connection (a robot once its hello is accepted)."""
 
     link: Any
-    opened: float
-    last_rx: float
     robot: int | None = None
     closing: bool = False
 
@@ -102,8 +101,11 @@ class PermitServer:
         self.report = report or (lambda rec: None)
         self.sessions: dict[int, Session] = {}
         self.clients: set[Session] = set()
-        self.anonymous: dict[Session, None] = {}  # without a hello yet, oldest first
-        self.last_seen: dict[int, float] = {}
+        # What the heartbeat check reads, stalest first (each tick costs what expired):
+        self.anonymous: Recency[Session] = Recency()  # without a hello yet, by when opened
+        self.heard: Recency[Session] = Recency()  # robots' sessions, by their last message
+        self.told: Recency[Session] = Recency()  # robots' sessions, by the last message sent
+        self.last_seen: Recency[int] = Recency()  # robots, by their last message
         self.silent: set[int] = set()
         self.stats = Stats()
         self.rejections = RejectionCounter()
@@ -170,7 +172,7 @@ class PermitServer:
         if resumed:
             for rid, slot in self.fleet.slots.items():
                 if slot.status == "active":
-                    self.last_seen[rid] = now
+                    self.last_seen.touch(rid, now)
         self._ticker = asyncio.get_running_loop().create_task(self._tick())
         self._begun.set()
         self._dispatch(None)
@@ -226,6 +228,7 @@ class PermitServer:
             s.link.send(protocol.stop())
             s.link.send(protocol.error("the host cannot write its log"))
             s.closing = True
+            self._forget(s)
             s.link.close()
         self.finished.set()
 
@@ -275,27 +278,36 @@ class PermitServer:
         self.stats.connections += 1
         now = time.monotonic()
         while len(self.anonymous) >= self.spare:
-            oldest = next(iter(self.anonymous))
+            oldest = self.anonymous.oldest()
             self.stats.refused_busy += 1
             self._reject(oldest, "server busy", fatal=True)
-            self.anonymous.pop(oldest, None)
-        s = Session(link, now, now)
+            self.anonymous.discard(oldest)
+        s = Session(link)
         self.clients.add(s)
-        self.anonymous[s] = None
+        self.anonymous.touch(s, now)
         if self.log_failure is not None:
             s.closing = True
+            self._forget(s)
             link.send(protocol.error("the host cannot write its log"))
             link.close()
         return s
 
     def _received(self, s: Session) -> None:
-        s.last_rx = time.monotonic()
         if s.robot is not None:
-            self.last_seen[s.robot] = s.last_rx
+            now = time.monotonic()
+            self.heard.touch(s, now)
+            self.last_seen.touch(s.robot, now)
+
+    def _forget(self, s: Session) -> None:
+        """``s`` is no longer watched for silence nor sent heartbeats."""
+        self.anonymous.discard(s)
+        self.heard.discard(s)
+        self.told.discard(s)
+        s.link.on_sent = None
 
     def _gone(self, s: Session) -> None:
         self.clients.discard(s)
-        self.anonymous.pop(s, None)
+        self._forget(s)
         if s.robot is not None and self.sessions.get(s.robot) is s:
             del self.sessions[s.robot]
             self._log(Record.make("disconnect", robot=s.robot))
@@ -338,7 +350,8 @@ class PermitServer:
     def _stale(self, s: Session) -> bool:
         """A robot's session that has heard nothing for longer than the robot's
         heartbeat allows: its link is dead though not yet seen to be."""
-        return time.monotonic() - s.last_rx > STALE_PERIODS * self.options.heartbeat
+        heard = self.heard.get(s)
+        return heard is None or time.monotonic() - heard > STALE_PERIODS * self.options.heartbeat
 
     def _hello(self, s: Session, msg: dict[str, Any]) -> None:
         rid, fleet = msg["robot"], self.fleet
@@ -353,8 +366,10 @@ class PermitServer:
         self._log(Record.make("hello", robot=rid, cell=msg["cell"], last_seq=msg["last_seq"], moving=msg["moving"]))
         s.robot = rid
         self.sessions[rid] = s
-        self.anonymous.pop(s, None)
+        self.anonymous.discard(s)
         self._received(s)
+        self.told.touch(s, time.monotonic())
+        s.link.on_sent = lambda at: self.told.touch(s, at)
         self.silent.discard(rid)
         fleet.wake(rid)
         self._send(s.link, protocol.welcome(rid, slot.issued, fleet.cell(rid), slot.heading, slot.finished))
@@ -371,6 +386,7 @@ class PermitServer:
         self._log(Record.make("disconnect", robot=old.robot, why="replaced by a new connection"))
         self._send(old.link, protocol.error("replaced by a new connection"))
         old.closing = True
+        self._forget(old)
         self._close(old.link)
 
     def _ack(self, s: Session, rid: int, seq: int) -> None:
@@ -415,6 +431,7 @@ class PermitServer:
         if fatal:
             self._send(s.link, protocol.error(reason))
             s.closing = True
+            self._forget(s)
             self._close(s.link)
 
     def _summarise(self, now: float, everything: bool = False) -> None:
@@ -430,6 +447,7 @@ class PermitServer:
             self._send(s.link, protocol.stop())
             self._send(s.link, protocol.error(reason))
             s.closing = True
+            self._forget(s)
             self._close(s.link)
 
     # -- decisions --------------------------------------------------------------------
@@ -493,33 +511,29 @@ class PermitServer:
             now = time.monotonic()
             self._forgive_stall(now - last - period / 4)
             last = now
-            for s in list(self.clients):
-                self._check_session(s, now)
-            for rid, seen in list(self.last_seen.items()):
-                if rid not in self.sessions and rid not in self.silent and now - seen > 3 * period:
-                    self._robot_silent(rid)
+            self._check_silence(now)
             self._summarise(now)
 
-    def _check_session(self, s: Session, now: float) -> None:
-        if s.closing:
-            return
-        if s.robot is None:
-            if now - s.opened > self.options.hello_timeout:
-                self._reject(s, "no hello in time", fatal=True)
-        elif now - s.last_rx > 3 * self.options.heartbeat:
+    def _check_silence(self, now: float) -> None:
+        """Close what is silent, beat what is quiet; costs what expired, not what is open."""
+        period = self.options.heartbeat
+        for s in self.anonymous.before(now - self.options.hello_timeout):
+            self._reject(s, "no hello in time", fatal=True)
+        for s in self.heard.before(now - 3 * period):
             self._session_silent(s)
-        elif now - s.link.last_tx >= self.options.heartbeat:
+        for s in self.told.before(now - period):
+            self.told.touch(s, now)
             self._send(s.link, protocol.heartbeat())
+        for rid in self.last_seen.before(now - 3 * period):
+            self.last_seen.discard(rid)
+            if rid not in self.sessions and rid not in self.silent:
+                self._robot_silent(rid)
 
     def _forgive_stall(self, stall: float) -> None:
         """Time the server spent not listening (a long decision) is nobody's silence."""
-        if stall <= 0.01:
-            return
-        for s in self.clients:
-            s.last_rx += stall
-            s.opened += stall
-        for rid in self.last_seen:
-            self.last_seen[rid] += stall
+        if stall > 0.01:
+            for watched in (self.anonymous, self.heard, self.last_seen):
+                watched.forgive(stall)
 
     def _session_silent(self, s: Session) -> None:
         assert s.robot is not None
