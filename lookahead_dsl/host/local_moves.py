@@ -127,10 +127,14 @@ class LocalMoves:
 
     def _first(self, r: int) -> Move | None:
         """Robot ``r``'s first move that may start (started), or None."""
-        d = self.d
+        d, f = self.d, self.fleet
+        rm, s = d.models[r], d.state[r]
         for label in d.candidates(r):
+            t = rm.automaton.delta[s].get(label)
+            if t is None or not f.free(r, rm.cells[t]):
+                continue  # its target is held: no pair check for a move that cannot start
             m = d.may_start(r, label, 0)
-            if m is not None and self.fleet.free(r, m.dst) and d.start(m):
+            if m is not None and d.start(m):
                 return m
         return d.local_rescue(r, 0)
 
