@@ -103,9 +103,11 @@ def show(o: FleetRun, move_s: float) -> None:
                 f"per decision p50 {o.figures[5]:.2f} ms, p99 {o.figures[6]:.2f} ms "
                 f"({'within' if o.figures[6] <= budget else 'OVER'} the budget)"
             )
-            if len(o.figures) == 7
+            if len(o.figures) >= 7
             else ""
         )
+        if len(o.figures) == 9:
+            own += f"\n  from a done to its permits sent (group commit's fsync included) p50 {o.figures[7]:.2f} ms, p99 {o.figures[8]:.2f} ms"
         print(
             f"  decision latency p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {mx:.2f} ms; budget 1.5 s / n = "
             f"{budget:.2f} ms: p99 {'within' if p99 <= budget else 'OVER'} ({p99 / budget:.2f}x){own}"

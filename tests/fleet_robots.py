@@ -170,6 +170,7 @@ SUMMARY = re.compile(
     r"^(\w+): (\d+) events fired; decision latency median ([\d.]+) ms, "
     r"p99 ([\d.]+) ms, max ([\d.]+) ms(?: \(outside the supervisor: "
     r"p99 ([\d.]+) ms, max ([\d.]+) ms; CPU time p50 ([\d.]+) ms, p99 ([\d.]+) ms\))?"
+    r"(?:; from a done to its permits sent p50 ([\d.]+) ms, p99 ([\d.]+) ms)?"
 )
 
 
@@ -180,7 +181,8 @@ class FleetRun:
 
     robots: int
     summary: str
-    figures: tuple[float, ...]  # ms: p50, p99, max; outside the supervisor p99, max; CPU p50, p99
+    figures: tuple[float, ...]  # ms: p50, p99, max; outside the supervisor p99, max; CPU p50, p99;
+    # then (when printed) a done to its permits sent p50, p99
     log: LogCheck
     delivered: int
     setup_s: float  # from starting the server until it listens

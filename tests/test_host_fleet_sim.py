@@ -44,8 +44,9 @@ def test_serve_delivers_a_simulated_fleet_on_a_map_crop(tmp_path):
     assert run.log.events == int(run.summary.split()[1])  # the server's count of events fired
     assert run.log.most_moving >= 2  # robots did move at once
     assert (
-        len(run.figures) == 7
+        len(run.figures) == 9
         and run.figures[5] <= run.figures[6]
+        and run.figures[7] <= run.figures[8]
         and run.figures[0] <= run.figures[1] <= run.figures[2]
     )
     assert run.peak_rss > 0

@@ -285,6 +285,12 @@ def summary(result: ServeResult) -> str:
             f"max {max(own) * 1000:.2f} ms; CPU time p50 {percentile(cpu, 0.5) * 1000:.2f} ms, "
             f"p99 {percentile(cpu, 0.99) * 1000:.2f} ms)"
         )
+    wire = result.stats.to_permit
+    if wire:
+        text += (
+            f"; from a done to its permits sent p50 {percentile(wire, 0.5) * 1000:.2f} ms, "
+            f"p99 {percentile(wire, 0.99) * 1000:.2f} ms"
+        )
     if result.removed:
         text += f"; removed robots {', '.join(map(str, result.removed))}"
     st = result.stats

@@ -68,12 +68,12 @@ class Session:
 class Stats:
     """What the server counts while it runs (the CLI prints them at the end)."""
 
-    latencies: list[float] = field(default_factory=list)  # seconds per decision after an event
-    supervisor: list[float] = field(default_factory=list)  # of which in the supervisor, per decision
-    cpu: list[float] = field(default_factory=list)  # the CPU time of each decision (a loaded machine's
+    latencies: list[float] = field(default_factory=list)  # seconds per done: check, log, apply, decide
+    supervisor: list[float] = field(default_factory=list)  # of which in the supervisor, per done
+    cpu: list[float] = field(default_factory=list)  # the CPU time of the same (a loaded machine's
     # wall clock also counts the time other processes had the core)
-    handling: list[float] = field(default_factory=list)  # seconds per done: check, log, apply, decide
-    to_permit: list[float] = field(default_factory=list)  # seconds from a done to a permit it let go
+    to_permit: list[float] = field(default_factory=list)  # seconds from reading a done to a permit it
+    # let go, on the wire: the decision, the group commit's fsync and the other reports of its turn
     moving: list[int] = field(default_factory=list)  # permits under way after each decision
     rejected: int = 0  # messages and connections rejected, logged or summed up
     connections: int = 0
@@ -398,7 +398,7 @@ class PermitServer:
         self.fleet.apply_ack(rid, seq)
 
     def _done(self, s: Session, rid: int, seq: int, cell: int) -> None:
-        t0 = time.perf_counter()
+        began = self._clocks()
         why = self.fleet.check_done(rid, seq, cell)
         if why:
             self._reject(s, why, fatal=False)
@@ -407,10 +407,10 @@ class PermitServer:
         assert p is not None
         self._log(Record.make("done", robot=rid, seq=seq, cell=cell, event=p.event, count=self.fleet.fired + 1))
         self.fleet.apply_done(rid, seq)
-        self._dispatch(rid, t0)
-        self.stats.handling.append(time.perf_counter() - t0)
+        self._dispatch(rid, began)
 
     def _fault(self, s: Session, rid: int, seq: int, reason: str) -> None:
+        began = self._clocks()
         why = self.fleet.check_fault(rid, seq)
         if why:
             self._reject(s, why, fatal=False)
@@ -418,7 +418,7 @@ class PermitServer:
         self._log(Record.make("fault", robot=rid, seq=seq, reason=reason[: protocol.MAX_REASON]))
         if self.fleet.apply_fault(rid, seq, reason) == "failed":
             self._cut_off(rid, "robot failed: " + reason)
-        self._dispatch(rid)
+        self._dispatch(rid, began)
 
     def _reject(self, s: Session, reason: str, fatal: bool, claimed: int | None = None) -> None:
         """Log (or count, see :mod:`.rejections`) a rejection; ``fatal`` closes the connection.
@@ -456,14 +456,18 @@ class PermitServer:
         """The robots that may be sent a permit: connected and not silent."""
         return Ready(self.sessions, self.silent)
 
-    def _dispatch(self, after: int | None, received: float | None = None) -> None:
+    def _clocks(self) -> tuple[float, float, float]:
+        """(CPU, wall, supervisor) seconds so far.  The CPU clock is a system call,
+        which a loaded machine may hold up: it is read outside the wall interval."""
+        cpu = time.thread_time()
+        return cpu, time.perf_counter(), self.fleet.rule.supervisor_seconds
+
+    def _dispatch(self, after: int | None, began: tuple[float, float, float] | None = None) -> None:
         """Apply due changes, send every permit that may go now, detect the end.
-        ``after``: the robot whose ``done`` (read at ``received``) led here."""
+        ``after``: the robot whose ``done`` (read at ``began``: :meth:`_clocks`) led here."""
         if self.outcome is not None:
             return
-        t0, c0 = time.perf_counter(), time.thread_time()
         fleet = self.fleet
-        in_supervisor = fleet.rule.supervisor_seconds
         for _ in range(len(fleet.changes.todo) + 1):
             if not fleet.change_ready():
                 break
@@ -477,11 +481,12 @@ class PermitServer:
                 if slot.status == "removed":
                     self._cut_off(rid, "robot removed from the run")
         for p in fleet.propose(self.ready()):
-            self._send_permit(p, received)
-        if after is not None:
-            self.stats.latencies.append(time.perf_counter() - t0)
-            self.stats.cpu.append(time.thread_time() - c0)
-            self.stats.supervisor.append(fleet.rule.supervisor_seconds - in_supervisor)
+            self._send_permit(p, None if began is None else began[1])
+        if after is not None and began is not None:
+            wall, cpu = time.perf_counter(), time.thread_time()
+            self.stats.latencies.append(wall - began[1])
+            self.stats.cpu.append(cpu - began[0])
+            self.stats.supervisor.append(fleet.rule.supervisor_seconds - began[2])
             self.stats.moving.append(len(fleet.moving))
         outcome = fleet.outcome()
         if outcome is not None:
