@@ -4,7 +4,8 @@ Unlike :class:`host_clients.SimRobot` (one task polling its socket per robot),
 a :class:`SimFleet` costs nothing while a robot waits: each connection has one
 reader task blocked on its socket, a move is a timer (``loop.call_later``)
 that reports ``done`` after ``move_s``, and one task sends the heartbeats of
-every robot that has sent nothing for a period.  So a thousand robots fit in
+every robot that has sent nothing for a period (docs/protocol.md §4; checked
+four times a period, so a quiet robot beats every 1 to 1.25 periods).  So a thousand robots fit in
 one process beside the host on a small machine.  :func:`serve_fleet` runs
 `lookahead serve` as a child process with such a fleet and checks its log.
 
@@ -160,7 +161,7 @@ class SimFleet:
             await asyncio.sleep(self.heartbeat / 4)
             now = loop.time()
             for s in self.robots.values():
-                if s.writer is not None and now - s.last_tx >= self.heartbeat / 2:
+                if s.writer is not None and now - s.last_tx >= self.heartbeat:  # protocol §4
                     self._send(s, {"type": "heartbeat"})
 
 

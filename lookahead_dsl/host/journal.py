@@ -225,7 +225,7 @@ class Journal:
         self.last_hash = h
         self._pending.append(line)
         self._pending_durable |= rec.durable
-        return dataclasses.replace(rec, index=self.records, chain=h)
+        return Record(rec.kind, rec.fields, self.records, h)
 
     @property
     def unsynced(self) -> bool:
