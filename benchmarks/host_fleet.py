@@ -9,9 +9,12 @@ soft limit of open files is raised for the robots' sockets (the server, a
 child, inherits it).  Printed per run:
 
 - the outcome, robots delivered (their last ``done`` at the delivery), events;
-- the server's decision latency per event (from a ``done`` to the permits it
-  lets go), p50 / p99 / max against the budget 1.5 s / n, and the p99 and max
-  of the part spent outside the supervisor (what the host adds);
+- the server's decision latency per event (from reading a ``done`` to the
+  permits it lets go: check, record, apply, decide), p50 / p99 / max against
+  the budget 1.5 s / n, the p99 and max of the part spent outside the
+  supervisor (what the host adds), the CPU time of the same (which other
+  processes on a loaded machine do not inflate), and the time from a ``done``
+  to its permits on the wire (the group commit's ``fsync`` included);
 - the moves-in-flight rule, checked from the log alone
   (tests/fleet_log_check.py): no two robots holding one cell, a moving robot
   holding both its cells; the most permits under way at once;
