@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import time
-from typing import Any, Protocol
+from typing import Any, Callable, Protocol
 
 from . import protocol
 from .mailbox import FrameReader, decode_frame, decode_text, encode_frame, encode_text
@@ -29,7 +29,10 @@ class LinkClosed(Exception):
 class Link(Protocol):
     """A connection as the server uses it (:class:`LineLink` and
     :class:`MailboxLink` are two): ``peer`` for the log, ``closed`` once it
-    is closed or cut off, ``last_tx`` the monotonic time of the last send."""
+    is closed or cut off, ``last_tx`` the monotonic time of the last send,
+    ``on_sent`` (when set) told the time of each send."""
+
+    on_sent: Callable[[float], None] | None
 
     @property
     def peer(self) -> str: ...
@@ -61,6 +64,7 @@ class LineLink:
         self.reader = reader
         self.writer = writer
         self.last_tx = time.monotonic()
+        self.on_sent: Callable[[float], None] | None = None  # told the time of each send
         peer = writer.get_extra_info("peername")
         self.peer = f"{peer[0]}:{peer[1]}" if isinstance(peer, tuple) and len(peer) >= 2 else str(peer)
         self.closed = False
@@ -84,7 +88,12 @@ class LineLink:
             self.abort()
             return
         self.writer.write(data)
+        self._sent()
+
+    def _sent(self) -> None:
         self.last_tx = time.monotonic()
+        if self.on_sent is not None:
+            self.on_sent(self.last_tx)
 
     def close(self) -> None:
         if not self.closed:
@@ -138,7 +147,7 @@ class MailboxLink(LineLink):
             self.queue.put_nowait(msg)
         except asyncio.QueueFull:
             self.abort()
-        self.last_tx = time.monotonic()
+        self._sent()
 
     async def _pump(self) -> None:
         while True:
