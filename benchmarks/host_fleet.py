@@ -9,9 +9,12 @@ soft limit of open files is raised for the robots' sockets (the server, a
 child, inherits it).  Printed per run:
 
 - the outcome, robots delivered (their last ``done`` at the delivery), events;
-- the server's decision latency per event (from a ``done`` to the permits it
-  lets go), p50 / p99 / max against the budget 1.5 s / n, and the p99 and max
-  of the part spent outside the supervisor (what the host adds);
+- the server's decision latency per event (from reading a ``done`` to the
+  permits it lets go: check, record, apply, decide), p50 / p99 / max against
+  the budget 1.5 s / n, the p99 and max of the part spent outside the
+  supervisor (what the host adds), the CPU time of the same (which other
+  processes on a loaded machine do not inflate), and the time from a ``done``
+  to its permits on the wire (the group commit's ``fsync`` included);
 - the moves-in-flight rule, checked from the log alone
   (tests/fleet_log_check.py): no two robots holding one cell, a moving robot
   holding both its cells; the most permits under way at once;
@@ -103,9 +106,11 @@ def show(o: FleetRun, move_s: float) -> None:
                 f"per decision p50 {o.figures[5]:.2f} ms, p99 {o.figures[6]:.2f} ms "
                 f"({'within' if o.figures[6] <= budget else 'OVER'} the budget)"
             )
-            if len(o.figures) == 7
+            if len(o.figures) >= 7
             else ""
         )
+        if len(o.figures) == 9:
+            own += f"\n  from a done to its permits sent (group commit's fsync included) p50 {o.figures[7]:.2f} ms, p99 {o.figures[8]:.2f} ms"
         print(
             f"  decision latency p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {mx:.2f} ms; budget 1.5 s / n = "
             f"{budget:.2f} ms: p99 {'within' if p99 <= budget else 'OVER'} ({p99 / budget:.2f}x){own}"

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import asyncio
 import time
-from typing import Any
+from typing import Any, Callable, Protocol
 
 from . import protocol
 from .mailbox import FrameReader, decode_frame, decode_text, encode_frame, encode_text
-from .protocol import MAX_LINE, ProtocolError
+from .protocol import MAX_LINE, HostMessage, ProtocolError
 
 MAX_UNSENT = 64 * 1024
 MAILBOX_GAP_S = 0.25  # the host sends a robot at most one mailbox message per 250 ms
@@ -26,6 +26,37 @@ class LinkClosed(Exception):
     """The peer has gone (end of stream, reset, or cut off by the host)."""
 
 
+class Link(Protocol):
+    """A connection as the server uses it (:class:`LineLink` and
+    :class:`MailboxLink` are two): ``peer`` for the log, ``closed`` once it
+    is closed or cut off, ``last_tx`` the monotonic time of the last send,
+    ``on_sent`` (when set) told the time of each send."""
+
+    on_sent: Callable[[float], None] | None
+
+    @property
+    def peer(self) -> str: ...
+
+    @property
+    def closed(self) -> bool: ...
+
+    @property
+    def last_tx(self) -> float: ...
+
+    async def receive(self) -> dict[str, Any] | None:
+        """The next message (``None``: a type the host ignores); raises
+        :class:`ProtocolError` for a bad line, :class:`LinkClosed` at the end."""
+        ...
+
+    def send(self, msg: HostMessage) -> None:
+        """Queue ``msg`` without waiting."""
+        ...
+
+    def close(self) -> None:
+        """Close once what was sent has gone out."""
+        ...
+
+
 class LineLink:
     """JSON lines over a stream (TCP)."""
 
@@ -33,6 +64,7 @@ class LineLink:
         self.reader = reader
         self.writer = writer
         self.last_tx = time.monotonic()
+        self.on_sent: Callable[[float], None] | None = None  # told the time of each send
         peer = writer.get_extra_info("peername")
         self.peer = f"{peer[0]}:{peer[1]}" if isinstance(peer, tuple) and len(peer) >= 2 else str(peer)
         self.closed = False
@@ -46,7 +78,7 @@ class LineLink:
             raise LinkClosed() from None
         return protocol.decode_line(line)
 
-    def send(self, msg: dict[str, Any]) -> None:
+    def send(self, msg: HostMessage) -> None:
         self._write(protocol.encode(msg))
 
     def _write(self, data: bytes) -> None:
@@ -56,7 +88,12 @@ class LineLink:
             self.abort()
             return
         self.writer.write(data)
+        self._sent()
+
+    def _sent(self) -> None:
         self.last_tx = time.monotonic()
+        if self.on_sent is not None:
+            self.on_sent(self.last_tx)
 
     def close(self) -> None:
         if not self.closed:
@@ -82,7 +119,7 @@ class MailboxLink(LineLink):
         self.pending: list[bytes] = []
         self.name: str | None = None
         self.n_out = 0
-        self.queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=64)
+        self.queue: asyncio.Queue[HostMessage] = asyncio.Queue(maxsize=64)
         self.pump = asyncio.get_running_loop().create_task(self._pump())
 
     async def receive(self) -> dict[str, Any] | None:
@@ -101,7 +138,7 @@ class MailboxLink(LineLink):
             raise ProtocolError(f"mailbox {name}, expected {self.name}")
         return decode_text(payload)
 
-    def send(self, msg: dict[str, Any]) -> None:
+    def send(self, msg: HostMessage) -> None:
         if self.closed:
             return
         if msg.get("type") == "heartbeat" and not self.queue.empty():
@@ -110,7 +147,7 @@ class MailboxLink(LineLink):
             self.queue.put_nowait(msg)
         except asyncio.QueueFull:
             self.abort()
-        self.last_tx = time.monotonic()
+        self._sent()
 
     async def _pump(self) -> None:
         while True:

@@ -24,72 +24,22 @@ from __future__ import annotations
 
 import asyncio
 import time
-from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from ..diagnostics import DiagnosticError
 from . import protocol
 from .fleet import Fleet, Permit
 from .journal import Journal, Record
-from .links import LineLink, LinkClosed, MailboxLink
+from .links import LineLink, Link, LinkClosed, MailboxLink
 from .outbox import Outbox
-from .protocol import MAX_LINE, ProtocolError
+from .protocol import MAX_LINE, HostMessage, ProtocolError
+from .recency import Recency
 from .rejections import RejectionCounter, peer_address
+from .sessions import Ready, ServerOptions, Session, Stats
 
 Reporter = Callable[[Record], None]
 SPARE_CLIENTS = 64  # places for connections that have not said hello yet, by default
 STALE_PERIODS = 1.5  # a robot's session silent this many periods may be replaced by a new hello
-
-
-@dataclass
-class ServerOptions:
-    """Where and how the server listens."""
-
-    host: str = "127.0.0.1"
-    port: int = 5050
-    heartbeat: float = 1.0  # seconds; silence for 3 periods stops a robot
-    on_silence: str = "wait"  # or "remove"
-    transport: str = "tcp"  # "tcp", "bluetooth", or "mailbox-tcp" (mailbox frames over TCP)
-    max_clients: int | None = None  # None: the fleet's robots + SPARE_CLIENTS
-    hello_timeout: float = 3.0  # seconds a connection has to say a valid hello
-
-
-@dataclass(eq=False)
-class Session:
-    """One open connection (a robot once its hello is accepted)."""
-
-    link: Any
-    opened: float
-    last_rx: float
-    robot: int | None = None
-    closing: bool = False
-
-
-@dataclass
-class Stats:
-    """What the server counts while it runs (the CLI prints them at the end)."""
-
-    latencies: list[float] = field(default_factory=list)  # seconds per decision after an event
-    supervisor: list[float] = field(default_factory=list)  # of which in the supervisor, per decision
-    cpu: list[float] = field(default_factory=list)  # the CPU time of each decision (a loaded machine's
-    # wall clock also counts the time other processes had the core)
-    handling: list[float] = field(default_factory=list)  # seconds per done: check, log, apply, decide
-    to_permit: list[float] = field(default_factory=list)  # seconds from a done to a permit it let go
-    moving: list[int] = field(default_factory=list)  # permits under way after each decision
-    rejected: int = 0  # messages and connections rejected, logged or summed up
-    connections: int = 0
-    refused_busy: int = 0  # connections closed to make room ("server busy")
-    syncs: int = 0  # commits that synced the log (set when the run ends)
-
-
-class Ready:
-    """The robots connected and not silent, asked one at a time (no set is built)."""
-
-    def __init__(self, sessions: dict[int, Session], silent: set[int]) -> None:
-        self.sessions, self.silent = sessions, silent
-
-    def __contains__(self, rid: object) -> bool:
-        return rid in self.sessions and rid not in self.silent
 
 
 class PermitServer:
@@ -102,8 +52,11 @@ class PermitServer:
         self.report = report or (lambda rec: None)
         self.sessions: dict[int, Session] = {}
         self.clients: set[Session] = set()
-        self.anonymous: dict[Session, None] = {}  # without a hello yet, oldest first
-        self.last_seen: dict[int, float] = {}
+        # What the heartbeat check reads, stalest first (each tick costs what expired):
+        self.anonymous: Recency[Session] = Recency()  # without a hello yet, by when opened
+        self.heard: Recency[Session] = Recency()  # robots' sessions, by their last message
+        self.told: Recency[Session] = Recency()  # robots' sessions, by the last message sent
+        self.last_seen: Recency[int] = Recency()  # robots, by their last message
         self.silent: set[int] = set()
         self.stats = Stats()
         self.rejections = RejectionCounter()
@@ -170,7 +123,7 @@ class PermitServer:
         if resumed:
             for rid, slot in self.fleet.slots.items():
                 if slot.status == "active":
-                    self.last_seen[rid] = now
+                    self.last_seen.touch(rid, now)
         self._ticker = asyncio.get_running_loop().create_task(self._tick())
         self._begun.set()
         self._dispatch(None)
@@ -212,10 +165,10 @@ class PermitServer:
         self.report(self.journal.append(rec))
         self.outbox.schedule()
 
-    def _send(self, link: Any, msg: dict[str, Any]) -> None:
+    def _send(self, link: Link, msg: HostMessage) -> None:
         self.outbox.later(lambda: link.send(msg))
 
-    def _close(self, link: Any) -> None:
+    def _close(self, link: Link) -> None:
         self.outbox.later(link.close)
 
     def _log_failed(self, exc: OSError) -> None:
@@ -226,6 +179,7 @@ class PermitServer:
             s.link.send(protocol.stop())
             s.link.send(protocol.error("the host cannot write its log"))
             s.closing = True
+            self._forget(s)
             s.link.close()
         self.finished.set()
 
@@ -243,7 +197,7 @@ class PermitServer:
         except asyncio.CancelledError:
             pass
 
-    async def _serve(self, link: Any) -> None:
+    async def _serve(self, link: Link) -> None:
         await self._begun.wait()  # nothing is logged before the log is open
         s = self._admit(link)
         try:
@@ -269,33 +223,42 @@ class PermitServer:
         finally:
             self._gone(s)
 
-    def _admit(self, link: Any) -> Session:
+    def _admit(self, link: Link) -> Session:
         """A session for a new connection; when the places for connections without
         a hello are taken, the oldest of them is closed to make room."""
         self.stats.connections += 1
         now = time.monotonic()
         while len(self.anonymous) >= self.spare:
-            oldest = next(iter(self.anonymous))
+            oldest = self.anonymous.oldest()
             self.stats.refused_busy += 1
             self._reject(oldest, "server busy", fatal=True)
-            self.anonymous.pop(oldest, None)
-        s = Session(link, now, now)
+            self.anonymous.discard(oldest)
+        s = Session(link)
         self.clients.add(s)
-        self.anonymous[s] = None
+        self.anonymous.touch(s, now)
         if self.log_failure is not None:
             s.closing = True
+            self._forget(s)
             link.send(protocol.error("the host cannot write its log"))
             link.close()
         return s
 
     def _received(self, s: Session) -> None:
-        s.last_rx = time.monotonic()
         if s.robot is not None:
-            self.last_seen[s.robot] = s.last_rx
+            now = time.monotonic()
+            self.heard.touch(s, now)
+            self.last_seen.touch(s.robot, now)
+
+    def _forget(self, s: Session) -> None:
+        """``s`` is no longer watched for silence nor sent heartbeats."""
+        self.anonymous.discard(s)
+        self.heard.discard(s)
+        self.told.discard(s)
+        s.link.on_sent = None
 
     def _gone(self, s: Session) -> None:
         self.clients.discard(s)
-        self.anonymous.pop(s, None)
+        self._forget(s)
         if s.robot is not None and self.sessions.get(s.robot) is s:
             del self.sessions[s.robot]
             self._log(Record.make("disconnect", robot=s.robot))
@@ -338,7 +301,8 @@ class PermitServer:
     def _stale(self, s: Session) -> bool:
         """A robot's session that has heard nothing for longer than the robot's
         heartbeat allows: its link is dead though not yet seen to be."""
-        return time.monotonic() - s.last_rx > STALE_PERIODS * self.options.heartbeat
+        heard = self.heard.get(s)
+        return heard is None or time.monotonic() - heard > STALE_PERIODS * self.options.heartbeat
 
     def _hello(self, s: Session, msg: dict[str, Any]) -> None:
         rid, fleet = msg["robot"], self.fleet
@@ -353,8 +317,10 @@ class PermitServer:
         self._log(Record.make("hello", robot=rid, cell=msg["cell"], last_seq=msg["last_seq"], moving=msg["moving"]))
         s.robot = rid
         self.sessions[rid] = s
-        self.anonymous.pop(s, None)
+        self.anonymous.discard(s)
         self._received(s)
+        self.told.touch(s, time.monotonic())
+        s.link.on_sent = lambda at: self.told.touch(s, at)
         self.silent.discard(rid)
         fleet.wake(rid)
         self._send(s.link, protocol.welcome(rid, slot.issued, fleet.cell(rid), slot.heading, slot.finished))
@@ -371,6 +337,7 @@ class PermitServer:
         self._log(Record.make("disconnect", robot=old.robot, why="replaced by a new connection"))
         self._send(old.link, protocol.error("replaced by a new connection"))
         old.closing = True
+        self._forget(old)
         self._close(old.link)
 
     def _ack(self, s: Session, rid: int, seq: int) -> None:
@@ -382,7 +349,7 @@ class PermitServer:
         self.fleet.apply_ack(rid, seq)
 
     def _done(self, s: Session, rid: int, seq: int, cell: int) -> None:
-        t0 = time.perf_counter()
+        began = self._clocks()
         why = self.fleet.check_done(rid, seq, cell)
         if why:
             self._reject(s, why, fatal=False)
@@ -391,10 +358,10 @@ class PermitServer:
         assert p is not None
         self._log(Record.make("done", robot=rid, seq=seq, cell=cell, event=p.event, count=self.fleet.fired + 1))
         self.fleet.apply_done(rid, seq)
-        self._dispatch(rid, t0)
-        self.stats.handling.append(time.perf_counter() - t0)
+        self._dispatch(rid, began)
 
     def _fault(self, s: Session, rid: int, seq: int, reason: str) -> None:
+        began = self._clocks()
         why = self.fleet.check_fault(rid, seq)
         if why:
             self._reject(s, why, fatal=False)
@@ -402,7 +369,7 @@ class PermitServer:
         self._log(Record.make("fault", robot=rid, seq=seq, reason=reason[: protocol.MAX_REASON]))
         if self.fleet.apply_fault(rid, seq, reason) == "failed":
             self._cut_off(rid, "robot failed: " + reason)
-        self._dispatch(rid)
+        self._dispatch(rid, began)
 
     def _reject(self, s: Session, reason: str, fatal: bool, claimed: int | None = None) -> None:
         """Log (or count, see :mod:`.rejections`) a rejection; ``fatal`` closes the connection.
@@ -415,6 +382,7 @@ class PermitServer:
         if fatal:
             self._send(s.link, protocol.error(reason))
             s.closing = True
+            self._forget(s)
             self._close(s.link)
 
     def _summarise(self, now: float, everything: bool = False) -> None:
@@ -430,6 +398,7 @@ class PermitServer:
             self._send(s.link, protocol.stop())
             self._send(s.link, protocol.error(reason))
             s.closing = True
+            self._forget(s)
             self._close(s.link)
 
     # -- decisions --------------------------------------------------------------------
@@ -438,14 +407,18 @@ class PermitServer:
         """The robots that may be sent a permit: connected and not silent."""
         return Ready(self.sessions, self.silent)
 
-    def _dispatch(self, after: int | None, received: float | None = None) -> None:
+    def _clocks(self) -> tuple[float, float, float]:
+        """(CPU, wall, supervisor) seconds so far.  The CPU clock is a system call,
+        which a loaded machine may hold up: it is read outside the wall interval."""
+        cpu = time.thread_time()
+        return cpu, time.perf_counter(), self.fleet.rule.supervisor_seconds
+
+    def _dispatch(self, after: int | None, began: tuple[float, float, float] | None = None) -> None:
         """Apply due changes, send every permit that may go now, detect the end.
-        ``after``: the robot whose ``done`` (read at ``received``) led here."""
+        ``after``: the robot whose ``done`` (read at ``began``: :meth:`_clocks`) led here."""
         if self.outcome is not None:
             return
-        t0, c0 = time.perf_counter(), time.thread_time()
         fleet = self.fleet
-        in_supervisor = fleet.rule.supervisor_seconds
         for _ in range(len(fleet.changes.todo) + 1):
             if not fleet.change_ready():
                 break
@@ -459,11 +432,12 @@ class PermitServer:
                 if slot.status == "removed":
                     self._cut_off(rid, "robot removed from the run")
         for p in fleet.propose(self.ready()):
-            self._send_permit(p, received)
-        if after is not None:
-            self.stats.latencies.append(time.perf_counter() - t0)
-            self.stats.cpu.append(time.thread_time() - c0)
-            self.stats.supervisor.append(fleet.rule.supervisor_seconds - in_supervisor)
+            self._send_permit(p, None if began is None else began[1])
+        if after is not None and began is not None:
+            wall, cpu = time.perf_counter(), time.thread_time()
+            self.stats.latencies.append(wall - began[1])
+            self.stats.cpu.append(cpu - began[0])
+            self.stats.supervisor.append(fleet.rule.supervisor_seconds - began[2])
             self.stats.moving.append(len(fleet.moving))
         outcome = fleet.outcome()
         if outcome is not None:
@@ -493,33 +467,29 @@ class PermitServer:
             now = time.monotonic()
             self._forgive_stall(now - last - period / 4)
             last = now
-            for s in list(self.clients):
-                self._check_session(s, now)
-            for rid, seen in list(self.last_seen.items()):
-                if rid not in self.sessions and rid not in self.silent and now - seen > 3 * period:
-                    self._robot_silent(rid)
+            self._check_silence(now)
             self._summarise(now)
 
-    def _check_session(self, s: Session, now: float) -> None:
-        if s.closing:
-            return
-        if s.robot is None:
-            if now - s.opened > self.options.hello_timeout:
-                self._reject(s, "no hello in time", fatal=True)
-        elif now - s.last_rx > 3 * self.options.heartbeat:
+    def _check_silence(self, now: float) -> None:
+        """Close what is silent, beat what is quiet; costs what expired, not what is open."""
+        period = self.options.heartbeat
+        for s in self.anonymous.before(now - self.options.hello_timeout):
+            self._reject(s, "no hello in time", fatal=True)
+        for s in self.heard.before(now - 3 * period):
             self._session_silent(s)
-        elif now - s.link.last_tx >= self.options.heartbeat:
+        for s in self.told.before(now - period):
+            self.told.touch(s, now)
             self._send(s.link, protocol.heartbeat())
+        for rid in self.last_seen.before(now - 3 * period):
+            self.last_seen.discard(rid)
+            if rid not in self.sessions and rid not in self.silent:
+                self._robot_silent(rid)
 
     def _forgive_stall(self, stall: float) -> None:
         """Time the server spent not listening (a long decision) is nobody's silence."""
-        if stall <= 0.01:
-            return
-        for s in self.clients:
-            s.last_rx += stall
-            s.opened += stall
-        for rid in self.last_seen:
-            self.last_seen[rid] += stall
+        if stall > 0.01:
+            for watched in (self.anonymous, self.heard, self.last_seen):
+                watched.forgive(stall)
 
     def _session_silent(self, s: Session) -> None:
         assert s.robot is not None

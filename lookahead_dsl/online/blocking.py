@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Sequence
 
 from ..automata.automaton import Automaton
 from .conflicts import MutexTable
@@ -36,7 +36,7 @@ class Completion:
         return self.order is not None
 
 
-def free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> list[int] | None:
+def free_path(g: Automaton, cells: Sequence[int], start: int, forbidden: Callable[[int], bool]) -> list[int] | None:
     """Labels of a path from ``start`` to a marker state avoiding ``forbidden(cell)``."""
     if start in g.marked:
         return []
@@ -51,16 +51,21 @@ def free_path(g: Automaton, cells: Mapping[int, int], start: int, forbidden) -> 
             parent[t] = (s, lab)
             if t in g.marked:
                 path = []
-                while parent[t] is not None:
-                    s2, l2 = parent[t]  # type: ignore[misc]
-                    path.append(l2)
-                    t = s2
+                step = parent[t]
+                while step is not None:
+                    t, label = step
+                    path.append(label)
+                    step = parent[t]
                 return path[::-1]
             todo.append(t)
     return None
 
 
-def _needs(pending, mutex: MutexTable, obstacles) -> tuple[tuple[int, int, int], ...]:
+# A robot that cannot finish alone: (robot id, its automaton, the cell of each state, its state).
+Stuck = tuple[int, Automaton, Sequence[int], int]
+
+
+def _needs(pending: Sequence[Stuck], mutex: MutexTable, obstacles: frozenset[int]) -> tuple[tuple[int, int, int], ...]:
     """For each stuck robot, the first cell on its model that another robot or an obstacle holds."""
     out = []
     for rid, g, cells, s in pending:

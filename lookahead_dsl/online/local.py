@@ -128,7 +128,9 @@ class Shapes:
             self.computed += 1
         return got
 
-    def _synthesize(self, shapes, obstacle, clashes, n) -> LocalOutcome:
+    def _synthesize(
+        self, shapes: tuple[int, ...], obstacle: bool, clashes: tuple[tuple[int, int], ...] | None, n: int
+    ) -> LocalOutcome:
         closed = self.closed_form and (obstacle or clashes is None)
         facts = [self._cell_shape(s) for s in shapes] if closed else []
         if closed and all(f is not None for f in facts):

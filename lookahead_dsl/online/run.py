@@ -15,13 +15,14 @@ import json
 import time
 from dataclasses import dataclass, field
 from statistics import median
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 from ..semantics.model import Model
 from .changes import ChangeApplier
 from .policy import ChoicePolicy, moves_to_marker
+from .robot import Placement, RobotModels
 from .supervisor import Decision, OnlineSupervisor
-from .trace import SNAPSHOT_EVERY, Header, RunRecord, StepRecord, Trace, TraceBuilder
+from .trace import SNAPSHOT_EVERY, Header, RunRecord, Scalar, StepRecord, Trace, TraceBuilder
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,7 @@ class Run:
     robots: tuple[int, ...]
     reason: str | None = None
     robots_involved: tuple[int, ...] = ()
-    settings: dict[str, Any] = field(default_factory=dict)
+    settings: dict[str, Scalar] = field(default_factory=dict)
     model: Model | None = field(default=None, compare=False)
 
     def __repr__(self) -> str:
@@ -211,13 +212,13 @@ def run_supervisor(
 
 
 def run_model(
-    model,
-    at=None,
+    model: Model,
+    at: Sequence[Placement] | None = None,
     steps: int | None = None,
     seed: int | None = None,
-    robot_models=None,
+    robot_models: RobotModels | None = None,
     on_step: Callable[[Step], None] | None = None,
-    **overrides,
+    **overrides: Any,
 ) -> Run:
     """Run the online supervisor on ``model`` (its changes included).
 
@@ -260,7 +261,9 @@ def _step(d: Decision, fired: int | None, dt: float, applied: tuple[str, ...], r
     )
 
 
-def _end(sup: OnlineSupervisor, outcome: str, record: list[Step], state, d: Decision | None = None) -> Run:
+def _end(
+    sup: OnlineSupervisor, outcome: str, record: list[Step], state: Sequence[int], d: Decision | None = None
+) -> Run:
     return Run(
         outcome,
         record,
