@@ -394,10 +394,15 @@ class CompletionOrder(WitnessBook):
         p = w.prv[min(bad, key=rank.__getitem__)]
         dead: set[int] = set()
         target = lambda t: t in w.prv and rank[t] > last  # noqa: E731
+        delta = self.models[rid].automaton.delta
         while True:
-            path = self._bfs(rid, p, blocked, target, dead, met)
-            if path is not None:
-                return _Edit(p, tuple(path[1:-1]), path[-1]), met
+            if dead.issuperset(delta[p].values()):  # every way on from p was searched already
+                dead.add(p)
+                self.searches += 1
+            else:
+                path = self._bfs(rid, p, blocked, target, dead, met)
+                if path is not None:
+                    return _Edit(p, tuple(path[1:-1]), path[-1]), met
             if p == w.head:
                 return None, met
             p = w.prv[p]
