@@ -349,7 +349,7 @@ class CompletionOrder(WitnessBook):
         elif w is not None:
             rank = self._rank[rid]
             r0 = rank[state]
-            path = self._bfs(rid, state, blocked, lambda t: t in w.prv and rank[t] > r0, set(), set())
+            path = self._bfs(rid, state, blocked, w.prv, r0, set(), set())
             if path is not None:
                 edit = _Edit(state, tuple(path[1:-1]), path[-1], head=True)
         if edit is not None and verify:
@@ -393,14 +393,13 @@ class CompletionOrder(WitnessBook):
         last = max(rank[s] for s in bad)
         p = w.prv[min(bad, key=rank.__getitem__)]
         dead: set[int] = set()
-        target = lambda t: t in w.prv and rank[t] > last  # noqa: E731
         delta = self.models[rid].automaton.delta
         while True:
             if dead.issuperset(delta[p].values()):  # every way on from p was searched already
                 dead.add(p)
                 self.searches += 1
             else:
-                path = self._bfs(rid, p, blocked, target, dead, met)
+                path = self._bfs(rid, p, blocked, w.prv, last, dead, met)
                 if path is not None:
                     return _Edit(p, tuple(path[1:-1]), path[-1]), met
             if p == w.head:

@@ -27,6 +27,7 @@ class WitnessBook:
     uses: dict[int, set[int]]
     key: dict[int, float]
     searches: int
+    _rank: dict[int, Sequence[int] | range]
     _guarded: dict[int, frozenset[int]]
 
     # -- witnesses ---------------------------------------------------------------
@@ -131,14 +132,16 @@ class WitnessBook:
         return self._dfs(rid, start, blocked, marked.__contains__, set(), met, w.nxt if w is not None else None), met
 
     def _bfs(
-        self, rid: int, start: int, blocked: Blocked, target: Callable[[int], bool], seen: set[int], met: set[int]
+        self, rid: int, start: int, blocked: Blocked, join: Mapping[int, int], above: int, seen: set[int], met: set[int]
     ) -> list[int] | None:
-        """Breadth first from ``start`` to the nearest ``target`` state (a
-        detour joins the witness again as soon as it can); states already in
+        """Breadth first from ``start`` to the nearest state of the witness
+        (``join``: its states after the head) ranked above ``above`` (a detour
+        joins the witness again as soon as it can); states already in
         ``seen`` lead nowhere.  Gives up (None) past :data:`DETOUR_STATES`."""
         self.searches += 1
         rm = self.models[rid]
         delta, cells = rm.automaton.delta, rm.cells
+        rank = self._rank[rid]
         parent = {start: start}
         frontier = [start]
         seen.add(start)
@@ -154,7 +157,7 @@ class WitnessBook:
                         met.add(c)
                         continue
                     parent[t] = u
-                    if target(t):
+                    if t in join and rank[t] > above:
                         path = [t]
                         while path[-1] != start:
                             path.append(parent[path[-1]])
@@ -200,5 +203,10 @@ class WitnessBook:
             path.append(t)
             if target(t):
                 return path
-            options.append(_successors(delta[t], prefer.get(t)))
+            succ = list(delta[t].values())  # the preferred one last (popped first), as _successors
+            first = prefer.get(t)
+            if first is not None and len(succ) > 1:
+                succ.remove(first)
+                succ.append(first)
+            options.append(succ)
         return None
