@@ -193,9 +193,11 @@ class CompletionOrder(WitnessBook):
         for x in users:
             edit = self._detour(x, (b,), later(x, key[x]))[0]
             if edit is None:
+                # what follows needs only the first robot that cannot pass b
+                # (users are in key order; edits from its key on are dropped)
                 failing.append(x)
-            else:
-                plan.edits[x] = edit
+                break
+            plan.edits[x] = edit
         if own is not None and not failing:
             plan.edits[rid] = own
             if rid not in key:
