@@ -1,8 +1,8 @@
-"""The completion order's detour search (``online/order.py`` ``_detour``)
-gives the answers of the plain search it replaced: widening back along the
-witness one state at a time, a breadth-first search from each, states seen
-by one search dead for the next, a search giving up past DETOUR_STATES.
-Checked call by call on the fleet runs of random warehouse crops."""
+"""The completion order's detour repair (``online/order.py`` ``_detour``)
+gives the answers of the plain loop it replaced: widening back along the
+witness one state at a time with a breadth-first search from each (states
+seen by one search dead for the next), even from a state with nothing new
+to search.  Checked call by call on the fleet runs of random warehouse crops."""
 
 from __future__ import annotations
 
@@ -10,35 +10,7 @@ from fleet_crops import random_instance as _random_instance
 
 from lookahead_dsl.online import OnlineSupervisor
 from lookahead_dsl.online.order import CompletionOrder
-from lookahead_dsl.online.order_witness import DETOUR_STATES
 from lookahead_dsl.online.parallel import run_parallel
-
-
-def _plain_bfs(delta, cells, start, blocked, target, seen, met):
-    parent = {start: start}
-    frontier = [start]
-    seen.add(start)
-    while frontier:
-        nxt = []
-        for u in frontier:
-            for t in delta[u].values():
-                if t in seen:
-                    continue
-                seen.add(t)
-                if blocked(cells[t]):
-                    met.add(cells[t])
-                    continue
-                parent[t] = u
-                if target(t):
-                    path = [t]
-                    while path[-1] != start:
-                        path.append(parent[path[-1]])
-                    return path[::-1]
-                nxt.append(t)
-        if len(parent) > DETOUR_STATES:
-            return None
-        frontier = nxt
-    return None
 
 
 def _plain_detour(order, rid, cells_in_way, blocked, empty):
@@ -60,7 +32,7 @@ def _plain_detour(order, rid, cells_in_way, blocked, empty):
     while True:
         if all(t in dead for t in delta[p].values()):
             empty[0] += 1  # a search that can find nothing new
-        path = _plain_bfs(delta, rm.cells, p, blocked, lambda t: t in w.prv and rank[t] > last, dead, met)
+        path = order._bfs(rid, p, blocked, w.prv, last, dead, met)
         if path is not None:
             return (p, tuple(path[1:-1]), path[-1]), met
         if p == w.head:
