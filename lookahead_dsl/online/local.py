@@ -87,9 +87,9 @@ class Shapes:
     def __init__(self, attitude: Attitude, reading: str = "window") -> None:
         self.attitude = attitude
         self.reading = reading
+        # optimistic window reading: shapes are reduced, and SUP_c has a closed
+        # form (.cell_supervisor) where every event is controllable
         self.reduce = attitude == "optimistic" and reading == "window"
-        # SUP_c in closed form (.cell_supervisor) where it is exact
-        self.closed_form = self.reduce
         self._facts: dict[int, CellShape | None] = {}
         self._ids: dict[tuple, int] = {}
         self._shapes: list[tuple] = []
@@ -131,7 +131,7 @@ class Shapes:
     def _synthesize(
         self, shapes: tuple[int, ...], obstacle: bool, clashes: tuple[tuple[int, int], ...] | None, n: int
     ) -> LocalOutcome:
-        closed = self.closed_form and (obstacle or clashes is None)
+        closed = self.reduce and (obstacle or clashes is None)
         facts = [self._cell_shape(s) for s in shapes] if closed else []
         if closed and all(f is not None for f in facts):
             return LocalOutcome(*cell_outcome([f for f in facts if f is not None], obstacle))
