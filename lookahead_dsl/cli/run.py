@@ -78,6 +78,12 @@ def register(subparsers: _output.Subparsers) -> None:
         "when nothing else may move",
     )
     p.add_argument(
+        "--admit",
+        type=_output.positive_number("the number of robots admitted"),
+        metavar="K",
+        help="at most K robots on the grid at once; the others wait in the waiting area (default: the spec's)",
+    )
+    p.add_argument(
         "--budget",
         type=_output.positive_number("the budget"),
         metavar="STATES",
@@ -102,6 +108,7 @@ def run(args: argparse.Namespace) -> int:
         decompose=args.decompose,
         grow=args.grow,
         guard=args.guard,
+        admit=args.admit,
         budget=args.budget,
     )
     try:

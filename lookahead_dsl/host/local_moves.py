@@ -58,9 +58,10 @@ class LocalMoves:
         t0 = time.perf_counter()
         d = self.d = _TimedDispatcher(f.sup, f.global_state())
         order, d.order = d.order, None  # moves already permitted go under way as they are
+        limit, d.floor.limit = d.floor.limit, None
         for p in f.moving.values():
             d.start(self._move(p))
-        d.order = order
+        d.order, d.floor.limit = order, limit
         if order is not None and f.moving:
             order.reset(self._projected())
         self.supervisor_seconds += time.perf_counter() - t0

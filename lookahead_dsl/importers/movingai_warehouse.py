@@ -23,7 +23,7 @@ agents whose start and goal lie in it and are still connected inside it;
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..semantics.grid import MAX_CELLS as MAX_GRID_CELLS
 from ..semantics.model import Lookahead, Model, Mutex, Robot, Task, Warehouse
@@ -33,6 +33,14 @@ from .movingai import Agent, GridMap
 IMPORT_LOOKAHEAD = Lookahead(
     3, "optimistic", "local", choice="progress", guard="rescue", written=("attitude", "choice", "guard", "reading")
 )
+# An imported fleet gets ``admit K`` (online/admit.py) with K one robot per
+# ADMIT_CELLS free cells but at least ADMIT_LEAST, when it has more robots
+# than K.  On warehouse-10-20-10-2-1 (5,699 free cells, so admit 142) its
+# 1,000 robots deliver in 901 to 975 ticks with K from 100 to 150, and jam
+# past 1,500 ticks with K = 200 or with no limit, while 100 robots with no
+# limit deliver in the lower bound (docs/online.md).
+ADMIT_CELLS = 40
+ADMIT_LEAST = 100
 _WIDTH = 96  # wrap blocked-cell lines after this many characters
 
 
@@ -122,6 +130,9 @@ def movingai_model(
     chosen = kept[:robots] if robots is not None else kept
     warehouse = Warehouse(area.height, area.width, blocked=frozenset(_obstacles(grid, area)))
     fleet = tuple(Robot(k, (Task(area.cell(a.start), None, area.cell(a.goal)),)) for k, a in enumerate(chosen, start=1))
+    admit = fleet_admit(warehouse, len(fleet)) if lookahead.admit is None else None
+    if admit is not None:
+        lookahead = replace(lookahead, admit=admit, written=tuple(sorted({*lookahead.written, "admit"})))
     name = file if file is not None else os.path.splitext(os.path.basename(grid.file))[0] + ".des"
     model = Model(name, warehouse=warehouse, robots=fleet, mutex=(Mutex(),), lookahead=lookahead)
     return Imported(
@@ -136,6 +147,15 @@ def movingai_model(
         robots,
         crop is not None,
     )
+
+
+def fleet_admit(warehouse: Warehouse, robots: int) -> int | None:
+    """The ``admit K`` an imported spec gets: one robot per ``ADMIT_CELLS``
+    free cells but at least ``ADMIT_LEAST``, when there are more robots than
+    that (None otherwise)."""
+    free = warehouse.rows * warehouse.cols - len(warehouse.blocked)
+    k = max(ADMIT_LEAST, free // ADMIT_CELLS)
+    return k if robots > k else None
 
 
 def _check_crop(area: Crop, grid: GridMap) -> None:
@@ -206,7 +226,13 @@ def movingai_spec(done: Imported) -> str:
             )
         )
     lines += _commented(robots)
-    lines += ["mutex cells except waiting delivery", lookahead_line(model.lookahead)]
+    lines.append("mutex cells except waiting delivery")
+    if model.lookahead.admit is not None:
+        lines.append(
+            f"# admit {model.lookahead.admit}: at most {model.lookahead.admit} robots on the grid at once"
+            f" (one per {ADMIT_CELLS} free cells, at least {ADMIT_LEAST}); the others wait in the waiting area"
+        )
+    lines.append(lookahead_line(model.lookahead))
     return "\n".join(lines) + "\n"
 
 
@@ -289,4 +315,6 @@ def lookahead_line(lookahead: Lookahead) -> str:
         words.append(f"grow {lookahead.grow}")
     if lookahead.guard != "off":
         words.append(f"guard {lookahead.guard}")
+    if lookahead.admit is not None:
+        words.append(f"admit {lookahead.admit}")
     return " ".join(words)

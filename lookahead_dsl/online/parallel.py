@@ -15,7 +15,9 @@ while the rules allow.  A move e of robot x may start at q when
    by the local supervisors that hold both robots; robots that share no
    local supervisor at q, after e or after m, commute;
 4. the guard: the state after every move under way and e still has a
-   completion order (:class:`~.order.CompletionOrder`, the banker's test).
+   completion order (:class:`~.order.CompletionOrder`, the banker's test);
+5. with ``admit K``, a move in from the waiting area only while fewer than K
+   robots are on the grid (:mod:`.admit`).
 
 With the ``rescue`` guard, when nothing is under way and no robot may start,
 the first robot of the completion order takes the next step of its witness
@@ -46,6 +48,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
+from .admit import Floor
 from .late import LateRule
 from .order import CompletionOrder
 from .policy import moves_to_marker
@@ -95,6 +98,7 @@ class Dispatcher:
         self.state = dict(zip(self.ids, start if start is not None else sup.initial_state()))
         self.table.reset(tuple(self.state[r] for r in self.ids))
         self.exempt = sup.mutex.exempt
+        self.floor = Floor(sup.settings.admit, self.exempt, {r: self.models[r].cells[s] for r, s in self.state.items()})
         guard = sup.settings.guard
         self.order: CompletionOrder | None = None
         if guard != "off":
@@ -218,9 +222,13 @@ class Dispatcher:
     # -- changes -----------------------------------------------------------------
 
     def start(self, move: Move) -> bool:
-        """Rule 4 and, when it holds, the move is under way (or done, when instant)."""
+        """``admit K`` (:mod:`.admit`), rule 4 and, when they hold, the move is
+        under way (or done, when instant)."""
+        if not self.floor.admits(move.robot, move.src, move.dst):
+            return False
         if self.order is not None and not self._commit(move):
             return False
+        self.floor.started(move.robot, move.dst)
         for y in self.guard_waits.pop(move.robot, set()):
             self.woken.add(y)
         if self.late is not None:
@@ -266,7 +274,7 @@ class Dispatcher:
 
     def _fire(self, move: Move) -> set[int]:
         self.state[move.robot] = move.target
-        return self.table.move(move.robot, move.target)
+        return self.table.move(move.robot, move.target) | self.floor.ended(move.robot, move.dst)
 
 
 @dataclass(frozen=True)

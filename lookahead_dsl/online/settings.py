@@ -2,7 +2,7 @@
 
 :class:`Settings` *is* a :class:`~lookahead_dsl.semantics.model.Lookahead`
 (``n``, ``attitude``, ``reading``, ``choice``, ``seed``, ``decompose``,
-``grow``, ``guard``, with the types and values of
+``grow``, ``guard``, ``admit``, with the types and values of
 :mod:`lookahead_dsl.semantics.options`) with ``factor`` and ``budget`` added.
 """
 
@@ -31,6 +31,9 @@ class Settings(Lookahead):
     - ``guard``: the blocking answer.  ``filter`` never fires into a state
       that fails the banker's test; ``rescue`` also, when nothing passes,
       lets the first robot of a completion order take one step.
+    - ``admit``: at most this many robots on the grid at once (None: no
+      limit); a robot in the waiting area enters only while fewer hold a
+      grid cell (:mod:`.admit`).
     - ``factor``: compute the monolithic ``window`` answer group by group
       (exact: the product of independent groups); False builds one product
       of all windows, for cross-checks.
@@ -71,4 +74,5 @@ class Settings(Lookahead):
             "decompose": self.decompose,
             "grow": self.grow,
             "guard": self.guard,
+            "admit": self.admit,
         }

@@ -19,6 +19,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from ..automata import BudgetExceeded
 from ..semantics.model import Model
+from .admit import enters, on_grid
 from .blocking import Completion, describe_completion, explain_empties
 from .conflicts import MutexTable, conflict_groups
 from .guard import CompletionGuard
@@ -218,11 +219,39 @@ class OnlineSupervisor:
                 if d2.enabled:
                     d = _with(d2, note=f"lookahead grown to {n}")
                     break
+        if s.admit is not None:
+            d = self._admitted(state, d, s.admit)
         if s.guard != "off" and not d.delivered:
             d = self._guarded(state, d)
         if not d.enabled and not d.delivered and s.guard == "off":
             d = self._diagnose(state, d)
         return d
+
+    def _admitted(self, state: tuple[int, ...], d: Decision, limit: int) -> Decision:
+        """``admit K`` (:mod:`.admit`): no move in while K robots are on the grid."""
+        off = self.mutex.exempt
+        if not d.enabled or on_grid(self.cells(state), off) < limit:
+            return d
+        pos = {r: k for k, r in enumerate(self.robot_ids)}
+        dropped = set()
+        for label in d.enabled:
+            rid = self.robot_of(label)
+            if rid is None or label in self.uncontrollable:
+                continue
+            rm = self.robot_model(rid)
+            s = state[pos[rid]]
+            if enters(rm.cells[s], rm.cells[rm.automaton.delta[s][label]], off):
+                dropped.add(label)
+        if not dropped:
+            return d
+        keep = tuple(lab for lab in d.enabled if lab not in dropped)
+        note = _join(d.note, f"admit {limit}: {limit} robots are on the grid, dropped " + _labels(dropped))
+        if keep:
+            return _with(d, enabled=keep, note=note)
+        why = f"{limit} robots are on the grid (admit {limit}) and none of them has a move"
+        return _with(
+            d, enabled=(), note=note, reason=why, robots_involved=tuple(sorted(self.robot_of(l) or 0 for l in dropped))
+        )
 
     def _diagnose(self, state: tuple[int, ...], d: Decision) -> Decision:
         """Say whether a halt is a true deadlock (banker's test) or spurious."""

@@ -276,6 +276,7 @@ class Lookahead:
     decompose: bool = False
     grow: int = 0  # variable lookahead: retry with N+1 .. grow when stuck (0: off)
     guard: Guard = "off"  # the blocking answer
+    admit: int | None = None  # at most this many robots on the grid at once (None: no limit)
     # The kinds of option the line names ("guard", "reading", ...), like a span
     # a fact about the text, not the settings: ignored by ==.
     written: tuple[str, ...] = field(default=(), compare=False, repr=False)

@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 
 from ..diagnostics import Span, did_you_mean
 from ..syntax.nodes import (
+    AdmitOption,
     AttitudeOption,
     ChoiceOption,
     DecomposeOption,
@@ -220,7 +221,7 @@ def _check_scheme(s: EventScheme, where: dict[str, Span], block: Span, report: R
 
 def lookahead(statement: LookaheadStmt, values: Values, report: Report) -> Lookahead:
     """``lookahead 3 optimistic window [shortest|slack K] [choice X] [seed S] [decompose]
-    [grow M] [guard off|filter|rescue]``."""
+    [grow M] [guard off|filter|rescue] [admit K]``."""
     line = Lookahead()
     given: set[str] = set()  # the fields set from the text (a bad value sets nothing)
     n = values.number(statement.n)
@@ -284,6 +285,17 @@ def _option(opt: LookaheadOption, line: Lookahead, given: set[str], values: Valu
         return replace(line, path="slack", slack=number)
     if isinstance(opt, SeedOption):
         return replace(line, seed=number)
+    if isinstance(opt, AdmitOption):
+        if number < 1:
+            given.discard(opt.key)
+            report.error(
+                "E406",
+                f"admit {number} lets no robot onto the grid",
+                opt.value.span,
+                "`admit K` keeps at most K robots on the grid at once: K must be at least 1",
+            )
+            return line
+        return replace(line, admit=number)
     return replace(line, grow=number)
 
 

@@ -308,7 +308,7 @@ class FlagOption(Node):
 
 @dataclass(frozen=True, kw_only=True, eq=False, repr=False)
 class NumberOption(Node):
-    """``keyword N`` (``slack``, ``seed``, ``grow``)."""
+    """``keyword N`` (``slack``, ``seed``, ``grow``, ``admit``)."""
 
     group: ClassVar[str]
     key: ClassVar[str]
@@ -369,6 +369,11 @@ class GuardOption(NameOption):
     key: ClassVar[str] = "guard"
 
 
+class AdmitOption(NumberOption):
+    group: ClassVar[str] = "admit"
+    key: ClassVar[str] = "admit"
+
+
 LookaheadOption = (
     AttitudeOption
     | ReadingOption
@@ -379,6 +384,7 @@ LookaheadOption = (
     | DecomposeOption
     | GrowOption
     | GuardOption
+    | AdmitOption
 )
 
 

@@ -20,6 +20,7 @@ from lark.tree import Meta
 from ..diagnostics import Span
 from .grammar import token_span
 from .nodes import (
+    AdmitOption,
     Area,
     Arrive,
     AttitudeOption,
@@ -165,6 +166,7 @@ def _option(x: object) -> LookaheadOption:
             DecomposeOption,
             GrowOption,
             GuardOption,
+            AdmitOption,
         ),
     ):
         return x
@@ -217,7 +219,7 @@ def _settings_block(
 
 
 def _numbered_option(kind: type[NumberOption]) -> _Rule[NumberOption]:
-    """``slack K``, ``seed S``, ``grow M``."""
+    """``slack K``, ``seed S``, ``grow M``, ``admit K``."""
 
     def build(self: ToNodes, meta: Meta, ch: list[object]) -> NumberOption:
         (value,) = _exactly(ch, 1, kind.key)
@@ -475,6 +477,7 @@ class ToNodes(Transformer):
     slack = _numbered_option(SlackOption)
     seed = _numbered_option(SeedOption)
     grow = _numbered_option(GrowOption)
+    admit = _numbered_option(AdmitOption)
     choice = _named_option(ChoiceOption)
     guard = _named_option(GuardOption)
 
