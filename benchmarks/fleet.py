@@ -3,8 +3,8 @@
 For each n, the first n agents of random-1 on warehouse-10-20-10-2-1
 (benchmarks/data/, imported with ``lookahead_dsl.importers`` as
 ``lookahead import movingai`` does) run with the imported spec's own
-lookahead line (the ``local`` reading, ``guard rescue``), robots
-moving at once (``lookahead_dsl.online.parallel``):
+lookahead line (the ``local`` reading, ``guard rescue``, and ``admit K``
+above 142 robots), robots moving at once (``lookahead_dsl.online.parallel``):
 
 - outcome, events (grid moves plus the moves in and out);
 - seconds of supervisor work per decision (every check of a move until it
@@ -122,6 +122,7 @@ def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
     sizes = [s for e in events for s in e.sizes]
     return {
         "n": n,
+        "admit": sup.settings.admit,
         "outcome": run.outcome,
         "largest_local": max(sizes, default=0),
         "locals_per_event": len(sizes) / max(1, len(events)),
@@ -153,7 +154,7 @@ def show(r: dict) -> None:
     ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
     ok = "ok" if r["p99"] <= r["budget"] else "over"
     print(
-        f"{r['n']:5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+        f"{r['n']:5} {r['admit'] or '-':>5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
         f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
         f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
         f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
@@ -175,11 +176,12 @@ def main() -> None:
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
     print(
-        f"warehouse-10-20-10-2-1, random-1, the imported spec's line `{line}`; robots moving at once; "
+        f"warehouse-10-20-10-2-1, random-1, the imported spec's line `{line}` (and `admit K` where the importer "
+        "writes it); robots moving at once; "
         "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds"
     )
     print(
-        "    n choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
+        "    n admit choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
         "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)"
     )
     for n, choice in ((int(x), c) for x in args.robots.split(",") for c in args.choice.split(",")):
