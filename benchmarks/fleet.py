@@ -29,10 +29,11 @@ holds both cells), so its makespans are under a looser rule.  Its makespan
 counts steps from all agents at their starts to all at their goals.
 
     python benchmarks/fleet.py [--robots 100,250,500,1000] [--lookahead 3] [--max-ticks 3000]
-                               [--choice progress,late]
+                               [--choice progress,late] [--admit spec,none,100]
 
 ``--choice`` runs each n with each of the choice policies given (default:
-the imported spec's own), one row each, side by side.
+the imported spec's own), one row each, side by side; ``--admit`` likewise
+with the importer's ``admit K`` (``spec``, the default), none, or K.
 """
 
 from __future__ import annotations
@@ -65,12 +66,15 @@ SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
 LACAM3 = {100: (0.9, 198), 500: (2.3, 212), 1000: (6.7, 348)}
 
 
-def setup(n: int, lookahead: Lookahead = IMPORT_LOOKAHEAD):
-    """The model, the robot models and the supervisor, and the seconds each took."""
+def setup(n: int, lookahead: Lookahead = IMPORT_LOOKAHEAD, admit: str = "spec"):
+    """The model, the robot models and the supervisor, and the seconds each took;
+    ``admit``: the importer's ``admit K`` (``spec``), none, or K."""
     t0 = time.perf_counter()
     grid = read_map(str(MAP))
     agents = read_scenario(str(SCEN), grid)
     model = movingai_model(grid, agents, robots=n, lookahead=lookahead).model
+    if admit != "spec":
+        model = replace(model, lookahead=replace(model.lookahead, admit=None if admit == "none" else int(admit)))
     t1 = time.perf_counter()
     rms = robot_models(model)
     t2 = time.perf_counter()
@@ -109,8 +113,8 @@ def ms(x: float) -> str:
     return f"{x * 1000:.2f}"
 
 
-def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
-    sup, (load, models, build) = setup(n, lookahead)
+def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec") -> dict:
+    sup, (load, models, build) = setup(n, lookahead, admit)
     t0 = time.perf_counter()
     run = run_parallel(sup, max_ticks=max_ticks, clock=time.process_time)
     wall = time.perf_counter() - t0
@@ -143,10 +147,10 @@ def row(n: int, lookahead: Lookahead, max_ticks: int) -> dict:
     }
 
 
-def one(n: int, lookahead: int, max_ticks: int, choice: str) -> None:
+def one(n: int, lookahead: int, max_ticks: int, choice: str, admit: str) -> None:
     """One n, in this process: its row as JSON on stdout."""
     line = replace(IMPORT_LOOKAHEAD, n=lookahead, choice=require(choice, CHOICES, "choice policy"))
-    print(json.dumps({**row(n, line, max_ticks), "choice": choice}))
+    print(json.dumps({**row(n, line, max_ticks, admit), "choice": choice}))
 
 
 def show(r: dict) -> None:
@@ -169,10 +173,17 @@ def main() -> None:
     ap.add_argument("--lookahead", type=int, default=3)
     ap.add_argument("--max-ticks", type=int, default=3000)
     ap.add_argument("--choice", default=IMPORT_LOOKAHEAD.choice, help="choice policies, comma-separated")
+    ap.add_argument(
+        "--admit", default="spec", help="admit K values, comma-separated: spec (the importer's), none, or K"
+    )
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # run one n here (a child)
     args = ap.parse_args()
+    admits = args.admit.split(",")
+    for a in admits:
+        if a not in ("spec", "none") and not (a.isdigit() and int(a) >= 1):
+            ap.error(f"--admit: {a!r} is not spec, none or a number of robots")
     if args.one:
-        one(args.one, args.lookahead, args.max_ticks, args.choice)
+        one(args.one, args.lookahead, args.max_ticks, args.choice, admits[0])
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
     print(
@@ -184,7 +195,8 @@ def main() -> None:
         "    n admit choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
         "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)"
     )
-    for n, choice in ((int(x), c) for x in args.robots.split(",") for c in args.choice.split(",")):
+    runs = ((int(x), c, a) for x in args.robots.split(",") for c in args.choice.split(",") for a in admits)
+    for n, choice, admit in runs:
         out = subprocess.run(
             [
                 sys.executable,
@@ -197,6 +209,8 @@ def main() -> None:
                 str(args.max_ticks),
                 "--choice",
                 choice,
+                "--admit",
+                admit,
             ],
             capture_output=True,
             text=True,

@@ -75,14 +75,19 @@ def test_the_sequential_supervisor_drops_moves_in_while_the_grid_is_full(k):
     assert _most_on_grid_in_turn(OnlineSupervisor(model, choice="progress")) == ("delivered", 3, False)
 
 
-def test_the_floor_wakes_the_robots_it_refused_when_a_robot_leaves():
+def test_the_floor_asks_again_as_many_refused_robots_as_it_has_room_for():
     off = frozenset({0, 99})
-    floor = Floor(1, off, {1: 5, 2: 0, 3: 0})
-    assert floor.full() and not floor.admits(2, 0, 7) and floor.admits(1, 5, 6)
-    assert floor.ended(1, 6) == set()  # a grid move: nobody left
-    assert floor.ended(1, 99) == {2} and not floor.full() and floor.admits(3, 0, 8)
-    floor.started(3, 8)
-    assert floor.full() and Floor(None, off, {1: 5}).admits(2, 0, 7)
+    floor = Floor(2, off, {1: 5, 2: 6, 3: 0, 4: 0, 5: 0}, key=lambda r: -r)  # robot 5 first
+    assert floor.full() and floor.admits(1, 5, 7)  # a grid move
+    assert not floor.admits(3, 0, 8) and not floor.admits(5, 0, 9) and not floor.admits(4, 0, 10)
+    assert not floor.admits(3, 0, 8)  # refused again: queued once
+    assert floor.ended(1, 7) == set()  # a grid move: nobody left
+    assert floor.ended(1, 99) == {5} and not floor.full()
+    floor.started(5, 9)
+    assert floor.full() and floor.vacancies() == set()
+    assert floor.ended(2, 99) == {4}  # taken off the queue: asked again
+    assert floor.ended(5, 99) == {3}  # room for two, one left in the queue
+    assert floor.vacancies() == set() and Floor(None, off, {1: 5}).admits(2, 0, 7)
 
 
 def test_the_lookahead_line_reads_admit_back():

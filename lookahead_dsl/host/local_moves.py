@@ -57,6 +57,7 @@ class LocalMoves:
         f = self.fleet
         t0 = time.perf_counter()
         d = self.d = _TimedDispatcher(f.sup, f.global_state())
+        d.floor.key = lambda r: (-f.moves_left(r), r)  # robots waiting to enter, asked again best first
         order, d.order = d.order, None  # moves already permitted go under way as they are
         limit, d.floor.limit = d.floor.limit, None
         for p in f.moving.values():

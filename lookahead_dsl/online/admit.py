@@ -18,7 +18,8 @@ first tick and then at most a few move per tick for thousands of ticks;
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping
+import heapq
+from typing import Any, Callable, Iterable, Mapping
 
 
 def enters(src: int, dst: int, off: frozenset[int]) -> bool:
@@ -33,21 +34,39 @@ def on_grid(cells: Iterable[int], off: frozenset[int]) -> int:
 
 class Floor:
     """The robots on the grid, kept up to date as moves start and end (robots
-    moving at once); ``limit`` None admits everyone."""
+    moving at once); ``limit`` None admits everyone.
 
-    def __init__(self, limit: int | None, off: frozenset[int], cells: Mapping[int, int]) -> None:
+    A robot refused a move in waits in a queue, best first by ``key`` (the
+    run's priority; a robot outside does not move, so its key holds while it
+    waits).  When a robot leaves the grid, only as many of them as the grid
+    has room for are asked again, so the work of a departure does not grow
+    with the robots waiting outside.
+    """
+
+    def __init__(
+        self,
+        limit: int | None,
+        off: frozenset[int],
+        cells: Mapping[int, int],
+        key: Callable[[int], Any] | None = None,
+    ) -> None:
         self.limit = limit
         self.off = off
         self.robots = {r for r, c in cells.items() if c not in off}
-        self.refused: set[int] = set()  # robots refused a move in since a robot last left
+        self.key: Callable[[int], Any] = key if key is not None else (lambda r: r)
+        self._queue: list[tuple[Any, int]] = []  # (key, robot) refused a move in
+        self._queued: set[int] = set()
 
     def full(self) -> bool:
         return self.limit is not None and len(self.robots) >= self.limit
 
     def admits(self, robot: int, src: int, dst: int) -> bool:
-        """Whether the rule lets ``robot`` start the move ``src -> dst`` now."""
+        """Whether the rule lets ``robot`` start the move ``src -> dst`` now
+        (if not, ``robot`` waits in the queue)."""
         if enters(src, dst, self.off) and self.full():
-            self.refused.add(robot)
+            if robot not in self._queued:
+                heapq.heappush(self._queue, (self.key(robot), robot))
+                self._queued.add(robot)
             return False
         return True
 
@@ -57,9 +76,20 @@ class Floor:
 
     def ended(self, robot: int, dst: int) -> set[int]:
         """The move of ``robot`` into ``dst`` has ended: the robots to ask
-        again (those refused a move in, when ``robot`` left the grid)."""
+        again (:meth:`vacancies`, when ``robot`` left the grid)."""
         if dst not in self.off or robot not in self.robots:
             return set()
         self.robots.discard(robot)
-        woken, self.refused = self.refused, set()
-        return woken
+        return self.vacancies()
+
+    def vacancies(self) -> set[int]:
+        """The best robots of the queue, as many as the grid has room for
+        (taken off the queue: one refused again goes back in)."""
+        out: set[int] = set()
+        room = self.limit - len(self.robots) if self.limit is not None else len(self._queue)
+        while room > 0 and self._queue:
+            _, r = heapq.heappop(self._queue)
+            self._queued.discard(r)
+            out.add(r)
+            room -= 1
+        return out

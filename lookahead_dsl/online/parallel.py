@@ -147,6 +147,8 @@ class Dispatcher:
         src, dst = rm.cells[s], rm.cells[t]
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
+        if not self.floor.admits(rid, src, dst):
+            return None
         move = Move(rid, label, s, t, src, dst, tick)
         if self.late_holds(rid, t, src, dst, tick):
             return None
@@ -324,6 +326,8 @@ def run_parallel(
         if d.late is not None:
             return d.late.key(r, d.state[r], tick)
         return (-dist[r][d.state[r]], r)
+
+    d.floor.key = priority  # robots waiting to enter, asked again best first
 
     def record(ev: FiredEvent) -> None:
         m = ev.move
