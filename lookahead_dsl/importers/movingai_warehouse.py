@@ -229,8 +229,8 @@ def movingai_spec(done: Imported) -> str:
     lines.append("mutex cells except waiting delivery")
     if model.lookahead.admit is not None:
         lines.append(
-            f"# admit {model.lookahead.admit}: at most {model.lookahead.admit} robots on the grid at once"
-            f" (one per {ADMIT_CELLS} free cells, at least {ADMIT_LEAST}); the others wait in the waiting area"
+            f"# admit {model.lookahead.admit}: at most {model.lookahead.admit} robots on the grid at once,"
+            f" one per {ADMIT_CELLS} free cells (at least {ADMIT_LEAST})"
         )
     lines.append(lookahead_line(model.lookahead))
     return "\n".join(lines) + "\n"
