@@ -97,3 +97,34 @@ def test_the_lookahead_line_reads_admit_back():
     assert model.lookahead.admit == 7 and "admit" in model.lookahead.written
     assert lookahead_line(model.lookahead) == line
     assert OnlineSupervisor(model).settings.summary()["admit"] == 7
+
+
+def _answers(table, ids):
+    return {r: table.allowed[r] for r in ids}, {c: (s.robots, s.size) for c, s in table.local.items()}
+
+
+def test_a_hidden_robot_is_in_no_local_supervisor_and_shown_again_as_before():
+    """LocalTable.hide leaves the table as if the robot were not in the fleet
+    (compared with a table built without it); show brings back the table of
+    a fresh reset."""
+    from lookahead_dsl.online.local import LocalTable
+
+    model, rms = _random_instance(1)
+    sup = OnlineSupervisor(model, rms)
+    start = sup.initial_state()
+    table = sup.local_table()
+    table.reset(start)
+    full = _answers(table, sup.robot_ids)
+    shared = [r for r in sup.robot_ids if any(r in s.robots for s in table.local.values())]
+    assert shared, "no robot shares a local supervisor at the start"
+    for rid in shared[:3]:
+        affected = table.hide(rid)
+        assert table.cells_of[rid] == frozenset() and not any(rid in s.robots for s in table.local.values())
+        others = tuple(r for r in sup.robot_ids if r != rid)
+        alone = LocalTable(others, table.caches, table.unc, table.mutex, table.obstacles, table.shapes, table.n)
+        alone.reset(tuple(s for r, s in zip(sup.robot_ids, start) if r != rid))
+        allowed, local = _answers(table, others)
+        assert (allowed, local) == _answers(alone, others)
+        assert {r for r in others if allowed[r] != full[0][r]} <= affected
+        table.show(rid)
+        assert _answers(table, sup.robot_ids) == full

@@ -265,16 +265,19 @@ class LocalTable:
         self.allowed: dict[int, frozenset[int]] = {}
         self._pos = {r: k for k, r in enumerate(self.ids)}
         self._after: dict[tuple[int, tuple[tuple[int, int], ...]], frozenset[int]] = {}
+        self.hidden: set[int] = set()  # robots in no local supervisor (:meth:`hide`)
 
     # -- building and moving ---------------------------------------------------
 
     def reset(self, state: Sequence[int]) -> None:
+        """Every robot's window at ``state``, every robot shown (:meth:`hide`)."""
         self.state = tuple(state)
+        self.hidden.clear()
         self._after.clear()
         self.holders.clear()
         self.local.clear()
         for r, s in zip(self.ids, self.state):
-            self._set_window(r, self.caches[r].get(s, self.n))
+            self.cells_of[r] = self._set_window(r, self.caches[r].get(s, self.n))
             for c in self.cells_of[r]:
                 self.holders.setdefault(c, set()).add(r)
         for c in list(self.holders):
@@ -285,7 +288,7 @@ class LocalTable:
     def sync(self, state: Sequence[int]) -> set[int]:
         """Bring the table to ``state``; the robots whose enabled events may differ."""
         state = tuple(state)
-        if self.state is None or len(state) != len(self.state):
+        if self.state is None or len(state) != len(self.state) or self.hidden:
             self.reset(state)
             return set(self.ids)
         changed = [(r, s) for r, s, t in zip(self.ids, state, self.state) if s != t]
@@ -300,28 +303,54 @@ class LocalTable:
     def move(self, rid: int, s: int) -> set[int]:
         """Robot ``rid`` is now in state ``s``."""
         assert self.state is not None, "reset() first"
+        old = self.cells_of[rid]
+        new = self._set_window(rid, self.caches[rid].get(s, self.n))
+        k = self._pos[rid]
+        self.state = self.state[:k] + (s,) + self.state[k + 1 :]
+        return self._recell(rid, frozenset() if rid in self.hidden else new, old | new)
+
+    def hide(self, rid: int) -> set[int]:
+        """Robot ``rid`` leaves every local supervisor (a robot waiting
+        outside for ``admit K``, :mod:`.admit`): its window holds no cell
+        until :meth:`show`, and its own events are those of its window.
+        The robots whose enabled events may have changed."""
+        if rid in self.hidden:
+            return set()
+        self.hidden.add(rid)
+        return self._recell(rid, frozenset(), self.cells_of[rid])
+
+    def show(self, rid: int) -> set[int]:
+        """Robot ``rid`` back in the local supervisors of its window's cells
+        (undoes :meth:`hide`); the robots whose enabled events may have changed."""
+        if rid not in self.hidden:
+            return set()
+        self.hidden.discard(rid)
+        cells = self._set_window(rid, self.windows[rid])
+        return self._recell(rid, cells, cells)
+
+    def _recell(self, rid: int, new: frozenset[int], refresh: frozenset[int]) -> set[int]:
+        """Robot ``rid``'s window now holds ``new``: the holders and the local
+        supervisors of ``refresh`` brought up to date."""
         self._after.clear()
         old = self.cells_of[rid]
-        self._set_window(rid, self.caches[rid].get(s, self.n))
-        new = self.cells_of[rid]
+        self.cells_of[rid] = new
         for c in old - new:
             self.holders[c].discard(rid)
         for c in new - old:
             self.holders.setdefault(c, set()).add(rid)
-        k = self._pos[rid]
-        self.state = self.state[:k] + (s,) + self.state[k + 1 :]
         affected = {rid}
-        for c in old | new:
+        for c in refresh:
             self._refresh(c)
             affected |= self.holders.get(c, set())
         for r in affected:
             self.allowed[r] = self._allowed(r)
         return affected
 
-    def _set_window(self, rid: int, w: Window) -> None:
+    def _set_window(self, rid: int, w: Window) -> frozenset[int]:
+        """Robot ``rid``'s window is ``w``; the cells it holds."""
         self.windows[rid] = w
         guarded = w.guarded if w.guarded is not None else self.mutex.cells_of(rid, w.cells)
-        self.cells_of[rid] = guarded | (self.obstacles & frozenset(w.cells)) if self.obstacles else guarded
+        return guarded | (self.obstacles & frozenset(w.cells)) if self.obstacles else guarded
 
     def _refresh(self, c: int) -> None:
         holders = self.holders.get(c)

@@ -142,12 +142,12 @@ class Dispatcher:
         rm = self.models[rid]
         s = self.state[rid]
         t = rm.automaton.delta[s].get(label)
-        if t is None or label not in self.table.allowed[rid]:
+        if t is None:
             return None
         src, dst = rm.cells[s], rm.cells[t]
-        if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
+        if not self._admitted(rid, src, dst) or label not in self.table.allowed[rid]:
             return None
-        if not self.floor.admits(rid, src, dst):
+        if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
         move = Move(rid, label, s, t, src, dst, tick)
         if self.late_holds(rid, t, src, dst, tick):
@@ -157,6 +157,19 @@ class Dispatcher:
                 self.pair_waits.setdefault(y, set()).add(rid)
                 return None
         return move
+
+    def _admitted(self, rid: int, src: int, dst: int) -> bool:
+        """``admit K`` (:mod:`.admit`): whether ``rid`` may start ``src -> dst``.
+        A robot refused a move in leaves the local supervisors while it
+        waits (:meth:`~.local.LocalTable.hide`: it cannot enter, so it holds
+        no one back); asked again with room on the grid, it is back in them
+        before its move is checked."""
+        if not self.floor.admits(rid, src, dst):
+            self.woken |= self.table.hide(rid)
+            return False
+        if rid in self.table.hidden:
+            self.woken |= self.table.show(rid)
+        return True
 
     def late_holds(self, rid: int, target: int, src: int, dst: int, tick: int) -> bool:
         """With ``choice late``, a later robot waiting holds this move off (:mod:`.late`)."""
@@ -226,7 +239,7 @@ class Dispatcher:
     def start(self, move: Move) -> bool:
         """``admit K`` (:mod:`.admit`), rule 4 and, when they hold, the move is
         under way (or done, when instant)."""
-        if not self.floor.admits(move.robot, move.src, move.dst):
+        if not self._admitted(move.robot, move.src, move.dst):
             return False
         if self.order is not None and not self._commit(move):
             return False
