@@ -87,6 +87,7 @@ async def one_run(
 ) -> FleetRun:
     spec, log = tmp / f"fleet-{robots}.des", tmp / f"fleet-{robots}.jsonl"
     model = import_spec(robots, crop, spec, reading)
+    print(f"n = {robots}: the spec's line `{spec_line(model.lookahead)}`", flush=True)
     prof = profile / f"serve-{robots}.prof" if profile else None
     return await serve_fleet(spec, model, log, move_s, heartbeat, timeout, prof)
 
@@ -155,7 +156,8 @@ def main() -> None:
         crop = Crop(*(int(p) for p in args.crop.split(",")))
     print(
         f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}, "
-        f"`{spec_line(lookahead_line(args.reading))}`; {os.cpu_count()} cores (timings on a shared machine)"
+        f"`{spec_line(lookahead_line(args.reading))}` (and `admit K` where the importer writes it); "
+        f"{os.cpu_count()} cores (timings on a shared machine)"
     )
     with tempfile.TemporaryDirectory() as tmp:
         for n in (int(x) for x in args.robots.split(",")):
