@@ -7,8 +7,8 @@ Which cells are free, reachable or beside a rack are methods of
 from __future__ import annotations
 
 from ..diagnostics import Span
-from ..syntax.nodes import Blocked, Delivery, Grid, Storage, Waiting, WarehouseStmt
-from .model import Rack, Warehouse
+from ..syntax.nodes import Blocked, Delivery, Grid, Oneway, Storage, Waiting, WarehouseStmt
+from .model import MOVES, Lane, Rack, Warehouse
 from .options import DIRECTIONS, Direction, spelled
 from .report import Report
 from .values import Values
@@ -44,7 +44,14 @@ def warehouse(block: WarehouseStmt, values: Values, report: Report) -> Warehouse
     _areas(0 if waiting is None else waiting, delivery, size, singles, report)
     racks, blocked = _racks(block, size, values, report)
     return Warehouse(
-        rows, cols, 0 if waiting is None else waiting, delivery, tuple(racks), frozenset(blocked), block.span
+        rows,
+        cols,
+        0 if waiting is None else waiting,
+        delivery,
+        tuple(racks),
+        frozenset(blocked),
+        block.span,
+        _lanes(block, size, values, report),
     )
 
 
@@ -118,6 +125,36 @@ def _racks(block: WarehouseStmt, size: int, values: Values, report: Report) -> t
             else:
                 racks[cell] = Rack(cell, _entry(item))
     return sorted(racks.values(), key=lambda r: r.cell), blocked
+
+
+def _lanes(block: WarehouseStmt, size: int, values: Values, report: Report) -> tuple[Lane, ...]:
+    """The ``oneway`` lanes; E310 for a cell in lanes of opposite directions
+    (no robot could cross it along that axis)."""
+    lanes: list[Lane] = []
+    way: dict[int, tuple[Direction, Span]] = {}
+    for item in block.items:
+        if not isinstance(item, Oneway):
+            continue
+        direction = spelled(item.direction.text, DIRECTIONS, item.direction.span)
+        back = tuple(-x for x in MOVES[direction])
+        cells: set[int] = set()
+        for cell, span in values.cells(item.cells):
+            if not in_grid(cell, size, span, report):
+                continue
+            seen = way.get(cell)
+            if seen is not None and MOVES[seen[0]] == back:
+                report.error(
+                    "E310",
+                    f"cell {cell} is in a lane {direction} and in a lane {seen[0]}",
+                    span,
+                    f"no robot could go {direction} or {seen[0]} through it: leave it out of one of the lanes",
+                    notes=((seen[1], f"in the lane {seen[0]} here"),),
+                )
+                continue
+            way.setdefault(cell, (direction, span))
+            cells.add(cell)
+        lanes.append(Lane(direction, frozenset(cells), item.span))
+    return tuple(lanes)
 
 
 def _entry(item: Storage) -> Direction:

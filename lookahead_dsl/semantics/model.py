@@ -55,6 +55,16 @@ class Rack:
 
 
 @dataclass(frozen=True)
+class Lane:
+    """``oneway DIRECTION CELLS``: no move against ``direction`` into, out of
+    or within ``cells`` (an east lane: no move west touches its cells)."""
+
+    direction: Direction
+    cells: frozenset[int]
+    span: Span | None = _pos()
+
+
+@dataclass(frozen=True)
 class Warehouse:
     rows: int
     cols: int
@@ -63,6 +73,7 @@ class Warehouse:
     racks: tuple[Rack, ...] = ()
     blocked: frozenset[int] = frozenset()
     span: Span | None = _pos()
+    lanes: tuple[Lane, ...] = ()
 
     @property
     def delivery_cell(self) -> int:
@@ -81,6 +92,25 @@ class Warehouse:
     @cached_property
     def _walls(self) -> frozenset[int]:
         return self.rack_cells | self.blocked
+
+    @cached_property
+    def _against(self) -> dict[int, frozenset[tuple[int, int]]]:
+        """For each lane cell, the (row, column) steps no move into or out of it makes."""
+        out: dict[int, set[tuple[int, int]]] = {}
+        for lane in self.lanes:
+            dr, dc = MOVES[lane.direction]
+            for c in lane.cells:
+                out.setdefault(c, set()).add((-dr, -dc))
+        return {c: frozenset(s) for c, s in out.items()}
+
+    def allows(self, a: int, b: int) -> bool:
+        """Whether the lanes let a robot move from cell ``a`` to its neighbour ``b``."""
+        against = self._against
+        if not against or (a not in against and b not in against):
+            return True
+        (ra, ca), (rb, cb) = self.coords(a), self.coords(b)
+        step = (rb - ra, cb - ca)
+        return step not in against.get(a, ()) and step not in against.get(b, ())
 
     def rack(self, cell: int) -> Rack | None:
         return self._rack_at.get(cell)
@@ -117,7 +147,7 @@ class Warehouse:
         """``(direction, cell)`` for each move from ``cell`` to a grid cell not in ``walls``."""
         for direction in DIRECTIONS:
             other = self.neighbour(cell, direction)
-            if other is not None and other not in walls:
+            if other is not None and other not in walls and self.allows(cell, other):
                 yield direction, other
 
     def reachable(self, source: int, blocked: Iterable[int] = ()) -> set[int]:

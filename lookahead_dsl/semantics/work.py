@@ -81,7 +81,7 @@ class FlatMoves:
                     cell + cols if cell + cols <= size else 0,
                     cell - 1 if col else 0,
                 )
-                succ[cell] = tuple(other for other in near if other and free[other])
+                succ[cell] = tuple(other for other in near if other and free[other] and warehouse.allows(cell, other))
         return FlatMoves(
             cols, free, succ, [(c - 1) // cols for c in range(size + 1)], [(c - 1) % cols for c in range(size + 1)]
         )
@@ -235,8 +235,17 @@ def check_path_work(model: Model, report: Report, limit: int = MAX_PATH_CELLS) -
     warehouse = model.warehouse
     if warehouse is None:
         return 0
-    grid = FlatMoves.of(warehouse, warehouse.walls())
     slack = model.lookahead.slack if model.lookahead.path == "slack" else None
+    if slack is not None and warehouse.lanes:
+        report.error(
+            "E311",
+            "`slack` paths cannot follow the warehouse's `oneway` lanes",
+            model.lookahead.span or warehouse.lanes[0].span,
+            "the slack search drives every aisle both ways: use `shortest` paths with lanes",
+            notes=tuple((lane.span, "a lane") for lane in warehouse.lanes[:1] if lane.span is not None),
+        )
+        return 0
+    grid = FlatMoves.of(warehouse, warehouse.walls())
     total = 0
     robots = fleet(model)
     for robot in robots:

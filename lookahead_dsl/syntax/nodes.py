@@ -141,7 +141,17 @@ class Blocked(Node):
     span: Span
 
 
-WarehouseItem = Grid | Waiting | Delivery | Storage | Blocked
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)
+class Oneway(Node):
+    """``oneway DIRECTION CELLS``: a lane; no move against the direction
+    into, out of or within these cells."""
+
+    direction: Word
+    cells: tuple[Cell, ...]
+    span: Span
+
+
+WarehouseItem = Grid | Waiting | Delivery | Storage | Blocked | Oneway
 
 
 @dataclass(frozen=True, kw_only=True, eq=False, repr=False)

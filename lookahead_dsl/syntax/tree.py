@@ -58,6 +58,7 @@ from .nodes import (
     Num,
     NumberOption,
     Offset,
+    Oneway,
     Range,
     ReadingOption,
     RobotItem,
@@ -136,7 +137,7 @@ def _unquote(token: Token) -> str:
 
 
 def _warehouse_item(x: object) -> WarehouseItem:
-    if isinstance(x, (Grid, Waiting, Delivery, Storage, Blocked)):
+    if isinstance(x, (Grid, Waiting, Delivery, Storage, Blocked, Oneway)):
         return x
     raise _mismatch("warehouse", "a warehouse item", x)
 
@@ -374,6 +375,10 @@ class ToNodes(Transformer):
 
     def blocked(self, meta: Meta, ch: list[object]) -> Blocked:
         return Blocked(cells=self._cells(ch), span=self._span(meta))
+
+    def oneway(self, meta: Meta, ch: list[object]) -> Oneway:
+        direction, *cells = ch
+        return Oneway(direction=_as(Word, direction, "oneway"), cells=self._cells(cells), span=self._span(meta))
 
     def scheme(self, meta: Meta, ch: list[object]) -> SchemeBlock:
         return SchemeBlock(items=tuple(_scheme_item(c) for c in ch), span=self._span(meta))

@@ -241,7 +241,8 @@ class _Plan:
             return shortest_leg(self.grid, source, target)
         except NoPath as exc:
             why = f" ({exc.reason})" if exc.reason else ""
-            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}") from None
+            lanes = " or change the `oneway` lanes" if self.warehouse.lanes else ""
+            raise _task_error(self.robot, task, f"no path from cell {source} to cell {target}{why}", lanes) from None
 
 
 # The move from the last goal into the delivery (the spot south of the goal).
@@ -304,13 +305,13 @@ def _deliver(builder: _Builder, plan: _Plan, prev: int) -> RobotModel:
     return builder.finish(plan)
 
 
-def _task_error(robot: Robot, task: Task, message: str) -> DiagnosticError:
+def _task_error(robot: Robot, task: Task, message: str, also: str = "") -> DiagnosticError:
     return DiagnosticError(
         Diagnostic(
             "E452",
             f"robot {robot.id}: {message}",
             task.span or robot.span,
-            "move the start, item or goal, or unblock the cells between them",
+            f"move the start, item or goal, or unblock the cells between them{also}",
         )
     )
 
