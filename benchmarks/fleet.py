@@ -29,11 +29,13 @@ holds both cells), so its makespans are under a looser rule.  Its makespan
 counts steps from all agents at their starts to all at their goals.
 
     python benchmarks/fleet.py [--robots 100,250,500,1000] [--lookahead 3] [--max-ticks 3000]
-                               [--choice progress,late] [--admit spec,none,100]
+                               [--choice progress,late] [--admit spec,none,100] [--lanes no,yes]
 
 ``--choice`` runs each n with each of the choice policies given (default:
 the imported spec's own), one row each, side by side; ``--admit`` likewise
-with the importer's ``admit K`` (``spec``, the default), none, or K.
+with the importer's ``admit K`` (``spec``, the default), none, or K, and
+``--lanes`` with the map imported as is (``no``, the default) or with
+``--lanes`` (every corridor one cell wide one-way).
 """
 
 from __future__ import annotations
@@ -66,13 +68,14 @@ SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
 LACAM3 = {100: (0.9, 198), 500: (2.3, 212), 1000: (6.7, 348)}
 
 
-def setup(n: int, lookahead: Lookahead = IMPORT_LOOKAHEAD, admit: str = "spec"):
+def setup(n: int, lookahead: Lookahead = IMPORT_LOOKAHEAD, admit: str = "spec", lanes: bool = False):
     """The model, the robot models and the supervisor, and the seconds each took;
-    ``admit``: the importer's ``admit K`` (``spec``), none, or K."""
+    ``admit``: the importer's ``admit K`` (``spec``), none, or K; ``lanes``:
+    imported with ``--lanes``."""
     t0 = time.perf_counter()
     grid = read_map(str(MAP))
     agents = read_scenario(str(SCEN), grid)
-    model = movingai_model(grid, agents, robots=n, lookahead=lookahead).model
+    model = movingai_model(grid, agents, robots=n, lookahead=lookahead, lanes=lanes).model
     if admit != "spec":
         model = replace(model, lookahead=replace(model.lookahead, admit=None if admit == "none" else int(admit)))
     t1 = time.perf_counter()
@@ -113,8 +116,8 @@ def ms(x: float) -> str:
     return f"{x * 1000:.2f}"
 
 
-def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec") -> dict:
-    sup, (load, models, build) = setup(n, lookahead, admit)
+def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec", lanes: bool = False) -> dict:
+    sup, (load, models, build) = setup(n, lookahead, admit, lanes)
     t0 = time.perf_counter()
     run = run_parallel(sup, max_ticks=max_ticks, clock=time.process_time)
     wall = time.perf_counter() - t0
@@ -127,6 +130,7 @@ def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec") -> di
     return {
         "n": n,
         "admit": sup.settings.admit,
+        "lanes": lanes,
         "outcome": run.outcome,
         "largest_local": max(sizes, default=0),
         "locals_per_event": len(sizes) / max(1, len(events)),
@@ -147,10 +151,10 @@ def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec") -> di
     }
 
 
-def one(n: int, lookahead: int, max_ticks: int, choice: str, admit: str) -> None:
+def one(n: int, lookahead: int, max_ticks: int, choice: str, admit: str, lanes: bool) -> None:
     """One n, in this process: its row as JSON on stdout."""
     line = replace(IMPORT_LOOKAHEAD, n=lookahead, choice=require(choice, CHOICES, "choice policy"))
-    print(json.dumps({**row(n, line, max_ticks, admit), "choice": choice}))
+    print(json.dumps({**row(n, line, max_ticks, admit, lanes), "choice": choice}))
 
 
 def show(r: dict) -> None:
@@ -158,7 +162,7 @@ def show(r: dict) -> None:
     ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
     ok = "ok" if r["p99"] <= r["budget"] else "over"
     print(
-        f"{r['n']:5} {r['admit'] or '-':>5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+        f"{r['n']:5} {'yes' if r['lanes'] else 'no':>5} {r['admit'] or '-':>5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
         f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
         f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
         f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
@@ -176,14 +180,18 @@ def main() -> None:
     ap.add_argument(
         "--admit", default="spec", help="admit K values, comma-separated: spec (the importer's), none, or K"
     )
+    ap.add_argument("--lanes", default="no", help="no, yes or no,yes: import with --lanes (one-way corridors), or both")
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # run one n here (a child)
     args = ap.parse_args()
     admits = args.admit.split(",")
     for a in admits:
         if a not in ("spec", "none") and not (a.isdigit() and int(a) >= 1):
             ap.error(f"--admit: {a!r} is not spec, none or a number of robots")
+    lanes = args.lanes.split(",")
+    if not set(lanes) <= {"no", "yes"}:
+        ap.error(f"--lanes: {args.lanes!r} is not no, yes or no,yes")
     if args.one:
-        one(args.one, args.lookahead, args.max_ticks, args.choice, admits[0])
+        one(args.one, args.lookahead, args.max_ticks, args.choice, admits[0], lanes[0] == "yes")
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
     print(
@@ -192,11 +200,13 @@ def main() -> None:
         "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds"
     )
     print(
-        "    n admit choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
+        "    n lanes admit choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
         "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)"
     )
-    runs = ((int(x), c, a) for x in args.robots.split(",") for c in args.choice.split(",") for a in admits)
-    for n, choice, admit in runs:
+    runs = (
+        (int(x), c, a, w) for x in args.robots.split(",") for w in lanes for c in args.choice.split(",") for a in admits
+    )
+    for n, choice, admit, lane in runs:
         out = subprocess.run(
             [
                 sys.executable,
@@ -211,6 +221,8 @@ def main() -> None:
                 choice,
                 "--admit",
                 admit,
+                "--lanes",
+                lane,
             ],
             capture_output=True,
             text=True,

@@ -1,4 +1,4 @@
-"""``lookahead import movingai MAP SCEN [--robots N] [--crop X0,Y0,X1,Y1]
+"""``lookahead import movingai MAP SCEN [--robots N] [--crop X0,Y0,X1,Y1] [--lanes]
 [-o FILE.des]``: a ``.des`` spec from a MovingAI map and scenario
 (docs/movingai.md); printed, or written to FILE.des."""
 
@@ -41,6 +41,12 @@ def register(subparsers: _output.Subparsers) -> None:
         help="keep this rectangle (corners included, x the column, y the row from 0) "
         "and the agents whose start and goal lie in it",
     )
+    m.add_argument(
+        "--lanes",
+        action="store_true",
+        help="make every corridor one cell wide a one-way lane, directions alternating (robots never meet "
+        "head on in it)",
+    )
     m.add_argument("-o", "--output", metavar="FILE.des", help="write here (default: print)")
     m.set_defaults(func=run)
     p.set_defaults(func=lambda args: _output.usage_error("import", "say which format: movingai"))
@@ -62,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     agents = api.read_movingai_scenario(args.scen, grid)
     try:
         done = api.movingai_model(
-            grid, agents, robots=args.robots, crop=args.crop, scenario=args.scen, file=args.output
+            grid, agents, robots=args.robots, crop=args.crop, scenario=args.scen, file=args.output, lanes=args.lanes
         )
     except api.ImportOptionError as exc:
         return _output.usage_error("import movingai", str(exc))

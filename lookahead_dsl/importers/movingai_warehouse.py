@@ -26,7 +26,9 @@ import os
 from dataclasses import dataclass, replace
 
 from ..semantics.grid import MAX_CELLS as MAX_GRID_CELLS
-from ..semantics.model import Lookahead, Model, Mutex, Robot, Task, Warehouse
+from ..semantics.model import Lane, Lookahead, Model, Mutex, Robot, Task, Warehouse
+from ..warehouse.grid import grid_graph
+from .lanes import corridor_lanes
 from .movingai import Agent, GridMap
 
 # The lookahead line an imported spec ends with.
@@ -96,6 +98,7 @@ class Imported:
     cut_off: int = 0
     robots: int | None = None
     cropped: bool = False
+    lanes: bool = False
 
     @property
     def options(self) -> str:
@@ -104,6 +107,8 @@ class Imported:
         if self.cropped:
             c = self.crop
             words.append(f"--crop {c.x0},{c.y0},{c.x1},{c.y1}")
+        if self.lanes:
+            words.append("--lanes")
         return " ".join(words)
 
 
@@ -115,10 +120,13 @@ def movingai_model(
     scenario: str = "",
     file: str | None = None,
     lookahead: Lookahead = IMPORT_LOOKAHEAD,
+    lanes: bool = False,
 ) -> Imported:
     """The warehouse model of ``grid`` with ``agents`` as robots (see the
-    module docstring; ``scenario`` names their file); :class:`ImportOptionError`
-    when ``crop`` leaves the map or ``robots`` is more than the agents kept."""
+    module docstring; ``scenario`` names their file); ``lanes``: every
+    corridor one cell wide is a one-way lane (:mod:`.lanes`).
+    :class:`ImportOptionError` when ``crop`` leaves the map, ``robots`` is
+    more than the agents kept, or the lanes cut an agent's goal off."""
     area = crop if crop is not None else Crop(0, 0, grid.width - 1, grid.height - 1)
     _check_crop(area, grid)
     inside = [a for a in agents if area.holds(a.start) and area.holds(a.goal)]
@@ -129,6 +137,9 @@ def movingai_model(
         raise ImportOptionError(f"--robots {robots}: the scenario has {len(kept)} agents{where}")
     chosen = kept[:robots] if robots is not None else kept
     warehouse = Warehouse(area.height, area.width, blocked=frozenset(_obstacles(grid, area)))
+    if lanes:
+        warehouse = replace(warehouse, lanes=_lanes(grid, area))
+        _check_lanes(warehouse, area, chosen)
     fleet = tuple(Robot(k, (Task(area.cell(a.start), None, area.cell(a.goal)),)) for k, a in enumerate(chosen, start=1))
     admit = fleet_admit(warehouse, len(fleet)) if lookahead.admit is None else None
     if admit is not None:
@@ -146,6 +157,7 @@ def movingai_model(
         len(inside) - len(kept),
         robots,
         crop is not None,
+        lanes,
     )
 
 
@@ -156,6 +168,29 @@ def fleet_admit(warehouse: Warehouse, robots: int) -> int | None:
     free = warehouse.rows * warehouse.cols - len(warehouse.blocked)
     k = max(ADMIT_LEAST, free // ADMIT_CELLS)
     return k if robots > k else None
+
+
+def _lanes(grid: GridMap, area: Crop) -> tuple[Lane, ...]:
+    found = corridor_lanes(grid.is_free, area.x0, area.y0, area.x1, area.y1)
+    return tuple(Lane(d, frozenset(area.cell(p) for p in cells)) for d, cells in found)
+
+
+def _check_lanes(warehouse: Warehouse, area: Crop, agents: list[Agent]) -> None:
+    """Every agent's goal still reached from its start along the lanes."""
+    import networkx as nx  # only with --lanes
+
+    graph = grid_graph(warehouse)
+    component: dict[int, int] = {}
+    for k, cells in enumerate(nx.strongly_connected_components(graph)):
+        for c in cells:
+            component[c] = k
+    for a in agents:
+        s, g = area.cell(a.start), area.cell(a.goal)
+        if component.get(s) != component.get(g) and not nx.has_path(graph, s, g):
+            raise ImportOptionError(
+                f"--lanes: the one-way corridors cut the goal {a.goal} of scenario line {a.line} "
+                f"off from its start {a.start}"
+            )
 
 
 def _check_crop(area: Crop, grid: GridMap) -> None:
@@ -214,6 +249,8 @@ def movingai_spec(done: Imported) -> str:
     lines += ["warehouse {", f"  grid {area.height} x {area.width}"]
     rows = [(y, _blocked_row(grid, area, y)) for y in range(area.y0, area.y1 + 1)]
     lines += _commented([(row, f"y {y}") for y, row in rows if row])
+    assert model.warehouse is not None, "an import always has a warehouse"
+    lines += _commented([_lane_lines(lane, area) for lane in model.warehouse.lanes if lane.cells])
     lines.append("}")
     robots = []
     for robot, agent in zip(model.robots, done.agents):
@@ -273,27 +310,38 @@ def _header(done: Imported) -> list[str]:
 
 
 def _blocked_row(grid: GridMap, area: Crop, y: int) -> list[str]:
-    """``blocked`` lines for map row ``y``: runs of obstacles as ranges,
-    wrapped after about ``_WIDTH`` characters."""
+    """``blocked`` lines for map row ``y``."""
+    return _cell_lines("blocked", [area.cell((x, y)) for x in range(area.x0, area.x1 + 1) if not grid.is_free(x, y)])
+
+
+def _lane_lines(lane: Lane, area: Crop) -> tuple[list[str], str]:
+    """``oneway`` lines for a lane, and the row or column it lies on."""
+    first = min(lane.cells)
+    y, x = divmod(first - 1, area.width)
+    where = f"y {y + area.y0}" if lane.direction in ("east", "west") else f"x {x + area.x0}"
+    return _cell_lines(f"oneway {lane.direction}", sorted(lane.cells)), where
+
+
+def _cell_lines(keyword: str, cells: list[int]) -> list[str]:
+    """``keyword CELLS`` lines: runs of consecutive cells as ranges, wrapped
+    after about ``_WIDTH`` characters (continuation lines under the first cell)."""
     runs: list[str] = []
-    x = area.x0
-    while x <= area.x1:
-        if grid.is_free(x, y):
-            x += 1
-            continue
-        end = x
-        while end + 1 <= area.x1 and not grid.is_free(end + 1, y):
+    k = 0
+    while k < len(cells):
+        end = k
+        while end + 1 < len(cells) and cells[end + 1] == cells[end] + 1:
             end += 1
-        a, b = area.cell((x, y)), area.cell((end, y))
+        a, b = cells[k], cells[end]
         runs.append(f"{a}" if a == b else f"{a}..{b}")
-        x = end + 1
+        k = end + 1
     if not runs:
         return []
-    out, line = [], "  blocked"
+    head = f"  {keyword}"
+    out, line = [], head
     for run in runs:
-        if len(line) + 1 + len(run) > _WIDTH and line.strip() != "blocked":
+        if len(line) + 1 + len(run) > _WIDTH and line != head:
             out.append(line)
-            line = "         "
+            line = " " * len(head)
         line += " " + run
     out.append(line)
     return out
