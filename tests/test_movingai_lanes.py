@@ -17,9 +17,17 @@ import pytest
 from conftest import ROOT, check_golden, run_cli
 
 from lookahead_dsl.api import load, robot_models
-from lookahead_dsl.importers import Crop, ImportOptionError, movingai_model, movingai_spec, parse_map, parse_scenario
+from lookahead_dsl.importers import (
+    Crop,
+    ImportOptionError,
+    movingai_model,
+    movingai_spec,
+    parse_map,
+    parse_scenario,
+    read_map,
+    read_scenario,
+)
 from lookahead_dsl.importers import lanes as lanes_module
-from lookahead_dsl.importers import read_map, read_scenario
 
 DATA = ROOT / "benchmarks" / "data"
 MAP = DATA / "warehouse-10-20-10-2-1.map"
