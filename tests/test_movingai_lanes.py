@@ -100,9 +100,11 @@ def test_the_golden_crop_with_lanes_says_what_the_map_says(update_golden):
 def test_an_agent_the_lanes_cut_off_is_an_import_error():
     # row 0 east of (0, 0) is a corridor ending at (3, 0): its lane runs east, so (3, 0) cannot be left
     grid = parse_map("type octile\nheight 3\nwidth 4\nmap\n....\n.@@@\n....\n", "pocket.map")
-    agents = parse_scenario("version 1\n0\tpocket.map\t4\t3\t3\t0\t0\t2\t5\n", "p.scen", grid)
+    lines = "version 1\n0\tpocket.map\t4\t3\t0\t0\t0\t2\t2\n0\tpocket.map\t4\t3\t3\t0\t0\t2\t5\n"
+    agents = parse_scenario(lines, "p.scen", grid)
     assert movingai_model(grid, agents).model.warehouse.lanes == ()
-    with pytest.raises(ImportOptionError, match="--lanes: the one-way corridors cut the goal"):
+    assert movingai_model(grid, agents[:1], lanes=True).model.warehouse.lanes  # (0, 0) -> (0, 2) keeps to them
+    with pytest.raises(ImportOptionError, match="cut the goal \(0, 2\) of scenario line 3 off"):
         movingai_model(grid, agents, lanes=True)
 
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 
 from ..semantics.grid import MAX_CELLS as MAX_GRID_CELLS
 from ..semantics.model import Lane, Lookahead, Model, Mutex, Robot, Task, Warehouse
-from ..warehouse.grid import grid_graph
+from ..semantics.options import DIRECTIONS
 from .lanes import corridor_lanes
 from .movingai import Agent, GridMap
 
@@ -176,17 +176,28 @@ def _lanes(grid: GridMap, area: Crop) -> tuple[Lane, ...]:
 
 
 def _check_lanes(warehouse: Warehouse, area: Crop, agents: list[Agent]) -> None:
-    """Every agent's goal still reached from its start along the lanes."""
-    import networkx as nx  # only with --lanes
-
-    graph = grid_graph(warehouse)
-    component: dict[int, int] = {}
-    for k, cells in enumerate(nx.strongly_connected_components(graph)):
-        for c in cells:
-            component[c] = k
+    """Every agent's goal still reached from its start along the lanes: the
+    cells that reach the first agent's start and that it reaches are one
+    strongly connected part (two searches); an agent outside it gets a
+    search of its own."""
+    if not agents:
+        return
+    walls = warehouse.walls()
+    first = area.cell(agents[0].start)
+    ahead = warehouse.reachable(first)
+    behind = {first}
+    todo = [first]
+    while todo:
+        b = todo.pop()
+        for direction in DIRECTIONS:
+            c = warehouse.neighbour(b, direction)
+            if c is not None and c not in walls and c not in behind and warehouse.allows(c, b):
+                behind.add(c)
+                todo.append(c)
+    strong = ahead & behind
     for a in agents:
         s, g = area.cell(a.start), area.cell(a.goal)
-        if component.get(s) != component.get(g) and not nx.has_path(graph, s, g):
+        if not (s in strong and g in strong) and g not in warehouse.reachable(s):
             raise ImportOptionError(
                 f"--lanes: the one-way corridors cut the goal {a.goal} of scenario line {a.line} "
                 f"off from its start {a.start}"
