@@ -104,7 +104,7 @@ def test_an_agent_the_lanes_cut_off_is_an_import_error():
     agents = parse_scenario(lines, "p.scen", grid)
     assert movingai_model(grid, agents).model.warehouse.lanes == ()
     assert movingai_model(grid, agents[:1], lanes=True).model.warehouse.lanes  # (0, 0) -> (0, 2) keeps to them
-    with pytest.raises(ImportOptionError, match="cut the goal \(0, 2\) of scenario line 3 off"):
+    with pytest.raises(ImportOptionError, match=r"cut the goal \(0, 2\) of scenario line 3 off"):
         movingai_model(grid, agents, lanes=True)
 
 
