@@ -127,3 +127,51 @@ def test_an_interrupt_stops_the_run_with_its_figures_and_a_resumable_log(tmp_pat
     from lookahead_dsl.host.journal import read_journal
 
     assert [r.kind for r in read_journal(log)] == ["start"]  # no end: the run goes on when resumed
+
+
+def test_serve_keeps_admission_and_lanes_on_a_map_crop(tmp_path):
+    """The host with ``admit 3`` and ``--lanes``: from the log alone, at most
+    three robots on the grid at any time (a permit in from the waiting area
+    adds one, a ``done`` at the delivery takes one away) and every permitted
+    move keeps to the lanes."""
+    import json
+    from dataclasses import replace
+
+    from lookahead_dsl.importers import IMPORT_LOOKAHEAD
+
+    grid = api.read_movingai_map(str(DATA / "warehouse-10-20-10-2-1.map"))
+    scen = str(DATA / "warehouse-10-20-10-2-1-random-1.scen")
+    spec = tmp_path / "lanes.des"
+    done_ = api.movingai_model(
+        grid,
+        api.read_movingai_scenario(scen, grid),
+        crop=Crop(0, 0, 30, 20),
+        scenario=scen,
+        file=str(spec),
+        lookahead=replace(IMPORT_LOOKAHEAD, admit=3),
+        lanes=True,
+    )
+    spec.write_text(api.movingai_spec(done_), encoding="utf-8")
+    model = api.load(str(spec))
+    assert model.lookahead.admit == 3 and model.warehouse.lanes
+    run = asyncio.run(serve_fleet(spec, model, tmp_path / "run.jsonl", move_s=0.01, heartbeat=1.0, timeout=300))
+    assert run.summary.startswith("delivered:"), run.summary
+    assert run.log.violations == [] and run.log.delivered == {r.id for r in model.robots}
+    w = model.warehouse
+    step = {"east": (0, 1), "west": (0, -1), "north": (-1, 0), "south": (1, 0)}
+    against = {c: tuple(-x for x in step[lane.direction]) for lane in w.lanes for c in lane.cells}
+    on, most, moves = 0, 0, 0
+    for line in (tmp_path / "run.jsonl").read_text(encoding="utf-8").splitlines():
+        rec = json.loads(line)
+        if rec["kind"] == "permit":
+            a, b = rec["from"], rec["to"]
+            if a == w.waiting:
+                on += 1
+            elif b != w.delivery_cell:
+                (ra, ca), (rb, cb) = divmod(a - 1, w.cols), divmod(b - 1, w.cols)
+                assert all(against.get(c) != (rb - ra, cb - ca) for c in (a, b)), rec
+                moves += 1
+        elif rec["kind"] == "done" and rec["cell"] == w.delivery_cell:
+            on -= 1
+        most = max(most, on)
+    assert most == 3 and on == 0 and moves > 0
