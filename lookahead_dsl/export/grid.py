@@ -1,8 +1,8 @@
 """The warehouse as a picture (the paper's Figs. 3, 4 and 6), as DOT text.
 
 Every cell is a box pinned at its grid position (render with ``neato -n2``):
-its number, racks dark, blocked cells grey, the waiting area 0 above and the
-delivery 71 below.  Robot n has its own colour (export/palette.py, shared
+its number (and the arrow of a ``oneway`` lane that holds it), racks dark,
+blocked cells grey, the waiting area 0 above and the delivery 71 below.  Robot n has its own colour (export/palette.py, shared
 with the replay): its path region is tinted (a cell on several robots' paths
 is striped), its moves are drawn as thin arrows, and badges mark its start ``S1``, item ``I1`` and goal ``G1``.  A
 legend below the drawing names the tasks.  The text is deterministic (sorted, no ids).
@@ -20,6 +20,7 @@ from typing import Mapping, Sequence
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
 from .grid_overview import MAX_HEIGHT, MAX_WIDTH, overview_dot
+from .lanes import lane_arrows
 from .palette import BAND, BLOCKED, RACK, colour_of_robot, robot_colour, tint
 
 __all__ = ["PITCH", "grid_dot", "item_colours", "numbered_dot", "path_colours", "robot_colour", "tint"]
@@ -54,8 +55,9 @@ def numbered_dot(model: Model, robots: Sequence[RobotModel]) -> str:
     regions = path_colours(robots)
     badges = _badges(robots)
     items = item_colours(robots)
+    arrows = lane_arrows(w)
     for cell in range(1, w.rows * w.cols + 1):
-        lines.append(_cell_node(model, cell, regions.get(cell, []), badges.get(cell, []), items))
+        lines.append(_cell_node(model, cell, regions.get(cell, []), badges.get(cell, []), items, arrows.get(cell, "")))
     lines += _areas(model, robots)
     lines += _path_edges(model, robots)
     if robots:
@@ -103,7 +105,12 @@ def _badges(robots: Sequence[RobotModel]) -> dict[int, list[tuple[str, str]]]:
 
 
 def _cell_node(
-    model: Model, cell: int, users: Sequence[str], badges: Sequence[tuple[str, str]], items: Mapping[int, str]
+    model: Model,
+    cell: int,
+    users: Sequence[str],
+    badges: Sequence[tuple[str, str]],
+    items: Mapping[int, str],
+    arrow: str = "",
 ) -> str:
     w = _warehouse(model)
     row, col = w.coords(cell)
@@ -130,12 +137,12 @@ def _cell_node(
             attrs["fillcolor"] = '"' + ":".join(f"{tint(k)};{share:.3f}" for k in others) + '"'
         else:
             attrs["fillcolor"] = '"white"'
-    attrs["label"] = _cell_label(cell, badges, fg)
+    attrs["label"] = _cell_label(cell, badges, fg, arrow)
     body = ", ".join(f"{k}={v}" for k, v in attrs.items())
     return f"  c{cell} [{body}];"
 
 
-def _cell_label(cell: int, badges: Sequence[tuple[str, str]], fg: str) -> str:
+def _cell_label(cell: int, badges: Sequence[tuple[str, str]], fg: str, arrow: str = "") -> str:
     size = 10 if len(badges) == 1 else 8
     cells = [
         f'<TD BGCOLOR="{k}"><FONT COLOR="white" POINT-SIZE="{size}"><B>{text}</B></FONT></TD>' for text, k in badges
@@ -144,7 +151,7 @@ def _cell_label(cell: int, badges: Sequence[tuple[str, str]], fg: str) -> str:
     second = f'<TR><TD><TABLE BORDER="0" CELLSPACING="1" CELLPADDING="1">{rows}</TABLE></TD></TR>'
     return (
         '<<TABLE BORDER="0" CELLBORDER="0" CELLSPACING="0" CELLPADDING="0">'
-        f'<TR><TD><FONT COLOR="{fg}" POINT-SIZE="14">{cell}</FONT></TD></TR>'
+        f'<TR><TD><FONT COLOR="{fg}" POINT-SIZE="14">{cell}{" " + arrow if arrow else ""}</FONT></TD></TR>'
         f"{second if badges else ''}</TABLE>>"
     )
 

@@ -8,6 +8,7 @@ minutes), so :func:`overview_dot` draws instead:
   dark, in runs along each row (one box per run);
 - the path load of each free cell: how many robots have it on one of
   their paths, in shades of one colour (:class:`ShadeScale`);
+- an arrow over each run of ``oneway`` lane cells (:mod:`.lanes`);
 - each robot's start as a dot and its goal as a small square, in its colour;
 - cell numbers on the margins: the first cell of every fifth row on the
   left, column offsets every tenth column on top (cell = row's number +
@@ -27,6 +28,7 @@ from typing import Iterable, Sequence
 
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
+from .lanes import ARROWS, lane_runs
 from .palette import BAND, BLOCKED, RACK, colour_of_robot
 
 # Largest picture of the cells, in points; a cell is 4 to 24 points wide.
@@ -59,6 +61,7 @@ def overview_dot(model: Model, robots: Sequence[RobotModel]) -> str:
     ]
     for row in range(w.rows):
         lines += _row_runs(w, row, pitch, load, scale)
+    lines += _lanes(w, pitch)
     lines += _marks(w, robots, pitch)
     lines += _margins(w, pitch)
     lines += _bands(w, pitch)
@@ -142,6 +145,20 @@ def _row_runs(w: Warehouse, row: int, pitch: float, load: dict[int, int], scale:
             f'fillcolor="{fill}", tooltip="cells {first}..{first + end - col}"];'
         )
         col = end + 1
+    return out
+
+
+def _lanes(w: Warehouse, pitch: float) -> list[str]:
+    """One arrow per run of ``oneway`` lane cells, drawn over the cells at the
+    run's middle."""
+    out = []
+    for k, (direction, first, last) in enumerate(lane_runs(w)):
+        (r0, c0), (r1, c1) = w.coords(first), w.coords(last)
+        out.append(
+            f'  lane{k} [shape="plaintext", style="", pos={_at(w, pitch, (r0 + r1) / 2, (c0 + c1) / 2)}, '
+            f'width="{pitch / 72:.3f}", height="{pitch / 72:.3f}", label="{ARROWS[direction]}", '
+            f'fontsize="{pitch * 0.9:.1f}", fontcolor="#444444", tooltip="one-way {direction}, cells {first}..{last}"];'
+        )
     return out
 
 
@@ -232,6 +249,9 @@ def _legend(w: Warehouse, robots: Sequence[RobotModel], pitch: float, load: dict
     rows.append(f'<TR><TD BGCOLOR="{BLOCKED}" BORDER="1">   </TD><TD ALIGN="LEFT">blocked</TD></TR>')
     if w.racks:
         rows.append(f'<TR><TD BGCOLOR="{RACK}" BORDER="1">   </TD><TD ALIGN="LEFT">rack</TD></TR>')
+    if w.lanes:
+        ways = "".join(ARROWS[d] for d in ARROWS if any(lane.direction == d for lane in w.lanes))
+        rows.append(f'<TR><TD>{ways}</TD><TD ALIGN="LEFT">one-way lanes ({len(w.lanes):,})</TD></TR>')
     if len(robots) <= LISTED:
         for rm in robots:
             tasks = "; ".join(" → ".join(str(c) for _, c in t.stops) for t in rm.tasks)
