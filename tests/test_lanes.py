@@ -128,3 +128,12 @@ def test_a_run_through_a_lane_keeps_to_it():
         for a, b in zip(before, sup.cells(state)):
             if a != b and a in g and b in g:
                 assert g.has_edge(a, b), (a, b)
+
+
+def test_opposite_lanes_on_a_cell_are_found_whatever_lies_between():
+    """E310 also when a lane of another axis holds the cell first."""
+    text = "warehouse {\n  grid 3 x 5\n  oneway north 8\n  oneway east 6..10\n  oneway west 8\n}\nrobot 1 { start 1  goal 5 }\n"
+    with pytest.raises(DiagnosticError) as err:
+        load_text(text, "three.des")
+    assert "E310" in str(err.value) and "cell 8 is in a lane west and in a lane east" in str(err.value)
+    assert load_text(text.replace("  oneway west 8\n", ""), "two.des").warehouse.lanes  # north and east agree

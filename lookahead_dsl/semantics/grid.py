@@ -131,7 +131,7 @@ def _lanes(block: WarehouseStmt, size: int, values: Values, report: Report) -> t
     """The ``oneway`` lanes; E310 for a cell in lanes of opposite directions
     (no robot could cross it along that axis)."""
     lanes: list[Lane] = []
-    way: dict[int, tuple[Direction, Span]] = {}
+    ways: dict[int, dict[Direction, Span]] = {}  # cell -> the lanes' directions that hold it
     for item in block.items:
         if not isinstance(item, Oneway):
             continue
@@ -141,17 +141,18 @@ def _lanes(block: WarehouseStmt, size: int, values: Values, report: Report) -> t
         for cell, span in values.cells(item.cells):
             if not in_grid(cell, size, span, report):
                 continue
-            seen = way.get(cell)
-            if seen is not None and MOVES[seen[0]] == back:
+            held = ways.setdefault(cell, {})
+            other = next((d for d in held if MOVES[d] == back), None)
+            if other is not None:
                 report.error(
                     "E310",
-                    f"cell {cell} is in a lane {direction} and in a lane {seen[0]}",
+                    f"cell {cell} is in a lane {direction} and in a lane {other}",
                     span,
-                    f"no robot could go {direction} or {seen[0]} through it: leave it out of one of the lanes",
-                    notes=((seen[1], f"in the lane {seen[0]} here"),),
+                    f"no robot could go {direction} or {other} through it: leave it out of one of the lanes",
+                    notes=((held[other], f"in the lane {other} here"),),
                 )
                 continue
-            way.setdefault(cell, (direction, span))
+            held.setdefault(direction, span)
             cells.add(cell)
         lanes.append(Lane(direction, frozenset(cells), item.span))
     return tuple(lanes)
