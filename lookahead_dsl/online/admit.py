@@ -13,7 +13,8 @@ in while the grid is full.
 Why: a real warehouse jams when every robot enters at once.  On the MovingAI
 warehouse of ``benchmarks/fleet.py`` with 1,000 robots, 760 enter at the
 first tick and then at most a few move per tick for thousands of ticks;
-``admit 150`` delivers all 1,000 (docs/online.md has the figures).
+``admit 142`` (what the importer writes there) delivers all 1,000 in about
+700 ticks (docs/online.md has the figures).
 """
 
 from __future__ import annotations
