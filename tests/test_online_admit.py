@@ -128,3 +128,16 @@ def test_a_hidden_robot_is_in_no_local_supervisor_and_shown_again_as_before():
         assert {r for r in others if allowed[r] != full[0][r]} <= affected
         table.show(rid)
         assert _answers(table, sup.robot_ids) == full
+
+
+def test_the_run_command_takes_admit():
+    import json
+
+    from conftest import ROOT, run_cli
+
+    r = run_cli("run", "specs/paper_case_study.des", "--admit", "1", "--choice", "progress", "--json", cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["outcome"] == "delivered" and out["settings"]["admit"] == 1
+    bad = run_cli("run", "specs/paper_case_study.des", "--admit", "0", cwd=ROOT)
+    assert bad.returncode == 2 and "--admit" in bad.stderr and "Traceback" not in bad.stderr
