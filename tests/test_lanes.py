@@ -137,3 +137,12 @@ def test_opposite_lanes_on_a_cell_are_found_whatever_lies_between():
         load_text(text, "three.des")
     assert "E310" in str(err.value) and "cell 8 is in a lane west and in a lane east" in str(err.value)
     assert load_text(text.replace("  oneway west 8\n", ""), "two.des").warehouse.lanes  # north and east agree
+
+
+def test_a_rack_passage_against_a_lane_is_refused():
+    """A rack entered from above is left downwards: a north lane below it forbids that."""
+    text = "warehouse {\n  grid 3 x 3\n  storage 5\n  oneway north 8\n}\nrobot 1 { start 1  item 5  goal 9 }\n"
+    with pytest.raises(DiagnosticError) as err:
+        robot_models(load_text(text, "rack.des"))
+    assert "E452" in str(err.value) and "goes against a `oneway` lane" in str(err.value)
+    assert robot_models(load_text(text.replace("north 8", "south 8"), "rack.des"))  # along the lane

@@ -232,6 +232,14 @@ class _Plan:
             if cell is None or cell not in self.grid:
                 raise _task_error(self.robot, task, f"the cell {side} item {task.item} is not free")
         assert entry is not None and exit_ is not None, "the loop above raises when either is off the grid"
+        if not (self.warehouse.allows(entry, item) and self.warehouse.allows(item, exit_)):
+            raise _task_error(
+                self.robot,
+                task,
+                f"the way through item {task.item}'s rack (in from cell {entry}, out to cell {exit_}) "
+                "goes against a `oneway` lane",
+                " or change the `oneway` lanes",
+            )
         return entry, through, exit_
 
     def leg(self, task: Task, source: int, target: int, heading: str | None) -> Leg:
