@@ -12,6 +12,7 @@ figure (benchmarks/replay.py), not asserted here.
 from __future__ import annotations
 
 import base64
+import json
 
 import pytest
 from chromium_pipe import Chromium
@@ -67,7 +68,27 @@ def test_the_page_is_small_and_draws_no_cell_numbers(fleet):
     assert len(page) <= MAX_PAGE_BYTES, f"{len(page):,} bytes"
     text = page.decode("utf-8")
     assert "<canvas" in text and "<svg" not in text and "<text" not in text
-    assert "fillText" not in text  # the canvas is never written on
+    # the canvas is written on only for the arrows of one-way lanes, and this map has none
+    assert text.count("fillText") == 1 and "bctx.fillText(a[0], a[1], a[2])" in text
+    assert '"laneArrows":[]' in text
+
+
+def test_the_page_of_a_map_with_lanes_draws_an_arrow_per_run(tmp_path):
+    from lookahead_dsl.export.lanes import lane_runs
+
+    spec = tmp_path / "lanes.des"
+    assert main(["import", "movingai", str(MAP), str(SCEN), "--robots", "50", "--lanes", "-o", str(spec)]) == 0
+    model = api.load(str(spec))
+    trace, _ = fleet_trace(model)
+    path = tmp_path / "fleet.jsonl"
+    path.write_text(trace_text(trace), encoding="utf-8")
+    page = tmp_path / "replay.html"
+    assert main(["render", str(spec), "--replay", str(path), "-o", str(page)]) == 0
+    text = page.read_text(encoding="utf-8")
+    data = json.loads(text.split('<script type="application/json" id="replay-data">', 1)[1].split("</script>", 1)[0])
+    runs = lane_runs(model.warehouse)
+    assert len(data["laneArrows"]) == len(runs) > 100
+    assert sum(data["lanes"][1::2]) == len({c for lane in model.warehouse.lanes for c in lane.cells})
 
 
 def test_an_svg_replay_at_fleet_size_is_a_usage_error(fleet, tmp_path, capsys):

@@ -28,6 +28,7 @@ PALETTE = (
 )
 RACK = "#2b2b2b"
 BLOCKED = "#b0b0b0"
+LANE = "#e6eef7"  # one-way lane cells in the fleet replay
 BAND = "#eeeeee"
 OUTLINE = "#555555"
 DISABLED = "#e00000"

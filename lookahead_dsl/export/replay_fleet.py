@@ -3,7 +3,8 @@
 The SVG replay of :mod:`.replay` keys every robot's disc at every step; at
 1,000 robots and 80,000 events that is 80 million keyframes.  This page
 draws on a ``<canvas>`` instead: the warehouse once (free cells white,
-racks dark, blocked cells grey, no cell numbers: the cell under the pointer
+``oneway`` lane cells tinted with an arrow per run of them, racks dark,
+blocked cells grey, no cell numbers: the cell under the pointer
 is named below the picture), every robot as a square in its colour at its
 cell, and then each animation frame only the cells the frame's events
 changed (the whole picture again after a seek).  The page embeds the trace as it is
@@ -28,7 +29,8 @@ from typing import Any
 
 from ..online.trace import Trace
 from ..semantics.model import Model, Warehouse
-from .palette import BLOCKED, PALETTE, RACK
+from .lanes import ARROWS, lane_runs
+from .palette import BLOCKED, LANE, PALETTE, RACK
 
 MAX_CANVAS_W, MAX_CANVAS_H = 1300, 800  # 8-pixel cells on the 161 x 63 map
 PLAY_SECONDS = 60  # a whole run plays in about this long at 60 frames per second
@@ -62,7 +64,11 @@ function fillRuns(runs, colour){
     for (let c = runs[i]; c < runs[i] + runs[i + 1]; c++) { const p = cellXY(c); bctx.fillRect(p[0], p[1], S, S); }
   }
 }
-fillRuns(d.blocked, d.colours.blocked); fillRuns(d.racks, d.colours.rack);
+fillRuns(d.lanes, d.colours.lane); fillRuns(d.blocked, d.colours.blocked); fillRuns(d.racks, d.colours.rack);
+if (S >= 6) {  // one arrow per run of one-way lane cells
+  bctx.fillStyle = '#555'; bctx.font = S + 'px sans-serif'; bctx.textAlign = 'center'; bctx.textBaseline = 'middle';
+  for (const a of d.laneArrows) bctx.fillText(a[0], a[1], a[2]);
+}
 const where = new Int32Array(N);  // each robot's cell, in d.robots order
 const occupant = new Int32Array(d.rows * d.cols + 2);  // per grid cell: robot index + 1, 0 when free
 const index = new Map(d.robots.map((r, k) => [r, k]));
@@ -150,6 +156,15 @@ def is_fleet_size(w: Warehouse) -> bool:
     return w.cols * PITCH > MAX_WIDTH or w.rows * PITCH > MAX_HEIGHT
 
 
+def _lane_arrows(w: Warehouse, cell: int) -> list[list[str | float]]:
+    """[arrow, x, y] in canvas pixels at the middle of each run of lane cells."""
+    out: list[list[str | float]] = []
+    for direction, first, last in lane_runs(w):
+        (r0, c0), (r1, c1) = w.coords(first), w.coords(last)
+        out.append([ARROWS[direction], ((c0 + c1) / 2 + 0.5) * cell, ((r0 + r1) / 2 + 0.5) * cell])
+    return out
+
+
 def _runs(cells: set[int]) -> list[int]:
     """Sorted cells as flat (first, length) pairs."""
     out: list[int] = []
@@ -185,8 +200,10 @@ def _data(w: Warehouse, trace: Trace) -> dict[str, Any]:
         "cell": cell,
         "robots": ids,
         "palette": list(PALETTE),
-        "colours": {"blocked": BLOCKED, "rack": RACK},
+        "colours": {"blocked": BLOCKED, "rack": RACK, "lane": LANE},
         "blocked": _runs(set(w.blocked)),
+        "lanes": _runs({c for lane in w.lanes for c in lane.cells} - w.walls()),
+        "laneArrows": _lane_arrows(w, cell),
         "racks": _runs(set(w.rack_cells)),
         "snapshots": snapshots,
         "snapshotAt": {str(s[0]): k for k, s in enumerate(snapshots) if s[0]},
