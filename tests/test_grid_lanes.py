@@ -72,3 +72,18 @@ def test_the_overview_draws_one_arrow_per_run_and_renders(tmp_path):
     assert r.returncode == 0, r.stderr
     svg = out.read_text(encoding="utf-8")
     assert sum(len(re.findall(f">{a}</text>", svg)) for a in "←→↑↓") == expected
+
+
+def test_the_svg_replay_marks_the_lane_cells(tmp_path):
+    from lookahead_dsl.cli import main
+
+    spec = tmp_path / "lanes.des"
+    spec.write_text(SPEC + "lookahead 3 optimistic window guard rescue\n", encoding="utf-8")
+    run = tmp_path / "run.json"
+    r = run_cli("run", str(spec), "--json", cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    run.write_text(r.stdout, encoding="utf-8")
+    out = tmp_path / "replay.svg"
+    assert main(["render", str(spec), "--replay", str(run), "-o", str(out)]) == 0
+    marked = dict(re.findall(r">(\d+) ([←→↑↓]+)</text>", out.read_text(encoding="utf-8")))
+    assert marked == {"7": "→", "8": "→", "10": "→", "11": "→", "12": "→", "3": "↓", "9": "→↓"}
