@@ -4,6 +4,7 @@ out-of-order reports, reconnection from hello, silence (stop, then wait or remov
 from __future__ import annotations
 
 import asyncio
+import json
 import socket
 from dataclasses import replace
 
@@ -237,3 +238,76 @@ def test_a_port_in_use_is_a_usage_error_that_keeps_the_old_log(tmp_path, which):
     assert "Traceback" not in out.stderr and f"127.0.0.1', {port}" in out.stderr
     assert ("the live view" in out.stderr) == (which == "--view-port")
     assert log.read_text() == '{"kind": "start"}\n'
+
+
+CORRIDOR = """warehouse { grid 1 x 16 }
+robot 1 { start 1  goal 16 }
+robot 2 { start 16  goal 1 }
+mutex cells except waiting delivery
+lookahead 3 optimistic window guard rescue
+"""
+
+
+def test_a_robot_sent_permits_gets_no_heartbeats_and_a_waiting_one_does(tmp_path):
+    """Heartbeat 1 s; the robots meet head on in a corridor one cell wide, so
+    one drives it end to end (17 moves of 0.2 s, over three periods) while
+    the other waits outside, told nothing.  The one sent permits hears no
+    heartbeat in that time (the server would have to stall for most of a
+    period between two of its permits to send one); the waiting one hears
+    them (and beats itself)."""
+    from lookahead_dsl.api import load_text
+
+    period = 1.0
+    model = load_text(CORRIDOR, str(tmp_path / "corridor.des"))
+    heard: dict[int, list[tuple[float, str]]] = {1: [], 2: []}
+    finished: dict[int, float] = {}
+
+    async def robot(rid: int, port: int, first_move: asyncio.Event) -> None:
+        loop = asyncio.get_running_loop()
+        c = await Raw.open(port)
+        c.send(**dict(HELLO, robot=rid))
+        last_sent = loop.time()
+        while True:
+            try:
+                line = await asyncio.wait_for(c.reader.readline(), period / 3)
+            except TimeoutError:
+                if loop.time() - last_sent > period / 2:
+                    c.send(type="heartbeat")
+                    last_sent = loop.time()
+                continue
+            if not line:
+                break
+            msg = json.loads(line)
+            heard[rid].append((loop.time(), msg["type"]))
+            if msg["type"] == "permit":
+                first_move.set()
+                c.send(type="ack", seq=msg["seq"])
+                await asyncio.sleep(0.2)
+                c.send(type="done", seq=msg["seq"], cell=msg["to"])
+                last_sent = loop.time()
+                if msg["to"] == model.warehouse.delivery_cell:
+                    finished[rid] = loop.time()
+                    if len(finished) == 2:
+                        break
+        c.close()
+
+    async def main():
+        task, port = await started(model, tmp_path, heartbeat=period)
+        first = asyncio.Event()
+        one = asyncio.create_task(robot(1, port, first))
+        await asyncio.sleep(0.05)
+        two = asyncio.create_task(robot(2, port, first))
+        await asyncio.wait_for(asyncio.gather(one, two), 30)
+        task.cancel()
+        await asyncio.gather(task, return_exceptions=True)
+
+    run(main())
+    assert len(finished) == 2
+    mover = min(finished, key=finished.__getitem__)
+    waiter = 3 - mover
+    permits = [t for t, k in heard[mover] if k == "permit"]
+    start, end = permits[0], finished[mover]
+    assert end - start > 3 * period and len(permits) == 17  # in, 15 moves, out
+    assert [k for t, k in heard[mover] if start <= t <= end and k == "heartbeat"] == []
+    assert not any(k == "permit" for t, k in heard[waiter] if t <= end)
+    assert len([k for t, k in heard[waiter] if start <= t <= end and k == "heartbeat"]) >= 2
