@@ -38,9 +38,10 @@ IMPORT_LOOKAHEAD = Lookahead(
 # An imported fleet gets ``admit K`` (online/admit.py) with K one robot per
 # ADMIT_CELLS free cells but at least ADMIT_LEAST, when it has more robots
 # than K.  On warehouse-10-20-10-2-1 (5,699 free cells, so admit 142) its
-# 1,000 robots deliver in 901 to 975 ticks with K from 100 to 150, and jam
-# past 1,500 ticks with K = 200 or with no limit, while 100 robots with no
-# limit deliver in the lower bound (docs/online.md).
+# 1,000 robots deliver in about 710 ticks with decisions within 1.5 s / n; a
+# larger K finishes sooner with lanes but decides slower, and with no limit
+# they jam; 100 robots with no limit deliver in the lower bound
+# (docs/online.md, admission).
 ADMIT_CELLS = 40
 ADMIT_LEAST = 100
 _WIDTH = 96  # wrap blocked-cell lines after this many characters
