@@ -27,7 +27,6 @@ from dataclasses import dataclass, replace
 
 from ..semantics.grid import MAX_CELLS as MAX_GRID_CELLS
 from ..semantics.model import Lane, Lookahead, Model, Mutex, Robot, Task, Warehouse
-from ..semantics.options import DIRECTIONS
 from .lanes import corridor_lanes
 from .movingai import Agent, GridMap
 
@@ -183,19 +182,8 @@ def _check_lanes(warehouse: Warehouse, area: Crop, agents: list[Agent]) -> None:
     search of its own."""
     if not agents:
         return
-    walls = warehouse.walls()
     first = area.cell(agents[0].start)
-    ahead = warehouse.reachable(first)
-    behind = {first}
-    todo = [first]
-    while todo:
-        b = todo.pop()
-        for direction in DIRECTIONS:
-            c = warehouse.neighbour(b, direction)
-            if c is not None and c not in walls and c not in behind and warehouse.allows(c, b):
-                behind.add(c)
-                todo.append(c)
-    strong = ahead & behind
+    strong = warehouse.reachable(first) & warehouse.reachable(first, backward=True)
     for a in agents:
         s, g = area.cell(a.start), area.cell(a.goal)
         if not (s in strong and g in strong) and g not in warehouse.reachable(s):

@@ -143,20 +143,26 @@ class Warehouse:
         walls = self.walls(blocked)
         return [c for c in range(1, self.rows * self.cols + 1) if c not in walls]
 
-    def free_moves(self, cell: int, walls: frozenset[int]) -> Iterator[tuple[str, int]]:
-        """``(direction, cell)`` for each move from ``cell`` to a grid cell not in ``walls``."""
+    def free_moves(self, cell: int, walls: frozenset[int], backward: bool = False) -> Iterator[tuple[str, int]]:
+        """``(direction, cell)`` for each move from ``cell`` to a grid cell not
+        in ``walls`` (``backward``: each move from such a cell to ``cell``)."""
         for direction in DIRECTIONS:
             other = self.neighbour(cell, direction)
-            if other is not None and other not in walls and self.allows(cell, other):
+            if (
+                other is not None
+                and other not in walls
+                and (self.allows(other, cell) if backward else self.allows(cell, other))
+            ):
                 yield direction, other
 
-    def reachable(self, source: int, blocked: Iterable[int] = ()) -> set[int]:
-        """The free cells a robot can reach from ``source`` (itself included)."""
+    def reachable(self, source: int, blocked: Iterable[int] = (), backward: bool = False) -> set[int]:
+        """The free cells a robot can reach from ``source`` (itself included);
+        ``backward``: the free cells from which a robot can reach ``source``."""
         walls = self.walls(blocked)
         seen = {source}
         todo = deque([source])
         while todo:
-            for _, other in self.free_moves(todo.popleft(), walls):
+            for _, other in self.free_moves(todo.popleft(), walls, backward):
                 if other not in seen:
                     seen.add(other)
                     todo.append(other)
