@@ -20,7 +20,7 @@ from typing import Mapping, Sequence
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
 from .grid_overview import MAX_HEIGHT, MAX_WIDTH, overview_dot
-from .lanes import lane_arrows
+from .lanes import lane_arrows, numbered
 from .palette import BAND, BLOCKED, RACK, colour_of_robot, robot_colour, tint
 
 __all__ = ["PITCH", "grid_dot", "item_colours", "numbered_dot", "path_colours", "robot_colour", "tint"]
@@ -57,7 +57,8 @@ def numbered_dot(model: Model, robots: Sequence[RobotModel]) -> str:
     items = item_colours(robots)
     arrows = lane_arrows(w)
     for cell in range(1, w.rows * w.cols + 1):
-        lines.append(_cell_node(model, cell, regions.get(cell, []), badges.get(cell, []), items, arrows.get(cell, "")))
+        caption = numbered(cell, arrows)
+        lines.append(_cell_node(model, cell, regions.get(cell, []), badges.get(cell, []), items, caption))
     lines += _areas(model, robots)
     lines += _path_edges(model, robots)
     if robots:
@@ -110,7 +111,7 @@ def _cell_node(
     users: Sequence[str],
     badges: Sequence[tuple[str, str]],
     items: Mapping[int, str],
-    arrow: str = "",
+    caption: str,
 ) -> str:
     w = _warehouse(model)
     row, col = w.coords(cell)
@@ -137,12 +138,12 @@ def _cell_node(
             attrs["fillcolor"] = '"' + ":".join(f"{tint(k)};{share:.3f}" for k in others) + '"'
         else:
             attrs["fillcolor"] = '"white"'
-    attrs["label"] = _cell_label(cell, badges, fg, arrow)
+    attrs["label"] = _cell_label(caption, badges, fg)
     body = ", ".join(f"{k}={v}" for k, v in attrs.items())
     return f"  c{cell} [{body}];"
 
 
-def _cell_label(cell: int, badges: Sequence[tuple[str, str]], fg: str, arrow: str = "") -> str:
+def _cell_label(caption: str, badges: Sequence[tuple[str, str]], fg: str) -> str:
     size = 10 if len(badges) == 1 else 8
     cells = [
         f'<TD BGCOLOR="{k}"><FONT COLOR="white" POINT-SIZE="{size}"><B>{text}</B></FONT></TD>' for text, k in badges
@@ -151,7 +152,7 @@ def _cell_label(cell: int, badges: Sequence[tuple[str, str]], fg: str, arrow: st
     second = f'<TR><TD><TABLE BORDER="0" CELLSPACING="1" CELLPADDING="1">{rows}</TABLE></TD></TR>'
     return (
         '<<TABLE BORDER="0" CELLBORDER="0" CELLSPACING="0" CELLPADDING="0">'
-        f'<TR><TD><FONT COLOR="{fg}" POINT-SIZE="14">{cell}{" " + arrow if arrow else ""}</FONT></TD></TR>'
+        f'<TR><TD><FONT COLOR="{fg}" POINT-SIZE="14">{caption}</FONT></TD></TR>'
         f"{second if badges else ''}</TABLE>>"
     )
 

@@ -28,7 +28,7 @@ from typing import Iterable, Sequence
 
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
-from .lanes import ARROWS, lane_runs
+from .lanes import ARROWS, lane_marks
 from .palette import BAND, BLOCKED, RACK, colour_of_robot
 
 # Largest picture of the cells, in points; a cell is 4 to 24 points wide.
@@ -152,12 +152,11 @@ def _lanes(w: Warehouse, pitch: float) -> list[str]:
     """One arrow per run of ``oneway`` lane cells, drawn over the cells at the
     run's middle."""
     out = []
-    for k, (direction, first, last) in enumerate(lane_runs(w)):
-        (r0, c0), (r1, c1) = w.coords(first), w.coords(last)
+    for k, m in enumerate(lane_marks(w)):
         out.append(
-            f'  lane{k} [shape="plaintext", style="", pos={_at(w, pitch, (r0 + r1) / 2, (c0 + c1) / 2)}, '
-            f'width="{pitch / 72:.3f}", height="{pitch / 72:.3f}", label="{ARROWS[direction]}", '
-            f'fontsize="{pitch * 0.9:.1f}", fontcolor="#444444", tooltip="one-way {direction}, cells {first}..{last}"];'
+            f'  lane{k} [shape="plaintext", style="", pos={_at(w, pitch, m.row, m.col)}, '
+            f'width="{pitch / 72:.3f}", height="{pitch / 72:.3f}", label="{m.arrow}", '
+            f'fontsize="{pitch * 0.9:.1f}", fontcolor="#444444", tooltip="one-way {m.direction}, cells {m.first}..{m.last}"];'
         )
     return out
 

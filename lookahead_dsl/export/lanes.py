@@ -11,15 +11,30 @@ one), over the cells.
 [('east', 5, 6), ('east', 8, 8), ('south', 2, 6)]
 >>> lane_arrows(w)[6]
 '→↓'
+>>> lane_marks(w)[0]
+LaneMark(arrow='→', row=1.0, col=0.5, direction='east', first=5, last=6)
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 from ..semantics.model import Warehouse
-from ..semantics.options import Direction
+from ..semantics.options import DIRECTIONS, Direction
 
 ARROWS = {"north": "↑", "east": "→", "south": "↓", "west": "←"}
-_ORDER = ("north", "east", "south", "west")
+
+
+class LaneMark(NamedTuple):
+    """The arrow of one run of lane cells, at the run's middle (0-based row
+    and column, fractional for a run of an even length)."""
+
+    arrow: str
+    row: float
+    col: float
+    direction: Direction
+    first: int
+    last: int
 
 
 def lane_arrows(w: Warehouse) -> dict[int, str]:
@@ -28,7 +43,13 @@ def lane_arrows(w: Warehouse) -> dict[int, str]:
     for lane in w.lanes:
         for c in lane.cells:
             ways.setdefault(c, set()).add(lane.direction)
-    return {c: "".join(ARROWS[d] for d in _ORDER if d in ds) for c, ds in sorted(ways.items())}
+    return {c: "".join(ARROWS[d] for d in DIRECTIONS if d in ds) for c, ds in sorted(ways.items())}
+
+
+def numbered(cell: int, arrows: dict[int, str]) -> str:
+    """A cell's number, and the arrows of its lanes after it."""
+    arrow = arrows.get(cell)
+    return f"{cell} {arrow}" if arrow else str(cell)
 
 
 def lane_runs(w: Warehouse) -> list[tuple[Direction, int, int]]:
@@ -47,4 +68,13 @@ def lane_runs(w: Warehouse) -> list[tuple[Direction, int, int]]:
                 last += step
             seen.update(range(first, last + 1, step))
             out.append((lane.direction, first, last))
+    return out
+
+
+def lane_marks(w: Warehouse) -> list[LaneMark]:
+    """One mark per run of :func:`lane_runs`, at the run's middle."""
+    out = []
+    for direction, first, last in lane_runs(w):
+        (r0, c0), (r1, c1) = w.coords(first), w.coords(last)
+        out.append(LaneMark(ARROWS[direction], (r0 + r1) / 2, (c0 + c1) / 2, direction, first, last))
     return out

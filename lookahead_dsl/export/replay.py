@@ -25,7 +25,7 @@ from ..online.trace import Trace
 from ..semantics.model import Model, Warehouse
 from ..warehouse.robots import RobotModel
 from .grid import PITCH, item_colours, path_colours
-from .lanes import lane_arrows
+from .lanes import lane_arrows, numbered
 from .palette import BAND, BLOCKED, DISABLED, OUTLINE, RACK, colour_of_robot, tint
 from .replay_frames import Frame, replay_frames
 from .text_width import text_width
@@ -104,7 +104,7 @@ class ReplayGeometry:
         return x, band_y + BAND_H / 2
 
 
-def _cell_rect(lay: ReplayGeometry, cell: int, users: list[str], items: dict[int, str], arrow: str = "") -> list[str]:
+def _cell_rect(lay: ReplayGeometry, cell: int, users: list[str], items: dict[int, str], caption: str) -> list[str]:
     w = lay.w
     x, y = lay.cell_box(cell)
     box = f'x="{x}" y="{y}" width="{SIDE}" height="{SIDE}" rx="2"'
@@ -124,7 +124,7 @@ def _cell_rect(lay: ReplayGeometry, cell: int, users: list[str], items: dict[int
             )
         out.append(f'<rect {box} fill="none" stroke="{OUTLINE}"/>')
     fg = "white" if cell in w.rack_cells else "#222"
-    out.append(f'<text x="{x + 5}" y="{y + 16}" font-size="14" fill="{fg}">{cell}{" " + arrow if arrow else ""}</text>')
+    out.append(f'<text x="{x + 5}" y="{y + 16}" font-size="14" fill="{fg}">{caption}</text>')
     return out
 
 
@@ -140,7 +140,7 @@ def _grid(lay: ReplayGeometry, robots: Sequence[RobotModel]) -> list[str]:
         '<rect width="100%" height="100%" fill="white"/>',
     ]
     for cell in range(1, w.rows * w.cols + 1):
-        out += _cell_rect(lay, cell, users.get(cell, []), items, arrows.get(cell, ""))
+        out += _cell_rect(lay, cell, users.get(cell, []), items, numbered(cell, arrows))
     for y, cell, text in ((MARGIN, w.waiting, "waiting area"), (lay.delivery_y, w.delivery_cell, "delivery")):
         out.append(
             f'<rect x="{MARGIN}" y="{y}" width="{lay.grid_w}" height="{BAND_H}" fill="{BAND}" stroke="{OUTLINE}"/>'

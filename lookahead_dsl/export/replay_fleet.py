@@ -29,7 +29,7 @@ from typing import Any
 
 from ..online.trace import Trace
 from ..semantics.model import Model, Warehouse
-from .lanes import ARROWS, lane_runs
+from .lanes import lane_marks
 from .palette import BLOCKED, LANE, PALETTE, RACK
 
 MAX_CANVAS_W, MAX_CANVAS_H = 1300, 800  # 8-pixel cells on the 161 x 63 map
@@ -158,11 +158,7 @@ def is_fleet_size(w: Warehouse) -> bool:
 
 def _lane_arrows(w: Warehouse, cell: int) -> list[list[str | float]]:
     """[arrow, x, y] in canvas pixels at the middle of each run of lane cells."""
-    out: list[list[str | float]] = []
-    for direction, first, last in lane_runs(w):
-        (r0, c0), (r1, c1) = w.coords(first), w.coords(last)
-        out.append([ARROWS[direction], ((c0 + c1) / 2 + 0.5) * cell, ((r0 + r1) / 2 + 0.5) * cell])
-    return out
+    return [[m.arrow, (m.col + 0.5) * cell, (m.row + 0.5) * cell] for m in lane_marks(w)]
 
 
 def _runs(cells: set[int]) -> list[int]:
