@@ -15,6 +15,7 @@ import doctest
 
 import pytest
 from conftest import ROOT, check_golden, run_cli
+from test_movingai import CROP, MAP, SCEN
 
 from lookahead_dsl.api import load, robot_models
 from lookahead_dsl.importers import (
@@ -29,10 +30,6 @@ from lookahead_dsl.importers import (
 )
 from lookahead_dsl.importers import lanes as lanes_module
 
-DATA = ROOT / "benchmarks" / "data"
-MAP = DATA / "warehouse-10-20-10-2-1.map"
-SCEN = DATA / "warehouse-10-20-10-2-1-random-1.scen"
-CROP = Crop(20, 10, 70, 30)
 GOLDEN = ROOT / "tests" / "cases" / "import" / "warehouse_crop_lanes.des"
 STEP = {"north": (-1, 0), "east": (0, 1), "south": (1, 0), "west": (0, -1)}
 

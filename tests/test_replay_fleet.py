@@ -38,11 +38,10 @@ PROBE = """new Promise(done => { let n = 0, d0 = 0, e0 = 0, a0 = 0;
   requestAnimationFrame(tick); })""".replace("FRAMES_HERE", str(FRAMES))
 
 
-@pytest.fixture(scope="module")
-def fleet(tmp_path_factory):
-    here = tmp_path_factory.mktemp("fleet")
+def _replayed(here, *import_options):
+    """The map imported with ``import_options``, a fleet trace of it and its replay page."""
     spec = here / "warehouse.des"
-    assert main(["import", "movingai", str(MAP), str(SCEN), "-o", str(spec)]) == 0
+    assert main(["import", "movingai", str(MAP), str(SCEN), *import_options, "-o", str(spec)]) == 0
     model = api.load(str(spec))
     trace, short = fleet_trace(model)
     path = here / "fleet.jsonl"
@@ -50,6 +49,11 @@ def fleet(tmp_path_factory):
     page = here / "replay.html"
     assert main(["render", str(spec), "--replay", str(path), "-o", str(page)]) == 0
     return {"model": model, "trace": trace, "short": short, "file": path, "page": page, "spec": spec}
+
+
+@pytest.fixture(scope="module")
+def fleet(tmp_path_factory):
+    return _replayed(tmp_path_factory.mktemp("fleet"))
 
 
 def test_the_fleet_trace_is_valid_and_reads_back(fleet):
@@ -76,15 +80,8 @@ def test_the_page_is_small_and_draws_no_cell_numbers(fleet):
 def test_the_page_of_a_map_with_lanes_draws_an_arrow_per_run(tmp_path):
     from lookahead_dsl.export.lanes import lane_runs
 
-    spec = tmp_path / "lanes.des"
-    assert main(["import", "movingai", str(MAP), str(SCEN), "--robots", "50", "--lanes", "-o", str(spec)]) == 0
-    model = api.load(str(spec))
-    trace, _ = fleet_trace(model)
-    path = tmp_path / "fleet.jsonl"
-    path.write_text(trace_text(trace), encoding="utf-8")
-    page = tmp_path / "replay.html"
-    assert main(["render", str(spec), "--replay", str(path), "-o", str(page)]) == 0
-    text = page.read_text(encoding="utf-8")
+    done = _replayed(tmp_path, "--robots", "50", "--lanes")
+    model, text = done["model"], done["page"].read_text(encoding="utf-8")
     data = json.loads(text.split('<script type="application/json" id="replay-data">', 1)[1].split("</script>", 1)[0])
     runs = lane_runs(model.warehouse)
     assert len(data["laneArrows"]) == len(runs) > 100
