@@ -31,6 +31,7 @@ import asyncio
 import os
 import sys
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -51,17 +52,13 @@ MOVE_BUDGET = 1.5  # seconds per move of a real robot; the decision budget is th
 
 
 def lookahead_line(reading: str) -> Lookahead:
-    """The importer's lookahead line, or the ``local`` reading's for fleets."""
+    """The importer's lookahead line (the ``local`` reading), or the same with
+    the ``horizon`` reading and ``decompose`` (the line for tens of robots)."""
     if reading == "local":
-        return Lookahead(
-            3,
-            "optimistic",
-            "local",
-            guard="rescue",
-            choice="progress",
-            written=("attitude", "reading", "choice", "guard"),
-        )
-    return IMPORT_LOOKAHEAD
+        return IMPORT_LOOKAHEAD
+    return replace(
+        IMPORT_LOOKAHEAD, reading="horizon", decompose=True, written=(*IMPORT_LOOKAHEAD.written, "decompose")
+    )
 
 
 def import_spec(robots: int, crop, out: Path, reading: str = "local"):
@@ -139,7 +136,7 @@ def main() -> None:
         "--reading",
         choices=("local", "horizon"),
         default="local",
-        help="local: the scalable reading; horizon: the importer's line (decompose)",
+        help="local: the importer's line; horizon: the same with the horizon reading and decompose",
     )
     ap.add_argument(
         "--profile",
