@@ -165,8 +165,7 @@ def fleet_admit(warehouse: Warehouse, robots: int) -> int | None:
     """The ``admit K`` an imported spec gets: one robot per ``ADMIT_CELLS``
     free cells but at least ``ADMIT_LEAST``, when there are more robots than
     that (None otherwise)."""
-    free = warehouse.rows * warehouse.cols - len(warehouse.blocked)
-    k = max(ADMIT_LEAST, free // ADMIT_CELLS)
+    k = max(ADMIT_LEAST, len(warehouse.free_cells()) // ADMIT_CELLS)
     return k if robots > k else None
 
 
