@@ -188,7 +188,7 @@ def _check_lanes(warehouse: Warehouse, area: Crop, agents: list[Agent]) -> None:
         if not (s in strong and g in strong) and g not in warehouse.reachable(s):
             raise ImportOptionError(
                 f"--lanes: the one-way corridors cut the goal {a.goal} of scenario line {a.line} "
-                f"off from its start {a.start}"
+                f"off from its start {a.start}: import without --lanes, or leave the agent out with --robots or --crop"
             )
 
 
