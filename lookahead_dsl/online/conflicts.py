@@ -35,6 +35,8 @@ class MutexTable(Zones):
         self.uniform = any(r.cells is None and r.robots is None and not r.zone for r in rules) and not any(
             r.zone for r in rules
         )
+        # cells where any two robots clash (a ``cells`` rule over every robot)
+        self._one_each = frozenset().union(*(z.scope for z in self.rules if z.robots is None and not z.whole))
 
     @classmethod
     def of_model(cls, model: Model) -> MutexTable:
@@ -55,7 +57,11 @@ class MutexTable(Zones):
 
     def clash(self, a: int, b: int, cell: int) -> bool:
         """True when robots ``a`` and ``b`` (ids) may not both stand on ``cell``."""
-        return a != b and bool(self.crowds(a, cell, ((b, cell),)))
+        if a == b:
+            return False
+        if cell in self._one_each:
+            return True
+        return bool(self.crowds(a, cell, ((b, cell),)))
 
     def guarded(self, robot: int) -> bool:
         """True when some rule constrains ``robot`` at all."""

@@ -34,6 +34,8 @@ from .order_witness import WitnessBook
 from .robot import RobotAutomaton
 from .witness import Blocked, _cuts, _Edit, _Plan, _ranks, _Witness
 
+AVOIDS_KEPT = 100_000  # answers of CompletionOrder._avoids kept at most
+
 
 class CompletionOrder(WitnessBook):
     """A completion order for the committed state of every robot (see the module docstring)."""
@@ -55,7 +57,9 @@ class CompletionOrder(WitnessBook):
         self._guarded = {r: mutex.cells_of(r, set(rm.cells)) for r, rm in models.items()}
         self._rank = {r: _ranks(rm.automaton.delta) for r, rm in models.items()}
         self._cuts = {r: _cuts(rm.automaton) for r, rm in models.items()}
-        self._at: dict[int, dict[int, list[int]]] = {}
+        self._cut_at = {r: _by_cell(self._cuts[r], rm.cells) for r, rm in models.items()}
+        self._ahead = {r: _by_rank(self._cuts[r], self._rank[r]) for r in models}
+        self._avoid: dict[tuple[int, int, int], bool] = {}
         self._clear()
         self.searches = 0
         self.walks = 0
@@ -282,29 +286,28 @@ class CompletionOrder(WitnessBook):
         cx = self.holds[x]
         if not self.mutex.clash(x, y, cx):
             return False
-        if not self._must_pass(x, self.state[x], b):
-            alone = self._search(x, self.state[x], lambda c: c == b or c in self.obstacles)[0]
-            if alone is not None:
-                return False
+        if not self._must_pass(x, self.state[x], b) and self._avoids(x, self.state[x], b):
+            return False
         if self._must_pass(y, ystate, cx):
             return True
-        return self._search(y, ystate, lambda c: c == cx or c in self.obstacles)[0] is None
+        return not self._avoids(y, ystate, cx)
+
+    def _avoids(self, rid: int, state: int, cell: int) -> bool:
+        """``rid`` has a way from ``state`` to delivery that does not enter
+        ``cell`` (the obstacles aside, no robot counted): fixed by the model,
+        so kept (up to :data:`AVOIDS_KEPT` answers)."""
+        key = (rid, state, cell)
+        got = self._avoid.get(key)
+        if got is None:
+            if len(self._avoid) >= AVOIDS_KEPT:
+                self._avoid.clear()
+            got = self._avoid[key] = self._search(rid, state, lambda c: c == cell or c in self.obstacles)[0] is not None
+        return got
 
     def _must_pass(self, rid: int, state: int, cell: int) -> bool:
         """Every way of ``rid`` from ``state`` to delivery enters ``cell``."""
-        cuts = self._cuts[rid]
-        if not cuts:
-            return False
         rank = self._rank[rid]
-        return any(s in cuts and rank[s] > rank[state] for s in self._states_at(rid, cell))
-
-    def _states_at(self, rid: int, cell: int) -> list[int]:
-        got = self._at.get(rid)
-        if got is None:
-            got = self._at[rid] = {}
-            for s, c in enumerate(self.models[rid].cells):
-                got.setdefault(c, []).append(s)
-        return got.get(cell, [])
+        return any(rank[s] > rank[state] for s in self._cut_at[rid].get(cell, ()))
 
     def _walk(self, plan: _Plan, a: int | None, ky: float, failing: list[int]) -> _Plan | None:
         """Greedy elimination in the order from the first robot the move concerns,
@@ -519,3 +522,17 @@ class CompletionOrder(WitnessBook):
             if u == t:
                 return lab
         raise ValueError(f"robot {rid}'s witness leaves its model at state {w.head}")
+
+
+def _by_cell(states: Iterable[int], cells: Sequence[int]) -> dict[int, list[int]]:
+    """``states`` by their cell."""
+    out: dict[int, list[int]] = {}
+    for s in sorted(states):
+        out.setdefault(cells[s], []).append(s)
+    return out
+
+
+def _by_rank(states: Iterable[int], rank: Sequence[int]) -> tuple[list[int], list[int]]:
+    """``states`` in rank order: (their ranks, the states)."""
+    out = sorted(states, key=rank.__getitem__)
+    return [rank[s] for s in out], out

@@ -9,6 +9,7 @@ it again (breadth first, bounded by :data:`DETOUR_STATES`).
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from typing import Callable, Mapping, Sequence
 
 from .robot import RobotAutomaton
@@ -29,6 +30,7 @@ class WitnessBook:
     searches: int
     _rank: dict[int, Sequence[int] | range]
     _guarded: dict[int, frozenset[int]]
+    _ahead: dict[int, tuple[list[int], list[int]]]  # robot -> its cut states by rank: (ranks, states)
 
     # -- witnesses ---------------------------------------------------------------
 
@@ -123,10 +125,16 @@ class WitnessBook:
 
     def _search(self, rid: int, start: int, blocked: Blocked) -> tuple[list[int] | None, set[int]]:
         """A path of ``rid``'s model from ``start`` to delivery avoiding
-        ``blocked`` cells, and the blocked cells it met."""
+        ``blocked`` cells, and the blocked cells it met (when a state every
+        way passes is blocked, its cell alone)."""
         marked = self.models[rid].automaton.marked
         if start in marked:
             return [start], set()
+        ranks, cuts = self._ahead[rid]
+        cells = self.models[rid].cells
+        for s in cuts[bisect_right(ranks, self._rank[rid][start]) :]:
+            if blocked(cells[s]):  # every way passes it: no need to look further
+                return None, {cells[s]}
         met: set[int] = set()
         w = self.wit.get(rid)
         return self._dfs(rid, start, blocked, marked.__contains__, set(), met, w.nxt if w is not None else None), met
