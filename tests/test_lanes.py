@@ -146,3 +146,66 @@ def test_a_rack_passage_against_a_lane_is_refused():
         robot_models(load_text(text, "rack.des"))
     assert "E452" in str(err.value) and "goes against a `oneway` lane" in str(err.value)
     assert robot_models(load_text(text.replace("north 8", "south 8"), "rack.des"))  # along the lane
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_slack_models_take_exactly_the_slack_paths_that_keep_to_the_lanes(seed):
+    """``slack K`` with lanes: every simple path at most K moves over the
+    shortest one on the graph built here, and no other (an enumeration
+    that shares nothing with the package's search)."""
+    text, rows, cols, blocked, lanes, robots = _random_spec(seed)
+    slack = 1 + seed % 3
+    text = text.replace("window guard rescue", f"window slack {slack} guard rescue")
+    g = _graph(rows, cols, blocked, lanes)
+    if not all(nx.has_path(g, s, t) for s, t in robots):
+        return  # the shortest-path test above covers the cut-off goal
+    model = load_text(text, "lanes.des")
+    assert model.lookahead.path == "slack"
+    for rm, (s, t) in zip(robot_models(model), robots):
+        if s == t:
+            continue
+        d = nx.shortest_path_length(g, s, t)
+        assert _paths(rm, rm.state_of(s), rm.state_of(t)) == _simple_paths(g, s, t, d + slack)
+
+
+def test_the_slack_estimate_follows_the_lanes():
+    """The path-work estimate (E309) counts the moves the lanes allow: a goal
+    one move west against a lane is three moves round, and the estimate is
+    at least the states the slack search makes on that way (with the
+    moves read both ways it would count the one move that is not allowed)."""
+    from lookahead_dsl.semantics.work import FlatMoves, slack_states
+    from lookahead_dsl.warehouse.grid import distances_to, grid_graph
+    from lookahead_dsl.warehouse.paths import _explore
+
+    text = (
+        "warehouse {\n  grid 2 x 6\n  oneway east 1..6\n  oneway west 7..12\n}\n"
+        "robot 1 { start 2  goal 1 }\nlookahead 3 optimistic window slack 2\n"
+    )
+    model = load_text(text, "ring.des")
+    w = model.warehouse
+    moves = FlatMoves.of(w, w.walls())
+    assert moves.pred[1] == (7,) and moves.succ[1] == (2, 7)
+    (rm,) = robot_models(model)
+    assert moves_to_marker(rm.automaton.delta, rm.automaton.marked)[rm.automaton.initial] == 3 + 2
+    graph = grid_graph(w)
+    dist = distances_to(graph, 1)
+    _, edges, _ = _explore(graph, dist, 2, 1, dist[2] + 2, None, False)
+    assert len(edges) - 1 <= slack_states(moves, 2, 1, 2)
+
+
+def _paths(rm, src, dst):
+    """All state paths src -> dst of the (acyclic) model, as cell tuples."""
+    out, stack = [], [(src, (rm.cells[src],))]
+    while stack:
+        q, path = stack.pop()
+        if q == dst:
+            out.append(path)
+            continue
+        for nxt in rm.automaton.delta[q].values():
+            stack.append((nxt, path + (rm.cells[nxt],)))
+    return sorted(out)
+
+
+def _simple_paths(g, src, dst, limit):
+    """Simple paths of at most ``limit`` moves along the graph's edges."""
+    return sorted(tuple(p) for p in nx.all_simple_paths(g, src, dst, cutoff=limit))

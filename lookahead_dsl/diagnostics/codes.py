@@ -81,7 +81,6 @@ LANGUAGE: dict[str, str] = {
     "E308": "cell listed twice",
     "E309": "robot path searches over the limit",
     "E310": "cell in lanes of opposite directions",
-    "E311": "slack paths with one-way lanes",
     # lookahead
     "E401": "lookahead below 1",
     "E402": "conflicting lookahead options",

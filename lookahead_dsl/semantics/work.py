@@ -50,13 +50,16 @@ class FlatMoves:
     """The moves between the free cells of a grid, in lists indexed by cell.
 
     ``succ[c]``: the cells one move from ``c`` (north, east, south, west;
-    ``()`` for a wall); ``free[c]``: 1 for a free cell; ``row_of``/``col_of``:
-    0-based coordinates.  Cells are 1..rows*cols; index 0 is no cell.
+    ``()`` for a wall); ``pred[c]``: the cells one move to ``c`` (``succ``
+    itself when there are no one-way lanes); ``free[c]``: 1 for a free
+    cell; ``row_of``/``col_of``: 0-based coordinates.  Cells are
+    1..rows*cols; index 0 is no cell.
     """
 
     cols: int
     free: bytearray
     succ: list[tuple[int, ...]]
+    pred: list[tuple[int, ...]]
     row_of: list[int]
     col_of: list[int]
 
@@ -82,8 +85,20 @@ class FlatMoves:
                     cell - 1 if col else 0,
                 )
                 succ[cell] = tuple(other for other in near if other and free[other] and warehouse.allows(cell, other))
+        pred = succ
+        if warehouse.lanes:  # one-way lanes: the moves into a cell are not those out of it
+            into: list[list[int]] = [[] for _ in succ]
+            for a, cells in enumerate(succ):
+                for b in cells:
+                    into[b].append(a)
+            pred = [tuple(p) for p in into]
         return FlatMoves(
-            cols, free, succ, [(c - 1) // cols for c in range(size + 1)], [(c - 1) % cols for c in range(size + 1)]
+            cols,
+            free,
+            succ,
+            pred,
+            [(c - 1) // cols for c in range(size + 1)],
+            [(c - 1) % cols for c in range(size + 1)],
         )
 
 
@@ -96,6 +111,8 @@ class Moves(Protocol):
     def free(self) -> bytearray: ...
     @property
     def succ(self) -> list[tuple[int, ...]]: ...
+    @property
+    def pred(self) -> list[tuple[int, ...]]: ...
     @property
     def row_of(self) -> list[int]: ...
     @property
@@ -216,12 +233,13 @@ def slack_states(grid: Moves, source: int, target: int, slack: int) -> int:
 
 
 def _distances_to(grid: Moves, target: int) -> dict[int, int]:
-    """Moves from every cell that can reach ``target`` (moves go both ways)."""
+    """Moves from every cell that can reach ``target`` (breadth first over the moves into each cell)."""
     dist = {target: 0}
     todo = [target]
+    pred = grid.pred
     for cell in todo:
         reach = dist[cell] + 1
-        for other in grid.succ[cell]:
+        for other in pred[cell]:
             if other not in dist:
                 dist[other] = reach
                 todo.append(other)
@@ -236,15 +254,6 @@ def check_path_work(model: Model, report: Report, limit: int = MAX_PATH_CELLS) -
     if warehouse is None:
         return 0
     slack = model.lookahead.slack if model.lookahead.path == "slack" else None
-    if slack is not None and warehouse.lanes:
-        report.error(
-            "E311",
-            "`slack` paths cannot follow the warehouse's `oneway` lanes",
-            model.lookahead.span or warehouse.lanes[0].span,
-            "the slack search drives every aisle both ways: use `shortest` paths with lanes",
-            notes=tuple((lane.span, "a lane") for lane in warehouse.lanes[:1] if lane.span is not None),
-        )
-        return 0
     grid = FlatMoves.of(warehouse, warehouse.walls())
     total = 0
     robots = fleet(model)

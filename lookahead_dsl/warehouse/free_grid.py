@@ -34,15 +34,7 @@ class FreeGrid:
 
     def __init__(self, warehouse: Warehouse, blocked: Iterable[int] = ()) -> None:
         moves = FlatMoves.of(warehouse, warehouse.walls(blocked))
-        self.cols, self.free, self.succ = moves.cols, moves.free, moves.succ
-        if warehouse.lanes:  # one-way lanes: the moves into a cell are not those out of it
-            pred: list[list[int]] = [[] for _ in self.succ]
-            for a, cells in enumerate(self.succ):
-                for b in cells:
-                    pred[b].append(a)
-            self.pred: list[tuple[int, ...]] = [tuple(p) for p in pred]
-        else:
-            self.pred = moves.succ  # every move can be made both ways
+        self.cols, self.free, self.succ, self.pred = moves.cols, moves.free, moves.succ, moves.pred
         self.row_of, self.col_of = moves.row_of, moves.col_of
         # The direction of a move by its step in cell numbers; north and
         # south last, so they win on a grid one column wide.
