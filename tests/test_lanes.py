@@ -15,6 +15,7 @@ import random
 
 import networkx as nx
 import pytest
+from test_warehouse_robots import _paths
 
 from lookahead_dsl.api import load_text, robot_models
 from lookahead_dsl.diagnostics import DiagnosticError
@@ -191,19 +192,6 @@ def test_the_slack_estimate_follows_the_lanes():
     dist = distances_to(graph, 1)
     _, edges, _ = _explore(graph, dist, 2, 1, dist[2] + 2, None, False)
     assert len(edges) - 1 <= slack_states(moves, 2, 1, 2)
-
-
-def _paths(rm, src, dst):
-    """All state paths src -> dst of the (acyclic) model, as cell tuples."""
-    out, stack = [], [(src, (rm.cells[src],))]
-    while stack:
-        q, path = stack.pop()
-        if q == dst:
-            out.append(path)
-            continue
-        for nxt in rm.automaton.delta[q].values():
-            stack.append((nxt, path + (rm.cells[nxt],)))
-    return sorted(out)
 
 
 def _simple_paths(g, src, dst, limit):
