@@ -58,7 +58,11 @@ class CompletionOrder(WitnessBook):
         self._rank = {r: _ranks(rm.automaton.delta) for r, rm in models.items()}
         self._cuts = {r: _cuts(rm.automaton) for r, rm in models.items()}
         self._cut_at = {r: _by_cell(self._cuts[r], rm.cells) for r, rm in models.items()}
-        self._ahead = {r: _by_rank(self._cuts[r], self._rank[r]) for r in models}
+        # the cuts a search may stop at: on every way to delivery when that is one state
+        self._ahead = {
+            r: _by_rank(self._cuts[r] if len(rm.automaton.marked) == 1 else (), self._rank[r])
+            for r, rm in models.items()
+        }
         self._avoid: dict[tuple[int, int, int], bool] = {}
         self._clear()
         self.searches = 0
