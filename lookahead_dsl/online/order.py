@@ -63,7 +63,7 @@ class CompletionOrder(WitnessBook):
             r: _by_rank(self._cuts[r] if len(rm.automaton.marked) == 1 else (), self._rank[r])
             for r, rm in models.items()
         }
-        self._avoid: dict[tuple[int, int, int], bool] = {}
+        self._avoid: dict[tuple[int, int, int, frozenset[int]], bool] = {}
         self._clear()
         self.searches = 0
         self.walks = 0
@@ -298,9 +298,9 @@ class CompletionOrder(WitnessBook):
 
     def _avoids(self, rid: int, state: int, cell: int) -> bool:
         """``rid`` has a way from ``state`` to delivery that does not enter
-        ``cell`` (the obstacles aside, no robot counted): fixed by the model,
-        so kept (up to :data:`AVOIDS_KEPT` answers)."""
-        key = (rid, state, cell)
+        ``cell`` (the obstacles aside, no robot counted): fixed by the model
+        and the obstacles, so kept (up to :data:`AVOIDS_KEPT` answers)."""
+        key = (rid, state, cell, self.obstacles)
         got = self._avoid.get(key)
         if got is None:
             if len(self._avoid) >= AVOIDS_KEPT:
