@@ -49,7 +49,15 @@ def test_the_shortcuts_answer_as_the_plain_searches(monkeypatch):
     )
     seen = {"cut": 0, "search": 0, "avoids": 0, "must_pass": 0, "clash": 0}
 
+    dfs = CompletionOrder._dfs
+    searched = [False]
+
+    def counted_dfs(self, *args):
+        searched[0] = True
+        return dfs(self, *args)
+
     def checked_search(self, rid, start, blocked):
+        searched[0] = False
         path, met = search(self, rid, start, blocked)
         plain = _plain_search(self, rid, start, blocked)
         assert (path is None) == (plain is None), (rid, start)
@@ -57,7 +65,10 @@ def test_the_shortcuts_answer_as_the_plain_searches(monkeypatch):
             cells = self.models[rid].cells
             assert path[0] == start and path[-1] in self.models[rid].automaton.marked
             assert not any(blocked(cells[s]) for s in path[1:])
-        elif len(met) == 1 and any(self.models[rid].cells[s] in met for s in self._cuts[rid]):
+        elif not searched[0] and start not in self.models[rid].automaton.marked:
+            # the cut stopped it: one blocked cell, a cut's
+            (cell,) = met
+            assert blocked(cell) and any(self.models[rid].cells[s] == cell for s in self._cuts[rid])
             seen["cut"] += 1
         seen["search"] += 1
         return path, met
@@ -82,6 +93,7 @@ def test_the_shortcuts_answer_as_the_plain_searches(monkeypatch):
         seen["clash"] += 1
         return got
 
+    monkeypatch.setattr(CompletionOrder, "_dfs", counted_dfs)
     monkeypatch.setattr(CompletionOrder, "_search", checked_search)
     monkeypatch.setattr(CompletionOrder, "_avoids", checked_avoids)
     monkeypatch.setattr(CompletionOrder, "_must_pass", checked_must_pass)
