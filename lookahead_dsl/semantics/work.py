@@ -253,8 +253,8 @@ def check_path_work(model: Model, report: Report, limit: int = MAX_PATH_CELLS) -
     warehouse = model.warehouse
     if warehouse is None:
         return 0
-    slack = model.lookahead.slack if model.lookahead.path == "slack" else None
     grid = FlatMoves.of(warehouse, warehouse.walls())
+    slack = model.lookahead.slack if model.lookahead.path == "slack" else None
     total = 0
     robots = fleet(model)
     for robot in robots:
