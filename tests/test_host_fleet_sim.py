@@ -158,8 +158,9 @@ def test_serve_keeps_admission_and_lanes_on_a_map_crop(tmp_path):
     assert run.summary.startswith("delivered:"), run.summary
     assert run.log.violations == [] and run.log.delivered == {r.id for r in model.robots}
     w = model.warehouse
-    step = {"east": (0, 1), "west": (0, -1), "north": (-1, 0), "south": (1, 0)}
-    against = {c: tuple(-x for x in step[lane.direction]) for lane in w.lanes for c in lane.cells}
+    from test_lanes import STEP
+
+    against = {c: tuple(-x for x in STEP[lane.direction]) for lane in w.lanes for c in lane.cells}
     on, most, moves = 0, 0, 0
     for line in (tmp_path / "run.jsonl").read_text(encoding="utf-8").splitlines():
         rec = json.loads(line)
