@@ -88,6 +88,7 @@ LANGUAGE: dict[str, str] = {
     "E404": "unknown blocking guard",
     "E405": "grown lookahead not above the lookahead",
     "E406": "admit below 1",
+    "E407": "admit with guard plan",
     # changes during a run
     "E501": "arriving robot redefined",
     "E502": "robot not present at that step",

@@ -31,6 +31,7 @@ import time
 from typing import TYPE_CHECKING, Container
 
 from ..online.parallel import Dispatcher, Move
+from ..online.plan import PlanOrder
 
 if TYPE_CHECKING:
     from .fleet import Fleet, Permit
@@ -59,12 +60,17 @@ class LocalMoves:
         d = self.d = _TimedDispatcher(f.sup, f.global_state())
         d.floor.key = lambda r: (-f.moves_left(r), r)  # robots waiting to enter, asked again best first
         order, d.order = d.order, None  # moves already permitted go under way as they are
+        plan, d.plan = d.plan, None
         limit, d.floor.limit = d.floor.limit, None
         for p in f.moving.values():
             d.start(self._move(p))
         d.order, d.floor.limit = order, limit
         if order is not None and f.moving:
             order.reset(self._projected())
+        if plan is not None and f.moving:
+            d.plan = PlanOrder(d.models, d.exempt, d.state, self._targets(), f.sup.obstacles)
+        elif plan is not None:
+            d.plan = plan
         self.supervisor_seconds += time.perf_counter() - t0
         self.woken: set[int] = set(f.state)
         self.asleep: set[int] = set()
@@ -75,6 +81,10 @@ class LocalMoves:
         rm = self.fleet.sup.robot_model(p.robot)
         s = self.fleet.state[p.robot]
         return Move(p.robot, p.event, s, rm.automaton.delta[s][p.event], p.src, p.dst, 0)
+
+    def _targets(self) -> dict[int, int]:
+        """The robots under way and the states they are moving to."""
+        return {p.robot: self._move(p).target for p in self.fleet.moving.values()}
 
     def _projected(self) -> dict[int, int]:
         after = dict(self.fleet.state)

@@ -51,6 +51,7 @@ from typing import Callable, Mapping
 from .admit import Floor
 from .late import LateRule
 from .order import CompletionOrder
+from .plan import PlanError, PlanOrder
 from .policy import moves_to_marker
 from .supervisor import OnlineSupervisor
 from .trace import SNAPSHOT_EVERY, Header, Scalar, Trace, TraceBuilder
@@ -98,10 +99,18 @@ class Dispatcher:
         self.state = dict(zip(self.ids, start if start is not None else sup.initial_state()))
         self.table.reset(tuple(self.state[r] for r in self.ids))
         self.exempt = sup.mutex.exempt
-        self.floor = Floor(sup.settings.admit, self.exempt, {r: self.models[r].cells[s] for r, s in self.state.items()})
+        admit = sup.settings.admit if sup.settings.guard != "plan" else None  # the plan says who enters when
+        self.floor = Floor(admit, self.exempt, {r: self.models[r].cells[s] for r, s in self.state.items()})
         guard = sup.settings.guard
         self.order: CompletionOrder | None = None
-        if guard != "off":
+        self.plan: PlanOrder | None = None
+        self.why_stuck: str | None = None  # when ``guard plan`` finds no plan
+        if guard == "plan":
+            try:
+                self.plan = PlanOrder(self.models, self.exempt, self.state, obstacles=sup.obstacles)
+            except PlanError as e:
+                self.why_stuck = f"no timed plan: {e}"
+        elif guard != "off":
             self.order = CompletionOrder(self.models, sup.mutex, sup.obstacles, WALK_LIMIT)
             self.order.reset(self.state)
         self.under_way: dict[int, Move] = {}
@@ -130,6 +139,9 @@ class Dispatcher:
 
     def candidates(self, rid: int) -> list[int]:
         """Robot ``rid``'s enabled events, its witness's next move first."""
+        if self.plan is not None or self.why_stuck is not None:
+            step = self.plan.next_move(rid) if self.plan is not None else None
+            return [] if step is None else [step]
         labels = sorted(self.table.allowed[rid])
         first = self.order.next_move(rid) if self.order is not None else None
         if first in labels:
@@ -145,14 +157,21 @@ class Dispatcher:
         if t is None:
             return None
         src, dst = rm.cells[s], rm.cells[t]
-        if not self._admitted(rid, src, dst) or label not in self.table.allowed[rid]:
+        allowed = label in self.table.allowed[rid]
+        if not self._admitted(rid, src, dst) or not (allowed or self.plan is not None):
             return None
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
             return None
-        move = Move(rid, label, s, t, src, dst, tick)
+        note = None
+        if self.plan is not None:
+            if not self.plan.may_start(rid, label):
+                return None  # asked again when its target's last robot leaves (:meth:`_fire`)
+            if not allowed:
+                note = f"plan: robot {rid} takes its planned step, which its local supervisors disable"
+        move = Move(rid, label, s, t, src, dst, tick, note=note)
         if self.late_holds(rid, t, src, dst, tick):
             return None
-        for y in self._interacting(rid, t):
+        for y in self._interacting(rid, t) if self.plan is None else ():
             if not self.pair_safe(move, self.under_way[y]):
                 self.pair_waits.setdefault(y, set()).add(rid)
                 return None
@@ -243,6 +262,8 @@ class Dispatcher:
             return False
         if self.order is not None and not self._commit(move):
             return False
+        if self.plan is not None:
+            self.plan.started(move.robot)
         self.floor.started(move.robot, move.dst)
         for y in self.guard_waits.pop(move.robot, set()):
             self.woken.add(y)
@@ -289,7 +310,13 @@ class Dispatcher:
 
     def _fire(self, move: Move) -> set[int]:
         self.state[move.robot] = move.target
-        return self.table.move(move.robot, move.target) | self.floor.ended(move.robot, move.dst)
+        woken = self.table.move(move.robot, move.target) | self.floor.ended(move.robot, move.dst)
+        if self.plan is not None:
+            woken.add(move.robot)
+            nxt = self.plan.ended(move.robot, move.source, move.target)
+            if nxt is not None:
+                woken.add(nxt)
+        return woken
 
 
 @dataclass(frozen=True)

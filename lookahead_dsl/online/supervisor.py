@@ -25,6 +25,7 @@ from .conflicts import MutexTable, conflict_groups
 from .guard import CompletionGuard
 from .local import LocalTable, Shapes
 from .modular import local_decision, local_pair_safe
+from .plan import Plan, PlanError
 from .product import horizon_product, window_product
 from .robot import Placement, RobotAutomaton, RobotModels, initial_state
 from .settings import Settings
@@ -86,6 +87,7 @@ class OnlineSupervisor:
         self._windows: dict[int, WindowCache] = {}
         self._sups: OrderedDict[tuple, GroupSupervisor] = OrderedDict()
         self.guard = CompletionGuard(self.mutex)
+        self._plan: Plan | None = None  # ``guard plan``'s, made when first asked
         self._unc: frozenset[int] | None = None
         self._owner: dict[int, int] | None = None  # event -> robot, built when first asked
         self._pair_groups: tuple[Decision, dict[int, GroupSupervisor]] | None = None
@@ -109,6 +111,7 @@ class OnlineSupervisor:
         self.guard.install(rm)
         self._sups.clear()
         self._tables.clear()
+        self._plan = None
         self._unc = None
         self._owner = None
 
@@ -122,6 +125,7 @@ class OnlineSupervisor:
         self.guard.remove(rid)
         self._sups.clear()
         self._tables.clear()
+        self._plan = None
         self._unc = None
         self._owner = None
 
@@ -131,6 +135,7 @@ class OnlineSupervisor:
         self.guard.obstacles = self.obstacles
         self._sups.clear()
         self._tables.clear()
+        self._plan = None
 
     @property
     def uncontrollable(self) -> frozenset[int]:
@@ -219,9 +224,11 @@ class OnlineSupervisor:
                 if d2.enabled:
                     d = _with(d2, note=f"lookahead grown to {n}")
                     break
-        if s.admit is not None:
+        if s.admit is not None and s.guard != "plan":  # the plan says who enters when
             d = self._admitted(state, d, s.admit)
-        if s.guard != "off" and not d.delivered:
+        if s.guard == "plan" and not d.delivered:
+            d = self._planned(state, d)
+        elif s.guard != "off" and not d.delivered:
             d = self._guarded(state, d)
         if not d.enabled and not d.delivered and s.guard == "off":
             d = self._diagnose(state, d)
@@ -331,6 +338,27 @@ class OnlineSupervisor:
             return explain_empties(empty, n, s.reading, s.attitude)
         stuck = tuple(r for g in sups for r in g.robots)
         return stuck, "no robot has a move inside its window (every robot is at a dead end)"
+
+    def _planned(self, state: tuple[int, ...], d: Decision) -> Decision:
+        """``guard plan`` (:mod:`.plan`): the planned steps the plan order
+        permits at ``state``; planned afresh when a robot is off the plan."""
+        at = dict(zip(self.robot_ids, state))
+        plan = self._plan
+        if plan is None or any(
+            s not in plan.at[r] and s not in self._models[r].automaton.marked for r, s in at.items()
+        ):
+            try:
+                plan = self._plan = Plan(self._models, self.mutex.exempt, at, self.obstacles)
+            except PlanError as e:
+                self._plan = None
+                return _with(d, enabled=(), reason=f"no timed plan: {e}", robots_involved=())
+        steps = plan.permitted(at)
+        enabled = tuple(steps[r] for r in self.robot_ids if r in steps)
+        overridden = [lab for lab in enabled if lab not in d.enabled]
+        note = d.note
+        if overridden:
+            note = _join(note, "plan: planned steps the lookahead disables " + _labels(set(overridden)))
+        return _with(d, enabled=enabled, reason=None if enabled else d.reason, note=note)
 
     def _guarded(self, state: tuple[int, ...], d: Decision) -> Decision:
         """Apply the blocking answer: keep events into completable states, or rescue."""

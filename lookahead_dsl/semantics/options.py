@@ -18,7 +18,7 @@ Attitude = Literal["optimistic", "conservative"]
 Reading = Literal["window", "horizon", "local"]
 PathMode = Literal["shortest", "slack"]
 Choice = Literal["smallest", "largest", "random", "progress", "late"]
-Guard = Literal["off", "filter", "rescue"]
+Guard = Literal["off", "filter", "rescue", "plan"]
 # Robots, the grid and changes during a run.
 Direction = Literal["north", "east", "south", "west"]
 FailMode = Literal["remove", "obstacle"]

@@ -258,6 +258,17 @@ def lookahead(statement: LookaheadStmt, values: Values, report: Report) -> Looka
             f"write `grow {line.n + 1}` or more, or leave it out",
         )
         line = replace(line, grow=0)
+    if line.guard == "plan" and line.admit is not None:
+        report.error(
+            "E407",
+            f"`admit {line.admit}` does not go with `guard plan`",
+            groups["admit"],
+            "the plan already says when each robot enters; a robot held outside could keep "
+            "the robots on the grid waiting for it: leave `admit` out",
+            notes=((groups["guard"], "the plan guard is chosen here"),),
+        )
+        line = replace(line, admit=None)
+        groups.pop("admit")
     return replace(line, written=tuple(sorted(groups)), span=statement.span)
 
 
