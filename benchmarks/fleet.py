@@ -57,7 +57,7 @@ from lookahead_dsl.online import OnlineSupervisor  # noqa: E402
 from lookahead_dsl.online.parallel import run_parallel  # noqa: E402
 from lookahead_dsl.online.policy import moves_to_marker  # noqa: E402
 from lookahead_dsl.semantics.model import Lookahead  # noqa: E402
-from lookahead_dsl.semantics.options import CHOICES, require  # noqa: E402
+from lookahead_dsl.semantics.options import CHOICES, GUARDS, require  # noqa: E402
 from lookahead_dsl.warehouse import robot_models  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
@@ -120,7 +120,7 @@ def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec", lanes
     sup, (load, models, build) = setup(n, lookahead, admit, lanes)
     t0 = time.perf_counter()
     run = run_parallel(sup, max_ticks=max_ticks, clock=time.process_time)
-    wall = time.perf_counter() - t0
+    wall = time.perf_counter() - t0 - run.setup_seconds
     events = run.trace.events
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     secs = sorted(e.seconds or 0.0 for e in events)
@@ -148,12 +148,16 @@ def row(n: int, lookahead: Lookahead, max_ticks: int, admit: str = "spec", lanes
         "load": load,
         "models": models,
         "build": build,
+        "plan": run.setup_seconds,
+        "guard": sup.settings.guard,
     }
 
 
-def one(n: int, lookahead: int, max_ticks: int, choice: str, admit: str, lanes: bool) -> None:
+def one(n: int, lookahead: int, max_ticks: int, choice: str, admit: str, lanes: bool, guard: str = "spec") -> None:
     """One n, in this process: its row as JSON on stdout."""
     line = replace(IMPORT_LOOKAHEAD, n=lookahead, choice=require(choice, CHOICES, "choice policy"))
+    if guard != "spec":
+        line = replace(line, guard=require(guard, GUARDS, "guard"))
     print(json.dumps({**row(n, line, max_ticks, admit, lanes), "choice": choice}))
 
 
@@ -162,11 +166,11 @@ def show(r: dict) -> None:
     ref = f"{r['lower']}, {lacam[1]}" if lacam else f"{r['lower']}, -"
     ok = "ok" if r["p99"] <= r["budget"] else "over"
     print(
-        f"{r['n']:5} {'yes' if r['lanes'] else 'no':>5} {r['admit'] or '-':>5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
+        f"{r['n']:5} {'yes' if r['lanes'] else 'no':>5} {r['guard']:6} {r['admit'] or '-':>5} {r['choice']:9} {r['outcome']:10} {r['events']:6} {r['rescues']:7} {ms(r['p50']):>8} {ms(r['p99']):>8} "
         f"{ms(r['max']):>8} {ms(r['budget']):>6} {ok:4} {r['makespan']:5} ({ref}) "
         f"x{r['makespan'] / max(1, r['lower']):.2f}  {r['soc']:9}  {r['wall']:6.1f}  "
-        f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build']:.1f} "
-        f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f})",
+        f"{r['peak'] / 2**20:7.0f}  {r['load'] + r['models'] + r['build'] + r['plan']:.1f} "
+        f"({r['load']:.1f} + {r['models']:.1f} + {r['build']:.1f} + {r['plan']:.1f})",
         flush=True,
     )
 
@@ -180,7 +184,10 @@ def main() -> None:
     ap.add_argument(
         "--admit", default="spec", help="admit K values, comma-separated: spec (the importer's), none, or K"
     )
-    ap.add_argument("--lanes", default="no", help="no, yes or no,yes: import with --lanes (one-way corridors), or both")
+    ap.add_argument(
+        "--lanes", default="no,yes", help="no, yes or no,yes: import with --lanes (one-way corridors), or both"
+    )
+    ap.add_argument("--guard", default="spec", help="guards, comma-separated: spec (the importer's) or a guard")
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # run one n here (a child)
     args = ap.parse_args()
     admits = args.admit.split(",")
@@ -191,7 +198,7 @@ def main() -> None:
     if not set(lanes) <= {"no", "yes"}:
         ap.error(f"--lanes: {args.lanes!r} is not no, yes or no,yes")
     if args.one:
-        one(args.one, args.lookahead, args.max_ticks, args.choice, admits[0], lanes[0] == "yes")
+        one(args.one, args.lookahead, args.max_ticks, args.choice, admits[0], lanes[0] == "yes", args.guard)
         return
     line = lookahead_line(replace(IMPORT_LOOKAHEAD, n=args.lookahead))
     print(
@@ -200,13 +207,22 @@ def main() -> None:
         "the machine is shared (2 cores): per decision CPU seconds, run and setup wall seconds"
     )
     print(
-        "    n lanes admit choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
-        "   sum of costs  run s  peak MiB  setup s (load + models + supervisor)"
+        "    n lanes guard  admit choice    outcome    events rescues   p50 ms   p99 ms   max ms budget ms  makespan (LB, LaCAM3)"
+        "   sum of costs  run s  peak MiB  setup s (load + models + supervisor + plan)"
     )
+    guards = args.guard.split(",")
+    for g in guards:
+        if g != "spec" and g not in GUARDS:
+            ap.error(f"--guard: {g!r} is not spec or one of {', '.join(GUARDS)}")
     runs = (
-        (int(x), c, a, w) for x in args.robots.split(",") for w in lanes for c in args.choice.split(",") for a in admits
+        (int(x), c, a, w, g)
+        for x in args.robots.split(",")
+        for w in lanes
+        for g in guards
+        for c in args.choice.split(",")
+        for a in admits
     )
-    for n, choice, admit, lane in runs:
+    for n, choice, admit, lane, guard in runs:
         out = subprocess.run(
             [
                 sys.executable,
@@ -223,6 +239,8 @@ def main() -> None:
                 admit,
                 "--lanes",
                 lane,
+                "--guard",
+                guard,
             ],
             capture_output=True,
             text=True,

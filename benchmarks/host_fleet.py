@@ -21,7 +21,7 @@ child, inherits it).  Printed per run:
 - log bytes and records per event, the server's setup time (until it
   listens), the wall time of the run, the server's peak RSS.
 
-    python benchmarks/host_fleet.py [--robots 20,50,100] [--crop X0,Y0,X1,Y1] [--move 0.05]
+    python benchmarks/host_fleet.py [--robots 20,50,100] [--crop X0,Y0,X1,Y1] [--move 0.05] [--lanes]
 """
 
 from __future__ import annotations
@@ -61,12 +61,19 @@ def lookahead_line(reading: str) -> Lookahead:
     )
 
 
-def import_spec(robots: int, crop, out: Path, reading: str = "local"):
+def import_spec(robots: int, crop, out: Path, reading: str = "local", lanes: bool = False):
     """The spec of the first ``robots`` agents (of the crop), written to ``out``."""
     grid = api.read_movingai_map(str(MAP))
     agents = api.read_movingai_scenario(str(SCEN), grid)
     done = api.movingai_model(
-        grid, agents, robots=robots, crop=crop, scenario=str(SCEN), file=str(out), lookahead=lookahead_line(reading)
+        grid,
+        agents,
+        robots=robots,
+        crop=crop,
+        scenario=str(SCEN),
+        file=str(out),
+        lookahead=lookahead_line(reading),
+        lanes=lanes,
     )
     out.write_text(api.movingai_spec(done), encoding="utf-8", newline="\n")
     return done.model
@@ -81,9 +88,10 @@ async def one_run(
     tmp: Path,
     profile: Path | None = None,
     reading: str = "local",
+    lanes: bool = False,
 ) -> FleetRun:
     spec, log = tmp / f"fleet-{robots}.des", tmp / f"fleet-{robots}.jsonl"
-    model = import_spec(robots, crop, spec, reading)
+    model = import_spec(robots, crop, spec, reading, lanes)
     print(f"n = {robots}: the spec's line `{spec_line(model.lookahead)}`", flush=True)
     prof = profile / f"serve-{robots}.prof" if profile else None
     return await serve_fleet(spec, model, log, move_s, heartbeat, timeout, prof)
@@ -145,6 +153,7 @@ def main() -> None:
         metavar="DIR",
         help="run the server under cProfile, writing DIR/serve-N.prof",
     )
+    ap.add_argument("--lanes", action="store_true", help="import with --lanes (every corridor one-way)")
     args = ap.parse_args()
     crop = None
     if args.crop:
@@ -152,7 +161,7 @@ def main() -> None:
 
         crop = Crop(*(int(p) for p in args.crop.split(",")))
     print(
-        f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}, "
+        f"{MAP.name} {SCEN.name}{' crop ' + args.crop if crop else ''}{' with lanes' if args.lanes else ''}, "
         f"`{spec_line(lookahead_line(args.reading))}` (and `admit K` where the importer writes it); "
         f"{os.cpu_count()} cores (timings on a shared machine)"
     )
@@ -160,7 +169,17 @@ def main() -> None:
         for n in (int(x) for x in args.robots.split(",")):
             show(
                 asyncio.run(
-                    one_run(n, crop, args.move, args.heartbeat, args.timeout, Path(tmp), args.profile, args.reading)
+                    one_run(
+                        n,
+                        crop,
+                        args.move,
+                        args.heartbeat,
+                        args.timeout,
+                        Path(tmp),
+                        args.profile,
+                        args.reading,
+                        args.lanes,
+                    )
                 ),
                 args.move,
             )

@@ -148,7 +148,7 @@ def test_serve_keeps_admission_and_lanes_on_a_map_crop(tmp_path):
         crop=Crop(0, 0, 30, 20),
         scenario=scen,
         file=str(spec),
-        lookahead=replace(IMPORT_LOOKAHEAD, admit=3),
+        lookahead=replace(IMPORT_LOOKAHEAD, guard="rescue", admit=3),
         lanes=True,
     )
     spec.write_text(api.movingai_spec(done_), encoding="utf-8")

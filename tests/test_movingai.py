@@ -198,7 +198,7 @@ def test_the_golden_crop_spec_says_what_the_map_says(full, update_golden):
         (k, (sy - CROP.y0) * width + sx - CROP.x0 + 1, (gy - CROP.y0) * width + gx - CROP.x0 + 1)
         for k, (sx, sy, gx, gy) in enumerate(kept[:8], 1)
     ]
-    assert last == "lookahead 3 optimistic local choice progress guard rescue"
+    assert last == "lookahead 3 optimistic local choice progress guard plan"
     assert "--robots 8 --crop 20,10,70,30" in text and str(ROOT) not in text
 
 

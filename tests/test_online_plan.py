@@ -221,10 +221,7 @@ def test_the_host_delivers_a_simulated_fleet_with_the_plan(tmp_path):
     from lookahead_dsl import api
     from lookahead_dsl.importers import Crop
 
-    spec, _ = imported(tmp_path, Crop(0, 0, 30, 20))
-    text = spec.read_text(encoding="utf-8")
-    line = next(x for x in text.splitlines() if x.startswith("lookahead "))
-    spec.write_text(text.replace(line, line.replace("guard rescue", "guard plan")), encoding="utf-8")
+    spec, _ = imported(tmp_path, Crop(0, 0, 30, 20))  # the importer's line has the plan guard
     model = api.load(str(spec))
     assert model.lookahead.guard == "plan"
     run = asyncio.run(serve_fleet(spec, model, tmp_path / "run.jsonl", move_s=0.01, heartbeat=1.0, timeout=300))

@@ -31,16 +31,18 @@ from .lanes import corridor_lanes
 from .movingai import Agent, GridMap
 
 # The lookahead line an imported spec ends with.
+# ``guard plan`` (online/plan.py): on warehouse-10-20-10-2-1 with ``--lanes``
+# the first 500 and 1,000 agents of random-1 deliver in 211 and 268 ticks
+# (docs/online.md, the plan guard).
 IMPORT_LOOKAHEAD = Lookahead(
-    3, "optimistic", "local", choice="progress", guard="rescue", written=("attitude", "choice", "guard", "reading")
+    3, "optimistic", "local", choice="progress", guard="plan", written=("attitude", "choice", "guard", "reading")
 )
-# An imported fleet gets ``admit K`` (online/admit.py) with K one robot per
-# ADMIT_CELLS free cells but at least ADMIT_LEAST, when it has more robots
-# than K.  On warehouse-10-20-10-2-1 (5,699 free cells, so admit 142) its
-# 1,000 robots deliver in about 710 ticks with decisions within 1.5 s / n; a
-# larger K finishes sooner with lanes but decides slower, and with no limit
-# they jam; 100 robots with no limit deliver in the lower bound
-# (docs/online.md, admission).
+# With another guard, an imported fleet gets ``admit K`` (online/admit.py)
+# with K one robot per ADMIT_CELLS free cells but at least ADMIT_LEAST, when
+# it has more robots than K.  On warehouse-10-20-10-2-1 (5,699 free cells, so
+# admit 142) 1,000 robots with ``guard rescue`` deliver in about 710 ticks; with
+# no limit they jam (docs/online.md, admission).  ``guard plan`` takes no
+# ``admit`` (E407): the plan says when each robot enters.
 ADMIT_CELLS = 40
 ADMIT_LEAST = 100
 _WIDTH = 96  # wrap blocked-cell lines after this many characters
@@ -141,7 +143,7 @@ def movingai_model(
         warehouse = replace(warehouse, lanes=_lanes(grid, area))
         _check_lanes(warehouse, area, chosen)
     fleet = tuple(Robot(k, (Task(area.cell(a.start), None, area.cell(a.goal)),)) for k, a in enumerate(chosen, start=1))
-    admit = fleet_admit(warehouse, len(fleet)) if lookahead.admit is None else None
+    admit = fleet_admit(warehouse, len(fleet)) if lookahead.admit is None and lookahead.guard != "plan" else None
     if admit is not None:
         lookahead = replace(lookahead, admit=admit, written=tuple(sorted({*lookahead.written, "admit"})))
     name = file if file is not None else os.path.splitext(os.path.basename(grid.file))[0] + ".des"

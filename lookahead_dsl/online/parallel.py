@@ -331,6 +331,7 @@ class ParallelRun:
     ticks: int
     state: dict[int, int]
     trace: Trace
+    setup_seconds: float = 0.0  # the dispatcher's start (with ``guard plan``: the plan)
 
 
 def run_parallel(
@@ -350,7 +351,9 @@ def run_parallel(
     made, ``keep=False`` keeps no records in memory); ``clock`` measures each
     decision's seconds (wall time by default; ``time.process_time`` for the
     CPU seconds of this process on a loaded machine)."""
+    t0 = time.perf_counter()
     d = Dispatcher(sup, start, clock)
+    setup = time.perf_counter() - t0
     dist = {r: moves_to_marker(rm.automaton.delta, rm.automaton.marked) for r, rm in d.models.items()}
     if sup.settings.choice == "late":
         d.late = LateRule(d.models, dist, d.exempt)
@@ -381,7 +384,7 @@ def run_parallel(
     woken = {r for r in d.ids if d.idle(r)}
 
     def ended(outcome: str) -> ParallelRun:
-        return ParallelRun(outcome, tick, dict(d.state), trace.end(outcome))
+        return ParallelRun(outcome, tick, dict(d.state), trace.end(outcome), setup)
 
     while True:
         _decide(d, woken, tick, priority, spent, started, record)
