@@ -23,6 +23,15 @@ With the ``rescue`` guard, when nothing is under way and no robot may start,
 the first robot of the completion order takes the next step of its witness
 (a move outside the local supervisors, noted in the trace).
 
+With ``guard plan`` (:mod:`.plan`) rules 3 to 5 give way to the plan's cell
+order: a robot's only candidate is its planned step, which may start when
+its cells are not held and the order allows it (the robot is its target's
+next visitor, and the cell is empty).  The order alone keeps the safety
+property and delivers everyone; the local supervisors are kept up to date
+and asked first, and a planned step they disable starts all the same (noted
+``plan:`` in the trace).  There is no pair rule and no admission limit: the
+plan was made with moves in flight and says when each robot enters.
+
 Robots are asked most moves left first.  With ``choice late`` they are asked
 in the order of their lateness (most moves left, then longest wait), and a
 waiting robot holds off the moves of robots less late than it that would
@@ -169,7 +178,7 @@ class Dispatcher:
             if not allowed:
                 note = f"plan: robot {rid} takes its planned step, which its local supervisors disable"
         move = Move(rid, label, s, t, src, dst, tick, note=note)
-        if self.late_holds(rid, t, src, dst, tick):
+        if self.plan is None and self.late_holds(rid, t, src, dst, tick):
             return None
         for y in self._interacting(rid, t) if self.plan is None else ():
             if not self.pair_safe(move, self.under_way[y]):
@@ -276,9 +285,10 @@ class Dispatcher:
         for c in (move.src, move.dst):
             if c not in self.exempt:
                 self.held[c] = move.robot
-        after = self.sup._windows[move.robot].get(move.target, self.table.n)
-        for c in after.guarded or ():
-            self.ahead.setdefault(c, set()).add(move.robot)
+        if self.plan is None:  # the pair rule's index (the plan guard has no pair rule)
+            after = self.sup._windows[move.robot].get(move.target, self.table.n)
+            for c in after.guarded or ():
+                self.ahead.setdefault(c, set()).add(move.robot)
         return True
 
     def _commit(self, move: Move) -> bool:
@@ -297,8 +307,8 @@ class Dispatcher:
         for c in (move.src, move.dst):
             if self.held.get(c) == rid:
                 del self.held[c]
-        after = self.sup._windows[rid].get(move.target, self.table.n)
-        for c in after.guarded or ():
+        after = self.sup._windows[rid].get(move.target, self.table.n) if self.plan is None else None
+        for c in after.guarded or () if after is not None else ():
             got = self.ahead.get(c)
             if got is not None:
                 got.discard(rid)
@@ -309,10 +319,13 @@ class Dispatcher:
         return woken
 
     def _fire(self, move: Move) -> set[int]:
+        """The move fires at q: the robots to ask again (with ``guard plan``
+        only the mover and the next visitor of the cell it left can have a
+        step the order allows now)."""
         self.state[move.robot] = move.target
         woken = self.table.move(move.robot, move.target) | self.floor.ended(move.robot, move.dst)
         if self.plan is not None:
-            woken.add(move.robot)
+            woken = {move.robot}
             nxt = self.plan.ended(move.robot, move.source, move.target)
             if nxt is not None:
                 woken.add(nxt)
@@ -428,13 +441,18 @@ def _decide(
         t0 = d.clock()
         d.woken = set()
         move = None
-        sizes = tuple(s.size for s in d.table.supervisors_of(r))
+        planned = d.plan is not None  # sizes only for a step that may start (most asks find none)
+        sizes = () if planned else tuple(s.size for s in d.table.supervisors_of(r))
         for label in d.candidates(r):
             m = d.may_start(r, label, tick)
-            if m is not None and d.start(m):
+            if m is None:
+                continue
+            if planned:
+                sizes = tuple(s.size for s in d.table.supervisors_of(r))  # at q, before the move
+            if d.start(m):
                 move = m
                 break
-        if move is None:
+        if move is None and not planned:
             move = d.local_rescue(r, tick)
         if d.late is not None and move is None:
             d.late.waits(r, d.state[r], tick)
