@@ -34,7 +34,7 @@ and new windows are looked at again.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Sequence
+from typing import Iterable, Iterator, Mapping, Sequence
 
 from ..semantics.model import Mutex
 from ..semantics.options import Attitude
@@ -261,11 +261,38 @@ class LocalTable:
         self.windows: dict[int, Window] = {}
         self.cells_of: dict[int, frozenset[int]] = {}  # constrained cells of each window
         self.holders: dict[int, set[int]] = {}
-        self.local: dict[int, LocalSupervisor] = {}
-        self.allowed: dict[int, frozenset[int]] = {}
+        self._local: dict[int, LocalSupervisor] = {}
+        self._ok: dict[int, frozenset[int]] = {}  # each robot's enabled events (see :attr:`allowed`)
+        self._dirty: set[int] = set()  # cells whose local supervisor is out of date
+        self._stale: set[int] = set()  # robots whose enabled events are out of date
         self._pos = {r: k for k, r in enumerate(self.ids)}
         self._after: dict[tuple[int, tuple[tuple[int, int], ...]], frozenset[int]] = {}
         self.hidden: set[int] = set()  # robots in no local supervisor (:meth:`hide`)
+
+    @property
+    def local(self) -> dict[int, LocalSupervisor]:
+        """Every cell's local supervisor (all brought up to date)."""
+        self._flush(list(self._dirty))
+        return self._local
+
+    @property
+    def allowed(self) -> Mapping[int, frozenset[int]]:
+        """Each robot's enabled events: gamma(q), computed when first read after a move."""
+        return _Allowed(self)
+
+    def allowed_of(self, rid: int) -> frozenset[int]:
+        if rid in self._stale:
+            self._flush(self.cells_of[rid] & self._dirty)
+            self._ok[rid] = self._allowed(rid)
+            self._stale.discard(rid)
+        return self._ok[rid]
+
+    def _flush(self, cells: Iterable[int]) -> None:
+        """Bring the local supervisors of ``cells`` up to date."""
+        for c in cells:
+            if c in self._dirty:
+                self._dirty.discard(c)
+                self._refresh(c)
 
     # -- building and moving ---------------------------------------------------
 
@@ -275,7 +302,9 @@ class LocalTable:
         self.hidden.clear()
         self._after.clear()
         self.holders.clear()
-        self.local.clear()
+        self._local.clear()
+        self._dirty.clear()
+        self._stale.clear()
         for r, s in zip(self.ids, self.state):
             self.cells_of[r] = self._set_window(r, self.caches[r].get(s, self.n))
             for c in self.cells_of[r]:
@@ -283,7 +312,7 @@ class LocalTable:
         for c in list(self.holders):
             self._refresh(c)
         for r in self.ids:
-            self.allowed[r] = self._allowed(r)
+            self._ok[r] = self._allowed(r)
 
     def sync(self, state: Sequence[int]) -> set[int]:
         """Bring the table to ``state``; the robots whose enabled events may differ."""
@@ -329,8 +358,9 @@ class LocalTable:
         return self._recell(rid, cells, cells)
 
     def _recell(self, rid: int, new: frozenset[int], refresh: frozenset[int]) -> set[int]:
-        """Robot ``rid``'s window now holds ``new``: the holders and the local
-        supervisors of ``refresh`` brought up to date."""
+        """Robot ``rid``'s window now holds ``new``: the holders brought up to
+        date, the local supervisors of ``refresh`` and the enabled events of
+        their holders marked out of date (computed when next read)."""
         self._after.clear()
         old = self.cells_of[rid]
         self.cells_of[rid] = new
@@ -340,10 +370,9 @@ class LocalTable:
             self.holders.setdefault(c, set()).add(rid)
         affected = {rid}
         for c in refresh:
-            self._refresh(c)
+            self._dirty.add(c)
             affected |= self.holders.get(c, set())
-        for r in affected:
-            self.allowed[r] = self._allowed(r)
+        self._stale |= affected
         return affected
 
     def _set_window(self, rid: int, w: Window) -> frozenset[int]:
@@ -355,11 +384,11 @@ class LocalTable:
     def _refresh(self, c: int) -> None:
         holders = self.holders.get(c)
         if not holders or (len(holders) < 2 and c not in self.obstacles):
-            self.local.pop(c, None)
+            self._local.pop(c, None)
             if holders is not None and not holders:
                 del self.holders[c]
             return
-        self.local[c] = self.supervisor_at(c, {r: self.windows[r] for r in holders})
+        self._local[c] = self.supervisor_at(c, {r: self.windows[r] for r in holders})
 
     def supervisor_at(self, c: int, windows: Mapping[int, Window]) -> LocalSupervisor:
         """c's local supervisor over robots with these windows."""
@@ -388,7 +417,7 @@ class LocalTable:
         window: Window | None = None,
         cells: Iterable[int] | None = None,
     ) -> frozenset[int]:
-        local = self.local if local is None else local
+        local = self._local if local is None else local
         w = window or self.windows[rid]
         edges = set(range(len(w.succ[0])))
         for c in cells if cells is not None else self.cells_of[rid]:
@@ -402,7 +431,8 @@ class LocalTable:
 
     def supervisors_of(self, rid: int) -> list[LocalSupervisor]:
         """The local supervisors that hold ``rid``, by cell."""
-        return [self.local[c] for c in sorted(self.cells_of[rid]) if c in self.local]
+        self._flush(self.cells_of[rid] & self._dirty)
+        return [self._local[c] for c in sorted(self.cells_of[rid]) if c in self._local]
 
     def allowed_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
         """Robot ``rid``'s enabled events once the robots in ``others`` (id ->
@@ -418,6 +448,7 @@ class LocalTable:
     def compute_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
         """:meth:`allowed_after` computed afresh."""
         moved = {r: self.caches[r].get(s, self.n) for r, s in others.items()}
+        self._flush(self.cells_of[rid] & self._dirty)
         local: dict[int, LocalSupervisor] = {}
         for c in self.cells_of[rid]:
             holders = set(self.holders.get(c, ()))
@@ -433,10 +464,26 @@ class LocalTable:
                     if has:
                         holders.add(r)
             if not touched:
-                if c in self.local:
-                    local[c] = self.local[c]
+                if c in self._local:
+                    local[c] = self._local[c]
                 continue
             if len(holders) >= 2 or (holders and c in self.obstacles):
                 windows = {r: moved.get(r) or self.windows[r] for r in holders}
                 local[c] = self.supervisor_at(c, windows)
         return self._allowed(rid, local)
+
+
+class _Allowed(Mapping[int, frozenset[int]]):
+    """:attr:`LocalTable.allowed`: each robot's enabled events, read through the table."""
+
+    def __init__(self, table: LocalTable) -> None:
+        self.table = table
+
+    def __getitem__(self, rid: int) -> frozenset[int]:
+        return self.table.allowed_of(rid)
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self.table.ids)
+
+    def __len__(self) -> int:
+        return len(self.table.ids)

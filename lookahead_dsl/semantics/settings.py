@@ -221,7 +221,7 @@ def _check_scheme(s: EventScheme, where: dict[str, Span], block: Span, report: R
 
 def lookahead(statement: LookaheadStmt, values: Values, report: Report) -> Lookahead:
     """``lookahead 3 optimistic window [shortest|slack K] [choice X] [seed S] [decompose]
-    [grow M] [guard off|filter|rescue] [admit K]``."""
+    [grow M] [guard off|filter|rescue|plan] [admit K]``."""
     line = Lookahead()
     given: set[str] = set()  # the fields set from the text (a bad value sets nothing)
     n = values.number(statement.n)
