@@ -141,58 +141,70 @@ def _plan_one(
     horizon: int = 0,
 ) -> list[Step]:
     """The earliest delivery of one robot from state ``s0`` at tick 0 around
-        ``taken`` and the cells ``standing`` (robots not planned yet), by A* over
-    (state, tick), ties to the later tick.  After ``horizon`` nothing is held
-    but ``standing``: a robot that cannot deliver by then plus one tick per
+    ``taken`` and the cells ``standing`` (robots not planned yet), and of
+    those the one with the fewest ticks on the grid (it waits outside rather
+    than in other robots' way): A* over (state, tick) with that second
+    cost, ties to the later tick.  After ``horizon`` nothing is held but
+    ``standing``: a robot that cannot deliver by then plus one tick per
     state never will (:class:`PlanError`)."""
     delta, cells, marked = rm.automaton.delta, rm.cells, rm.automaton.marked
     T = TICK_LIMIT
     last = horizon + len(delta) + 1
     if s0 in marked:
         return []
-    parent: dict[tuple[int, int], tuple[int, int, int]] = {}  # (state, tick) -> (state, tick, label or -1)
-    seen: set[tuple[int, int]] = set()
-    heap: list[tuple[int, int, int]] = [(left[s0], 0, s0)]
+    # per state: its cell's key base (None off the grid) and its moves
+    base = [None if c in exempt else c * T for c in cells]
+    succ = [tuple(d.items()) for d in delta]
+    blocked = {s for s, c in enumerate(cells) if c in standing}
+    parent: dict[int, tuple[int, int]] = {}  # state * T + tick -> (state * T + tick, label or -1)
+    best: dict[int, int] = {s0 * T: 0}  # state * T + tick -> fewest ticks on the grid
+    seen: set[int] = set()
+    heap: list[tuple[int, int, int, int]] = [(left[s0], 0, 0, s0)]  # (estimate, grid ticks, -tick, state)
+    push, pop = heapq.heappush, heapq.heappop
     while heap:
-        f, negt, s = heapq.heappop(heap)
+        _, g, negt, s = pop(heap)
         t = -negt
-        if (s, t) in seen:
+        node = s * T + t
+        if node in seen:
             continue
-        seen.add((s, t))
+        seen.add(node)
         if s in marked:
-            return _steps(parent, s, t, s0)
-        c = cells[s]
-        off = c in exempt
-        if not off and (c * T + t in taken or c in standing):
+            return _steps(parent, node, s0 * T)
+        b = base[s]
+        if b is not None and (b + t in taken or s in blocked):
             continue
         if t >= last:
             continue
         # wait (in the waiting area for free)
-        if (s, t + 1) not in seen and (off or c * T + t + 1 not in taken):
-            parent.setdefault((s, t + 1), (s, t, -1))
-            heapq.heappush(heap, (t + 1 + left[s], -(t + 1), s))
-        for label, s2 in delta[s].items():
-            c2 = cells[s2]
-            if off or c2 in exempt:
-                key = (s2, t)  # a move in or out takes no tick
+        if b is None or b + t + 1 not in taken:
+            key, g2 = node + 1, g if b is None else g + 1
+            if key not in seen and g2 < best.get(key, T):
+                best[key] = g2
+                parent[key] = (node, -1)
+                push(heap, (t + 1 + left[s], g2, -t - 1, s))
+        for label, s2 in succ[s]:
+            b2 = base[s2]
+            if b is None or b2 is None:
+                key, g2, t2 = s2 * T + t, g, t  # a move in or out takes no tick
+            elif b2 + t in taken:
+                continue
             else:
-                if c2 * T + t in taken:
-                    continue
-                key = (s2, t + 1)
-            if key not in seen and key not in parent:
-                parent[key] = (s, t, label)
-                heapq.heappush(heap, (key[1] + left[s2], -key[1], s2))
+                key, g2, t2 = s2 * T + t + 1, g + 1, t + 1
+            if key not in seen and g2 < best.get(key, T):
+                best[key] = g2
+                parent[key] = (node, label)
+                push(heap, (t2 + left[s2], g2, -t2, s2))
     raise PlanError(f"robot {rm.robot} cannot reach its delivery")
 
 
-def _steps(parent: dict[tuple[int, int], tuple[int, int, int]], s: int, t: int, s0: int) -> list[Step]:
+def _steps(parent: dict[int, tuple[int, int]], node: int, start: int) -> list[Step]:
+    T = TICK_LIMIT
     out: list[Step] = []
-    node = (s, t)
-    while node != (s0, 0):
-        ps, pt, label = parent[node]
+    while node != start:
+        prev, label = parent[node]
         if label >= 0:
-            out.append(Step(label, ps, node[0], pt))
-        node = (ps, pt)
+            out.append(Step(label, prev // T, node // T, prev % T))
+        node = prev
     out.reverse()
     return out
 

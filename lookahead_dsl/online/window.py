@@ -11,7 +11,8 @@ window.  Windows depend only on the robot automaton, the state and N, so a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Callable, Hashable, Iterable, Mapping, Sequence
 
 from ..automata.automaton import Automaton
@@ -40,18 +41,26 @@ class Window:
     def size(self) -> int:
         return len(self.states)
 
-    @property
+    @cached_property
     def terminal(self) -> tuple[bool, ...]:
         """The window reading's per-robot pending flag: frontier, dead end or marker."""
         return tuple(e or d or m for e, d, m in zip(self.exact, self.dead_end, self.marked))
 
 
-def window_of(robot: int, automaton: Automaton, cells: Mapping[int, int] | Sequence[int], state: int, n: int) -> Window:
+def window_of(
+    robot: int,
+    automaton: Automaton,
+    cells: Mapping[int, int] | Sequence[int],
+    state: int,
+    n: int,
+    guard: Callable[[int, Iterable[int]], frozenset[int]] | None = None,
+) -> Window:
     """The N-step window of ``automaton`` at ``state`` (layered breadth-first search).
 
     ``cells`` maps automaton states to grid cells.  Layer i holds the states
     reachable by strings of length exactly i, so the exact-N flag is right
     even for automata whose paths to one state differ in length.
+    ``guard(robot, cells)`` (optional) gives the window's ``guarded`` cells.
     """
     local: dict[int, int] = {state: 0}
     order = [state]
@@ -75,17 +84,19 @@ def window_of(robot: int, automaton: Automaton, cells: Mapping[int, int] | Seque
         succ.append(tuple((lab, local[t]) for lab, t in sorted(d.items()) if t in local))
     marked = automaton.marked
     level, graded = _levels(succ)
+    window_cells = tuple(cells[s] for s in order)
     return Window(
         robot=robot,
         depth=n,
         states=tuple(order),
         succ=tuple(succ),
-        cells=tuple(cells[s] for s in order),
+        cells=window_cells,
         marked=tuple(s in marked for s in order),
         exact=tuple(s in exact_n for s in order),
         dead_end=tuple(not sc for sc in succ),
         level=level,
         graded=graded,
+        guarded=guard(robot, window_cells) if guard is not None else None,
     )
 
 
@@ -125,8 +136,5 @@ class WindowCache:
         key = (state, n)
         w = self._cache.get(key)
         if w is None:
-            w = window_of(self.robot, self.automaton, self.cells, state, n)
-            if self.guard is not None:
-                w = replace(w, guarded=self.guard(self.robot, w.cells), memo={})
-            self._cache[key] = w
+            w = self._cache[key] = window_of(self.robot, self.automaton, self.cells, state, n, self.guard)
         return w
