@@ -88,3 +88,28 @@ def test_a_busy_fault_lets_the_move_be_permitted_again(crop_model):
     again = fleet.propose(ready)
     assert [q.event for q in again if q.robot == p.robot] == [p.event]
     held_cells_distinct(fleet)
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_the_plan_guard_delivers_in_any_order_of_reports_and_after_a_busy_fault(crop_model, seed):
+    """``guard plan`` at the host: reports in random order, and a ``busy``
+    fault while moves are under way (the rule is rebuilt, the moves under
+    way planned from their targets); never two robots in one cell."""
+    model = replace(crop_model, lookahead=replace(crop_model.lookahead, guard="plan"))
+    fleet = Fleet(model)
+    assert isinstance(fleet.rule, LocalMoves) and fleet.rule.d.plan is not None
+    ready = set(fleet.slots)
+    for rid in ready:
+        fleet.wake(rid)
+    first = fleet.propose(ready)
+    for p in first:
+        fleet.issue(p)
+    assert len(first) >= 2
+    p = first[0]
+    before = fleet.rule.d.plan
+    assert fleet.apply_fault(p.robot, p.seq, "busy") == "retry"
+    assert len(fleet.moving) >= 1  # the rule is rebuilt with these under way
+    records: list[Record] = []
+    run_in_random_order(fleet, seed, records)
+    assert fleet.rule.d.plan is not None and fleet.rule.d.plan is not before
+    assert fleet.outcome() == "delivered", fleet.last_reason

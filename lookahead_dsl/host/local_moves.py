@@ -38,7 +38,11 @@ if TYPE_CHECKING:
 
 
 class _TimedDispatcher(Dispatcher):
-    """Every move is under way until its ``done`` (see the module docstring)."""
+    """Every move is under way until its ``done`` (see the module docstring).
+    Permits carry no notes, so with ``guard plan`` the local supervisors are
+    not asked (a planned step starts whatever they say)."""
+
+    notes = False
 
     def instant(self, move: Move) -> bool:
         return False

@@ -94,6 +94,8 @@ class FiredEvent:
 class Dispatcher:
     """Which moves may start now, with moves under way (see the module docstring)."""
 
+    notes = True  # whether moves carry notes (with ``guard plan``: a planned step the local supervisors disable)
+
     def __init__(
         self,
         sup: OnlineSupervisor,
@@ -166,7 +168,8 @@ class Dispatcher:
         if t is None:
             return None
         src, dst = rm.cells[s], rm.cells[t]
-        allowed = label in self.table.allowed[rid]
+        # with the plan guard the local supervisors' answer is only noted (not read when nothing records notes)
+        allowed = (self.plan is not None and not self.notes) or label in self.table.allowed[rid]
         if not self._admitted(rid, src, dst) or not (allowed or self.plan is not None):
             return None
         if (dst not in self.exempt and dst in self.held) or (src not in self.exempt and src in self.held):
