@@ -228,3 +228,41 @@ def test_the_host_delivers_a_simulated_fleet_with_the_plan(tmp_path):
     assert run.summary.startswith("delivered:"), run.summary
     assert run.log.violations == [] and run.log.delivered == {r.id for r in model.robots}
     assert run.log.most_moving >= 2
+
+
+def test_robots_on_the_grid_are_planned_in_rounds():
+    """Robot 1 stands at 0 on its way to 5, robot 2 at 2 on its way to 4:
+    robot 1 (more moves left) cannot get past robot 2 standing, so robot 2 is
+    planned first and robot 1 in the next round; robot 3, outside and on its
+    way from 1 to 0, is planned after both (before robot 1 is, robot 1's
+    cell is in its way for good)."""
+    from lookahead_dsl.importers import Agent, Crop, movingai_model, parse_map
+    from lookahead_dsl.warehouse import robot_models
+
+    grid = parse_map("type octile\nheight 1\nwidth 6\nmap\n......\n", "line.map")
+    agents = [Agent(1, 0, (0, 0), (5, 0), 0.0), Agent(2, 0, (2, 0), (4, 0), 0.0), Agent(3, 0, (1, 0), (0, 0), 0.0)]
+    model = movingai_model(grid, agents, crop=Crop(0, 0, 5, 0), lookahead=PLAN).model
+    sup = OnlineSupervisor(model, robot_models(model))
+    models = {r: sup.robot_model(r) for r in sup.robot_ids}
+    start = {r.id: models[r.id].state_of(r.tasks[0].start) for r in model.robots[:2]}
+    start[3] = models[3].automaton.initial  # in the waiting area
+    steps = timed_plan(models, sup.mutex.exempt, start)
+    cells = {r: models[r].cells for r in models}
+    enters = {(r, cells[r][st.target]): st.tick for r, ss in steps.items() for st in ss}
+    leaves = {(r, cells[r][st.source]): st.tick for r, ss in steps.items() for st in ss}
+    at = Crop(0, 0, 5, 0).cell
+    assert enters[(1, at((3, 0)))] > leaves[(2, at((2, 0)))]  # robot 1 passes (2, 0) after robot 2 has left it
+    assert enters[(3, at((1, 0)))] > leaves[(1, at((1, 0)))]  # robot 3 enters after robot 1 has gone by
+    starts = {r: models[r].cells[s] for r, s in start.items()}
+    held = {}
+    for r, ss in steps.items():  # the cell check of _held, from these starts
+        cells, here, since = models[r].cells, starts[r], 0
+        for st in ss:
+            a, b = cells[st.source], cells[st.target]
+            for t in range(since, st.tick + 1) if a not in sup.mutex.exempt else ():
+                assert held.setdefault((a, t), r) == r
+            if a not in sup.mutex.exempt and b not in sup.mutex.exempt:
+                assert held.setdefault((b, st.tick), r) == r
+                since = st.tick + 1
+            else:
+                since = st.tick

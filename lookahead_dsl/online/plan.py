@@ -89,29 +89,35 @@ def timed_plan(
     taken: set[int] = set()  # cell * TICK_LIMIT + tick, held
     out: dict[int, list[Step]] = {}
     standing = {r: models[r].cells[s] for r, s in state.items() if models[r].cells[s] not in exempt}
-    todo = sorted(models, key=lambda r: (r not in standing, -left[r][state[r]], r))
+    order = sorted(models, key=lambda r: (-left[r][state[r]], r))
     horizon = 0  # the last tick a planned robot holds a cell
-    while todo:
+
+    def plan(r: int) -> None:
+        nonlocal horizon
+        steps = _plan_one(
+            models[r], exempt, left[r], state[r], taken, obstacles | frozenset(standing.values()), horizon
+        )
+        _reserve(models[r].cells, exempt, steps, taken)
+        out[r] = steps
+        if steps:
+            horizon = max(horizon, steps[-1].tick + 1)
+
+    todo = [r for r in order if r in standing]
+    while todo:  # rounds of the robots on the grid
         failed: list[int] = []
         for r in todo:
-            mine = standing.pop(r, None)
+            mine = standing.pop(r)
             try:
-                steps = _plan_one(
-                    models[r], exempt, left[r], state[r], taken, obstacles | frozenset(standing.values()), horizon
-                )
+                plan(r)
             except PlanError:
-                if mine is None:
-                    raise
                 standing[r] = mine
                 failed.append(r)
-                continue
-            _reserve(models[r].cells, exempt, steps, taken)
-            out[r] = steps
-            if steps:
-                horizon = max(horizon, steps[-1].tick + 1)
-        if failed and len(failed) == len(todo):
+        if len(failed) == len(todo):
             raise PlanError(f"robots {', '.join(map(str, failed))} stand in each other's ways")
         todo = failed
+    for r in order:
+        if r not in out:
+            plan(r)
     return out
 
 
