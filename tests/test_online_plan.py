@@ -34,8 +34,9 @@ def _instance(seed: int):
     return sup, models
 
 
-def _held(models, exempt, steps) -> dict[tuple[int, int], int]:
-    """(cell, tick) -> robot, from the steps alone; fails on two robots in one cell."""
+def _held(models, exempt, steps, start=None) -> dict[tuple[int, int], int]:
+    """(cell, tick) -> robot, from the steps alone (``start``: robot -> state,
+    default the initial states); fails on two robots in one cell."""
     out: dict[tuple[int, int], int] = {}
 
     def hold(c: int, t: int, r: int) -> None:
@@ -43,7 +44,7 @@ def _held(models, exempt, steps) -> dict[tuple[int, int], int]:
 
     for r, ss in steps.items():
         cells = models[r].cells
-        here, since = cells[models[r].automaton.initial], 0
+        here, since = cells[start[r] if start else models[r].automaton.initial], 0
         for st in ss:
             a, b = cells[st.source], cells[st.target]
             assert a == here
@@ -253,16 +254,4 @@ def test_robots_on_the_grid_are_planned_in_rounds():
     at = Crop(0, 0, 5, 0).cell
     assert enters[(1, at((3, 0)))] > leaves[(2, at((2, 0)))]  # robot 1 passes (2, 0) after robot 2 has left it
     assert enters[(3, at((1, 0)))] > leaves[(1, at((1, 0)))]  # robot 3 enters after robot 1 has gone by
-    starts = {r: models[r].cells[s] for r, s in start.items()}
-    held = {}
-    for r, ss in steps.items():  # the cell check of _held, from these starts
-        cells, here, since = models[r].cells, starts[r], 0
-        for st in ss:
-            a, b = cells[st.source], cells[st.target]
-            for t in range(since, st.tick + 1) if a not in sup.mutex.exempt else ():
-                assert held.setdefault((a, t), r) == r
-            if a not in sup.mutex.exempt and b not in sup.mutex.exempt:
-                assert held.setdefault((b, st.tick), r) == r
-                since = st.tick + 1
-            else:
-                since = st.tick
+    _held(models, sup.mutex.exempt, steps, start)
