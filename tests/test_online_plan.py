@@ -255,3 +255,18 @@ def test_robots_on_the_grid_are_planned_in_rounds():
     assert enters[(1, at((3, 0)))] > leaves[(2, at((2, 0)))]  # robot 1 passes (2, 0) after robot 2 has left it
     assert enters[(3, at((1, 0)))] > leaves[(1, at((1, 0)))]  # robot 3 enters after robot 1 has gone by
     _held(models, sup.mutex.exempt, steps, start)
+
+
+def test_a_run_with_no_plan_ends_blocked_and_says_why():
+    """The two robots of the corridor test above, started on the grid, robots moving at once."""
+    from lookahead_dsl.importers import Agent, Crop, movingai_model, parse_map
+    from lookahead_dsl.warehouse import robot_models
+
+    grid = parse_map("type octile\nheight 1\nwidth 4\nmap\n....\n", "line.map")
+    agents = [Agent(1, 0, (0, 0), (3, 0), 0.0), Agent(2, 0, (3, 0), (0, 0), 0.0)]
+    model = movingai_model(grid, agents, crop=Crop(0, 0, 3, 0), lookahead=PLAN).model
+    sup = OnlineSupervisor(model, robot_models(model))
+    start = tuple(sup.robot_model(r.id).state_of(r.tasks[0].start) for r in model.robots)
+    run = run_parallel(sup, start=start, max_ticks=100)
+    assert run.outcome == "blocked" and run.trace.events == ()
+    assert run.trace.end.reason.startswith("no timed plan: robots 1, 2 stand in each other's ways")

@@ -149,7 +149,8 @@ class Dispatcher:
         return move.src in self.exempt or move.dst in self.exempt
 
     def candidates(self, rid: int) -> list[int]:
-        """Robot ``rid``'s enabled events, its witness's next move first."""
+        """Robot ``rid``'s enabled events, its witness's next move first (with
+        ``guard plan``: its next planned step, whatever the local supervisors say)."""
         if self.plan is not None or self.why_stuck is not None:
             step = self.plan.next_move(rid) if self.plan is not None else None
             return [] if step is None else [step]
@@ -400,7 +401,8 @@ def run_parallel(
     woken = {r for r in d.ids if d.idle(r)}
 
     def ended(outcome: str) -> ParallelRun:
-        return ParallelRun(outcome, tick, dict(d.state), trace.end(outcome), setup)
+        reason = d.why_stuck if outcome == "blocked" else None
+        return ParallelRun(outcome, tick, dict(d.state), trace.end(outcome, reason), setup)
 
     while True:
         _decide(d, woken, tick, priority, spent, started, record)
