@@ -32,7 +32,7 @@ from .movingai import Agent, GridMap
 
 # The lookahead line an imported spec ends with.
 # ``guard plan`` (online/plan.py): on warehouse-10-20-10-2-1 with ``--lanes``
-# the first 500 and 1,000 agents of random-1 deliver in 211 and 268 ticks
+# the first 500 and 1,000 agents of random-1 deliver in 198 and 211 ticks
 # (docs/online.md, the plan guard).
 IMPORT_LOOKAHEAD = Lookahead(
     3, "optimistic", "local", choice="progress", guard="plan", written=("attitude", "choice", "guard", "reading")
