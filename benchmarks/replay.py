@@ -1,7 +1,9 @@
 """The replay at fleet size: 1,000 robots on the 161 x 63 MovingAI warehouse.
 
-The trace is the synthetic but valid schedule of tests/fleet_trace.py (the
-online supervisor does not yet run 1,000 robots in benchmark time).
+The trace is the synthetic but valid schedule of tests/fleet_trace.py, or
+with ``--run`` a real run of the supervisor (the map imported with
+``--lanes``, the importer's line, robots moving at once; about half a
+minute).
 Prints, in one run: the event trace's size and the time to write and read
 it, its size beside the run JSON's form of the same run (one cell per robot
 per step, computed, not written), the replay page's size and render time,
@@ -11,7 +13,7 @@ that only counts its animation frames (the peer: what the browser gives on
 this machine now), and their ratio.  Times of this process are CPU seconds
 (``process_time``): the machine may be shared.
 
-    python benchmarks/replay.py [--frames 240] [--runs 3]
+    python benchmarks/replay.py [--frames 240] [--runs 3] [--run]
 """
 
 from __future__ import annotations
@@ -33,7 +35,10 @@ from fleet_trace import fleet_trace  # noqa: E402
 
 from lookahead_dsl import api  # noqa: E402
 from lookahead_dsl.export.replay_render import render_replay  # noqa: E402
+from lookahead_dsl.online import OnlineSupervisor  # noqa: E402
+from lookahead_dsl.online.parallel import run_parallel  # noqa: E402
 from lookahead_dsl.online.trace import trace_text  # noqa: E402
+from lookahead_dsl.warehouse import robot_models  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
 EMPTY = (
@@ -59,18 +64,26 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=240)
     ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--run", action="store_true", help="replay a run of the supervisor, not the synthetic schedule")
     args = ap.parse_args()
     binary = shutil.which("chromium")
     if binary is None:
         sys.exit("chromium is not installed")
     here = Path(tempfile.mkdtemp(prefix="replay-"))
     imported = api.import_movingai(
-        str(DATA / "warehouse-10-20-10-2-1.map"), str(DATA / "warehouse-10-20-10-2-1-random-1.scen")
+        str(DATA / "warehouse-10-20-10-2-1.map"), str(DATA / "warehouse-10-20-10-2-1-random-1.scen"), lanes=args.run
     )
     spec = here / "warehouse.des"
     spec.write_text(api.movingai_spec(imported), encoding="utf-8")
     model = api.load(str(spec))
-    trace, short = fleet_trace(model)
+    if args.run:
+        sup = OnlineSupervisor(model, robot_models(model))
+        run = run_parallel(sup)
+        trace = run.trace
+        short = sum(1 for r, s in run.state.items() if s not in sup.robot_model(r).automaton.marked)
+        print(f"the supervisor's run: {run.outcome} in {run.ticks} ticks")
+    else:
+        trace, short = fleet_trace(model)
     n, events = len(trace.header.robots), len(trace.events)
     t0 = time.process_time()
     text = trace_text(trace)
@@ -83,7 +96,8 @@ def main() -> None:
     t3 = time.process_time()
     (here / "replay.html").write_bytes(page)
     (here / "empty.html").write_text(EMPTY, encoding="utf-8")
-    print(f"{n:,} robots, {events:,} events ({short} robots short of their goal in the synthetic schedule)")
+    where = "the run" if args.run else "the synthetic schedule"
+    print(f"{n:,} robots, {events:,} events ({short} robots short of their goal in {where})")
     print(
         f"event trace: {len(text) / 1e6:.1f} MB ({len(text) / events:.0f} bytes per event, "
         f"{len(trace.snapshots)} snapshots); write {t1 - t0:.2f} s, read and check {t2 - t1:.2f} s of CPU"

@@ -148,12 +148,15 @@ from .importers import read_map as read_movingai_map  # noqa: E402
 from .importers import read_scenario as read_movingai_scenario  # noqa: E402
 
 
-def import_movingai(map_path: str, scen_path: str, robots: int | None = None, crop: Crop | None = None) -> Imported:
+def import_movingai(
+    map_path: str, scen_path: str, robots: int | None = None, crop: Crop | None = None, lanes: bool = False
+) -> Imported:
     """The warehouse model of a MovingAI map and scenario (DiagnosticError for
-    a bad file, ImportOptionError for options that do not fit it)."""
+    a bad file, ImportOptionError for options that do not fit it); ``lanes``:
+    every corridor one cell wide one-way, as ``--lanes``."""
     grid = read_movingai_map(map_path)
     agents = read_movingai_scenario(scen_path, grid)
-    return movingai_model(grid, agents, robots=robots, crop=crop, scenario=scen_path)
+    return movingai_model(grid, agents, robots=robots, crop=crop, scenario=scen_path, lanes=lanes)
 
 
 __all__ += [
