@@ -270,3 +270,36 @@ def test_a_run_with_no_plan_ends_blocked_and_says_why():
     run = run_parallel(sup, start=start, max_ticks=100)
     assert run.outcome == "blocked" and run.trace.events == ()
     assert run.trace.end.reason.startswith("no timed plan: robots 1, 2 stand in each other's ways")
+
+
+def test_the_plan_never_disables_an_uncontrollable_move(tmp_path):
+    """South moves uncontrollable: every decision keeps the lookahead's
+    enabled south moves, and a run that fires one off the plan (the next
+    decision plans afresh) still delivers."""
+    from conftest import ROOT
+
+    from lookahead_dsl import api
+
+    text = (ROOT / "specs" / "itemless.des").read_text(encoding="utf-8")
+    text = text.replace(
+        "mutex cells", "events { north 1  east 3  south 5 uncontrollable  west 7  multiplier 10 }\nmutex cells"
+    )
+    spec = tmp_path / "unc.des"
+    spec.write_text(text, encoding="utf-8")
+    model = api.load(str(spec))
+    lookahead = OnlineSupervisor(model)
+    sup = OnlineSupervisor(model, guard="plan")
+    unc = sup.uncontrollable
+    state, off_plan = sup.initial_state(), 0
+    for _ in range(1000):
+        if sup.delivered(state):
+            break
+        d = sup.decide(state)
+        forced = [lab for lab in lookahead.decide(state).enabled if lab in unc]
+        assert set(forced) <= set(d.enabled)
+        planned = set(sup._plan.permitted(dict(zip(sup.robot_ids, state))).values()) if sup._plan else set()
+        unplanned = [lab for lab in forced if lab not in planned]
+        pick = unplanned[0] if unplanned and not off_plan else sorted(planned or forced)[0]
+        off_plan += pick not in planned
+        state = sup.step(state, pick)
+    assert sup.delivered(state) and off_plan > 0

@@ -344,6 +344,7 @@ class OnlineSupervisor:
         permits at ``state``; planned afresh when a robot is off the plan."""
         at = dict(zip(self.robot_ids, state))
         plan = self._plan
+        unc = self.uncontrollable  # never disabled; one off the plan makes the next decision plan afresh
         if plan is None or any(
             s not in plan.at[r] and s not in self._models[r].automaton.marked for r, s in at.items()
         ):
@@ -351,10 +352,14 @@ class OnlineSupervisor:
                 plan = self._plan = Plan(self._models, self.mutex.exempt, at, self.obstacles)
             except PlanError as e:
                 self._plan = None
-                return _with(d, enabled=(), reason=f"no timed plan: {e}", robots_involved=())
+                forced = tuple(lab for lab in d.enabled if lab in unc)
+                return _with(d, enabled=forced, reason=None if forced else f"no timed plan: {e}", robots_involved=())
         steps = plan.permitted(at)
-        enabled = tuple(steps[r] for r in self.robot_ids if r in steps)
-        overridden = [lab for lab in enabled if lab not in d.enabled]
+        planned = {steps[r] for r in steps}
+        enabled = tuple(lab for lab in d.enabled if lab in unc and lab not in planned) + tuple(
+            steps[r] for r in self.robot_ids if r in steps
+        )
+        overridden = [lab for lab in planned if lab not in d.enabled]
         note = d.note
         if overridden:
             note = _join(note, "plan: planned steps the lookahead disables " + _labels(set(overridden)))
