@@ -37,7 +37,7 @@ from lookahead_dsl import api  # noqa: E402
 from lookahead_dsl.export.replay_render import render_replay  # noqa: E402
 from lookahead_dsl.online import OnlineSupervisor  # noqa: E402
 from lookahead_dsl.online.parallel import run_parallel  # noqa: E402
-from lookahead_dsl.online.trace import trace_text  # noqa: E402
+from lookahead_dsl.online.trace import trace_text, with_timing  # noqa: E402
 from lookahead_dsl.warehouse import robot_models  # noqa: E402
 
 DATA = ROOT / "benchmarks" / "data"
@@ -91,7 +91,7 @@ def main() -> None:
     t1 = time.process_time()
     again = api.read_trace(str(here / "fleet.jsonl"), model)
     t2 = time.process_time()
-    assert again == trace
+    assert with_timing(again, False) == with_timing(trace, False)  # seconds are written to the microsecond
     page = render_replay(model, [], again, "html")
     t3 = time.process_time()
     (here / "replay.html").write_bytes(page)
