@@ -75,14 +75,20 @@ def test_local_reading_delivers_in_any_order_of_reports(crop_model, seed):
     assert again.delivered()
 
 
-def test_a_busy_fault_lets_the_move_be_permitted_again(crop_model):
-    fleet = Fleet(crop_model)
+def first_permits(fleet: Fleet) -> tuple[set[int], list]:
+    """Every robot connected and the first permits issued: (robots ready, permits)."""
     ready = set(fleet.slots)
     for rid in ready:
         fleet.wake(rid)
     first = fleet.propose(ready)
     for p in first:
         fleet.issue(p)
+    return ready, first
+
+
+def test_a_busy_fault_lets_the_move_be_permitted_again(crop_model):
+    fleet = Fleet(crop_model)
+    ready, first = first_permits(fleet)
     p = first[0]
     assert fleet.apply_fault(p.robot, p.seq, "busy") == "retry"
     again = fleet.propose(ready)
@@ -98,12 +104,7 @@ def test_the_plan_guard_delivers_in_any_order_of_reports_and_after_a_busy_fault(
     model = replace(crop_model, lookahead=replace(crop_model.lookahead, guard="plan"))
     fleet = Fleet(model)
     assert isinstance(fleet.rule, LocalMoves) and fleet.rule.d.plan is not None
-    ready = set(fleet.slots)
-    for rid in ready:
-        fleet.wake(rid)
-    first = fleet.propose(ready)
-    for p in first:
-        fleet.issue(p)
+    _, first = first_permits(fleet)
     assert len(first) >= 2
     p = first[0]
     before = fleet.rule.d.plan
