@@ -114,3 +114,29 @@ def test_the_plan_guard_delivers_in_any_order_of_reports_and_after_a_busy_fault(
     run_in_random_order(fleet, seed, records)
     assert fleet.rule.d.plan is not None and fleet.rule.d.plan is not before
     assert fleet.outcome() == "delivered", fleet.last_reason
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_the_plan_guard_resumes_mid_run_from_the_records(crop_model, seed):
+    """``guard plan``: a fleet rebuilt from the records of a run cut off after
+    40 reports, with moves under way (``--resume``), plans afresh from where
+    the robots stand and delivers; never two robots in one cell."""
+    model = replace(crop_model, lookahead=replace(crop_model.lookahead, guard="plan"))
+    fleet = Fleet(model)
+    ready, _ = first_permits(fleet)
+    records = [p.record() for p in fleet.moving.values()]
+    rng = random.Random(seed)
+    for _ in range(40):
+        rid = rng.choice(sorted(fleet.moving))
+        p = fleet.moving[rid]
+        records.append(Record.make("done", robot=rid, seq=p.seq, cell=p.dst, event=p.event, count=fleet.fired + 1))
+        fleet.apply_done(rid, p.seq)
+        for q in fleet.propose(ready):
+            records.append(q.record())
+            fleet.issue(q)
+    again = Fleet(model)
+    for rec in records:
+        assert again.replay(rec) is None
+    assert again.moving and any(not again.exempt(again.cell(r)) for r in again.state)  # robots on the grid
+    run_in_random_order(again, seed, [])
+    assert again.outcome() == "delivered", again.last_reason

@@ -110,7 +110,11 @@ class LocalMoves:
             chosen = self._ask(everyone, ready) or self._rescue(ready)
             self.woken = set()
             if not chosen and not self.asleep and not f.delivered():
-                self.why_blocked = self.d.why_stuck or "no robot may move and the completion order finds no step"
+                self.why_blocked = self.d.why_stuck or (
+                    "no robot may take its next planned step"
+                    if self.d.plan is not None
+                    else "no robot may move and the completion order finds no step"
+                )
         self.supervisor_seconds += time.perf_counter() - t0
         return [f.permit(m.robot, m.label, m.src, m.dst) for m in chosen]
 
