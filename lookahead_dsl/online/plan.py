@@ -25,6 +25,7 @@ import heapq
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
+from .policy import moves_to_marker
 from .robot import RobotAutomaton, initial_state
 
 TICK_LIMIT = 1 << 20  # ticks a plan may span (a cell's ticks are kept as cell * TICK_LIMIT + tick)
@@ -48,26 +49,10 @@ class Step:
 
 def grid_moves_left(rm: RobotAutomaton, exempt: frozenset[int]) -> list[int]:
     """Fewest grid moves from each state to delivery (moves in and out are free)."""
-    delta, cells = rm.automaton.delta, rm.cells
-    pred: list[list[int]] = [[] for _ in delta]
-    for s, d in enumerate(delta):
-        for t in d.values():
-            pred[t].append(s)
-    dist = [TICK_LIMIT] * len(delta)
-    todo: list[tuple[int, int]] = [(0, m) for m in sorted(rm.automaton.marked)]
-    for _, m in todo:
-        dist[m] = 0
-    heapq.heapify(todo)
-    while todo:
-        k, t = heapq.heappop(todo)
-        if k > dist[t]:
-            continue
-        for s in pred[t]:
-            w = 0 if cells[s] in exempt or cells[t] in exempt else 1
-            if k + w < dist[s]:
-                dist[s] = k + w
-                heapq.heappush(todo, (k + w, s))
-    return dist
+    cells = rm.cells
+    return moves_to_marker(
+        rm.automaton.delta, rm.automaton.marked, lambda s, t: cells[s] in exempt or cells[t] in exempt
+    )
 
 
 def timed_plan(

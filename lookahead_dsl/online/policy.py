@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import random
+from collections import deque
 from typing import Callable, Mapping, Sequence
 
 from ..semantics.options import CHOICES, Choice, require
@@ -53,23 +54,30 @@ class ChoicePolicy:
         return labels
 
 
-def moves_to_marker(delta: Sequence[Mapping[int, int]], marked: frozenset[int]) -> list[int]:
-    """Fewest moves from each state to a marker state (large when none)."""
+def moves_to_marker(
+    delta: Sequence[Mapping[int, int]],
+    marked: frozenset[int],
+    free: Callable[[int, int], bool] | None = None,
+) -> list[int]:
+    """Fewest moves from each state to a marker state (large when none);
+    ``free(s, t)``: the move s -> t counts for nothing (0-1 breadth first)."""
     n = len(delta)
     pred: list[list[int]] = [[] for _ in range(n)]
     for s, d in enumerate(delta):
         for t in d.values():
             pred[t].append(s)
     dist = [10**9] * n
-    todo = sorted(marked)
+    todo = deque(sorted(marked))
     for m in todo:
         dist[m] = 0
-    i = 0
-    while i < len(todo):
-        t = todo[i]
-        i += 1
+    while todo:
+        t = todo.popleft()
         for s in pred[t]:
-            if dist[s] > dist[t] + 1:
-                dist[s] = dist[t] + 1
-                todo.append(s)
+            w = 0 if free is not None and free(s, t) else 1
+            if dist[s] > dist[t] + w:
+                dist[s] = dist[t] + w
+                if w:
+                    todo.append(s)
+                else:
+                    todo.appendleft(s)
     return dist
