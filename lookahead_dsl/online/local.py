@@ -268,6 +268,7 @@ class LocalTable:
         self._pos = {r: k for k, r in enumerate(self.ids)}
         self._after: dict[tuple[int, tuple[tuple[int, int], ...]], frozenset[int]] = {}
         self.hidden: set[int] = set()  # robots in no local supervisor (:meth:`hide`)
+        self._view = _Allowed(self)
 
     @property
     def local(self) -> dict[int, LocalSupervisor]:
@@ -278,14 +279,18 @@ class LocalTable:
     @property
     def allowed(self) -> Mapping[int, frozenset[int]]:
         """Each robot's enabled events: gamma(q), computed when first read after a move."""
-        return _Allowed(self)
+        return self._view
 
     def allowed_of(self, rid: int) -> frozenset[int]:
         if rid in self._stale:
-            self._flush(self.cells_of[rid] & self._dirty)
+            self._fresh(rid)
             self._ok[rid] = self._allowed(rid)
             self._stale.discard(rid)
         return self._ok[rid]
+
+    def _fresh(self, rid: int) -> None:
+        """Bring the local supervisors that hold ``rid`` up to date."""
+        self._flush(self.cells_of[rid] & self._dirty)
 
     def _flush(self, cells: Iterable[int]) -> None:
         """Bring the local supervisors of ``cells`` up to date."""
@@ -431,7 +436,7 @@ class LocalTable:
 
     def supervisors_of(self, rid: int) -> list[LocalSupervisor]:
         """The local supervisors that hold ``rid``, by cell."""
-        self._flush(self.cells_of[rid] & self._dirty)
+        self._fresh(rid)
         return [self._local[c] for c in sorted(self.cells_of[rid]) if c in self._local]
 
     def allowed_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
@@ -448,7 +453,7 @@ class LocalTable:
     def compute_after(self, rid: int, others: Mapping[int, int]) -> frozenset[int]:
         """:meth:`allowed_after` computed afresh."""
         moved = {r: self.caches[r].get(s, self.n) for r, s in others.items()}
-        self._flush(self.cells_of[rid] & self._dirty)
+        self._fresh(rid)
         local: dict[int, LocalSupervisor] = {}
         for c in self.cells_of[rid]:
             holders = set(self.holders.get(c, ()))
