@@ -31,7 +31,6 @@ import time
 from typing import TYPE_CHECKING, Container
 
 from ..online.parallel import Dispatcher, Move
-from ..online.plan import PlanOrder
 
 if TYPE_CHECKING:
     from .fleet import Fleet, Permit
@@ -61,20 +60,16 @@ class LocalMoves:
         """A dispatcher afresh at the fleet's state, with its permits under way."""
         f = self.fleet
         t0 = time.perf_counter()
-        d = self.d = _TimedDispatcher(f.sup, f.global_state())
+        d = self.d = _TimedDispatcher(f.sup, f.global_state(), moving=self._targets())
         d.floor.key = lambda r: (-f.moves_left(r), r)  # robots waiting to enter, asked again best first
         order, d.order = d.order, None  # moves already permitted go under way as they are
         plan, d.plan = d.plan, None
         limit, d.floor.limit = d.floor.limit, None
         for p in f.moving.values():
             d.start(self._move(p))
-        d.order, d.floor.limit = order, limit
+        d.order, d.plan, d.floor.limit = order, plan, limit  # the plan starts where these moves end
         if order is not None and f.moving:
             order.reset(self._projected())
-        if plan is not None and f.moving:
-            d.plan = PlanOrder(d.models, d.exempt, d.state, self._targets(), f.sup.obstacles)
-        elif plan is not None:
-            d.plan = plan
         self.supervisor_seconds += time.perf_counter() - t0
         self.woken: set[int] = set(f.state)
         self.asleep: set[int] = set()

@@ -101,7 +101,11 @@ class Dispatcher:
         sup: OnlineSupervisor,
         start: tuple[int, ...] | None = None,
         clock: Callable[[], float] = time.perf_counter,
+        moving: Mapping[int, int] | None = None,
     ) -> None:
+        """``moving``: robots with a move under way and the state it goes to
+        (with ``guard plan`` they are planned from there; the caller starts
+        those moves)."""
         self.sup = sup
         self.clock = clock  # what a decision's seconds are measured with
         self.ids = sup.robot_ids
@@ -118,7 +122,7 @@ class Dispatcher:
         self.why_stuck: str | None = None  # when ``guard plan`` finds no plan
         if guard == "plan":
             try:
-                self.plan = PlanOrder(self.models, self.exempt, self.state, obstacles=sup.obstacles)
+                self.plan = PlanOrder(self.models, self.exempt, self.state, moving, sup.obstacles)
             except PlanError as e:
                 self.why_stuck = f"no timed plan: {e}"
         elif guard != "off":
