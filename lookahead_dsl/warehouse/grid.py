@@ -31,8 +31,8 @@ def grid_graph(warehouse: Warehouse, blocked: Iterable[int] = ()) -> nx.DiGraph:
     """The directed graph of free cells; each edge carries its ``direction``.
 
     Both directions of every move are present (a robot may drive either way
-    along an aisle) but against a one-way lane.  Racks and blocked cells (the warehouse's and ``blocked``)
-    are left out.
+    along an aisle), except against a one-way lane.  Racks and blocked cells
+    (the warehouse's and ``blocked``) are left out.
     """
     import networkx as nx  # only where a graph is built: `check` of a shortest-path spec needs none
 
