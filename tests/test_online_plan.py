@@ -147,17 +147,13 @@ def test_the_order_survives_random_delays(seed):
     assert moves == sum(len(ss) for ss in order.steps.values())
 
 
-def test_the_delay_check_catches_a_robot_that_jumps_its_cells_queue():
-    failures = 0
-    for seed in range(4):
-        sup, models = _instance(seed)
-        exempt = sup.mutex.exempt
-        order = PlanOrder(models, exempt, {r: models[r].automaton.initial for r in models})
-        try:
-            _delayed_run(order, models, exempt, random.Random(seed), queue_jump=True)
-        except (AssertionError, KeyError, IndexError):
-            failures += 1
-    assert failures >= 1
+@pytest.mark.parametrize("seed", range(4))
+def test_the_delay_check_catches_a_robot_that_jumps_its_cells_queue(seed):
+    sup, models = _instance(seed)
+    exempt = sup.mutex.exempt
+    order = PlanOrder(models, exempt, {r: models[r].automaton.initial for r in models})
+    with pytest.raises(AssertionError, match="in cell"):
+        _delayed_run(order, models, exempt, random.Random(seed), queue_jump=True)
 
 
 @pytest.mark.parametrize("seed", range(6))
